@@ -1,0 +1,60 @@
+cmake_minimum_required(VERSION 3.20)
+# The version lives here and only here; trike --version and trike.pc read it.
+project(trike VERSION 0.1.0 LANGUAGES C
+        DESCRIPTION "Linear dynamics of three-wheeled vehicles")
+
+option(TRIKE_BUILD_TESTS "Build the cmocka test suite (ctest)" ON)
+option(TRIKE_BUILD_BENCH "Build the benchmarks in tests/bench" ON)
+option(TRIKE_WERROR "Treat compiler warnings as errors" OFF)
+option(TRIKE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+include(cmake/TrikeDeps.cmake)
+
+add_compile_options(-Wall -Wextra)
+# POSIX.1-2008 for strtok_r, strncasecmp, getopt_long is in glibc with _DEFAULT_SOURCE
+add_compile_definitions(_POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
+if(TRIKE_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(TRIKE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(lib)
+add_subdirectory(tools)
+
+if(TRIKE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# ---- install, CMake package, pkg-config ---------------------------------------------------
+install(DIRECTORY lib/include/trike DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS trike_shared trike_static trike_cli
+        EXPORT trikeTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT trikeTargets NAMESPACE trike::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/trike)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/trikeConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/trikeConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/trike)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/trikeConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/trikeConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/trikeConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/trike)
+configure_file(cmake/trike.pc.in ${CMAKE_CURRENT_BINARY_DIR}/trike.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/trike.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -1,0 +1,61 @@
+# libtrike: one object library compiled once, packaged as shared and static.
+configure_file(${PROJECT_SOURCE_DIR}/cmake/version.h.in
+               ${PROJECT_BINARY_DIR}/include/trike/version.h @ONLY)
+
+# The default model is compiled in from its YAML file (examples/), so the binary and the
+# example can never disagree.
+set(TRIKE_DEFAULT_MODEL ${PROJECT_SOURCE_DIR}/examples/bicycle-benchmark.yaml)
+add_custom_command(
+  OUTPUT ${PROJECT_BINARY_DIR}/default_model.c
+  COMMAND ${CMAKE_COMMAND} -DIN=${TRIKE_DEFAULT_MODEL} -DOUT=${PROJECT_BINARY_DIR}/default_model.c
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed.cmake
+  DEPENDS ${TRIKE_DEFAULT_MODEL} ${PROJECT_SOURCE_DIR}/cmake/embed.cmake
+  COMMENT "Embedding the default model")
+
+set(TRIKE_SOURCES
+  linalg/mat.c
+  linalg/status.c
+  linalg/solve.c
+  lti/ss.c
+  lti/sos.c
+  lti/modal.c
+  io/yaml.c
+  io/model.c
+  io/table.c
+  io/json.c
+  io/writers.c
+  io/parse.c
+  io/version.c
+  ${PROJECT_BINARY_DIR}/default_model.c)
+
+add_library(trike_obj OBJECT ${TRIKE_SOURCES})
+set_target_properties(trike_obj PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(trike_obj
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(trike_obj PRIVATE TRIKE_BUILDING)
+target_link_libraries(trike_obj PUBLIC PkgConfig::TRIKE_LAPACKE PkgConfig::TRIKE_OPENBLAS
+                                       PkgConfig::TRIKE_FYAML m)
+
+foreach(kind shared static)
+  string(TOUPPER ${kind} KIND)
+  add_library(trike_${kind} ${KIND} $<TARGET_OBJECTS:trike_obj>)
+  set_target_properties(trike_${kind} PROPERTIES OUTPUT_NAME trike)
+  target_include_directories(trike_${kind} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+endforeach()
+target_link_libraries(trike_shared PRIVATE PkgConfig::TRIKE_LAPACKE PkgConfig::TRIKE_OPENBLAS
+                                           PkgConfig::TRIKE_FYAML PUBLIC m)
+target_link_libraries(trike_static PUBLIC PkgConfig::TRIKE_LAPACKE PkgConfig::TRIKE_OPENBLAS
+                                          PkgConfig::TRIKE_FYAML m)
+set_target_properties(trike_shared PROPERTIES VERSION ${PROJECT_VERSION}
+                      SOVERSION ${PROJECT_VERSION_MAJOR} EXPORT_NAME trike)
+set_target_properties(trike_static PROPERTIES EXPORT_NAME trike_static)
+add_library(trike::trike ALIAS trike_shared)
+add_library(trike::trike_static ALIAS trike_static)
+
+install(FILES ${PROJECT_BINARY_DIR}/include/trike/version.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/trike)

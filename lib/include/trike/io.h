@@ -1,0 +1,71 @@
+/* trike/io.h - result writers (text tables, CSV, Markdown, JSON) and argument parsers
+ *
+ * Writers never compute: they format results made by the analysis modules. JSON is emitted
+ * through libfyaml with the stable keys of DESIGN.md; complex numbers are [re, im]; values
+ * that are not finite are written as JSON null (or the strings "inf"/"-inf" where a key
+ * documents it), never as NaN.
+ */
+#ifndef TRIKE_IO_H
+#define TRIKE_IO_H
+
+#include <stdio.h>
+#include "trike/status.h"
+#include "trike/modal.h"
+#include "trike/model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum trike_format {
+    TRIKE_FORMAT_TABLE = 0, /* aligned columns for people */
+    TRIKE_FORMAT_CSV = 1,   /* RFC 4180 */
+    TRIKE_FORMAT_MD = 2,    /* GitHub-flavoured Markdown table */
+    TRIKE_FORMAT_JSON = 3
+} trike_format;
+
+/* Parses "table", "csv", "md" (or "markdown"), "json"; TRIKE_EINVAL otherwise. */
+int trike_format_parse(const char *s, trike_format *fmt);
+
+/* A table of text cells: columns with a header each, rows added one at a time. */
+typedef struct trike_table trike_table;
+int trike_table_alloc(trike_table **t, int ncols, const char *const *headers);
+void trike_table_free(trike_table *t);
+/* Appends a row of ncols cells (copied). TRIKE_ENOMEM. */
+int trike_table_add_row(trike_table *t, const char *const *cells);
+/* Marks column j as numeric (right-aligned in text tables). */
+void trike_table_set_numeric(trike_table *t, int j);
+/* Writes the table as text, CSV or Markdown (TRIKE_EINVAL for JSON). TRIKE_EIO. */
+int trike_table_write(const trike_table *t, trike_format fmt, FILE *fp);
+
+/* The modes of one system at one speed, for the writers. */
+typedef struct trike_modes_report {
+    double speed;               /* m/s */
+    const trike_modes *modes;
+    const trike_names *coords;  /* names of the ncoord shape entries */
+} trike_modes_report;
+
+/* Writes nrep mode reports. Text/CSV/Markdown: one row per mode with speed, eigenvalue,
+ * wn, wd, zeta, time constant, condition number, label and dominant coordinates. JSON: the
+ * object {"speed", "modes": [...]} of DESIGN.md for one report, an array of them for more. */
+int trike_modes_write(const trike_modes_report *rep, int nrep, trike_format fmt, FILE *fp);
+
+/* Label of a mode of a generic model: its dominant coordinate's name (buf, size bytes). */
+void trike_mode_label(const trike_mode *mode, const trike_names *coords, char *buf,
+                      size_t size);
+
+/* Writes what `trike info` shows: kind, name, source, nominal speed, dimensions, the names
+ * of states/inputs/outputs/coordinates and the matrices with their speed dependence. */
+int trike_info_write(const trike_model *model, trike_format fmt, FILE *fp);
+
+/* Parses a speed "8.33", "8.33m/s", "30km/h", "30 kph" into m/s. TRIKE_EINVAL. */
+int trike_parse_speed(const char *s, double *u);
+/* Parses a speed list "1,2,5" (each as trike_parse_speed) or a range "A:B:N" (N linearly
+ * spaced points from A to B inclusive, units on A and B allowed) into a newly allocated
+ * array *u of *n speeds (free with free()). TRIKE_EINVAL, TRIKE_ENOMEM. */
+int trike_parse_speeds(const char *s, double **u, int *n);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

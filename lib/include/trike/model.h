@@ -1,0 +1,102 @@
+/* trike/model.h - models read from trike/1 YAML files (docs/file-format.md)
+ *
+ * A model is a description (generic state_space or second_order, or later a vehicle kind)
+ * that is turned into a state-space system at a forward speed u by an evaluator. Reading and
+ * evaluator creation allocate; trike_eval_at allocates nothing, so a speed sweep allocates
+ * only once. A model is immutable after reading: many evaluators (one per thread) may share it.
+ */
+#ifndef TRIKE_MODEL_H
+#define TRIKE_MODEL_H
+
+#include <stddef.h>
+#include "trike/status.h"
+#include "trike/ss.h"
+#include "trike/sos.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum trike_kind {
+    TRIKE_KIND_STATE_SPACE = 0,
+    TRIKE_KIND_SECOND_ORDER = 1
+} trike_kind;
+
+/* "state_space", "second_order". */
+const char *trike_kind_name(trike_kind kind);
+
+typedef struct trike_model trike_model;
+
+/* A command-line override KEY=VALUE (docs/file-format.md, "Overrides"): KEY is a dotted path
+ * (mapping keys; 1-based sequence indices or the name: of a list element), VALUE a YAML
+ * value (scalar or flow collection). */
+typedef struct trike_override {
+    const char *key;
+    const char *value;
+} trike_override;
+
+/* Reads a model from a file / from memory (name is used in diagnostics). Overrides are
+ * applied in order before validation. Returns TRIKE_OK, TRIKE_EIO, TRIKE_EPARSE (YAML
+ * syntax), TRIKE_EMODEL (content), TRIKE_ENOMEM; on error diag (may be NULL) says where and
+ * why and *out is NULL. */
+int trike_model_read_file(const char *path, const trike_override *ov, size_t nov,
+                          trike_model **out, trike_diag *diag);
+int trike_model_read_string(const char *text, size_t len, const char *name,
+                            const trike_override *ov, size_t nov, trike_model **out,
+                            trike_diag *diag);
+/* The model compiled into the library (docs/file-format.md, "The default model"). */
+int trike_model_read_default(const trike_override *ov, size_t nov, trike_model **out,
+                             trike_diag *diag);
+/* The YAML text of the default model (static, NUL-terminated). */
+const char *trike_model_default_text(void);
+void trike_model_free(trike_model *model);
+
+trike_kind trike_model_kind(const trike_model *model);
+const char *trike_model_name(const trike_model *model);   /* "" when the file has none */
+const char *trike_model_source(const trike_model *model); /* file name */
+/* Nominal speed, m/s; returns 0 and sets *u = 0 when the file gives none, 1 otherwise. */
+int trike_model_speed(const trike_model *model, double *u);
+/* 1 when some matrix has a negative power of u (the model is undefined at u = 0). */
+int trike_model_needs_speed(const trike_model *model);
+/* 1 when some matrix depends on u at all. */
+int trike_model_speed_dependent(const trike_model *model);
+/* Dimensions of the state-space form: states, inputs, outputs; coordinates (= states for
+ * state_space, the q of a second_order model). */
+int trike_model_nstates(const trike_model *model);
+int trike_model_ninputs(const trike_model *model);
+int trike_model_noutputs(const trike_model *model);
+int trike_model_ncoords(const trike_model *model);
+const trike_names *trike_model_states(const trike_model *model);
+const trike_names *trike_model_inputs(const trike_model *model);
+const trike_names *trike_model_outputs(const trike_model *model);
+const trike_names *trike_model_coords(const trike_model *model);
+
+/* Description of one matrix of the model for `trike info`: name ("A", "M", ...), size and
+ * which powers of u are present (bit p - TRIKE_SPMAT_PMIN). Returns 0 past the last. */
+typedef struct trike_model_matrix_info {
+    const char *name;
+    int rows, cols;
+    unsigned powers;
+    int defaulted;        /* 1 when the file omitted it and the default applies */
+    int default_identity; /* with defaulted: 1 identity, 0 zero */
+} trike_model_matrix_info;
+int trike_model_matrix(const trike_model *model, int i, trike_model_matrix_info *info);
+
+/* An evaluator: builds the state-space system of model at a speed into storage it owns. */
+typedef struct trike_eval trike_eval;
+int trike_eval_alloc(const trike_model *model, trike_eval **out);
+void trike_eval_free(trike_eval *ev);
+
+/* Builds the system at speed u (m/s) into *sys (owned by ev, valid until the next call).
+ * Returns TRIKE_OK, TRIKE_EDOMAIN (u not finite, or u == 0 where the model has negative
+ * powers of u), TRIKE_ESINGULAR (M or E singular at u; diag says which and its reciprocal
+ * condition number, naming the matrix's place in the file). Allocates nothing. */
+int trike_eval_at(trike_eval *ev, double u, const trike_ss **sys, trike_diag *diag);
+
+/* The second-order form at the last speed evaluated (NULL for state_space models). */
+const trike_sos *trike_eval_sos(const trike_eval *ev);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,14 @@
+/* trike/trike.h - umbrella header: the whole public API of libtrike. */
+#ifndef TRIKE_TRIKE_H
+#define TRIKE_TRIKE_H
+
+#include "trike/status.h"
+#include "trike/mat.h"
+#include "trike/ss.h"
+#include "trike/sos.h"
+#include "trike/modal.h"
+#include "trike/model.h"
+#include "trike/io.h"
+#include "trike/version.h"
+
+#endif

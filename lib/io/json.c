@@ -1,0 +1,126 @@
+/* JSON output through libfyaml's emitter in JSON mode (private; io/json.h). Strings are
+ * built as double-quoted YAML scalars so that a name such as "1" or "null" stays a string;
+ * numbers are plain scalars printed with %.17g, which round-trips every double. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "io/json.h"
+#include "trike/status.h"
+
+int trike_json_begin(trike_json *j)
+{
+    j->failed = 0;
+    j->doc = fy_document_create(NULL);
+    return j->doc ? TRIKE_OK : TRIKE_ENOMEM;
+}
+
+static struct fy_node *check(trike_json *j, struct fy_node *n)
+{
+    if (!n)
+        j->failed = 1;
+    return n;
+}
+
+struct fy_node *trike_json_map(trike_json *j) { return check(j, fy_node_create_mapping(j->doc)); }
+struct fy_node *trike_json_seq(trike_json *j) { return check(j, fy_node_create_sequence(j->doc)); }
+
+struct fy_node *trike_json_null(trike_json *j)
+{
+    return check(j, fy_node_create_scalar(j->doc, "null", 4));
+}
+
+struct fy_node *trike_json_bool(trike_json *j, int v)
+{
+    return check(j, v ? fy_node_create_scalar(j->doc, "true", 4)
+                      : fy_node_create_scalar(j->doc, "false", 5));
+}
+
+struct fy_node *trike_json_num(trike_json *j, double v)
+{
+    if (!isfinite(v))
+        return trike_json_null(j);
+    if (v == 0.0)
+        v = 0.0; /* no "-0" */
+    return check(j, fy_node_create_scalarf(j->doc, "%.17g", v));
+}
+
+struct fy_node *trike_json_int(trike_json *j, long v)
+{
+    return check(j, fy_node_create_scalarf(j->doc, "%ld", v));
+}
+
+struct fy_node *trike_json_num_or_inf(trike_json *j, double v)
+{
+    if (isinf(v))
+        return trike_json_str(j, v > 0 ? "inf" : "-inf");
+    return trike_json_num(j, v);
+}
+
+struct fy_node *trike_json_str(trike_json *j, const char *s)
+{
+    size_t n = strlen(s), cap = 6 * n + 3, k = 0;
+    char *buf = malloc(cap);
+    if (!buf) {
+        j->failed = 1;
+        return NULL;
+    }
+    buf[k++] = '"';
+    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+        if (*p == '"' || *p == '\\') {
+            buf[k++] = '\\';
+            buf[k++] = (char)*p;
+        } else if (*p < 0x20) {
+            k += (size_t)snprintf(buf + k, cap - k, "\\u%04x", *p);
+        } else {
+            buf[k++] = (char)*p;
+        }
+    }
+    buf[k++] = '"';
+    buf[k] = '\0';
+    /* the document keeps (and later frees) the source text of the nodes it builds */
+    return check(j, fy_node_build_from_malloc_string(j->doc, buf, k));
+}
+
+struct fy_node *trike_json_complex(trike_json *j, double complex z)
+{
+    struct fy_node *s = trike_json_seq(j);
+    trike_json_push(j, s, trike_json_num(j, creal(z)));
+    trike_json_push(j, s, trike_json_num(j, cimag(z)));
+    return s;
+}
+
+void trike_json_put(trike_json *j, struct fy_node *map, const char *key, struct fy_node *v)
+{
+    if (!map || !v) {
+        j->failed = 1;
+        return;
+    }
+    struct fy_node *k = trike_json_str(j, key);
+    if (!k || fy_node_mapping_append(map, k, v) != 0)
+        j->failed = 1;
+}
+
+void trike_json_push(trike_json *j, struct fy_node *seq, struct fy_node *v)
+{
+    if (!seq || !v || fy_node_sequence_append(seq, v) != 0)
+        j->failed = 1;
+}
+
+void trike_json_abort(trike_json *j)
+{
+    if (j->doc)
+        fy_document_destroy(j->doc);
+    j->doc = NULL;
+}
+
+int trike_json_finish(trike_json *j, struct fy_node *root, FILE *fp)
+{
+    int rc = TRIKE_OK;
+    if (j->failed || !root || fy_document_set_root(j->doc, root) != 0)
+        rc = TRIKE_ENOMEM;
+    else if (fy_emit_document_to_fp(j->doc, FYECF_MODE_JSON | FYECF_WIDTH_INF | FYECF_INDENT_2, fp) != 0)
+        rc = TRIKE_EIO;
+    trike_json_abort(j);
+    return rc;
+}

@@ -1,0 +1,32 @@
+/* Private: building JSON documents with libfyaml and emitting them (DESIGN.md keys). */
+#ifndef TRIKE_IO_JSON_H
+#define TRIKE_IO_JSON_H
+
+#include <complex.h>
+#include <stdio.h>
+#include <libfyaml.h>
+
+typedef struct trike_json {
+    struct fy_document *doc;
+    int failed; /* set by any helper that could not allocate */
+} trike_json;
+
+int trike_json_begin(trike_json *j); /* TRIKE_ENOMEM */
+struct fy_node *trike_json_map(trike_json *j);
+struct fy_node *trike_json_seq(trike_json *j);
+/* a number in shortest round-trip form (%.17g), or null when not finite */
+struct fy_node *trike_json_num(trike_json *j, double v);
+struct fy_node *trike_json_int(trike_json *j, long v);
+/* a number, or the string "inf"/"-inf" for infinities, null for NaN */
+struct fy_node *trike_json_num_or_inf(trike_json *j, double v);
+struct fy_node *trike_json_str(trike_json *j, const char *s);
+struct fy_node *trike_json_bool(trike_json *j, int v);
+struct fy_node *trike_json_null(trike_json *j);
+struct fy_node *trike_json_complex(trike_json *j, double complex z); /* [re, im] */
+void trike_json_put(trike_json *j, struct fy_node *map, const char *key, struct fy_node *v);
+void trike_json_push(trike_json *j, struct fy_node *seq, struct fy_node *v);
+/* Emits root as the document and releases it. TRIKE_ENOMEM if a helper failed, TRIKE_EIO. */
+int trike_json_finish(trike_json *j, struct fy_node *root, FILE *fp);
+void trike_json_abort(trike_json *j);
+
+#endif

@@ -1,0 +1,502 @@
+/* Models from trike/1 YAML files and their evaluation at a speed (trike/model.h).
+ *
+ * Generic kinds (docs/file-format.md):
+ *   state_space:  E x' = A(u) x + B(u) w, y = C(u) x + D(u) w
+ *   second_order: M(u) q'' + C(u) q' + K(u) q = F(u) w, x = [q; q'] (theory.md eq. 2.1-2.3)
+ * Every matrix may be a map from powers of the speed u to matrices. Evaluation at a speed is
+ * allocation-free: all storage is made by trike_eval_alloc.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "io/yaml.h"
+#include "linalg/solve.h"
+#include "trike/model.h"
+
+enum { MAXMAT = 5 };
+enum { SS_A, SS_B, SS_C, SS_D, SS_E };
+enum { SO_M, SO_C, SO_K, SO_F };
+
+struct trike_model {
+    trike_kind kind;
+    char name[128];
+    char source[256];
+    double speed;
+    int has_speed;
+    int n, m, p, nq, nw;
+    int nmat;
+    const char *matname[MAXMAT];
+    trike_spmat mat[MAXMAT];
+    int present[MAXMAT]; /* given in the file */
+    int identity[MAXMAT]; /* defaulted to the identity (else zero) */
+    int line[MAXMAT], col[MAXMAT];
+    trike_names states, inputs, outputs, coords;
+};
+
+const char *trike_kind_name(trike_kind kind)
+{
+    switch (kind) {
+    case TRIKE_KIND_STATE_SPACE:
+        return "state_space";
+    case TRIKE_KIND_SECOND_ORDER:
+        return "second_order";
+    }
+    return "unknown";
+}
+
+void trike_model_free(trike_model *model)
+{
+    if (!model)
+        return;
+    for (int i = 0; i < MAXMAT; i++)
+        trike_spmat_free(&model->mat[i]);
+    trike_names_free(&model->states);
+    trike_names_free(&model->inputs);
+    trike_names_free(&model->outputs);
+    trike_names_free(&model->coords);
+    free(model);
+}
+
+/* reads matrix slot k from key (required or not); rows/cols < 0 from the data */
+static int read_mat(trike_yaml *y, trike_model *md, int k, const char *key, int rows, int cols,
+                    int required)
+{
+    struct fy_node *kn, *v = trike_yaml_get(y->root, key, &kn);
+    md->matname[k] = key;
+    if (!v) {
+        if (required)
+            return trike_yaml_fail(y, y->root, TRIKE_EMODEL, "missing key '%s' (required for kind %s)",
+                                   key, trike_kind_name(md->kind));
+        return TRIKE_OK;
+    }
+    trike_yaml_where(y, kn, &md->line[k], &md->col[k]);
+    md->present[k] = 1;
+    return trike_yaml_spmat(y, v, key, rows, cols, &md->mat[k]);
+}
+
+static int size_of(trike_yaml *y, const char *key, int *rows, int *cols)
+{
+    struct fy_node *v = trike_yaml_get(y->root, key, NULL);
+    return v ? trike_yaml_spmat_size(y, v, key, rows, cols) : TRIKE_OK;
+}
+
+/* a default constant matrix in slot k: identity or zero */
+static int default_mat(trike_model *md, int k, const char *key, int rows, int cols, int identity)
+{
+    trike_mat *t;
+    md->matname[k] = key;
+    md->identity[k] = identity;
+    md->mat[k].rows = rows;
+    md->mat[k].cols = cols;
+    int rc = trike_spmat_term(&md->mat[k], 0, &t);
+    if (rc == TRIKE_OK && identity)
+        trike_mat_set_identity(t);
+    return rc;
+}
+
+static int read_names(trike_yaml *y, const char *key, int count, const char *prefix,
+                      trike_names *out)
+{
+    struct fy_node *v = trike_yaml_get(y->root, key, NULL);
+    if (v)
+        return trike_yaml_names(y, v, key, count, out);
+    int rc = trike_names_alloc(out, count, prefix);
+    return rc == TRIKE_OK ? rc : trike_yaml_fail(y, NULL, rc, "out of memory");
+}
+
+static int read_state_space(trike_yaml *y, trike_model *md)
+{
+    static const char *const keys[] = {"format", "kind", "name", "description", "speed", "A", "B",
+                                       "C", "D", "E", "states", "inputs", "outputs", NULL};
+    int rc = trike_yaml_check_keys(y, y->root, keys, "a state_space model");
+    int n = -1, n2 = -1, m = -1, p = -1, tmp;
+    if (rc == TRIKE_OK) rc = size_of(y, "A", &n, &n2);
+    if (rc == TRIKE_OK && n < 0)
+        rc = trike_yaml_fail(y, y->root, TRIKE_EMODEL, "missing key 'A' (required for kind state_space)");
+    if (rc == TRIKE_OK && n != n2)
+        rc = trike_yaml_fail(y, trike_yaml_get(y->root, "A", NULL), TRIKE_EMODEL,
+                             "A must be square, it is %dx%d", n, n2);
+    if (rc == TRIKE_OK) rc = size_of(y, "B", &tmp, &m);
+    if (rc == TRIKE_OK && m < 0)
+        rc = trike_yaml_fail(y, y->root, TRIKE_EMODEL, "missing key 'B' (required for kind state_space)");
+    if (rc == TRIKE_OK) rc = size_of(y, "C", &p, &tmp);
+    if (rc == TRIKE_OK && p < 0) {
+        struct fy_node *dn = trike_yaml_get(y->root, "D", NULL);
+        if (dn)
+            rc = trike_yaml_fail(y, dn, TRIKE_EMODEL, "D is given without C");
+        p = n;
+    }
+    if (rc == TRIKE_OK) rc = read_mat(y, md, SS_A, "A", n, n, 1);
+    if (rc == TRIKE_OK) rc = read_mat(y, md, SS_B, "B", n, m, 1);
+    if (rc == TRIKE_OK) rc = read_mat(y, md, SS_C, "C", p, n, 0);
+    if (rc == TRIKE_OK) rc = read_mat(y, md, SS_D, "D", p, m, 0);
+    if (rc == TRIKE_OK) rc = read_mat(y, md, SS_E, "E", n, n, 0);
+    if (rc == TRIKE_OK && !md->present[SS_C]) rc = default_mat(md, SS_C, "C", p, n, 1);
+    if (rc == TRIKE_OK && !md->present[SS_D]) rc = default_mat(md, SS_D, "D", p, m, 0);
+    md->nmat = md->present[SS_E] ? 5 : 4;
+    md->n = n;
+    md->m = m;
+    md->p = p;
+    if (rc == TRIKE_OK) rc = read_names(y, "states", n, "x", &md->states);
+    if (rc == TRIKE_OK) rc = read_names(y, "inputs", m, "w", &md->inputs);
+    if (rc == TRIKE_OK) {
+        if (!md->present[SS_C] && !trike_yaml_get(y->root, "outputs", NULL))
+            rc = trike_names_copy(&md->states, &md->outputs);
+        else
+            rc = read_names(y, "outputs", p, "y", &md->outputs);
+    }
+    if (rc == TRIKE_OK) rc = trike_names_copy(&md->states, &md->coords);
+    md->nq = n;
+    return rc;
+}
+
+static int read_second_order(trike_yaml *y, trike_model *md)
+{
+    static const char *const keys[] = {"format", "kind", "name", "description", "speed", "M", "C",
+                                       "K", "F", "coordinates", "inputs", NULL};
+    int rc = trike_yaml_check_keys(y, y->root, keys, "a second_order model");
+    int nq = -1, c = -1, tmp, nw = -1;
+    if (rc == TRIKE_OK) rc = size_of(y, "M", &nq, &c);
+    if (rc == TRIKE_OK && nq < 0)
+        rc = trike_yaml_fail(y, y->root, TRIKE_EMODEL, "missing key 'M' (required for kind second_order)");
+    if (rc == TRIKE_OK && nq != c)
+        rc = trike_yaml_fail(y, trike_yaml_get(y->root, "M", NULL), TRIKE_EMODEL,
+                             "M must be square, it is %dx%d", nq, c);
+    if (rc == TRIKE_OK) rc = size_of(y, "F", &tmp, &nw);
+    if (rc == TRIKE_OK && nw < 0)
+        nw = nq;
+    if (rc == TRIKE_OK) rc = read_mat(y, md, SO_M, "M", nq, nq, 1);
+    if (rc == TRIKE_OK) rc = read_mat(y, md, SO_C, "C", nq, nq, 0);
+    if (rc == TRIKE_OK) rc = read_mat(y, md, SO_K, "K", nq, nq, 0);
+    if (rc == TRIKE_OK) rc = read_mat(y, md, SO_F, "F", nq, nw, 0);
+    if (rc == TRIKE_OK && !md->present[SO_C]) rc = default_mat(md, SO_C, "C", nq, nq, 0);
+    if (rc == TRIKE_OK && !md->present[SO_K]) rc = default_mat(md, SO_K, "K", nq, nq, 0);
+    if (rc == TRIKE_OK && !md->present[SO_F]) rc = default_mat(md, SO_F, "F", nq, nw, 1);
+    md->nmat = 4;
+    md->nq = nq;
+    md->nw = nw;
+    md->n = 2 * nq;
+    md->m = nw;
+    md->p = 2 * nq;
+    if (rc == TRIKE_OK) rc = read_names(y, "coordinates", nq, "q", &md->coords);
+    if (rc == TRIKE_OK) rc = read_names(y, "inputs", nw, "w", &md->inputs);
+    if (rc == TRIKE_OK) {
+        /* states and outputs: the coordinates, then their rates d_<coordinate> */
+        rc = trike_names_alloc(&md->states, 2 * nq, "x");
+        for (int i = 0; rc == TRIKE_OK && i < nq; i++) {
+            char buf[80];
+            snprintf(buf, sizeof buf, "d_%s", md->coords.name[i]);
+            rc = trike_names_set(&md->states, i, md->coords.name[i]);
+            if (rc == TRIKE_OK) rc = trike_names_set(&md->states, nq + i, buf);
+        }
+        if (rc == TRIKE_OK) rc = trike_names_copy(&md->states, &md->outputs);
+        if (rc != TRIKE_OK)
+            rc = trike_yaml_fail(y, NULL, rc, "out of memory");
+    }
+    return rc;
+}
+
+static int read_common(trike_yaml *y, trike_model *md)
+{
+    struct fy_node *f = trike_yaml_get(y->root, "format", NULL);
+    char buf[64];
+    if (!f)
+        return trike_yaml_fail(y, y->root, TRIKE_EMODEL, "missing key 'format' (a model file starts with format: trike/1)");
+    int rc = trike_yaml_string(y, f, "format", buf, sizeof buf);
+    if (rc != TRIKE_OK)
+        return rc;
+    if (strcmp(buf, "trike/1") != 0)
+        return trike_yaml_fail(y, f, TRIKE_EMODEL, "format is '%s'; this trike reads format: trike/1", buf);
+    struct fy_node *k = trike_yaml_get(y->root, "kind", NULL);
+    if (!k)
+        return trike_yaml_fail(y, y->root, TRIKE_EMODEL, "missing key 'kind' (state_space or second_order)");
+    rc = trike_yaml_string(y, k, "kind", buf, sizeof buf);
+    if (rc != TRIKE_OK)
+        return rc;
+    if (strcmp(buf, "state_space") == 0)
+        md->kind = TRIKE_KIND_STATE_SPACE;
+    else if (strcmp(buf, "second_order") == 0)
+        md->kind = TRIKE_KIND_SECOND_ORDER;
+    else
+        return trike_yaml_fail(y, k, TRIKE_EMODEL, "unknown kind '%s' (this trike reads: state_space, second_order)", buf);
+    struct fy_node *nm = trike_yaml_get(y->root, "name", NULL);
+    if (nm && (rc = trike_yaml_string(y, nm, "name", md->name, sizeof md->name)) != TRIKE_OK)
+        return rc;
+    struct fy_node *d = trike_yaml_get(y->root, "description", NULL);
+    if (d && fy_node_get_type(d) != FYNT_SCALAR)
+        return trike_yaml_fail(y, d, TRIKE_EMODEL, "description must be text");
+    struct fy_node *sp = trike_yaml_get(y->root, "speed", NULL);
+    if (sp) {
+        if ((rc = trike_yaml_number(y, sp, "speed", &md->speed)) != TRIKE_OK)
+            return rc;
+        if (md->speed < 0.0)
+            return trike_yaml_fail(y, sp, TRIKE_EMODEL, "speed must be >= 0 m/s, got %g", md->speed);
+        md->has_speed = 1;
+    }
+    return TRIKE_OK;
+}
+
+static int read_model(const char *file, const char *text, size_t len, const trike_override *ov,
+                      size_t nov, trike_model **out, trike_diag *diag)
+{
+    *out = NULL;
+    if (diag)
+        memset(diag, 0, sizeof *diag);
+    trike_yaml y;
+    int rc = trike_yaml_open(&y, file, text, len, diag);
+    if (rc != TRIKE_OK)
+        return rc;
+    trike_model *md = calloc(1, sizeof *md);
+    if (!md) {
+        trike_yaml_close(&y);
+        return TRIKE_ENOMEM;
+    }
+    snprintf(md->source, sizeof md->source, "%s", file);
+    rc = trike_yaml_apply_overrides(&y, ov, nov);
+    if (rc == TRIKE_OK) rc = read_common(&y, md);
+    if (rc == TRIKE_OK)
+        rc = md->kind == TRIKE_KIND_STATE_SPACE ? read_state_space(&y, md) : read_second_order(&y, md);
+    if (rc == TRIKE_OK && trike_model_needs_speed(md) && md->has_speed && md->speed == 0.0)
+        rc = trike_yaml_fail(&y, trike_yaml_get(y.root, "speed", NULL), TRIKE_EMODEL,
+                             "speed must be > 0: the model has negative powers of speed");
+    trike_yaml_close(&y);
+    if (rc != TRIKE_OK) {
+        trike_model_free(md);
+        return rc;
+    }
+    *out = md;
+    return TRIKE_OK;
+}
+
+int trike_model_read_file(const char *path, const trike_override *ov, size_t nov,
+                          trike_model **out, trike_diag *diag)
+{
+    return read_model(path, NULL, 0, ov, nov, out, diag);
+}
+
+int trike_model_read_string(const char *text, size_t len, const char *name,
+                            const trike_override *ov, size_t nov, trike_model **out,
+                            trike_diag *diag)
+{
+    return read_model(name ? name : "<string>", text, len, ov, nov, out, diag);
+}
+
+int trike_model_read_default(const trike_override *ov, size_t nov, trike_model **out,
+                             trike_diag *diag)
+{
+    const char *t = trike_model_default_text();
+    return read_model("<default>", t, strlen(t), ov, nov, out, diag);
+}
+
+trike_kind trike_model_kind(const trike_model *model) { return model->kind; }
+const char *trike_model_name(const trike_model *model) { return model->name; }
+const char *trike_model_source(const trike_model *model) { return model->source; }
+int trike_model_nstates(const trike_model *model) { return model->n; }
+int trike_model_ninputs(const trike_model *model) { return model->m; }
+int trike_model_noutputs(const trike_model *model) { return model->p; }
+int trike_model_ncoords(const trike_model *model) { return model->nq; }
+const trike_names *trike_model_states(const trike_model *model) { return &model->states; }
+const trike_names *trike_model_inputs(const trike_model *model) { return &model->inputs; }
+const trike_names *trike_model_outputs(const trike_model *model) { return &model->outputs; }
+const trike_names *trike_model_coords(const trike_model *model) { return &model->coords; }
+
+int trike_model_speed(const trike_model *model, double *u)
+{
+    *u = model->has_speed ? model->speed : 0.0;
+    return model->has_speed;
+}
+
+int trike_model_needs_speed(const trike_model *model)
+{
+    for (int k = 0; k < model->nmat; k++)
+        if (trike_spmat_has_negative_powers(&model->mat[k]))
+            return 1;
+    return 0;
+}
+
+int trike_model_speed_dependent(const trike_model *model)
+{
+    for (int k = 0; k < model->nmat; k++)
+        for (int p = TRIKE_SPMAT_PMIN; p <= TRIKE_SPMAT_PMAX; p++)
+            if (p != 0 && model->mat[k].term[p - TRIKE_SPMAT_PMIN].data)
+                return 1;
+    return 0;
+}
+
+int trike_model_matrix(const trike_model *model, int i, trike_model_matrix_info *info)
+{
+    if (i < 0 || i >= model->nmat)
+        return 0;
+    info->name = model->matname[i];
+    info->rows = model->mat[i].rows;
+    info->cols = model->mat[i].cols;
+    info->powers = 0;
+    for (int p = TRIKE_SPMAT_PMIN; p <= TRIKE_SPMAT_PMAX; p++)
+        if (model->mat[i].term[p - TRIKE_SPMAT_PMIN].data)
+            info->powers |= 1u << (p - TRIKE_SPMAT_PMIN);
+    info->defaulted = !model->present[i];
+    info->default_identity = model->identity[i];
+    return 1;
+}
+
+/* ---- evaluation ------------------------------------------------------------------------- */
+
+struct trike_eval {
+    const trike_model *model;
+    trike_ss ss;
+    trike_sos sos;         /* second_order */
+    trike_sos_ws *sws;     /* second_order */
+    trike_lsolver esolve;   /* state_space with E */
+    trike_mat a, b, e;     /* state_space with E: A(u), B(u), E(u) before the solve */
+    int has_sos;
+};
+
+void trike_eval_free(trike_eval *ev)
+{
+    if (!ev)
+        return;
+    trike_ss_free(&ev->ss);
+    trike_sos_free(&ev->sos);
+    trike_sos_ws_free(ev->sws);
+    trike_lsolve_free(&ev->esolve);
+    trike_mat_free(&ev->a);
+    trike_mat_free(&ev->b);
+    trike_mat_free(&ev->e);
+    free(ev);
+}
+
+static int copy_names_into(trike_names *dst, const trike_names *src)
+{
+    int rc = TRIKE_OK;
+    for (int i = 0; rc == TRIKE_OK && i < src->count && i < dst->count; i++)
+        rc = trike_names_set(dst, i, src->name[i]);
+    return rc;
+}
+
+int trike_eval_alloc(const trike_model *md, trike_eval **out)
+{
+    *out = NULL;
+    trike_eval *ev = calloc(1, sizeof *ev);
+    if (!ev)
+        return TRIKE_ENOMEM;
+    ev->model = md;
+    int rc;
+    if (md->kind == TRIKE_KIND_SECOND_ORDER) {
+        rc = trike_sos_alloc(&ev->sos, md->nq, md->nw);
+        ev->has_sos = 1;
+        if (rc == TRIKE_OK) rc = copy_names_into(&ev->sos.coordinates, &md->coords);
+        if (rc == TRIKE_OK) rc = copy_names_into(&ev->sos.inputs, &md->inputs);
+        if (rc == TRIKE_OK) rc = trike_sos_ws_alloc(&ev->sws, md->nq, md->nw);
+        if (rc == TRIKE_OK) rc = trike_sos_ss_alloc(&ev->sos, &ev->ss);
+    } else {
+        rc = trike_ss_alloc(&ev->ss, md->n, md->m, md->p, 0);
+        if (rc == TRIKE_OK) rc = copy_names_into(&ev->ss.states, &md->states);
+        if (rc == TRIKE_OK) rc = copy_names_into(&ev->ss.inputs, &md->inputs);
+        if (rc == TRIKE_OK) rc = copy_names_into(&ev->ss.outputs, &md->outputs);
+        if (rc == TRIKE_OK && md->present[SS_E]) {
+            rc = trike_lsolve_alloc(&ev->esolve, md->n, md->n + md->m);
+            if (rc == TRIKE_OK) rc = trike_mat_alloc(&ev->a, md->n, md->n);
+            if (rc == TRIKE_OK) rc = trike_mat_alloc(&ev->b, md->n, md->m);
+            if (rc == TRIKE_OK) rc = trike_mat_alloc(&ev->e, md->n, md->n);
+        }
+    }
+    if (rc != TRIKE_OK) {
+        trike_eval_free(ev);
+        return rc;
+    }
+    *out = ev;
+    return TRIKE_OK;
+}
+
+static int singular(const trike_eval *ev, int k, double u, double rcond, trike_diag *diag)
+{
+    const trike_model *md = ev->model;
+    if (diag) {
+        snprintf(diag->file, sizeof diag->file, "%s", md->source);
+        diag->line = md->line[k];
+        diag->column = md->col[k];
+        if (rcond > 0.0)
+            snprintf(diag->message, sizeof diag->message,
+                     "%s matrix %s is near-singular at u = %g m/s (reciprocal condition number %.3g < %g)",
+                     md->kind == TRIKE_KIND_SECOND_ORDER ? "mass" : "descriptor", md->matname[k], u,
+                     rcond, TRIKE_SOS_RCOND_MIN);
+        else
+            snprintf(diag->message, sizeof diag->message,
+                     "%s matrix %s is singular at u = %g m/s (reciprocal condition number 0)",
+                     md->kind == TRIKE_KIND_SECOND_ORDER ? "mass" : "descriptor", md->matname[k], u);
+    }
+    return TRIKE_ESINGULAR;
+}
+
+static int domain(const trike_eval *ev, double u, trike_diag *diag)
+{
+    if (diag) {
+        snprintf(diag->file, sizeof diag->file, "%s", ev->model->source);
+        diag->line = diag->column = 0;
+        if (!isfinite(u))
+            snprintf(diag->message, sizeof diag->message, "the speed must be a finite number");
+        else
+            snprintf(diag->message, sizeof diag->message,
+                     "the model has negative powers of speed: it is undefined at u = %g m/s (give u > 0)", u);
+    }
+    return TRIKE_EDOMAIN;
+}
+
+int trike_eval_at(trike_eval *ev, double u, const trike_ss **sys, trike_diag *diag)
+{
+    const trike_model *md = ev->model;
+    *sys = NULL;
+    if (!isfinite(u) || (u == 0.0 && trike_model_needs_speed(md)))
+        return domain(ev, u, diag);
+    int rc = TRIKE_OK;
+    if (md->kind == TRIKE_KIND_SECOND_ORDER) {
+        trike_mat *dst[4] = {&ev->sos.M, &ev->sos.C, &ev->sos.K, &ev->sos.F};
+        for (int k = 0; k < 4 && rc == TRIKE_OK; k++)
+            rc = trike_spmat_eval(&md->mat[k], u, dst[k]);
+        if (rc != TRIKE_OK)
+            return rc;
+        double rcond = 0.0;
+        rc = trike_sos_to_ss(&ev->sos, &ev->ss, ev->sws, &rcond);
+        if (rc == TRIKE_ESINGULAR)
+            return singular(ev, SO_M, u, rcond, diag);
+        if (rc != TRIKE_OK)
+            return rc;
+    } else {
+        if (md->present[SS_E]) {
+            rc = trike_spmat_eval(&md->mat[SS_A], u, &ev->a);
+            if (rc == TRIKE_OK) rc = trike_spmat_eval(&md->mat[SS_B], u, &ev->b);
+            if (rc == TRIKE_OK) rc = trike_spmat_eval(&md->mat[SS_E], u, &ev->e);
+            if (rc != TRIKE_OK)
+                return rc;
+            const trike_mat *rhs[2] = {&ev->a, &ev->b};
+            double rcond = 0.0;
+            rc = trike_lsolve(&ev->esolve, &ev->e, rhs, 2, TRIKE_SOS_RCOND_MIN, &rcond);
+            if (rc == TRIKE_ESINGULAR)
+                return singular(ev, SS_E, u, rcond, diag);
+            if (rc != TRIKE_OK)
+                return rc;
+            const int n = md->n;
+            for (int j = 0; j < n; j++)
+                for (int i = 0; i < n; i++)
+                    TRIKE_MAT_AT(ev->ss.A, i, j) = ev->esolve.x[i + (size_t)j * n];
+            for (int j = 0; j < md->m; j++)
+                for (int i = 0; i < n; i++)
+                    TRIKE_MAT_AT(ev->ss.B, i, j) = ev->esolve.x[i + (size_t)(n + j) * n];
+        } else {
+            rc = trike_spmat_eval(&md->mat[SS_A], u, &ev->ss.A);
+            if (rc == TRIKE_OK) rc = trike_spmat_eval(&md->mat[SS_B], u, &ev->ss.B);
+        }
+        if (rc == TRIKE_OK) rc = trike_spmat_eval(&md->mat[SS_C], u, &ev->ss.C);
+        if (rc == TRIKE_OK) rc = trike_spmat_eval(&md->mat[SS_D], u, &ev->ss.D);
+        if (rc != TRIKE_OK)
+            return rc;
+    }
+    *sys = &ev->ss;
+    return TRIKE_OK;
+}
+
+const trike_sos *trike_eval_sos(const trike_eval *ev)
+{
+    return ev->has_sos ? &ev->sos : NULL;
+}

@@ -1,0 +1,198 @@
+/* Text tables, CSV (RFC 4180) and Markdown tables of string cells (trike/io.h). */
+#include <stdlib.h>
+#include <string.h>
+#include "trike/io.h"
+
+struct trike_table {
+    int ncols, nrows, cap;
+    char **cells; /* (nrows + 1) x ncols, row-major, row 0 = headers */
+    int *numeric;
+};
+
+static char *dup_s(const char *s)
+{
+    size_t n = strlen(s ? s : "") + 1;
+    char *d = malloc(n);
+    if (d)
+        memcpy(d, s ? s : "", n);
+    return d;
+}
+
+void trike_table_free(trike_table *t)
+{
+    if (!t)
+        return;
+    for (int i = 0; i < (t->nrows + 1) * t->ncols; i++)
+        free(t->cells[i]);
+    free(t->cells);
+    free(t->numeric);
+    free(t);
+}
+
+int trike_table_alloc(trike_table **out, int ncols, const char *const *headers)
+{
+    *out = NULL;
+    if (ncols <= 0)
+        return TRIKE_EINVAL;
+    trike_table *t = calloc(1, sizeof *t);
+    if (!t)
+        return TRIKE_ENOMEM;
+    t->ncols = ncols;
+    t->cap = 16;
+    t->cells = calloc((size_t)(t->cap + 1) * (size_t)ncols, sizeof(char *));
+    t->numeric = calloc((size_t)ncols, sizeof(int));
+    if (!t->cells || !t->numeric) {
+        trike_table_free(t);
+        return TRIKE_ENOMEM;
+    }
+    for (int j = 0; j < ncols; j++)
+        if (!(t->cells[j] = dup_s(headers[j]))) {
+            trike_table_free(t);
+            return TRIKE_ENOMEM;
+        }
+    *out = t;
+    return TRIKE_OK;
+}
+
+void trike_table_set_numeric(trike_table *t, int j)
+{
+    if (j >= 0 && j < t->ncols)
+        t->numeric[j] = 1;
+}
+
+int trike_table_add_row(trike_table *t, const char *const *cells)
+{
+    if (t->nrows == t->cap) {
+        int cap = 2 * t->cap;
+        char **c = realloc(t->cells, (size_t)(cap + 1) * (size_t)t->ncols * sizeof(char *));
+        if (!c)
+            return TRIKE_ENOMEM;
+        t->cells = c;
+        t->cap = cap;
+    }
+    char **row = t->cells + (size_t)(t->nrows + 1) * (size_t)t->ncols;
+    for (int j = 0; j < t->ncols; j++) {
+        row[j] = dup_s(cells[j]);
+        if (!row[j]) {
+            for (int q = 0; q < j; q++)
+                free(row[q]);
+            return TRIKE_ENOMEM;
+        }
+    }
+    t->nrows++;
+    return TRIKE_OK;
+}
+
+/* display width of UTF-8 text: code points, not bytes */
+static int width(const char *s)
+{
+    int w = 0;
+    for (; *s; s++)
+        if (((unsigned char)*s & 0xC0) != 0x80)
+            w++;
+    return w;
+}
+
+static void csv_cell(FILE *fp, const char *s)
+{
+    if (strpbrk(s, ",\"\n\r") == NULL) {
+        fputs(s, fp);
+        return;
+    }
+    fputc('"', fp);
+    for (; *s; s++) {
+        if (*s == '"')
+            fputc('"', fp);
+        fputc(*s, fp);
+    }
+    fputc('"', fp);
+}
+
+static void md_cell(FILE *fp, const char *s)
+{
+    for (; *s; s++) {
+        if (*s == '|')
+            fputc('\\', fp);
+        fputc(*s == '\n' ? ' ' : *s, fp);
+    }
+}
+
+int trike_table_write(const trike_table *t, trike_format fmt, FILE *fp)
+{
+    const int nc = t->ncols, nr = t->nrows + 1;
+    if (fmt == TRIKE_FORMAT_CSV) {
+        for (int i = 0; i < nr; i++)
+            for (int j = 0; j < nc; j++) {
+                csv_cell(fp, t->cells[(size_t)i * nc + j]);
+                fputs(j + 1 < nc ? "," : "\r\n", fp);
+            }
+    } else if (fmt == TRIKE_FORMAT_MD || fmt == TRIKE_FORMAT_TABLE) {
+        int *w = calloc((size_t)nc, sizeof(int));
+        if (!w)
+            return TRIKE_ENOMEM;
+        for (int i = 0; i < nr; i++)
+            for (int j = 0; j < nc; j++) {
+                int cw = width(t->cells[(size_t)i * nc + j]);
+                if (cw > w[j])
+                    w[j] = cw;
+            }
+        for (int i = 0; i < nr; i++) {
+            if (fmt == TRIKE_FORMAT_MD)
+                fputs("| ", fp);
+            for (int j = 0; j < nc; j++) {
+                const char *s = t->cells[(size_t)i * nc + j];
+                int pad = w[j] - width(s);
+                int right = t->numeric[j] && i > 0;
+                if (right)
+                    fprintf(fp, "%*s", pad, "");
+                if (fmt == TRIKE_FORMAT_MD)
+                    md_cell(fp, s);
+                else
+                    fputs(s, fp);
+                int last = j + 1 == nc;
+                if (!right && !(last && fmt == TRIKE_FORMAT_TABLE))
+                    fprintf(fp, "%*s", pad, "");
+                fputs(last ? (fmt == TRIKE_FORMAT_MD ? " |\n" : "\n")
+                           : (fmt == TRIKE_FORMAT_MD ? " | " : "  "),
+                      fp);
+            }
+            if (i == 0) {
+                if (fmt == TRIKE_FORMAT_MD) {
+                    fputs("|", fp);
+                    for (int j = 0; j < nc; j++) {
+                        fputc(t->numeric[j] ? '-' : ':', fp);
+                        for (int q = 0; q < w[j]; q++)
+                            fputc('-', fp);
+                        fputs(t->numeric[j] ? ":|" : "-|", fp);
+                    }
+                    fputc('\n', fp);
+                } else {
+                    for (int j = 0; j < nc; j++) {
+                        for (int q = 0; q < w[j]; q++)
+                            fputc('-', fp);
+                        fputs(j + 1 < nc ? "  " : "\n", fp);
+                    }
+                }
+            }
+        }
+        free(w);
+    } else {
+        return TRIKE_EINVAL;
+    }
+    return ferror(fp) ? TRIKE_EIO : TRIKE_OK;
+}
+
+int trike_format_parse(const char *s, trike_format *fmt)
+{
+    if (!strcmp(s, "table") || !strcmp(s, "text"))
+        *fmt = TRIKE_FORMAT_TABLE;
+    else if (!strcmp(s, "csv"))
+        *fmt = TRIKE_FORMAT_CSV;
+    else if (!strcmp(s, "md") || !strcmp(s, "markdown"))
+        *fmt = TRIKE_FORMAT_MD;
+    else if (!strcmp(s, "json"))
+        *fmt = TRIKE_FORMAT_JSON;
+    else
+        return TRIKE_EINVAL;
+    return TRIKE_OK;
+}

@@ -1,0 +1,266 @@
+/* Writers for modal results and model descriptions (trike/io.h). Tables for people print
+ * 6 significant digits; CSV and JSON print 17, which round-trips every double. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include "io/json.h"
+#include "trike/io.h"
+
+void trike_mode_label(const trike_mode *mode, const trike_names *coords, char *buf, size_t size)
+{
+    if (mode->ndominant > 0 && coords && mode->dominant[0] < coords->count)
+        snprintf(buf, size, "%s", coords->name[mode->dominant[0]]);
+    else
+        snprintf(buf, size, "-");
+}
+
+static const char *stability(const trike_mode *m)
+{
+    double re = creal(m->eigenvalue);
+    return re < 0.0 ? "stable" : re > 0.0 ? "UNSTABLE" : "neutral";
+}
+
+static void fmt_num(char *buf, size_t size, double v, int digits)
+{
+    if (isinf(v))
+        snprintf(buf, size, "%s", v > 0 ? "inf" : "-inf");
+    else if (isnan(v))
+        snprintf(buf, size, "-");
+    else
+        snprintf(buf, size, "%.*g", digits, v == 0.0 ? 0.0 : v);
+}
+
+static void dominant_list(const trike_mode *m, const trike_names *coords, char *buf, size_t size,
+                          const char *sep)
+{
+    buf[0] = '\0';
+    for (int k = 0; k < m->ndominant; k++) {
+        int i = m->dominant[k];
+        char part[96];
+        snprintf(part, sizeof part, "%s%s(%.2f)", k ? sep : "",
+                 coords && i < coords->count ? coords->name[i] : "?", cabs(m->shape[i]));
+        strncat(buf, part, size - strlen(buf) - 1);
+    }
+    if (!buf[0])
+        snprintf(buf, size, "-");
+}
+
+static int modes_json(const trike_modes_report *rep, int nrep, FILE *fp)
+{
+    trike_json j;
+    if (trike_json_begin(&j) != TRIKE_OK)
+        return TRIKE_ENOMEM;
+    struct fy_node *top = nrep == 1 ? NULL : trike_json_seq(&j);
+    struct fy_node *one = NULL;
+    for (int r = 0; r < nrep; r++) {
+        const trike_modes *ms = rep[r].modes;
+        struct fy_node *o = trike_json_map(&j), *arr = trike_json_seq(&j);
+        trike_json_put(&j, o, "speed", trike_json_num(&j, rep[r].speed));
+        for (int k = 0; k < ms->count; k++) {
+            const trike_mode *m = &ms->mode[k];
+            struct fy_node *mo = trike_json_map(&j);
+            char label[96];
+            trike_mode_label(m, rep[r].coords, label, sizeof label);
+            trike_json_put(&j, mo, "eigenvalue", trike_json_complex(&j, m->eigenvalue));
+            trike_json_put(&j, mo, "oscillatory", trike_json_bool(&j, m->oscillatory));
+            trike_json_put(&j, mo, "wn_hz", trike_json_num(&j, m->wn_hz));
+            trike_json_put(&j, mo, "wd_hz", trike_json_num(&j, m->wd_hz));
+            trike_json_put(&j, mo, "zeta", trike_json_num(&j, m->zeta));
+            trike_json_put(&j, mo, "time_constant", trike_json_num_or_inf(&j, m->time_constant));
+            trike_json_put(&j, mo, "stability", trike_json_str(&j, stability(m)));
+            trike_json_put(&j, mo, "label", trike_json_str(&j, label));
+            if (m->shape) {
+                trike_json_put(&j, mo, "cond", trike_json_num_or_inf(&j, m->cond));
+                struct fy_node *sh = trike_json_map(&j), *dom = trike_json_seq(&j);
+                for (int i = 0; i < ms->ncoord; i++)
+                    trike_json_put(&j, sh, rep[r].coords->name[i], trike_json_complex(&j, m->shape[i]));
+                for (int q = 0; q < m->ndominant; q++)
+                    trike_json_push(&j, dom, trike_json_str(&j, rep[r].coords->name[m->dominant[q]]));
+                trike_json_put(&j, mo, "shape", sh);
+                trike_json_put(&j, mo, "dominant", dom);
+            }
+            trike_json_push(&j, arr, mo);
+        }
+        trike_json_put(&j, o, "modes", arr);
+        if (top)
+            trike_json_push(&j, top, o);
+        else
+            one = o;
+    }
+    return trike_json_finish(&j, top ? top : one, fp);
+}
+
+int trike_modes_write(const trike_modes_report *rep, int nrep, trike_format fmt, FILE *fp)
+{
+    if (fmt == TRIKE_FORMAT_JSON)
+        return modes_json(rep, nrep, fp);
+    const int csv = fmt == TRIKE_FORMAT_CSV, dg = csv ? 17 : 6;
+    static const char *const hdr_text[] = {"speed [m/s]", "mode", "eigenvalue [1/s]", "wn [Hz]",
+                                           "wd [Hz]", "zeta", "tau [s]", "cond", "stability",
+                                           "label", "dominant coordinates"};
+    static const char *const hdr_csv[] = {"speed_m_s", "mode", "re", "im", "wn_hz", "wd_hz", "zeta",
+                                          "time_constant_s", "cond", "stability", "label",
+                                          "dominant"};
+    const int nc = csv ? 12 : 11;
+    trike_table *t;
+    int rc = trike_table_alloc(&t, nc, csv ? hdr_csv : hdr_text);
+    if (rc != TRIKE_OK)
+        return rc;
+    for (int j = 0; j < nc; j++)
+        if (!(j == nc - 1 || j == nc - 2 || j == nc - 3))
+            trike_table_set_numeric(t, j);
+    for (int r = 0; r < nrep && rc == TRIKE_OK; r++) {
+        const trike_modes *ms = rep[r].modes;
+        for (int k = 0; k < ms->count && rc == TRIKE_OK; k++) {
+            const trike_mode *m = &ms->mode[k];
+            char c[12][160];
+            const char *cells[12];
+            int q = 0;
+            fmt_num(c[q++], sizeof c[0], rep[r].speed, dg);
+            snprintf(c[q++], sizeof c[0], "%d", k + 1);
+            double re = creal(m->eigenvalue), im = cimag(m->eigenvalue);
+            if (csv) {
+                fmt_num(c[q++], sizeof c[0], re, dg);
+                fmt_num(c[q++], sizeof c[0], im, dg);
+            } else if (m->oscillatory) {
+                snprintf(c[q++], sizeof c[0], "%.6g ± %.6gi", re == 0.0 ? 0.0 : re, im);
+            } else {
+                fmt_num(c[q++], sizeof c[0], re, dg);
+            }
+            fmt_num(c[q++], sizeof c[0], m->wn_hz, dg);
+            fmt_num(c[q++], sizeof c[0], m->wd_hz, dg);
+            fmt_num(c[q++], sizeof c[0], m->zeta, dg);
+            fmt_num(c[q++], sizeof c[0], m->time_constant, dg);
+            if (m->shape)
+                fmt_num(c[q++], sizeof c[0], m->cond, csv ? 17 : 3);
+            else
+                snprintf(c[q++], sizeof c[0], "-");
+            snprintf(c[q++], sizeof c[0], "%s", stability(m));
+            trike_mode_label(m, rep[r].coords, c[q], sizeof c[0]);
+            q++;
+            if (m->shape)
+                dominant_list(m, rep[r].coords, c[q++], sizeof c[0], csv ? ";" : " ");
+            else
+                snprintf(c[q++], sizeof c[0], "-");
+            for (int i = 0; i < nc; i++)
+                cells[i] = c[i];
+            rc = trike_table_add_row(t, cells);
+        }
+    }
+    if (rc == TRIKE_OK)
+        rc = trike_table_write(t, fmt, fp);
+    trike_table_free(t);
+    return rc;
+}
+
+/* ---- trike info ------------------------------------------------------------------------- */
+
+static void join_names(const trike_names *n, char *buf, size_t size)
+{
+    buf[0] = '\0';
+    for (int i = 0; i < n->count; i++) {
+        if (i)
+            strncat(buf, ", ", size - strlen(buf) - 1);
+        strncat(buf, n->name[i], size - strlen(buf) - 1);
+    }
+}
+
+static void powers_text(const trike_model_matrix_info *mi, char *buf, size_t size)
+{
+    buf[0] = '\0';
+    if (mi->defaulted) {
+        snprintf(buf, size, "not given: %s", mi->default_identity ? "identity" : "zero");
+        return;
+    }
+    for (int p = TRIKE_SPMAT_PMIN; p <= TRIKE_SPMAT_PMAX; p++)
+        if (mi->powers & (1u << (p - TRIKE_SPMAT_PMIN))) {
+            char part[24];
+            snprintf(part, sizeof part, "%su^%d", buf[0] ? " + " : "", p);
+            strncat(buf, part, size - strlen(buf) - 1);
+        }
+}
+
+int trike_info_write(const trike_model *md, trike_format fmt, FILE *fp)
+{
+    double u;
+    int has_u = trike_model_speed(md, &u);
+    if (fmt == TRIKE_FORMAT_JSON) {
+        trike_json j;
+        if (trike_json_begin(&j) != TRIKE_OK)
+            return TRIKE_ENOMEM;
+        struct fy_node *o = trike_json_map(&j);
+        trike_json_put(&j, o, "name", trike_json_str(&j, trike_model_name(md)));
+        trike_json_put(&j, o, "source", trike_json_str(&j, trike_model_source(md)));
+        trike_json_put(&j, o, "kind", trike_json_str(&j, trike_kind_name(trike_model_kind(md))));
+        trike_json_put(&j, o, "speed", has_u ? trike_json_num(&j, u) : trike_json_null(&j));
+        trike_json_put(&j, o, "needs_speed", trike_json_bool(&j, trike_model_needs_speed(md)));
+        const char *keys[4] = {"states", "inputs", "outputs", "coordinates"};
+        const trike_names *lists[4] = {trike_model_states(md), trike_model_inputs(md),
+                                       trike_model_outputs(md), trike_model_coords(md)};
+        for (int k = 0; k < 4; k++) {
+            struct fy_node *s = trike_json_seq(&j);
+            for (int i = 0; i < lists[k]->count; i++)
+                trike_json_push(&j, s, trike_json_str(&j, lists[k]->name[i]));
+            trike_json_put(&j, o, keys[k], s);
+        }
+        struct fy_node *mats = trike_json_seq(&j);
+        trike_model_matrix_info mi;
+        for (int i = 0; trike_model_matrix(md, i, &mi); i++) {
+            struct fy_node *m = trike_json_map(&j), *pw = trike_json_seq(&j);
+            trike_json_put(&j, m, "name", trike_json_str(&j, mi.name));
+            trike_json_put(&j, m, "rows", trike_json_int(&j, mi.rows));
+            trike_json_put(&j, m, "cols", trike_json_int(&j, mi.cols));
+            for (int p = TRIKE_SPMAT_PMIN; p <= TRIKE_SPMAT_PMAX; p++)
+                if (mi.powers & (1u << (p - TRIKE_SPMAT_PMIN)))
+                    trike_json_push(&j, pw, trike_json_int(&j, p));
+            trike_json_put(&j, m, "speed_powers", pw);
+            trike_json_put(&j, m, "default", trike_json_bool(&j, mi.defaulted));
+            trike_json_push(&j, mats, m);
+        }
+        trike_json_put(&j, o, "matrices", mats);
+        trike_json_put(&j, o, "limits", trike_json_null(&j));
+        return trike_json_finish(&j, o, fp);
+    }
+    static const char *const hdr[] = {"property", "value"};
+    trike_table *t;
+    int rc = trike_table_alloc(&t, 2, hdr);
+    if (rc != TRIKE_OK)
+        return rc;
+    char buf[4096];
+    const char *row[2] = {"", buf};
+#define ROW(key, ...)                                       \
+    do {                                                    \
+        row[0] = key;                                       \
+        snprintf(buf, sizeof buf, __VA_ARGS__);             \
+        if (rc == TRIKE_OK) rc = trike_table_add_row(t, row); \
+    } while (0)
+    ROW("name", "%s", trike_model_name(md)[0] ? trike_model_name(md) : "-");
+    ROW("source", "%s", trike_model_source(md));
+    ROW("kind", "%s", trike_kind_name(trike_model_kind(md)));
+    if (has_u)
+        ROW("nominal speed", "%g m/s (%g km/h)", u, u * 3.6);
+    else
+        ROW("nominal speed", "none given (analyses default to 0 m/s)");
+    ROW("needs speed > 0", "%s", trike_model_needs_speed(md) ? "yes (negative powers of u)" : "no");
+    const char *keys[4] = {"states", "inputs", "outputs", "coordinates"};
+    const trike_names *lists[4] = {trike_model_states(md), trike_model_inputs(md),
+                                   trike_model_outputs(md), trike_model_coords(md)};
+    for (int k = 0; k < 4; k++) {
+        char names[3500];
+        join_names(lists[k], names, sizeof names);
+        ROW(keys[k], "%d: %s", lists[k]->count, names);
+    }
+    trike_model_matrix_info mi;
+    for (int i = 0; trike_model_matrix(md, i, &mi); i++) {
+        char what[128], key[32];
+        powers_text(&mi, what, sizeof what);
+        snprintf(key, sizeof key, "matrix %s", mi.name);
+        ROW(key, "%dx%d, %s", mi.rows, mi.cols, what);
+    }
+    ROW("static limits", "none: a generic %s model has no vehicle geometry", trike_kind_name(trike_model_kind(md)));
+#undef ROW
+    if (rc == TRIKE_OK)
+        rc = trike_table_write(t, fmt, fp);
+    trike_table_free(t);
+    return rc;
+}

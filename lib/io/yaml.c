@@ -1,0 +1,486 @@
+/* trike/1 YAML documents through libfyaml (private; see io/yaml.h).
+ *
+ * libfyaml prints its own diagnostics unless given a diagnostic object: here errors are
+ * collected (fy_diag_set_collect_errors) and the first one becomes the trike_diag. Node
+ * locations come from the start mark of the node's first scalar token (libfyaml 0.7 has no
+ * start mark for collections); marks are 0-based, trike's lines and columns 1-based.
+ */
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include "io/yaml.h"
+
+static void diag_set(trike_diag *d, const char *file, int line, int col, const char *msg)
+{
+    if (!d)
+        return;
+    snprintf(d->file, sizeof d->file, "%s", file ? file : "");
+    d->line = line;
+    d->column = col;
+    snprintf(d->message, sizeof d->message, "%s", msg);
+    /* one line: fold any newline the message may carry */
+    for (char *p = d->message; *p; p++)
+        if (*p == '\n' || *p == '\r')
+            *p = ' ';
+}
+
+int trike_yaml_open(trike_yaml *y, const char *file, const char *text, size_t len,
+                    trike_diag *diag)
+{
+    memset(y, 0, sizeof *y);
+    y->file = file;
+    y->diag = diag;
+    if (!text) {
+        FILE *fp = fopen(file, "rb");
+        if (!fp) {
+            char msg[300];
+            snprintf(msg, sizeof msg, "cannot open model file: %s", strerror(errno));
+            diag_set(diag, file, 0, 0, msg);
+            return TRIKE_EIO;
+        }
+        fclose(fp);
+    }
+    struct fy_diag_cfg dc;
+    fy_diag_cfg_default(&dc);
+    dc.fp = NULL;
+    dc.output_fn = NULL;
+    dc.colorize = false;
+    struct fy_diag *fyd = fy_diag_create(&dc);
+    if (!fyd) {
+        diag_set(diag, file, 0, 0, "out of memory");
+        return TRIKE_ENOMEM;
+    }
+    fy_diag_set_collect_errors(fyd, true);
+    struct fy_parse_cfg pc;
+    memset(&pc, 0, sizeof pc);
+    pc.flags = FYPCF_QUIET | FYPCF_COLLECT_DIAG | FYPCF_DEFAULT_VERSION_1_2;
+    pc.diag = fyd;
+    y->doc = text ? fy_document_build_from_string(&pc, text, len)
+                  : fy_document_build_from_file(&pc, file);
+    int rc = TRIKE_OK;
+    if (!y->doc) {
+        void *it = NULL;
+        struct fy_diag_error *e = fy_diag_errors_iterate(fyd, &it);
+        if (e)
+            diag_set(diag, file, e->line > 0 ? e->line : 0, e->column > 0 ? e->column : 0,
+                     e->msg ? e->msg : "YAML syntax error");
+        else
+            diag_set(diag, file, 0, 0, "YAML syntax error");
+        rc = TRIKE_EPARSE;
+    } else {
+        y->root = fy_document_root(y->doc);
+        if (!y->root || fy_node_get_type(y->root) != FYNT_MAPPING) {
+            diag_set(diag, file, 1, 1, "a trike model file is a YAML mapping (format: trike/1, kind: ...)");
+            rc = TRIKE_EMODEL;
+        }
+    }
+    fy_diag_unref(fyd);
+    if (rc != TRIKE_OK)
+        trike_yaml_close(y);
+    return rc;
+}
+
+void trike_yaml_close(trike_yaml *y)
+{
+    if (y->doc)
+        fy_document_destroy(y->doc);
+    y->doc = NULL;
+    y->root = NULL;
+}
+
+/* index of the override whose value subtree holds n, or -1 */
+static int override_of(const trike_yaml *y, struct fy_node *n)
+{
+    for (; n; n = fy_node_get_parent(n))
+        for (size_t k = 0; k < y->nov; k++)
+            if (y->ov_node[k] == n)
+                return (int)k;
+    return -1;
+}
+
+void trike_yaml_where(const trike_yaml *y, struct fy_node *n, int *line, int *column)
+{
+    (void)y;
+    *line = *column = 0;
+    for (struct fy_node *start = n; start; start = fy_node_get_parent(start)) {
+        struct fy_node *c = start;
+        while (c) {
+            enum fy_node_type t = fy_node_get_type(c);
+            if (t == FYNT_SCALAR) {
+                struct fy_token *tok = fy_node_get_scalar_token(c);
+                const struct fy_mark *m = tok ? fy_token_start_mark(tok) : NULL;
+                if (m) {
+                    *line = m->line + 1;
+                    *column = m->column + 1;
+                    return;
+                }
+                break;
+            } else if (t == FYNT_SEQUENCE) {
+                c = fy_node_sequence_item_count(c) > 0 ? fy_node_sequence_get_by_index(c, 0) : NULL;
+            } else {
+                struct fy_node_pair *p =
+                    fy_node_mapping_item_count(c) > 0 ? fy_node_mapping_get_by_index(c, 0) : NULL;
+                c = p ? fy_node_pair_key(p) : NULL;
+            }
+        }
+    }
+}
+
+int trike_yaml_fail(trike_yaml *y, struct fy_node *at, int status, const char *fmt, ...)
+{
+    if (!y->diag)
+        return status;
+    char msg[512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    int k = at ? override_of(y, at) : -1;
+    if (k >= 0) {
+        char where[256];
+        snprintf(where, sizeof where, "--set %s=%s", y->ov[k].key, y->ov[k].value);
+        diag_set(y->diag, where, 0, 0, msg);
+    } else {
+        int line = 0, col = 0;
+        if (at)
+            trike_yaml_where(y, at, &line, &col);
+        diag_set(y->diag, y->file, line, col, msg);
+    }
+    return status;
+}
+
+struct fy_node *trike_yaml_get(struct fy_node *map, const char *key, struct fy_node **key_node)
+{
+    if (key_node)
+        *key_node = NULL;
+    if (!map || fy_node_get_type(map) != FYNT_MAPPING)
+        return NULL;
+    struct fy_node_pair *p = fy_node_mapping_lookup_pair_by_string(map, key, FY_NT);
+    if (!p)
+        return NULL;
+    if (key_node)
+        *key_node = fy_node_pair_key(p);
+    return fy_node_pair_value(p);
+}
+
+int trike_yaml_check_keys(trike_yaml *y, struct fy_node *map, const char *const *allowed,
+                          const char *what)
+{
+    if (!map || fy_node_get_type(map) != FYNT_MAPPING)
+        return trike_yaml_fail(y, map, TRIKE_EMODEL, "%s must be a mapping of keys", what);
+    void *it = NULL;
+    struct fy_node_pair *p;
+    while ((p = fy_node_mapping_iterate(map, &it))) {
+        struct fy_node *k = fy_node_pair_key(p);
+        size_t len = 0;
+        const char *s = k ? fy_node_get_scalar(k, &len) : NULL;
+        int ok = 0;
+        for (int i = 0; s && allowed[i]; i++)
+            if (strlen(allowed[i]) == len && memcmp(allowed[i], s, len) == 0)
+                ok = 1;
+        if (!ok) {
+            char list[300] = "";
+            for (int i = 0; allowed[i]; i++) {
+                strncat(list, i ? ", " : "", sizeof list - strlen(list) - 1);
+                strncat(list, allowed[i], sizeof list - strlen(list) - 1);
+            }
+            return trike_yaml_fail(y, k, TRIKE_EMODEL, "unknown key '%.*s' in %s (allowed: %s)",
+                                   s ? (int)(len > 60 ? 60 : len) : 1, s ? s : "?", what, list);
+        }
+    }
+    return TRIKE_OK;
+}
+
+int trike_yaml_number(trike_yaml *y, struct fy_node *n, const char *what, double *out)
+{
+    if (!n || fy_node_get_type(n) != FYNT_SCALAR)
+        return trike_yaml_fail(y, n, TRIKE_EMODEL, "%s must be a number", what);
+    size_t len = 0;
+    const char *s = fy_node_get_scalar(n, &len);
+    char buf[128];
+    if (!s || len == 0 || len >= sizeof buf)
+        return trike_yaml_fail(y, n, TRIKE_EMODEL, "%s must be a number, got '%.*s'", what,
+                               s ? (int)(len > 40 ? 40 : len) : 0, s ? s : "");
+    memcpy(buf, s, len);
+    buf[len] = '\0';
+    const char *p = buf;
+    while (*p == '+' || *p == '-')
+        p++;
+    if (*p == '.')
+        p++;
+    if (strncasecmp(p, "inf", 3) == 0 || strncasecmp(p, "nan", 3) == 0)
+        return trike_yaml_fail(y, n, TRIKE_EMODEL, "%s must be finite, got '%s'", what, buf);
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(buf, &end);
+    while (end && isspace((unsigned char)*end))
+        end++;
+    if (!end || end == buf || *end != '\0')
+        return trike_yaml_fail(y, n, TRIKE_EMODEL, "%s must be a number, got '%s'", what, buf);
+    if (!isfinite(v) || errno == ERANGE)
+        return trike_yaml_fail(y, n, TRIKE_EMODEL, "%s is out of the range of double: '%s'", what, buf);
+    *out = v;
+    return TRIKE_OK;
+}
+
+int trike_yaml_string(trike_yaml *y, struct fy_node *n, const char *what, char *buf, size_t size)
+{
+    if (!n || fy_node_get_type(n) != FYNT_SCALAR)
+        return trike_yaml_fail(y, n, TRIKE_EMODEL, "%s must be a string", what);
+    size_t len = 0;
+    const char *s = fy_node_get_scalar(n, &len);
+    if (!s)
+        s = "";
+    if (len >= size)
+        return trike_yaml_fail(y, n, TRIKE_EMODEL, "%s is longer than %zu characters", what,
+                               size - 1);
+    memcpy(buf, s, len);
+    buf[len] = '\0';
+    return TRIKE_OK;
+}
+
+/* rows x cols of a list of rows, checking that it is one */
+static int matrix_shape(trike_yaml *y, struct fy_node *n, const char *what, int *rows, int *cols)
+{
+    if (!n || fy_node_get_type(n) != FYNT_SEQUENCE || fy_node_sequence_item_count(n) == 0)
+        return trike_yaml_fail(y, n, TRIKE_EMODEL,
+                               "%s must be a matrix written as a list of rows, e.g. [[1, 0], [0, 1]]",
+                               what);
+    int r = fy_node_sequence_item_count(n), c = -1;
+    for (int i = 0; i < r; i++) {
+        struct fy_node *row = fy_node_sequence_get_by_index(n, i);
+        if (fy_node_get_type(row) != FYNT_SEQUENCE)
+            return trike_yaml_fail(y, row, TRIKE_EMODEL,
+                                   "%s: row %d must be a list of numbers, e.g. [1, 0]", what, i + 1);
+        int ci = fy_node_sequence_item_count(row);
+        if (c < 0)
+            c = ci;
+        if (ci != c || ci == 0)
+            return trike_yaml_fail(y, row, TRIKE_EMODEL,
+                                   "%s: row %d has %d entries where row 1 has %d", what, i + 1, ci, c);
+    }
+    *rows = r;
+    *cols = c;
+    return TRIKE_OK;
+}
+
+int trike_yaml_matrix(trike_yaml *y, struct fy_node *n, const char *what, int rows, int cols,
+                      trike_mat *out)
+{
+    int r, c, rc = matrix_shape(y, n, what, &r, &c);
+    if (rc != TRIKE_OK)
+        return rc;
+    if ((rows >= 0 && r != rows) || (cols >= 0 && c != cols))
+        return trike_yaml_fail(y, n, TRIKE_EMODEL, "%s must be %dx%d, it is %dx%d", what,
+                               rows >= 0 ? rows : r, cols >= 0 ? cols : c, r, c);
+    trike_mat m;
+    rc = trike_mat_alloc(&m, r, c);
+    if (rc != TRIKE_OK)
+        return trike_yaml_fail(y, n, rc, "out of memory reading %s", what);
+    for (int i = 0; i < r && rc == TRIKE_OK; i++) {
+        struct fy_node *row = fy_node_sequence_get_by_index(n, i);
+        for (int j = 0; j < c && rc == TRIKE_OK; j++) {
+            char ew[96];
+            snprintf(ew, sizeof ew, "%s[%d][%d]", what, i + 1, j + 1);
+            rc = trike_yaml_number(y, fy_node_sequence_get_by_index(row, j), ew,
+                                   &TRIKE_MAT_AT(m, i, j));
+        }
+    }
+    if (rc != TRIKE_OK) {
+        trike_mat_free(&m);
+        return rc;
+    }
+    *out = m;
+    return TRIKE_OK;
+}
+
+static int power_of(trike_yaml *y, struct fy_node *k, const char *what, int *p)
+{
+    double v;
+    char w[96];
+    snprintf(w, sizeof w, "%s: the power of speed", what);
+    int rc = trike_yaml_number(y, k, w, &v);
+    if (rc != TRIKE_OK)
+        return rc;
+    if (v != floor(v) || v < TRIKE_SPMAT_PMIN || v > TRIKE_SPMAT_PMAX)
+        return trike_yaml_fail(y, k, TRIKE_EMODEL,
+                               "%s: powers of speed must be integers from -2 to 2, got %g", what, v);
+    *p = (int)v;
+    return TRIKE_OK;
+}
+
+int trike_yaml_spmat_size(trike_yaml *y, struct fy_node *n, const char *what, int *rows, int *cols)
+{
+    if (n && fy_node_get_type(n) == FYNT_MAPPING) {
+        struct fy_node_pair *p =
+            fy_node_mapping_item_count(n) > 0 ? fy_node_mapping_get_by_index(n, 0) : NULL;
+        if (!p)
+            return trike_yaml_fail(y, n, TRIKE_EMODEL,
+                                   "%s: a speed-dependent matrix needs at least one power", what);
+        return matrix_shape(y, fy_node_pair_value(p), what, rows, cols);
+    }
+    return matrix_shape(y, n, what, rows, cols);
+}
+
+int trike_yaml_spmat(trike_yaml *y, struct fy_node *n, const char *what, int rows, int cols,
+                     trike_spmat *out)
+{
+    int r, c, rc = trike_yaml_spmat_size(y, n, what, &r, &c);
+    if (rc != TRIKE_OK)
+        return rc;
+    if (rows >= 0)
+        r = rows;
+    if (cols >= 0)
+        c = cols;
+    memset(out, 0, sizeof *out);
+    out->rows = r;
+    out->cols = c;
+    if (fy_node_get_type(n) == FYNT_SEQUENCE)
+        return trike_yaml_matrix(y, n, what, r, c, &out->term[0 - TRIKE_SPMAT_PMIN]);
+    void *it = NULL;
+    struct fy_node_pair *p;
+    while ((p = fy_node_mapping_iterate(n, &it))) {
+        int pw = 0;
+        rc = power_of(y, fy_node_pair_key(p), what, &pw);
+        if (rc == TRIKE_OK) {
+            char w[96];
+            snprintf(w, sizeof w, "%s (u^%d term)", what, pw);
+            rc = trike_yaml_matrix(y, fy_node_pair_value(p), w, r, c,
+                                   &out->term[pw - TRIKE_SPMAT_PMIN]);
+        }
+        if (rc != TRIKE_OK) {
+            trike_spmat_free(out);
+            return rc;
+        }
+    }
+    return TRIKE_OK;
+}
+
+int trike_yaml_names(trike_yaml *y, struct fy_node *n, const char *what, int count,
+                     trike_names *out)
+{
+    if (!n || fy_node_get_type(n) != FYNT_SEQUENCE)
+        return trike_yaml_fail(y, n, TRIKE_EMODEL, "%s must be a list of names", what);
+    int k = fy_node_sequence_item_count(n);
+    if (k != count)
+        return trike_yaml_fail(y, n, TRIKE_EMODEL, "%s has %d names but the model has %d", what,
+                               k, count);
+    int rc = trike_names_alloc(out, count, "");
+    if (rc != TRIKE_OK)
+        return trike_yaml_fail(y, n, rc, "out of memory");
+    for (int i = 0; i < count && rc == TRIKE_OK; i++) {
+        struct fy_node *e = fy_node_sequence_get_by_index(n, i);
+        char buf[64];
+        char w[96];
+        snprintf(w, sizeof w, "%s[%d]", what, i + 1);
+        rc = trike_yaml_string(y, e, w, buf, sizeof buf);
+        if (rc == TRIKE_OK && buf[0] == '\0')
+            rc = trike_yaml_fail(y, e, TRIKE_EMODEL, "%s is empty", w);
+        if (rc == TRIKE_OK) {
+            for (const char *c = buf; *c && rc == TRIKE_OK; c++)
+                if (isspace((unsigned char)*c) || *c == ',' || *c == '=')
+                    rc = trike_yaml_fail(y, e, TRIKE_EMODEL,
+                                         "%s '%s': names may not contain spaces, ',' or '='", w, buf);
+        }
+        if (rc == TRIKE_OK && trike_names_find(out, buf) >= 0)
+            rc = trike_yaml_fail(y, e, TRIKE_EMODEL, "%s: the name '%s' is used twice", what, buf);
+        if (rc == TRIKE_OK)
+            rc = trike_names_set(out, i, buf);
+    }
+    if (rc != TRIKE_OK)
+        trike_names_free(out);
+    return rc;
+}
+
+/* ---- overrides -------------------------------------------------------------------------- */
+
+/* the element of a sequence named by comp: a 1-based index or the value of its name: key */
+static struct fy_node *seq_element(struct fy_node *seq, const char *comp)
+{
+    char *end;
+    long idx = strtol(comp, &end, 10);
+    int count = fy_node_sequence_item_count(seq);
+    if (*comp && *end == '\0')
+        return idx >= 1 && idx <= count ? fy_node_sequence_get_by_index(seq, (int)idx - 1) : NULL;
+    for (int i = 0; i < count; i++) {
+        struct fy_node *e = fy_node_sequence_get_by_index(seq, i);
+        struct fy_node *nm = trike_yaml_get(e, "name", NULL);
+        size_t len;
+        const char *s = nm && fy_node_get_type(nm) == FYNT_SCALAR ? fy_node_get_scalar(nm, &len) : NULL;
+        if (s && strlen(comp) == len && memcmp(s, comp, len) == 0)
+            return e;
+    }
+    return NULL;
+}
+
+static int ov_fail(trike_yaml *y, const trike_override *o, const char *msg, const char *comp)
+{
+    if (y->diag) {
+        char where[256], m[400];
+        snprintf(where, sizeof where, "--set %s=%s", o->key, o->value);
+        snprintf(m, sizeof m, msg, comp);
+        diag_set(y->diag, where, 0, 0, m);
+    }
+    return TRIKE_EMODEL;
+}
+
+int trike_yaml_apply_overrides(trike_yaml *y, const trike_override *ov, size_t nov)
+{
+    if (nov > TRIKE_YAML_MAX_OVERRIDES) {
+        if (y->diag)
+            diag_set(y->diag, "--set", 0, 0, "too many --set overrides (at most 64)");
+        return TRIKE_EINVAL;
+    }
+    y->ov = ov;
+    y->nov = 0;
+    for (size_t k = 0; k < nov; k++) {
+        const trike_override *o = &ov[k];
+        char path[256];
+        if (!o->key || !o->value || !o->key[0] || strlen(o->key) >= sizeof path)
+            return ov_fail(y, o, "an override is KEY=VALUE with a non-empty KEY%s", "");
+        snprintf(path, sizeof path, "%s", o->key);
+        struct fy_node *val = fy_node_build_from_string(y->doc, o->value, FY_NT);
+        if (!val || !o->value[0])
+            return ov_fail(y, o, "the value is not valid YAML%s", "");
+        struct fy_node *cur = y->root;
+        char *save = NULL;
+        char *comp = strtok_r(path, ".", &save);
+        while (comp) {
+            char *next = strtok_r(NULL, ".", &save);
+            enum fy_node_type t = fy_node_get_type(cur);
+            if (t == FYNT_MAPPING) {
+                struct fy_node_pair *p = fy_node_mapping_lookup_pair_by_string(cur, comp, FY_NT);
+                if (!next) {
+                    if (p)
+                        fy_node_pair_set_value(p, val);
+                    else
+                        fy_node_mapping_append(cur, fy_node_create_scalar_copy(y->doc, comp, FY_NT), val);
+                    break;
+                }
+                if (!p)
+                    return ov_fail(y, o, "the model has no key '%s' on this path", comp);
+                cur = fy_node_pair_value(p);
+            } else if (t == FYNT_SEQUENCE) {
+                struct fy_node *e = seq_element(cur, comp);
+                if (!e)
+                    return ov_fail(y, o, "no list element '%s' (use a 1-based index or a name)", comp);
+                if (!next) {
+                    fy_node_sequence_insert_before(cur, e, val);
+                    fy_node_free(fy_node_sequence_remove(cur, e));
+                    break;
+                }
+                cur = e;
+            } else {
+                return ov_fail(y, o, "'%s' is inside a plain value, which has no keys", comp);
+            }
+            comp = next;
+        }
+        y->ov_node[y->nov++] = val;
+    }
+    return TRIKE_OK;
+}

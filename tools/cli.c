@@ -1,0 +1,175 @@
+/* Shared option handling of the trike subcommands (docs/cli.md). */
+#include <getopt.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cli.h"
+
+int cli_fail(const char *fmt, ...)
+{
+    va_list ap;
+    fputs("trike: ", stderr);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
+    return EXIT_USAGE;
+}
+
+int cli_exit_code(int status)
+{
+    switch (status) {
+    case TRIKE_OK:
+        return EXIT_OK;
+    case TRIKE_ENOCONV:
+    case TRIKE_ELAPACK:
+    case TRIKE_ENOMEM:
+        return EXIT_NUMERIC;
+    default:
+        return EXIT_USAGE;
+    }
+}
+
+int cli_fail_diag(int status, const trike_diag *d)
+{
+    char buf[1024];
+    trike_diag_format(d, buf, sizeof buf);
+    if (!buf[0])
+        snprintf(buf, sizeof buf, "%s", trike_strerror(status));
+    fprintf(stderr, "trike: %s\n", buf);
+    return cli_exit_code(status);
+}
+
+int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *usage)
+{
+    enum { OPT_SPEED = 256, OPT_SPEEDS, OPT_OUTFILE };
+    static const struct option longopts[] = {
+        {"format", required_argument, NULL, 'f'},
+        {"output", required_argument, NULL, 'o'},
+        {"output-file", required_argument, NULL, OPT_OUTFILE},
+        {"set", required_argument, NULL, 's'},
+        {"speed", required_argument, NULL, OPT_SPEED},
+        {"speeds", required_argument, NULL, OPT_SPEEDS},
+        {"quiet", no_argument, NULL, 'q'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    o->cmd = argv[0];
+    o->fmt = TRIKE_FORMAT_TABLE;
+    opterr = 0;
+    optind = 1;
+    int c;
+    while ((c = getopt_long(argc, argv, ":f:o:s:qh", longopts, NULL)) != -1) {
+        switch (c) {
+        case 'f':
+            if (trike_format_parse(optarg, &o->fmt) != TRIKE_OK)
+                return cli_fail("--format '%s': expected table, csv, md or json", optarg);
+            break;
+        case 'o':
+        case OPT_OUTFILE:
+            o->out_path = optarg;
+            break;
+        case 's': {
+            char *eq = strchr(optarg, '=');
+            if (!eq || eq == optarg)
+                return cli_fail("--set '%s': expected KEY=VALUE", optarg);
+            if (o->nov == CLI_MAX_SET)
+                return cli_fail("too many --set options (at most %d)", CLI_MAX_SET);
+            *eq = '\0';
+            o->ov[o->nov].key = optarg;
+            o->ov[o->nov].value = eq + 1;
+            o->nov++;
+            break;
+        }
+        case OPT_SPEED:
+        case OPT_SPEEDS:
+            if (!(accept & CLI_SPEED))
+                return cli_fail("%s: '--speed' does not apply to this command", o->cmd);
+            o->speed = optarg;
+            break;
+        case 'q':
+            o->quiet = 1;
+            break;
+        case 'h':
+            fputs(usage, stdout);
+            return EXIT_OK;
+        case ':':
+            return cli_fail("%s: option '%s' needs a value (see trike %s --help)", o->cmd,
+                            argv[optind - 1], o->cmd);
+        default:
+            return cli_fail("%s: unknown option '%s' (see trike %s --help)", o->cmd,
+                            argv[optind - 1], o->cmd);
+        }
+    }
+    if (optind < argc)
+        o->model_path = argv[optind++];
+    if (optind < argc)
+        return cli_fail("%s: unexpected argument '%s' (one model file at most)", o->cmd, argv[optind]);
+    return -1;
+}
+
+int cli_load_model(const cli_opts *o, trike_model **model)
+{
+    trike_diag d;
+    int rc = o->model_path ? trike_model_read_file(o->model_path, o->ov, o->nov, model, &d)
+                           : trike_model_read_default(o->ov, o->nov, model, &d);
+    return rc == TRIKE_OK ? -1 : cli_fail_diag(rc, &d);
+}
+
+int cli_speeds(const cli_opts *o, const trike_model *model, double **u, int *n)
+{
+    if (o->speed) {
+        int rc = trike_parse_speeds(o->speed, u, n);
+        if (rc == TRIKE_ENOMEM)
+            return cli_fail("out of memory");
+        if (rc != TRIKE_OK)
+            return cli_fail("--speed '%s': expected a speed (8.33, 30km/h), a list (1,2,5) or a "
+                            "range A:B:N", o->speed);
+    } else {
+        *u = malloc(sizeof(double));
+        if (!*u)
+            return cli_fail("out of memory");
+        trike_model_speed(model, *u);
+        *n = 1;
+    }
+    for (int i = 0; i < *n; i++) {
+        double ui = (*u)[i];
+        if (ui < 0.0) {
+            free(*u);
+            *u = NULL;
+            return cli_fail("--speed: speeds must be >= 0 m/s, got %g", ui);
+        }
+        if (ui == 0.0 && trike_model_needs_speed(model)) {
+            free(*u);
+            *u = NULL;
+            return cli_fail("%s: the model has negative powers of speed and is undefined at "
+                            "u = 0; give --speed > 0", trike_model_source(model));
+        }
+    }
+    return -1;
+}
+
+int cli_open_output(cli_opts *o)
+{
+    if (!o->out_path) {
+        o->out = stdout;
+        return -1;
+    }
+    o->out = fopen(o->out_path, "w");
+    if (!o->out)
+        return cli_fail("cannot write '%s'", o->out_path);
+    return -1;
+}
+
+int cli_close_output(cli_opts *o, int code)
+{
+    if (!o->out)
+        return code;
+    int bad = fflush(o->out) != 0 || ferror(o->out);
+    if (o->out != stdout)
+        bad |= fclose(o->out) != 0;
+    o->out = NULL;
+    if (bad && code == EXIT_OK)
+        return cli_fail("writing '%s' failed", o->out_path ? o->out_path : "stdout");
+    return code;
+}

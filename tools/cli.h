@@ -1,0 +1,51 @@
+/* Shared pieces of the trike subcommands: option parsing, model loading, output, errors. */
+#ifndef TRIKE_TOOLS_CLI_H
+#define TRIKE_TOOLS_CLI_H
+
+#include <stdio.h>
+#include "trike/trike.h"
+
+enum { EXIT_OK = 0, EXIT_CHECK = 1, EXIT_USAGE = 2, EXIT_NUMERIC = 3 };
+
+enum { CLI_MAX_SET = 64 };
+
+typedef struct cli_opts {
+    const char *cmd;
+    const char *model_path; /* NULL: the embedded default */
+    trike_format fmt;
+    const char *out_path;   /* NULL: stdout */
+    trike_override ov[CLI_MAX_SET];
+    size_t nov;
+    const char *speed;      /* --speed text or NULL */
+    int quiet;
+    FILE *out;
+} cli_opts;
+
+/* Option flags a subcommand accepts beyond --format/-o/--set/-q/--help. */
+enum { CLI_SPEED = 1 };
+
+/* Parses argv[1..] (argv[0] is the subcommand). Returns -1 to go on, else an exit code
+ * (0 after --help). */
+int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *usage);
+
+/* "trike: " + message on stderr; returns EXIT_USAGE. */
+int cli_fail(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+/* Prints a library diagnostic ("trike: file:line:col: message") and maps the status to an
+ * exit code (2 for bad input, 3 for numerical failure). */
+int cli_fail_diag(int status, const trike_diag *d);
+/* The exit code for a library status. */
+int cli_exit_code(int status);
+
+/* Loads the model named by o (or the default), applying --set. Returns -1 or an exit code. */
+int cli_load_model(const cli_opts *o, trike_model **model);
+
+/* The speeds to analyse: --speed (one, a list or a range), else the model's nominal speed,
+ * else 0 m/s. Checks u > 0 where the model needs it. Returns -1 or an exit code. */
+int cli_speeds(const cli_opts *o, const trike_model *model, double **u, int *n);
+
+/* Opens o->out (the --output file or stdout). Returns -1 or an exit code. */
+int cli_open_output(cli_opts *o);
+/* Closes the output; returns code, or EXIT_USAGE when writing failed. */
+int cli_close_output(cli_opts *o, int code);
+
+#endif

@@ -1,0 +1,76 @@
+/* trike modes: eigenvalues, frequencies, damping and mode shapes at one or more speeds
+ * (docs/cli.md#modes). */
+#include <stdlib.h>
+#include "cli.h"
+
+static const char usage[] =
+    "usage: trike modes [MODEL.yaml] [--speed U | U1,U2,... | A:B:N] [--format table|csv|md|json]\n"
+    "                   [-o FILE] [--set KEY=VALUE]\n"
+    "Modal analysis at each speed (m/s; 30km/h and mph accepted): eigenvalue, natural and damped\n"
+    "frequency (Hz), damping ratio, time constant, eigenvalue condition number, stability,\n"
+    "label and dominant coordinates. Without --speed: the model's nominal speed (else 0).\n";
+
+int cmd_modes(int argc, char **argv)
+{
+    cli_opts o = {0};
+    int code = cli_parse(argc, argv, &o, CLI_SPEED, usage);
+    if (code >= 0)
+        return code;
+    trike_model *model = NULL;
+    if ((code = cli_load_model(&o, &model)) >= 0)
+        return code;
+    double *u = NULL;
+    int nu = 0;
+    trike_eval *ev = NULL;
+    trike_modal_ws *ws = NULL;
+    trike_modes *modes = NULL;
+    trike_modes_report *rep = NULL;
+    if ((code = cli_speeds(&o, model, &u, &nu)) >= 0)
+        goto done;
+    const int n = trike_model_nstates(model), nc = trike_model_ncoords(model);
+    modes = calloc((size_t)nu, sizeof *modes);
+    rep = calloc((size_t)nu, sizeof *rep);
+    int rc = modes && rep ? TRIKE_OK : TRIKE_ENOMEM;
+    if (rc == TRIKE_OK) rc = trike_eval_alloc(model, &ev);
+    if (rc == TRIKE_OK) rc = trike_modal_ws_alloc(&ws, n);
+    for (int i = 0; rc == TRIKE_OK && i < nu; i++)
+        rc = trike_modes_alloc(&modes[i], n, nc);
+    if (rc != TRIKE_OK) {
+        code = cli_fail("modes: %s", trike_strerror(rc));
+        goto done;
+    }
+    for (int i = 0; i < nu; i++) {
+        const trike_ss *sys;
+        trike_diag d = {0};
+        rc = trike_eval_at(ev, u[i], &sys, &d);
+        if (rc != TRIKE_OK) {
+            code = cli_fail_diag(rc, &d);
+            goto done;
+        }
+        rc = trike_modal(&sys->A, TRIKE_MODAL_FULL, &modes[i], ws);
+        if (rc != TRIKE_OK) {
+            code = cli_fail("modes: at u = %g m/s: %s", u[i], trike_strerror(rc));
+            if (rc == TRIKE_EDOMAIN)
+                code = EXIT_NUMERIC; /* the model gave a non-finite state matrix */
+            goto done;
+        }
+        rep[i].speed = u[i];
+        rep[i].modes = &modes[i];
+        rep[i].coords = trike_model_coords(model);
+    }
+    if ((code = cli_open_output(&o)) < 0) {
+        rc = trike_modes_write(rep, nu, o.fmt, o.out);
+        code = rc == TRIKE_OK ? EXIT_OK : cli_fail("modes: %s", trike_strerror(rc));
+        code = cli_close_output(&o, code);
+    }
+done:
+    for (int i = 0; modes && i < nu; i++)
+        trike_modes_free(&modes[i]);
+    free(modes);
+    free(rep);
+    trike_modal_ws_free(ws);
+    trike_eval_free(ev);
+    free(u);
+    trike_model_free(model);
+    return code;
+}

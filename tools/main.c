@@ -1,0 +1,50 @@
+/* trike: command-line front end of libtrike (docs/cli.md). */
+#include <stdio.h>
+#include <string.h>
+#include "cli.h"
+
+int cmd_info(int argc, char **argv);
+int cmd_modes(int argc, char **argv);
+
+static const struct {
+    const char *name;
+    int (*run)(int, char **);
+    const char *summary;
+} commands[] = {
+    {"info", cmd_info, "states, inputs, outputs, matrices and speed dependence of a model"},
+    {"modes", cmd_modes, "eigenvalues at --speed: frequency, damping, stability, mode shapes"},
+};
+
+static void usage(FILE *fp)
+{
+    fprintf(fp, "usage: trike COMMAND [MODEL.yaml] [options]\n"
+                "       trike --version | --help\n\n"
+                "MODEL omitted: the model compiled into trike (trike info shows it).\n\n"
+                "commands:\n");
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        fprintf(fp, "  %-8s %s\n", commands[i].name, commands[i].summary);
+    fprintf(fp, "\ncommon options: --format table|csv|md|json  -o, --output FILE  "
+                "--set KEY=VALUE  -q  --help\n"
+                "exit status: 0 ok, 1 check failed, 2 bad usage or input, 3 numerical failure\n"
+                "see docs/cli.md\n");
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return EXIT_USAGE;
+    }
+    if (!strcmp(argv[1], "--version") || !strcmp(argv[1], "-V")) {
+        printf("trike %s\n", trike_version());
+        return EXIT_OK;
+    }
+    if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
+        usage(stdout);
+        return EXIT_OK;
+    }
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        if (!strcmp(argv[1], commands[i].name))
+            return commands[i].run(argc - 1, argv + 1);
+    return cli_fail("unknown command '%s' (see trike --help)", argv[1]);
+}
