@@ -34,6 +34,7 @@ add_subdirectory(tools)
 
 if(TRIKE_BUILD_TESTS)
   enable_testing()
+  add_subdirectory(examples)
   add_subdirectory(tests)
 endif()
 

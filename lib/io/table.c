@@ -22,7 +22,7 @@ void trike_table_free(trike_table *t)
 {
     if (!t)
         return;
-    for (int i = 0; i < (t->nrows + 1) * t->ncols; i++)
+    for (int i = 0; t->cells && i < (t->nrows + 1) * t->ncols; i++)
         free(t->cells[i]);
     free(t->cells);
     free(t->numeric);
@@ -83,13 +83,13 @@ int trike_table_add_row(trike_table *t, const char *const *cells)
     return TRIKE_OK;
 }
 
-/* display width of UTF-8 text: code points, not bytes */
-static int width(const char *s)
+/* display width of UTF-8 text: code points, not bytes; '|' is escaped in Markdown */
+static int width(const char *s, trike_format fmt)
 {
     int w = 0;
     for (; *s; s++)
         if (((unsigned char)*s & 0xC0) != 0x80)
-            w++;
+            w += (*s == '|' && fmt == TRIKE_FORMAT_MD) ? 2 : 1;
     return w;
 }
 
@@ -132,7 +132,7 @@ int trike_table_write(const trike_table *t, trike_format fmt, FILE *fp)
             return TRIKE_ENOMEM;
         for (int i = 0; i < nr; i++)
             for (int j = 0; j < nc; j++) {
-                int cw = width(t->cells[(size_t)i * nc + j]);
+                int cw = width(t->cells[(size_t)i * nc + j], fmt);
                 if (cw > w[j])
                     w[j] = cw;
             }
@@ -141,7 +141,7 @@ int trike_table_write(const trike_table *t, trike_format fmt, FILE *fp)
                 fputs("| ", fp);
             for (int j = 0; j < nc; j++) {
                 const char *s = t->cells[(size_t)i * nc + j];
-                int pad = w[j] - width(s);
+                int pad = w[j] - width(s, fmt);
                 int right = t->numeric[j] && i > 0;
                 if (right)
                     fprintf(fp, "%*s", pad, "");

@@ -1,0 +1,32 @@
+# trike tests: one cmocka executable per module, run by ctest. Reference data in tests/data
+# (provenance in tests/data/README.md).
+add_library(trike_test_support STATIC support.c)
+target_link_libraries(trike_test_support PUBLIC trike_static PkgConfig::TRIKE_CMOCKA PkgConfig::TRIKE_FYAML)
+target_compile_definitions(trike_test_support PUBLIC
+  TRIKE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  TRIKE_CLI_PATH="$<TARGET_FILE:trike_cli>")
+target_include_directories(trike_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                           ${PROJECT_SOURCE_DIR}/lib)
+
+foreach(t test_core test_modal test_bicycle test_octave test_model test_cli)
+  add_executable(${t} ${t}.c)
+  target_link_libraries(${t} PRIVATE trike_test_support)
+  add_test(NAME ${t} COMMAND ${t})
+endforeach()
+add_dependencies(test_cli trike_cli)
+
+# Fault injection: every allocation trike makes is failed in turn (the libc allocator is
+# wrapped at link time, so the library itself carries no test hook).
+add_executable(test_alloc test_alloc.c)
+target_link_libraries(test_alloc PRIVATE trike_test_support
+  "-Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc")
+add_test(NAME test_alloc COMMAND test_alloc)
+
+# Examples are complete programs whose output is checked.
+add_test(NAME example_bicycle_modes COMMAND example_bicycle_modes)
+set_tests_properties(example_bicycle_modes PROPERTIES
+  PASS_REGULAR_EXPRESSION "weave  -0\\.7753418821958[0-9]* \\+- 4\\.464867713788")
+
+if(TRIKE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,4 @@
+# Benchmarks: built with the tests, never run by ctest (timings do not belong in unit tests).
+# Run them with tests/bench/run (docs/performance.md).
+add_executable(bench_modal bench_modal.c)
+target_link_libraries(bench_modal PRIVATE trike_static)

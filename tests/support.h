@@ -1,0 +1,36 @@
+/* Test support: reference data from tests/data (JSON read with libfyaml), tolerances. */
+#ifndef TRIKE_TESTS_SUPPORT_H
+#define TRIKE_TESTS_SUPPORT_H
+
+#include <complex.h>
+#include <float.h>
+#include <stddef.h>
+#include <libfyaml.h>
+#include "trike/trike.h"
+
+#ifndef TRIKE_TEST_DATA
+#error "TRIKE_TEST_DATA must name tests/data"
+#endif
+
+/* Parses TRIKE_TEST_DATA/name as a YAML/JSON document; fails the test if it cannot. */
+struct fy_document *ts_load(const char *name);
+/* Node at a libfyaml path ("/cases/0/A") below n; NULL when absent. */
+struct fy_node *ts_at(struct fy_node *n, const char *path);
+double ts_num(struct fy_node *n);                 /* a number node (fails the test otherwise) */
+int ts_is_null(struct fy_node *n);
+int ts_count(struct fy_node *n);                  /* items of a sequence */
+/* A JSON matrix (list of rows) into a new trike_mat. */
+void ts_matrix(struct fy_node *n, trike_mat *m);
+/* [re, im] */
+double complex ts_complex(struct fy_node *n);
+
+/* Matches computed values with reference values regardless of order (greedy on the closest
+ * pair, then checks each pair): returns the largest error |a - b| / max(|b|, floor). */
+double ts_match_max_relerr(const double complex *got, const double complex *ref, int n,
+                           double floor);
+
+/* Runs the trike CLI (TRIKE_CLI_PATH) with args; captures stdout and stderr into buffers.
+ * Returns the exit status (or -1). */
+int ts_run_cli(const char *const *args, char *out, size_t outsz, char *err, size_t errsz);
+
+#endif

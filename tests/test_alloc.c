@@ -1,0 +1,116 @@
+/* Fault injection: the whole read-evaluate-analyse-write pipeline is run again and again,
+ * with the k-th allocation made by trike's own code failing, for k = 1, 2, ... until a run
+ * makes no failing allocation. Every run must end in TRIKE_OK or TRIKE_ENOMEM (never a
+ * crash), and under AddressSanitizer none may leak. libfyaml's and OpenBLAS's internal
+ * allocations are not wrapped (they are shared libraries); their failures surface through
+ * their own return values, which trike checks. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "support.h"
+
+void *__real_malloc(size_t n);
+void *__real_calloc(size_t k, size_t n);
+void *__real_realloc(void *p, size_t n);
+
+static long counter, fail_at = -1;
+static int failed;
+
+static int should_fail(void)
+{
+    counter++;
+    if (counter == fail_at) {
+        failed = 1;
+        return 1;
+    }
+    return 0;
+}
+
+void *__wrap_malloc(size_t n) { return should_fail() ? NULL : __real_malloc(n); }
+void *__wrap_calloc(size_t k, size_t n) { return should_fail() ? NULL : __real_calloc(k, n); }
+void *__wrap_realloc(void *p, size_t n) { return should_fail() ? NULL : __real_realloc(p, n); }
+
+static const char text[] = "format: trike/1\nkind: second_order\nspeed: 2\n"
+                           "coordinates: [a, b]\ninputs: [f]\n"
+                           "M: [[2.0, 0.5], [0.5, 1.0]]\nC: {1: [[0.3, -0.1], [0.2, 0.4]]}\n"
+                           "K: [[50, -10], [-10, 30]]\nF: [[1], [0]]\n";
+
+static const char ss_text[] = "format: trike/1\nkind: state_space\n"
+                              "A: [[0, 1], [-4, -0.4]]\nB: [[0], [1]]\nE: [[1, 0], [0, 2]]\n";
+
+static int pipeline(const char *src, FILE *sink)
+{
+    trike_model *m = NULL;
+    trike_eval *ev = NULL;
+    trike_modal_ws *ws = NULL;
+    trike_modes modes = {0};
+    trike_override ov[] = {{"speed", "3"}, {"name", "x"}};
+    int rc = trike_model_read_string(src, strlen(src), "t.yaml", ov, 2, &m, NULL);
+    if (rc == TRIKE_OK) rc = trike_eval_alloc(m, &ev);
+    if (rc == TRIKE_OK) rc = trike_modal_ws_alloc(&ws, trike_model_nstates(m));
+    if (rc == TRIKE_OK) rc = trike_modes_alloc(&modes, trike_model_nstates(m), trike_model_ncoords(m));
+    const trike_ss *sys = NULL;
+    if (rc == TRIKE_OK) rc = trike_eval_at(ev, 3.0, &sys, NULL);
+    if (rc == TRIKE_OK) rc = trike_modal(&sys->A, 0, &modes, ws);
+    trike_modes_report rep = {3.0, &modes, m ? trike_model_coords(m) : NULL};
+    for (int f = 0; rc == TRIKE_OK && f < 4; f++)
+        rc = trike_modes_write(&rep, 1, (trike_format)f, sink);
+    for (int f = 0; rc == TRIKE_OK && f < 4; f++)
+        rc = trike_info_write(m, (trike_format)f, sink);
+    double *u = NULL;
+    int nu;
+    if (rc == TRIKE_OK) rc = trike_parse_speeds("1:5:9", &u, &nu);
+    free(u);
+    trike_modes_free(&modes);
+    trike_modal_ws_free(ws);
+    trike_eval_free(ev);
+    trike_model_free(m);
+    return rc;
+}
+
+static void run_all(const char *src)
+{
+    FILE *sink = fopen("/dev/null", "w");
+    assert_non_null(sink);
+    long k;
+    for (k = 1; k < 100000; k++) {
+        counter = 0;
+        failed = 0;
+        fail_at = k;
+        int rc = pipeline(src, sink);
+        if (!failed) {
+            assert_int_equal(rc, TRIKE_OK);
+            break;
+        }
+        if (rc != TRIKE_ENOMEM && rc != TRIKE_OK)
+            fail_msg("allocation %ld failed: got %s, expected TRIKE_ENOMEM", k, trike_status_name(rc));
+    }
+    fail_at = -1;
+    print_message("%ld allocation sites exercised\n", k - 1);
+    assert_true(k > 10);
+    fclose(sink);
+}
+
+static void test_second_order(void **state)
+{
+    (void)state;
+    run_all(text);
+}
+
+static void test_descriptor(void **state)
+{
+    (void)state;
+    run_all(ss_text);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {cmocka_unit_test(test_second_order),
+                                       cmocka_unit_test(test_descriptor)};
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

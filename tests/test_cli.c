@@ -1,0 +1,135 @@
+/* The trike CLI end to end: bad input of each class exits 2 with exactly one line on stderr
+ * naming file:line:column; good runs print what docs/cli.md says. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <stdio.h>
+#include <string.h>
+#include "support.h"
+
+#define BAD TRIKE_TEST_DATA "/bad/"
+
+static char out[1 << 16], err[1 << 14];
+
+static int run(const char *const *args)
+{
+    return ts_run_cli(args, out, sizeof out, err, sizeof err);
+}
+
+static int lines(const char *s)
+{
+    int n = 0;
+    for (; *s; s++)
+        n += *s == '\n';
+    return n;
+}
+
+struct bad_file {
+    const char *file;
+    const char *where;  /* expected "file:line:column" */
+    const char *needle; /* part of the message */
+};
+
+static void test_bad_input_files(void **state)
+{
+    (void)state;
+    static const struct bad_file cases[] = {
+        {"syntax.yaml", "syntax.yaml:5:1", "flow sequence"},
+        {"unknown-key.yaml", "unknown-key.yaml:5:1", "unknown key 'damping'"},
+        {"missing-key.yaml", "missing-key.yaml:1:1", "missing key 'M'"},
+        {"wrong-shape.yaml", "wrong-shape.yaml:4:6", "K must be 2x2, it is 2x3"},
+        {"not-a-number.yaml", "not-a-number.yaml:4:17", "K[2][2] must be a number, got 'nine'"},
+        {"nan.yaml", "nan.yaml:4:17", "K[2][2] must be finite"},
+        {"inf.yaml", "inf.yaml:3:18", "A[2][2] must be finite"},
+        {"singular-mass.yaml", "singular-mass.yaml:3:1", "mass matrix M is singular"},
+        {"mismatched-names.yaml", "mismatched-names.yaml:5:15", "coordinates has 3 names but the model has 2"},
+        {"mismatched-dims.yaml", "mismatched-dims.yaml:6:6", "D must be 1x1, it is 1x2"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        char path[512];
+        snprintf(path, sizeof path, "%s%s", BAD, cases[i].file);
+        const char *args[] = {"modes", path, NULL};
+        int rc = run(args);
+        char expect[600];
+        snprintf(expect, sizeof expect, "trike: %s%s: ", BAD, cases[i].where);
+        if (rc != 2 || lines(err) != 1 || strncmp(err, expect, strlen(expect)) != 0 ||
+            !strstr(err, cases[i].needle) || out[0] != '\0')
+            fail_msg("%s: exit %d, stderr '%s' (expected '%s...%s')", cases[i].file, rc, err,
+                     expect, cases[i].needle);
+    }
+}
+
+static void test_bad_usage(void **state)
+{
+    (void)state;
+    const char *a1[] = {"modes", TRIKE_TEST_DATA "/bicycle-benchmark.yaml", "--speed", "fast", NULL};
+    assert_int_equal(run(a1), 2);
+    assert_int_equal(lines(err), 1);
+    assert_non_null(strstr(err, "--speed 'fast'"));
+    const char *a2[] = {"modes", "--bogus", NULL};
+    assert_int_equal(run(a2), 2);
+    assert_non_null(strstr(err, "unknown option '--bogus'"));
+    const char *a3[] = {"frobnicate", NULL};
+    assert_int_equal(run(a3), 2);
+    const char *a4[] = {"modes", BAD "needs-speed.yaml", NULL};
+    assert_int_equal(run(a4), 2);
+    assert_non_null(strstr(err, "give --speed > 0"));
+    const char *a5[] = {"modes", BAD "needs-speed.yaml", "--speed", "0", NULL};
+    assert_int_equal(run(a5), 2);
+    const char *a6[] = {"modes", "/nonexistent.yaml", NULL};
+    assert_int_equal(run(a6), 2);
+    assert_non_null(strstr(err, "trike: /nonexistent.yaml: cannot open model file"));
+    const char *a7[] = {"modes", TRIKE_TEST_DATA "/bicycle-benchmark.yaml", "--set", "M.1.1=-nan", NULL};
+    assert_int_equal(run(a7), 2);
+    assert_non_null(strstr(err, "trike: --set M.1.1=-nan: M[1][1] must be finite"));
+    const char *a8[] = {"modes", TRIKE_TEST_DATA "/bicycle-benchmark.yaml", "--format", "xml", NULL};
+    assert_int_equal(run(a8), 2);
+    const char *a9[] = {"modes", TRIKE_TEST_DATA "/bicycle-benchmark.yaml", "--speed", "-1", NULL};
+    assert_int_equal(run(a9), 2);
+    assert_int_equal(lines(err), 1);
+}
+
+static void test_modes_output(void **state)
+{
+    (void)state;
+    /* Meijaard et al. 2007 Table 2 at 5 m/s: weave -0.77534188219585 +- 4.46486771378823i */
+    const char *a1[] = {"modes", TRIKE_TEST_DATA "/bicycle-benchmark.yaml", "--speed", "18km/h", "-f", "csv", NULL};
+    assert_int_equal(run(a1), 0);
+    assert_string_equal(err, "");
+    assert_non_null(strstr(out, "speed_m_s,mode,re,im,wn_hz,wd_hz,zeta"));
+    assert_non_null(strstr(out, ",-0.775341882195"));
+    assert_non_null(strstr(out, ",4.464867713788"));
+    const char *a2[] = {"modes", TRIKE_TEST_DATA "/bicycle-benchmark.yaml", "--speed", "4", "-f", "json", NULL};
+    assert_int_equal(run(a2), 0);
+    assert_non_null(strstr(out, "\"speed\": 4"));
+    assert_non_null(strstr(out, "\"stability\": \"UNSTABLE\""));
+    assert_null(strstr(out, " nan"));
+    assert_null(strstr(out, "NaN"));
+    const char *a3[] = {"modes", TRIKE_TEST_DATA "/bicycle-benchmark.yaml", "--speed", "1,2", "-f", "md", NULL};
+    assert_int_equal(run(a3), 0);
+    assert_true(out[0] == '|');
+    const char *a4[] = {"--version", NULL};
+    assert_int_equal(run(a4), 0);
+    assert_true(strncmp(out, "trike " TRIKE_VERSION_STRING "\n", strlen("trike " TRIKE_VERSION_STRING) + 1) == 0);
+    const char *a5[] = {"info", TRIKE_TEST_DATA "/bicycle-benchmark.yaml", "-f", "json", NULL};
+    assert_int_equal(run(a5), 0);
+    assert_non_null(strstr(out, "\"kind\": \"second_order\""));
+    const char *a6[] = {"modes", NULL}; /* the embedded default */
+    assert_int_equal(run(a6), 0);
+    assert_non_null(strstr(out, "wn [Hz]"));
+    const char *a7[] = {"modes", "--help", NULL};
+    assert_int_equal(run(a7), 0);
+    assert_non_null(strstr(out, "usage: trike modes"));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_bad_input_files),
+        cmocka_unit_test(test_bad_usage),
+        cmocka_unit_test(test_modes_output),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,165 @@
+/* Status codes, matrices, names, argument parsers and table writers. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "support.h"
+
+static void test_strerror(void **state)
+{
+    (void)state;
+    assert_string_equal(trike_strerror(TRIKE_OK), "success");
+    assert_string_equal(trike_status_name(TRIKE_ESINGULAR), "TRIKE_ESINGULAR");
+    assert_string_equal(trike_strerror(12345), "unknown status");
+    /* published codes never move */
+    assert_int_equal(TRIKE_ENOMEM, 1);
+    assert_int_equal(TRIKE_ESINGULAR, 4);
+    assert_int_equal(TRIKE_ENOTSUP, 11);
+    trike_diag d = {"m.yaml", 3, 7, "bad"};
+    char buf[128];
+    trike_diag_format(&d, buf, sizeof buf);
+    assert_string_equal(buf, "m.yaml:3:7: bad");
+}
+
+static void test_mat(void **state)
+{
+    (void)state;
+    trike_mat m;
+    assert_int_equal(trike_mat_alloc(&m, 3, 2), TRIKE_OK);
+    assert_int_equal(m.ld, 3);
+    trike_mat_set_identity(&m);
+    assert_true(TRIKE_MAT_AT(m, 1, 1) == 1.0 && TRIKE_MAT_AT(m, 2, 1) == 0.0);
+    trike_mat v = trike_mat_view(&m, 1, 0, 2, 2);
+    assert_int_equal(v.ld, 3);
+    TRIKE_MAT_AT(v, 1, 1) = -5.0;
+    assert_true(TRIKE_MAT_AT(m, 2, 1) == -5.0);
+    assert_true(trike_mat_max_abs(&m) == 5.0);
+    TRIKE_MAT_AT(m, 0, 1) = NAN;
+    assert_false(trike_mat_all_finite(&m));
+    assert_true(isnan(trike_mat_max_abs(&m)));
+    trike_mat w;
+    assert_int_equal(trike_mat_alloc(&w, 2, 3), TRIKE_OK);
+    assert_int_equal(trike_mat_copy(&m, &w), TRIKE_EDIM);
+    trike_mat_free(&w);
+    trike_mat_free(&m);
+    trike_mat_free(&m); /* idempotent */
+    assert_int_equal(trike_mat_alloc(&m, -1, 2), TRIKE_EINVAL);
+}
+
+static void test_names(void **state)
+{
+    (void)state;
+    trike_names n, c;
+    assert_int_equal(trike_names_alloc(&n, 3, "x"), TRIKE_OK);
+    assert_string_equal(n.name[2], "x3");
+    assert_int_equal(trike_names_set(&n, 1, "steer"), TRIKE_OK);
+    assert_int_equal(trike_names_find(&n, "steer"), 1);
+    assert_int_equal(trike_names_find(&n, "nope"), -1);
+    assert_int_equal(trike_names_set(&n, 3, "out"), TRIKE_EINVAL);
+    assert_int_equal(trike_names_copy(&n, &c), TRIKE_OK);
+    assert_string_equal(c.name[1], "steer");
+    trike_names_free(&c);
+    trike_names_free(&n);
+}
+
+static void test_parse_speed(void **state)
+{
+    (void)state;
+    double u;
+    assert_int_equal(trike_parse_speed("8.33", &u), TRIKE_OK);
+    assert_true(u == 8.33);
+    assert_int_equal(trike_parse_speed("36km/h", &u), TRIKE_OK);
+    assert_true(fabs(u - 10.0) <= 2 * DBL_EPSILON * 10.0);
+    assert_int_equal(trike_parse_speed("10 m/s", &u), TRIKE_OK);
+    assert_true(u == 10.0);
+    assert_int_equal(trike_parse_speed("1mph", &u), TRIKE_OK);
+    assert_true(u == 0.44704);
+    assert_int_equal(trike_parse_speed("fast", &u), TRIKE_EINVAL);
+    assert_int_equal(trike_parse_speed("3 furlongs", &u), TRIKE_EINVAL);
+    assert_int_equal(trike_parse_speed("nan", &u), TRIKE_EINVAL);
+    assert_int_equal(trike_parse_speed("inf", &u), TRIKE_EINVAL);
+
+    double *v;
+    int n;
+    assert_int_equal(trike_parse_speeds("1:20:40", &v, &n), TRIKE_OK);
+    assert_int_equal(n, 40);
+    assert_true(v[0] == 1.0 && v[39] == 20.0);
+    assert_true(fabs(v[1] - (1.0 + 19.0 / 39.0)) <= 4 * DBL_EPSILON * 2);
+    free(v);
+    assert_int_equal(trike_parse_speeds("1,2,18km/h", &v, &n), TRIKE_OK);
+    assert_int_equal(n, 3);
+    assert_true(v[2] == 5.0);
+    free(v);
+    assert_int_equal(trike_parse_speeds("1,,2", &v, &n), TRIKE_EINVAL);
+    assert_int_equal(trike_parse_speeds("1:2", &v, &n), TRIKE_EINVAL);
+    assert_int_equal(trike_parse_speeds("1:2:0", &v, &n), TRIKE_EINVAL);
+    assert_int_equal(trike_parse_speeds("", &v, &n), TRIKE_EINVAL);
+}
+
+static char *capture(void (*fn)(FILE *, void *), void *arg)
+{
+    static char buf[8192];
+    FILE *fp = tmpfile();
+    assert_non_null(fp);
+    fn(fp, arg);
+    rewind(fp);
+    size_t k = fread(buf, 1, sizeof buf - 1, fp);
+    buf[k] = '\0';
+    fclose(fp);
+    return buf;
+}
+
+static void write_table(FILE *fp, void *arg)
+{
+    const char *hdr[] = {"name", "value"};
+    trike_table *t;
+    assert_int_equal(trike_table_alloc(&t, 2, hdr), TRIKE_OK);
+    trike_table_set_numeric(t, 1);
+    const char *r1[] = {"a,b", "1.5"};
+    const char *r2[] = {"say \"hi\"", "-20"};
+    const char *r3[] = {"x|y", "3"};
+    assert_int_equal(trike_table_add_row(t, r1), TRIKE_OK);
+    assert_int_equal(trike_table_add_row(t, r2), TRIKE_OK);
+    assert_int_equal(trike_table_add_row(t, r3), TRIKE_OK);
+    assert_int_equal(trike_table_write(t, *(trike_format *)arg, fp), TRIKE_OK);
+    trike_table_free(t);
+}
+
+static void test_table_formats(void **state)
+{
+    (void)state;
+    trike_format f = TRIKE_FORMAT_CSV;
+    assert_string_equal(capture(write_table, &f),
+                        "name,value\r\n\"a,b\",1.5\r\n\"say \"\"hi\"\"\",-20\r\nx|y,3\r\n");
+    f = TRIKE_FORMAT_MD;
+    assert_string_equal(capture(write_table, &f), "| name     | value |\n"
+                                                  "|:---------|------:|\n"
+                                                  "| a,b      |   1.5 |\n"
+                                                  "| say \"hi\" |   -20 |\n"
+                                                  "| x\\|y     |     3 |\n");
+    f = TRIKE_FORMAT_TABLE;
+    assert_string_equal(capture(write_table, &f), "name      value\n"
+                                                  "--------  -----\n"
+                                                  "a,b         1.5\n"
+                                                  "say \"hi\"    -20\n"
+                                                  "x|y           3\n");
+    trike_format g;
+    assert_int_equal(trike_format_parse("markdown", &g), TRIKE_OK);
+    assert_int_equal(g, TRIKE_FORMAT_MD);
+    assert_int_equal(trike_format_parse("xml", &g), TRIKE_EINVAL);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_strerror),   cmocka_unit_test(test_mat),
+        cmocka_unit_test(test_names),      cmocka_unit_test(test_parse_speed),
+        cmocka_unit_test(test_table_formats),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,300 @@
+/* Model files: a speed-dependent second_order model against its hand-built state space, a
+ * descriptor state_space model, defaults, overrides, the default model, and the errors of
+ * trike_model_read_* with their file:line:column. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "support.h"
+
+#define EPS DBL_EPSILON
+
+static trike_model *read_ok(const char *text, const trike_override *ov, size_t nov)
+{
+    trike_model *m = NULL;
+    trike_diag d;
+    int rc = trike_model_read_string(text, strlen(text), "test.yaml", ov, nov, &m, &d);
+    if (rc != TRIKE_OK)
+        fail_msg("%s:%d:%d: %s", d.file, d.line, d.column, d.message);
+    return m;
+}
+
+static int read_bad(const char *text, const trike_override *ov, size_t nov, trike_diag *d)
+{
+    trike_model *m = (trike_model *)1;
+    int rc = trike_model_read_string(text, strlen(text), "bad.yaml", ov, nov, &m, d);
+    assert_null(m);
+    assert_int_not_equal(rc, TRIKE_OK);
+    return rc;
+}
+
+static const char sos_text[] =
+    "format: trike/1\n"
+    "kind: second_order\n"
+    "name: two masses\n"
+    "speed: 3\n"
+    "coordinates: [a, b]\n"
+    "inputs: [f]\n"
+    "M: [[2.0, 0.5], [0.5, 1.0]]\n"
+    "C:\n"
+    "  1: [[0.3, -0.1], [0.2, 0.4]]\n"
+    "  -1: [[1.0, 0.0], [0.0, 2.0]]\n"
+    "K:\n"
+    "  0: [[50.0, -10.0], [-10.0, 30.0]]\n"
+    "  2: [[0.0, 1.5], [0.0, 0.25]]\n"
+    "F: [[1.0], [-2.0]]\n";
+
+/* A = [0 I; -M^-1 K(u), -M^-1 C(u)], B = [0; M^-1 F] with the 2x2 inverse written out */
+static void test_second_order_vs_hand_built(void **state)
+{
+    (void)state;
+    trike_model *m = read_ok(sos_text, NULL, 0);
+    assert_int_equal(trike_model_kind(m), TRIKE_KIND_SECOND_ORDER);
+    assert_int_equal(trike_model_nstates(m), 4);
+    assert_int_equal(trike_model_ninputs(m), 1);
+    assert_true(trike_model_needs_speed(m));
+    assert_true(trike_model_speed_dependent(m));
+    assert_string_equal(trike_model_states(m)->name[3], "d_b");
+    assert_string_equal(trike_model_outputs(m)->name[2], "d_a");
+    trike_eval *ev;
+    assert_int_equal(trike_eval_alloc(m, &ev), TRIKE_OK);
+    const double us[] = {0.5, 3.0, 17.0};
+    for (int t = 0; t < 3; t++) {
+        double u = us[t];
+        double Mm[2][2] = {{2.0, 0.5}, {0.5, 1.0}};
+        double C[2][2] = {{0.3 * u + 1.0 / u, -0.1 * u}, {0.2 * u, 0.4 * u + 2.0 / u}};
+        double K[2][2] = {{50.0, -10.0 + 1.5 * u * u}, {-10.0, 30.0 + 0.25 * u * u}};
+        double F[2] = {1.0, -2.0};
+        double det = Mm[0][0] * Mm[1][1] - Mm[0][1] * Mm[1][0];
+        double Mi[2][2] = {{Mm[1][1] / det, -Mm[0][1] / det}, {-Mm[1][0] / det, Mm[0][0] / det}};
+        double A[4][4] = {{0}}, B[4] = {0};
+        A[0][2] = A[1][3] = 1.0;
+        for (int i = 0; i < 2; i++) {
+            for (int j = 0; j < 2; j++)
+                for (int k = 0; k < 2; k++) {
+                    A[2 + i][j] -= Mi[i][k] * K[k][j];
+                    A[2 + i][2 + j] -= Mi[i][k] * C[k][j];
+                }
+            for (int k = 0; k < 2; k++)
+                B[2 + i] += Mi[i][k] * F[k];
+        }
+        const trike_ss *sys;
+        assert_int_equal(trike_eval_at(ev, u, &sys, NULL), TRIKE_OK);
+        /* cond(M) ~ 2.6: both sides are within a few eps of M^-1 K; 32 eps x max|A| */
+        double scale = 0.0;
+        for (int i = 0; i < 4; i++)
+            for (int j = 0; j < 4; j++)
+                scale = fmax(scale, fabs(A[i][j]));
+        for (int i = 0; i < 4; i++) {
+            for (int j = 0; j < 4; j++)
+                assert_true(fabs(TRIKE_MAT_AT(sys->A, i, j) - A[i][j]) <= 32 * EPS * scale);
+            assert_true(fabs(TRIKE_MAT_AT(sys->B, i, 0) - B[i]) <= 32 * EPS * 4.0);
+        }
+        /* C = I, D = 0 */
+        for (int i = 0; i < 4; i++)
+            for (int j = 0; j < 4; j++)
+                assert_true(TRIKE_MAT_AT(sys->C, i, j) == (i == j));
+        assert_true(TRIKE_MAT_AT(sys->D, 3, 0) == 0.0);
+    }
+    const trike_ss *sys;
+    trike_diag d;
+    assert_int_equal(trike_eval_at(ev, 0.0, &sys, &d), TRIKE_EDOMAIN);
+    assert_non_null(strstr(d.message, "negative powers of speed"));
+    assert_int_equal(trike_eval_at(ev, NAN, &sys, NULL), TRIKE_EDOMAIN);
+    trike_eval_free(ev);
+    trike_model_free(m);
+}
+
+static void test_descriptor_state_space(void **state)
+{
+    (void)state;
+    const char *text = "format: trike/1\nkind: state_space\n"
+                       "A: {0: [[0, 1], [-4, -0.4]], 1: [[0, 0], [0, -1]]}\n"
+                       "B: [[0], [1]]\n"
+                       "E: [[1, 0], [0, 4]]\n"
+                       "states: [pos, vel]\ninputs: [force]\n";
+    trike_model *m = read_ok(text, NULL, 0);
+    assert_string_equal(trike_model_outputs(m)->name[1], "vel"); /* C = I: outputs = states */
+    trike_eval *ev;
+    assert_int_equal(trike_eval_alloc(m, &ev), TRIKE_OK);
+    const trike_ss *sys;
+    assert_int_equal(trike_eval_at(ev, 2.0, &sys, NULL), TRIKE_OK);
+    /* E^-1 A: second row divided by 4 (exact in binary) */
+    assert_true(TRIKE_MAT_AT(sys->A, 1, 0) == -1.0);
+    assert_true(TRIKE_MAT_AT(sys->A, 1, 1) == (-0.4 - 2.0) / 4.0);
+    assert_true(TRIKE_MAT_AT(sys->A, 0, 1) == 1.0);
+    assert_true(TRIKE_MAT_AT(sys->B, 1, 0) == 0.25);
+    assert_true(TRIKE_MAT_AT(sys->C, 1, 1) == 1.0);
+    trike_eval_free(ev);
+    trike_model_free(m);
+
+    /* a singular E is reported with its place in the file */
+    const char *sing = "format: trike/1\nkind: state_space\nA: [[0, 1], [-4, -0.4]]\n"
+                       "B: [[0], [1]]\nE: [[1, 2], [2, 4]]\n";
+    m = read_ok(sing, NULL, 0);
+    assert_int_equal(trike_eval_alloc(m, &ev), TRIKE_OK);
+    trike_diag d;
+    assert_int_equal(trike_eval_at(ev, 0.0, &sys, &d), TRIKE_ESINGULAR);
+    assert_int_equal(d.line, 5);
+    assert_int_equal(d.column, 1);
+    assert_non_null(strstr(d.message, "reciprocal condition number"));
+    trike_eval_free(ev);
+    trike_model_free(m);
+}
+
+static void test_overrides(void **state)
+{
+    (void)state;
+    trike_override ov[] = {{"speed", "7.5"}, {"M.1.2", "0.25"}, {"K.0", "[[40, 0], [0, 20]]"},
+                           {"name", "changed"}};
+    trike_model *m = read_ok(sos_text, ov, 4);
+    double u;
+    assert_true(trike_model_speed(m, &u) && u == 7.5);
+    assert_string_equal(trike_model_name(m), "changed");
+    trike_eval *ev;
+    assert_int_equal(trike_eval_alloc(m, &ev), TRIKE_OK);
+    const trike_ss *sys;
+    assert_int_equal(trike_eval_at(ev, 1.0, &sys, NULL), TRIKE_OK);
+    const trike_sos *sos = trike_eval_sos(ev);
+    assert_non_null(sos);
+    assert_true(TRIKE_MAT_AT(sos->M, 0, 1) == 0.25);
+    assert_true(TRIKE_MAT_AT(sos->M, 1, 0) == 0.5);
+    assert_true(TRIKE_MAT_AT(sos->K, 0, 0) == 40.0);
+    assert_true(TRIKE_MAT_AT(sos->K, 0, 1) == 1.5); /* 0 + 1.5 u^2 at u = 1 */
+    trike_eval_free(ev);
+    trike_model_free(m);
+
+    trike_diag d;
+    trike_override bad1[] = {{"nosuch.key", "1"}};
+    assert_int_equal(read_bad(sos_text, bad1, 1, &d), TRIKE_EMODEL);
+    assert_string_equal(d.file, "--set nosuch.key=1");
+    trike_override bad2[] = {{"M", "[[1, 2]]"}};
+    assert_int_equal(read_bad(sos_text, bad2, 1, &d), TRIKE_EMODEL);
+    assert_string_equal(d.file, "--set M=[[1, 2]]");
+    assert_non_null(strstr(d.message, "M must be square, it is 1x2"));
+    trike_override bad3[] = {{"M.1.9", "1"}};
+    assert_int_equal(read_bad(sos_text, bad3, 1, &d), TRIKE_EMODEL);
+    trike_override bad4[] = {{"speed", "fast"}};
+    assert_int_equal(read_bad(sos_text, bad4, 1, &d), TRIKE_EMODEL);
+    assert_non_null(strstr(d.message, "speed must be a number"));
+    trike_override bad5[] = {{"Mx", "1"}}; /* a new key is added, then rejected as unknown */
+    assert_int_equal(read_bad(sos_text, bad5, 1, &d), TRIKE_EMODEL);
+    assert_non_null(strstr(d.message, "unknown key 'Mx'"));
+}
+
+static void test_default_model(void **state)
+{
+    (void)state;
+    trike_model *m;
+    trike_diag d;
+    assert_int_equal(trike_model_read_default(NULL, 0, &m, &d), TRIKE_OK);
+    assert_string_equal(trike_model_source(m), "<default>");
+    assert_true(strlen(trike_model_default_text()) > 100);
+    trike_model_free(m);
+}
+
+struct bad_case {
+    const char *text;
+    int status, line, column;
+    const char *needle;
+};
+
+static void test_errors(void **state)
+{
+    (void)state;
+    static const struct bad_case cases[] = {
+        {"format: trike/1\nkind: second_order\nM: [[1, 0], [0, 1]\n", TRIKE_EPARSE, 4, 1, "flow sequence"},
+        {"- 1\n- 2\n", TRIKE_EMODEL, 1, 1, "mapping"},
+        {"kind: second_order\nM: [[1]]\n", TRIKE_EMODEL, 1, 1, "missing key 'format'"},
+        {"format: trike/2\nkind: second_order\nM: [[1]]\n", TRIKE_EMODEL, 1, 9, "trike/1"},
+        {"format: trike/1\nkind: bicycle\n", TRIKE_EMODEL, 2, 7, "unknown kind"},
+        {"format: trike/1\nkind: second_order\nM: [[1]]\nmass: 3\n", TRIKE_EMODEL, 4, 1, "unknown key 'mass'"},
+        {"format: trike/1\nkind: second_order\nK: [[1]]\n", TRIKE_EMODEL, 1, 1, "missing key 'M'"},
+        {"format: trike/1\nkind: second_order\nM: [[1, 0], [0]]\n", TRIKE_EMODEL, 3, 14, "row 2 has 1"},
+        {"format: trike/1\nkind: second_order\nM: [[1, 0], [0, 1]]\nK: [[1, 0, 0], [0, 1, 0]]\n", TRIKE_EMODEL, 4, 6, "2x2"},
+        {"format: trike/1\nkind: second_order\nM: [[1, 0], [0, x]]\n", TRIKE_EMODEL, 3, 17, "M[2][2] must be a number"},
+        {"format: trike/1\nkind: second_order\nM: [[1, 0], [0, .nan]]\n", TRIKE_EMODEL, 3, 17, "finite"},
+        {"format: trike/1\nkind: second_order\nM: [[1, 0], [0, -.inf]]\n", TRIKE_EMODEL, 3, 17, "finite"},
+        {"format: trike/1\nkind: second_order\nM: [[1, 0], [0, 1e999]]\n", TRIKE_EMODEL, 3, 17, "range"},
+        {"format: trike/1\nkind: second_order\nM: [[1, 0], [0, 1]]\ncoordinates: [a]\n", TRIKE_EMODEL, 4, 15, "1 names but the model has 2"},
+        {"format: trike/1\nkind: second_order\nM: [[1, 0], [0, 1]]\ncoordinates: [a, a]\n", TRIKE_EMODEL, 4, 18, "used twice"},
+        {"format: trike/1\nkind: second_order\nM: {3: [[1]]}\n", TRIKE_EMODEL, 3, 5, "powers of speed"},
+        {"format: trike/1\nkind: second_order\nM: [[1]]\nspeed: -2\n", TRIKE_EMODEL, 4, 8, ">= 0"},
+        {"format: trike/1\nkind: state_space\nA: [[1, 0]]\nB: [[1]]\n", TRIKE_EMODEL, 3, 6, "square"},
+        {"format: trike/1\nkind: state_space\nA: [[1]]\nB: [[1], [2]]\n", TRIKE_EMODEL, 4, 6, "1x1"},
+        {"format: trike/1\nkind: state_space\nA: [[1]]\n", TRIKE_EMODEL, 1, 1, "missing key 'B'"},
+        {"format: trike/1\nkind: state_space\nA: [[1]]\nB: [[1]]\nD: [[0]]\n", TRIKE_EMODEL, 5, 6, "without C"},
+        {"format: trike/1\nkind: state_space\nA: 5\nB: [[1]]\n", TRIKE_EMODEL, 3, 4, "list of rows"},
+        {"format: trike/1\nkind: state_space\nA: [[1]]\nB: [[1]]\nA: [[2]]\n", TRIKE_EPARSE, 5, 1, "duplicate key"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        trike_diag d;
+        int rc = read_bad(cases[i].text, NULL, 0, &d);
+        if (getenv("TRIKE_TEST_VERBOSE"))
+            printf("case %zu: %d %d:%d %s\n", i, rc, d.line, d.column, d.message);
+        if (rc != cases[i].status || d.line != cases[i].line || d.column != cases[i].column ||
+            !strstr(d.message, cases[i].needle) || strcmp(d.file, "bad.yaml") != 0)
+            fail_msg("case %zu: got status %d at %s:%d:%d: %s", i, rc, d.file, d.line, d.column,
+                     d.message);
+    }
+    /* a missing file */
+    trike_model *m;
+    trike_diag d;
+    assert_int_equal(trike_model_read_file("/nonexistent/x.yaml", NULL, 0, &m, &d), TRIKE_EIO);
+    assert_null(m);
+    assert_non_null(strstr(d.message, "cannot open"));
+}
+
+static void test_singular_mass(void **state)
+{
+    (void)state;
+    const char *texts[] = {
+        /* exactly singular */
+        "format: trike/1\nkind: second_order\nM: [[1, 2], [2, 4]]\nK: [[1, 0], [0, 1]]\n",
+        /* near-singular: rcond ~ 1e-16 after equilibration */
+        "format: trike/1\nkind: second_order\nM: [[1, 1], [1, 1.0000000000000002]]\n",
+        /* a zero mass */
+        "format: trike/1\nkind: second_order\nM: [[1, 0], [0, 0]]\n",
+    };
+    for (int i = 0; i < 3; i++) {
+        trike_model *m = read_ok(texts[i], NULL, 0);
+        trike_eval *ev;
+        assert_int_equal(trike_eval_alloc(m, &ev), TRIKE_OK);
+        const trike_ss *sys;
+        trike_diag d;
+        assert_int_equal(trike_eval_at(ev, 1.0, &sys, &d), TRIKE_ESINGULAR);
+        assert_null(sys);
+        assert_int_equal(d.line, 3);
+        assert_int_equal(d.column, 1);
+        assert_non_null(strstr(d.message, "mass matrix M"));
+        assert_non_null(strstr(d.message, "reciprocal condition number"));
+        trike_eval_free(ev);
+        trike_model_free(m);
+    }
+    /* badly scaled but well-conditioned after equilibration: accepted (kg and kg m^2 mixed) */
+    trike_model *m = read_ok("format: trike/1\nkind: second_order\nM: [[1e6, 0], [0, 1e-6]]\n", NULL, 0);
+    trike_eval *ev;
+    assert_int_equal(trike_eval_alloc(m, &ev), TRIKE_OK);
+    const trike_ss *sys;
+    assert_int_equal(trike_eval_at(ev, 1.0, &sys, NULL), TRIKE_OK);
+    trike_eval_free(ev);
+    trike_model_free(m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_second_order_vs_hand_built),
+        cmocka_unit_test(test_descriptor_state_space),
+        cmocka_unit_test(test_overrides),
+        cmocka_unit_test(test_default_model),
+        cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_singular_mass),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
