@@ -136,6 +136,8 @@ int trike_sos_ws_alloc(trike_sos_ws **out, int nq, int nw)
     return TRIKE_OK;
 }
 
+trike_lsolver *trike_sos_ws_solver(trike_sos_ws *ws) { return &ws->solve; }
+
 int trike_sos_ss_alloc(const trike_sos *sos, trike_ss *ss)
 {
     int nq = sos->nq, rc = trike_ss_alloc(ss, 2 * nq, sos->nw, 2 * nq, 0);
