@@ -57,5 +57,8 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/trikeConfigVersion.
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/trikeConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/trikeConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/trike)
+# trike.pc finds its prefix from its own place, so an installed tree can be moved
+file(RELATIVE_PATH TRIKE_PC_TO_PREFIX "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
+string(REGEX REPLACE "/$" "" TRIKE_PC_TO_PREFIX "${TRIKE_PC_TO_PREFIX}")
 configure_file(cmake/trike.pc.in ${CMAKE_CURRENT_BINARY_DIR}/trike.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/trike.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

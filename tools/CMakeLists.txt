@@ -4,4 +4,4 @@ set_target_properties(trike_cli PROPERTIES OUTPUT_NAME trike)
 target_link_libraries(trike_cli PRIVATE trike::trike)
 # run from the build tree without installing
 set_target_properties(trike_cli PROPERTIES BUILD_RPATH "$<TARGET_FILE_DIR:trike_shared>"
-                      INSTALL_RPATH "${CMAKE_INSTALL_FULL_LIBDIR}")
+                      INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

@@ -90,21 +90,35 @@ struct fy_node *trike_json_complex(trike_json *j, double complex z)
     return s;
 }
 
+static void drop(struct fy_node *n)
+{
+    if (n)
+        fy_node_free(n);
+}
+
+/* A node that cannot be attached is freed at once, so that a failure (out of memory) midway
+ * leaves no orphan behind: a document frees only the nodes in its tree. */
 void trike_json_put(trike_json *j, struct fy_node *map, const char *key, struct fy_node *v)
 {
     if (!map || !v) {
         j->failed = 1;
+        drop(v);
         return;
     }
     struct fy_node *k = trike_json_str(j, key);
-    if (!k || fy_node_mapping_append(map, k, v) != 0)
+    if (!k || fy_node_mapping_append(map, k, v) != 0) {
         j->failed = 1;
+        drop(k);
+        drop(v);
+    }
 }
 
 void trike_json_push(trike_json *j, struct fy_node *seq, struct fy_node *v)
 {
-    if (!seq || !v || fy_node_sequence_append(seq, v) != 0)
+    if (!seq || !v || fy_node_sequence_append(seq, v) != 0) {
         j->failed = 1;
+        drop(v);
+    }
 }
 
 void trike_json_abort(trike_json *j)
@@ -117,8 +131,10 @@ void trike_json_abort(trike_json *j)
 int trike_json_finish(trike_json *j, struct fy_node *root, FILE *fp)
 {
     int rc = TRIKE_OK;
-    if (j->failed || !root || fy_document_set_root(j->doc, root) != 0)
+    if (j->failed || !root || fy_document_set_root(j->doc, root) != 0) {
+        drop(root);
         rc = TRIKE_ENOMEM;
+    }
     else if (fy_emit_document_to_fp(j->doc, FYECF_MODE_JSON | FYECF_WIDTH_INF | FYECF_INDENT_2, fp) != 0)
         rc = TRIKE_EIO;
     trike_json_abort(j);

@@ -489,18 +489,21 @@ static int singular(const trike_eval *ev, int k, double u, double rcond, trike_d
 {
     const trike_model *md = ev->model;
     if (diag) {
+        char at[64] = "";
+        if (!spmat_constant(&md->mat[k]))
+            snprintf(at, sizeof at, " at u = %g m/s", u);
         snprintf(diag->file, sizeof diag->file, "%s", md->source);
         diag->line = md->line[k];
         diag->column = md->col[k];
+        const char *what = md->kind == TRIKE_KIND_SECOND_ORDER ? "mass" : "descriptor";
         if (rcond > 0.0)
             snprintf(diag->message, sizeof diag->message,
-                     "%s matrix %s is near-singular at u = %g m/s (reciprocal condition number %.3g < %g)",
-                     md->kind == TRIKE_KIND_SECOND_ORDER ? "mass" : "descriptor", md->matname[k], u,
-                     rcond, TRIKE_SOS_RCOND_MIN);
+                     "%s matrix %s is near-singular%s (reciprocal condition number %.3g < %g)",
+                     what, md->matname[k], at, rcond, TRIKE_SOS_RCOND_MIN);
         else
             snprintf(diag->message, sizeof diag->message,
-                     "%s matrix %s is singular at u = %g m/s (reciprocal condition number 0)",
-                     md->kind == TRIKE_KIND_SECOND_ORDER ? "mass" : "descriptor", md->matname[k], u);
+                     "%s matrix %s is singular%s (reciprocal condition number 0)", what,
+                     md->matname[k], at);
     }
     return TRIKE_ESINGULAR;
 }

@@ -29,6 +29,46 @@ static void diag_set(trike_diag *d, const char *file, int line, int col, const c
             *p = ' ';
 }
 
+/* libfyaml's diagnostics arrive as text, "<source>:LINE:COL: error: MESSAGE", followed by
+ * the offending source line; the first error is kept. (Its collect-errors mode is not used:
+ * libfyaml 0.7 leaks the collected messages.) */
+struct diag_capture {
+    int got, line, col;
+    char msg[400];
+};
+
+static void capture_diag(struct fy_diag *d, void *user, const char *buf, size_t len)
+{
+    (void)d;
+    struct diag_capture *c = user;
+    char text[600];
+    if (c->got || len == 0)
+        return;
+    if (len >= sizeof text)
+        len = sizeof text - 1;
+    memcpy(text, buf, len);
+    text[len] = '\0';
+    char *tag = strstr(text, ": error: ");
+    if (!tag)
+        return;
+    *tag = '\0';
+    char *msg = tag + 9, *nl = strchr(msg, '\n');
+    if (nl)
+        *nl = '\0';
+    /* LINE and COL are the last two ':'-separated fields before the tag */
+    char *c2 = strrchr(text, ':');
+    if (c2) {
+        *c2 = '\0';
+        char *c1 = strrchr(text, ':');
+        if (c1) {
+            c->line = atoi(c1 + 1);
+            c->col = atoi(c2 + 1);
+        }
+    }
+    snprintf(c->msg, sizeof c->msg, "%s", msg);
+    c->got = 1;
+}
+
 int trike_yaml_open(trike_yaml *y, const char *file, const char *text, size_t len,
                     trike_diag *diag)
 {
@@ -45,30 +85,33 @@ int trike_yaml_open(trike_yaml *y, const char *file, const char *text, size_t le
         }
         fclose(fp);
     }
+    struct diag_capture cap = {0};
     struct fy_diag_cfg dc;
     fy_diag_cfg_default(&dc);
     dc.fp = NULL;
-    dc.output_fn = NULL;
+    dc.output_fn = capture_diag;
+    dc.user = &cap;
     dc.colorize = false;
+    dc.show_source = false;
+    dc.show_type = true;
+    dc.show_module = false;
+    dc.show_position = true;
+    dc.source_width = dc.position_width = dc.type_width = dc.module_width = 0;
     struct fy_diag *fyd = fy_diag_create(&dc);
     if (!fyd) {
         diag_set(diag, file, 0, 0, "out of memory");
         return TRIKE_ENOMEM;
     }
-    fy_diag_set_collect_errors(fyd, true);
     struct fy_parse_cfg pc;
     memset(&pc, 0, sizeof pc);
-    pc.flags = FYPCF_QUIET | FYPCF_COLLECT_DIAG | FYPCF_DEFAULT_VERSION_1_2;
+    pc.flags = FYPCF_QUIET | FYPCF_DEFAULT_VERSION_1_2;
     pc.diag = fyd;
     y->doc = text ? fy_document_build_from_string(&pc, text, len)
                   : fy_document_build_from_file(&pc, file);
     int rc = TRIKE_OK;
     if (!y->doc) {
-        void *it = NULL;
-        struct fy_diag_error *e = fy_diag_errors_iterate(fyd, &it);
-        if (e)
-            diag_set(diag, file, e->line > 0 ? e->line : 0, e->column > 0 ? e->column : 0,
-                     e->msg ? e->msg : "YAML syntax error");
+        if (cap.got)
+            diag_set(diag, file, cap.line, cap.col, cap.msg);
         else
             diag_set(diag, file, 0, 0, "YAML syntax error");
         rc = TRIKE_EPARSE;
@@ -445,8 +488,11 @@ int trike_yaml_apply_overrides(trike_yaml *y, const trike_override *ov, size_t n
             return ov_fail(y, o, "an override is KEY=VALUE with a non-empty KEY%s", "");
         snprintf(path, sizeof path, "%s", o->key);
         struct fy_node *val = fy_node_build_from_string(y->doc, o->value, FY_NT);
-        if (!val || !o->value[0])
+        if (!val || !o->value[0]) {
+            if (val)
+                fy_node_free(val);
             return ov_fail(y, o, "the value is not valid YAML%s", "");
+        }
         struct fy_node *cur = y->root;
         char *save = NULL;
         char *comp = strtok_r(path, ".", &save);
@@ -462,13 +508,17 @@ int trike_yaml_apply_overrides(trike_yaml *y, const trike_override *ov, size_t n
                         fy_node_mapping_append(cur, fy_node_create_scalar_copy(y->doc, comp, FY_NT), val);
                     break;
                 }
-                if (!p)
+                if (!p) {
+                    fy_node_free(val);
                     return ov_fail(y, o, "the model has no key '%s' on this path", comp);
+                }
                 cur = fy_node_pair_value(p);
             } else if (t == FYNT_SEQUENCE) {
                 struct fy_node *e = seq_element(cur, comp);
-                if (!e)
+                if (!e) {
+                    fy_node_free(val);
                     return ov_fail(y, o, "no list element '%s' (use a 1-based index or a name)", comp);
+                }
                 if (!next) {
                     fy_node_sequence_insert_before(cur, e, val);
                     fy_node_free(fy_node_sequence_remove(cur, e));
@@ -476,6 +526,7 @@ int trike_yaml_apply_overrides(trike_yaml *y, const trike_override *ov, size_t n
                 }
                 cur = e;
             } else {
+                fy_node_free(val);
                 return ov_fail(y, o, "'%s' is inside a plain value, which has no keys", comp);
             }
             comp = next;
