@@ -19,6 +19,10 @@ set(TRIKE_SOURCES
   lti/ss.c
   lti/sos.c
   lti/modal.c
+  lti/freq.c
+  lti/tf.c
+  lti/zeros.c
+  linalg/eig.c
   io/yaml.c
   io/model.c
   io/table.c

@@ -1,0 +1,50 @@
+/* trike/freq.h - frequency response G(s) = C (s I - A)^-1 B + D of a state-space system
+ *
+ * Set-up (trike_freq_setup, O(n^3), once per system): A is diagonally scaled (LAPACK dgebal,
+ * JOB = 'S'), reduced to upper Hessenberg form H = Q^T D^-1 A D Q (dgehrd) and B, C are
+ * transformed alike (dormhr). Evaluation at each complex frequency s (trike_freq_eval,
+ * O(n^2 m + p n m)): one LU factorisation of the Hessenberg matrix s I - H with partial
+ * pivoting between adjacent rows, m triangular solves, G = C'' X + D (Laub 1981; SLICOT
+ * TB05AD), then one step of mixed-precision iterative refinement against the original A.
+ * Never polynomial evaluation. theory.md section 4.
+ */
+#ifndef TRIKE_FREQ_H
+#define TRIKE_FREQ_H
+
+#include <complex.h>
+#include "trike/ss.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct trike_freq_ws trike_freq_ws;
+
+/* Workspace for systems with n states, m inputs, p outputs. TRIKE_EINVAL, TRIKE_ENOMEM. */
+int trike_freq_ws_alloc(trike_freq_ws **ws, int n, int m, int p);
+void trike_freq_ws_free(trike_freq_ws *ws);
+
+/* Balances and Hessenberg-reduces sys (E must be absent). TRIKE_EDIM, TRIKE_EDOMAIN
+ * (non-finite entries), TRIKE_ENOTSUP (descriptor E), TRIKE_ELAPACK. Allocates nothing. */
+int trike_freq_setup(const trike_ss *sys, trike_freq_ws *ws);
+
+/* G(s), p x m, column-major with leading dimension p, for a complex s (rad/s). When s is an
+ * eigenvalue of A to working precision (an exactly zero pivot) every entry of G is set to
+ * INFINITY and TRIKE_ESINGULAR is returned. Allocates nothing; ws is modified. */
+int trike_freq_eval(trike_freq_ws *ws, double complex s, double complex *G);
+
+/* Iterative refinement of each solution against the original A with an extended-precision
+ * residual (on by default; theory.md 4.2). Off: about 3x faster, error up to eps cond(sI-A). */
+void trike_freq_set_refinement(trike_freq_ws *ws, int on);
+
+/* G(j w_k) for nw angular frequencies w (rad/s): G + k p m holds the k-th p x m response.
+ * Points at a pole give INFINITY entries; the return is TRIKE_ESINGULAR if any did. */
+int trike_freq_response(trike_freq_ws *ws, const double *w, int nw, double complex *G);
+
+/* Flop count of one trike_freq_eval (the 8 n^2-per-column model of docs/performance.md). */
+double trike_freq_flops(int n, int m, int p);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,73 @@
+/* trike/tf.h - transfer function of one input/output channel of a state-space system
+ *
+ *     H(s) = c (s I - A)^-1 b + d = k prod(s - z_i) / prod(s - p_i)
+ *
+ * Poles: eigenvalues of A (all n of them: pole/zero cancellations are kept, and shown as
+ * such). Zeros: the finite transmission zeros of the pencil [[A - sI, b], [c, d]], after the
+ * infinite zeros are deflated one at a time by orthogonal (Householder) transformations
+ * (Emami-Naeini & Van Dooren 1982, SISO case): each deflation removes one infinite zero and
+ * raises the relative degree by one; when the feed-through of the deflated system is no longer
+ * negligible, the zeros are the eigenvalues of A_r - b_r c_r / d_r. Gain k from one
+ * evaluation of H far from every pole and zero. Coefficients come last, from the factors.
+ * theory.md section 5.
+ */
+#ifndef TRIKE_TF_H
+#define TRIKE_TF_H
+
+#include <complex.h>
+#include "trike/ss.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Above this order the coefficients of num/den are too ill-conditioned to rebuild H: the
+ * result says so (coeff_warning). */
+#define TRIKE_TF_COEFF_MAX_ORDER 20
+
+typedef struct trike_tf {
+    int n;                  /* capacity: the system's states */
+    int input, output;      /* 0-based channel */
+    int npoles, nzeros;
+    double complex *poles;  /* sorted by modulus, then real part; pairs (+im, -im) */
+    double complex *zeros;
+    double gain;            /* k */
+    int reldeg;             /* npoles - nzeros */
+    int identically_zero;   /* H(s) = 0 for all s (no zeros or gain are defined) */
+    int minimum_phase;      /* every zero has Re < 0 (1 when there are none) */
+    int integrators;        /* poles at s = 0 minus zeros at s = 0 (can be negative) */
+    double dcgain;          /* H(0); +-INFINITY with integrators > 0, 0 when < 0 */
+    double *num;            /* nzeros + 1 coefficients, highest power first */
+    double *den;            /* npoles + 1, monic */
+    int coeff_warning;      /* order > TRIKE_TF_COEFF_MAX_ORDER */
+} trike_tf;
+
+int trike_tf_alloc(trike_tf *tf, int n);
+void trike_tf_free(trike_tf *tf);
+
+typedef struct trike_tf_ws trike_tf_ws;
+/* Workspace for systems of n states, m inputs, p outputs. */
+int trike_tf_ws_alloc(trike_tf_ws **ws, int n, int m, int p);
+void trike_tf_ws_free(trike_tf_ws *ws);
+
+/* The transfer function from input `input` to output `output` (0-based). TRIKE_EDIM,
+ * TRIKE_EINVAL (channel out of range), TRIKE_EDOMAIN, TRIKE_ENOCONV, TRIKE_ENOTSUP
+ * (descriptor systems). Allocates nothing. */
+int trike_tf_compute(const trike_ss *sys, int input, int output, trike_tf *tf, trike_tf_ws *ws);
+
+/* H(s) rebuilt from the coefficients (for checks): num(s) / den(s) by Horner. */
+double complex trike_tf_eval_coeffs(const trike_tf *tf, double complex s);
+
+/* Phase of H(j w) in degrees on the branch continuous in w, from the pole/zero factors:
+ * arg k + sum arg(j w - z) - sum arg(j w - p), snapped to the accurate arg(h) (the measured
+ * response at that w). Continuous however coarse the frequency grid. */
+double trike_tf_phase_deg(const trike_tf *tf, double w, double complex h);
+
+/* Jump-free automatic frequency grid (rad/s): nw log-spaced points from a decade below the
+ * smallest non-zero pole/zero modulus to a decade above the largest. */
+void trike_tf_auto_grid(const trike_tf *tf, double *w, int nw);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,252 @@
+/* Transfer function of one channel: poles, zeros, gain, coefficients, DC gain (trike/tf.h;
+ * theory.md section 5).
+ *
+ * Zeros: lti/zeros.c (deflation of the infinite zeros, then one eigenvalue problem).
+ *
+ * Gain: k = H(s0) prod(s0 - p) / prod(s0 - z) at the real point s0 = 2 max(|p|, |z|) + 1,
+ * where no factor is small. DC gain: poles and zeros with |.| <= sqrt(eps) ||A||_F are at the
+ * origin (a defective double integrator is computed to about sqrt(eps) ||A||); with more of
+ * them among the poles H(0) = +-inf, the sign of lim_{s->0+} s^q H(s); otherwise H(0) is one
+ * Hessenberg solve at s = 0.
+ */
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <lapacke.h>
+#include "linalg/eig.h"
+#include "lti/zeros.h"
+#include "trike/freq.h"
+#include "trike/tf.h"
+#include "trike/status.h"
+
+struct trike_tf_ws {
+    int n, m, p;
+    trike_ss siso;          /* the channel as an n x 1 x 1 system */
+    trike_freq_ws *freq;
+    trike_eigv eig;
+    trike_zeros_ws zeros;
+    double complex *tmp;     /* n + 1 */
+};
+
+void trike_tf_ws_free(trike_tf_ws *ws)
+{
+    if (!ws)
+        return;
+    trike_ss_free(&ws->siso);
+    trike_freq_ws_free(ws->freq);
+    trike_eigv_free(&ws->eig);
+    trike_zeros_ws_free(&ws->zeros);
+    free(ws->tmp);
+    free(ws);
+}
+
+int trike_tf_ws_alloc(trike_tf_ws **out, int n, int m, int p)
+{
+    *out = NULL;
+    if (n <= 0 || m <= 0 || p <= 0)
+        return TRIKE_EINVAL;
+    trike_tf_ws *ws = calloc(1, sizeof *ws);
+    if (!ws)
+        return TRIKE_ENOMEM;
+    ws->n = n;
+    ws->m = m;
+    ws->p = p;
+    size_t N = (size_t)n;
+    int rc = trike_ss_alloc(&ws->siso, n, 1, 1, 0);
+    if (rc == TRIKE_OK) rc = trike_freq_ws_alloc(&ws->freq, n, 1, 1);
+    if (rc == TRIKE_OK) rc = trike_eigv_alloc(&ws->eig, n);
+    if (rc == TRIKE_OK) rc = trike_zeros_ws_alloc(&ws->zeros, n);
+    if (rc == TRIKE_OK && !(ws->tmp = malloc((N + 1) * sizeof(double complex))))
+        rc = TRIKE_ENOMEM;
+    if (rc != TRIKE_OK) {
+        trike_tf_ws_free(ws);
+        return rc;
+    }
+    *out = ws;
+    return TRIKE_OK;
+}
+
+int trike_tf_alloc(trike_tf *tf, int n)
+{
+    memset(tf, 0, sizeof *tf);
+    if (n <= 0)
+        return TRIKE_EINVAL;
+    size_t N = (size_t)n;
+    tf->poles = calloc(N, sizeof(double complex));
+    tf->zeros = calloc(N, sizeof(double complex));
+    tf->num = calloc(N + 1, sizeof(double));
+    tf->den = calloc(N + 1, sizeof(double));
+    if (!tf->poles || !tf->zeros || !tf->num || !tf->den) {
+        trike_tf_free(tf);
+        return TRIKE_ENOMEM;
+    }
+    tf->n = n;
+    return TRIKE_OK;
+}
+
+void trike_tf_free(trike_tf *tf)
+{
+    if (!tf)
+        return;
+    free(tf->poles);
+    free(tf->zeros);
+    free(tf->num);
+    free(tf->den);
+    memset(tf, 0, sizeof *tf);
+}
+
+/* coefficients of prod (s - r_i), highest power first, into out[0..k] */
+static void poly_from_roots(const double complex *r, int k, double scale, double complex *tmp,
+                            double *out)
+{
+    tmp[0] = 1.0;
+    for (int i = 1; i <= k; i++)
+        tmp[i] = 0.0;
+    for (int i = 0; i < k; i++)
+        for (int j = i + 1; j >= 1; j--)
+            tmp[j] -= r[i] * tmp[j - 1];
+    for (int i = 0; i <= k; i++)
+        out[i] = scale * creal(tmp[i]);
+}
+
+int trike_tf_compute(const trike_ss *sys, int input, int output, trike_tf *tf, trike_tf_ws *ws)
+{
+    const int n = sys->n;
+    if (n != ws->n || n != tf->n || sys->m != ws->m || sys->p != ws->p)
+        return TRIKE_EDIM;
+    if (input < 0 || input >= sys->m || output < 0 || output >= sys->p)
+        return TRIKE_EINVAL;
+    if (sys->E.data)
+        return TRIKE_ENOTSUP;
+    tf->input = input;
+    tf->output = output;
+    /* the channel */
+    trike_mat_copy(&sys->A, &ws->siso.A);
+    for (int i = 0; i < n; i++) {
+        TRIKE_MAT_AT(ws->siso.B, i, 0) = TRIKE_MAT_AT(sys->B, i, input);
+        TRIKE_MAT_AT(ws->siso.C, 0, i) = TRIKE_MAT_AT(sys->C, output, i);
+    }
+    double d = TRIKE_MAT_AT(sys->D, output, input);
+    TRIKE_MAT_AT(ws->siso.D, 0, 0) = d;
+    int rc = trike_freq_setup(&ws->siso, ws->freq);
+    if (rc != TRIKE_OK)
+        return rc;
+    /* poles */
+    rc = trike_eigv_run(&ws->eig, n, sys->A.data, sys->A.ld, tf->poles);
+    if (rc != TRIKE_OK)
+        return rc;
+    trike_sort_complex(tf->poles, n);
+    tf->npoles = n;
+    /* zeros */
+    int zero_tf = 0;
+    rc = trike_siso_zeros(&ws->zeros, n, ws->siso.A.data, ws->siso.A.ld, ws->siso.B.data,
+                          ws->siso.C.data, 1, d, tf->zeros, &tf->nzeros, &zero_tf);
+    if (rc != TRIKE_OK)
+        return rc;
+    trike_sort_complex(tf->zeros, tf->nzeros);
+    tf->identically_zero = zero_tf;
+    tf->reldeg = tf->npoles - tf->nzeros;
+    tf->minimum_phase = 1;
+    for (int i = 0; i < tf->nzeros; i++)
+        if (creal(tf->zeros[i]) >= 0.0)
+            tf->minimum_phase = 0;
+    /* gain */
+    double big = 0.0;
+    for (int i = 0; i < tf->npoles; i++)
+        big = fmax(big, cabs(tf->poles[i]));
+    for (int i = 0; i < tf->nzeros; i++)
+        big = fmax(big, cabs(tf->zeros[i]));
+    double complex s0 = 2.0 * big + 1.0, h0;
+    rc = trike_freq_eval(ws->freq, s0, &h0);
+    if (rc != TRIKE_OK)
+        return rc == TRIKE_ESINGULAR ? TRIKE_ENOCONV : rc;
+    double complex ratio = h0;
+    for (int i = 0; i < tf->npoles || i < tf->nzeros; i++) {
+        if (i < tf->npoles)
+            ratio *= s0 - tf->poles[i];
+        if (i < tf->nzeros)
+            ratio /= s0 - tf->zeros[i];
+    }
+    tf->gain = zero_tf ? 0.0 : creal(ratio);
+    /* coefficients */
+    poly_from_roots(tf->poles, tf->npoles, 1.0, ws->tmp, tf->den);
+    poly_from_roots(tf->zeros, tf->nzeros, tf->gain, ws->tmp, tf->num);
+    tf->coeff_warning = tf->npoles > TRIKE_TF_COEFF_MAX_ORDER;
+    /* DC gain */
+    double at0 = sqrt(DBL_EPSILON) * fmax(trike_mat_max_abs(&sys->A) * n, DBL_MIN);
+    int p0 = 0, z0 = 0;
+    double complex lim = tf->gain;
+    for (int i = 0; i < tf->npoles; i++) {
+        if (cabs(tf->poles[i]) <= at0)
+            p0++;
+        else
+            lim /= -tf->poles[i];
+    }
+    for (int i = 0; i < tf->nzeros; i++) {
+        if (cabs(tf->zeros[i]) <= at0)
+            z0++;
+        else
+            lim *= -tf->zeros[i];
+    }
+    tf->integrators = p0 - z0;
+    if (zero_tf) {
+        tf->dcgain = 0.0;
+    } else if (tf->integrators > 0) {
+        tf->dcgain = creal(lim) >= 0.0 ? INFINITY : -INFINITY;
+    } else if (tf->integrators < 0) {
+        tf->dcgain = 0.0;
+    } else if (p0 > 0) {
+        tf->dcgain = creal(lim); /* cancelling pole and zero at the origin */
+    } else {
+        double complex h;
+        rc = trike_freq_eval(ws->freq, 0.0, &h);
+        tf->dcgain = rc == TRIKE_OK ? creal(h) : creal(lim);
+    }
+    return TRIKE_OK;
+}
+
+double complex trike_tf_eval_coeffs(const trike_tf *tf, double complex s)
+{
+    double complex nu = 0.0, de = 0.0;
+    for (int i = 0; i <= tf->nzeros; i++)
+        nu = nu * s + tf->num[i];
+    for (int i = 0; i <= tf->npoles; i++)
+        de = de * s + tf->den[i];
+    return nu / de;
+}
+
+double trike_tf_phase_deg(const trike_tf *tf, double w, double complex h)
+{
+    const double deg = 180.0 / M_PI;
+    double ph = tf->gain < 0.0 ? M_PI : 0.0;
+    for (int i = 0; i < tf->nzeros; i++)
+        ph += atan2(w - cimag(tf->zeros[i]), -creal(tf->zeros[i]));
+    for (int i = 0; i < tf->npoles; i++)
+        ph -= atan2(w - cimag(tf->poles[i]), -creal(tf->poles[i]));
+    double phd = ph * deg;
+    if (h != 0.0 && isfinite(creal(h)) && isfinite(cimag(h))) {
+        double a = carg(h) * deg;
+        phd = a + 360.0 * nearbyint((phd - a) / 360.0);
+    }
+    return phd;
+}
+
+void trike_tf_auto_grid(const trike_tf *tf, double *w, int nw)
+{
+    double lo = INFINITY, hi = 0.0;
+    for (int i = 0; i < tf->npoles + tf->nzeros; i++) {
+        double r = cabs(i < tf->npoles ? tf->poles[i] : tf->zeros[i - tf->npoles]);
+        if (r > 0.0 && isfinite(r)) {
+            lo = fmin(lo, r);
+            hi = fmax(hi, r);
+        }
+    }
+    if (!(hi > 0.0)) {
+        lo = 1.0;
+        hi = 1.0;
+    }
+    double a = log10(lo) - 1.0, b = log10(hi) + 1.0;
+    for (int i = 0; i < nw; i++)
+        w[i] = nw > 1 ? pow(10.0, a + (b - a) * i / (nw - 1)) : pow(10.0, a);
+}

@@ -1,0 +1,266 @@
+/* Frequency response, transfer functions of the 43 systems of statespace-octave.json.
+ *
+ * Frequency response: the judge is H_exact (32-digit arithmetic). At each point the error is
+ * |H - H_exact| / max(|H_exact|, 1e-12 max_channel |H_exact|); trike's must be at most
+ * max(10 x Octave's error at that point, 1e-13).
+ * Zeros against Octave's (SLICOT AB08ND) to 1e-8 relative, matched without regard to order;
+ * DC gains to 1e-8 relative where Octave's is right (no integrators), +-inf where there are
+ * integrators. Coefficients, for every case of order <= 12: num/den rebuilt into H(jw) must
+ * agree with the factored form k prod(jw - z) / prod(jw - p) they were expanded from to
+ * 8 (n + 1) eps (kappa_num + kappa_den), where kappa_p(s) = prod(|s| + |r_i|) /
+ * |prod(s - r_i)| bounds the rounding of expanding a product into coefficients and evaluating
+ * them (Higham, Accuracy and Stability, 2nd ed., 5.1); and with H_exact to 1e-6 relative
+ * (the accuracy of the roots themselves is checked above), a sanity bound only.
+ *
+ * Two kinds of case are judged otherwise, because Octave's answer there is not a reference:
+ * - loop_3: its stored C is all zeros (a defect of the reference file: H_exact, computed from
+ *   the stored matrices, is identically 0, while Octave's H, zeros and margins are those of
+ *   the original 100 (s + 1) / (s^2 (s + 10) (s + 20))). trike must find H = 0 exactly.
+ * - the spring-mass chains: by construction (ss_cases.m: damping 1e-4 K plus a diagonal
+ *   term) the force-to-last-position transfer function has the (n - 1)-fold zero
+ *   s = -1e4 (each link contributes k (1e-4 s + 1)). An m-fold zero moves by
+ *   |z| (eps cond)^(1/m) under rounding, so no double-precision method returns it exactly.
+ *   chain_n2 (simple zero) is compared with Octave; chain_n5 (4-fold) against the exact
+ *   value, with Octave as the bar: the mean of the cluster (better conditioned than any one
+ *   root) and the farthest zero must both be at least as close to -1e4 as Octave's.
+ *   For chain_n10 and chain_n20 the 9- and 19-fold zeros are so far beyond ||A|| that their
+ *   Markov parameters are below rounding: Octave returns 5 and 6 zeros, trike 6 and 7; no
+ *   count is right and none is checked.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "support.h"
+
+static struct fy_document *doc;
+
+static int setup(void **state)
+{
+    (void)state;
+    doc = ts_load("statespace-octave.json");
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    fy_document_destroy(doc);
+    return 0;
+}
+
+/* builds the system of case c */
+static void load_case(struct fy_node *cs, trike_ss *sys)
+{
+    trike_mat A, B, C, D;
+    ts_matrix(ts_at(cs, "/A"), &A);
+    ts_matrix(ts_at(cs, "/B"), &B);
+    ts_matrix(ts_at(cs, "/C"), &C);
+    ts_matrix(ts_at(cs, "/D"), &D);
+    assert_int_equal(trike_ss_alloc(sys, A.rows, B.cols, C.rows, 0), TRIKE_OK);
+    trike_mat_copy(&A, &sys->A);
+    trike_mat_copy(&B, &sys->B);
+    trike_mat_copy(&C, &sys->C);
+    trike_mat_copy(&D, &sys->D);
+    trike_mat_free(&A);
+    trike_mat_free(&B);
+    trike_mat_free(&C);
+    trike_mat_free(&D);
+}
+
+static const char *case_name(struct fy_node *cs, char *buf, size_t size)
+{
+    size_t len;
+    const char *s = fy_node_get_scalar(ts_at(cs, "/name"), &len);
+    snprintf(buf, size, "%.*s", (int)len, s);
+    return buf;
+}
+
+static void test_frequency_response(void **state)
+{
+    (void)state;
+    struct fy_node *cases = ts_at(fy_document_root(doc), "/cases");
+    int nc = ts_count(cases);
+    double worst_ratio = 0.0, worst_err = 0.0;
+    long points = 0, better = 0;
+    for (int c = 0; c < nc; c++) {
+        struct fy_node *cs = fy_node_sequence_get_by_index(cases, c);
+        char name[64];
+        case_name(cs, name, sizeof name);
+        trike_ss sys;
+        load_case(cs, &sys);
+        struct fy_node *wn = ts_at(cs, "/freqs_rad_s");
+        int nw = ts_count(wn);
+        double *w = malloc((size_t)nw * sizeof(double));
+        for (int k = 0; k < nw; k++)
+            w[k] = ts_num(fy_node_sequence_get_by_index(wn, k));
+        double complex *G = malloc((size_t)nw * sys.p * sys.m * sizeof(double complex));
+        trike_freq_ws *ws;
+        assert_int_equal(trike_freq_ws_alloc(&ws, sys.n, sys.m, sys.p), TRIKE_OK);
+        assert_int_equal(trike_freq_setup(&sys, ws), TRIKE_OK);
+        assert_int_equal(trike_freq_response(ws, w, nw, G), TRIKE_OK);
+        struct fy_node *chs = ts_at(cs, "/channels");
+        for (int q = 0; q < ts_count(chs); q++) {
+            struct fy_node *ch = fy_node_sequence_get_by_index(chs, q);
+            int out = (int)ts_num(ts_at(ch, "/output")), in = (int)ts_num(ts_at(ch, "/input"));
+            struct fy_node *hx = ts_at(ch, "/H_exact"), *ho = ts_at(ch, "/H_octave");
+            double hmax = 0.0;
+            for (int k = 0; k < nw; k++)
+                hmax = fmax(hmax, cabs(ts_complex(fy_node_sequence_get_by_index(hx, k))));
+            for (int k = 0; k < nw; k++) {
+                double complex ex = ts_complex(fy_node_sequence_get_by_index(hx, k));
+                double complex oc = ts_complex(fy_node_sequence_get_by_index(ho, k));
+                double complex got = G[(size_t)k * sys.p * sys.m + out + (size_t)in * sys.p];
+                double scale = fmax(cabs(ex), 1e-12 * hmax);
+                if (hmax == 0.0) { /* identically zero (loop_3): exactly zero */
+                    assert_true(got == 0.0);
+                    continue;
+                }
+                double e = cabs(got - ex) / scale, eo = cabs(oc - ex) / scale;
+                double tol = fmax(10.0 * eo, 1e-13);
+                if (!(e <= tol))
+                    fail_msg("%s channel %d->%d w = %g: error %.3g > tol %.3g (Octave %.3g)",
+                             name, in, out, w[k], e, tol, eo);
+                worst_err = fmax(worst_err, e);
+                if (eo > 0)
+                    worst_ratio = fmax(worst_ratio, e / eo);
+                better += e <= eo;
+                points++;
+            }
+        }
+        trike_freq_ws_free(ws);
+        free(G);
+        free(w);
+        trike_ss_free(&sys);
+    }
+    print_message("%ld points: worst error %.3g; trike at least as accurate as Octave at %ld "
+                  "(%.1f%%)\n", points, worst_err, better, 100.0 * better / points);
+}
+
+static void test_transfer_functions(void **state)
+{
+    (void)state;
+    struct fy_node *cases = ts_at(fy_document_root(doc), "/cases");
+    int nc = ts_count(cases), nzeros = 0, ncoef = 0;
+    double worst_zero = 0.0, worst_coef = 0.0;
+    for (int c = 0; c < nc; c++) {
+        struct fy_node *cs = fy_node_sequence_get_by_index(cases, c);
+        char name[64];
+        case_name(cs, name, sizeof name);
+        trike_ss sys;
+        load_case(cs, &sys);
+        trike_tf_ws *ws;
+        trike_tf tf;
+        assert_int_equal(trike_tf_ws_alloc(&ws, sys.n, sys.m, sys.p), TRIKE_OK);
+        assert_int_equal(trike_tf_alloc(&tf, sys.n), TRIKE_OK);
+        struct fy_node *chs = ts_at(cs, "/channels");
+        struct fy_node *wn = ts_at(cs, "/freqs_rad_s");
+        for (int q = 0; q < ts_count(chs); q++) {
+            struct fy_node *ch = fy_node_sequence_get_by_index(chs, q);
+            int out = (int)ts_num(ts_at(ch, "/output")), in = (int)ts_num(ts_at(ch, "/input"));
+            assert_int_equal(trike_tf_compute(&sys, in, out, &tf, ws), TRIKE_OK);
+            if (!strcmp(name, "loop_3")) {
+                assert_true(tf.identically_zero);
+                assert_true(tf.dcgain == 0.0 && tf.gain == 0.0);
+                continue;
+            }
+            /* zeros */
+            struct fy_node *zn = ts_at(ch, "/zeros");
+            int nz = ts_count(zn);
+            if (!strcmp(name, "chain_n10") || !strcmp(name, "chain_n20"))
+                nz = -1; /* see the header: no meaningful reference */
+            if (!strcmp(name, "chain_n5")) {
+                assert_int_equal(tf.nzeros, 4);
+                double complex mean = 0.0, mean_oct = 0.0;
+                double dev = 0.0, dev_oct = 0.0;
+                for (int i = 0; i < 4; i++) {
+                    mean += tf.zeros[i] / 4.0;
+                    mean_oct += ts_complex(fy_node_sequence_get_by_index(zn, i)) / 4.0;
+                    dev = fmax(dev, cabs(tf.zeros[i] + 1e4));
+                    dev_oct = fmax(dev_oct, cabs(ts_complex(fy_node_sequence_get_by_index(zn, i)) + 1e4));
+                }
+                if (!(cabs(mean + 1e4) <= cabs(mean_oct + 1e4)) || !(dev <= dev_oct))
+                    fail_msg("chain_n5: zero cluster mean %.17g%+gi, spread %g (Octave %g)",
+                             creal(mean), cimag(mean), dev, dev_oct);
+                print_message("chain_n5: 4-fold zero at -1e4: mean off by %.2g (Octave %.2g), "
+                              "farthest off by %.2g (Octave %.2g), relative\n",
+                              cabs(mean + 1e4) / 1e4, cabs(mean_oct + 1e4) / 1e4, dev / 1e4,
+                              dev_oct / 1e4);
+                nz = -1;
+            }
+            if (nz >= 0 && nz != tf.nzeros)
+                fail_msg("%s %d->%d: %d zeros, Octave %d", name, in, out, tf.nzeros, nz);
+            if (nz > 0) {
+                double complex *ref = malloc((size_t)nz * sizeof *ref);
+                for (int i = 0; i < nz; i++)
+                    ref[i] = ts_complex(fy_node_sequence_get_by_index(zn, i));
+                double e = ts_match_max_relerr(tf.zeros, ref, nz, 1e-300);
+                if (!(e <= 1e-8))
+                    fail_msg("%s %d->%d: zeros differ from Octave's by %.3g", name, in, out, e);
+                worst_zero = fmax(worst_zero, e);
+                nzeros += nz;
+                free(ref);
+            }
+            /* DC gain */
+            struct fy_node *dn = ts_at(ch, "/dcgain");
+            double dref = ts_num(dn);
+            if (tf.integrators > 0) {
+                assert_true(isinf(tf.dcgain));
+            } else if (!(fabs(tf.dcgain - dref) <= 1e-8 * fabs(dref) + 1e-300)) {
+                fail_msg("%s %d->%d: dcgain %.17g, Octave %.17g", name, in, out, tf.dcgain, dref);
+            }
+            /* coefficients rebuilt into H(jw) */
+            if (sys.n <= 12) {
+                struct fy_node *hx = ts_at(ch, "/H_exact");
+                double hmax = 0.0;
+                for (int k = 0; k < ts_count(hx); k++)
+                    hmax = fmax(hmax, cabs(ts_complex(fy_node_sequence_get_by_index(hx, k))));
+                for (int k = 0; k < ts_count(hx); k++) {
+                    double w = ts_num(fy_node_sequence_get_by_index(wn, k));
+                    double complex ex = ts_complex(fy_node_sequence_get_by_index(hx, k));
+                    double complex got = trike_tf_eval_coeffs(&tf, I * w);
+                    double complex fac = tf.gain;
+                    double kn = 1.0, kd = 1.0;
+                    for (int i = 0; i < tf.nzeros; i++) {
+                        kn *= (w + cabs(tf.zeros[i])) / cabs(I * w - tf.zeros[i]);
+                        fac *= I * w - tf.zeros[i];
+                    }
+                    for (int i = 0; i < tf.npoles; i++) {
+                        kd *= (w + cabs(tf.poles[i])) / cabs(I * w - tf.poles[i]);
+                        fac /= I * w - tf.poles[i];
+                    }
+                    if (!(cabs(got - ex) <= 1e-6 * fmax(cabs(ex), 1e-12 * hmax)))
+                        fail_msg("%s %d->%d: coefficients give H(j%g) = %g%+gi, exact %g%+gi",
+                                 name, in, out, w, creal(got), cimag(got), creal(ex), cimag(ex));
+                    double e = cabs(got - fac) / cabs(fac);
+                    double tol = 8.0 * (sys.n + 1) * DBL_EPSILON * (kn + kd);
+                    worst_coef = fmax(worst_coef, e / tol);
+                    if (!(e <= tol))
+                        fail_msg("%s %d->%d: coefficients give H(j%g) with error %.3g > %.3g",
+                                 name, in, out, w, e, tol);
+                }
+                ncoef++;
+            }
+        }
+        trike_tf_free(&tf);
+        trike_tf_ws_free(ws);
+        trike_ss_free(&sys);
+    }
+    print_message("%d zeros: worst relative difference from Octave %.3g; coefficients of %d "
+                  "channels rebuild H with worst error/bound %.3g\n", nzeros, worst_zero, ncoef,
+                  worst_coef);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_frequency_response),
+        cmocka_unit_test(test_transfer_functions),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
