@@ -22,6 +22,7 @@ set(TRIKE_SOURCES
   lti/freq.c
   lti/tf.c
   lti/zeros.c
+  lti/margin.c
   linalg/eig.c
   io/yaml.c
   io/model.c

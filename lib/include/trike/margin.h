@@ -13,8 +13,10 @@
  * `margin` for the usual loops):
  *   gm       the gain margin 1/|L| at a phase crossover: the smallest one >= 1 (crossings with
  *            -1 <= Re L < 0), else the largest one < 1; none (INFINITY) without crossings
- *   pm_deg   180 + arg L at a gain crossover, in (-180, 180]: the one of smallest modulus;
- *            none (INFINITY) when |L| never crosses 1 (Octave says 180, MATLAB Inf)
+ *   pm_deg   180 + arg L at a gain crossover, reported in (-180, 180] as MATLAB does (Octave
+ *            reports the same angle in (0, 360]); the crossing chosen is the one with the
+ *            smallest angle in (0, 360], as Octave chooses; none (INFINITY) when |L| never
+ *            crosses 1 (Octave says 180, MATLAB Inf)
  *   delay_margin  min over gain crossovers of pm / w (pm + 360 deg when pm < 0), s
  *   stable   every eigenvalue of the closed loop A - b c / (1 + d) has Re < 0
  */

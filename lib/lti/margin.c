@@ -1,0 +1,440 @@
+/* Stability margins of a SISO loop L(s) = c (sI - A)^-1 b + d in negative feedback
+ * (trike/margin.h; theory.md section 6).
+ *
+ * Gain crossovers. |L(jw)| = 1 exactly when jw is an eigenvalue of the Hamiltonian matrix
+ * (R = 1 - d^2, gamma = 1; Boyd, Balakrishnan & Kabamba, Math. Control Signals Systems 2
+ * (1989) 207-219; Bruinsma & Steinbuch, Systems & Control Letters 14 (1990) 287-293)
+ *     H = [ A + b d c / R      b b^T / R         ]
+ *         [ -c^T c / R         -(A + b d c / R)^T ].
+ * When |d| = 1 to working precision R vanishes and H does not exist; the crossings are then
+ * found on a dense logarithmic grid instead (a documented fallback, not the rule).
+ * Phase crossovers. Im L(jw) = 0 exactly when L(jw) = L(-jw), i.e. jw is a zero of
+ *     L(s) - L(-s) = [c c] (sI - diag(A, -A))^-1 [b; b]       (d cancels),
+ * found with the SISO zero routine (lti/zeros.c).
+ * Each candidate w > 0 with a nearly imaginary eigenvalue/zero is refined by Brent's method
+ * on f(w) = log|L(jw)| or f(w) = Im L(jw) / |L(jw)|, bracketed around the candidate, and kept
+ * only if f vanishes there (|f| <= 1e-8 after refinement). The exact methods do not depend
+ * on a frequency grid, so crossings between grid points, or close together, are found. A
+ * 1000-point logarithmic scan from 1e-3 min|p| to 1e3 max|p| follows as a safety net: it
+ * adds (refined) any sign change the eigenvalue methods missed through a rank decision,
+ * e.g. a phase crossing of a lightly damped chain far above its resonances. Phase crossings
+ * where |L| is below 1e-13 of the response's peak on the scan are rounding noise (the sign
+ * of Im L there is not significant) and are dropped.
+ */
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "linalg/eig.h"
+#include "lti/zeros.h"
+#include "trike/freq.h"
+#include "trike/margin.h"
+#include "trike/status.h"
+
+struct trike_margins_ws {
+    int n, m, p;
+    trike_ss siso;
+    trike_freq_ws *freq;
+    trike_eigv eig2;         /* 2n: Hamiltonian; also n: closed loop */
+    trike_zeros_ws zeros2;   /* 2n: L(s) - L(-s) */
+    double *h;               /* 2n x 2n */
+    double *b2, *c2;         /* 2n */
+    double complex *lam;     /* 2n */
+};
+
+void trike_margins_ws_free(trike_margins_ws *ws)
+{
+    if (!ws)
+        return;
+    trike_ss_free(&ws->siso);
+    trike_freq_ws_free(ws->freq);
+    trike_eigv_free(&ws->eig2);
+    trike_zeros_ws_free(&ws->zeros2);
+    free(ws->h);
+    free(ws->b2);
+    free(ws->c2);
+    free(ws->lam);
+    free(ws);
+}
+
+int trike_margins_ws_alloc(trike_margins_ws **out, int n, int m, int p)
+{
+    *out = NULL;
+    if (n <= 0 || m <= 0 || p <= 0)
+        return TRIKE_EINVAL;
+    trike_margins_ws *ws = calloc(1, sizeof *ws);
+    if (!ws)
+        return TRIKE_ENOMEM;
+    ws->n = n;
+    ws->m = m;
+    ws->p = p;
+    size_t N2 = 2 * (size_t)n;
+    int rc = trike_ss_alloc(&ws->siso, n, 1, 1, 0);
+    if (rc == TRIKE_OK) rc = trike_freq_ws_alloc(&ws->freq, n, 1, 1);
+    if (rc == TRIKE_OK) rc = trike_eigv_alloc(&ws->eig2, 2 * n);
+    if (rc == TRIKE_OK) rc = trike_zeros_ws_alloc(&ws->zeros2, 2 * n);
+    if (rc == TRIKE_OK) {
+        ws->h = malloc(N2 * N2 * sizeof(double));
+        ws->b2 = malloc(N2 * sizeof(double));
+        ws->c2 = malloc(N2 * sizeof(double));
+        ws->lam = malloc(N2 * sizeof(double complex));
+        if (!ws->h || !ws->b2 || !ws->c2 || !ws->lam)
+            rc = TRIKE_ENOMEM;
+    }
+    if (rc != TRIKE_OK) {
+        trike_margins_ws_free(ws);
+        return rc;
+    }
+    *out = ws;
+    return TRIKE_OK;
+}
+
+int trike_margins_alloc(trike_margins *mg, int n)
+{
+    memset(mg, 0, sizeof *mg);
+    if (n <= 0)
+        return TRIKE_EINVAL;
+    mg->cap = 2 * n + 2;
+    mg->cross = calloc((size_t)mg->cap, sizeof *mg->cross);
+    if (!mg->cross)
+        return TRIKE_ENOMEM;
+    return TRIKE_OK;
+}
+
+void trike_margins_free(trike_margins *mg)
+{
+    if (!mg)
+        return;
+    free(mg->cross);
+    memset(mg, 0, sizeof *mg);
+}
+
+static double complex loop_at(trike_margins_ws *ws, double w)
+{
+    double complex h;
+    if (trike_freq_eval(ws->freq, I * w, &h) != TRIKE_OK)
+        return INFINITY;
+    return h;
+}
+
+/* f for the two kinds of crossing */
+static double fval(trike_margins_ws *ws, trike_crossing_kind kind, double w)
+{
+    double complex h = loop_at(ws, w);
+    if (!isfinite(creal(h)) || !isfinite(cimag(h)) || h == 0.0)
+        return NAN;
+    return kind == TRIKE_CROSS_GAIN ? log(cabs(h)) : cimag(h) / cabs(h);
+}
+
+/* Brent's method (Brent, Algorithms for Minimization without Derivatives, 1973, ch. 4) on
+ * [a, b] with f(a) f(b) <= 0, to a relative tolerance of 2 eps in w. */
+static double brent(trike_margins_ws *ws, trike_crossing_kind kind, double a, double b, double fa,
+                    double fb)
+{
+    double c = a, fc = fa, d = b - a, e = d;
+    for (int it = 0; it < 200; it++) {
+        if ((fb > 0 && fc > 0) || (fb < 0 && fc < 0)) {
+            c = a;
+            fc = fa;
+            d = e = b - a;
+        }
+        if (fabs(fc) < fabs(fb)) {
+            a = b;
+            b = c;
+            c = a;
+            fa = fb;
+            fb = fc;
+            fc = fa;
+        }
+        double tol = 2.0 * DBL_EPSILON * fabs(b) + DBL_MIN, m = 0.5 * (c - b);
+        if (fabs(m) <= tol || fb == 0.0)
+            return b;
+        if (fabs(e) >= tol && fabs(fa) > fabs(fb)) {
+            double s = fb / fa, p, q, r;
+            if (a == c) {
+                p = 2.0 * m * s;
+                q = 1.0 - s;
+            } else {
+                q = fa / fc;
+                r = fb / fc;
+                p = s * (2.0 * m * q * (q - r) - (b - a) * (r - 1.0));
+                q = (q - 1.0) * (r - 1.0) * (s - 1.0);
+            }
+            if (p > 0)
+                q = -q;
+            else
+                p = -p;
+            if (2.0 * p < fmin(3.0 * m * q - fabs(tol * q), fabs(e * q))) {
+                e = d;
+                d = p / q;
+            } else {
+                d = m;
+                e = m;
+            }
+        } else {
+            d = m;
+            e = m;
+        }
+        a = b;
+        fa = fb;
+        b += fabs(d) > tol ? d : (m > 0 ? tol : -tol);
+        fb = fval(ws, kind, b);
+        if (isnan(fb))
+            return NAN;
+    }
+    return b;
+}
+
+/* refines a candidate frequency w0; returns the crossing frequency or NAN if there is none */
+static double polish(trike_margins_ws *ws, trike_crossing_kind kind, double w0)
+{
+    double f0 = fval(ws, kind, w0);
+    if (isnan(f0))
+        return NAN;
+    if (f0 == 0.0)
+        return w0;
+    for (double delta = 1e-12; delta <= 1e-2; delta *= 10.0) {
+        double lo = w0 * (1.0 - delta), hi = w0 * (1.0 + delta);
+        double flo = fval(ws, kind, lo), fhi = fval(ws, kind, hi);
+        if (isnan(flo) || isnan(fhi))
+            return NAN;
+        if ((flo <= 0 && f0 >= 0) || (flo >= 0 && f0 <= 0))
+            return brent(ws, kind, lo, w0, flo, f0);
+        if ((fhi <= 0 && f0 >= 0) || (fhi >= 0 && f0 <= 0))
+            return brent(ws, kind, w0, hi, f0, fhi);
+    }
+    /* no sign change nearby: a tangency (double root) if f is already ~0 */
+    return fabs(f0) <= 1e-8 ? w0 : NAN;
+}
+
+static void add_crossing(trike_margins *mg, trike_margins_ws *ws, trike_crossing_kind kind, double w)
+{
+    if (!(w > 0.0) || !isfinite(w))
+        return;
+    for (int i = 0; i < mg->ncross; i++)
+        if (mg->cross[i].kind == kind && fabs(mg->cross[i].w - w) <= 1e-9 * w)
+            return; /* the same crossing found twice */
+    if (mg->ncross == mg->cap)
+        return;
+    double complex h = loop_at(ws, w);
+    double mag = cabs(h), ph = carg(h) * 180.0 / M_PI;
+    if (kind == TRIKE_CROSS_PHASE && !(creal(h) < 0.0))
+        return; /* Im L = 0 at 0 deg, not -180 */
+    /* the refined point must satisfy the crossing equation */
+    if (kind == TRIKE_CROSS_GAIN ? !(fabs(mag - 1.0) <= 1e-8) : !(fabs(cimag(h)) <= 1e-8 * mag))
+        return;
+    trike_crossing *c = &mg->cross[mg->ncross++];
+    c->kind = kind;
+    c->w = w;
+    c->mag = mag;
+    c->phase_deg = ph;
+    if (kind == TRIKE_CROSS_GAIN) {
+        double pm = 180.0 + ph; /* in (0, 360] */
+        if (pm > 180.0)
+            pm -= 360.0;
+        c->margin = pm;
+        c->delay = (pm >= 0 ? pm : pm + 360.0) * M_PI / 180.0 / w;
+    } else {
+        c->margin = 1.0 / mag;
+        c->delay = 0.0;
+    }
+}
+
+/* candidates from the eigenvalues/zeros lam[0..k-1]: nearly imaginary, Im > 0 */
+static void from_candidates(trike_margins *mg, trike_margins_ws *ws, trike_crossing_kind kind,
+                            const double complex *lam, int k)
+{
+    for (int i = 0; i < k; i++) {
+        double re = creal(lam[i]), im = cimag(lam[i]);
+        if (!(im > 0.0) || fabs(re) > 1e-6 * cabs(lam[i]) + 1e-300)
+            continue;
+        add_crossing(mg, ws, kind, polish(ws, kind, im));
+    }
+}
+
+/* sign changes of f on a logarithmic grid over [lo, hi], each refined; a crossing already
+ * found is not added twice. With n_grid = 4000 this is the fallback for |d| = 1 (no
+ * Hamiltonian); with 1000 it is the safety net after the exact methods. */
+static double crossings_on_grid(trike_margins *mg, trike_margins_ws *ws, trike_crossing_kind kind,
+                                double lo, double hi, int n_grid)
+{
+    double wprev = lo, fprev = fval(ws, kind, lo), big = 0.0;
+    for (int i = 1; i < n_grid; i++) {
+        double w = lo * pow(hi / lo, (double)i / (n_grid - 1)), f = fval(ws, kind, w);
+        double complex h = loop_at(ws, w);
+        if (isfinite(cabs(h)))
+            big = fmax(big, cabs(h));
+        if (!isnan(f) && !isnan(fprev) && ((f <= 0 && fprev > 0) || (f >= 0 && fprev < 0))) {
+            int known = 0;
+            for (int k = 0; k < mg->ncross; k++)
+                known |= mg->cross[k].kind == kind && mg->cross[k].w >= wprev * (1 - 1e-9) &&
+                         mg->cross[k].w <= w * (1 + 1e-9);
+            if (!known)
+                add_crossing(mg, ws, kind, brent(ws, kind, wprev, w, fprev, f));
+        }
+        wprev = w;
+        fprev = f;
+    }
+    return big;
+}
+
+static int by_frequency(const void *pa, const void *pb)
+{
+    const trike_crossing *a = pa, *b = pb;
+    return (a->w > b->w) - (a->w < b->w);
+}
+
+int trike_margins_compute(const trike_ss *sys, int input, int output, trike_margins *mg,
+                          trike_margins_ws *ws)
+{
+    const int n = sys->n;
+    if (n != ws->n || sys->m != ws->m || sys->p != ws->p || mg->cap < 2 * n + 2)
+        return TRIKE_EDIM;
+    if (input < 0 || input >= sys->m || output < 0 || output >= sys->p)
+        return TRIKE_EINVAL;
+    if (sys->E.data)
+        return TRIKE_ENOTSUP;
+    trike_mat_copy(&sys->A, &ws->siso.A);
+    double *b = ws->siso.B.data, *c = ws->siso.C.data;
+    for (int i = 0; i < n; i++) {
+        b[i] = TRIKE_MAT_AT(sys->B, i, input);
+        c[i] = TRIKE_MAT_AT(sys->C, output, i);
+    }
+    const double d = TRIKE_MAT_AT(sys->D, output, input);
+    TRIKE_MAT_AT(ws->siso.D, 0, 0) = d;
+    int rc = trike_freq_setup(&ws->siso, ws->freq);
+    if (rc != TRIKE_OK)
+        return rc;
+    mg->ncross = 0;
+    const int n2 = 2 * n;
+    const double *a = ws->siso.A.data;
+
+    /* the frequency range of the loop's dynamics, for the grid scans */
+    double lo = INFINITY, hi = 0.0;
+    rc = trike_eigv_run(&ws->eig2, n, a, n, ws->lam);
+    if (rc != TRIKE_OK)
+        return rc;
+    for (int i = 0; i < n; i++) {
+        double r = cabs(ws->lam[i]);
+        if (r > 0) {
+            lo = fmin(lo, r);
+            hi = fmax(hi, r);
+        }
+    }
+    if (!(hi > 0)) {
+        lo = 1.0;
+        hi = 1.0;
+    }
+    lo *= 1e-3;
+    hi *= 1e3;
+
+    /* gain crossovers */
+    double R = 1.0 - d * d;
+    if (fabs(R) > 1e3 * DBL_EPSILON) {
+        double *h = ws->h;
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < n; i++) {
+                double f = a[i + (size_t)j * n] + b[i] * d * c[j] / R;
+                h[i + (size_t)j * n2] = f;                     /* H11 */
+                h[(n + j) + (size_t)(n + i) * n2] = -f;        /* H22 = -H11^T */
+                h[i + (size_t)(n + j) * n2] = b[i] * b[j] / R; /* H12 */
+                h[(n + i) + (size_t)j * n2] = -c[i] * c[j] / R; /* H21 */
+            }
+        rc = trike_eigv_run(&ws->eig2, n2, h, n2, ws->lam);
+        if (rc != TRIKE_OK)
+            return rc;
+        from_candidates(mg, ws, TRIKE_CROSS_GAIN, ws->lam, n2);
+    } else {
+        crossings_on_grid(mg, ws, TRIKE_CROSS_GAIN, lo, hi, 4000);
+    }
+
+    /* phase crossovers: zeros of L(s) - L(-s) */
+    {
+        double *h = ws->h;
+        for (int j = 0; j < n2; j++)
+            for (int i = 0; i < n2; i++)
+                h[i + (size_t)j * n2] = 0.0;
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < n; i++) {
+                h[i + (size_t)j * n2] = a[i + (size_t)j * n];
+                h[(n + i) + (size_t)(n + j) * n2] = -a[i + (size_t)j * n];
+            }
+        for (int i = 0; i < n; i++) {
+            ws->b2[i] = ws->b2[n + i] = b[i];
+            ws->c2[i] = ws->c2[n + i] = c[i];
+        }
+        int nz = 0, zero_tf = 0;
+        rc = trike_siso_zeros(&ws->zeros2, n2, h, n2, ws->b2, ws->c2, 1, 0.0, ws->lam, &nz, &zero_tf);
+        if (rc != TRIKE_OK)
+            return rc;
+        if (!zero_tf)
+            from_candidates(mg, ws, TRIKE_CROSS_PHASE, ws->lam, nz);
+    }
+    /* safety net: crossings the eigenvalue methods missed through a rank decision (zeros of
+       L(s) - L(-s) clustered far beyond ||A||, as in lightly damped chains) */
+    crossings_on_grid(mg, ws, TRIKE_CROSS_GAIN, lo, hi, 1000);
+    double big = crossings_on_grid(mg, ws, TRIKE_CROSS_PHASE, lo, hi, 1000);
+    /* phase crossings where |L| is below the response's rounding level (1e-13 of its peak on
+       the scan) are sign changes of noise, not crossings */
+    int kept = 0;
+    for (int i = 0; i < mg->ncross; i++)
+        if (!(mg->cross[i].kind == TRIKE_CROSS_PHASE && mg->cross[i].mag < 1e-13 * big))
+            mg->cross[kept++] = mg->cross[i];
+    mg->ncross = kept;
+    qsort(mg->cross, (size_t)mg->ncross, sizeof *mg->cross, by_frequency);
+
+    /* the reported margins */
+    mg->has_gm = mg->has_pm = 0;
+    mg->gm = mg->gm_db = mg->pm_deg = mg->delay_margin = INFINITY;
+    mg->w_pc = mg->w_gc = 0.0;
+    int best_in = -1, best_out = -1, best_pm = -1;
+    for (int i = 0; i < mg->ncross; i++) {
+        const trike_crossing *x = &mg->cross[i];
+        if (x->kind == TRIKE_CROSS_PHASE) {
+            if (x->margin >= 1.0) {
+                if (best_in < 0 || x->margin < mg->cross[best_in].margin)
+                    best_in = i;
+            } else if (best_out < 0 || x->margin > mg->cross[best_out].margin) {
+                best_out = i;
+            }
+        } else {
+            /* Octave's choice: the smallest 180 + arg L in (0, 360] */
+            double key = x->margin <= 0.0 ? x->margin + 360.0 : x->margin;
+            double bkey = best_pm < 0 ? INFINITY
+                          : mg->cross[best_pm].margin <= 0.0 ? mg->cross[best_pm].margin + 360.0
+                                                             : mg->cross[best_pm].margin;
+            if (key < bkey)
+                best_pm = i;
+            mg->delay_margin = fmin(mg->delay_margin, x->delay);
+        }
+    }
+    int g = best_in >= 0 ? best_in : best_out;
+    if (g >= 0) {
+        mg->has_gm = 1;
+        mg->gm = mg->cross[g].margin;
+        mg->gm_db = 20.0 * log10(mg->gm);
+        mg->w_pc = mg->cross[g].w;
+    }
+    if (best_pm >= 0) {
+        mg->has_pm = 1;
+        mg->pm_deg = mg->cross[best_pm].margin;
+        mg->w_gc = mg->cross[best_pm].w;
+    }
+    /* closed loop A - b c / (1 + d) */
+    mg->well_posed = 1.0 + d != 0.0;
+    mg->stable = 0;
+    if (mg->well_posed) {
+        double *h = ws->h;
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < n; i++)
+                h[i + (size_t)j * n] = a[i + (size_t)j * n] - b[i] * c[j] / (1.0 + d);
+        rc = trike_eigv_run(&ws->eig2, n, h, n, ws->lam);
+        if (rc != TRIKE_OK)
+            return rc;
+        mg->stable = 1;
+        for (int i = 0; i < n; i++)
+            if (!(creal(ws->lam[i]) < 0.0))
+                mg->stable = 0;
+    }
+    return TRIKE_OK;
+}
