@@ -29,8 +29,10 @@ set(TRIKE_SOURCES
   io/table.c
   io/json.c
   io/writers.c
+  io/writers_lti.c
   io/parse.c
   io/version.c
+  io/plot.c
   ${PROJECT_BINARY_DIR}/default_model.c)
 
 add_library(trike_obj OBJECT ${TRIKE_SOURCES})
@@ -41,7 +43,7 @@ target_include_directories(trike_obj
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(trike_obj PRIVATE TRIKE_BUILDING)
 target_link_libraries(trike_obj PUBLIC PkgConfig::TRIKE_LAPACKE PkgConfig::TRIKE_OPENBLAS
-                                       PkgConfig::TRIKE_FYAML m)
+                                       PkgConfig::TRIKE_FYAML PkgConfig::TRIKE_PLPLOT Threads::Threads m)
 
 foreach(kind shared static)
   string(TOUPPER ${kind} KIND)
@@ -53,9 +55,11 @@ foreach(kind shared static)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 endforeach()
 target_link_libraries(trike_shared PRIVATE PkgConfig::TRIKE_LAPACKE PkgConfig::TRIKE_OPENBLAS
-                                           PkgConfig::TRIKE_FYAML PUBLIC m)
+                                           PkgConfig::TRIKE_FYAML PkgConfig::TRIKE_PLPLOT
+                                           Threads::Threads PUBLIC m)
 target_link_libraries(trike_static PUBLIC PkgConfig::TRIKE_LAPACKE PkgConfig::TRIKE_OPENBLAS
-                                          PkgConfig::TRIKE_FYAML m)
+                                          PkgConfig::TRIKE_FYAML PkgConfig::TRIKE_PLPLOT
+                                          Threads::Threads m)
 set_target_properties(trike_shared PROPERTIES VERSION ${PROJECT_VERSION}
                       SOVERSION ${PROJECT_VERSION_MAJOR} EXPORT_NAME trike)
 set_target_properties(trike_static PROPERTIES EXPORT_NAME trike_static)

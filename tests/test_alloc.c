@@ -66,6 +66,39 @@ static int pipeline(const char *src, FILE *sink)
     int nu;
     if (rc == TRIKE_OK) rc = trike_parse_speeds("1:5:9", &u, &nu);
     free(u);
+    /* transfer function, Bode data, margins and their writers */
+    trike_tf_ws *tws = NULL;
+    trike_tf tf = {0};
+    trike_freq_ws *fw = NULL;
+    trike_bode bode = {0};
+    trike_margins_ws *mws = NULL;
+    trike_margins mg = {0};
+    double w[3] = {0.1, 1.0, 10.0};
+    if (rc == TRIKE_OK) rc = trike_tf_ws_alloc(&tws, sys->n, sys->m, sys->p);
+    if (rc == TRIKE_OK) rc = trike_tf_alloc(&tf, sys->n);
+    if (rc == TRIKE_OK) rc = trike_tf_compute(sys, 0, 0, &tf, tws);
+    if (rc == TRIKE_OK) rc = trike_freq_ws_alloc(&fw, sys->n, sys->m, sys->p);
+    if (rc == TRIKE_OK) rc = trike_freq_setup(sys, fw);
+    if (rc == TRIKE_OK) rc = trike_bode_alloc(&bode, 3, sys->m, sys->p);
+    if (rc == TRIKE_OK) rc = trike_bode_compute(&tf, fw, w, 3, &bode);
+    if (rc == TRIKE_OK) rc = trike_margins_ws_alloc(&mws, sys->n, sys->m, sys->p);
+    if (rc == TRIKE_OK) rc = trike_margins_alloc(&mg, sys->n);
+    if (rc == TRIKE_OK) rc = trike_margins_compute(sys, 0, 0, &mg, mws);
+    trike_channel_info ch = {3.0, "in", "out"};
+    for (int f = 0; rc == TRIKE_OK && f < 4; f++) {
+        rc = trike_tf_write(&tf, &ch, (trike_format)f, sink);
+        if (rc == TRIKE_OK) rc = trike_bode_write(&bode, &ch, (trike_format)f, sink);
+        if (rc == TRIKE_OK) rc = trike_margins_write(&mg, &ch, 1, (trike_format)f, sink);
+    }
+    if (rc == TRIKE_OK) rc = trike_parse_freqs("0.1:10:5", 0, &u, &nu);
+    if (rc == TRIKE_OK)
+        free(u);
+    trike_margins_free(&mg);
+    trike_margins_ws_free(mws);
+    trike_bode_free(&bode);
+    trike_freq_ws_free(fw);
+    trike_tf_free(&tf);
+    trike_tf_ws_free(tws);
     trike_modes_free(&modes);
     trike_modal_ws_free(ws);
     trike_eval_free(ev);

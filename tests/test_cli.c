@@ -6,7 +6,10 @@
 #include <stdint.h>
 #include <cmocka.h>
 #include <stdio.h>
+#include <math.h>
+#include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include "support.h"
 
 #define BAD TRIKE_TEST_DATA "/bad/"
@@ -124,12 +127,82 @@ static void test_modes_output(void **state)
     assert_non_null(strstr(out, "usage: trike modes"));
 }
 
+static double json_number(const char *text, const char *key)
+{
+    char pat[64];
+    snprintf(pat, sizeof pat, "\"%s\": ", key);
+    const char *p = strstr(text, pat);
+    assert_non_null(p);
+    return strtod(p + strlen(pat), NULL);
+}
+
+static void test_lti_commands(void **state)
+{
+    (void)state;
+    /* tf: DC gain of T_steer -> steer at 5 m/s is [K(5)^-1]_22 with K = g K0 + 25 K2 (the
+     * bicycle has no damping at s = 0): the 2x2 inverse written out */
+    const char *a1[] = {"tf", TRIKE_TEST_DATA "/bicycle-benchmark.yaml", "--input", "T_steer",
+                        "--output", "steer", "--speed", "5", "-f", "json", NULL};
+    assert_int_equal(run(a1), 0);
+    double k11 = -794.1195, k12 = -25.501260323012443 + 25 * 76.59734589573222,
+           k21 = -25.501260323012443, k22 = -7.8803228177904258 + 25 * 2.65431523794604;
+    double dc = k11 / (k11 * k22 - k12 * k21);
+    assert_true(fabs(json_number(out, "dcgain") - dc) <= 1e-13 * fabs(dc));
+    assert_non_null(strstr(out, "\"poles\""));
+    assert_non_null(strstr(out, "\"relative_degree\": 2"));
+    /* margins of the MATLAB example loop */
+    const char *a2[] = {"margins", TRIKE_TEST_DATA "/loop-golden.yaml", "-f", "json", NULL};
+    assert_int_equal(run(a2), 0);
+    assert_true(fabs(json_number(out, "gm") - 3.6) <= 0.05);
+    assert_true(fabs(json_number(out, "pm_deg") - 29.1104) <= 0.00005);
+    assert_true(fabs(json_number(out, "w_gc") - 1.7844) <= 0.00005);
+    assert_true(fabs(json_number(out, "delay_margin") - 0.2847) <= 0.00005);
+    assert_non_null(strstr(out, "\"stable\": true"));
+    const char *a3[] = {"margins", TRIKE_TEST_DATA "/bicycle-benchmark.yaml", "--input", "2",
+                        "--output", "steer", "--speeds", "2:8:4", "-f", "csv", NULL};
+    assert_int_equal(run(a3), 0);
+    assert_int_equal(lines(out), 5);
+    /* bode: table, and plots whose files are SVG and PNG */
+    const char *a4[] = {"bode", TRIKE_TEST_DATA "/loop-golden.yaml", "--freq", "0.01:10:21", "-f", "csv", NULL};
+    assert_int_equal(run(a4), 0);
+    assert_int_equal(lines(out), 22);
+    char svg[] = "/tmp/trike-test-XXXXXX.svg", png[] = "/tmp/trike-test-XXXXXX.png";
+    int f1 = mkstemps(svg, 4), f2 = mkstemps(png, 4);
+    assert_true(f1 >= 0 && f2 >= 0);
+    const char *a5[] = {"bode", TRIKE_TEST_DATA "/loop-golden.yaml", "--plot", svg, "-q", NULL};
+    assert_int_equal(run(a5), 0);
+    const char *a6[] = {"bode", TRIKE_TEST_DATA "/loop-golden.yaml", "--plot", png, "--rad", "--freq", "0.1:100:50", NULL};
+    assert_int_equal(run(a6), 0);
+    char head[8] = {0};
+    assert_true(read(f1, head, 5) == 5 && !memcmp(head, "<?xml", 5));
+    assert_true(read(f2, head, 4) == 4 && !memcmp(head, "\x89PNG", 4));
+    close(f1);
+    close(f2);
+    unlink(svg);
+    unlink(png);
+    /* bad channel, bad frequencies, bad plot file: exit 2, one line */
+    const char *b1[] = {"tf", TRIKE_TEST_DATA "/loop-golden.yaml", "--input", "throttle", NULL};
+    assert_int_equal(run(b1), 2);
+    assert_int_equal(lines(err), 1);
+    assert_non_null(strstr(err, "--input 'throttle': no such input (the model has e"));
+    const char *b2[] = {"bode", TRIKE_TEST_DATA "/loop-golden.yaml", "--freq", "0:10:5", NULL};
+    assert_int_equal(run(b2), 2);
+    const char *b3[] = {"bode", TRIKE_TEST_DATA "/loop-golden.yaml", "--plot", "/tmp/x.jpg", NULL};
+    assert_int_equal(run(b3), 2);
+    assert_non_null(strstr(err, ".svg or .png"));
+    const char *b4[] = {"tf", TRIKE_TEST_DATA "/loop-golden.yaml", "--speed", "1,2", NULL};
+    assert_int_equal(run(b4), 2);
+    const char *b5[] = {"modes", TRIKE_TEST_DATA "/loop-golden.yaml", "--freq", "1", NULL};
+    assert_int_equal(run(b5), 2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bad_input_files),
         cmocka_unit_test(test_bad_usage),
         cmocka_unit_test(test_modes_output),
+        cmocka_unit_test(test_lti_commands),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

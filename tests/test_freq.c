@@ -256,11 +256,89 @@ static void test_transfer_functions(void **state)
                   worst_coef);
 }
 
+/* H(s) = 1 / ((s^2 + 0.02 s + 1)(s^2 + 0.04 s + 4)(s^2 + 0.06 s + 9)) sampled at 6 points:
+ * the exact continuous phase is -sum of atan2 terms, falling from 0 to -540 deg; with arg(H)
+ * alone it would wrap twice. Also the integrator DC gain and the automatic grid. */
+static void test_bode_phase(void **state)
+{
+    (void)state;
+    const double wn[3] = {1.0, 2.0, 3.0}, z2[3] = {0.02, 0.04, 0.06};
+    trike_ss sys;
+    assert_int_equal(trike_ss_alloc(&sys, 6, 1, 1, 0), TRIKE_OK);
+    /* three oscillators in series: x_{2k}' = x_{2k+1}, x_{2k+1}' = -wn^2 x_{2k} - 2 zeta wn x_{2k+1} + (input) */
+    for (int k = 0; k < 3; k++) {
+        TRIKE_MAT_AT(sys.A, 2 * k, 2 * k + 1) = 1.0;
+        TRIKE_MAT_AT(sys.A, 2 * k + 1, 2 * k) = -wn[k] * wn[k];
+        TRIKE_MAT_AT(sys.A, 2 * k + 1, 2 * k + 1) = -z2[k];
+        if (k > 0)
+            TRIKE_MAT_AT(sys.A, 2 * k + 1, 2 * (k - 1)) = 1.0; /* driven by the previous position */
+    }
+    TRIKE_MAT_AT(sys.B, 1, 0) = 1.0;
+    TRIKE_MAT_AT(sys.C, 0, 4) = 1.0;
+    trike_tf_ws *ws;
+    trike_tf tf;
+    trike_freq_ws *fw;
+    trike_bode b;
+    assert_int_equal(trike_tf_ws_alloc(&ws, 6, 1, 1), TRIKE_OK);
+    assert_int_equal(trike_tf_alloc(&tf, 6), TRIKE_OK);
+    assert_int_equal(trike_freq_ws_alloc(&fw, 6, 1, 1), TRIKE_OK);
+    assert_int_equal(trike_bode_alloc(&b, 400, 1, 1), TRIKE_OK);
+    assert_int_equal(trike_tf_compute(&sys, 0, 0, &tf, ws), TRIKE_OK);
+    assert_int_equal(tf.nzeros, 0);
+    assert_true(fabs(tf.gain - 1.0) <= 64 * DBL_EPSILON);
+    assert_true(fabs(tf.dcgain - 1.0 / 36.0) <= 64 * DBL_EPSILON / 36.0);
+    assert_int_equal(trike_freq_setup(&sys, fw), TRIKE_OK);
+    const double w[6] = {0.5, 1.5, 2.5, 3.5, 10.0, 100.0};
+    assert_int_equal(trike_bode_compute(&tf, fw, w, 6, &b), TRIKE_OK);
+    for (int k = 0; k < 6; k++) {
+        double exact = 0.0;
+        for (int q = 0; q < 3; q++)
+            exact -= atan2(z2[q] * w[k], wn[q] * wn[q] - w[k] * w[k]);
+        exact *= 180.0 / M_PI;
+        assert_true(fabs(b.phase_deg[k] - exact) <= 1e-12 * 540.0);
+        double mag = 1.0;
+        for (int q = 0; q < 3; q++)
+            mag /= cabs(wn[q] * wn[q] - w[k] * w[k] + I * z2[q] * w[k]);
+        assert_true(fabs(b.mag[k] - mag) <= 1e-14 * mag * 10);
+    }
+    assert_true(b.phase_deg[5] < -530.0);
+    /* automatic grid: a decade below the slowest pole to a decade above the fastest */
+    double g[400];
+    trike_tf_auto_grid(&tf, g, 400);
+    assert_true(fabs(g[0] - 0.1) <= 1e-12 && fabs(g[399] - 30.0) <= 1e-10);
+    /* an integrator: 1 / (s (s + 2)) has dcgain +inf; -1 / (s (s + 2)) has -inf */
+    trike_ss in;
+    assert_int_equal(trike_ss_alloc(&in, 2, 1, 1, 0), TRIKE_OK);
+    TRIKE_MAT_AT(in.A, 0, 1) = 1.0;
+    TRIKE_MAT_AT(in.A, 1, 1) = -2.0;
+    TRIKE_MAT_AT(in.B, 1, 0) = 1.0;
+    TRIKE_MAT_AT(in.C, 0, 0) = 1.0;
+    trike_tf_ws *ws2;
+    trike_tf tf2;
+    assert_int_equal(trike_tf_ws_alloc(&ws2, 2, 1, 1), TRIKE_OK);
+    assert_int_equal(trike_tf_alloc(&tf2, 2), TRIKE_OK);
+    assert_int_equal(trike_tf_compute(&in, 0, 0, &tf2, ws2), TRIKE_OK);
+    assert_int_equal(tf2.integrators, 1);
+    assert_true(isinf(tf2.dcgain) && tf2.dcgain > 0);
+    TRIKE_MAT_AT(in.C, 0, 0) = -1.0;
+    assert_int_equal(trike_tf_compute(&in, 0, 0, &tf2, ws2), TRIKE_OK);
+    assert_true(isinf(tf2.dcgain) && tf2.dcgain < 0);
+    trike_tf_free(&tf2);
+    trike_tf_ws_free(ws2);
+    trike_ss_free(&in);
+    trike_bode_free(&b);
+    trike_freq_ws_free(fw);
+    trike_tf_free(&tf);
+    trike_tf_ws_free(ws);
+    trike_ss_free(&sys);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_frequency_response),
         cmocka_unit_test(test_transfer_functions),
+        cmocka_unit_test(test_bode_phase),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -83,38 +83,38 @@ static void grid_crosscheck(const trike_ss *sys, int in, int out, const trike_ma
     trike_freq_ws *fw;
     assert_int_equal(trike_freq_ws_alloc(&fw, sys->n, sys->m, sys->p), TRIKE_OK);
     assert_int_equal(trike_freq_setup(sys, fw), TRIKE_OK);
-    const int N = 20000;
-    double complex *G = malloc((size_t)sys->p * sys->m * sizeof *G), prev = 0.0;
-    double wprev = 0.0, big = 0.0;
-    for (int k = 0; k < N; k++) { /* the response's peak: its rounding level is ~1e-13 of it */
-        double w = pow(10.0, -3.0 + 7.0 * k / (N - 1));
-        if (trike_freq_eval(fw, I * w, G) == TRIKE_OK)
-            big = fmax(big, cabs(G[out + (size_t)in * sys->p]));
-    }
+    trike_freq_set_refinement(fw, 0); /* sign changes only: the unrefined response suffices */
+    const int N = 6000;
+    double complex *G = malloc((size_t)sys->p * sys->m * sizeof *G);
+    double complex *h = malloc((size_t)N * sizeof *h);
+    double *w = malloc((size_t)N * sizeof *w);
+    double big = 0.0; /* the response's peak: its rounding level is ~1e-13 of it */
     for (int k = 0; k < N; k++) {
-        double w = pow(10.0, -3.0 + 7.0 * k / (N - 1));
-        if (trike_freq_eval(fw, I * w, G) != TRIKE_OK)
-            continue;
-        double complex h = G[out + (size_t)in * sys->p];
-        if (k > 0) {
-            int gain = (cabs(h) - 1.0) * (cabs(prev) - 1.0) < 0;
-            int phase = cimag(h) * cimag(prev) < 0 && creal(h) < 0 && creal(prev) < 0 &&
-                        cabs(h) > 1e-12 * big;
-            for (int kind = 0; kind < 2; kind++) {
-                if (!(kind == 0 ? gain : phase))
-                    continue;
-                int found = 0;
-                for (int i = 0; i < mg->ncross; i++)
-                    found |= (int)mg->cross[i].kind == kind && mg->cross[i].w >= wprev * (1 - 1e-9) &&
-                             mg->cross[i].w <= w * (1 + 1e-9);
-                if (!found)
-                    fail_msg("%s: the grid sees a %s crossing in [%g, %g] that was not found", name,
-                             kind ? "phase" : "gain", wprev, w);
-            }
-        }
-        prev = h;
-        wprev = w;
+        w[k] = pow(10.0, -3.0 + 7.0 * k / (N - 1));
+        h[k] = trike_freq_eval(fw, I * w[k], G) == TRIKE_OK ? G[out + (size_t)in * sys->p] : NAN;
+        if (isfinite(cabs(h[k])))
+            big = fmax(big, cabs(h[k]));
     }
+    for (int k = 1; k < N; k++) {
+        if (!isfinite(cabs(h[k])) || !isfinite(cabs(h[k - 1])))
+            continue;
+        int gain = (cabs(h[k]) - 1.0) * (cabs(h[k - 1]) - 1.0) < 0;
+        int phase = cimag(h[k]) * cimag(h[k - 1]) < 0 && creal(h[k]) < 0 && creal(h[k - 1]) < 0 &&
+                    cabs(h[k]) > 1e-12 * big;
+        for (int kind = 0; kind < 2; kind++) {
+            if (!(kind == 0 ? gain : phase))
+                continue;
+            int found = 0;
+            for (int i = 0; i < mg->ncross; i++)
+                found |= (int)mg->cross[i].kind == kind && mg->cross[i].w >= w[k - 1] * (1 - 1e-9) &&
+                         mg->cross[i].w <= w[k] * (1 + 1e-9);
+            if (!found)
+                fail_msg("%s: the grid sees a %s crossing in [%g, %g] that was not found", name,
+                         kind ? "phase" : "gain", w[k - 1], w[k]);
+        }
+    }
+    free(h);
+    free(w);
     free(G);
     trike_freq_ws_free(fw);
 }

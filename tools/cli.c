@@ -43,14 +43,19 @@ int cli_fail_diag(int status, const trike_diag *d)
 
 int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *usage)
 {
-    enum { OPT_SPEED = 256, OPT_SPEEDS, OPT_OUTFILE };
+    enum { OPT_SPEED = 256, OPT_SPEEDS, OPT_OUTFILE, OPT_INPUT, OPT_FREQ, OPT_RAD, OPT_PLOT,
+           OPT_OUTPUT };
     static const struct option longopts[] = {
         {"format", required_argument, NULL, 'f'},
-        {"output", required_argument, NULL, 'o'},
+        {"output", required_argument, NULL, OPT_OUTPUT},
         {"output-file", required_argument, NULL, OPT_OUTFILE},
         {"set", required_argument, NULL, 's'},
         {"speed", required_argument, NULL, OPT_SPEED},
         {"speeds", required_argument, NULL, OPT_SPEEDS},
+        {"input", required_argument, NULL, OPT_INPUT},
+        {"freq", required_argument, NULL, OPT_FREQ},
+        {"rad", no_argument, NULL, OPT_RAD},
+        {"plot", required_argument, NULL, OPT_PLOT},
         {"quiet", no_argument, NULL, 'q'},
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0}};
@@ -65,9 +70,37 @@ int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *u
             if (trike_format_parse(optarg, &o->fmt) != TRIKE_OK)
                 return cli_fail("--format '%s': expected table, csv, md or json", optarg);
             break;
+        case OPT_OUTPUT:
+            if (accept & CLI_CHANNEL)
+                o->output = optarg; /* --output names the output channel here */
+            else
+                o->out_path = optarg;
+            break;
         case 'o':
+            o->out_path = optarg;
+            break;
         case OPT_OUTFILE:
             o->out_path = optarg;
+            break;
+        case OPT_INPUT:
+            if (!(accept & CLI_CHANNEL))
+                return cli_fail("%s: '--input' does not apply to this command", o->cmd);
+            o->input = optarg;
+            break;
+        case OPT_FREQ:
+            if (!(accept & CLI_FREQ))
+                return cli_fail("%s: '--freq' does not apply to this command", o->cmd);
+            o->freq = optarg;
+            break;
+        case OPT_RAD:
+            if (!(accept & CLI_FREQ))
+                return cli_fail("%s: '--rad' does not apply to this command", o->cmd);
+            o->rad = 1;
+            break;
+        case OPT_PLOT:
+            if (!(accept & CLI_PLOT))
+                return cli_fail("%s: '--plot' does not apply to this command", o->cmd);
+            o->plot = optarg;
             break;
         case 's': {
             char *eq = strchr(optarg, '=');
@@ -172,4 +205,58 @@ int cli_close_output(cli_opts *o, int code)
     if (bad && code == EXIT_OK)
         return cli_fail("writing '%s' failed", o->out_path ? o->out_path : "stdout");
     return code;
+}
+
+static int find_channel(const char *what, const char *s, const trike_names *names, int *idx)
+{
+    if (!s) {
+        *idx = 0;
+        return -1;
+    }
+    int k = trike_names_find(names, s);
+    if (k >= 0) {
+        *idx = k;
+        return -1;
+    }
+    char *end;
+    long v = strtol(s, &end, 10);
+    if (*s && !*end && v >= 1 && v <= names->count) {
+        *idx = (int)v - 1;
+        return -1;
+    }
+    char list[1024] = "";
+    for (int i = 0; i < names->count; i++) {
+        strncat(list, i ? ", " : "", sizeof list - strlen(list) - 1);
+        strncat(list, names->name[i], sizeof list - strlen(list) - 1);
+    }
+    return cli_fail("--%s '%s': no such %s (the model has %s; or give a 1-based index)", what, s,
+                    what, list);
+}
+
+int cli_channel(const cli_opts *o, const trike_model *model, int *input, int *output)
+{
+    int code = find_channel("input", o->input, trike_model_inputs(model), input);
+    if (code >= 0)
+        return code;
+    return find_channel("output", o->output, trike_model_outputs(model), output);
+}
+
+int cli_system_at(const cli_opts *o, const trike_model *model, trike_eval **ev,
+                  const trike_ss **sys, double *u)
+{
+    double *us = NULL;
+    int nu = 0, code = cli_speeds(o, model, &us, &nu);
+    if (code >= 0)
+        return code;
+    *u = us[0];
+    free(us);
+    if (nu > 1)
+        return cli_fail("%s: give one speed (--speed U); a list is for trike margins and trike modes",
+                        o->cmd);
+    int rc = trike_eval_alloc(model, ev);
+    if (rc != TRIKE_OK)
+        return cli_fail("%s", trike_strerror(rc));
+    trike_diag d = {0};
+    rc = trike_eval_at(*ev, *u, sys, &d);
+    return rc == TRIKE_OK ? -1 : cli_fail_diag(rc, &d);
 }

@@ -17,12 +17,17 @@ typedef struct cli_opts {
     trike_override ov[CLI_MAX_SET];
     size_t nov;
     const char *speed;      /* --speed text or NULL */
+    const char *input;      /* --input channel (name or 1-based index) or NULL */
+    const char *output;     /* --output channel or NULL */
+    const char *freq;       /* --freq or NULL */
+    int rad;                /* --rad */
+    const char *plot;       /* --plot FILE or NULL */
     int quiet;
     FILE *out;
 } cli_opts;
 
 /* Option flags a subcommand accepts beyond --format/-o/--set/-q/--help. */
-enum { CLI_SPEED = 1 };
+enum { CLI_SPEED = 1, CLI_CHANNEL = 2, CLI_FREQ = 4, CLI_PLOT = 8 };
 
 /* Parses argv[1..] (argv[0] is the subcommand). Returns -1 to go on, else an exit code
  * (0 after --help). */
@@ -42,6 +47,15 @@ int cli_load_model(const cli_opts *o, trike_model **model);
 /* The speeds to analyse: --speed (one, a list or a range), else the model's nominal speed,
  * else 0 m/s. Checks u > 0 where the model needs it. Returns -1 or an exit code. */
 int cli_speeds(const cli_opts *o, const trike_model *model, double **u, int *n);
+
+/* The channel selected by --input/--output (default 1, 1) as 0-based indices. Returns -1 or
+ * an exit code. */
+int cli_channel(const cli_opts *o, const trike_model *model, int *input, int *output);
+
+/* The state-space system at one speed (the first of --speed, or the nominal one), with ev
+ * allocated here. Returns -1 or an exit code; *u gets the speed. */
+int cli_system_at(const cli_opts *o, const trike_model *model, trike_eval **ev,
+                  const trike_ss **sys, double *u);
 
 /* Opens o->out (the --output file or stdout). Returns -1 or an exit code. */
 int cli_open_output(cli_opts *o);

@@ -5,6 +5,9 @@
 
 int cmd_info(int argc, char **argv);
 int cmd_modes(int argc, char **argv);
+int cmd_tf(int argc, char **argv);
+int cmd_bode(int argc, char **argv);
+int cmd_margins(int argc, char **argv);
 
 static const struct {
     const char *name;
@@ -13,6 +16,9 @@ static const struct {
 } commands[] = {
     {"info", cmd_info, "states, inputs, outputs, matrices and speed dependence of a model"},
     {"modes", cmd_modes, "eigenvalues at --speed: frequency, damping, stability, mode shapes"},
+    {"tf", cmd_tf, "poles, zeros, gain, coefficients and DC gain of one channel"},
+    {"bode", cmd_bode, "frequency response table (and --plot) of one channel"},
+    {"margins", cmd_margins, "gain/phase/delay margins and crossovers, at --speed or across speeds"},
 };
 
 static void usage(FILE *fp)

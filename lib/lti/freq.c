@@ -338,3 +338,7 @@ double trike_freq_flops(int n, int m, int p)
     double N = n;
     return 8.0 * (0.5 * N * N + m * N * N + (double)p * N * m);
 }
+
+int trike_freq_states(const trike_freq_ws *ws) { return ws->n; }
+int trike_freq_inputs(const trike_freq_ws *ws) { return ws->m; }
+int trike_freq_outputs(const trike_freq_ws *ws) { return ws->p; }

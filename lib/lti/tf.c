@@ -250,3 +250,62 @@ void trike_tf_auto_grid(const trike_tf *tf, double *w, int nw)
     for (int i = 0; i < nw; i++)
         w[i] = nw > 1 ? pow(10.0, a + (b - a) * i / (nw - 1)) : pow(10.0, a);
 }
+
+int trike_bode_alloc(trike_bode *b, int nw, int m, int p)
+{
+    memset(b, 0, sizeof *b);
+    if (nw <= 0 || m <= 0 || p <= 0)
+        return TRIKE_EINVAL;
+    size_t N = (size_t)nw;
+    b->w = malloc(N * sizeof(double));
+    b->h = malloc(N * sizeof(double complex));
+    b->mag = malloc(N * sizeof(double));
+    b->mag_db = malloc(N * sizeof(double));
+    b->phase_deg = malloc(N * sizeof(double));
+    b->g = malloc((size_t)m * (size_t)p * sizeof(double complex));
+    if (!b->w || !b->h || !b->mag || !b->mag_db || !b->phase_deg || !b->g) {
+        trike_bode_free(b);
+        return TRIKE_ENOMEM;
+    }
+    b->cap = nw;
+    return TRIKE_OK;
+}
+
+void trike_bode_free(trike_bode *b)
+{
+    if (!b)
+        return;
+    free(b->w);
+    free(b->h);
+    free(b->mag);
+    free(b->mag_db);
+    free(b->phase_deg);
+    free(b->g);
+    memset(b, 0, sizeof *b);
+}
+
+int trike_bode_compute(const trike_tf *tf, trike_freq_ws *fw, const double *w, int nw,
+                       trike_bode *b)
+{
+    if (nw > b->cap || nw < 0)
+        return TRIKE_EDIM;
+    int status = TRIKE_OK;
+    b->nw = nw;
+    for (int k = 0; k < nw; k++) {
+        if (!isfinite(w[k]))
+            return TRIKE_EDOMAIN;
+        b->w[k] = w[k];
+        int rc = trike_freq_eval(fw, I * w[k], b->g);
+        if (rc == TRIKE_ESINGULAR) {
+            status = rc;
+        } else if (rc != TRIKE_OK) {
+            return rc;
+        }
+        double complex h = b->g[tf->output + (size_t)tf->input * (size_t)trike_freq_outputs(fw)];
+        b->h[k] = h;
+        b->mag[k] = cabs(h);
+        b->mag_db[k] = b->mag[k] > 0.0 ? 20.0 * log10(b->mag[k]) : -INFINITY;
+        b->phase_deg[k] = trike_tf_phase_deg(tf, w[k], h);
+    }
+    return status;
+}

@@ -41,6 +41,11 @@ void trike_freq_set_refinement(trike_freq_ws *ws, int on);
  * Points at a pole give INFINITY entries; the return is TRIKE_ESINGULAR if any did. */
 int trike_freq_response(trike_freq_ws *ws, const double *w, int nw, double complex *G);
 
+/* The workspace's dimensions. */
+int trike_freq_states(const trike_freq_ws *ws);
+int trike_freq_inputs(const trike_freq_ws *ws);
+int trike_freq_outputs(const trike_freq_ws *ws);
+
 /* Flop count of one trike_freq_eval (the 8 n^2-per-column model of docs/performance.md). */
 double trike_freq_flops(int n, int m, int p);
 

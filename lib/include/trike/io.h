@@ -12,6 +12,8 @@
 #include "trike/status.h"
 #include "trike/modal.h"
 #include "trike/model.h"
+#include "trike/tf.h"
+#include "trike/margin.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -64,6 +66,31 @@ int trike_parse_speed(const char *s, double *u);
  * spaced points from A to B inclusive, units on A and B allowed) into a newly allocated
  * array *u of *n speeds (free with free()). TRIKE_EINVAL, TRIKE_ENOMEM. */
 int trike_parse_speeds(const char *s, double **u, int *n);
+
+/* Parses frequencies: a list "0.5,1,2" or a range "A:B:N" (N log-spaced points from A to B,
+ * both > 0), in Hz, or in rad/s when rad != 0; *w (rad/s) is newly allocated (free()).
+ * TRIKE_EINVAL, TRIKE_ENOMEM. */
+int trike_parse_freqs(const char *s, int rad, double **w, int *n);
+
+/* What a channel result is about, for the writers. */
+typedef struct trike_channel_info {
+    double speed;             /* m/s */
+    const char *input_name;
+    const char *output_name;
+} trike_channel_info;
+
+/* trike tf: gain, poles, zeros (with wn/zeta), relative degree, minimum phase, integrators,
+ * DC gain, num and den. JSON keys of DESIGN.md plus input, output, speed, relative_degree,
+ * minimum_phase, integrators, coefficients_reliable. */
+int trike_tf_write(const trike_tf *tf, const trike_channel_info *ch, trike_format fmt, FILE *fp);
+
+/* trike bode: one row per frequency: f (Hz), w (rad/s), re, im, |H|, dB, phase (deg). */
+int trike_bode_write(const trike_bode *b, const trike_channel_info *ch, trike_format fmt, FILE *fp);
+
+/* trike margins at one speed (n = 1: summary and every crossing) or a table across speeds
+ * (n > 1: one row per speed). JSON: the object of DESIGN.md, or an array of them. */
+int trike_margins_write(const trike_margins *mg, const trike_channel_info *ch, int n,
+                        trike_format fmt, FILE *fp);
 
 #ifdef __cplusplus
 }

@@ -16,6 +16,7 @@
 
 #include <complex.h>
 #include "trike/ss.h"
+#include "trike/freq.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -66,6 +67,27 @@ double trike_tf_phase_deg(const trike_tf *tf, double w, double complex h);
 /* Jump-free automatic frequency grid (rad/s): nw log-spaced points from a decade below the
  * smallest non-zero pole/zero modulus to a decade above the largest. */
 void trike_tf_auto_grid(const trike_tf *tf, double *w, int nw);
+
+/* Bode data of one channel on a frequency grid. */
+typedef struct trike_bode {
+    int cap;            /* frequencies the storage holds */
+    int nw;
+    double *w;          /* rad/s */
+    double complex *h;  /* H(j w) */
+    double *mag;        /* |H| */
+    double *mag_db;     /* 20 log10 |H| (-INFINITY where H = 0) */
+    double *phase_deg;  /* continuous over the grid (trike_tf_phase_deg) */
+    double complex *g;  /* scratch: p x m */
+} trike_bode;
+
+int trike_bode_alloc(trike_bode *b, int nw, int m, int p);
+void trike_bode_free(trike_bode *b);
+
+/* Bode data of the channel of tf at the nw frequencies w (rad/s, copied into b->w), with fw
+ * set up (trike_freq_setup) on the same system. TRIKE_EDIM, TRIKE_EDOMAIN. Points at a pole
+ * on the imaginary axis get INFINITY magnitude (and the return TRIKE_ESINGULAR). */
+int trike_bode_compute(const trike_tf *tf, trike_freq_ws *fw, const double *w, int nw,
+                       trike_bode *b);
 
 #ifdef __cplusplus
 }

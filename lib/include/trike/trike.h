@@ -12,6 +12,7 @@
 #include "trike/margin.h"
 #include "trike/model.h"
 #include "trike/io.h"
+#include "trike/plot.h"
 #include "trike/version.h"
 
 #endif

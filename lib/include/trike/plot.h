@@ -1,0 +1,28 @@
+/* trike/plot.h - plots with PLplot (SVG or PNG by the file's extension)
+ *
+ * White background, the Okabe-Ito colour-blind-safe palette, grid lines and units on every
+ * axis. PLplot keeps global state and exits on fatal errors: trike checks the file and the
+ * device before it starts, and serialises plot calls on a lock, so these functions are safe
+ * to call from several threads (one plot at a time) and never exit.
+ */
+#ifndef TRIKE_PLOT_H
+#define TRIKE_PLOT_H
+
+#include "trike/status.h"
+#include "trike/tf.h"
+#include "trike/io.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Bode plot: magnitude (dB) and phase (deg) panes on a log frequency axis in Hz.
+ * TRIKE_EINVAL (extension not .svg/.png), TRIKE_EIO (cannot write the file), TRIKE_ENOTSUP
+ * (PLplot device missing: install plplot-driver-cairo for PNG); diag says which. */
+int trike_plot_bode(const trike_bode *b, const trike_channel_info *ch, const char *path,
+                    trike_diag *diag);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

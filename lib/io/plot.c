@@ -1,0 +1,153 @@
+/* Plots through PLplot (trike/plot.h). */
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <string.h>
+#include <plplot.h>
+#include "trike/plot.h"
+
+static pthread_mutex_t plot_lock = PTHREAD_MUTEX_INITIALIZER;
+
+/* Okabe & Ito (2008), "Color universal design": black, blue, vermillion, bluish green,
+ * orange, sky blue, reddish purple, yellow */
+static const int palette[][3] = {{0, 0, 0},     {0, 114, 178},  {213, 94, 0},  {0, 158, 115},
+                                 {230, 159, 0}, {86, 180, 233}, {204, 121, 167}, {240, 228, 66}};
+
+static void quiet_abort(PLCHAR_VECTOR msg) { (void)msg; }
+
+static int fail(trike_diag *d, const char *path, int status, const char *msg)
+{
+    if (d) {
+        snprintf(d->file, sizeof d->file, "%s", path);
+        d->line = d->column = 0;
+        snprintf(d->message, sizeof d->message, "%s", msg);
+    }
+    return status;
+}
+
+/* checks the file and the device, then opens a PLplot stream on it; the lock is held after */
+static int plot_open(const char *path, trike_diag *d)
+{
+    const char *dot = strrchr(path, '.');
+    const char *dev = NULL;
+    if (dot && (!strcmp(dot, ".svg") || !strcmp(dot, ".SVG")))
+        dev = "svg";
+    else if (dot && (!strcmp(dot, ".png") || !strcmp(dot, ".PNG")))
+        dev = "pngcairo";
+    else
+        return fail(d, path, TRIKE_EINVAL, "a plot file must end in .svg or .png");
+    FILE *fp = fopen(path, "w");
+    if (!fp)
+        return fail(d, path, TRIKE_EIO, "cannot write the plot file");
+    fclose(fp);
+    pthread_mutex_lock(&plot_lock);
+    const char **menu, **names;
+    int ndev = 64;
+    const char *menus[64], *devs[64];
+    menu = menus;
+    names = devs;
+    plgDevs(&menu, &names, &ndev);
+    int have = 0;
+    for (int i = 0; i < ndev; i++)
+        have |= !strcmp(names[i], dev);
+    if (!have) {
+        pthread_mutex_unlock(&plot_lock);
+        return fail(d, path, TRIKE_ENOTSUP,
+                    !strcmp(dev, "pngcairo") ? "PLplot has no PNG device: install the Debian package plplot-driver-cairo"
+                                             : "PLplot has no SVG device");
+    }
+    plsabort(quiet_abort);
+    plsdev(dev);
+    plsfnam(path);
+    plspage(0.0, 0.0, 960, 720, 0, 0);
+    plscolbg(255, 255, 255);
+    for (int i = 0; i < 8; i++)
+        plscol0(i + 1, palette[i][0], palette[i][1], palette[i][2]);
+    plscol0(15, 200, 200, 200); /* grid grey */
+    plinit();
+    plfontld(1);
+    return TRIKE_OK;
+}
+
+static void plot_close(void)
+{
+    plend();
+    pthread_mutex_unlock(&plot_lock);
+}
+
+static void range(const double *y, int n, double *lo, double *hi)
+{
+    *lo = INFINITY;
+    *hi = -INFINITY;
+    for (int i = 0; i < n; i++)
+        if (isfinite(y[i])) {
+            *lo = fmin(*lo, y[i]);
+            *hi = fmax(*hi, y[i]);
+        }
+    if (!(*lo <= *hi)) {
+        *lo = -1.0;
+        *hi = 1.0;
+    }
+    double pad = 0.05 * (*hi - *lo);
+    if (pad == 0.0)
+        pad = fabs(*hi) > 0 ? 0.1 * fabs(*hi) : 1.0;
+    *lo -= pad;
+    *hi += pad;
+}
+
+int trike_plot_bode(const trike_bode *b, const trike_channel_info *ch, const char *path,
+                    trike_diag *diag)
+{
+    if (b->nw < 2)
+        return fail(diag, path, TRIKE_EINVAL, "a Bode plot needs at least two frequencies");
+    for (int k = 0; k < b->nw; k++)
+        if (!(b->w[k] > 0.0))
+            return fail(diag, path, TRIKE_EINVAL, "a Bode plot needs frequencies > 0 (log axis)");
+    int rc = plot_open(path, diag);
+    if (rc != TRIKE_OK)
+        return rc;
+    const int n = b->nw;
+    PLFLT x[n], ym[n], yp[n];
+    for (int k = 0; k < n; k++) {
+        x[k] = log10(b->w[k] / 6.283185307179586476925286766559);
+        ym[k] = isfinite(b->mag_db[k]) ? b->mag_db[k] : NAN;
+        yp[k] = b->phase_deg[k];
+    }
+    double xlo = x[0], xhi = x[0];
+    for (int k = 1; k < n; k++) {
+        xlo = fmin(xlo, x[k]);
+        xhi = fmax(xhi, x[k]);
+    }
+    double lo, hi;
+    char title[256];
+    snprintf(title, sizeof title, "%s / %s at u = %g m/s", ch->output_name, ch->input_name, ch->speed);
+    pladv(0);
+    /* magnitude */
+    plvpor(0.11, 0.95, 0.56, 0.92);
+    range(ym, n, &lo, &hi);
+    plwind(xlo, xhi, lo, hi);
+    plcol0(15);
+    plbox("g", 0.0, 0, "g", 0.0, 0);
+    plcol0(1);
+    plschr(0, 0.9);
+    plbox("bclnst", 0.0, 0, "bcnstv", 0.0, 0);
+    pllab("", "magnitude [dB]", title);
+    plcol0(2);
+    plwidth(2.0);
+    plline(n, x, ym);
+    plwidth(1.0);
+    /* phase */
+    plvpor(0.11, 0.95, 0.10, 0.46);
+    range(yp, n, &lo, &hi);
+    plwind(xlo, xhi, lo, hi);
+    plcol0(15);
+    plbox("g", 0.0, 0, "g", 0.0, 0);
+    plcol0(1);
+    plbox("bcnlst", 0.0, 0, "bcnstv", 0.0, 0);
+    pllab("frequency [Hz]", "phase [deg]", "");
+    plcol0(3);
+    plwidth(2.0);
+    plline(n, x, yp);
+    plot_close();
+    return TRIKE_OK;
+}

@@ -1,0 +1,339 @@
+/* Writers for transfer functions, Bode data and stability margins (trike/io.h). Tables for
+ * people print 6 significant digits, CSV and JSON 17. Infinite values print as "inf" in
+ * tables and as the documented JSON null / "inf" strings, never as NaN. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include "io/json.h"
+#include "trike/io.h"
+
+#define TWO_PI 6.283185307179586476925286766559
+
+static void num(char *buf, size_t size, double v, int digits)
+{
+    if (isinf(v))
+        snprintf(buf, size, "%s", v > 0 ? "inf" : "-inf");
+    else if (isnan(v))
+        snprintf(buf, size, "-");
+    else
+        snprintf(buf, size, "%.*g", digits, v == 0.0 ? 0.0 : v);
+}
+
+static void root_text(char *buf, size_t size, double complex r)
+{
+    double re = creal(r), im = cimag(r), mag = cabs(r);
+    if (im == 0.0)
+        snprintf(buf, size, "%.6g", re == 0.0 ? 0.0 : re);
+    else
+        snprintf(buf, size, "%.6g %c %.6gi  (wn %.6g Hz, zeta %.4g)", re == 0.0 ? 0.0 : re,
+                 im < 0 ? '-' : '+', fabs(im), mag / TWO_PI, mag > 0 ? -re / mag : 0.0);
+}
+
+static struct fy_node *complex_list(trike_json *j, const double complex *z, int n)
+{
+    struct fy_node *s = trike_json_seq(j);
+    for (int i = 0; i < n; i++)
+        trike_json_push(j, s, trike_json_complex(j, z[i]));
+    return s;
+}
+
+static struct fy_node *real_list(trike_json *j, const double *x, int n)
+{
+    struct fy_node *s = trike_json_seq(j);
+    for (int i = 0; i < n; i++)
+        trike_json_push(j, s, trike_json_num(j, x[i]));
+    return s;
+}
+
+static void channel_json(trike_json *j, struct fy_node *o, const trike_channel_info *ch)
+{
+    trike_json_put(j, o, "speed", trike_json_num(j, ch->speed));
+    trike_json_put(j, o, "input", trike_json_str(j, ch->input_name));
+    trike_json_put(j, o, "output", trike_json_str(j, ch->output_name));
+}
+
+/* ---- tf --------------------------------------------------------------------------------- */
+
+int trike_tf_write(const trike_tf *tf, const trike_channel_info *ch, trike_format fmt, FILE *fp)
+{
+    if (fmt == TRIKE_FORMAT_JSON) {
+        trike_json j;
+        if (trike_json_begin(&j) != TRIKE_OK)
+            return TRIKE_ENOMEM;
+        struct fy_node *o = trike_json_map(&j);
+        channel_json(&j, o, ch);
+        trike_json_put(&j, o, "poles", complex_list(&j, tf->poles, tf->npoles));
+        trike_json_put(&j, o, "zeros", complex_list(&j, tf->zeros, tf->nzeros));
+        trike_json_put(&j, o, "gain", trike_json_num(&j, tf->gain));
+        trike_json_put(&j, o, "num", real_list(&j, tf->num, tf->nzeros + 1));
+        trike_json_put(&j, o, "den", real_list(&j, tf->den, tf->npoles + 1));
+        trike_json_put(&j, o, "dcgain", trike_json_num_or_inf(&j, tf->dcgain));
+        trike_json_put(&j, o, "relative_degree", trike_json_int(&j, tf->reldeg));
+        trike_json_put(&j, o, "minimum_phase", trike_json_bool(&j, tf->minimum_phase));
+        trike_json_put(&j, o, "integrators", trike_json_int(&j, tf->integrators));
+        trike_json_put(&j, o, "identically_zero", trike_json_bool(&j, tf->identically_zero));
+        trike_json_put(&j, o, "coefficients_reliable", trike_json_bool(&j, !tf->coeff_warning));
+        return trike_json_finish(&j, o, fp);
+    }
+    const int dg = fmt == TRIKE_FORMAT_CSV ? 17 : 6;
+    static const char *const hdr[] = {"quantity", "value"};
+    trike_table *t;
+    int rc = trike_table_alloc(&t, 2, hdr);
+    if (rc != TRIKE_OK)
+        return rc;
+    char val[8192], key[64];
+    const char *row[2] = {key, val};
+#define ROW(k, ...)                                              \
+    do {                                                         \
+        snprintf(key, sizeof key, "%s", k);                      \
+        snprintf(val, sizeof val, __VA_ARGS__);                  \
+        if (rc == TRIKE_OK) rc = trike_table_add_row(t, row);    \
+    } while (0)
+    ROW("channel", "%s -> %s", ch->input_name, ch->output_name);
+    ROW("speed", "%g m/s", ch->speed);
+    if (tf->identically_zero) {
+        ROW("H(s)", "identically zero: the output does not depend on this input");
+    } else {
+        char g[64], dc[64];
+        num(g, sizeof g, tf->gain, dg);
+        num(dc, sizeof dc, tf->dcgain, dg);
+        ROW("gain k", "%s  (H = k prod(s - z) / prod(s - p))", g);
+        ROW("DC gain", "%s%s", dc,
+            tf->integrators > 0 ? "  (integrators in the loop)" : tf->integrators < 0 ? "  (zeros at s = 0)" : "");
+        ROW("relative degree", "%d", tf->reldeg);
+        ROW("minimum phase", "%s", tf->minimum_phase ? "yes" : "no (a zero in the right half-plane)");
+        if (tf->integrators)
+            ROW("integrators", "%d", tf->integrators);
+    }
+    for (int i = 0; i < tf->npoles; i++) {
+        char k2[32];
+        snprintf(k2, sizeof k2, "pole %d", i + 1);
+        root_text(val, sizeof val, tf->poles[i]);
+        snprintf(key, sizeof key, "%s", k2);
+        if (rc == TRIKE_OK) rc = trike_table_add_row(t, row);
+    }
+    for (int i = 0; i < tf->nzeros; i++) {
+        char k2[32];
+        snprintf(k2, sizeof k2, "zero %d", i + 1);
+        root_text(val, sizeof val, tf->zeros[i]);
+        snprintf(key, sizeof key, "%s", k2);
+        if (rc == TRIKE_OK) rc = trike_table_add_row(t, row);
+    }
+    if (!tf->identically_zero) {
+        const char *names[2] = {"num", "den"};
+        const double *c[2] = {tf->num, tf->den};
+        int nc[2] = {tf->nzeros + 1, tf->npoles + 1};
+        for (int q = 0; q < 2; q++) {
+            val[0] = '\0';
+            for (int i = 0; i < nc[q]; i++) {
+                char part[40];
+                num(part, sizeof part, c[q][i], dg);
+                strncat(val, i ? " " : "", sizeof val - strlen(val) - 1);
+                strncat(val, part, sizeof val - strlen(val) - 1);
+            }
+            snprintf(key, sizeof key, "%s (s^%d ... s^0)", names[q], nc[q] - 1);
+            if (rc == TRIKE_OK) rc = trike_table_add_row(t, row);
+        }
+        if (tf->coeff_warning)
+            ROW("warning", "order %d > %d: the coefficients cannot reproduce H accurately; use "
+                "poles, zeros and gain", tf->npoles, TRIKE_TF_COEFF_MAX_ORDER);
+    }
+#undef ROW
+    if (rc == TRIKE_OK)
+        rc = trike_table_write(t, fmt, fp);
+    trike_table_free(t);
+    return rc;
+}
+
+/* ---- bode ------------------------------------------------------------------------------- */
+
+int trike_bode_write(const trike_bode *b, const trike_channel_info *ch, trike_format fmt, FILE *fp)
+{
+    if (fmt == TRIKE_FORMAT_JSON) {
+        trike_json j;
+        if (trike_json_begin(&j) != TRIKE_OK)
+            return TRIKE_ENOMEM;
+        struct fy_node *o = trike_json_map(&j);
+        channel_json(&j, o, ch);
+        struct fy_node *fh = trike_json_seq(&j), *wr = trike_json_seq(&j), *re = trike_json_seq(&j),
+                       *im = trike_json_seq(&j), *mg = trike_json_seq(&j), *db = trike_json_seq(&j),
+                       *ph = trike_json_seq(&j);
+        for (int k = 0; k < b->nw; k++) {
+            trike_json_push(&j, fh, trike_json_num(&j, b->w[k] / TWO_PI));
+            trike_json_push(&j, wr, trike_json_num(&j, b->w[k]));
+            trike_json_push(&j, re, trike_json_num_or_inf(&j, creal(b->h[k])));
+            trike_json_push(&j, im, trike_json_num_or_inf(&j, cimag(b->h[k])));
+            trike_json_push(&j, mg, trike_json_num_or_inf(&j, b->mag[k]));
+            trike_json_push(&j, db, trike_json_num_or_inf(&j, b->mag_db[k]));
+            trike_json_push(&j, ph, trike_json_num(&j, b->phase_deg[k]));
+        }
+        trike_json_put(&j, o, "freq_hz", fh);
+        trike_json_put(&j, o, "w_rad_s", wr);
+        trike_json_put(&j, o, "re", re);
+        trike_json_put(&j, o, "im", im);
+        trike_json_put(&j, o, "mag", mg);
+        trike_json_put(&j, o, "mag_db", db);
+        trike_json_put(&j, o, "phase_deg", ph);
+        return trike_json_finish(&j, o, fp);
+    }
+    const int csv = fmt == TRIKE_FORMAT_CSV, dg = csv ? 17 : 6;
+    static const char *const hdr_t[] = {"f [Hz]", "w [rad/s]", "re", "im", "|H|", "|H| [dB]", "phase [deg]"};
+    static const char *const hdr_c[] = {"freq_hz", "w_rad_s", "re", "im", "mag", "mag_db", "phase_deg"};
+    trike_table *t;
+    int rc = trike_table_alloc(&t, 7, csv ? hdr_c : hdr_t);
+    if (rc != TRIKE_OK)
+        return rc;
+    for (int j = 0; j < 7; j++)
+        trike_table_set_numeric(t, j);
+    for (int k = 0; k < b->nw && rc == TRIKE_OK; k++) {
+        char c[7][48];
+        const char *cells[7];
+        num(c[0], sizeof c[0], b->w[k] / TWO_PI, dg);
+        num(c[1], sizeof c[1], b->w[k], dg);
+        num(c[2], sizeof c[2], creal(b->h[k]), dg);
+        num(c[3], sizeof c[3], cimag(b->h[k]), dg);
+        num(c[4], sizeof c[4], b->mag[k], dg);
+        num(c[5], sizeof c[5], b->mag_db[k], dg);
+        num(c[6], sizeof c[6], b->phase_deg[k], dg);
+        for (int i = 0; i < 7; i++)
+            cells[i] = c[i];
+        rc = trike_table_add_row(t, cells);
+    }
+    if (rc == TRIKE_OK && fmt == TRIKE_FORMAT_TABLE)
+        fprintf(fp, "# %s -> %s at u = %g m/s\n", ch->input_name, ch->output_name, ch->speed);
+    if (rc == TRIKE_OK)
+        rc = trike_table_write(t, fmt, fp);
+    trike_table_free(t);
+    return rc;
+}
+
+/* ---- margins ---------------------------------------------------------------------------- */
+
+static struct fy_node *margins_json(trike_json *j, const trike_margins *mg, const trike_channel_info *ch)
+{
+    struct fy_node *o = trike_json_map(j);
+    channel_json(j, o, ch);
+    trike_json_put(j, o, "gm", mg->has_gm ? trike_json_num(j, mg->gm) : trike_json_null(j));
+    trike_json_put(j, o, "gm_db", mg->has_gm ? trike_json_num(j, mg->gm_db) : trike_json_null(j));
+    trike_json_put(j, o, "w_pc", mg->has_gm ? trike_json_num(j, mg->w_pc) : trike_json_null(j));
+    trike_json_put(j, o, "pm_deg", mg->has_pm ? trike_json_num(j, mg->pm_deg) : trike_json_null(j));
+    trike_json_put(j, o, "w_gc", mg->has_pm ? trike_json_num(j, mg->w_gc) : trike_json_null(j));
+    trike_json_put(j, o, "delay_margin", mg->has_pm ? trike_json_num(j, mg->delay_margin) : trike_json_null(j));
+    trike_json_put(j, o, "stable", trike_json_bool(j, mg->stable));
+    struct fy_node *cr = trike_json_seq(j);
+    for (int i = 0; i < mg->ncross; i++) {
+        const trike_crossing *x = &mg->cross[i];
+        struct fy_node *c = trike_json_map(j);
+        trike_json_put(j, c, "kind", trike_json_str(j, x->kind == TRIKE_CROSS_GAIN ? "gain" : "phase"));
+        trike_json_put(j, c, "w", trike_json_num(j, x->w));
+        trike_json_put(j, c, "mag", trike_json_num(j, x->mag));
+        trike_json_put(j, c, "phase_deg", trike_json_num(j, x->phase_deg));
+        if (x->kind == TRIKE_CROSS_GAIN) {
+            trike_json_put(j, c, "pm_deg", trike_json_num(j, x->margin));
+            trike_json_put(j, c, "delay_margin", trike_json_num(j, x->delay));
+        } else {
+            trike_json_put(j, c, "gm", trike_json_num(j, x->margin));
+            trike_json_put(j, c, "gm_db", trike_json_num(j, 20.0 * log10(x->margin)));
+        }
+        trike_json_push(j, cr, c);
+    }
+    trike_json_put(j, o, "crossings", cr);
+    return o;
+}
+
+int trike_margins_write(const trike_margins *mg, const trike_channel_info *ch, int n,
+                        trike_format fmt, FILE *fp)
+{
+    if (fmt == TRIKE_FORMAT_JSON) {
+        trike_json j;
+        if (trike_json_begin(&j) != TRIKE_OK)
+            return TRIKE_ENOMEM;
+        struct fy_node *root = n == 1 ? margins_json(&j, mg, ch) : trike_json_seq(&j);
+        for (int i = 0; n > 1 && i < n; i++)
+            trike_json_push(&j, root, margins_json(&j, &mg[i], &ch[i]));
+        return trike_json_finish(&j, root, fp);
+    }
+    const int dg = fmt == TRIKE_FORMAT_CSV ? 17 : 6;
+    int rc;
+    trike_table *t;
+    if (n > 1) {
+        static const char *const hdr_t[] = {"speed [m/s]", "gm", "gm [dB]", "w_pc [rad/s]", "pm [deg]",
+                                            "w_gc [rad/s]", "delay [s]", "crossings", "closed loop"};
+        static const char *const hdr_c[] = {"speed_m_s", "gm", "gm_db", "w_pc_rad_s", "pm_deg",
+                                            "w_gc_rad_s", "delay_margin_s", "crossings", "stable"};
+        rc = trike_table_alloc(&t, 9, fmt == TRIKE_FORMAT_CSV ? hdr_c : hdr_t);
+        if (rc != TRIKE_OK)
+            return rc;
+        for (int k = 0; k < 8; k++)
+            trike_table_set_numeric(t, k);
+        for (int i = 0; i < n && rc == TRIKE_OK; i++) {
+            char c[9][48];
+            const char *cells[9];
+            const trike_margins *m = &mg[i];
+            num(c[0], sizeof c[0], ch[i].speed, dg);
+            num(c[1], sizeof c[1], m->gm, dg);
+            num(c[2], sizeof c[2], m->has_gm ? m->gm_db : INFINITY, dg);
+            num(c[3], sizeof c[3], m->has_gm ? m->w_pc : NAN, dg);
+            num(c[4], sizeof c[4], m->pm_deg, dg);
+            num(c[5], sizeof c[5], m->has_pm ? m->w_gc : NAN, dg);
+            num(c[6], sizeof c[6], m->has_pm ? m->delay_margin : INFINITY, dg);
+            snprintf(c[7], sizeof c[7], "%d", m->ncross);
+            snprintf(c[8], sizeof c[8], "%s", m->stable ? "stable" : "UNSTABLE");
+            for (int k = 0; k < 9; k++)
+                cells[k] = c[k];
+            rc = trike_table_add_row(t, cells);
+        }
+    } else {
+        static const char *const hdr_t[] = {"crossing", "w [rad/s]", "f [Hz]", "|L|", "phase [deg]", "margin"};
+        static const char *const hdr_c[] = {"kind", "w_rad_s", "freq_hz", "mag", "phase_deg", "margin"};
+        rc = trike_table_alloc(&t, 6, fmt == TRIKE_FORMAT_CSV ? hdr_c : hdr_t);
+        if (rc != TRIKE_OK)
+            return rc;
+        for (int k = 1; k < 5; k++)
+            trike_table_set_numeric(t, k);
+        for (int i = 0; i < mg->ncross && rc == TRIKE_OK; i++) {
+            const trike_crossing *x = &mg->cross[i];
+            char c[6][64];
+            const char *cells[6];
+            snprintf(c[0], sizeof c[0], "%s", x->kind == TRIKE_CROSS_GAIN ? "gain (|L| = 1)" : "phase (-180 deg)");
+            if (fmt == TRIKE_FORMAT_CSV)
+                snprintf(c[0], sizeof c[0], "%s", x->kind == TRIKE_CROSS_GAIN ? "gain" : "phase");
+            num(c[1], sizeof c[1], x->w, dg);
+            num(c[2], sizeof c[2], x->w / TWO_PI, dg);
+            num(c[3], sizeof c[3], x->mag, dg);
+            num(c[4], sizeof c[4], x->phase_deg, dg);
+            if (x->kind == TRIKE_CROSS_GAIN)
+                snprintf(c[5], sizeof c[5], fmt == TRIKE_FORMAT_CSV ? "%.17g" : "pm %.6g deg, delay %.6g s",
+                         x->margin, x->delay);
+            else
+                snprintf(c[5], sizeof c[5], fmt == TRIKE_FORMAT_CSV ? "%.17g" : "gm %.6g (%.4g dB)",
+                         x->margin, 20.0 * log10(x->margin));
+            for (int k = 0; k < 6; k++)
+                cells[k] = c[k];
+            rc = trike_table_add_row(t, cells);
+        }
+        if (rc == TRIKE_OK && fmt != TRIKE_FORMAT_CSV) {
+            char gm[64], pm[64], dm[64];
+            if (mg->has_gm)
+                snprintf(gm, sizeof gm, "%.6g (%.4g dB) at %.6g rad/s", mg->gm, mg->gm_db, mg->w_pc);
+            else
+                snprintf(gm, sizeof gm, "none (inf): the phase never reaches -180 deg");
+            if (mg->has_pm)
+                snprintf(pm, sizeof pm, "%.6g deg at %.6g rad/s", mg->pm_deg, mg->w_gc);
+            else
+                snprintf(pm, sizeof pm, "none (inf): |L| never crosses 1");
+            if (mg->has_pm)
+                snprintf(dm, sizeof dm, "%.6g s", mg->delay_margin);
+            else
+                snprintf(dm, sizeof dm, "inf");
+            fprintf(fp, "%s%s -> %s at u = %g m/s (loop L, negative feedback)\n"
+                        "gain margin   %s\nphase margin  %s\ndelay margin  %s\nclosed loop   %s\n\n",
+                    fmt == TRIKE_FORMAT_MD ? "" : "", ch->input_name, ch->output_name, ch->speed, gm,
+                    pm, dm, mg->well_posed ? (mg->stable ? "stable" : "UNSTABLE") : "ill-posed (1 + d = 0)");
+        }
+    }
+    if (rc == TRIKE_OK)
+        rc = trike_table_write(t, fmt, fp);
+    trike_table_free(t);
+    return rc;
+}

@@ -1,0 +1,73 @@
+/* trike margins: gain, phase and delay margins of a loop at one speed or across speeds
+ * (docs/cli.md#margins). */
+#include <stdlib.h>
+#include "cli.h"
+
+static const char usage[] =
+    "usage: trike margins [MODEL.yaml] [--input NAME|K] [--output NAME|K]\n"
+    "                     [--speed U | --speeds U1,U2,... | A:B:N]\n"
+    "                     [--format table|csv|md|json] [-o FILE] [--set KEY=VALUE]\n"
+    "Stability margins of the loop L = output / input in negative feedback: every gain and\n"
+    "phase crossover, gain margin, phase margin, delay margin and closed-loop stability; with\n"
+    "several speeds, one row per speed.\n";
+
+int cmd_margins(int argc, char **argv)
+{
+    cli_opts o = {0};
+    int code = cli_parse(argc, argv, &o, CLI_SPEED | CLI_CHANNEL, usage);
+    if (code >= 0)
+        return code;
+    trike_model *model = NULL;
+    trike_eval *ev = NULL;
+    trike_margins_ws *ws = NULL;
+    trike_margins *mg = NULL;
+    trike_channel_info *ch = NULL;
+    double *u = NULL;
+    int nu = 0, in, out;
+    if ((code = cli_load_model(&o, &model)) >= 0)
+        return code;
+    if ((code = cli_channel(&o, model, &in, &out)) >= 0 || (code = cli_speeds(&o, model, &u, &nu)) >= 0)
+        goto done;
+    const int n = trike_model_nstates(model);
+    mg = calloc((size_t)nu, sizeof *mg);
+    ch = calloc((size_t)nu, sizeof *ch);
+    int rc = mg && ch ? TRIKE_OK : TRIKE_ENOMEM;
+    if (rc == TRIKE_OK) rc = trike_eval_alloc(model, &ev);
+    if (rc == TRIKE_OK) rc = trike_margins_ws_alloc(&ws, n, trike_model_ninputs(model), trike_model_noutputs(model));
+    for (int i = 0; rc == TRIKE_OK && i < nu; i++)
+        rc = trike_margins_alloc(&mg[i], n);
+    if (rc != TRIKE_OK) {
+        code = cli_fail("margins: %s", trike_strerror(rc));
+        goto done;
+    }
+    for (int i = 0; i < nu; i++) {
+        const trike_ss *sys;
+        trike_diag d = {0};
+        rc = trike_eval_at(ev, u[i], &sys, &d);
+        if (rc != TRIKE_OK) {
+            code = cli_fail_diag(rc, &d);
+            goto done;
+        }
+        rc = trike_margins_compute(sys, in, out, &mg[i], ws);
+        if (rc != TRIKE_OK) {
+            code = cli_fail("margins: at u = %g m/s: %s", u[i], trike_strerror(rc));
+            code = rc == TRIKE_ENOCONV ? EXIT_NUMERIC : code;
+            goto done;
+        }
+        ch[i] = (trike_channel_info){u[i], sys->inputs.name[in], sys->outputs.name[out]};
+    }
+    if ((code = cli_open_output(&o)) < 0) {
+        rc = trike_margins_write(mg, ch, nu, o.fmt, o.out);
+        code = cli_close_output(&o, rc == TRIKE_OK ? EXIT_OK : cli_fail("margins: %s", trike_strerror(rc)));
+    }
+done:
+    for (int i = 0; mg && i < nu; i++)
+        trike_margins_free(&mg[i]);
+    free(mg);
+    free(ch);
+    free(u);
+    trike_margins_ws_free(ws);
+    trike_eval_free(ev);
+    trike_model_free(model);
+    return code;
+}

@@ -1,0 +1,47 @@
+/* trike tf: the transfer function of one channel at one speed (docs/cli.md#tf). */
+#include "cli.h"
+
+static const char usage[] =
+    "usage: trike tf [MODEL.yaml] [--input NAME|K] [--output NAME|K] [--speed U]\n"
+    "                [--format table|csv|md|json] [-o FILE] [--set KEY=VALUE]\n"
+    "Poles, zeros, gain, relative degree, minimum-phase flag, DC gain (+-inf with\n"
+    "integrators) and numerator/denominator coefficients of H = output / input.\n";
+
+int cmd_tf(int argc, char **argv)
+{
+    cli_opts o = {0};
+    int code = cli_parse(argc, argv, &o, CLI_SPEED | CLI_CHANNEL, usage);
+    if (code >= 0)
+        return code;
+    trike_model *model = NULL;
+    trike_eval *ev = NULL;
+    trike_tf_ws *ws = NULL;
+    trike_tf tf = {0};
+    const trike_ss *sys;
+    double u;
+    int in, out;
+    if ((code = cli_load_model(&o, &model)) >= 0)
+        return code;
+    if ((code = cli_channel(&o, model, &in, &out)) >= 0 ||
+        (code = cli_system_at(&o, model, &ev, &sys, &u)) >= 0)
+        goto done;
+    int rc = trike_tf_ws_alloc(&ws, sys->n, sys->m, sys->p);
+    if (rc == TRIKE_OK) rc = trike_tf_alloc(&tf, sys->n);
+    if (rc == TRIKE_OK) rc = trike_tf_compute(sys, in, out, &tf, ws);
+    if (rc != TRIKE_OK) {
+        code = cli_fail("tf: %s", trike_strerror(rc));
+        code = rc == TRIKE_ENOCONV ? EXIT_NUMERIC : code;
+        goto done;
+    }
+    trike_channel_info ch = {u, sys->inputs.name[in], sys->outputs.name[out]};
+    if ((code = cli_open_output(&o)) < 0) {
+        rc = trike_tf_write(&tf, &ch, o.fmt, o.out);
+        code = cli_close_output(&o, rc == TRIKE_OK ? EXIT_OK : cli_fail("tf: %s", trike_strerror(rc)));
+    }
+done:
+    trike_tf_free(&tf);
+    trike_tf_ws_free(ws);
+    trike_eval_free(ev);
+    trike_model_free(model);
+    return code;
+}
