@@ -68,3 +68,9 @@ add_library(trike::trike_static ALIAS trike_static)
 
 install(FILES ${PROJECT_BINARY_DIR}/include/trike/version.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/trike)
+
+# Complex products and quotients in the O(n^2)-per-frequency loops: without this gcc calls
+# __muldc3/__divdc3 (Annex G inf/nan recovery) for every complex multiply. The operands there
+# are finite by construction (checked at set-up), and the quotients' |b|^2 cannot overflow
+# for matrices of physical size, so the textbook formulas are exact enough and 2-3x faster.
+set_source_files_properties(lti/freq.c PROPERTIES COMPILE_OPTIONS "-fcx-limited-range")

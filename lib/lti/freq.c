@@ -25,18 +25,22 @@
 #include "trike/freq.h"
 #include "trike/status.h"
 
+/* the factored matrix is stored by rows, so that the row operations of the elimination and
+ * the back substitution run over contiguous memory */
+#define LU(i, j) lu[(size_t)(i) * (size_t)n + (size_t)(j)]
+
 struct trike_freq_ws {
     int n, m, p;
     int refine;
     double *h;             /* n x n Hessenberg (real) */
     double *q;             /* n x n orthogonal Q */
-    double *a, *b, *c;     /* the original A, B, C */
+    double *a, *b, *c;     /* the original A (by rows), B, C */
     double *bt;            /* n x m: Q^T D^-1 B */
     double *ct;            /* p x n: C D Q */
     double *d;             /* p x m */
     double *scale, *tau, *work;
     lapack_int lwork;
-    double complex *lu;    /* n x n: s I - H, factored in place */
+    double complex *lu;    /* n x n by rows: s I - H, factored in place */
     double complex *x;     /* n x m right-hand sides / solutions */
     double complex *y, *r; /* n: refinement vectors */
     int *swap;             /* n: 1 where rows k and k+1 were exchanged */
@@ -132,7 +136,7 @@ int trike_freq_setup(const trike_ss *sys, trike_freq_ws *ws)
         return TRIKE_EDOMAIN;
     for (int j = 0; j < n; j++)
         for (int i = 0; i < n; i++)
-            ws->h[i + (size_t)j * n] = ws->a[i + (size_t)j * n] = TRIKE_MAT_AT(sys->A, i, j);
+            ws->h[i + (size_t)j * n] = ws->a[(size_t)i * n + j] = TRIKE_MAT_AT(sys->A, i, j);
     for (int j = 0; j < m; j++)
         for (int i = 0; i < n; i++)
             ws->b[i + (size_t)j * n] = TRIKE_MAT_AT(sys->B, i, j);
@@ -193,13 +197,13 @@ static void lu_solve(const trike_freq_ws *ws, double complex *v)
             v[k] = v[k + 1];
             v[k + 1] = t;
         }
-        v[k + 1] -= lu[k + 1 + (size_t)k * n] * v[k];
+        v[k + 1] -= LU(k + 1, k) * v[k];
     }
     for (int i = n - 1; i >= 0; i--) {
         double complex acc = v[i];
         for (int j = i + 1; j < n; j++)
-            acc -= lu[i + (size_t)j * n] * v[j];
-        v[i] = acc / lu[i + (size_t)i * n];
+            acc -= LU(i, j) * v[j];
+        v[i] = acc / LU(i, i);
     }
 }
 
@@ -229,8 +233,8 @@ int trike_freq_eval(trike_freq_ws *ws, double complex s, double complex *G)
     for (int j = 0; j < n; j++) {
         int top = j + 2 < n ? j + 2 : n;
         for (int i = 0; i < top; i++)
-            lu[i + (size_t)j * n] = -ws->h[i + (size_t)j * n];
-        lu[j + (size_t)j * n] += s;
+            LU(i, j) = -ws->h[i + (size_t)j * n];
+        LU(j, j) += s;
     }
     for (int j = 0; j < m; j++)
         for (int i = 0; i < n; i++)
@@ -239,26 +243,26 @@ int trike_freq_eval(trike_freq_ws *ws, double complex s, double complex *G)
     int singular = 0;
     for (int k = 0; k < n - 1; k++) {
         double complex *a = lu + k + (size_t)k * n;       /* lu(k, k) */
-        double complex sub = lu[k + 1 + (size_t)k * n];
+        double complex sub = LU(k + 1, k);
         int sw = cabs(sub) > cabs(*a);
         ws->swap[k] = sw;
         if (sw)
             for (int j = k; j < n; j++) {
-                double complex t = lu[k + (size_t)j * n];
-                lu[k + (size_t)j * n] = lu[k + 1 + (size_t)j * n];
-                lu[k + 1 + (size_t)j * n] = t;
+                double complex t = LU(k, j);
+                LU(k, j) = LU(k + 1, j);
+                LU(k + 1, j) = t;
             }
-        double complex piv = lu[k + (size_t)k * n];
+        double complex piv = LU(k, k);
         if (piv == 0.0) {
             singular = 1;
             break;
         }
-        double complex l = lu[k + 1 + (size_t)k * n] / piv;
-        lu[k + 1 + (size_t)k * n] = l;
+        double complex l = LU(k + 1, k) / piv;
+        LU(k + 1, k) = l;
         for (int j = k + 1; j < n; j++)
-            lu[k + 1 + (size_t)j * n] -= l * lu[k + (size_t)j * n];
+            LU(k + 1, j) -= l * LU(k, j);
     }
-    if (!singular && lu[(n - 1) + (size_t)(n - 1) * n] == 0.0)
+    if (!singular && LU((n - 1), (n - 1)) == 0.0)
         singular = 1;
     if (singular) {
         for (int i = 0; i < p * m; i++)
@@ -285,7 +289,7 @@ int trike_freq_eval(trike_freq_ws *ws, double complex s, double complex *G)
                              - ((long double)creal(s) * creal(xo[i]) - (long double)cimag(s) * cimag(xo[i]));
             long double im = -((long double)creal(s) * cimag(xo[i]) + (long double)cimag(s) * creal(xo[i]));
             for (int j = 0; j < n; j++) {
-                long double aij = ws->a[i + (size_t)j * n];
+                long double aij = ws->a[(size_t)i * n + j];
                 re += aij * creal(xo[j]);
                 im += aij * cimag(xo[j]);
             }
@@ -300,14 +304,16 @@ int trike_freq_eval(trike_freq_ws *ws, double complex s, double complex *G)
             v[j] = acc;
         }
         lu_solve(ws, v);
-        to_original(ws, v, res);
-        /* G = C x + D with x = xo + correction, accumulated in extended precision */
+        /* G = C x + C'' dx + D: C x in extended precision, the small correction in double */
         for (int r = 0; r < p; r++) {
-            long double re = ws->d[r + (size_t)c * p], im = 0.0L;
+            double complex corr = 0.0;
+            for (int i = 0; i < n; i++)
+                corr += ws->ct[r + (size_t)i * p] * v[i];
+            long double re = (long double)ws->d[r + (size_t)c * p] + creal(corr), im = cimag(corr);
             for (int i = 0; i < n; i++) {
                 long double cri = ws->c[r + (size_t)i * p];
-                re += cri * ((long double)creal(xo[i]) + creal(res[i]));
-                im += cri * ((long double)cimag(xo[i]) + cimag(res[i]));
+                re += cri * creal(xo[i]);
+                im += cri * cimag(xo[i]);
             }
             G[r + (size_t)c * p] = (double)re + I * (double)im;
         }

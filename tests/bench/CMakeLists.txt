@@ -2,3 +2,5 @@
 # Run them with tests/bench/run (docs/performance.md).
 add_executable(bench_modal bench_modal.c)
 target_link_libraries(bench_modal PRIVATE trike_static)
+add_executable(bench_freq bench_freq.c)
+target_link_libraries(bench_freq PRIVATE trike_static quadmath)
