@@ -33,6 +33,7 @@ set(TRIKE_SOURCES
   io/parse.c
   io/version.c
   io/plot.c
+  vehicle/quarter_car.c
   ${PROJECT_BINARY_DIR}/default_model.c)
 
 add_library(trike_obj OBJECT ${TRIKE_SOURCES})

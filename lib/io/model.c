@@ -14,25 +14,7 @@
 #include "linalg/solve.h"
 #include "trike/model.h"
 
-enum { MAXMAT = 5 };
-enum { SS_A, SS_B, SS_C, SS_D, SS_E };
-enum { SO_M, SO_C, SO_K, SO_F };
-
-struct trike_model {
-    trike_kind kind;
-    char name[128];
-    char source[256];
-    double speed;
-    int has_speed;
-    int n, m, p, nq, nw;
-    int nmat;
-    const char *matname[MAXMAT];
-    trike_spmat mat[MAXMAT];
-    int present[MAXMAT]; /* given in the file */
-    int identity[MAXMAT]; /* defaulted to the identity (else zero) */
-    int line[MAXMAT], col[MAXMAT];
-    trike_names states, inputs, outputs, coords;
-};
+#include "io/model_impl.h"
 
 const char *trike_kind_name(trike_kind kind)
 {
@@ -41,6 +23,8 @@ const char *trike_kind_name(trike_kind kind)
         return "state_space";
     case TRIKE_KIND_SECOND_ORDER:
         return "second_order";
+    case TRIKE_KIND_QUARTER_CAR:
+        return "quarter_car";
     }
     return "unknown";
 }
@@ -55,6 +39,7 @@ void trike_model_free(trike_model *model)
     trike_names_free(&model->inputs);
     trike_names_free(&model->outputs);
     trike_names_free(&model->coords);
+    trike_names_free(&model->labels);
     free(model);
 }
 
@@ -218,8 +203,10 @@ static int read_common(trike_yaml *y, trike_model *md)
         md->kind = TRIKE_KIND_STATE_SPACE;
     else if (strcmp(buf, "second_order") == 0)
         md->kind = TRIKE_KIND_SECOND_ORDER;
+    else if (strcmp(buf, "quarter_car") == 0)
+        md->kind = TRIKE_KIND_QUARTER_CAR;
     else
-        return trike_yaml_fail(y, k, TRIKE_EMODEL, "unknown kind '%s' (this trike reads: state_space, second_order)", buf);
+        return trike_yaml_fail(y, k, TRIKE_EMODEL, "unknown kind '%s' (this trike reads: state_space, second_order, quarter_car)", buf);
     struct fy_node *nm = trike_yaml_get(y->root, "name", NULL);
     if (nm && (rc = trike_yaml_string(y, nm, "name", md->name, sizeof md->name)) != TRIKE_OK)
         return rc;
@@ -256,7 +243,11 @@ static int read_model(const char *file, const char *text, size_t len, const trik
     rc = trike_yaml_apply_overrides(&y, ov, nov);
     if (rc == TRIKE_OK) rc = read_common(&y, md);
     if (rc == TRIKE_OK)
-        rc = md->kind == TRIKE_KIND_STATE_SPACE ? read_state_space(&y, md) : read_second_order(&y, md);
+        rc = md->kind == TRIKE_KIND_STATE_SPACE    ? read_state_space(&y, md)
+             : md->kind == TRIKE_KIND_SECOND_ORDER ? read_second_order(&y, md)
+                                                   : trike_vehicle_read_quarter_car(&y, md);
+    if (rc == TRIKE_OK && md->labels.count == 0)
+        rc = trike_names_copy(&md->coords, &md->labels);
     if (rc == TRIKE_OK && trike_model_needs_speed(md) && md->has_speed && md->speed == 0.0)
         rc = trike_yaml_fail(&y, trike_yaml_get(y.root, "speed", NULL), TRIKE_EMODEL,
                              "speed must be > 0: the model has negative powers of speed");
@@ -300,6 +291,16 @@ const trike_names *trike_model_states(const trike_model *model) { return &model-
 const trike_names *trike_model_inputs(const trike_model *model) { return &model->inputs; }
 const trike_names *trike_model_outputs(const trike_model *model) { return &model->outputs; }
 const trike_names *trike_model_coords(const trike_model *model) { return &model->coords; }
+const trike_names *trike_model_labels(const trike_model *model) { return &model->labels; }
+
+int trike_model_param(const trike_model *model, int i, const char **name, double *value)
+{
+    if (i < 0 || i >= model->nparams)
+        return 0;
+    *name = model->param_name[i];
+    *value = model->params[i];
+    return 1;
+}
 
 int trike_model_speed(const trike_model *model, double *u)
 {

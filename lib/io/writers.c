@@ -6,10 +6,10 @@
 #include "io/json.h"
 #include "trike/io.h"
 
-void trike_mode_label(const trike_mode *mode, const trike_names *coords, char *buf, size_t size)
+void trike_mode_label(const trike_mode *mode, const trike_names *labels, char *buf, size_t size)
 {
-    if (mode->ndominant > 0 && coords && mode->dominant[0] < coords->count)
-        snprintf(buf, size, "%s", coords->name[mode->dominant[0]]);
+    if (mode->ndominant > 0 && labels && mode->dominant[0] < labels->count)
+        snprintf(buf, size, "%s", labels->name[mode->dominant[0]]);
     else
         snprintf(buf, size, "-");
 }
@@ -60,7 +60,7 @@ static int modes_json(const trike_modes_report *rep, int nrep, FILE *fp)
             const trike_mode *m = &ms->mode[k];
             struct fy_node *mo = trike_json_map(&j);
             char label[96];
-            trike_mode_label(m, rep[r].coords, label, sizeof label);
+            trike_mode_label(m, rep[r].labels ? rep[r].labels : rep[r].coords, label, sizeof label);
             trike_json_put(&j, mo, "eigenvalue", trike_json_complex(&j, m->eigenvalue));
             trike_json_put(&j, mo, "oscillatory", trike_json_bool(&j, m->oscillatory));
             trike_json_put(&j, mo, "wn_hz", trike_json_num(&j, m->wn_hz));
@@ -136,7 +136,7 @@ int trike_modes_write(const trike_modes_report *rep, int nrep, trike_format fmt,
             else
                 snprintf(c[q++], sizeof c[0], "-");
             snprintf(c[q++], sizeof c[0], "%s", stability(m));
-            trike_mode_label(m, rep[r].coords, c[q], sizeof c[0]);
+            trike_mode_label(m, rep[r].labels ? rep[r].labels : rep[r].coords, c[q], sizeof c[0]);
             q++;
             if (m->shape)
                 dominant_list(m, rep[r].coords, c[q++], sizeof c[0], csv ? ";" : " ");
@@ -218,6 +218,12 @@ int trike_info_write(const trike_model *md, trike_format fmt, FILE *fp)
             trike_json_push(&j, mats, m);
         }
         trike_json_put(&j, o, "matrices", mats);
+        struct fy_node *pm = trike_json_map(&j);
+        const char *pname;
+        double pval;
+        for (int i = 0; trike_model_param(md, i, &pname, &pval); i++)
+            trike_json_put(&j, pm, pname, trike_json_num(&j, pval));
+        trike_json_put(&j, o, "parameters", pm);
         trike_json_put(&j, o, "limits", trike_json_null(&j));
         return trike_json_finish(&j, o, fp);
     }
@@ -257,7 +263,11 @@ int trike_info_write(const trike_model *md, trike_format fmt, FILE *fp)
         snprintf(key, sizeof key, "matrix %s", mi.name);
         ROW(key, "%dx%d, %s", mi.rows, mi.cols, what);
     }
-    ROW("static limits", "none: a generic %s model has no vehicle geometry", trike_kind_name(trike_model_kind(md)));
+    const char *pname;
+    double pval;
+    for (int i = 0; trike_model_param(md, i, &pname, &pval); i++)
+        ROW(pname, "%g", pval);
+    ROW("static limits", "none: a %s model has no vehicle geometry", trike_kind_name(trike_model_kind(md)));
 #undef ROW
     if (rc == TRIKE_OK)
         rc = trike_table_write(t, fmt, fp);

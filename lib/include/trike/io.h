@@ -45,6 +45,7 @@ typedef struct trike_modes_report {
     double speed;               /* m/s */
     const trike_modes *modes;
     const trike_names *coords;  /* names of the ncoord shape entries */
+    const trike_names *labels;  /* mode label per coordinate (NULL: the coordinate names) */
 } trike_modes_report;
 
 /* Writes nrep mode reports. Text/CSV/Markdown: one row per mode with speed, eigenvalue,
@@ -52,8 +53,9 @@ typedef struct trike_modes_report {
  * object {"speed", "modes": [...]} of DESIGN.md for one report, an array of them for more. */
 int trike_modes_write(const trike_modes_report *rep, int nrep, trike_format fmt, FILE *fp);
 
-/* Label of a mode of a generic model: its dominant coordinate's name (buf, size bytes). */
-void trike_mode_label(const trike_mode *mode, const trike_names *coords, char *buf,
+/* Label of a mode: the label of its dominant coordinate (labels: one per coordinate, e.g.
+ * "bounce", "wheel hop"; for generic models the coordinate names). buf, size bytes. */
+void trike_mode_label(const trike_mode *mode, const trike_names *labels, char *buf,
                       size_t size);
 
 /* Writes what `trike info` shows: kind, name, source, nominal speed, dimensions, the names

@@ -19,10 +19,11 @@ extern "C" {
 
 typedef enum trike_kind {
     TRIKE_KIND_STATE_SPACE = 0,
-    TRIKE_KIND_SECOND_ORDER = 1
+    TRIKE_KIND_SECOND_ORDER = 1,
+    TRIKE_KIND_QUARTER_CAR = 2
 } trike_kind;
 
-/* "state_space", "second_order". */
+/* "state_space", "second_order", "quarter_car". */
 const char *trike_kind_name(trike_kind kind);
 
 typedef struct trike_model trike_model;
@@ -70,6 +71,13 @@ const trike_names *trike_model_states(const trike_model *model);
 const trike_names *trike_model_inputs(const trike_model *model);
 const trike_names *trike_model_outputs(const trike_model *model);
 const trike_names *trike_model_coords(const trike_model *model);
+/* The name given to a mode dominated by each coordinate ("bounce", "wheel hop"; for generic
+ * models the coordinate names). */
+const trike_names *trike_model_labels(const trike_model *model);
+
+/* The i-th physical parameter of a vehicle model ("sprung_mass [kg]", value in SI units);
+ * returns 0 past the last (generic models have none). */
+int trike_model_param(const trike_model *model, int i, const char **name, double *value);
 
 /* Description of one matrix of the model for `trike info`: name ("A", "M", ...), size and
  * which powers of u are present (bit p - TRIKE_SPMAT_PMIN). Returns 0 past the last. */

@@ -1,0 +1,132 @@
+/* kind: quarter_car (seed eqs. 1-6; theory.md section 7).
+ *
+ * Sprung mass m_s at z_s on a suspension spring k and damper c, unsprung mass m_u at z_u on a
+ * tyre of stiffness k_t and damping c_t over the road height r (z up, from static equilibrium):
+ *     m_s z_s'' = -k (z_s - z_u) - c (z_s' - z_u')
+ *     m_u z_u'' =  k (z_s - z_u) + c (z_s' - z_u') - k_t (z_u - r) - c_t (z_u' - r')
+ * i.e. M q'' + C q' + K q = F r + G r' with q = [z_s, z_u]. The road rate r' is removed by
+ * the state x = [q; q' - M^-1 G r] (theory.md eq. 7.2), giving a proper state space with the
+ * road height as the only input:
+ *     A = [0 I; -M^-1 K, -M^-1 C],   B = [M^-1 G; M^-1 (F - C M^-1 G)].
+ * With c_t = 0 (the default) the fourth state is z_u'. Outputs: body and wheel displacement,
+ * body acceleration z_s'' (a row of A x + B r, exact since G has no body component),
+ * suspension travel z_s - z_u, tyre deflection z_u - r and the tyre's spring force
+ * k_t (r - z_u) (its damping part needs r' and is left out).
+ */
+#include <stdio.h>
+#include <string.h>
+#include "io/model_impl.h"
+
+/* a physical parameter: a finite number, > 0 (positive) or >= 0 */
+static int param(trike_yaml *y, const char *key, const char *unit, int positive, int required,
+                 double dflt, double *out)
+{
+    struct fy_node *kn, *v = trike_yaml_get(y->root, key, &kn);
+    if (!v) {
+        if (required)
+            return trike_yaml_fail(y, y->root, TRIKE_EMODEL, "missing key '%s' (%s, required for kind %s)",
+                                   key, unit, "quarter_car");
+        *out = dflt;
+        return TRIKE_OK;
+    }
+    int rc = trike_yaml_number(y, v, key, out);
+    if (rc != TRIKE_OK)
+        return rc;
+    if (positive ? !(*out > 0.0) : !(*out >= 0.0))
+        return trike_yaml_fail(y, v, TRIKE_EMODEL, "%s must be %s (%s), got %g", key,
+                               positive ? "> 0" : ">= 0", unit, *out);
+    return TRIKE_OK;
+}
+
+static int set_names(trike_names *n, int count, const char *const *names)
+{
+    int rc = trike_names_alloc(n, count, "");
+    for (int i = 0; rc == TRIKE_OK && i < count; i++)
+        rc = trike_names_set(n, i, names[i]);
+    return rc;
+}
+
+int trike_vehicle_read_quarter_car(trike_yaml *y, trike_model *md)
+{
+    static const char *const keys[] = {"format", "kind", "name", "description", "speed",
+                                       "sprung_mass", "unsprung_mass", "spring_stiffness",
+                                       "damping", "tyre_stiffness", "tyre_damping", NULL};
+    int rc = trike_yaml_check_keys(y, y->root, keys, "a quarter_car model");
+    double ms, mu, k, c, kt, ct;
+    if (rc == TRIKE_OK) rc = param(y, "sprung_mass", "kg", 1, 1, 0, &ms);
+    if (rc == TRIKE_OK) rc = param(y, "unsprung_mass", "kg", 1, 1, 0, &mu);
+    if (rc == TRIKE_OK) rc = param(y, "spring_stiffness", "N/m", 1, 1, 0, &k);
+    if (rc == TRIKE_OK) rc = param(y, "damping", "N s/m", 0, 1, 0, &c);
+    if (rc == TRIKE_OK) rc = param(y, "tyre_stiffness", "N/m", 1, 1, 0, &kt);
+    if (rc == TRIKE_OK) rc = param(y, "tyre_damping", "N s/m", 0, 0, 0.0, &ct);
+    if (rc != TRIKE_OK)
+        return rc;
+    const int n = 4, m = 1, p = 6;
+    md->n = n;
+    md->m = m;
+    md->p = p;
+    md->nq = 2;
+    md->nmat = 4;
+    static const char *const mn[4] = {"A", "B", "C", "D"};
+    const int rows[4] = {n, n, p, p}, cols[4] = {n, m, n, m};
+    trike_mat *T[4];
+    for (int i = 0; i < 4 && rc == TRIKE_OK; i++) {
+        md->matname[i] = mn[i];
+        md->present[i] = 1;
+        md->mat[i].rows = rows[i];
+        md->mat[i].cols = cols[i];
+        rc = trike_spmat_term(&md->mat[i], 0, &T[i]);
+    }
+    if (rc != TRIKE_OK)
+        return trike_yaml_fail(y, NULL, rc, "out of memory");
+    trike_mat *A = T[0], *B = T[1], *C = T[2], *D = T[3];
+    /* M = diag(ms, mu); K = [k -k; -k k + kt]; C = [c -c; -c c + ct]; F = [0; kt]; G = [0; ct] */
+    const double g2 = ct / mu; /* (M^-1 G)_wheel */
+    TRIKE_MAT_AT(*A, 0, 2) = 1.0;
+    TRIKE_MAT_AT(*A, 1, 3) = 1.0;
+    TRIKE_MAT_AT(*A, 2, 0) = -k / ms;
+    TRIKE_MAT_AT(*A, 2, 1) = k / ms;
+    TRIKE_MAT_AT(*A, 2, 2) = -c / ms;
+    TRIKE_MAT_AT(*A, 2, 3) = c / ms;
+    TRIKE_MAT_AT(*A, 3, 0) = k / mu;
+    TRIKE_MAT_AT(*A, 3, 1) = -(k + kt) / mu;
+    TRIKE_MAT_AT(*A, 3, 2) = c / mu;
+    TRIKE_MAT_AT(*A, 3, 3) = -(c + ct) / mu;
+    /* B = [M^-1 G; M^-1 (F - C M^-1 G)] */
+    TRIKE_MAT_AT(*B, 1, 0) = g2;
+    TRIKE_MAT_AT(*B, 2, 0) = -(-c * g2) / ms;         /* body row: 0 - C_12 g2 */
+    TRIKE_MAT_AT(*B, 3, 0) = (kt - (c + ct) * g2) / mu;
+    /* outputs */
+    TRIKE_MAT_AT(*C, 0, 0) = 1.0;                          /* body */
+    TRIKE_MAT_AT(*C, 1, 1) = 1.0;                          /* wheel */
+    for (int j = 0; j < n; j++)                            /* body_acc = row 2 of A x + B r */
+        TRIKE_MAT_AT(*C, 2, j) = TRIKE_MAT_AT(*A, 2, j);
+    TRIKE_MAT_AT(*D, 2, 0) = TRIKE_MAT_AT(*B, 2, 0);
+    TRIKE_MAT_AT(*C, 3, 0) = 1.0;                          /* travel = z_s - z_u */
+    TRIKE_MAT_AT(*C, 3, 1) = -1.0;
+    TRIKE_MAT_AT(*C, 4, 1) = 1.0;                          /* tyre deflection = z_u - r */
+    TRIKE_MAT_AT(*D, 4, 0) = -1.0;
+    TRIKE_MAT_AT(*C, 5, 1) = -kt;                          /* tyre spring force k_t (r - z_u) */
+    TRIKE_MAT_AT(*D, 5, 0) = kt;
+    static const char *const st[] = {"body", "wheel", "d_body", "d_wheel"};
+    static const char *const in[] = {"road"};
+    static const char *const out[] = {"body", "wheel", "body_acc", "travel", "tyre_deflection", "tyre_force"};
+    static const char *const co[] = {"body", "wheel"};
+    static const char *const lb[] = {"bounce", "wheel hop"};
+    rc = set_names(&md->states, n, st);
+    if (rc == TRIKE_OK) rc = set_names(&md->inputs, m, in);
+    if (rc == TRIKE_OK) rc = set_names(&md->outputs, p, out);
+    if (rc == TRIKE_OK) rc = set_names(&md->coords, 2, co);
+    if (rc == TRIKE_OK) rc = set_names(&md->labels, 2, lb);
+    if (rc != TRIKE_OK)
+        return trike_yaml_fail(y, NULL, rc, "out of memory");
+    static const char *const pn[] = {"sprung_mass [kg]", "unsprung_mass [kg]", "spring_stiffness [N/m]",
+                                     "damping [N s/m]", "tyre_stiffness [N/m]", "tyre_damping [N s/m]"};
+    const double pv[] = {ms, mu, k, c, kt, ct};
+    md->nparams = 6;
+    for (int i = 0; i < 6; i++) {
+        md->param_name[i] = pn[i];
+        md->params[i] = pv[i];
+    }
+    return TRIKE_OK;
+}
