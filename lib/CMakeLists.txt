@@ -4,7 +4,7 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/version.h.in
 
 # The default model is compiled in from its YAML file (examples/), so the binary and the
 # example can never disagree.
-set(TRIKE_DEFAULT_MODEL ${PROJECT_SOURCE_DIR}/examples/bicycle-benchmark.yaml)
+set(TRIKE_DEFAULT_MODEL ${PROJECT_SOURCE_DIR}/examples/auto-rickshaw.yaml)
 add_custom_command(
   OUTPUT ${PROJECT_BINARY_DIR}/default_model.c
   COMMAND ${CMAKE_COMMAND} -DIN=${TRIKE_DEFAULT_MODEL} -DOUT=${PROJECT_BINARY_DIR}/default_model.c
@@ -34,6 +34,8 @@ set(TRIKE_SOURCES
   io/version.c
   io/plot.c
   vehicle/quarter_car.c
+  vehicle/three_wheeler.c
+  vehicle/limits.c
   ${PROJECT_BINARY_DIR}/default_model.c)
 
 add_library(trike_obj OBJECT ${TRIKE_SOURCES})

@@ -58,6 +58,7 @@ int cmd_modes(int argc, char **argv)
         rep[i].modes = &modes[i];
         rep[i].coords = trike_model_coords(model);
         rep[i].labels = trike_model_labels(model);
+        rep[i].model = model;
     }
     if ((code = cli_open_output(&o)) < 0) {
         rc = trike_modes_write(rep, nu, o.fmt, o.out);

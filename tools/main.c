@@ -8,6 +8,7 @@ int cmd_modes(int argc, char **argv);
 int cmd_tf(int argc, char **argv);
 int cmd_bode(int argc, char **argv);
 int cmd_margins(int argc, char **argv);
+int cmd_limits(int argc, char **argv);
 
 static const struct {
     const char *name;
@@ -19,6 +20,7 @@ static const struct {
     {"tf", cmd_tf, "poles, zeros, gain, coefficients and DC gain of one channel"},
     {"bode", cmd_bode, "frequency response table (and --plot) of one channel"},
     {"margins", cmd_margins, "gain/phase/delay margins and crossovers, at --speed or across speeds"},
+    {"limits", cmd_limits, "skid and tip-over thresholds, which comes first, understeer, yaw gains"},
 };
 
 static void usage(FILE *fp)

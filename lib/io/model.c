@@ -12,6 +12,8 @@
 #include <string.h>
 #include "io/yaml.h"
 #include "linalg/solve.h"
+#include "trike/io.h"
+#include "trike/modal.h"
 #include "trike/model.h"
 
 #include "io/model_impl.h"
@@ -25,6 +27,8 @@ const char *trike_kind_name(trike_kind kind)
         return "second_order";
     case TRIKE_KIND_QUARTER_CAR:
         return "quarter_car";
+    case TRIKE_KIND_THREE_WHEELER:
+        return "three_wheeler";
     }
     return "unknown";
 }
@@ -205,8 +209,10 @@ static int read_common(trike_yaml *y, trike_model *md)
         md->kind = TRIKE_KIND_SECOND_ORDER;
     else if (strcmp(buf, "quarter_car") == 0)
         md->kind = TRIKE_KIND_QUARTER_CAR;
+    else if (strcmp(buf, "three_wheeler") == 0)
+        md->kind = TRIKE_KIND_THREE_WHEELER;
     else
-        return trike_yaml_fail(y, k, TRIKE_EMODEL, "unknown kind '%s' (this trike reads: state_space, second_order, quarter_car)", buf);
+        return trike_yaml_fail(y, k, TRIKE_EMODEL, "unknown kind '%s' (this trike reads: state_space, second_order, quarter_car, three_wheeler)", buf);
     struct fy_node *nm = trike_yaml_get(y->root, "name", NULL);
     if (nm && (rc = trike_yaml_string(y, nm, "name", md->name, sizeof md->name)) != TRIKE_OK)
         return rc;
@@ -245,7 +251,8 @@ static int read_model(const char *file, const char *text, size_t len, const trik
     if (rc == TRIKE_OK)
         rc = md->kind == TRIKE_KIND_STATE_SPACE    ? read_state_space(&y, md)
              : md->kind == TRIKE_KIND_SECOND_ORDER ? read_second_order(&y, md)
-                                                   : trike_vehicle_read_quarter_car(&y, md);
+             : md->kind == TRIKE_KIND_QUARTER_CAR  ? trike_vehicle_read_quarter_car(&y, md)
+                                                   : trike_vehicle_read_three_wheeler(&y, md);
     if (rc == TRIKE_OK && md->labels.count == 0)
         rc = trike_names_copy(&md->coords, &md->labels);
     if (rc == TRIKE_OK && trike_model_needs_speed(md) && md->has_speed && md->speed == 0.0)
@@ -605,4 +612,31 @@ int trike_eval_at(trike_eval *ev, double u, const trike_ss **sys, trike_diag *di
 const trike_sos *trike_eval_sos(const trike_eval *ev)
 {
     return ev->has_sos ? &ev->sos : NULL;
+}
+
+void trike_model_mode_label(const trike_model *md, const trike_mode *mode, char *buf, size_t size)
+{
+    if (!md->has_label_weights || !mode->shape) {
+        trike_mode_label(mode, &md->labels, buf, size);
+        return;
+    }
+    double best = -1.0, mag = cabs(mode->eigenvalue);
+    int k = 0;
+    for (int i = 0; i < md->nq && i < 64; i++) {
+        double wgt = md->label_weight[i];
+        if (wgt == 0.0)
+            continue;
+        double a = cabs(mode->shape[i]) * wgt / (md->label_by_angle[i] ? fmax(mag, 1e-6) : 1.0);
+        if (a > best) {
+            best = a;
+            k = i;
+        }
+    }
+    const char *l = md->labels.name[k];
+    const int unstable = creal(mode->eigenvalue) > 0.0;
+    if (!strcmp(l, "wobble") && mode->wd_hz < 3.0)
+        l = mode->oscillatory ? "weave" : "steer";
+    else if (!strcmp(l, "roll") && !mode->oscillatory)
+        l = unstable ? "capsize" : "roll (real)";
+    snprintf(buf, size, "%s", l);
 }

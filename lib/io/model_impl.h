@@ -28,11 +28,22 @@ struct trike_model {
     int nparams;                    /* vehicle kinds: the physical parameters, for info */
     const char *param_name[32];     /* static strings: "sprung_mass [kg]" */
     double params[32];
+    /* vehicle kinds: mode labelling by weighted shapes (theory.md 8.4): weight of each
+     * state's amplitude (0: not a coordinate), and 1 where the state is a rate whose angle is
+     * amplitude / |lambda| (yaw rate) */
+    int has_label_weights;
+    double label_weight[64];
+    int label_by_angle[64];
 };
 
 
 /* Vehicle builders: read the kind's keys from y->root and fill md's state-space matrices
  * (slots SS_A..SS_D as constant or speed-dependent terms), names and labels. */
 int trike_vehicle_read_quarter_car(trike_yaml *y, trike_model *md);
+int trike_vehicle_read_three_wheeler(trike_yaml *y, trike_model *md);
+/* Wheelbase, track of the two-wheel axle and the CG's distance from the single wheel's axle
+ * (the CG at the origin) of three wheel positions. */
+void trike_three_wheeler_geometry(double x0, double y0, double x1, double y1, double x2, double y2,
+                                  double *wheelbase, double *track, double *single_to_cg);
 
 #endif

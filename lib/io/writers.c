@@ -60,7 +60,10 @@ static int modes_json(const trike_modes_report *rep, int nrep, FILE *fp)
             const trike_mode *m = &ms->mode[k];
             struct fy_node *mo = trike_json_map(&j);
             char label[96];
-            trike_mode_label(m, rep[r].labels ? rep[r].labels : rep[r].coords, label, sizeof label);
+            if (rep[r].model)
+                trike_model_mode_label(rep[r].model, m, label, sizeof label);
+            else
+                trike_mode_label(m, rep[r].labels ? rep[r].labels : rep[r].coords, label, sizeof label);
             trike_json_put(&j, mo, "eigenvalue", trike_json_complex(&j, m->eigenvalue));
             trike_json_put(&j, mo, "oscillatory", trike_json_bool(&j, m->oscillatory));
             trike_json_put(&j, mo, "wn_hz", trike_json_num(&j, m->wn_hz));
@@ -136,7 +139,10 @@ int trike_modes_write(const trike_modes_report *rep, int nrep, trike_format fmt,
             else
                 snprintf(c[q++], sizeof c[0], "-");
             snprintf(c[q++], sizeof c[0], "%s", stability(m));
-            trike_mode_label(m, rep[r].labels ? rep[r].labels : rep[r].coords, c[q], sizeof c[0]);
+            if (rep[r].model)
+                trike_model_mode_label(rep[r].model, m, c[q], sizeof c[0]);
+            else
+                trike_mode_label(m, rep[r].labels ? rep[r].labels : rep[r].coords, c[q], sizeof c[0]);
             q++;
             if (m->shape)
                 dominant_list(m, rep[r].coords, c[q++], sizeof c[0], csv ? ";" : " ");

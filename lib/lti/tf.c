@@ -4,7 +4,7 @@
  * Zeros: lti/zeros.c (deflation of the infinite zeros, then one eigenvalue problem).
  *
  * Gain: k = H(s0) prod(s0 - p) / prod(s0 - z) at the real point s0 = 2 max(|p|, |z|) + 1,
- * where no factor is small. DC gain: poles and zeros with |.| <= sqrt(eps) ||A||_F are at the
+ * where no factor is small. DC gain: poles and zeros with |.| <= sqrt(eps) max|p| are at the
  * origin (a defective double integrator is computed to about sqrt(eps) ||A||); with more of
  * them among the poles H(0) = +-inf, the sign of lim_{s->0+} s^q H(s); otherwise H(0) is one
  * Hessenberg solve at s = 0.
@@ -174,7 +174,10 @@ int trike_tf_compute(const trike_ss *sys, int input, int output, trike_tf *tf, t
     poly_from_roots(tf->zeros, tf->nzeros, tf->gain, ws->tmp, tf->num);
     tf->coeff_warning = tf->npoles > TRIKE_TF_COEFF_MAX_ORDER;
     /* DC gain */
-    double at0 = sqrt(DBL_EPSILON) * fmax(trike_mat_max_abs(&sys->A) * n, DBL_MIN);
+    double pmax = 0.0;
+    for (int i = 0; i < tf->npoles; i++)
+        pmax = fmax(pmax, cabs(tf->poles[i]));
+    double at0 = sqrt(DBL_EPSILON) * fmax(pmax, DBL_MIN);
     int p0 = 0, z0 = 0;
     double complex lim = tf->gain;
     for (int i = 0; i < tf->npoles; i++) {

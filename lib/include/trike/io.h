@@ -46,6 +46,7 @@ typedef struct trike_modes_report {
     const trike_modes *modes;
     const trike_names *coords;  /* names of the ncoord shape entries */
     const trike_names *labels;  /* mode label per coordinate (NULL: the coordinate names) */
+    const trike_model *model;   /* when set, labels come from trike_model_mode_label */
 } trike_modes_report;
 
 /* Writes nrep mode reports. Text/CSV/Markdown: one row per mode with speed, eigenvalue,
@@ -68,6 +69,12 @@ int trike_parse_speed(const char *s, double *u);
  * spaced points from A to B inclusive, units on A and B allowed) into a newly allocated
  * array *u of *n speeds (free with free()). TRIKE_EINVAL, TRIKE_ENOMEM. */
 int trike_parse_speeds(const char *s, double **u, int *n);
+
+struct trike_limits;
+/* trike limits: per surface the skid threshold, the tip-over threshold, which comes first and
+ * (with a radius) at what speed; understeer gradient, characteristic or critical speed, yaw
+ * gains. JSON keys in docs/cli.md. */
+int trike_limits_write(const struct trike_limits *lim, trike_format fmt, FILE *fp);
 
 /* Parses frequencies: a list "0.5,1,2" or a range "A:B:N" (N log-spaced points from A to B,
  * both > 0), in Hz, or in rad/s when rad != 0; *w (rad/s) is newly allocated (free()).

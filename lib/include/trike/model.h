@@ -20,10 +20,11 @@ extern "C" {
 typedef enum trike_kind {
     TRIKE_KIND_STATE_SPACE = 0,
     TRIKE_KIND_SECOND_ORDER = 1,
-    TRIKE_KIND_QUARTER_CAR = 2
+    TRIKE_KIND_QUARTER_CAR = 2,
+    TRIKE_KIND_THREE_WHEELER = 3
 } trike_kind;
 
-/* "state_space", "second_order", "quarter_car". */
+/* "state_space", "second_order", "quarter_car", "three_wheeler". */
 const char *trike_kind_name(trike_kind kind);
 
 typedef struct trike_model trike_model;
@@ -74,6 +75,13 @@ const trike_names *trike_model_coords(const trike_model *model);
 /* The name given to a mode dominated by each coordinate ("bounce", "wheel hop"; for generic
  * models the coordinate names). */
 const trike_names *trike_model_labels(const trike_model *model);
+
+struct trike_mode;
+/* The physical name of a mode (vehicle kinds: from its shape with amplitudes made comparable,
+ * docs/theory.md 8.4: wobble, weave, capsize, roll, yaw/sideslip, bounce, pitch, wheel hop
+ * <wheel>, ...; generic kinds: its dominant coordinate). */
+void trike_model_mode_label(const trike_model *model, const struct trike_mode *mode, char *buf,
+                            size_t size);
 
 /* The i-th physical parameter of a vehicle model ("sprung_mass [kg]", value in SI units);
  * returns 0 past the last (generic models have none). */

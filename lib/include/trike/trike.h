@@ -13,6 +13,7 @@
 #include "trike/model.h"
 #include "trike/io.h"
 #include "trike/plot.h"
+#include "trike/limits.h"
 #include "trike/version.h"
 
 #endif

@@ -1,0 +1,76 @@
+/* trike limits: skid and tip-over thresholds, which comes first, understeer, yaw gains
+ * (docs/cli.md#limits). */
+#include <stdlib.h>
+#include <string.h>
+#include "cli.h"
+
+static const char usage[] =
+    "usage: trike limits [MODEL.yaml] [--speed U] [--radius R] [--mu M1,M2,...]\n"
+    "                    [--format table|csv|md|json] [-o FILE] [--set KEY=VALUE]\n"
+    "Skid threshold a_y = mu g per surface (dry, wet, snowy, icy and any --mu), static\n"
+    "tip-over threshold, which comes first and at what speed on --radius R (m), understeer\n"
+    "gradient, characteristic or critical speed, steady-state yaw-rate gain of each input.\n";
+
+int cmd_limits(int argc, char **argv)
+{
+    /* --radius and --mu are this command's own: take them out before the common parser */
+    double radius = 0.0, mu[4];
+    int nmu = 0, k = 1;
+    char *args[256];
+    args[0] = argv[0];
+    for (int i = 1; i < argc && k < 255; i++) {
+        if ((!strcmp(argv[i], "--radius") || !strcmp(argv[i], "--mu")) && i + 1 < argc) {
+            char *end;
+            if (!strcmp(argv[i], "--radius")) {
+                radius = strtod(argv[i + 1], &end);
+                if (*end || !(radius > 0.0))
+                    return cli_fail("--radius '%s': expected a radius > 0 in m", argv[i + 1]);
+            } else {
+                char buf[256];
+                snprintf(buf, sizeof buf, "%s", argv[i + 1]);
+                for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+                    if (nmu == 4)
+                        return cli_fail("--mu: at most 4 extra friction coefficients");
+                    mu[nmu] = strtod(tok, &end);
+                    if (*end || !(mu[nmu] > 0.0))
+                        return cli_fail("--mu '%s': expected friction coefficients > 0", argv[i + 1]);
+                    nmu++;
+                }
+            }
+            i++;
+            continue;
+        }
+        args[k++] = argv[i];
+    }
+    args[k] = NULL;
+    cli_opts o = {0};
+    int code = cli_parse(k, args, &o, CLI_SPEED, usage);
+    if (code >= 0)
+        return code;
+    trike_model *model = NULL;
+    if ((code = cli_load_model(&o, &model)) >= 0)
+        return code;
+    double *u = NULL;
+    int nu = 0;
+    if ((code = cli_speeds(&o, model, &u, &nu)) >= 0)
+        goto done;
+    trike_limits lim;
+    int rc = trike_limits_compute(model, u[0], radius, mu, nmu, &lim);
+    if (rc == TRIKE_ENOTSUP) {
+        code = cli_fail("limits: %s is a %s model; limits need kind three_wheeler", trike_model_source(model),
+                        trike_kind_name(trike_model_kind(model)));
+        goto done;
+    }
+    if (rc != TRIKE_OK) {
+        code = cli_fail("limits: %s%s", trike_strerror(rc), rc == TRIKE_EDOMAIN ? " (give --speed > 0)" : "");
+        goto done;
+    }
+    if ((code = cli_open_output(&o)) < 0) {
+        rc = trike_limits_write(&lim, o.fmt, o.out);
+        code = cli_close_output(&o, rc == TRIKE_OK ? EXIT_OK : cli_fail("limits: %s", trike_strerror(rc)));
+    }
+done:
+    free(u);
+    trike_model_free(model);
+    return code;
+}
