@@ -194,6 +194,20 @@ static void test_lti_commands(void **state)
     assert_int_equal(run(b4), 2);
     const char *b5[] = {"modes", TRIKE_TEST_DATA "/loop-golden.yaml", "--freq", "1", NULL};
     assert_int_equal(run(b5), 2);
+    /* limits: three-wheelers only; the default vehicle's JSON */
+    const char *b6[] = {"limits", TRIKE_TEST_DATA "/loop-golden.yaml", NULL};
+    assert_int_equal(run(b6), 2);
+    assert_non_null(strstr(err, "limits need kind three_wheeler"));
+    const char *a7[] = {"limits", TRIKE_TEST_DATA "/auto-rickshaw.yaml", "--radius", "20", "-f", "json", NULL};
+    assert_int_equal(run(a7), 0);
+    /* T l_s / (2 L h) g with T = 1.15, l_s = 1.3, L = 2.0, h = 0.62 */
+    assert_true(fabs(json_number(out, "tip_ay") - 9.80665 * 1.15 * 1.3 / (2 * 2.0 * 0.62)) <= 1e-12);
+    const char *b7[] = {"modes", TRIKE_TEST_DATA "/auto-rickshaw.yaml", "--speed", "0", NULL};
+    assert_int_equal(run(b7), 2);
+    assert_non_null(strstr(err, "give --speed > 0"));
+    const char *b8[] = {"modes", TRIKE_TEST_DATA "/auto-rickshaw.yaml", "--set", "mass=-1", NULL};
+    assert_int_equal(run(b8), 2);
+    assert_non_null(strstr(err, "mass must be > 0 (kg), got -1"));
 }
 
 int main(void)

@@ -640,3 +640,41 @@ void trike_model_mode_label(const trike_model *md, const trike_mode *mode, char 
         l = unstable ? "capsize" : "roll (real)";
     snprintf(buf, size, "%s", l);
 }
+
+int trike_model_mode_dominant(const trike_model *md, const trike_mode *mode, int *idx, double *amp,
+                              int max)
+{
+    if (!mode->shape)
+        return 0;
+    if (!md->has_label_weights) {
+        int k = 0;
+        for (; k < mode->ndominant && k < max; k++) {
+            idx[k] = mode->dominant[k];
+            amp[k] = cabs(mode->shape[idx[k]]);
+        }
+        return k;
+    }
+    double mag = fmax(cabs(mode->eigenvalue), 1e-6), big = 0.0;
+    const int n = md->nq < 64 ? md->nq : 64;
+    double a[64];
+    for (int i = 0; i < n; i++) {
+        a[i] = cabs(mode->shape[i]) * md->label_weight[i] / (md->label_by_angle[i] ? mag : 1.0);
+        big = fmax(big, a[i]);
+    }
+    int k = 0;
+    while (k < max && big > 0.0) {
+        int best = -1;
+        for (int i = 0; i < n; i++) {
+            int taken = 0;
+            for (int q = 0; q < k; q++)
+                taken |= idx[q] == i;
+            if (!taken && a[i] >= TRIKE_MODE_DOMINANT_RATIO * big && (best < 0 || a[i] > a[best]))
+                best = i;
+        }
+        if (best < 0)
+            break;
+        idx[k] = best;
+        amp[k++] = a[best] / big;
+    }
+    return k;
+}

@@ -30,15 +30,26 @@ static void fmt_num(char *buf, size_t size, double v, int digits)
         snprintf(buf, size, "%.*g", digits, v == 0.0 ? 0.0 : v);
 }
 
-static void dominant_list(const trike_mode *m, const trike_names *coords, char *buf, size_t size,
-                          const char *sep)
+static void dominant_list(const trike_mode *m, const trike_names *coords, const trike_model *md,
+                          char *buf, size_t size, const char *sep)
 {
     buf[0] = '\0';
-    for (int k = 0; k < m->ndominant; k++) {
-        int i = m->dominant[k];
+    int idx[TRIKE_MODE_MAX_DOMINANT];
+    double amp[TRIKE_MODE_MAX_DOMINANT];
+    int nd = 0;
+    if (md) {
+        nd = trike_model_mode_dominant(md, m, idx, amp, TRIKE_MODE_MAX_DOMINANT);
+    } else {
+        for (; nd < m->ndominant; nd++) {
+            idx[nd] = m->dominant[nd];
+            amp[nd] = cabs(m->shape[idx[nd]]);
+        }
+    }
+    for (int k = 0; k < nd; k++) {
+        int i = idx[k];
         char part[96];
         snprintf(part, sizeof part, "%s%s(%.2f)", k ? sep : "",
-                 coords && i < coords->count ? coords->name[i] : "?", cabs(m->shape[i]));
+                 coords && i < coords->count ? coords->name[i] : "?", amp[k]);
         strncat(buf, part, size - strlen(buf) - 1);
     }
     if (!buf[0])
@@ -77,8 +88,11 @@ static int modes_json(const trike_modes_report *rep, int nrep, FILE *fp)
                 struct fy_node *sh = trike_json_map(&j), *dom = trike_json_seq(&j);
                 for (int i = 0; i < ms->ncoord; i++)
                     trike_json_put(&j, sh, rep[r].coords->name[i], trike_json_complex(&j, m->shape[i]));
-                for (int q = 0; q < m->ndominant; q++)
-                    trike_json_push(&j, dom, trike_json_str(&j, rep[r].coords->name[m->dominant[q]]));
+                int idx[TRIKE_MODE_MAX_DOMINANT];
+                double amp[TRIKE_MODE_MAX_DOMINANT];
+                int nd = rep[r].model ? trike_model_mode_dominant(rep[r].model, m, idx, amp, TRIKE_MODE_MAX_DOMINANT) : m->ndominant;
+                for (int q = 0; q < nd; q++)
+                    trike_json_push(&j, dom, trike_json_str(&j, rep[r].coords->name[rep[r].model ? idx[q] : m->dominant[q]]));
                 trike_json_put(&j, mo, "shape", sh);
                 trike_json_put(&j, mo, "dominant", dom);
             }
@@ -145,7 +159,7 @@ int trike_modes_write(const trike_modes_report *rep, int nrep, trike_format fmt,
                 trike_mode_label(m, rep[r].labels ? rep[r].labels : rep[r].coords, c[q], sizeof c[0]);
             q++;
             if (m->shape)
-                dominant_list(m, rep[r].coords, c[q++], sizeof c[0], csv ? ";" : " ");
+                dominant_list(m, rep[r].coords, rep[r].model, c[q++], sizeof c[0], csv ? ";" : " ");
             else
                 snprintf(c[q++], sizeof c[0], "-");
             for (int i = 0; i < nc; i++)

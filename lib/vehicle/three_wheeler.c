@@ -610,7 +610,7 @@ int trike_vehicle_read_three_wheeler(trike_yaml *y, trike_model *md)
         sn[iphi] = "roll";           ln[iphi] = "roll";
         sn[iphid] = "d_roll";        ln[iphid] = "roll";
         if (idl >= 0) { sn[idl] = "steer"; ln[idl] = "wobble"; sn[idld] = "d_steer"; ln[idld] = "wobble"; }
-        if (idh >= 0) { sn[idh] = "handlebar"; ln[idh] = "handlebar"; sn[idhd] = "d_handlebar"; ln[idhd] = "handlebar"; }
+        if (idh >= 0) { sn[idh] = "handlebar"; ln[idh] = "wobble"; sn[idhd] = "d_handlebar"; ln[idhd] = "wobble"; }
         if (susp) {
             sn[iz] = "heave"; ln[iz] = "bounce"; sn[izd] = "d_heave"; ln[izd] = "bounce";
             sn[ith] = "pitch"; ln[ith] = "pitch"; sn[ithd] = "d_pitch"; ln[ithd] = "pitch";

@@ -83,6 +83,12 @@ struct trike_mode;
 void trike_model_mode_label(const trike_model *model, const struct trike_mode *mode, char *buf,
                             size_t size);
 
+/* The coordinates that dominate a mode, largest first, at most max, with their relative
+ * amplitudes (1 for the largest): for vehicle kinds measured as in trike_model_mode_label
+ * (comparable angles), for generic kinds mode->dominant. Returns how many. */
+int trike_model_mode_dominant(const trike_model *model, const struct trike_mode *mode, int *idx,
+                              double *amp, int max);
+
 /* The i-th physical parameter of a vehicle model ("sprung_mass [kg]", value in SI units);
  * returns 0 past the last (generic models have none). */
 int trike_model_param(const trike_model *model, int i, const char **name, double *value);
