@@ -23,6 +23,7 @@ set(TRIKE_SOURCES
   lti/tf.c
   lti/zeros.c
   lti/margin.c
+  lti/sweep.c
   linalg/eig.c
   io/yaml.c
   io/model.c

@@ -8,8 +8,9 @@
 
 void trike_mode_label(const trike_mode *mode, const trike_names *labels, char *buf, size_t size)
 {
-    if (mode->ndominant > 0 && labels && mode->dominant[0] < labels->count)
-        snprintf(buf, size, "%s", labels->name[mode->dominant[0]]);
+    /* a shape over [q; q'] (second-order models) names the coordinate of a rate entry */
+    if (mode->ndominant > 0 && labels && labels->count > 0)
+        snprintf(buf, size, "%s", labels->name[mode->dominant[0] % labels->count]);
     else
         snprintf(buf, size, "-");
 }

@@ -413,3 +413,87 @@ int trike_limits_write(const trike_limits *lim, trike_format fmt, FILE *fp)
     trike_table_free(t);
     return rc;
 }
+
+/* ---- sweep ------------------------------------------------------------------------------- */
+#include "trike/sweep.h"
+
+int trike_sweep_write(const trike_sweep *sw, trike_format fmt, FILE *fp)
+{
+    const int n = sw->n;
+    if (fmt == TRIKE_FORMAT_JSON) {
+        trike_json j;
+        if (trike_json_begin(&j) != TRIKE_OK)
+            return TRIKE_ENOMEM;
+        struct fy_node *o = trike_json_map(&j), *sp = real_list(&j, sw->speeds, sw->npts),
+                       *br = trike_json_seq(&j), *cr = trike_json_seq(&j);
+        for (int b = 0; b < n; b++) {
+            struct fy_node *bo = trike_json_map(&j), *ev = trike_json_seq(&j);
+            trike_json_put(&j, bo, "label", trike_json_str(&j, sw->label[b]));
+            for (int k = 0; k < sw->npts; k++)
+                trike_json_push(&j, ev, trike_json_complex(&j, sw->eig[(size_t)k * n + b]));
+            trike_json_put(&j, bo, "eigenvalues", ev);
+            trike_json_push(&j, br, bo);
+        }
+        for (int i = 0; i < sw->ncrit; i++) {
+            const trike_critical *c = &sw->crit[i];
+            struct fy_node *co = trike_json_map(&j);
+            trike_json_put(&j, co, "branch", trike_json_int(&j, c->branch));
+            trike_json_put(&j, co, "label", trike_json_str(&j, c->label));
+            trike_json_put(&j, co, "kind", trike_json_str(&j, trike_critical_kind_name(c->kind)));
+            trike_json_put(&j, co, "speed", trike_json_num(&j, c->speed));
+            trike_json_put(&j, co, "eigenvalue", trike_json_complex(&j, c->eigenvalue));
+            trike_json_push(&j, cr, co);
+        }
+        trike_json_put(&j, o, "speeds", sp);
+        trike_json_put(&j, o, "branches", br);
+        trike_json_put(&j, o, "critical_speeds", cr);
+        return trike_json_finish(&j, o, fp);
+    }
+    trike_table *t;
+    int rc;
+    if (fmt == TRIKE_FORMAT_CSV) {
+        static const char *const hdr[] = {"speed_m_s", "branch", "label", "re", "im"};
+        rc = trike_table_alloc(&t, 5, hdr);
+        for (int k = 0; rc == TRIKE_OK && k < sw->npts; k++)
+            for (int b = 0; rc == TRIKE_OK && b < n; b++) {
+                char c[5][64];
+                const char *cells[5] = {c[0], c[1], c[2], c[3], c[4]};
+                num(c[0], sizeof c[0], sw->speeds[k], 17);
+                snprintf(c[1], sizeof c[1], "%d", b);
+                snprintf(c[2], sizeof c[2], "%s", sw->label[b]);
+                num(c[3], sizeof c[3], creal(sw->eig[(size_t)k * n + b]), 17);
+                num(c[4], sizeof c[4], cimag(sw->eig[(size_t)k * n + b]), 17);
+                rc = trike_table_add_row(t, cells);
+            }
+    } else {
+        static const char *const hdr[] = {"critical speed [m/s]", "[km/h]", "mode", "what happens", "eigenvalue there [1/s]"};
+        rc = trike_table_alloc(&t, 5, hdr);
+        if (rc == TRIKE_OK) {
+            trike_table_set_numeric(t, 0);
+            trike_table_set_numeric(t, 1);
+        }
+        for (int i = 0; rc == TRIKE_OK && i < sw->ncrit; i++) {
+            const trike_critical *c = &sw->crit[i];
+            char cc[5][96];
+            const char *cells[5] = {cc[0], cc[1], cc[2], cc[3], cc[4]};
+            snprintf(cc[0], sizeof cc[0], "%.10g", c->speed);
+            snprintf(cc[1], sizeof cc[1], "%.6g", c->speed * 3.6);
+            snprintf(cc[2], sizeof cc[2], "%s", c->label);
+            snprintf(cc[3], sizeof cc[3], "%s",
+                     c->kind == TRIKE_CRIT_DESTABILISING ? "becomes unstable"
+                     : c->kind == TRIKE_CRIT_STABILISING ? "becomes stable"
+                     : c->kind == TRIKE_CRIT_REAL_TO_COMPLEX ? "real pair turns oscillatory"
+                                                             : "oscillation turns into a real pair");
+            snprintf(cc[4], sizeof cc[4], "%.6g %c %.6gi", creal(c->eigenvalue), cimag(c->eigenvalue) < 0 ? '-' : '+',
+                     fabs(cimag(c->eigenvalue)));
+            rc = trike_table_add_row(t, cells);
+        }
+        if (rc == TRIKE_OK)
+            fprintf(fp, "critical speeds over %.6g..%.6g m/s (%d speeds after refinement)%s\n",
+                    sw->speeds[0], sw->speeds[sw->npts - 1], sw->npts, sw->ncrit ? "" : ": none");
+    }
+    if (rc == TRIKE_OK && (fmt == TRIKE_FORMAT_CSV || sw->ncrit > 0))
+        rc = trike_table_write(t, fmt, fp);
+    trike_table_free(t);
+    return rc;
+}

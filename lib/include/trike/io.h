@@ -70,6 +70,12 @@ int trike_parse_speed(const char *s, double *u);
  * array *u of *n speeds (free with free()). TRIKE_EINVAL, TRIKE_ENOMEM. */
 int trike_parse_speeds(const char *s, double **u, int *n);
 
+struct trike_sweep;
+/* trike sweep: text/Markdown: the critical-speed table; CSV: one row per speed and branch
+ * (speed, branch, label, re, im); JSON: {"speeds", "branches": [{"label", "eigenvalues"}],
+ * "critical_speeds": [{"branch", "label", "kind", "speed", "eigenvalue"}]}. */
+int trike_sweep_write(const struct trike_sweep *sw, trike_format fmt, FILE *fp);
+
 struct trike_limits;
 /* trike limits: per surface the skid threshold, the tip-over threshold, which comes first and
  * (with a radius) at what speed; understeer gradient, characteristic or critical speed, yaw

@@ -10,6 +10,7 @@
 #include "trike/freq.h"
 #include "trike/tf.h"
 #include "trike/margin.h"
+#include "trike/sweep.h"
 #include "trike/model.h"
 #include "trike/io.h"
 #include "trike/plot.h"

@@ -1,0 +1,67 @@
+/* trike/sweep.h - eigenvalues over speed, tracked into branches, and critical speeds
+ *
+ * At each speed of the grid the model is built and all n eigenvalues with their right
+ * eigenvectors computed (in parallel over speeds, one workspace per thread); then, serially,
+ * consecutive speeds are matched by an optimal assignment (Hungarian algorithm) on a cost
+ * that adds the eigenvalues' distance and, as a tie-break, 1 - MAC of their eigenvectors
+ * (modal assurance criterion); where the assignment is ambiguous or a branch moves more than
+ * half way to its nearest neighbour the interval is halved and matched again (adaptive
+ * refinement). Critical speeds: where a branch's real part changes sign (Illinois root
+ * finding on Re lambda(u) to 1e-12 relative in u) and where a real pair turns complex or back
+ * (bisection on the pair's kind to 1e-12 relative). theory.md section 10.
+ * The result does not depend on the number of threads.
+ */
+#ifndef TRIKE_SWEEP_H
+#define TRIKE_SWEEP_H
+
+#include <complex.h>
+#include "trike/model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum trike_critical_kind {
+    TRIKE_CRIT_DESTABILISING = 0, /* Re lambda goes from < 0 to > 0 as the speed rises */
+    TRIKE_CRIT_STABILISING = 1,   /* from > 0 to < 0 */
+    TRIKE_CRIT_REAL_TO_COMPLEX = 2,
+    TRIKE_CRIT_COMPLEX_TO_REAL = 3
+} trike_critical_kind;
+
+const char *trike_critical_kind_name(trike_critical_kind kind);
+
+typedef struct trike_critical {
+    int branch;
+    char label[48];
+    trike_critical_kind kind;
+    double speed;              /* m/s */
+    double complex eigenvalue; /* at that speed */
+} trike_critical;
+
+typedef struct trike_sweep_opts {
+    int threads;     /* >= 1 */
+    int max_refine;  /* halvings of one interval, default 10 */
+    double rtol;     /* critical speeds, relative; default 1e-12 */
+} trike_sweep_opts;
+
+typedef struct trike_sweep {
+    int n;                 /* branches (= eigenvalues per speed) */
+    int npts;              /* speeds after refinement */
+    double *speeds;        /* npts, increasing */
+    double complex *eig;   /* npts x n: eig[k * n + b] is branch b at speeds[k] */
+    char (*label)[48];     /* n labels */
+    int ncrit;
+    trike_critical *crit;
+} trike_sweep;
+
+/* Sweeps model over ns increasing speeds (> 0 where the model needs it). opts may be NULL.
+ * Allocates the result (trike_sweep_free). TRIKE_EINVAL (speeds not increasing), TRIKE_EDOMAIN,
+ * TRIKE_ESINGULAR (diag says where), TRIKE_ENOCONV, TRIKE_ENOMEM. */
+int trike_sweep_run(const trike_model *model, const double *speeds, int ns,
+                    const trike_sweep_opts *opts, trike_sweep *out, trike_diag *diag);
+void trike_sweep_free(trike_sweep *sw);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,149 @@
+/* Speed sweeps: the benchmark bicycle's weave speed 4.29238253634111 m/s, capsize speed
+ * 6.02426201538837 m/s and real-to-complex bifurcation 0.68428307889246 m/s (Meijaard et al.
+ * 2007; meijaard-2007.json, with the corrected model file) to 1e-10 relative, and branch
+ * identity through the transition against Table 2; a synthetic crossing and a synthetic
+ * veering against their closed forms; the same result for any thread count. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include "support.h"
+
+static trike_model *load_file(const char *path)
+{
+    trike_model *m;
+    trike_diag d;
+    if (trike_model_read_file(path, NULL, 0, &m, &d) != TRIKE_OK)
+        fail_msg("%s:%d:%d: %s", d.file, d.line, d.column, d.message);
+    return m;
+}
+
+static trike_model *load_text(const char *text)
+{
+    trike_model *m;
+    trike_diag d;
+    if (trike_model_read_string(text, strlen(text), "t.yaml", NULL, 0, &m, &d) != TRIKE_OK)
+        fail_msg("%d:%d: %s", d.line, d.column, d.message);
+    return m;
+}
+
+static void test_bicycle(void **state)
+{
+    (void)state;
+    trike_model *m = load_file(TRIKE_TEST_DATA "/bicycle-benchmark.yaml");
+    double u[21];
+    for (int k = 0; k < 21; k++)
+        u[k] = 0.5 * k;
+    trike_sweep sw;
+    trike_sweep_opts o = {2, 10, 1e-12};
+    assert_int_equal(trike_sweep_run(m, u, 21, &o, &sw, NULL), TRIKE_OK);
+    const double ref[3] = {0.68428307889246, 4.29238253634111, 6.02426201538837};
+    const trike_critical_kind kind[3] = {TRIKE_CRIT_REAL_TO_COMPLEX, TRIKE_CRIT_STABILISING,
+                                         TRIKE_CRIT_DESTABILISING};
+    int weave = -1;
+    for (int q = 0; q < 3; q++) {
+        int found = 0;
+        for (int i = 0; i < sw.ncrit; i++)
+            if (sw.crit[i].kind == kind[q] && fabs(sw.crit[i].speed - ref[q]) <= 1e-10 * ref[q]) {
+                found++;
+                if (q == 1)
+                    weave = sw.crit[i].branch;
+            }
+        if (found != 1)
+            fail_msg("critical speed %.14g (%s) found %d times", ref[q], trike_critical_kind_name(kind[q]), found);
+    }
+    assert_int_equal(sw.ncrit, 3);
+    /* the weave branch: at integer speeds 1..10 Table 2's complex eigenvalue with Im > 0; at 0
+     * one of the two positive real eigenvalues it is born from */
+    struct fy_document *doc = ts_load("meijaard-2007.json");
+    for (int k = 0; k < sw.npts; k++) {
+        double s = sw.speeds[k];
+        if (s != floor(s))
+            continue;
+        char path[64];
+        snprintf(path, sizeof path, "/eigenvalues_by_speed/%d", (int)s);
+        struct fy_node *n = ts_at(fy_document_root(doc), path);
+        double complex lam = sw.eig[(size_t)k * sw.n + weave];
+        if (s == 0.0) {
+            double a = ts_num(ts_at(n, "/0/0")), b = ts_num(ts_at(n, "/2/0"));
+            assert_true(cimag(lam) == 0.0);
+            assert_true(fabs(creal(lam) - a) <= 1e-12 * a || fabs(creal(lam) - b) <= 1e-12 * b);
+        } else {
+            double complex r = ts_complex(ts_at(n, "/0"));
+            assert_true(cabs(lam - r) <= 1e-12 * cabs(r));
+        }
+    }
+    fy_document_destroy(doc);
+    trike_sweep_free(&sw);
+    trike_model_free(m);
+}
+
+/* lambda_1 = -1 - u and lambda_2 = -3 + u cross at u = 1; with eps = 0.05 coupling they veer:
+ * lambda = -2 +- sqrt((1 - u)^2 + eps^2) never meet */
+static void test_crossing_and_veering(void **state)
+{
+    (void)state;
+    for (int veer = 0; veer < 2; veer++) {
+        const char *text = veer ? "format: trike/1\nkind: state_space\nA: {0: [[-1, 0.05], [0.05, -3]], 1: [[-1, 0], [0, 1]]}\nB: [[1], [0]]\n"
+                                : "format: trike/1\nkind: state_space\nA: {0: [[-1, 0], [0, -3]], 1: [[-1, 0], [0, 1]]}\nB: [[1], [0]]\n";
+        trike_model *m = load_text(text);
+        double u[5] = {0.0, 0.5, 1.0, 1.5, 2.0};
+        trike_sweep sw;
+        assert_int_equal(trike_sweep_run(m, u, 5, NULL, &sw, NULL), TRIKE_OK);
+        int b0 = creal(sw.eig[0]) > creal(sw.eig[1]) ? 0 : 1; /* the branch starting at the top */
+        for (int k = 0; k < sw.npts; k++) {
+            double s = sw.speeds[k];
+            double complex lam = sw.eig[(size_t)k * 2 + b0];
+            double exact = veer ? -2.0 + sqrt((1.0 - s) * (1.0 - s) + 0.0025) : -1.0 - s;
+            if (!(fabs(creal(lam) - exact) <= 1e-14 * 4))
+                fail_msg("%s at u = %g: %.17g vs %.17g", veer ? "veering" : "crossing", s, creal(lam), exact);
+        }
+        assert_int_equal(sw.ncrit, 0);
+        trike_sweep_free(&sw);
+        trike_model_free(m);
+    }
+}
+
+static void test_threads(void **state)
+{
+    (void)state;
+    trike_model *m = load_file(TRIKE_TEST_DATA "/auto-rickshaw.yaml");
+    double u[30];
+    for (int k = 0; k < 30; k++)
+        u[k] = 1.0 + 0.5 * k;
+    trike_sweep a, b;
+    trike_sweep_opts o1 = {1, 10, 1e-12}, o2 = {2, 10, 1e-12};
+    assert_int_equal(trike_sweep_run(m, u, 30, &o1, &a, NULL), TRIKE_OK);
+    assert_int_equal(trike_sweep_run(m, u, 30, &o2, &b, NULL), TRIKE_OK);
+    assert_int_equal(a.npts, b.npts);
+    assert_memory_equal(a.speeds, b.speeds, (size_t)a.npts * sizeof *a.speeds);
+    assert_memory_equal(a.eig, b.eig, (size_t)a.npts * a.n * sizeof *a.eig);
+    assert_int_equal(a.ncrit, b.ncrit);
+    for (int i = 0; i < a.ncrit; i++)
+        assert_true(a.crit[i].speed == b.crit[i].speed);
+    /* the default vehicle's wobble becomes stable between 4 and 6 m/s (docs/validation.md) */
+    int wob = 0;
+    for (int i = 0; i < a.ncrit; i++)
+        if (!strcmp(a.crit[i].label, "wobble") && a.crit[i].kind == TRIKE_CRIT_STABILISING) {
+            wob++;
+            assert_true(a.crit[i].speed > 4.0 && a.crit[i].speed < 6.0);
+        }
+    assert_int_equal(wob, 1);
+    trike_sweep_free(&a);
+    trike_sweep_free(&b);
+    trike_model_free(m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_bicycle),
+        cmocka_unit_test(test_crossing_and_veering),
+        cmocka_unit_test(test_threads),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
