@@ -34,6 +34,7 @@ set(TRIKE_SOURCES
   io/parse.c
   io/version.c
   io/plot.c
+  io/sweep_json.c
   vehicle/quarter_car.c
   vehicle/three_wheeler.c
   vehicle/limits.c

@@ -195,6 +195,40 @@ static void test_lti_commands(void **state)
     const char *b5[] = {"modes", TRIKE_TEST_DATA "/loop-golden.yaml", "--freq", "1", NULL};
     assert_int_equal(run(b5), 2);
     /* limits: three-wheelers only; the default vehicle's JSON */
+    /* sweep: the bicycle's weave speed in the table; shards merged through files equal the
+     * single run byte for byte; --vary; a sweep plot */
+    const char *s1[] = {"sweep", TRIKE_TEST_DATA "/bicycle-benchmark.yaml", "--speeds", "0:10:21", NULL};
+    assert_int_equal(run(s1), 0);
+    assert_non_null(strstr(out, "4.292382536"));
+    assert_non_null(strstr(out, "6.024262015"));
+    char full[1 << 16];
+    const char *s2[] = {"sweep", "--speeds", "1:20:20", "-f", "json", NULL};
+    assert_int_equal(run(s2), 0);
+    snprintf(full, sizeof full, "%s", out);
+    const char *sf1 = "/tmp/trike-test-shard1.json", *sf2 = "/tmp/trike-test-shard2.json";
+    const char *s3[] = {"sweep", "--speeds", "1:20:20", "--shard", "1/2", "-o", sf1, NULL};
+    const char *s4[] = {"sweep", "--speeds", "1:20:20", "--shard", "2/2", "-o", sf2, NULL};
+    assert_int_equal(run(s3), 0);
+    assert_int_equal(run(s4), 0);
+    const char *s5[] = {"merge", sf1, sf2, "-f", "json", NULL};
+    assert_int_equal(run(s5), 0);
+    assert_string_equal(out, full);
+    const char *s6[] = {"merge", sf2, sf1, NULL};
+    assert_int_equal(run(s6), 2);
+    unlink(sf1);
+    unlink(sf2);
+    const char *s7[] = {"sweep", "--vary", "steering.trail=0.06:0.08:2", "--speeds", "1:20:20", "-f", "csv", NULL};
+    assert_int_equal(run(s7), 0);
+    assert_non_null(strstr(out, "steering.trail,0.059999999999999998"));
+    char svg2[] = "/tmp/trike-test-XXXXXX.svg";
+    int f3 = mkstemps(svg2, 4);
+    const char *s8[] = {"sweep", "--speeds", "1:20:20", "--plot", svg2, NULL};
+    assert_int_equal(run(s8), 0);
+    assert_true(read(f3, head, 5) == 5 && !memcmp(head, "<?xml", 5));
+    close(f3);
+    unlink(svg2);
+    const char *s9[] = {"sweep", "--speeds", "5,3,1", NULL};
+    assert_int_equal(run(s9), 2);
     const char *b6[] = {"limits", TRIKE_TEST_DATA "/loop-golden.yaml", NULL};
     assert_int_equal(run(b6), 2);
     assert_non_null(strstr(err, "limits need kind three_wheeler"));

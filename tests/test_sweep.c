@@ -138,12 +138,50 @@ static void test_threads(void **state)
     trike_model_free(m);
 }
 
+/* sharding: the shards' sweeps merged equal the single run exactly */
+static void test_shard_merge(void **state)
+{
+    (void)state;
+    trike_model *m = load_file(TRIKE_TEST_DATA "/auto-rickshaw.yaml");
+    double u[39];
+    for (int k = 0; k < 39; k++)
+        u[k] = 1.0 + 0.5 * k;
+    trike_sweep full, sh[4], merged;
+    assert_int_equal(trike_sweep_run(m, u, 39, NULL, &full, NULL), TRIKE_OK);
+    for (int s = 0; s < 4; s++) {
+        int a, b;
+        trike_sweep_shard_range(39, s, 4, &a, &b);
+        assert_int_equal(trike_sweep_run(m, u + a, b - a + 1, NULL, &sh[s], NULL), TRIKE_OK);
+    }
+    assert_int_equal(trike_sweep_merge(m, sh, 4, &merged, NULL), TRIKE_OK);
+    assert_int_equal(merged.npts, full.npts);
+    assert_memory_equal(merged.speeds, full.speeds, (size_t)full.npts * sizeof *full.speeds);
+    assert_memory_equal(merged.eig, full.eig, (size_t)full.npts * full.n * sizeof *full.eig);
+    assert_int_equal(merged.ncrit, full.ncrit);
+    for (int i = 0; i < full.ncrit; i++) {
+        assert_true(merged.crit[i].speed == full.crit[i].speed);
+        assert_int_equal(merged.crit[i].branch, full.crit[i].branch);
+        assert_string_equal(merged.crit[i].label, full.crit[i].label);
+    }
+    for (int b = 0; b < full.n; b++)
+        assert_string_equal(merged.label[b], full.label[b]);
+    /* out of order: refused */
+    trike_sweep bad[2] = {sh[0], sh[2]}, junk;
+    assert_int_equal(trike_sweep_merge(m, bad, 2, &junk, NULL), TRIKE_EINVAL);
+    for (int s = 0; s < 4; s++)
+        trike_sweep_free(&sh[s]);
+    trike_sweep_free(&merged);
+    trike_sweep_free(&full);
+    trike_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bicycle),
         cmocka_unit_test(test_crossing_and_veering),
         cmocka_unit_test(test_threads),
+        cmocka_unit_test(test_shard_merge),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

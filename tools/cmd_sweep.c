@@ -11,11 +11,95 @@ static const char usage[] =
     "tie-break and adaptive refinement), and the critical speeds: where a mode becomes\n"
     "unstable or stable, and where a real pair turns oscillatory. The table shows the modes at\n"
     "the nominal speed and the critical speeds; CSV and JSON give every branch.\n"
-    "Default speeds: 0.5 .. 2 x nominal (or 1..20 m/s), 40 points.\n";
+    "Default speeds: 0.5 .. 2 x nominal (or 1..20 m/s), 40 points.\n"
+    "  --vary KEY=A:B:N  repeat for N values of a model parameter: critical speeds against it\n"
+    "  --shard K/N       compute part K of N of the speeds (JSON) for trike merge\n"
+    "  --plot FILE.svg   frequency, damping ratio and root locus against speed\n";
+
+/* --vary KEY=A:B:N: the sweep for each value, critical speeds against the parameter */
+static int sweep_vary(cli_opts *o, const char *vary, int threads)
+{
+    char key[128], *eq = strchr(vary, '=');
+    if (!eq || eq == vary || (size_t)(eq - vary) >= sizeof key)
+        return cli_fail("--vary '%s': expected KEY=A:B:N", vary);
+    memcpy(key, vary, (size_t)(eq - vary));
+    key[eq - vary] = '\0';
+    double a, b;
+    int nv;
+    char *end;
+    a = strtod(eq + 1, &end);
+    if (*end != ':')
+        return cli_fail("--vary '%s': expected KEY=A:B:N", vary);
+    b = strtod(end + 1, &end);
+    if (*end != ':' || (nv = (int)strtol(end + 1, &end, 10)) < 1 || *end || nv > 100000)
+        return cli_fail("--vary '%s': expected KEY=A:B:N", vary);
+    if (o->nov == CLI_MAX_SET)
+        return cli_fail("too many --set options");
+    static const char *const hdr[] = {"parameter", "value", "critical speed [m/s]", "mode", "what happens"};
+    static const char *const hdr_c[] = {"parameter", "value", "speed_m_s", "label", "kind"};
+    trike_table *t;
+    if (trike_table_alloc(&t, 5, o->fmt == TRIKE_FORMAT_CSV ? hdr_c : hdr) != TRIKE_OK)
+        return cli_fail("out of memory");
+    trike_table_set_numeric(t, 1);
+    trike_table_set_numeric(t, 2);
+    int code = -1;
+    char val[64];
+    size_t base = o->nov;
+    o->nov++;
+    for (int i = 0; i < nv && code < 0; i++) {
+        double v = nv > 1 ? a + (b - a) * i / (nv - 1) : a;
+        snprintf(val, sizeof val, "%.17g", v);
+        o->ov[base].key = key;
+        o->ov[base].value = val;
+        trike_model *model = NULL;
+        double *u = NULL;
+        int nu = 0;
+        trike_sweep sw = {0};
+        if ((code = cli_load_model(o, &model)) >= 0)
+            break;
+        if (!o->speed) {
+            double unom = 0.0;
+            int has = trike_model_speed(model, &unom);
+            double lo = has && unom > 0 ? 0.5 * unom : 1.0, hi = has && unom > 0 ? 2.0 * unom : 20.0;
+            nu = 40;
+            u = malloc((size_t)nu * sizeof *u);
+            for (int q = 0; u && q < nu; q++)
+                u[q] = lo + (hi - lo) * q / (nu - 1);
+        } else if ((code = cli_speeds(o, model, &u, &nu)) >= 0) {
+            trike_model_free(model);
+            break;
+        }
+        trike_sweep_opts so = {threads, 10, 1e-12};
+        trike_diag d = {0};
+        int rc = u ? trike_sweep_run(model, u, nu, &so, &sw, &d) : TRIKE_ENOMEM;
+        if (rc != TRIKE_OK)
+            code = d.message[0] ? cli_fail_diag(rc, &d) : cli_fail("sweep: %s", trike_strerror(rc));
+        for (int c = 0; code < 0 && c < sw.ncrit; c++) {
+            char sp[32], vv[32];
+            snprintf(sp, sizeof sp, o->fmt == TRIKE_FORMAT_CSV ? "%.17g" : "%.10g", sw.crit[c].speed);
+            snprintf(vv, sizeof vv, o->fmt == TRIKE_FORMAT_CSV ? "%.17g" : "%g", v);
+            const char *cells[5] = {key, vv, sp, sw.crit[c].label, trike_critical_kind_name(sw.crit[c].kind)};
+            if (trike_table_add_row(t, cells) != TRIKE_OK)
+                code = cli_fail("out of memory");
+        }
+        trike_sweep_free(&sw);
+        free(u);
+        trike_model_free(model);
+    }
+    if (code < 0 && o->fmt == TRIKE_FORMAT_JSON)
+        code = cli_fail("--vary writes table, csv or md");
+    if (code < 0 && (code = cli_open_output(o)) < 0) {
+        int rc = trike_table_write(t, o->fmt, o->out);
+        code = cli_close_output(o, rc == TRIKE_OK ? EXIT_OK : cli_fail("sweep: %s", trike_strerror(rc)));
+    }
+    trike_table_free(t);
+    return code;
+}
 
 int cmd_sweep(int argc, char **argv)
 {
     int threads = (int)sysconf(_SC_NPROCESSORS_ONLN);
+    const char *vary = NULL, *shard = NULL;
     char *args[256];
     int k = 1;
     args[0] = argv[0];
@@ -27,13 +111,34 @@ int cmd_sweep(int argc, char **argv)
                 return cli_fail("--threads '%s': expected 1..64", argv[i]);
             continue;
         }
+        if (!strcmp(argv[i], "--vary") && i + 1 < argc) {
+            vary = argv[++i];
+            continue;
+        }
+        if (!strcmp(argv[i], "--shard") && i + 1 < argc) {
+            shard = argv[++i];
+            continue;
+        }
         args[k++] = argv[i];
     }
     args[k] = NULL;
     cli_opts o = {0};
-    int code = cli_parse(k, args, &o, CLI_SPEED, usage);
+    int code = cli_parse(k, args, &o, CLI_SPEED | CLI_PLOT, usage);
     if (code >= 0)
         return code;
+    if (vary)
+        return sweep_vary(&o, vary, threads);
+    int shard_k = 0, shard_n = 0;
+    if (shard) {
+        char *end;
+        shard_k = (int)strtol(shard, &end, 10);
+        if (*end != '/' || (shard_n = (int)strtol(end + 1, &end, 10)) < 1 || *end || shard_k < 1 || shard_k > shard_n)
+            return cli_fail("--shard '%s': expected K/N with 1 <= K <= N", shard);
+        if (o.fmt == TRIKE_FORMAT_TABLE)
+            o.fmt = TRIKE_FORMAT_JSON;
+        if (o.fmt != TRIKE_FORMAT_JSON)
+            return cli_fail("--shard: shards are written as JSON (for trike merge)");
+    }
     trike_model *model = NULL;
     if ((code = cli_load_model(&o, &model)) >= 0)
         return code;
@@ -59,7 +164,15 @@ int cmd_sweep(int argc, char **argv)
     }
     trike_sweep_opts so = {threads, 10, 1e-12};
     trike_diag d = {0};
-    int rc = trike_sweep_run(model, u, nu, &so, &sw, &d);
+    int first = 0, last = nu - 1;
+    if (shard_n) {
+        if (nu < shard_n + 1) {
+            code = cli_fail("--shard %d/%d: %d speeds cannot make %d shards", shard_k, shard_n, nu, shard_n);
+            goto done;
+        }
+        trike_sweep_shard_range(nu, shard_k - 1, shard_n, &first, &last);
+    }
+    int rc = trike_sweep_run(model, u + first, last - first + 1, &so, &sw, &d);
     if (rc != TRIKE_OK) {
         code = d.message[0] ? cli_fail_diag(rc, &d)
                             : cli_fail("sweep: %s%s", trike_strerror(rc),
@@ -86,6 +199,14 @@ int cmd_sweep(int argc, char **argv)
     }
     if (rc == TRIKE_OK)
         rc = trike_sweep_write(&sw, o.fmt, o.out);
+    if (rc == TRIKE_OK && o.plot) {
+        trike_diag pd = {0};
+        rc = trike_plot_sweep(&sw, o.plot, &pd);
+        if (rc != TRIKE_OK) {
+            code = cli_close_output(&o, cli_fail_diag(rc, &pd));
+            goto done;
+        }
+    }
     code = cli_close_output(&o, rc == TRIKE_OK ? EXIT_OK : cli_fail("sweep: %s", trike_strerror(rc)));
 done:
     trike_modes_free(&modes);

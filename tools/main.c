@@ -10,6 +10,7 @@ int cmd_bode(int argc, char **argv);
 int cmd_margins(int argc, char **argv);
 int cmd_limits(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
+int cmd_merge(int argc, char **argv);
 
 static const struct {
     const char *name;
@@ -19,6 +20,7 @@ static const struct {
     {"info", cmd_info, "states, inputs, outputs, matrices and speed dependence of a model"},
     {"modes", cmd_modes, "eigenvalues at --speed: frequency, damping, stability, mode shapes"},
     {"sweep", cmd_sweep, "modes against --speeds: tracked branches and critical speeds"},
+    {"merge", cmd_merge, "join the outputs of trike sweep --shard K/N into the single-run result"},
     {"tf", cmd_tf, "poles, zeros, gain, coefficients and DC gain of one channel"},
     {"bode", cmd_bode, "frequency response table (and --plot) of one channel"},
     {"margins", cmd_margins, "gain/phase/delay margins and crossovers, at --speed or across speeds"},

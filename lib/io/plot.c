@@ -2,9 +2,11 @@
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <plplot.h>
 #include "trike/plot.h"
+#include "trike/sweep.h"
 
 static pthread_mutex_t plot_lock = PTHREAD_MUTEX_INITIALIZER;
 
@@ -148,6 +150,115 @@ int trike_plot_bode(const trike_bode *b, const trike_channel_info *ch, const cha
     plcol0(3);
     plwidth(2.0);
     plline(n, x, yp);
+    plot_close();
+    return TRIKE_OK;
+}
+
+int trike_plot_sweep(const trike_sweep *sw, const char *path, trike_diag *diag)
+{
+    if (sw->npts < 2)
+        return fail(diag, path, TRIKE_EINVAL, "a sweep plot needs at least two speeds");
+    int rc = plot_open(path, diag);
+    if (rc != TRIKE_OK)
+        return rc;
+    const int n = sw->n, np = sw->npts;
+    PLFLT *x = malloc((size_t)np * sizeof *x), *y = malloc((size_t)np * sizeof *y);
+    if (!x || !y) {
+        free(x);
+        free(y);
+        plot_close();
+        return fail(diag, path, TRIKE_ENOMEM, "out of memory");
+    }
+    double umin = sw->speeds[0], umax = sw->speeds[np - 1], fmax_ = 0.0, zmin = 0.0, zmax = 0.0;
+    double rmin = 0.0, rmax = 0.0, imax = 0.0;
+    for (int k = 0; k < np; k++)
+        for (int b = 0; b < n; b++) {
+            double complex l = sw->eig[(size_t)k * n + b];
+            double m = cabs(l), z = m > 0 ? -creal(l) / m : 0.0;
+            fmax_ = fmax(fmax_, m / 6.283185307179586);
+            zmin = fmin(zmin, z);
+            zmax = fmax(zmax, z);
+            rmin = fmin(rmin, creal(l));
+            rmax = fmax(rmax, creal(l));
+            imax = fmax(imax, cimag(l));
+        }
+    pladv(0);
+    plschr(0, 0.75);
+    /* frequency against speed */
+    plvpor(0.08, 0.48, 0.56, 0.92);
+    plwind(umin, umax, 0.0, fmax_ * 1.05 + 1e-9);
+    plcol0(15);
+    plbox("g", 0.0, 0, "g", 0.0, 0);
+    plcol0(1);
+    plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
+    pllab("speed [m/s]", "natural frequency [Hz]", "modes against speed");
+    for (int b = 0; b < n; b++) {
+        int np2 = 0;
+        for (int k = 0; k < np; k++) {
+            double complex l = sw->eig[(size_t)k * n + b];
+            if (cimag(l) < 0)
+                continue;
+            x[np2] = sw->speeds[k];
+            y[np2++] = cabs(l) / 6.283185307179586;
+        }
+        if (np2 < 2)
+            continue;
+        plcol0(2 + b % 7);
+        plline(np2, x, y);
+        plptex(x[np2 - 1], y[np2 - 1], 1.0, 0.0, 1.0, sw->label[b]);
+    }
+    /* damping ratio against speed */
+    plvpor(0.58, 0.98, 0.56, 0.92);
+    plwind(umin, umax, fmax(zmin, -1.0) - 0.05, fmin(zmax, 1.0) + 0.05);
+    plcol0(15);
+    plbox("g", 0.0, 0, "g", 0.0, 0);
+    plcol0(1);
+    plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
+    pllab("speed [m/s]", "damping ratio [-]", "zeta < 0: unstable");
+    PLFLT zx[2] = {umin, umax}, zy[2] = {0.0, 0.0};
+    plwidth(2.0);
+    plline(2, zx, zy);
+    plwidth(1.0);
+    for (int b = 0; b < n; b++) {
+        int np2 = 0;
+        for (int k = 0; k < np; k++) {
+            double complex l = sw->eig[(size_t)k * n + b];
+            if (cimag(l) < 0)
+                continue;
+            double m = cabs(l);
+            x[np2] = sw->speeds[k];
+            y[np2++] = m > 0 ? -creal(l) / m : 0.0;
+        }
+        if (np2 < 2)
+            continue;
+        plcol0(2 + b % 7);
+        plline(np2, x, y);
+    }
+    /* root locus over speed */
+    plvpor(0.08, 0.98, 0.08, 0.44);
+    double pad = 0.05 * (rmax - rmin + 1e-9);
+    plwind(rmin - pad, rmax + pad, 0.0, imax * 1.05 + 1e-9);
+    plcol0(15);
+    plbox("g", 0.0, 0, "g", 0.0, 0);
+    plcol0(1);
+    plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
+    pllab("real part [1/s]", "imaginary part [rad/s]", "root locus over speed (blue: low, red: high speed)");
+    PLFLT ry[2] = {0.0, imax * 1.05 + 1e-9}, rx[2] = {0.0, 0.0};
+    plline(2, rx, ry);
+    for (int k = 0; k < np; k++) {
+        double t = np > 1 ? (sw->speeds[k] - umin) / (umax - umin) : 0.0;
+        plscol0(14, (int)(255 * t), 60, (int)(255 * (1.0 - t)));
+        plcol0(14);
+        for (int b = 0; b < n; b++) {
+            double complex l = sw->eig[(size_t)k * n + b];
+            if (cimag(l) < 0)
+                continue;
+            PLFLT px = creal(l), py = cimag(l);
+            plpoin(1, &px, &py, 1);
+        }
+    }
+    free(x);
+    free(y);
     plot_close();
     return TRIKE_OK;
 }

@@ -79,7 +79,7 @@ int trike_yaml_open(trike_yaml *y, const char *file, const char *text, size_t le
         FILE *fp = fopen(file, "rb");
         if (!fp) {
             char msg[300];
-            snprintf(msg, sizeof msg, "cannot open model file: %s", strerror(errno));
+            snprintf(msg, sizeof msg, "cannot open %s: %s", strstr(file, ".json") ? "file" : "model file", strerror(errno));
             diag_set(diag, file, 0, 0, msg);
             return TRIKE_EIO;
         }

@@ -345,6 +345,48 @@ static int criticals(ctx *c, trike_sweep *sw, double rtol, double complex *buf)
     return TRIKE_OK;
 }
 
+/* labels: each branch named as its mode at the tracked point nearest the nominal speed */
+static int label_branches(ctx *c, const trike_model *model, trike_sweep *out, trike_diag *diag)
+{
+    const int n = out->n;
+    double unom;
+    int has = trike_model_speed(model, &unom);
+    int kb = 0;
+    for (int k = 0; k < out->npts; k++)
+        if (has ? fabs(out->speeds[k] - unom) < fabs(out->speeds[kb] - unom) : k == out->npts / 2)
+            kb = k;
+    const trike_ss *sys;
+    int rc = trike_eval_at(c->ev, out->speeds[kb], &sys, diag);
+    if (rc == TRIKE_OK) rc = trike_modal(&sys->A, TRIKE_MODAL_FULL, &c->modes, c->ws);
+    for (int b = 0; rc == TRIKE_OK && b < n; b++) {
+        double complex lam = out->eig[(size_t)kb * n + b];
+        double complex key = cimag(lam) < 0 ? conj(lam) : lam;
+        int best = 0;
+        for (int m = 1; m < c->modes.count; m++)
+            if (cabs(c->modes.mode[m].eigenvalue - key) < cabs(c->modes.mode[best].eigenvalue - key))
+                best = m;
+        trike_model_mode_label(model, &c->modes.mode[best], out->label[b], sizeof out->label[b]);
+    }
+    for (int i = 0; i < out->ncrit; i++)
+        snprintf(out->crit[i].label, sizeof out->crit[i].label, "%s", out->label[out->crit[i].branch]);
+    return rc;
+}
+
+/* ---- the driver ---------------------------------------------------------------------------- */
+
+static int crit_order(const void *pa, const void *pb)
+{
+    const trike_critical *a = pa, *b = pb;
+    if (a->speed != b->speed)
+        return a->speed < b->speed ? -1 : 1;
+    return (a->branch > b->branch) - (a->branch < b->branch);
+}
+
+void trike_sweep_sort_criticals(trike_sweep *sw)
+{
+    qsort(sw->crit, (size_t)sw->ncrit, sizeof *sw->crit, crit_order);
+}
+
 void trike_sweep_free(trike_sweep *sw)
 {
     if (!sw)
@@ -448,32 +490,14 @@ int trike_sweep_run(const trike_model *model, const double *speeds, int ns,
         if (!out->label)
             rc = TRIKE_ENOMEM;
     }
-    /* labels: at the tracked point nearest the nominal speed */
-    if (rc == TRIKE_OK) {
-        double unom;
-        int has = trike_model_speed(model, &unom);
-        int kb = 0;
-        for (int k = 0; k < out->npts; k++)
-            if (has ? fabs(out->speeds[k] - unom) < fabs(out->speeds[kb] - unom) : k == out->npts / 2)
-                kb = k;
-        ctx *c = &jobs[0].c;
-        const trike_ss *sys;
-        rc = trike_eval_at(c->ev, out->speeds[kb], &sys, diag);
-        if (rc == TRIKE_OK) rc = trike_modal(&sys->A, TRIKE_MODAL_FULL, &c->modes, c->ws);
-        for (int b = 0; rc == TRIKE_OK && b < n; b++) {
-            double complex lam = out->eig[(size_t)kb * n + b];
-            int best = 0;
-            for (int m = 1; m < c->modes.count; m++)
-                if (cabs(c->modes.mode[m].eigenvalue - (cimag(lam) < 0 ? conj(lam) : lam)) <
-                    cabs(c->modes.mode[best].eigenvalue - (cimag(lam) < 0 ? conj(lam) : lam)))
-                    best = m;
-            trike_model_mode_label(model, &c->modes.mode[best], out->label[b], sizeof out->label[b]);
-        }
-    }
+    if (rc == TRIKE_OK)
+        rc = label_branches(&jobs[0].c, model, out, diag);
     if (rc == TRIKE_OK) {
         double complex *buf = malloc((size_t)n * sizeof *buf);
         rc = buf ? criticals(&jobs[0].c, out, o.rtol, buf) : TRIKE_ENOMEM;
         free(buf);
+        if (rc == TRIKE_OK)
+            trike_sweep_sort_criticals(out);
     }
     free(tr.u);
     free(tr.eig);
@@ -490,6 +514,89 @@ int trike_sweep_run(const trike_model *model, const double *speeds, int ns,
     free(geig);
     free(gvec);
     if (rc != TRIKE_OK)
+        trike_sweep_free(out);
+    return rc;
+}
+
+/* ---- shards ------------------------------------------------------------------------------- */
+
+void trike_sweep_shard_range(int ns, int k, int nshard, int *first, int *last)
+{
+    long a = (long)k * (ns - 1) / nshard, b = (long)(k + 1) * (ns - 1) / nshard;
+    *first = (int)a;
+    *last = (int)b;
+}
+
+int trike_sweep_merge(const trike_model *model, const trike_sweep *sh, int nshard, trike_sweep *out,
+                      trike_diag *diag)
+{
+    memset(out, 0, sizeof *out);
+    if (nshard < 1)
+        return TRIKE_EINVAL;
+    const int n = sh[0].n;
+    int total = 0, ncrit = 0;
+    for (int s = 0; s < nshard; s++) {
+        if (sh[s].n != n || sh[s].npts < 1)
+            return TRIKE_EINVAL;
+        total += sh[s].npts - (s > 0);
+        ncrit += sh[s].ncrit;
+        if (s > 0 && sh[s].speeds[0] != sh[s - 1].speeds[sh[s - 1].npts - 1])
+            return TRIKE_EINVAL; /* shards must share their boundary speed */
+    }
+    out->n = n;
+    out->speeds = malloc((size_t)total * sizeof *out->speeds);
+    out->eig = malloc((size_t)total * n * sizeof *out->eig);
+    out->label = calloc((size_t)n, sizeof *out->label);
+    out->crit = calloc((size_t)ncrit + 1, sizeof *out->crit);
+    int *perm = malloc((size_t)n * sizeof *perm), *used = calloc((size_t)n, sizeof *used);
+    int rc = out->speeds && out->eig && out->label && out->crit && perm && used ? TRIKE_OK : TRIKE_ENOMEM;
+    for (int b = 0; b < n; b++)
+        perm[b] = b;
+    int k = 0;
+    for (int s = 0; rc == TRIKE_OK && s < nshard; s++) {
+        const trike_sweep *w = &sh[s];
+        if (s > 0) {
+            /* perm[b]: the merged branch that shard branch b continues (equal eigenvalues) */
+            const double complex *prev = out->eig + (size_t)(k - 1) * n;
+            for (int b = 0; b < n; b++)
+                used[b] = 0;
+            for (int b = 0; b < n && rc == TRIKE_OK; b++) {
+                int found = -1;
+                for (int q = 0; q < n; q++)
+                    if (!used[q] && prev[q] == w->eig[b]) {
+                        found = q;
+                        break;
+                    }
+                if (found < 0)
+                    rc = TRIKE_EINVAL; /* not the same computation at the shared speed */
+                else {
+                    used[found] = 1;
+                    perm[b] = found;
+                }
+            }
+        }
+        for (int p = s > 0; rc == TRIKE_OK && p < w->npts; p++, k++) {
+            out->speeds[k] = w->speeds[p];
+            for (int b = 0; b < n; b++)
+                out->eig[(size_t)k * n + perm[b]] = w->eig[(size_t)p * n + b];
+        }
+        for (int i = 0; rc == TRIKE_OK && i < w->ncrit; i++) {
+            out->crit[out->ncrit] = w->crit[i];
+            out->crit[out->ncrit].branch = perm[w->crit[i].branch];
+            out->ncrit++;
+        }
+    }
+    free(perm);
+    free(used);
+    out->npts = k;
+    ctx c;
+    if (rc == TRIKE_OK && (rc = ctx_init(&c, model)) == TRIKE_OK) {
+        rc = label_branches(&c, model, out, diag);
+        ctx_free(&c);
+    }
+    if (rc == TRIKE_OK)
+        trike_sweep_sort_criticals(out);
+    else
         trike_sweep_free(out);
     return rc;
 }

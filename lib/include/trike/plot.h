@@ -22,6 +22,12 @@ extern "C" {
 int trike_plot_bode(const trike_bode *b, const trike_channel_info *ch, const char *path,
                     trike_diag *diag);
 
+struct trike_sweep;
+/* Sweep plot: natural frequency (Hz) and damping ratio (with the zero line) against speed for
+ * every branch with Im >= 0, labelled at its right end, and the root locus over speed (Re
+ * against Im, points coloured from blue at the lowest speed to red at the highest). */
+int trike_plot_sweep(const struct trike_sweep *sw, const char *path, trike_diag *diag);
+
 #ifdef __cplusplus
 }
 #endif

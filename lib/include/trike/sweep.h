@@ -61,6 +61,25 @@ int trike_sweep_run(const trike_model *model, const double *speeds, int ns,
                     const trike_sweep_opts *opts, trike_sweep *out, trike_diag *diag);
 void trike_sweep_free(trike_sweep *sw);
 
+/* Orders the critical speeds by speed, then branch (trike_sweep_run does). */
+void trike_sweep_sort_criticals(trike_sweep *sw);
+
+/* Sharding (docs/cli.md#sweep): shard k (0-based) of nshard covers the grid indices
+ * [k * (ns - 1) / nshard, (k + 1) * (ns - 1) / nshard], neighbours sharing one speed. */
+void trike_sweep_shard_range(int ns, int k, int nshard, int *first, int *last);
+
+/* Joins the sweeps of shards 0..nshard-1 (in order, each run on its range of the same grid
+ * and model) into exactly the single-run result: each shard's branches are permuted to
+ * continue the previous shard's at their shared speed, the shared point is kept once, and
+ * the branches are labelled again on model. TRIKE_EINVAL (shards that do not join),
+ * TRIKE_ENOMEM. */
+int trike_sweep_merge(const trike_model *model, const trike_sweep *shards, int nshard,
+                      trike_sweep *out, trike_diag *diag);
+
+/* Reads a sweep written by trike_sweep_write as JSON (a shard's output). TRIKE_EIO,
+ * TRIKE_EPARSE, TRIKE_EMODEL with diag naming file:line:column. */
+int trike_sweep_read_json(const char *path, trike_sweep *out, trike_diag *diag);
+
 #ifdef __cplusplus
 }
 #endif
