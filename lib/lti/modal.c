@@ -182,6 +182,7 @@ int trike_modal(const trike_mat *A, int flags, trike_modes *out, trike_modal_ws 
     if (A->rows != n || A->cols != n || out->n != n)
         return TRIKE_EDIM;
     const int vectors = !(flags & TRIKE_MODAL_VALUES_ONLY);
+    const int left = vectors && !(flags & TRIKE_MODAL_NO_COND);
     for (int j = 0; j < n; j++)
         for (int i = 0; i < n; i++) {
             double a = TRIKE_MAT_AT(*A, i, j);
@@ -191,8 +192,8 @@ int trike_modal(const trike_mat *A, int flags, trike_modes *out, trike_modal_ws 
         }
     double abnrm, rcd;
     lapack_int ilo, ihi;
-    char jv = vectors ? 'V' : 'N';
-    lapack_int info = LAPACKE_dgeevx_work(LAPACK_COL_MAJOR, 'B', jv, jv, 'N', n, ws->a, n,
+    char jv = vectors ? 'V' : 'N', jl = left ? 'V' : 'N';
+    lapack_int info = LAPACKE_dgeevx_work(LAPACK_COL_MAJOR, 'B', jl, jv, 'N', n, ws->a, n,
                                           ws->wr, ws->wi, ws->vl, n, ws->vr, n, &ilo, &ihi,
                                           ws->scale, &abnrm, &rcd, &rcd, ws->work, ws->lwork,
                                           NULL);
@@ -218,7 +219,7 @@ int trike_modal(const trike_mat *A, int flags, trike_modes *out, trike_modal_ws 
         if (vectors) {
             /* dgeevx stores the pair's Im > 0 member first: x = v_j + i v_{j+1} */
             fill_shape(m, ws->vr, n, j, pair, out->ncoord);
-            m->cond = eig_cond(ws->vl, ws->vr, n, j, pair);
+            m->cond = left ? eig_cond(ws->vl, ws->vr, n, j, pair) : 0.0;
         } else {
             m->shape = NULL;
             m->cond = 0.0;

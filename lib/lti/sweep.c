@@ -59,7 +59,7 @@ static int point(ctx *c, double u, double complex *eig, double complex *vec, tri
     const trike_ss *sys;
     int rc = trike_eval_at(c->ev, u, &sys, diag);
     if (rc == TRIKE_OK)
-        rc = trike_modal(&sys->A, vec ? TRIKE_MODAL_FULL : TRIKE_MODAL_VALUES_ONLY, &c->modes, c->ws);
+        rc = trike_modal(&sys->A, vec ? TRIKE_MODAL_NO_COND : TRIKE_MODAL_VALUES_ONLY, &c->modes, c->ws);
     if (rc != TRIKE_OK)
         return rc;
     const int n = c->n;

@@ -1,5 +1,5 @@
 /* bench_modal: modal analysis of the benchmark bicycle at N speeds (default 10^5) spread over
- * 0..10 m/s: build the state space at u (trike_eval_at) and find the eigenvalues with
+ * 0..10 m/s (1..20 m/s for models undefined at 0): build the state space at u (trike_eval_at) and find the eigenvalues with
  * eigenvectors, shapes and condition numbers (trike_modal, TRIKE_MODAL_FULL), or eigenvalues
  * only (--values). Prints the median over R repeats (default 7) of microseconds per speed.
  *
@@ -52,7 +52,8 @@ int main(int argc, char **argv)
     for (int r = 0; r < reps; r++) {
         double t0 = now();
         for (long i = 0; i < n; i++) {
-            double u = 10.0 * (double)i / (double)(n - 1);
+            double u = trike_model_needs_speed(model) ? 1.0 + 19.0 * (double)i / (double)(n - 1)
+                                                      : 10.0 * (double)i / (double)(n - 1);
             const trike_ss *sys;
             if (trike_eval_at(ev, u, &sys, NULL) != TRIKE_OK ||
                 trike_modal(&sys->A, flags, &modes, ws) != TRIKE_OK)

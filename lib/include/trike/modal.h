@@ -58,7 +58,8 @@ void trike_modal_ws_free(trike_modal_ws *ws);
 
 enum {
     TRIKE_MODAL_FULL = 0,
-    TRIKE_MODAL_VALUES_ONLY = 1 /* no eigenvectors: no shapes, cond = 0 (not computed) */
+    TRIKE_MODAL_VALUES_ONLY = 1, /* no eigenvectors: no shapes, cond = 0 (not computed) */
+    TRIKE_MODAL_NO_COND = 2      /* shapes but no left eigenvectors: cond = 0 (not computed) */
 };
 
 /* Modal analysis of A (n x n, n = out->n = the workspace's n; A is not modified).
