@@ -35,6 +35,7 @@ set(TRIKE_SOURCES
   io/version.c
   io/plot.c
   io/sweep_json.c
+  io/check.c
   vehicle/quarter_car.c
   vehicle/three_wheeler.c
   vehicle/limits.c

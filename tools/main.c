@@ -11,6 +11,7 @@ int cmd_margins(int argc, char **argv);
 int cmd_limits(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
 int cmd_merge(int argc, char **argv);
+int cmd_check(int argc, char **argv);
 
 static const struct {
     const char *name;
@@ -20,6 +21,7 @@ static const struct {
     {"info", cmd_info, "states, inputs, outputs, matrices and speed dependence of a model"},
     {"modes", cmd_modes, "eigenvalues at --speed: frequency, damping, stability, mode shapes"},
     {"sweep", cmd_sweep, "modes against --speeds: tracked branches and critical speeds"},
+    {"check", cmd_check, "compare modes, critical speeds, margins against a baseline (CI)"},
     {"merge", cmd_merge, "join the outputs of trike sweep --shard K/N into the single-run result"},
     {"tf", cmd_tf, "poles, zeros, gain, coefficients and DC gain of one channel"},
     {"bode", cmd_bode, "frequency response table (and --plot) of one channel"},

@@ -1,6 +1,6 @@
 /* JSON output through libfyaml's emitter in JSON mode (private; io/json.h). Strings are
  * built as double-quoted YAML scalars so that a name such as "1" or "null" stays a string;
- * numbers are plain scalars printed with %.17g, which round-trips every double. */
+ * numbers are plain scalars in the shortest of %.15g..%.17g that reads back exactly. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,6 +11,7 @@
 int trike_json_begin(trike_json *j)
 {
     j->failed = 0;
+    j->plain_keys = 0;
     j->doc = fy_document_create(NULL);
     return j->doc ? TRIKE_OK : TRIKE_ENOMEM;
 }
@@ -42,7 +43,14 @@ struct fy_node *trike_json_num(trike_json *j, double v)
         return trike_json_null(j);
     if (v == 0.0)
         v = 0.0; /* no "-0" */
-    return check(j, fy_node_create_scalarf(j->doc, "%.17g", v));
+    /* the shortest of %.15g, %.16g, %.17g that reads back exactly */
+    char buf[40];
+    for (int d = 15; d <= 17; d++) {
+        snprintf(buf, sizeof buf, "%.*g", d, v);
+        if (strtod(buf, NULL) == v)
+            break;
+    }
+    return check(j, fy_node_create_scalar_copy(j->doc, buf, FY_NT));
 }
 
 struct fy_node *trike_json_int(trike_json *j, long v)
@@ -105,7 +113,7 @@ void trike_json_put(trike_json *j, struct fy_node *map, const char *key, struct 
         drop(v);
         return;
     }
-    struct fy_node *k = trike_json_str(j, key);
+    struct fy_node *k = j->plain_keys ? check(j, fy_node_create_scalar_copy(j->doc, key, FY_NT)) : trike_json_str(j, key);
     if (!k || fy_node_mapping_append(map, k, v) != 0) {
         j->failed = 1;
         drop(k);
@@ -137,6 +145,19 @@ int trike_json_finish(trike_json *j, struct fy_node *root, FILE *fp)
     }
     else if (fy_emit_document_to_fp(j->doc, FYECF_MODE_JSON | FYECF_WIDTH_INF | FYECF_INDENT_2, fp) != 0)
         rc = TRIKE_EIO;
+    trike_json_abort(j);
+    return rc;
+}
+
+int trike_json_finish_yaml(trike_json *j, struct fy_node *root, FILE *fp)
+{
+    int rc = TRIKE_OK;
+    if (j->failed || !root || fy_document_set_root(j->doc, root) != 0) {
+        drop(root);
+        rc = TRIKE_ENOMEM;
+    } else if (fy_emit_document_to_fp(j->doc, FYECF_MODE_BLOCK | FYECF_WIDTH_INF | FYECF_INDENT_2, fp) != 0) {
+        rc = TRIKE_EIO;
+    }
     trike_json_abort(j);
     return rc;
 }

@@ -9,6 +9,7 @@
 typedef struct trike_json {
     struct fy_document *doc;
     int failed; /* set by any helper that could not allocate */
+    int plain_keys; /* YAML output: keys as plain scalars */
 } trike_json;
 
 int trike_json_begin(trike_json *j); /* TRIKE_ENOMEM */
@@ -28,5 +29,7 @@ void trike_json_push(trike_json *j, struct fy_node *seq, struct fy_node *v);
 /* Emits root as the document and releases it. TRIKE_ENOMEM if a helper failed, TRIKE_EIO. */
 int trike_json_finish(trike_json *j, struct fy_node *root, FILE *fp);
 void trike_json_abort(trike_json *j);
+/* The same document emitted as block-style YAML. */
+int trike_json_finish_yaml(trike_json *j, struct fy_node *root, FILE *fp);
 
 #endif

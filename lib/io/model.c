@@ -633,6 +633,27 @@ void trike_model_mode_label(const trike_model *md, const trike_mode *mode, char 
         }
     }
     const char *l = md->labels.name[k];
+    /* two wheels hopping together (a symmetric pair): name the pair and the phase, so that
+       the label does not flip between left and right with rounding */
+    if (!strncmp(l, "wheel hop ", 10)) {
+        for (int j = 0; j < md->nq && j < 64; j++) {
+            if (j == k || md->label_weight[j] == 0.0 || strncmp(md->labels.name[j], "wheel hop ", 10))
+                continue;
+            double a = cabs(mode->shape[j]) * md->label_weight[j];
+            if (a < 0.9 * best || !strcmp(md->labels.name[j], l))
+                continue;
+            const char *p = l + 10, *q = md->labels.name[j] + 10;
+            size_t c = 0;
+            while (p[c] && p[c] == q[c])
+                c++;
+            while (c > 0 && (p[c - 1] == '_' || p[c - 1] == '-'))
+                c--;
+            double complex ph = mode->shape[k] * conj(mode->shape[j]);
+            snprintf(buf, size, "wheel hop %.*s (%s)", (int)(c ? c : strlen(p)), p,
+                     creal(ph) >= 0.0 ? "in phase" : "anti-phase");
+            return;
+        }
+    }
     const int unstable = creal(mode->eigenvalue) > 0.0;
     if (!strcmp(l, "wobble") && mode->wd_hz < 3.0)
         l = mode->oscillatory ? "weave" : "steer";

@@ -15,6 +15,7 @@
 #include "trike/io.h"
 #include "trike/plot.h"
 #include "trike/limits.h"
+#include "trike/check.h"
 #include "trike/version.h"
 
 #endif

@@ -1,0 +1,133 @@
+/* trike check end to end: a passing baseline, drift beyond a tolerance (exit 1, the row named),
+ * a missing and a new mode, a malformed baseline (exit 2 with file:line:column), --update
+ * keeping tolerances, --init, and JUnit XML that validates against tests/data/junit.xsd
+ * (xmllint, from Debian's libxml2-utils; the test is skipped without it). The baselines are
+ * regression baselines (tests/data/check/README.md). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#include "support.h"
+
+#define CHK TRIKE_TEST_DATA "/check/"
+
+static char out[1 << 16], err[1 << 14];
+
+static int run(const char *const *args)
+{
+    return ts_run_cli(args, out, sizeof out, err, sizeof err);
+}
+
+static void write_file(const char *path, const char *text)
+{
+    FILE *fp = fopen(path, "w");
+    assert_non_null(fp);
+    fputs(text, fp);
+    fclose(fp);
+}
+
+static char *read_all(const char *path)
+{
+    static char buf[1 << 16];
+    FILE *fp = fopen(path, "r");
+    assert_non_null(fp);
+    size_t k = fread(buf, 1, sizeof buf - 1, fp);
+    buf[k] = '\0';
+    fclose(fp);
+    return buf;
+}
+
+static void test_pass_and_drift(void **state)
+{
+    (void)state;
+    const char *a1[] = {"check", CHK "golden-car.yaml", NULL};
+    assert_int_equal(run(a1), 0);
+    assert_non_null(strstr(out, "4 of 4 checks passed"));
+    /* a softer spring moves the bounce frequency by ~5 %: beyond the 1 % tolerance */
+    const char *a2[] = {"check", CHK "golden-car.yaml", "--set", "spring_stiffness=57", NULL};
+    assert_int_equal(run(a2), 1);
+    assert_non_null(strstr(out, "FAIL  bounce at 22.22 m/s: frequency [Hz]"));
+    assert_non_null(strstr(out, "FAILED"));
+    /* JSON */
+    const char *a3[] = {"check", CHK "golden-car.yaml", "-f", "json", NULL};
+    assert_int_equal(run(a3), 0);
+    assert_non_null(strstr(out, "\"passed\": true"));
+}
+
+static void test_missing_and_new(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/trike-check-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char path[256], model[256];
+    snprintf(model, sizeof model, "%s/golden-car.yaml", dir);
+    write_file(model, read_all(TRIKE_TEST_DATA "/golden-car.yaml"));
+    /* the baseline expects a wobble (missing) and lists only the bounce (wheel hop is new) */
+    snprintf(path, sizeof path, "%s/b.yaml", dir);
+    write_file(path, "format: trike-check/1\nmodel: golden-car.yaml\nmodes:\n"
+                     "  - {speed: 22.22, label: bounce, frequency_hz: 1.2363033814832238, damping: 0.33343194906411966}\n"
+                     "  - {speed: 22.22, label: wobble, frequency_hz: 5.5, damping: 0.05}\n");
+    const char *a1[] = {"check", path, NULL};
+    assert_int_equal(run(a1), 1);
+    assert_non_null(strstr(out, "MISSING  wobble at 22.22 m/s: mode missing"));
+    assert_non_null(strstr(out, "NEW      wheel hop at 22.22 m/s: new mode"));
+    /* JUnit: one testcase per row; validates against the schema */
+    char junit[300];
+    snprintf(junit, sizeof junit, "%s/junit.xml", dir);
+    const char *a2[] = {"check", path, "--junit", junit, NULL};
+    assert_int_equal(run(a2), 1);
+    char *x = read_all(junit);
+    assert_non_null(strstr(x, "tests=\"4\" failures=\"2\""));
+    assert_non_null(strstr(x, "<failure message=\"expected at 5.5, not found\" type=\"MISSING\"/>"));
+    if (system("command -v xmllint >/dev/null 2>&1") == 0) {
+        char cmd[900];
+        snprintf(cmd, sizeof cmd, "xmllint --noout --schema %s/junit.xsd %s 2>/dev/null", TRIKE_TEST_DATA, junit);
+        assert_int_equal(system(cmd), 0);
+    } else {
+        print_message("xmllint not installed: schema validation skipped\n");
+    }
+    /* --update rewrites the expected values and keeps a per-mode tolerance */
+    write_file(path, "format: trike-check/1\nmodel: golden-car.yaml\nreport_new_modes: false\nmodes:\n"
+                     "  - {speed: 22.22, label: bounce, frequency_hz: 1.1, damping: 0.3, tolerance: {frequency: {abs: 0.001}}}\n");
+    const char *a3[] = {"check", path, NULL};
+    assert_int_equal(run(a3), 1);
+    const char *a4[] = {"check", path, "--update", NULL};
+    assert_int_equal(run(a4), 0);
+    assert_int_equal(run(a3), 0);
+    x = read_all(path);
+    assert_non_null(strstr(x, "abs: 0.001"));
+    assert_non_null(strstr(x, "frequency_hz: 1.2363033814832238"));
+    unlink(path);
+    unlink(model);
+    unlink(junit);
+    rmdir(dir);
+}
+
+static void test_malformed_and_init(void **state)
+{
+    (void)state;
+    const char *a1[] = {"check", CHK "malformed.yaml", NULL};
+    assert_int_equal(run(a1), 2);
+    assert_non_null(strstr(err, "malformed.yaml:4:66: damping must be a number, got 'oops'"));
+    const char *a2[] = {"check", "/nonexistent.yaml", NULL};
+    assert_int_equal(run(a2), 2);
+    const char *a3[] = {"check", "--init", TRIKE_TEST_DATA "/golden-car.yaml", "--speed", "22.22", NULL};
+    assert_int_equal(run(a3), 0);
+    assert_non_null(strstr(out, "format: \"trike-check/1\""));
+    assert_non_null(strstr(out, "label: \"wheel hop\""));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_pass_and_drift),
+        cmocka_unit_test(test_missing_and_new),
+        cmocka_unit_test(test_malformed_and_init),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

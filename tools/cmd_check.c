@@ -1,0 +1,121 @@
+/* trike check: compare modes, critical speeds and margins against a baseline (docs/ci.md). */
+#include <limits.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cli.h"
+
+static const char usage[] =
+    "usage: trike check BASELINE.yaml [--junit FILE] [--update] [--format ...] [-o FILE] [--set KEY=VALUE]\n"
+    "       trike check --init [MODEL.yaml] [--speeds U1,U2,...] [-o BASELINE.yaml]\n"
+    "Recomputes the baseline's modes (matched by label and nearest frequency), critical speeds\n"
+    "and margins and compares them with their tolerances. Exit 0 when all hold, 1 when any\n"
+    "does not (or a mode disappeared or appeared), 2 for a malformed baseline or model.\n"
+    "--update rewrites the baseline's expected values (tolerances kept); --init writes a new\n"
+    "baseline for a model with default tolerances.\n";
+
+/* the model's path relative to the directory of the baseline being written (baselines refer
+ * to their model relative to themselves) */
+static void relative_ref(const char *model, const char *baseline, char *out, size_t size)
+{
+    char m[4096], b[4096], bdir[4096];
+    snprintf(out, size, "%s", model);
+    if (!baseline || !realpath(model, m))
+        return;
+    snprintf(bdir, sizeof bdir, "%s", baseline);
+    char *slash = strrchr(bdir, '/');
+    if (slash)
+        *slash = '\0';
+    else
+        snprintf(bdir, sizeof bdir, ".");
+    if (!realpath(bdir, b))
+        return;
+    size_t common = 0, i = 0;
+    while (m[i] && b[i] && m[i] == b[i]) {
+        if (m[i] == '/')
+            common = i;
+        i++;
+    }
+    if (!b[i] && m[i] == '/')
+        common = i;
+    out[0] = '\0';
+    for (const char *p = b + common; *p; p++)
+        if (*p == '/')
+            strncat(out, "../", size - strlen(out) - 1);
+    strncat(out, m + common + 1, size - strlen(out) - 1);
+}
+
+int cmd_check(int argc, char **argv)
+{
+    const char *junit = NULL;
+    int init = 0, update = 0, k = 1;
+    char *args[256];
+    args[0] = argv[0];
+    for (int i = 1; i < argc && k < 255; i++) {
+        if (!strcmp(argv[i], "--junit") && i + 1 < argc)
+            junit = argv[++i];
+        else if (!strcmp(argv[i], "--init"))
+            init = 1;
+        else if (!strcmp(argv[i], "--update"))
+            update = 1;
+        else
+            args[k++] = argv[i];
+    }
+    args[k] = NULL;
+    cli_opts o = {0};
+    int code = cli_parse(k, args, &o, CLI_SPEED, usage);
+    if (code >= 0)
+        return code;
+    if (init) {
+        trike_model *model = NULL;
+        double *u = NULL;
+        int nu = 0;
+        if ((code = cli_load_model(&o, &model)) >= 0)
+            return code;
+        if ((code = cli_speeds(&o, model, &u, &nu)) < 0 && (code = cli_open_output(&o)) < 0) {
+            char ref[4096] = "default";
+            if (o.model_path)
+                relative_ref(o.model_path, o.out_path, ref, sizeof ref);
+            int rc = trike_check_init(model, ref, u, nu, o.out);
+            code = cli_close_output(&o, rc == TRIKE_OK ? EXIT_OK : cli_fail("check --init: %s", trike_strerror(rc)));
+        }
+        free(u);
+        trike_model_free(model);
+        return code;
+    }
+    if (!o.model_path)
+        return cli_fail("check: give the baseline file (or --init to write one)");
+    trike_check_result res;
+    trike_diag d = {0};
+    FILE *up = NULL;
+    char tmp[1100];
+    if (update) {
+        snprintf(tmp, sizeof tmp, "%s.update", o.model_path);
+        up = fopen(tmp, "w");
+        if (!up)
+            return cli_fail("check --update: cannot write %s", tmp);
+    }
+    int rc = trike_check_run(o.model_path, o.ov, o.nov, &res, up, &d);
+    if (up) {
+        int bad = fclose(up) != 0;
+        if (rc == TRIKE_OK && !bad && rename(tmp, o.model_path) != 0)
+            bad = 1;
+        if (rc != TRIKE_OK || bad)
+            remove(tmp);
+        if (bad && rc == TRIKE_OK)
+            return cli_fail("check --update: cannot rewrite %s", o.model_path);
+    }
+    if (rc != TRIKE_OK)
+        return cli_fail_diag(rc, &d);
+    if ((code = cli_open_output(&o)) < 0) {
+        rc = trike_check_write(&res, o.fmt, o.out);
+        code = cli_close_output(&o, rc == TRIKE_OK ? (res.nfail && !update ? EXIT_CHECK : EXIT_OK)
+                                                   : cli_fail("check: %s", trike_strerror(rc)));
+    }
+    if (junit) {
+        FILE *fp = fopen(junit, "w");
+        if (!fp || trike_check_write_junit(&res, o.model_path, fp) != TRIKE_OK || fclose(fp) != 0)
+            code = cli_fail("check: cannot write %s", junit);
+    }
+    trike_check_free(&res);
+    return code;
+}
