@@ -28,6 +28,7 @@ set(TRIKE_SOURCES
   io/yaml.c
   io/model.c
   io/table.c
+  io/format.c
   io/json.c
   io/writers.c
   io/writers_lti.c

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "io/format.h"
 #include "io/json.h"
 #include "io/yaml.h"
 #include "trike/check.h"
@@ -619,16 +620,6 @@ done:
     return rc;
 }
 
-static void num(char *buf, size_t size, double v, int digits)
-{
-    if (isnan(v))
-        snprintf(buf, size, "-");
-    else if (isinf(v))
-        snprintf(buf, size, "%s", v > 0 ? "inf" : "-inf");
-    else
-        snprintf(buf, size, "%.*g", digits, v == 0.0 ? 0.0 : v);
-}
-
 static const char *status_text(trike_check_status s)
 {
     return s == TRIKE_CHECK_PASS ? "ok" : s == TRIKE_CHECK_FAIL ? "FAIL" : s == TRIKE_CHECK_MISSING ? "MISSING" : "NEW";
@@ -668,10 +659,10 @@ int trike_check_write(const trike_check_result *res, trike_format fmt, FILE *fp)
         const char *cells[6] = {c[0], c[1], c[2], c[3], c[4], c[5]};
         snprintf(c[0], sizeof c[0], "%s", status_text(r->status));
         snprintf(c[1], sizeof c[1], "%s", r->name);
-        num(c[2], sizeof c[2], r->expected, dg);
-        num(c[3], sizeof c[3], r->actual, dg);
-        num(c[4], sizeof c[4], r->actual - r->expected, dg);
-        num(c[5], sizeof c[5], r->tolerance, dg);
+        trike_fmt_num(c[2], sizeof c[2], r->expected, dg);
+        trike_fmt_num(c[3], sizeof c[3], r->actual, dg);
+        trike_fmt_num(c[4], sizeof c[4], r->actual - r->expected, dg);
+        trike_fmt_num(c[5], sizeof c[5], r->tolerance, dg);
         rc = trike_table_add_row(t, cells);
     }
     if (rc == TRIKE_OK)

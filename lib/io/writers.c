@@ -3,6 +3,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include "io/format.h"
 #include "io/json.h"
 #include "trike/io.h"
 
@@ -19,16 +20,6 @@ static const char *stability(const trike_mode *m)
 {
     double re = creal(m->eigenvalue);
     return re < 0.0 ? "stable" : re > 0.0 ? "UNSTABLE" : "neutral";
-}
-
-static void fmt_num(char *buf, size_t size, double v, int digits)
-{
-    if (isinf(v))
-        snprintf(buf, size, "%s", v > 0 ? "inf" : "-inf");
-    else if (isnan(v))
-        snprintf(buf, size, "-");
-    else
-        snprintf(buf, size, "%.*g", digits, v == 0.0 ? 0.0 : v);
 }
 
 static void dominant_list(const trike_mode *m, const trike_names *coords, const trike_model *md,
@@ -134,23 +125,23 @@ int trike_modes_write(const trike_modes_report *rep, int nrep, trike_format fmt,
             char c[12][160];
             const char *cells[12];
             int q = 0;
-            fmt_num(c[q++], sizeof c[0], rep[r].speed, dg);
+            trike_fmt_num(c[q++], sizeof c[0], rep[r].speed, dg);
             snprintf(c[q++], sizeof c[0], "%d", k + 1);
             double re = creal(m->eigenvalue), im = cimag(m->eigenvalue);
             if (csv) {
-                fmt_num(c[q++], sizeof c[0], re, dg);
-                fmt_num(c[q++], sizeof c[0], im, dg);
+                trike_fmt_num(c[q++], sizeof c[0], re, dg);
+                trike_fmt_num(c[q++], sizeof c[0], im, dg);
             } else if (m->oscillatory) {
                 snprintf(c[q++], sizeof c[0], "%.6g ± %.6gi", re == 0.0 ? 0.0 : re, im);
             } else {
-                fmt_num(c[q++], sizeof c[0], re, dg);
+                trike_fmt_num(c[q++], sizeof c[0], re, dg);
             }
-            fmt_num(c[q++], sizeof c[0], m->wn_hz, dg);
-            fmt_num(c[q++], sizeof c[0], m->wd_hz, dg);
-            fmt_num(c[q++], sizeof c[0], m->zeta, dg);
-            fmt_num(c[q++], sizeof c[0], m->time_constant, dg);
+            trike_fmt_num(c[q++], sizeof c[0], m->wn_hz, dg);
+            trike_fmt_num(c[q++], sizeof c[0], m->wd_hz, dg);
+            trike_fmt_num(c[q++], sizeof c[0], m->zeta, dg);
+            trike_fmt_num(c[q++], sizeof c[0], m->time_constant, dg);
             if (m->shape)
-                fmt_num(c[q++], sizeof c[0], m->cond, csv ? 17 : 3);
+                trike_fmt_num(c[q++], sizeof c[0], m->cond, csv ? 17 : 3);
             else
                 snprintf(c[q++], sizeof c[0], "-");
             snprintf(c[q++], sizeof c[0], "%s", stability(m));

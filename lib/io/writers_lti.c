@@ -4,20 +4,11 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include "io/format.h"
 #include "io/json.h"
 #include "trike/io.h"
 
 #define TWO_PI 6.283185307179586476925286766559
-
-static void num(char *buf, size_t size, double v, int digits)
-{
-    if (isinf(v))
-        snprintf(buf, size, "%s", v > 0 ? "inf" : "-inf");
-    else if (isnan(v))
-        snprintf(buf, size, "-");
-    else
-        snprintf(buf, size, "%.*g", digits, v == 0.0 ? 0.0 : v);
-}
 
 static void root_text(char *buf, size_t size, double complex r)
 {
@@ -95,8 +86,8 @@ int trike_tf_write(const trike_tf *tf, const trike_channel_info *ch, trike_forma
         ROW("H(s)", "identically zero: the output does not depend on this input");
     } else {
         char g[64], dc[64];
-        num(g, sizeof g, tf->gain, dg);
-        num(dc, sizeof dc, tf->dcgain, dg);
+        trike_fmt_num(g, sizeof g, tf->gain, dg);
+        trike_fmt_num(dc, sizeof dc, tf->dcgain, dg);
         ROW("gain k", "%s  (H = k prod(s - z) / prod(s - p))", g);
         ROW("DC gain", "%s%s", dc,
             tf->integrators > 0 ? "  (integrators in the loop)" : tf->integrators < 0 ? "  (zeros at s = 0)" : "");
@@ -127,7 +118,7 @@ int trike_tf_write(const trike_tf *tf, const trike_channel_info *ch, trike_forma
             val[0] = '\0';
             for (int i = 0; i < nc[q]; i++) {
                 char part[40];
-                num(part, sizeof part, c[q][i], dg);
+                trike_fmt_num(part, sizeof part, c[q][i], dg);
                 strncat(val, i ? " " : "", sizeof val - strlen(val) - 1);
                 strncat(val, part, sizeof val - strlen(val) - 1);
             }
@@ -188,13 +179,13 @@ int trike_bode_write(const trike_bode *b, const trike_channel_info *ch, trike_fo
     for (int k = 0; k < b->nw && rc == TRIKE_OK; k++) {
         char c[7][48];
         const char *cells[7];
-        num(c[0], sizeof c[0], b->w[k] / TWO_PI, dg);
-        num(c[1], sizeof c[1], b->w[k], dg);
-        num(c[2], sizeof c[2], creal(b->h[k]), dg);
-        num(c[3], sizeof c[3], cimag(b->h[k]), dg);
-        num(c[4], sizeof c[4], b->mag[k], dg);
-        num(c[5], sizeof c[5], b->mag_db[k], dg);
-        num(c[6], sizeof c[6], b->phase_deg[k], dg);
+        trike_fmt_num(c[0], sizeof c[0], b->w[k] / TWO_PI, dg);
+        trike_fmt_num(c[1], sizeof c[1], b->w[k], dg);
+        trike_fmt_num(c[2], sizeof c[2], creal(b->h[k]), dg);
+        trike_fmt_num(c[3], sizeof c[3], cimag(b->h[k]), dg);
+        trike_fmt_num(c[4], sizeof c[4], b->mag[k], dg);
+        trike_fmt_num(c[5], sizeof c[5], b->mag_db[k], dg);
+        trike_fmt_num(c[6], sizeof c[6], b->phase_deg[k], dg);
         for (int i = 0; i < 7; i++)
             cells[i] = c[i];
         rc = trike_table_add_row(t, cells);
@@ -270,13 +261,13 @@ int trike_margins_write(const trike_margins *mg, const trike_channel_info *ch, i
             char c[9][48];
             const char *cells[9];
             const trike_margins *m = &mg[i];
-            num(c[0], sizeof c[0], ch[i].speed, dg);
-            num(c[1], sizeof c[1], m->gm, dg);
-            num(c[2], sizeof c[2], m->has_gm ? m->gm_db : INFINITY, dg);
-            num(c[3], sizeof c[3], m->has_gm ? m->w_pc : NAN, dg);
-            num(c[4], sizeof c[4], m->pm_deg, dg);
-            num(c[5], sizeof c[5], m->has_pm ? m->w_gc : NAN, dg);
-            num(c[6], sizeof c[6], m->has_pm ? m->delay_margin : INFINITY, dg);
+            trike_fmt_num(c[0], sizeof c[0], ch[i].speed, dg);
+            trike_fmt_num(c[1], sizeof c[1], m->gm, dg);
+            trike_fmt_num(c[2], sizeof c[2], m->has_gm ? m->gm_db : INFINITY, dg);
+            trike_fmt_num(c[3], sizeof c[3], m->has_gm ? m->w_pc : NAN, dg);
+            trike_fmt_num(c[4], sizeof c[4], m->pm_deg, dg);
+            trike_fmt_num(c[5], sizeof c[5], m->has_pm ? m->w_gc : NAN, dg);
+            trike_fmt_num(c[6], sizeof c[6], m->has_pm ? m->delay_margin : INFINITY, dg);
             snprintf(c[7], sizeof c[7], "%d", m->ncross);
             snprintf(c[8], sizeof c[8], "%s", m->stable ? "stable" : "UNSTABLE");
             for (int k = 0; k < 9; k++)
@@ -298,10 +289,10 @@ int trike_margins_write(const trike_margins *mg, const trike_channel_info *ch, i
             snprintf(c[0], sizeof c[0], "%s", x->kind == TRIKE_CROSS_GAIN ? "gain (|L| = 1)" : "phase (-180 deg)");
             if (fmt == TRIKE_FORMAT_CSV)
                 snprintf(c[0], sizeof c[0], "%s", x->kind == TRIKE_CROSS_GAIN ? "gain" : "phase");
-            num(c[1], sizeof c[1], x->w, dg);
-            num(c[2], sizeof c[2], x->w / TWO_PI, dg);
-            num(c[3], sizeof c[3], x->mag, dg);
-            num(c[4], sizeof c[4], x->phase_deg, dg);
+            trike_fmt_num(c[1], sizeof c[1], x->w, dg);
+            trike_fmt_num(c[2], sizeof c[2], x->w / TWO_PI, dg);
+            trike_fmt_num(c[3], sizeof c[3], x->mag, dg);
+            trike_fmt_num(c[4], sizeof c[4], x->phase_deg, dg);
             if (x->kind == TRIKE_CROSS_GAIN)
                 snprintf(c[5], sizeof c[5], fmt == TRIKE_FORMAT_CSV ? "%.17g" : "pm %.6g deg, delay %.6g s",
                          x->margin, x->delay);
@@ -384,10 +375,10 @@ int trike_limits_write(const trike_limits *lim, trike_format fmt, FILE *fp)
         char c[5][48];
         const char *cells[5] = {c[0], c[1], c[2], c[3], c[4]};
         snprintf(c[0], sizeof c[0], "%s", lim->surface[i]);
-        num(c[1], sizeof c[1], lim->mu[i], dg);
-        num(c[2], sizeof c[2], lim->skid_ay[i], dg);
+        trike_fmt_num(c[1], sizeof c[1], lim->mu[i], dg);
+        trike_fmt_num(c[2], sizeof c[2], lim->skid_ay[i], dg);
         if (lim->radius > 0)
-            num(c[3], sizeof c[3], lim->skid_speed[i], dg);
+            trike_fmt_num(c[3], sizeof c[3], lim->skid_speed[i], dg);
         else
             snprintf(c[3], sizeof c[3], "-");
         snprintf(c[4], sizeof c[4], "%s", lim->tips_first[i] ? "tip-over" : "skid");
@@ -458,11 +449,11 @@ int trike_sweep_write(const trike_sweep *sw, trike_format fmt, FILE *fp)
             for (int b = 0; rc == TRIKE_OK && b < n; b++) {
                 char c[5][64];
                 const char *cells[5] = {c[0], c[1], c[2], c[3], c[4]};
-                num(c[0], sizeof c[0], sw->speeds[k], 17);
+                trike_fmt_num(c[0], sizeof c[0], sw->speeds[k], 17);
                 snprintf(c[1], sizeof c[1], "%d", b);
                 snprintf(c[2], sizeof c[2], "%s", sw->label[b]);
-                num(c[3], sizeof c[3], creal(sw->eig[(size_t)k * n + b]), 17);
-                num(c[4], sizeof c[4], cimag(sw->eig[(size_t)k * n + b]), 17);
+                trike_fmt_num(c[3], sizeof c[3], creal(sw->eig[(size_t)k * n + b]), 17);
+                trike_fmt_num(c[4], sizeof c[4], cimag(sw->eig[(size_t)k * n + b]), 17);
                 rc = trike_table_add_row(t, cells);
             }
     } else {
