@@ -1,5 +1,6 @@
 /* Writers for modal results and model descriptions (trike/io.h). Tables for people print
  * 6 significant digits; CSV and JSON print 17, which round-trips every double. */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -16,10 +17,12 @@ void trike_mode_label(const trike_mode *mode, const trike_names *labels, char *b
         snprintf(buf, size, "-");
 }
 
+/* "neutral" when Re lambda is within rounding of zero: 16 eps cond |lambda| (section 3.4) */
 static const char *stability(const trike_mode *m)
 {
     double re = creal(m->eigenvalue);
-    return re < 0.0 ? "stable" : re > 0.0 ? "UNSTABLE" : "neutral";
+    double tol = 16.0 * DBL_EPSILON * (m->cond > 1.0 ? m->cond : 1.0) * cabs(m->eigenvalue);
+    return re < -tol ? "stable" : re > tol ? "UNSTABLE" : "neutral";
 }
 
 static void dominant_list(const trike_mode *m, const trike_names *coords, const trike_model *md,
