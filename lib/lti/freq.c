@@ -288,11 +288,25 @@ int trike_freq_eval(trike_freq_ws *ws, double complex s, double complex *G)
             long double re = (long double)ws->b[i + (size_t)c * n]
                              - ((long double)creal(s) * creal(xo[i]) - (long double)cimag(s) * cimag(xo[i]));
             long double im = -((long double)creal(s) * cimag(xo[i]) + (long double)cimag(s) * creal(xo[i]));
-            for (int j = 0; j < n; j++) {
-                long double aij = ws->a[(size_t)i * n + j];
-                re += aij * creal(xo[j]);
-                im += aij * cimag(xo[j]);
+            /* two accumulators per part: the x87 add latency, not its throughput, bounds a
+               single chain */
+            long double re2 = 0.0L, im2 = 0.0L;
+            const double *ai = ws->a + (size_t)i * n;
+            int j = 0;
+            for (; j + 1 < n; j += 2) {
+                long double a0 = ai[j], a1 = ai[j + 1];
+                re += a0 * creal(xo[j]);
+                im += a0 * cimag(xo[j]);
+                re2 += a1 * creal(xo[j + 1]);
+                im2 += a1 * cimag(xo[j + 1]);
             }
+            if (j < n) {
+                long double a0 = ai[j];
+                re += a0 * creal(xo[j]);
+                im += a0 * cimag(xo[j]);
+            }
+            re += re2;
+            im += im2;
             res[i] = (double)re + I * (double)im;
         }
         /* correction: v = Q^T D^-1 res, solve, back to original coordinates, add */
