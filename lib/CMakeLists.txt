@@ -24,6 +24,8 @@ set(TRIKE_SOURCES
   lti/zeros.c
   lti/margin.c
   lti/sweep.c
+  lti/sim.c
+  linalg/expm.c
   linalg/eig.c
   io/yaml.c
   io/model.c

@@ -229,6 +229,30 @@ static void test_lti_commands(void **state)
     unlink(svg2);
     const char *s9[] = {"sweep", "--speeds", "5,3,1", NULL};
     assert_int_equal(run(s9), 2);
+    /* sim: the golden loop's step response from rest; the DC gain is 25/10 = 2.5, so a long
+     * horizon settles there; a signal file; bad signals */
+    const char *m1[] = {"sim", TRIKE_TEST_DATA "/loop-golden.yaml", "--t", "0:200:401", "-f", "csv", NULL};
+    assert_int_equal(run(m1), 0);
+    assert_non_null(strstr(out, "t_s,y\r\n0,0\r\n"));
+    const char *lastrow = strstr(out, "\r\n200,");
+    assert_non_null(lastrow);
+    assert_true(fabs(strtod(lastrow + 6, NULL) - 2.5) <= 1e-9);
+    char sig[] = "/tmp/trike-test-sig-XXXXXX.csv";
+    int fs = mkstemps(sig, 4);
+    assert_true(fs >= 0);
+    const char *text = "t,value\n0,1\n0.1,1\n0.2,1\n0.3,1\n";
+    assert_true(write(fs, text, strlen(text)) == (ssize_t)strlen(text));
+    close(fs);
+    const char *m2[] = {"sim", TRIKE_TEST_DATA "/loop-golden.yaml", "--signal", sig, "-f", "json", NULL};
+    assert_int_equal(run(m2), 0);
+    assert_non_null(strstr(out, "\"t\": ["));
+    unlink(sig);
+    const char *m3[] = {"sim", TRIKE_TEST_DATA "/loop-golden.yaml", "--signal", "/nonexistent.csv", NULL};
+    assert_int_equal(run(m3), 2);
+    const char *m4[] = {"sim", TRIKE_TEST_DATA "/loop-golden.yaml", "--t", "1:2:10", NULL};
+    assert_int_equal(run(m4), 2);
+    const char *m5[] = {"sim", TRIKE_TEST_DATA "/loop-golden.yaml", "--signal", "sine:freq=-1", NULL};
+    assert_int_equal(run(m5), 2);
     const char *b6[] = {"limits", TRIKE_TEST_DATA "/loop-golden.yaml", NULL};
     assert_int_equal(run(b6), 2);
     assert_non_null(strstr(err, "limits need kind three_wheeler"));

@@ -12,6 +12,7 @@ int cmd_limits(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
 int cmd_merge(int argc, char **argv);
 int cmd_check(int argc, char **argv);
+int cmd_sim(int argc, char **argv);
 
 static const struct {
     const char *name;
@@ -26,6 +27,7 @@ static const struct {
     {"tf", cmd_tf, "poles, zeros, gain, coefficients and DC gain of one channel"},
     {"bode", cmd_bode, "frequency response table (and --plot) of one channel"},
     {"margins", cmd_margins, "gain/phase/delay margins and crossovers, at --speed or across speeds"},
+    {"sim", cmd_sim, "time response to a step, impulse, sine or signal file (exact ZOH)"},
     {"limits", cmd_limits, "skid and tip-over thresholds, which comes first, understeer, yaw gains"},
 };
 

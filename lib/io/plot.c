@@ -262,3 +262,49 @@ int trike_plot_sweep(const trike_sweep *sw, const char *path, trike_diag *diag)
     plot_close();
     return TRIKE_OK;
 }
+
+int trike_plot_time(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
+                    const trike_names *names, const char *title, const char *path, trike_diag *diag)
+{
+    if (nt < 2 || nsel < 1)
+        return fail(diag, path, TRIKE_EINVAL, "a time plot needs two samples and an output");
+    if (nsel > 6)
+        nsel = 6;
+    int rc = plot_open(path, diag);
+    if (rc != TRIKE_OK)
+        return rc;
+    PLFLT *x = malloc((size_t)nt * sizeof *x), *v = malloc((size_t)nt * sizeof *v);
+    if (!x || !v) {
+        free(x);
+        free(v);
+        plot_close();
+        return fail(diag, path, TRIKE_ENOMEM, "out of memory");
+    }
+    for (int k = 0; k < nt; k++)
+        x[k] = t[k];
+    pladv(0);
+    plschr(0, nsel > 3 ? 0.6 : 0.8);
+    const double top = 0.93, bottom = 0.08, gap = 0.06, hgt = (top - bottom - gap * (nsel - 1)) / nsel;
+    for (int q = 0; q < nsel; q++) {
+        for (int k = 0; k < nt; k++)
+            v[k] = y[(size_t)k * p + sel[q]];
+        double lo, hi;
+        range(v, nt, &lo, &hi);
+        double y1 = top - q * (hgt + gap);
+        plvpor(0.12, 0.96, y1 - hgt, y1);
+        plwind(t[0], t[nt - 1], lo, hi);
+        plcol0(15);
+        plbox("g", 0.0, 0, "g", 0.0, 0);
+        plcol0(1);
+        plbox(q == nsel - 1 ? "bcnst" : "bcst", 0.0, 0, "bcnstv", 0.0, 0);
+        pllab(q == nsel - 1 ? "time [s]" : "", names->name[sel[q]], q == 0 ? title : "");
+        plcol0(2 + q % 7);
+        plwidth(2.0);
+        plline(nt, x, v);
+        plwidth(1.0);
+    }
+    free(x);
+    free(v);
+    plot_close();
+    return TRIKE_OK;
+}

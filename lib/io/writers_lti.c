@@ -488,3 +488,52 @@ int trike_sweep_write(const trike_sweep *sw, trike_format fmt, FILE *fp)
     trike_table_free(t);
     return rc;
 }
+
+/* ---- sim ---------------------------------------------------------------------------------- */
+
+int trike_sim_write(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
+                    const trike_names *names, trike_format fmt, FILE *fp)
+{
+    if (fmt == TRIKE_FORMAT_JSON) {
+        trike_json j;
+        if (trike_json_begin(&j) != TRIKE_OK)
+            return TRIKE_ENOMEM;
+        struct fy_node *o = trike_json_map(&j), *outs = trike_json_map(&j);
+        trike_json_put(&j, o, "t", real_list(&j, t, nt));
+        for (int q = 0; q < nsel; q++) {
+            struct fy_node *s = trike_json_seq(&j);
+            for (int k = 0; k < nt; k++)
+                trike_json_push(&j, s, trike_json_num(&j, y[(size_t)k * p + sel[q]]));
+            trike_json_put(&j, outs, names->name[sel[q]], s);
+        }
+        trike_json_put(&j, o, "outputs", outs);
+        return trike_json_finish(&j, o, fp);
+    }
+    const char *hdr[65];
+    char h0[16];
+    if (nsel > 64)
+        return TRIKE_EINVAL;
+    snprintf(h0, sizeof h0, "%s", fmt == TRIKE_FORMAT_CSV ? "t_s" : "t [s]");
+    hdr[0] = h0;
+    for (int q = 0; q < nsel; q++)
+        hdr[q + 1] = names->name[sel[q]];
+    trike_table *tb;
+    int rc = trike_table_alloc(&tb, nsel + 1, hdr);
+    for (int q = 0; rc == TRIKE_OK && q <= nsel; q++)
+        trike_table_set_numeric(tb, q);
+    const int dg = fmt == TRIKE_FORMAT_CSV ? 17 : 6;
+    char cells[65][40];
+    const char *row[65];
+    for (int q = 0; q <= nsel; q++)
+        row[q] = cells[q];
+    for (int k = 0; rc == TRIKE_OK && k < nt; k++) {
+        trike_fmt_num(cells[0], sizeof cells[0], t[k], dg);
+        for (int q = 0; q < nsel; q++)
+            trike_fmt_num(cells[q + 1], sizeof cells[0], y[(size_t)k * p + sel[q]], dg);
+        rc = trike_table_add_row(tb, row);
+    }
+    if (rc == TRIKE_OK)
+        rc = trike_table_write(tb, fmt, fp);
+    trike_table_free(tb);
+    return rc;
+}

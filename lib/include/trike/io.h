@@ -70,6 +70,11 @@ int trike_parse_speed(const char *s, double *u);
  * array *u of *n speeds (free with free()). TRIKE_EINVAL, TRIKE_ENOMEM. */
 int trike_parse_speeds(const char *s, double **u, int *n);
 
+/* trike sim: one row per time with the selected outputs (text/CSV/Markdown); JSON
+ * {"t": [...], "outputs": {"name": [...]}}. y is nt rows of p; sel/nsel pick the outputs. */
+int trike_sim_write(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
+                    const trike_names *names, trike_format fmt, FILE *fp);
+
 struct trike_sweep;
 /* trike sweep: text/Markdown: the critical-speed table; CSV: one row per speed and branch
  * (speed, branch, label, re, im); JSON: {"speeds", "branches": [{"label", "eigenvalues"}],

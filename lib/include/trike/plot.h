@@ -22,6 +22,10 @@ extern "C" {
 int trike_plot_bode(const trike_bode *b, const trike_channel_info *ch, const char *path,
                     trike_diag *diag);
 
+/* Time responses: each selected output against time, one pane per output (at most 6). */
+int trike_plot_time(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
+                    const trike_names *names, const char *title, const char *path, trike_diag *diag);
+
 struct trike_sweep;
 /* Sweep plot: natural frequency (Hz) and damping ratio (with the zero line) against speed for
  * every branch with Im >= 0, labelled at its right end, and the root locus over speed (Re

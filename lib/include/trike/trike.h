@@ -11,6 +11,7 @@
 #include "trike/tf.h"
 #include "trike/margin.h"
 #include "trike/sweep.h"
+#include "trike/sim.h"
 #include "trike/model.h"
 #include "trike/io.h"
 #include "trike/plot.h"

@@ -1,0 +1,58 @@
+/* trike/sim.h - matrix exponential, exact discretization and time responses
+ *
+ * expm: scaling and squaring with Pade approximants of degree 3, 5, 7, 9 or 13, the degree
+ * and the scaling chosen from ||A^k||^(1/k) of the powers the approximant needs anyway
+ * (Higham, SIAM J. Matrix Anal. Appl. 26 (2005) 1179-1193; Al-Mohy & Higham, SIAM J. Matrix
+ * Anal. Appl. 31 (2009) 970-989, without its backward-error correction term).
+ * Discretization: zero-order hold, exp([[A, B], [0, 0]] h) = [[Phi, Gamma], [0, I]], exact for
+ * inputs constant over each step. Simulation: x_{k+1} = Phi x_k + Gamma w_k, y_k = C x_k + D w_k,
+ * O(n^2 + n m) per step and nothing allocated per step. theory.md section 11.
+ */
+#ifndef TRIKE_SIM_H
+#define TRIKE_SIM_H
+
+#include "trike/ss.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct trike_expm_ws trike_expm_ws;
+int trike_expm_ws_alloc(trike_expm_ws **ws, int n);
+void trike_expm_ws_free(trike_expm_ws *ws);
+/* E := exp(A), both n x n (E may not alias A). TRIKE_EDIM, TRIKE_EDOMAIN (non-finite A or a
+ * norm too large to scale), TRIKE_ESINGULAR (Pade denominator singular: cannot happen for a
+ * scaled A in exact arithmetic), TRIKE_ELAPACK. Allocates nothing. */
+int trike_expm(const trike_mat *A, trike_mat *E, trike_expm_ws *ws);
+
+typedef struct trike_sim_ws trike_sim_ws;
+/* Workspace for n states, m inputs, p outputs. */
+int trike_sim_ws_alloc(trike_sim_ws **ws, int n, int m, int p);
+void trike_sim_ws_free(trike_sim_ws *ws);
+
+/* Zero-order-hold discretization of sys with step h > 0 (s). */
+int trike_sim_discretize(const trike_ss *sys, double h, trike_sim_ws *ws);
+
+/* The discrete system's Phi (n x n) and Gamma (n x m), valid after trike_sim_discretize. */
+const trike_mat *trike_sim_phi(const trike_sim_ws *ws);
+const trike_mat *trike_sim_gamma(const trike_sim_ws *ws);
+
+/* Response to the input samples w (nt rows of m, row-major: w[k * m + j] held over
+ * [t_k, t_k+1)) from the state x0 (n entries, NULL for zero): y[k * p + i] at t_k = k h.
+ * w may be NULL (free response). Allocates nothing. */
+int trike_sim_run(trike_sim_ws *ws, const double *x0, const double *w, int nt, double *y);
+
+/* Unit step (input j from t = 0) and unit impulse (x(0+) = B e_j; D's delta at t = 0 left out)
+ * responses, nt samples. */
+int trike_sim_step(trike_sim_ws *ws, int input, int nt, double *y);
+int trike_sim_impulse(trike_sim_ws *ws, int input, int nt, double *y);
+
+/* An automatic time grid from the system's modes: to 5 time constants of the slowest decaying
+ * mode (10 s without one, at most 10^4 s) with 20 samples per period of the fastest (at
+ * least 200 and at most 10^5 samples). */
+int trike_sim_auto_grid(const trike_ss *sys, double *t_end, int *nt);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

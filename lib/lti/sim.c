@@ -1,0 +1,211 @@
+/* Exact discretization and time responses (trike/sim.h; theory.md section 11). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "linalg/eig.h"
+#include "trike/sim.h"
+#include "trike/status.h"
+
+struct trike_sim_ws {
+    int n, m, p, ready;
+    trike_expm_ws *ex;
+    trike_mat M, EM, phi, gamma, C, D, B;
+    double *x, *xn, *b0;
+    trike_eigv eig;
+    double complex *lam;
+};
+
+
+void trike_sim_ws_free(trike_sim_ws *ws)
+{
+    if (!ws)
+        return;
+    trike_expm_ws_free(ws->ex);
+    trike_mat_free(&ws->M);
+    trike_mat_free(&ws->EM);
+    trike_mat_free(&ws->phi);
+    trike_mat_free(&ws->gamma);
+    trike_mat_free(&ws->C);
+    trike_mat_free(&ws->D);
+    trike_mat_free(&ws->B);
+    free(ws->b0);
+    free(ws->x);
+    free(ws->xn);
+    trike_eigv_free(&ws->eig);
+    free(ws->lam);
+    free(ws);
+}
+
+int trike_sim_ws_alloc(trike_sim_ws **out, int n, int m, int p)
+{
+    *out = NULL;
+    if (n <= 0 || m < 0 || p <= 0)
+        return TRIKE_EINVAL;
+    trike_sim_ws *ws = calloc(1, sizeof *ws);
+    if (!ws)
+        return TRIKE_ENOMEM;
+    ws->n = n;
+    ws->m = m;
+    ws->p = p;
+    int rc = trike_expm_ws_alloc(&ws->ex, n + m);
+    if (rc == TRIKE_OK) rc = trike_mat_alloc(&ws->M, n + m, n + m);
+    if (rc == TRIKE_OK) rc = trike_mat_alloc(&ws->EM, n + m, n + m);
+    if (rc == TRIKE_OK) rc = trike_mat_alloc(&ws->phi, n, n);
+    if (rc == TRIKE_OK) rc = trike_mat_alloc(&ws->gamma, n, m);
+    if (rc == TRIKE_OK) rc = trike_mat_alloc(&ws->C, p, n);
+    if (rc == TRIKE_OK) rc = trike_mat_alloc(&ws->D, p, m);
+    if (rc == TRIKE_OK) rc = trike_mat_alloc(&ws->B, n, m);
+    if (rc == TRIKE_OK) rc = trike_eigv_alloc(&ws->eig, n);
+    if (rc == TRIKE_OK) {
+        ws->x = calloc((size_t)n, sizeof(double));
+        ws->xn = calloc((size_t)n, sizeof(double));
+        ws->lam = calloc((size_t)n, sizeof(double complex));
+        ws->b0 = calloc((size_t)n, sizeof(double));
+        if (!ws->x || !ws->xn || !ws->lam || !ws->b0)
+            rc = TRIKE_ENOMEM;
+    }
+    if (rc != TRIKE_OK) {
+        trike_sim_ws_free(ws);
+        return rc;
+    }
+    *out = ws;
+    return TRIKE_OK;
+}
+
+int trike_sim_discretize(const trike_ss *sys, double h, trike_sim_ws *ws)
+{
+    const int n = ws->n, m = ws->m;
+    ws->ready = 0;
+    if (sys->n != n || sys->m != m || sys->p != ws->p)
+        return TRIKE_EDIM;
+    if (sys->E.data)
+        return TRIKE_ENOTSUP;
+    if (!(h > 0.0) || !isfinite(h))
+        return TRIKE_EDOMAIN;
+    trike_mat_set_zero(&ws->M);
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++)
+            TRIKE_MAT_AT(ws->M, i, j) = h * TRIKE_MAT_AT(sys->A, i, j);
+    for (int j = 0; j < m; j++)
+        for (int i = 0; i < n; i++)
+            TRIKE_MAT_AT(ws->M, i, n + j) = h * TRIKE_MAT_AT(sys->B, i, j);
+    int rc = trike_expm(&ws->M, &ws->EM, ws->ex);
+    if (rc != TRIKE_OK)
+        return rc;
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++)
+            TRIKE_MAT_AT(ws->phi, i, j) = TRIKE_MAT_AT(ws->EM, i, j);
+    for (int j = 0; j < m; j++)
+        for (int i = 0; i < n; i++)
+            TRIKE_MAT_AT(ws->gamma, i, j) = TRIKE_MAT_AT(ws->EM, i, n + j);
+    trike_mat_copy(&sys->C, &ws->C);
+    trike_mat_copy(&sys->D, &ws->D);
+    trike_mat_copy(&sys->B, &ws->B);
+    ws->ready = 1;
+    return TRIKE_OK;
+}
+
+const trike_mat *trike_sim_phi(const trike_sim_ws *ws) { return &ws->phi; }
+const trike_mat *trike_sim_gamma(const trike_sim_ws *ws) { return &ws->gamma; }
+
+int trike_sim_run(trike_sim_ws *ws, const double *x0, const double *w, int nt, double *y)
+{
+    if (!ws->ready)
+        return TRIKE_EINVAL;
+    const int n = ws->n, m = ws->m, p = ws->p;
+    for (int i = 0; i < n; i++)
+        ws->x[i] = x0 ? x0[i] : 0.0;
+    for (int k = 0; k < nt; k++) {
+        const double *wk = w ? w + (size_t)k * m : NULL;
+        for (int r = 0; r < p; r++) {
+            double acc = 0.0;
+            for (int i = 0; i < n; i++)
+                acc += TRIKE_MAT_AT(ws->C, r, i) * ws->x[i];
+            for (int j = 0; wk && j < m; j++)
+                acc += TRIKE_MAT_AT(ws->D, r, j) * wk[j];
+            y[(size_t)k * p + r] = acc;
+        }
+        for (int i = 0; i < n; i++) {
+            double acc = 0.0;
+            for (int j = 0; j < n; j++)
+                acc += TRIKE_MAT_AT(ws->phi, i, j) * ws->x[j];
+            for (int j = 0; wk && j < m; j++)
+                acc += TRIKE_MAT_AT(ws->gamma, i, j) * wk[j];
+            ws->xn[i] = acc;
+        }
+        double *t = ws->x;
+        ws->x = ws->xn;
+        ws->xn = t;
+    }
+    return TRIKE_OK;
+}
+
+int trike_sim_step(trike_sim_ws *ws, int input, int nt, double *y)
+{
+    if (!ws->ready || input < 0 || input >= ws->m)
+        return TRIKE_EINVAL;
+    const int n = ws->n, p = ws->p;
+    for (int i = 0; i < n; i++)
+        ws->x[i] = 0.0;
+    for (int k = 0; k < nt; k++) {
+        for (int r = 0; r < p; r++) {
+            double acc = TRIKE_MAT_AT(ws->D, r, input);
+            for (int i = 0; i < n; i++)
+                acc += TRIKE_MAT_AT(ws->C, r, i) * ws->x[i];
+            y[(size_t)k * p + r] = acc;
+        }
+        for (int i = 0; i < n; i++) {
+            double acc = TRIKE_MAT_AT(ws->gamma, i, input);
+            for (int j = 0; j < n; j++)
+                acc += TRIKE_MAT_AT(ws->phi, i, j) * ws->x[j];
+            ws->xn[i] = acc;
+        }
+        double *t = ws->x;
+        ws->x = ws->xn;
+        ws->xn = t;
+    }
+    return TRIKE_OK;
+}
+
+int trike_sim_impulse(trike_sim_ws *ws, int input, int nt, double *y)
+{
+    if (!ws->ready || input < 0 || input >= ws->m)
+        return TRIKE_EINVAL;
+    const int n = ws->n;
+    double *x0 = ws->b0; /* x(0+) = B e_j */
+    for (int i = 0; i < n; i++)
+        x0[i] = TRIKE_MAT_AT(ws->B, i, input);
+    return trike_sim_run(ws, x0, NULL, nt, y);
+}
+
+int trike_sim_auto_grid(const trike_ss *sys, double *t_end, int *nt)
+{
+    trike_eigv e;
+    const int n = sys->n;
+    int rc = trike_eigv_alloc(&e, n);
+    double complex *lam = rc == TRIKE_OK ? malloc((size_t)n * sizeof *lam) : NULL;
+    if (rc == TRIKE_OK && !lam)
+        rc = TRIKE_ENOMEM;
+    if (rc == TRIKE_OK) rc = trike_eigv_run(&e, n, sys->A.data, sys->A.ld, lam);
+    double slow = INFINITY, fast = 0.0;
+    for (int i = 0; rc == TRIKE_OK && i < n; i++) {
+        double re = -creal(lam[i]), mag = cabs(lam[i]);
+        if (re > 1e-9 * fmax(mag, 1.0))
+            slow = fmin(slow, re);
+        fast = fmax(fast, mag);
+    }
+    free(lam);
+    trike_eigv_free(&e);
+    if (rc != TRIKE_OK)
+        return rc;
+    double T = isfinite(slow) ? fmin(5.0 / slow, 1e4) : 10.0;
+    double dt = fast > 0.0 ? 2.0 * M_PI / fast / 20.0 : T / 200.0;
+    double N = ceil(T / dt) + 1.0;
+    if (N < 201)
+        N = 201;
+    if (N > 100001)
+        N = 100001;
+    *t_end = T;
+    *nt = (int)N;
+    return TRIKE_OK;
+}

@@ -1,0 +1,182 @@
+/* Matrix exponential against closed forms, zero-order-hold exactness, and the step responses
+ * of the 43 Octave systems (statespace-octave.json) to 1e-9 of each channel's peak. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "support.h"
+
+#define EPS DBL_EPSILON
+
+static double rel_err(const trike_mat *E, const double *ex, int n)
+{
+    double num = 0.0, den = 0.0;
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) {
+            double d = TRIKE_MAT_AT(*E, i, j) - ex[i * n + j];
+            num += d * d;
+            den += ex[i * n + j] * ex[i * n + j];
+        }
+    return sqrt(num / den);
+}
+
+static void expm_case(int n, const double *a, const double *ex, double tol, const char *what)
+{
+    trike_mat A, E;
+    trike_expm_ws *ws;
+    assert_int_equal(trike_mat_alloc(&A, n, n), TRIKE_OK);
+    assert_int_equal(trike_mat_alloc(&E, n, n), TRIKE_OK);
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++)
+            TRIKE_MAT_AT(A, i, j) = a[i * n + j];
+    assert_int_equal(trike_expm_ws_alloc(&ws, n), TRIKE_OK);
+    assert_int_equal(trike_expm(&A, &E, ws), TRIKE_OK);
+    double e = rel_err(&E, ex, n);
+    if (!(e <= tol))
+        fail_msg("%s: relative error %.3g > %.3g", what, e, tol);
+    trike_expm_ws_free(ws);
+    trike_mat_free(&A);
+    trike_mat_free(&E);
+}
+
+/* all to 1e-13 relative, normwise, as the issue asks; each case's conditioning is small */
+static void test_expm_closed_forms(void **state)
+{
+    (void)state;
+    const double scales[] = {1e-3, 0.7, 3.0, 40.0};
+    for (int k = 0; k < 4; k++) {
+        /* rotation with decay: exp([[a, b], [-b, a]]) = e^a [[cos b, sin b], [-sin b, cos b]] */
+        double a = -0.3 * scales[k], b = 2.0 * scales[k];
+        double A[4] = {a, b, -b, a};
+        double ex[4] = {exp(a) * cos(b), exp(a) * sin(b), -exp(a) * sin(b), exp(a) * cos(b)};
+        expm_case(2, A, ex, 1e-13, "rotation/decay");
+    }
+    /* nilpotent: exp(N) = I + N + N^2 / 2 */
+    double N[9] = {0, 2, -3, 0, 0, 5, 0, 0, 0};
+    double exn[9] = {1, 2, -3 + 5, 0, 1, 5, 0, 0, 1};
+    expm_case(3, N, exn, 1e-13, "nilpotent");
+    /* diagonalisable with known eigenvectors: A = V diag(-1, -4) V^-1, V = [[1, 1], [0, 1]] */
+    double A2[4] = {-1, -3, 0, -4};
+    double e1 = exp(-1.0), e4 = exp(-4.0);
+    double ex2[4] = {e1, e4 - e1, 0, e4};
+    expm_case(2, A2, ex2, 1e-13, "diagonalisable");
+    /* badly scaled and non-normal: [[a, c], [0, d]] with c = 1e6 */
+    double a = -1.0, d = -20.0, c = 1e6;
+    double A3[4] = {a, c, 0, d};
+    double ex3[4] = {exp(a), c * (exp(a) - exp(d)) / (a - d), 0, exp(d)};
+    expm_case(2, A3, ex3, 1e-13, "badly scaled");
+}
+
+/* m q'' + c q' + k q = w with w = 1 on [0, T1), 3 on [T1, ...): the superposition of two
+ * closed-form step responses, sampled exactly by the ZOH recursion */
+static void test_zoh_exact(void **state)
+{
+    (void)state;
+    const double m = 2.0, c = 1.2, k = 50.0, h = 0.01;
+    const int nt = 400, k1 = 137;
+    trike_ss sys;
+    assert_int_equal(trike_ss_alloc(&sys, 2, 1, 1, 0), TRIKE_OK);
+    TRIKE_MAT_AT(sys.A, 0, 1) = 1.0;
+    TRIKE_MAT_AT(sys.A, 1, 0) = -k / m;
+    TRIKE_MAT_AT(sys.A, 1, 1) = -c / m;
+    TRIKE_MAT_AT(sys.B, 1, 0) = 1.0 / m;
+    TRIKE_MAT_AT(sys.C, 0, 0) = 1.0;
+    trike_sim_ws *ws;
+    assert_int_equal(trike_sim_ws_alloc(&ws, 2, 1, 1), TRIKE_OK);
+    assert_int_equal(trike_sim_discretize(&sys, h, ws), TRIKE_OK);
+    double w[400], y[400];
+    for (int i = 0; i < nt; i++)
+        w[i] = i < k1 ? 1.0 : 3.0;
+    assert_int_equal(trike_sim_run(ws, NULL, w, nt, y), TRIKE_OK);
+    const double wn = sqrt(k / m), z = c / (2 * sqrt(k * m)), wd = wn * sqrt(1 - z * z);
+#define STEP(t) ((t) <= 0 ? 0.0 : (1.0 / k) * (1.0 - exp(-z * wn * (t)) * (cos(wd * (t)) + z / sqrt(1 - z * z) * sin(wd * (t)))))
+    double peak = 0.0;
+    for (int i = 0; i < nt; i++)
+        peak = fmax(peak, fabs(y[i]));
+    for (int i = 0; i < nt; i++) {
+        double t = i * h, ex = STEP(t) + 2.0 * STEP(t - k1 * h);
+        if (!(fabs(y[i] - ex) <= 1e-12 * peak))
+            fail_msg("t = %g: %.17g vs %.17g", t, y[i], ex);
+    }
+#undef STEP
+    trike_sim_ws_free(ws);
+    trike_ss_free(&sys);
+}
+
+static void test_octave_steps(void **state)
+{
+    (void)state;
+    struct fy_document *doc = ts_load("statespace-octave.json");
+    struct fy_node *cases = ts_at(fy_document_root(doc), "/cases");
+    double worst = 0.0;
+    int checked = 0;
+    for (int c = 0; c < ts_count(cases); c++) {
+        struct fy_node *cs = fy_node_sequence_get_by_index(cases, c);
+        size_t len;
+        const char *nm = fy_node_get_scalar(ts_at(cs, "/name"), &len);
+        if (len == 6 && !memcmp(nm, "loop_3", 6))
+            continue; /* its stored C is zero (tests/data/README.md) */
+        trike_mat M[4];
+        const char *key[4] = {"/A", "/B", "/C", "/D"};
+        for (int i = 0; i < 4; i++)
+            ts_matrix(ts_at(cs, key[i]), &M[i]);
+        trike_ss sys;
+        assert_int_equal(trike_ss_alloc(&sys, M[0].rows, M[1].cols, M[2].rows, 0), TRIKE_OK);
+        trike_mat_copy(&M[0], &sys.A);
+        trike_mat_copy(&M[1], &sys.B);
+        trike_mat_copy(&M[2], &sys.C);
+        trike_mat_copy(&M[3], &sys.D);
+        struct fy_node *tn = ts_at(cs, "/t");
+        int nt = ts_count(tn);
+        double h = ts_num(fy_node_sequence_get_by_index(tn, 1)) - ts_num(fy_node_sequence_get_by_index(tn, 0));
+        trike_sim_ws *ws;
+        assert_int_equal(trike_sim_ws_alloc(&ws, sys.n, sys.m, sys.p), TRIKE_OK);
+        assert_int_equal(trike_sim_discretize(&sys, h, ws), TRIKE_OK);
+        double *y = malloc((size_t)nt * sys.p * sizeof *y);
+        struct fy_node *chs = ts_at(cs, "/channels");
+        for (int q = 0; q < ts_count(chs); q++) {
+            struct fy_node *ch = fy_node_sequence_get_by_index(chs, q);
+            int out = (int)ts_num(ts_at(ch, "/output")), in = (int)ts_num(ts_at(ch, "/input"));
+            struct fy_node *st = ts_at(ch, "/step");
+            if (!st)
+                continue; /* the loop cases (integrators) have no step response in the file */
+            assert_int_equal(ts_count(st), nt);
+            assert_int_equal(trike_sim_step(ws, in, nt, y), TRIKE_OK);
+            double peak = 0.0;
+            for (int k = 0; k < nt; k++)
+                peak = fmax(peak, fabs(ts_num(fy_node_sequence_get_by_index(st, k))));
+            for (int k = 0; k < nt; k++) {
+                double ref = ts_num(fy_node_sequence_get_by_index(st, k));
+                double e = fabs(y[(size_t)k * sys.p + out] - ref) / peak;
+                worst = fmax(worst, e);
+                checked += k == 0;
+                if (!(e <= 1e-9))
+                    fail_msg("%.*s %d->%d at t = %g: %.17g vs Octave %.17g", (int)len, nm, in, out, k * h,
+                             y[(size_t)k * sys.p + out], ref);
+            }
+        }
+        free(y);
+        trike_sim_ws_free(ws);
+        trike_ss_free(&sys);
+        for (int i = 0; i < 4; i++)
+            trike_mat_free(&M[i]);
+    }
+    print_message("%d step responses: worst difference from Octave %.3g of the channel's peak\n", checked, worst);
+    assert_true(checked >= 50);
+    fy_document_destroy(doc);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_expm_closed_forms),
+        cmocka_unit_test(test_zoh_exact),
+        cmocka_unit_test(test_octave_steps),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

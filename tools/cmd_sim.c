@@ -1,0 +1,220 @@
+/* trike sim: time responses to a step, an impulse, a sine or a signal file (docs/cli.md#sim). */
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cli.h"
+
+static const char usage[] =
+    "usage: trike sim [MODEL.yaml] [--input NAME|K] [--output NAME|K[,NAME...]] [--speed U]\n"
+    "                 [--signal step|impulse|sine:freq=F,amp=A|FILE.csv] [--t 0:T:N]\n"
+    "                 [--plot FILE.svg|png] [--format table|csv|md|json] [-o FILE] [--set KEY=VALUE]\n"
+    "Time response from rest to an input on one channel, by exact (zero-order-hold)\n"
+    "discretization: a unit step, a unit impulse, a sine (F in Hz) or samples t,value from a CSV\n"
+    "file (uniform t from 0). Without --t: to 5 time constants of the slowest mode with 20\n"
+    "samples per period of the fastest. Without --output: every output.\n";
+
+static int read_signal(const char *path, double **t, double **w, int *n)
+{
+    FILE *fp = fopen(path, "r");
+    if (!fp)
+        return cli_fail("%s: cannot open the signal file: %s", path, strerror(errno));
+    int cap = 1024, k = 0, line = 0;
+    *t = malloc((size_t)cap * sizeof **t);
+    *w = malloc((size_t)cap * sizeof **w);
+    char buf[512];
+    int code = -1;
+    while (code < 0 && fgets(buf, sizeof buf, fp)) {
+        line++;
+        char *p = buf;
+        while (*p == ' ' || *p == '\t')
+            p++;
+        if (*p == '#' || *p == '\n' || *p == '\r' || *p == '\0' || (k == 0 && (*p == 't' || *p == 'T')))
+            continue; /* comments, blank lines, a header */
+        char *end;
+        double a = strtod(p, &end);
+        while (*end == ' ' || *end == '\t')
+            end++;
+        if (end == p || (*end != ',' && *end != ';')) {
+            code = cli_fail("%s:%d:1: expected 't,value'", path, line);
+            break;
+        }
+        char *q = end + 1;
+        double b = strtod(q, &end);
+        while (*end == ' ' || *end == '\t' || *end == '\r' || *end == '\n')
+            end++;
+        if (end == q || *end || !isfinite(a) || !isfinite(b)) {
+            code = cli_fail("%s:%d:%d: expected a finite number", path, line, (int)(q - buf) + 1);
+            break;
+        }
+        if (k == cap) {
+            cap *= 2;
+            double *t2 = realloc(*t, (size_t)cap * sizeof **t), *w2 = realloc(*w, (size_t)cap * sizeof **w);
+            if (t2) *t = t2;
+            if (w2) *w = w2;
+            if (!t2 || !w2) {
+                code = cli_fail("out of memory");
+                break;
+            }
+        }
+        (*t)[k] = a;
+        (*w)[k++] = b;
+    }
+    fclose(fp);
+    if (code < 0 && k < 2)
+        code = cli_fail("%s: a signal needs at least two samples", path);
+    if (code < 0 && (*t)[0] != 0.0)
+        code = cli_fail("%s: the signal must start at t = 0", path);
+    for (int i = 1; code < 0 && i < k; i++)
+        if (!(fabs(((*t)[i] - (*t)[i - 1]) - ((*t)[1] - (*t)[0])) <= 1e-9 * (*t)[k - 1]) || !((*t)[1] > (*t)[0]))
+            code = cli_fail("%s: the samples must be uniform in t (row %d)", path, i + 1);
+    *n = k;
+    return code;
+}
+
+int cmd_sim(int argc, char **argv)
+{
+    const char *signal = "step", *tgrid = NULL;
+    char *args[256];
+    int k = 1;
+    args[0] = argv[0];
+    for (int i = 1; i < argc && k < 255; i++) {
+        if (!strcmp(argv[i], "--signal") && i + 1 < argc)
+            signal = argv[++i];
+        else if (!strcmp(argv[i], "--t") && i + 1 < argc)
+            tgrid = argv[++i];
+        else
+            args[k++] = argv[i];
+    }
+    args[k] = NULL;
+    cli_opts o = {0};
+    int code = cli_parse(k, args, &o, CLI_SPEED | CLI_CHANNEL | CLI_PLOT, usage);
+    if (code >= 0)
+        return code;
+    trike_model *model = NULL;
+    trike_eval *ev = NULL;
+    trike_sim_ws *ws = NULL;
+    double *t = NULL, *w = NULL, *y = NULL, u;
+    int nt = 0, in, sel[64], nsel = 0;
+    const trike_ss *sys;
+    if ((code = cli_load_model(&o, &model)) >= 0)
+        return code;
+    cli_opts oi = o;
+    oi.output = NULL; /* outputs are a list here: resolved below */
+    if ((code = cli_channel(&oi, model, &in, &sel[0])) >= 0 || (code = cli_system_at(&o, model, &ev, &sys, &u)) >= 0)
+        goto done;
+    if (o.output) {
+        char buf[1024];
+        snprintf(buf, sizeof buf, "%s", o.output);
+        for (char *tok = strtok(buf, ","); tok && nsel < 64; tok = strtok(NULL, ",")) {
+            cli_opts oo = {0};
+            oo.output = tok;
+            int dummy;
+            if ((code = cli_channel(&oo, model, &dummy, &sel[nsel])) >= 0)
+                goto done;
+            nsel++;
+        }
+    } else {
+        for (nsel = 0; nsel < sys->p && nsel < 64; nsel++)
+            sel[nsel] = nsel;
+    }
+    int kind = !strcmp(signal, "step") ? 0 : !strcmp(signal, "impulse") ? 1 : !strncmp(signal, "sine", 4) ? 2 : 3;
+    double freq = 1.0, amp = 1.0;
+    if (kind == 2 && signal[4]) {
+        char buf[256];
+        snprintf(buf, sizeof buf, "%s", signal + (signal[4] == ':' ? 5 : 4));
+        for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+            char *eq = strchr(tok, '='), *end;
+            double v = eq ? strtod(eq + 1, &end) : NAN;
+            if (!eq || *end || !isfinite(v)) {
+                code = cli_fail("--signal '%s': expected sine:freq=F,amp=A", signal);
+                goto done;
+            }
+            *eq = '\0';
+            if (!strcmp(tok, "freq") && v > 0)
+                freq = v;
+            else if (!strcmp(tok, "amp"))
+                amp = v;
+            else {
+                code = cli_fail("--signal '%s': expected sine:freq=F (> 0),amp=A", signal);
+                goto done;
+            }
+        }
+    }
+    if (kind == 3) {
+        if ((code = read_signal(signal, &t, &w, &nt)) >= 0)
+            goto done;
+    } else {
+        double tend;
+        if (tgrid) {
+            double *tt;
+            int n2;
+            char buf[256];
+            snprintf(buf, sizeof buf, "%s", tgrid);
+            char *c1 = strchr(buf, ':');
+            if (!c1 || strtod(buf, NULL) != 0.0 || trike_parse_speeds(tgrid, &tt, &n2) != TRIKE_OK || n2 < 2) {
+                code = cli_fail("--t '%s': expected 0:T:N (N uniform samples from 0 to T s)", tgrid);
+                goto done;
+            }
+            t = tt;
+            nt = n2;
+        } else {
+            int rc = trike_sim_auto_grid(sys, &tend, &nt);
+            if (rc != TRIKE_OK) {
+                code = cli_fail("sim: %s", trike_strerror(rc));
+                goto done;
+            }
+            t = malloc((size_t)nt * sizeof *t);
+            for (int i = 0; t && i < nt; i++)
+                t[i] = tend * i / (nt - 1);
+        }
+        if (kind == 2) {
+            w = malloc((size_t)nt * sizeof *w);
+            for (int i = 0; w && i < nt; i++)
+                w[i] = amp * sin(2.0 * M_PI * freq * t[i]);
+        }
+    }
+    y = malloc((size_t)nt * sys->p * sizeof *y);
+    double *wall = kind >= 2 ? calloc((size_t)nt * sys->m, sizeof *wall) : NULL;
+    int rc = y && t && (kind < 2 || (w && wall)) ? TRIKE_OK : TRIKE_ENOMEM;
+    if (rc == TRIKE_OK) rc = trike_sim_ws_alloc(&ws, sys->n, sys->m, sys->p);
+    if (rc == TRIKE_OK) rc = trike_sim_discretize(sys, t[1] - t[0], ws);
+    if (rc == TRIKE_OK) {
+        if (kind == 0)
+            rc = trike_sim_step(ws, in, nt, y);
+        else if (kind == 1)
+            rc = trike_sim_impulse(ws, in, nt, y);
+        else {
+            for (int i = 0; i < nt; i++)
+                wall[(size_t)i * sys->m + in] = w[i];
+            rc = trike_sim_run(ws, NULL, wall, nt, y);
+        }
+    }
+    free(wall);
+    if (rc != TRIKE_OK) {
+        code = cli_fail("sim: %s", trike_strerror(rc));
+        goto done;
+    }
+    if (o.plot) {
+        char title[160];
+        snprintf(title, sizeof title, "%s response to %s at u = %g m/s", signal, sys->inputs.name[in], u);
+        trike_diag d = {0};
+        rc = trike_plot_time(t, nt, y, sys->p, sel, nsel, &sys->outputs, title, o.plot, &d);
+        if (rc != TRIKE_OK) {
+            code = cli_fail_diag(rc, &d);
+            goto done;
+        }
+    }
+    if ((code = cli_open_output(&o)) < 0) {
+        rc = trike_sim_write(t, nt, y, sys->p, sel, nsel, &sys->outputs, o.fmt, o.out);
+        code = cli_close_output(&o, rc == TRIKE_OK ? EXIT_OK : cli_fail("sim: %s", trike_strerror(rc)));
+    }
+done:
+    free(t);
+    free(w);
+    free(y);
+    trike_sim_ws_free(ws);
+    trike_eval_free(ev);
+    trike_model_free(model);
+    return code;
+}
