@@ -42,6 +42,7 @@ set(TRIKE_SOURCES
   vehicle/quarter_car.c
   vehicle/three_wheeler.c
   vehicle/limits.c
+  vehicle/ride.c
   ${PROJECT_BINARY_DIR}/default_model.c)
 
 add_library(trike_obj OBJECT ${TRIKE_SOURCES})

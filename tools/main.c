@@ -13,6 +13,7 @@ int cmd_sweep(int argc, char **argv);
 int cmd_merge(int argc, char **argv);
 int cmd_check(int argc, char **argv);
 int cmd_sim(int argc, char **argv);
+int cmd_ride(int argc, char **argv);
 
 static const struct {
     const char *name;
@@ -28,6 +29,7 @@ static const struct {
     {"bode", cmd_bode, "frequency response table (and --plot) of one channel"},
     {"margins", cmd_margins, "gain/phase/delay margins and crossovers, at --speed or across speeds"},
     {"sim", cmd_sim, "time response to a step, impulse, sine or signal file (exact ZOH)"},
+    {"ride", cmd_ride, "ride over a bump or road: peak ratio, settling, ISO 2631 weighted RMS, VDV"},
     {"limits", cmd_limits, "skid and tip-over thresholds, which comes first, understeer, yaw gains"},
 };
 

@@ -34,6 +34,10 @@ struct trike_model {
     int has_label_weights;
     double label_weight[64];
     int label_by_angle[64];
+    /* three_wheeler: the wheels' names and their distance behind the front-most wheel (m) */
+    int nwheels;
+    char wheel_name[8][32];
+    double wheel_behind[8];
 };
 
 

@@ -537,3 +537,100 @@ int trike_sim_write(const double *t, int nt, const double *y, int p, const int *
     trike_table_free(tb);
     return rc;
 }
+
+/* ---- ride --------------------------------------------------------------------------------- */
+#include "trike/ride.h"
+
+int trike_ride_write(const trike_ride *r, double speed, trike_format fmt, FILE *fp)
+{
+    if (fmt == TRIKE_FORMAT_JSON) {
+        trike_json j;
+        if (trike_json_begin(&j) != TRIKE_OK)
+            return TRIKE_ENOMEM;
+        struct fy_node *o = trike_json_map(&j), *mt = trike_json_map(&j), *my = trike_json_map(&j);
+        trike_json_put(&j, o, "speed", trike_json_num(&j, speed));
+        trike_json_put(&j, o, "road_amplitude", trike_json_num(&j, r->road_amplitude));
+        trike_json_put(&j, o, "peak_ratio", trike_json_num(&j, r->peak_ratio));
+        trike_json_put(&j, o, "settling_time", trike_json_num(&j, r->settling_time));
+        trike_json_put(&j, o, "peak_acc", trike_json_num(&j, r->peak_acc));
+        trike_json_put(&j, o, "rms_acc", trike_json_num(&j, r->rms_acc));
+        trike_json_put(&j, o, "aw_rms", trike_json_num(&j, r->aw_rms));
+        trike_json_put(&j, o, "aw_rms_freq", trike_json_num(&j, r->aw_rms_freq));
+        trike_json_put(&j, o, "vdv", trike_json_num(&j, r->vdv));
+        trike_json_put(&j, o, "comfort", trike_json_str(&j, r->comfort));
+        for (int q = 0; q < r->ntravel; q++) {
+            trike_json_put(&j, mt, r->travel_name[q], trike_json_num(&j, r->max_travel[q]));
+            trike_json_put(&j, my, r->travel_name[q], trike_json_num(&j, r->max_tyre[q]));
+        }
+        trike_json_put(&j, o, "max_travel", mt);
+        trike_json_put(&j, o, "max_tyre_force", my);
+        trike_json_put(&j, o, "t", real_list(&j, r->t, r->nt));
+        trike_json_put(&j, o, "road", real_list(&j, r->road, r->nt));
+        trike_json_put(&j, o, "body", real_list(&j, r->body, r->nt));
+        trike_json_put(&j, o, "body_acc", real_list(&j, r->acc, r->nt));
+        trike_json_put(&j, o, "body_acc_weighted", real_list(&j, r->accw, r->nt));
+        return trike_json_finish(&j, o, fp);
+    }
+    trike_table *t;
+    int rc;
+    if (fmt == TRIKE_FORMAT_CSV) {
+        const char *hdr[5 + 16] = {"t_s", "road_m", "body_m", "body_acc_m_s2", "body_acc_weighted_m_s2"};
+        char hn[16][64];
+        for (int q = 0; q < r->ntravel; q++) {
+            snprintf(hn[2 * q], sizeof hn[0], "travel_%s_m", r->travel_name[q]);
+            snprintf(hn[2 * q + 1], sizeof hn[0], "tyre_force_%s_N", r->travel_name[q]);
+            hdr[5 + 2 * q] = hn[2 * q];
+            hdr[6 + 2 * q] = hn[2 * q + 1];
+        }
+        const int nc = 5 + 2 * r->ntravel;
+        rc = trike_table_alloc(&t, nc, hdr);
+        char c[21][32];
+        const char *cells[21];
+        for (int i = 0; i < nc; i++)
+            cells[i] = c[i];
+        for (int k = 0; rc == TRIKE_OK && k < r->nt; k++) {
+            const double v[5] = {r->t[k], r->road[k], r->body[k], r->acc[k], r->accw[k]};
+            for (int i = 0; i < 5; i++)
+                trike_fmt_num(c[i], sizeof c[0], v[i], 17);
+            for (int q = 0; q < r->ntravel; q++) {
+                trike_fmt_num(c[5 + 2 * q], sizeof c[0], r->travel[(size_t)k * r->ntravel + q], 17);
+                trike_fmt_num(c[6 + 2 * q], sizeof c[0], r->tyre[(size_t)k * r->ntravel + q], 17);
+            }
+            rc = trike_table_add_row(t, cells);
+        }
+    } else {
+        static const char *const hdr[] = {"metric", "value"};
+        rc = trike_table_alloc(&t, 2, hdr);
+        char v[128], k[96];
+        const char *row[2] = {k, v};
+#define MROW(name, ...)                                     \
+    do {                                                    \
+        snprintf(k, sizeof k, "%s", name);                  \
+        snprintf(v, sizeof v, __VA_ARGS__);                 \
+        if (rc == TRIKE_OK) rc = trike_table_add_row(t, row); \
+    } while (0)
+        MROW("speed", "%g m/s (%g km/h)", speed, speed * 3.6);
+        MROW("road amplitude", "%.4g m", r->road_amplitude);
+        MROW("peak body displacement / road", "%.4g", r->peak_ratio);
+        if (!isnan(r->settling_time))
+            MROW("settling time (2 % band)", "%.4g s after the bump", r->settling_time);
+        MROW("peak body acceleration", "%.4g m/s^2", r->peak_acc);
+        MROW("RMS body acceleration", "%.4g m/s^2", r->rms_acc);
+        MROW("Wk-weighted RMS (ISO 2631-1)", "%.4g m/s^2 (%s)", r->aw_rms, r->comfort);
+        if (!isnan(r->aw_rms_freq))
+            MROW("Wk-weighted RMS from the road PSD", "%.4g m/s^2", r->aw_rms_freq);
+        MROW("VDV", "%.4g m/s^1.75", r->vdv);
+        for (int q = 0; q < r->ntravel; q++) {
+            char nm[96];
+            snprintf(nm, sizeof nm, "max suspension travel %s", r->travel_name[q]);
+            MROW(nm, "%.4g m", r->max_travel[q]);
+            snprintf(nm, sizeof nm, "max dynamic tyre load %s", r->travel_name[q]);
+            MROW(nm, "%.4g N", r->max_tyre[q]);
+        }
+#undef MROW
+    }
+    if (rc == TRIKE_OK)
+        rc = trike_table_write(t, fmt, fp);
+    trike_table_free(t);
+    return rc;
+}

@@ -7,7 +7,9 @@
 #include "trike/status.h"
 
 struct trike_sim_ws {
-    int n, m, p, ready;
+    int n, m, p, ready, foh;
+    trike_expm_ws *ex2;
+    trike_mat M2, EM2, gamma2;
     trike_expm_ws *ex;
     trike_mat M, EM, phi, gamma, C, D, B;
     double *x, *xn, *b0;
@@ -21,6 +23,10 @@ void trike_sim_ws_free(trike_sim_ws *ws)
     if (!ws)
         return;
     trike_expm_ws_free(ws->ex);
+    trike_expm_ws_free(ws->ex2);
+    trike_mat_free(&ws->M2);
+    trike_mat_free(&ws->EM2);
+    trike_mat_free(&ws->gamma2);
     trike_mat_free(&ws->M);
     trike_mat_free(&ws->EM);
     trike_mat_free(&ws->phi);
@@ -48,6 +54,10 @@ int trike_sim_ws_alloc(trike_sim_ws **out, int n, int m, int p)
     ws->m = m;
     ws->p = p;
     int rc = trike_expm_ws_alloc(&ws->ex, n + m);
+    if (rc == TRIKE_OK) rc = trike_expm_ws_alloc(&ws->ex2, n + 2 * m);
+    if (rc == TRIKE_OK) rc = trike_mat_alloc(&ws->M2, n + 2 * m, n + 2 * m);
+    if (rc == TRIKE_OK) rc = trike_mat_alloc(&ws->EM2, n + 2 * m, n + 2 * m);
+    if (rc == TRIKE_OK) rc = trike_mat_alloc(&ws->gamma2, n, m);
     if (rc == TRIKE_OK) rc = trike_mat_alloc(&ws->M, n + m, n + m);
     if (rc == TRIKE_OK) rc = trike_mat_alloc(&ws->EM, n + m, n + m);
     if (rc == TRIKE_OK) rc = trike_mat_alloc(&ws->phi, n, n);
@@ -102,6 +112,36 @@ int trike_sim_discretize(const trike_ss *sys, double h, trike_sim_ws *ws)
     trike_mat_copy(&sys->D, &ws->D);
     trike_mat_copy(&sys->B, &ws->B);
     ws->ready = 1;
+    ws->foh = 0;
+    return TRIKE_OK;
+}
+
+int trike_sim_discretize_foh(const trike_ss *sys, double h, trike_sim_ws *ws)
+{
+    int rc = trike_sim_discretize(sys, h, ws);
+    if (rc != TRIKE_OK)
+        return rc;
+    const int n = ws->n, m = ws->m;
+    trike_mat_set_zero(&ws->M2);
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++)
+            TRIKE_MAT_AT(ws->M2, i, j) = h * TRIKE_MAT_AT(sys->A, i, j);
+    for (int j = 0; j < m; j++) {
+        for (int i = 0; i < n; i++)
+            TRIKE_MAT_AT(ws->M2, i, n + j) = h * TRIKE_MAT_AT(sys->B, i, j);
+        TRIKE_MAT_AT(ws->M2, n + j, n + m + j) = 1.0;
+    }
+    rc = trike_expm(&ws->M2, &ws->EM2, ws->ex2);
+    if (rc != TRIKE_OK) {
+        ws->ready = 0;
+        return rc;
+    }
+    for (int j = 0; j < m; j++)
+        for (int i = 0; i < n; i++) {
+            TRIKE_MAT_AT(ws->gamma, i, j) = TRIKE_MAT_AT(ws->EM2, i, n + j);
+            TRIKE_MAT_AT(ws->gamma2, i, j) = TRIKE_MAT_AT(ws->EM2, i, n + m + j);
+        }
+    ws->foh = 1;
     return TRIKE_OK;
 }
 
@@ -131,6 +171,9 @@ int trike_sim_run(trike_sim_ws *ws, const double *x0, const double *w, int nt, d
                 acc += TRIKE_MAT_AT(ws->phi, i, j) * ws->x[j];
             for (int j = 0; wk && j < m; j++)
                 acc += TRIKE_MAT_AT(ws->gamma, i, j) * wk[j];
+            if (ws->foh && wk && k + 1 < nt)
+                for (int j = 0; j < m; j++)
+                    acc += TRIKE_MAT_AT(ws->gamma2, i, j) * (wk[m + j] - wk[j]);
             ws->xn[i] = acc;
         }
         double *t = ws->x;

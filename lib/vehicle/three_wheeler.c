@@ -697,6 +697,17 @@ int trike_vehicle_read_three_wheeler(trike_yaml *y, trike_model *md)
     if (rc != TRIKE_OK && rc != TRIKE_EMODEL)
         rc = trike_yaml_fail(y, NULL, rc, "out of memory");
     md->nq = n;
+    /* wheel names and distances behind the front-most wheel (ride: road delays) */
+    {
+        double xf = t.w[0].x;
+        for (int i = 0; i < nw; i++)
+            xf = fmax(xf, t.w[i].x);
+        md->nwheels = nw;
+        for (int i = 0; i < nw; i++) {
+            snprintf(md->wheel_name[i], sizeof md->wheel_name[i], "%s", t.w[i].name);
+            md->wheel_behind[i] = xf - t.w[i].x;
+        }
+    }
     /* parameters for info and limits */
     if (rc == TRIKE_OK) {
         double L, T, ls;

@@ -75,6 +75,11 @@ int trike_parse_speeds(const char *s, double **u, int *n);
 int trike_sim_write(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
                     const trike_names *names, trike_format fmt, FILE *fp);
 
+struct trike_ride;
+/* trike ride: the metrics (text/Markdown: a table; CSV: one row per time with road, body,
+ * body_acc, body_acc_weighted, travel and tyre force; JSON: metrics and series, docs/cli.md). */
+int trike_ride_write(const struct trike_ride *r, double speed, trike_format fmt, FILE *fp);
+
 struct trike_sweep;
 /* trike sweep: text/Markdown: the critical-speed table; CSV: one row per speed and branch
  * (speed, branch, label, re, im); JSON: {"speeds", "branches": [{"label", "eigenvalues"}],

@@ -33,6 +33,12 @@ void trike_sim_ws_free(trike_sim_ws *ws);
 /* Zero-order-hold discretization of sys with step h > 0 (s). */
 int trike_sim_discretize(const trike_ss *sys, double h, trike_sim_ws *ws);
 
+/* First-order-hold discretization: exp([[A h, B h, 0], [0, 0, I], [0, 0, 0]]) =
+ * [[Phi, Gamma1, Gamma2], [0, I, I], [0, 0, I]], and trike_sim_run then uses
+ * x_{k+1} = Phi x_k + Gamma1 w_k + Gamma2 (w_{k+1} - w_k): exact for inputs linear between
+ * samples (the last sample is held). */
+int trike_sim_discretize_foh(const trike_ss *sys, double h, trike_sim_ws *ws);
+
 /* The discrete system's Phi (n x n) and Gamma (n x m), valid after trike_sim_discretize. */
 const trike_mat *trike_sim_phi(const trike_sim_ws *ws);
 const trike_mat *trike_sim_gamma(const trike_sim_ws *ws);

@@ -12,6 +12,7 @@
 #include "trike/margin.h"
 #include "trike/sweep.h"
 #include "trike/sim.h"
+#include "trike/ride.h"
 #include "trike/model.h"
 #include "trike/io.h"
 #include "trike/plot.h"

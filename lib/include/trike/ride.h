@@ -1,0 +1,101 @@
+/* trike/ride.h - road profiles, ISO 2631-1 weighting and ride metrics (theory.md section 12)
+ *
+ * Roads (heights in m at distance x along the road, the front wheel at x = u t; a wheel a
+ * distance d behind it sees the height at u t - d, seed eq. 24):
+ *   haversine   r = a (1 - cos(2 pi (x - x0) / L)) / 2 on [x0, x0 + L]   (seed eq. 25)
+ *   sequence    several haversine bumps (seed eq. 26)
+ *   sine        r = a sin(2 pi x / lambda)                                 (seed eq. 23)
+ *   iso8608     a random road of class A..H: displacement PSD Gd(n) = Gd(n0) (n / n0)^-2,
+ *               n0 = 0.1 cycles/m, Gd(n0) = 16e-6 * 4^k m^3 for class k = 0 (A) .. 7 (H)
+ *               (ISO 8608:2016), by harmonic superposition with seeded random phases over
+ *               0.011 <= n <= 2.83 cycles/m
+ *   file        heights at given distances, linear interpolation
+ * Weighting: ISO 2631-1:1997 Annex A Wk (band limits f1 0.4, f2 100 Hz; a-v transition
+ * f3 = f4 12.5 Hz, Q4 0.63; upward step f5 2.37, Q5 0.91, f6 3.35, Q6 0.91 Hz) as four
+ * second-order sections in series.
+ */
+#ifndef TRIKE_RIDE_H
+#define TRIKE_RIDE_H
+
+#include <complex.h>
+#include "trike/ss.h"
+#include "trike/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum trike_road_kind {
+    TRIKE_ROAD_HAVERSINE = 0,
+    TRIKE_ROAD_SINE = 1,
+    TRIKE_ROAD_ISO8608 = 2,
+    TRIKE_ROAD_PROFILE = 3
+} trike_road_kind;
+
+#define TRIKE_ROAD_MAX_BUMPS 16
+#define TRIKE_ROAD_HARMONICS 1024
+
+typedef struct trike_road {
+    trike_road_kind kind;
+    int nbumps;
+    double height[TRIKE_ROAD_MAX_BUMPS], length[TRIKE_ROAD_MAX_BUMPS], start[TRIKE_ROAD_MAX_BUMPS]; /* m */
+    double amplitude, wavelength;   /* sine, m */
+    int iso_class;                  /* 0 (A) .. 7 (H) */
+    unsigned long seed;
+    double n[TRIKE_ROAD_HARMONICS], amp[TRIKE_ROAD_HARMONICS], phase[TRIKE_ROAD_HARMONICS];
+    int nprof;
+    double *px, *ph;                /* profile: owned */
+} trike_road;
+
+/* Parses a road: "haversine:height=0.05,length=2.1,start=4.2" (or duration=0.25 s instead of
+ * length, start_time= instead of start, given the speed u), "double-haversine:...,gap=G" (two
+ * equal bumps G m apart), "sine:amplitude=A,wavelength=L", "iso8608:C[,seed=N]",
+ * "file:PATH" (CSV rows distance,height). TRIKE_EINVAL (msg filled), TRIKE_EIO, TRIKE_ENOMEM. */
+int trike_road_parse(const char *spec, double u, trike_road *road, char *msg, size_t msgsize);
+void trike_road_free(trike_road *road);
+/* Height at distance x (m). */
+double trike_road_height(const trike_road *road, double x);
+/* The largest height of the road's bumps or amplitude (m; for random roads the RMS). */
+double trike_road_amplitude(const trike_road *road);
+/* ISO 8608 displacement PSD Gd(n) of class k (m^3 per cycle/m). */
+double trike_iso8608_psd(int iso_class, double n);
+
+/* |Wk| and Wk(j 2 pi f) of ISO 2631-1 at f Hz. */
+double complex trike_wk(double f);
+/* The Wk filter as an 8-state SISO system (allocates sys). */
+int trike_wk_ss(trike_ss *sys);
+
+/* A ride over a road at speed u (m/s): the model's road inputs (named "road" or
+ * "road_<wheel>") see the profile delayed by each wheel's distance behind the front wheel
+ * (three_wheeler) over u; the body acceleration is also weighted by Wk (the filter in series,
+ * discretized with the vehicle, so the weighting is exact too). */
+typedef struct trike_ride {
+    int nt;
+    double h;                 /* s */
+    double *t, *road;         /* nt: time, the front wheel's road height */
+    double *body, *acc, *accw; /* nt: body displacement (heave), acceleration, Wk-weighted */
+    int ntravel;
+    char travel_name[8][48];
+    double *travel;           /* nt x ntravel */
+    double *tyre;             /* nt x ntravel: dynamic tyre force (N) */
+    /* metrics */
+    double road_amplitude, peak_ratio, settling_time, peak_acc, rms_acc, aw_rms, vdv;
+    double aw_rms_freq;       /* random roads: from |Wk H|^2 times the road PSD; NAN otherwise */
+    double max_travel[8], max_tyre[8];
+    const char *comfort;
+} trike_ride;
+
+struct trike_model;
+/* Computes the ride on nt samples of step h (s) at speed u. TRIKE_ENOTSUP (no road input or
+ * no body acceleration output), TRIKE_EDOMAIN, TRIKE_ENOMEM; allocates the result. */
+int trike_ride_run(const struct trike_model *model, double u, const trike_road *road, double h,
+                   int nt, trike_ride *out, trike_diag *diag);
+void trike_ride_free(trike_ride *r);
+
+/* ISO 2631-1 Annex C comfort category of a weighted RMS acceleration (m/s^2). */
+const char *trike_comfort_category(double aw_rms);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,543 @@
+/* Road profiles, the ISO 2631-1 Wk weighting and comfort categories (trike/ride.h). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "trike/ride.h"
+#include "trike/status.h"
+
+#define TWO_PI 6.283185307179586476925286766559
+
+double trike_iso8608_psd(int k, double n)
+{
+    return 16e-6 * pow(4.0, k) * pow(n / 0.1, -2.0);
+}
+
+void trike_road_free(trike_road *road)
+{
+    if (!road)
+        return;
+    free(road->px);
+    free(road->ph);
+    road->px = road->ph = NULL;
+}
+
+/* key=value pairs of a spec's tail into a small table */
+static int getkv(const char *tail, const char *key, double *v)
+{
+    size_t kl = strlen(key);
+    for (const char *p = tail; p && *p;) {
+        if (!strncmp(p, key, kl) && p[kl] == '=') {
+            char *end;
+            *v = strtod(p + kl + 1, &end);
+            return (*end == ',' || *end == '\0') && isfinite(*v) ? 1 : -1;
+        }
+        p = strchr(p, ',');
+        if (p)
+            p++;
+    }
+    return 0;
+}
+
+static int bad(char *msg, size_t size, const char *spec, const char *why)
+{
+    snprintf(msg, size, "--road '%s': %s", spec, why);
+    return TRIKE_EINVAL;
+}
+
+int trike_road_parse(const char *spec, double u, trike_road *r, char *msg, size_t size)
+{
+    memset(r, 0, sizeof *r);
+    const char *colon = strchr(spec, ':');
+    const char *tail = colon ? colon + 1 : "";
+    size_t kl = colon ? (size_t)(colon - spec) : strlen(spec);
+    double h = 0.05, len = 0.0, dur = 0.25, st = 0.0, stt = 0.5, gap = 0.0, v;
+    if ((kl == 9 && !strncmp(spec, "haversine", 9)) || (kl == 16 && !strncmp(spec, "double-haversine", 16))) {
+        r->kind = TRIKE_ROAD_HAVERSINE;
+        int known = 0;
+        const char *keys[] = {"height", "length", "duration", "start", "start_time", "gap"};
+        for (const char *p = tail; *p;) { /* every key must be known */
+            int ok = 0;
+            for (int i = 0; i < 6; i++)
+                ok |= !strncmp(p, keys[i], strlen(keys[i])) && p[strlen(keys[i])] == '=';
+            if (!ok)
+                return bad(msg, size, spec, "unknown key (height, length or duration, start or start_time, gap)");
+            p = strchr(p, ',');
+            if (!p)
+                break;
+            p++;
+        }
+        (void)known;
+        if (getkv(tail, "height", &v) == 1) h = v;
+        int hl = getkv(tail, "length", &v);
+        if (hl == 1) len = v;
+        if (getkv(tail, "duration", &v) == 1) dur = v;
+        int hs = getkv(tail, "start", &v);
+        if (hs == 1) st = v;
+        if (getkv(tail, "start_time", &v) == 1) stt = v;
+        if (getkv(tail, "gap", &v) == 1) gap = v;
+        if (hl != 1)
+            len = dur * u;
+        if (hs != 1)
+            st = stt * u;
+        if (!(len > 0.0) || !(u > 0.0 || hl == 1))
+            return bad(msg, size, spec, "the bump needs length > 0 (or duration > 0 and a speed > 0)");
+        r->nbumps = 1;
+        r->height[0] = h;
+        r->length[0] = len;
+        r->start[0] = st;
+        if (kl == 16) {
+            if (!(gap > 0.0))
+                gap = 2.0 * len; /* default: the second bump starts a bump length after the first ends */
+            r->nbumps = 2;
+            r->height[1] = h;
+            r->length[1] = len;
+            r->start[1] = st + gap;
+        }
+        return TRIKE_OK;
+    }
+    if (kl == 4 && !strncmp(spec, "sine", 4)) {
+        r->kind = TRIKE_ROAD_SINE;
+        r->amplitude = 0.01;
+        r->wavelength = 5.0;
+        if (getkv(tail, "amplitude", &v) == 1) r->amplitude = v;
+        if (getkv(tail, "wavelength", &v) == 1) r->wavelength = v;
+        if (!(r->wavelength > 0.0))
+            return bad(msg, size, spec, "wavelength must be > 0 m");
+        return TRIKE_OK;
+    }
+    if (kl == 7 && !strncmp(spec, "iso8608", 7)) {
+        r->kind = TRIKE_ROAD_ISO8608;
+        char c = tail[0];
+        if (c >= 'a' && c <= 'h')
+            c = (char)(c - 'a' + 'A');
+        if (c < 'A' || c > 'H' || (tail[1] && tail[1] != ','))
+            return bad(msg, size, spec, "give a class A..H, e.g. iso8608:C");
+        r->iso_class = c - 'A';
+        r->seed = 1;
+        if (tail[1] == ',' && getkv(tail + 2, "seed", &v) == 1)
+            r->seed = (unsigned long)v;
+        /* harmonic superposition, log-spaced bands over the ISO range 0.011 .. 2.83 cycles/m */
+        unsigned long long s = 0x9E3779B97F4A7C15ULL ^ (unsigned long long)r->seed;
+        const double n0 = 0.011, n1 = 2.83;
+        for (int i = 0; i < TRIKE_ROAD_HARMONICS; i++) {
+            double a = n0 * pow(n1 / n0, (double)i / TRIKE_ROAD_HARMONICS);
+            double b = n0 * pow(n1 / n0, (double)(i + 1) / TRIKE_ROAD_HARMONICS);
+            double nc = sqrt(a * b);
+            r->n[i] = nc;
+            r->amp[i] = sqrt(2.0 * trike_iso8608_psd(r->iso_class, nc) * (b - a));
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            r->phase[i] = TWO_PI * (double)(s >> 11) / 9007199254740992.0;
+        }
+        return TRIKE_OK;
+    }
+    if (kl == 4 && !strncmp(spec, "file", 4)) {
+        r->kind = TRIKE_ROAD_PROFILE;
+        FILE *fp = fopen(tail, "r");
+        if (!fp) {
+            snprintf(msg, size, "%s: cannot open the road profile", tail);
+            return TRIKE_EIO;
+        }
+        int cap = 256, line = 0;
+        r->px = malloc((size_t)cap * sizeof *r->px);
+        r->ph = malloc((size_t)cap * sizeof *r->ph);
+        char buf[256];
+        int rc = r->px && r->ph ? TRIKE_OK : TRIKE_ENOMEM;
+        while (rc == TRIKE_OK && fgets(buf, sizeof buf, fp)) {
+            line++;
+            char *p = buf, *end;
+            while (*p == ' ')
+                p++;
+            if (*p == '#' || *p == '\n' || *p == '\r' || !*p || (r->nprof == 0 && (*p < '0' || *p > '9') && *p != '-' && *p != '.'))
+                continue;
+            double x = strtod(p, &end);
+            if (end == p || *end != ',') {
+                snprintf(msg, size, "%s:%d:1: expected 'distance,height'", tail, line);
+                rc = TRIKE_EINVAL;
+                break;
+            }
+            double z = strtod(end + 1, &p);
+            if (p == end + 1 || !isfinite(x) || !isfinite(z) || (r->nprof && !(x > r->px[r->nprof - 1]))) {
+                snprintf(msg, size, "%s:%d: expected finite numbers with increasing distance", tail, line);
+                rc = TRIKE_EINVAL;
+                break;
+            }
+            if (r->nprof == cap) {
+                cap *= 2;
+                double *a = realloc(r->px, (size_t)cap * sizeof *a), *b = realloc(r->ph, (size_t)cap * sizeof *b);
+                if (a) r->px = a;
+                if (b) r->ph = b;
+                if (!a || !b) {
+                    rc = TRIKE_ENOMEM;
+                    break;
+                }
+            }
+            r->px[r->nprof] = x;
+            r->ph[r->nprof++] = z;
+        }
+        fclose(fp);
+        if (rc == TRIKE_OK && r->nprof < 2) {
+            snprintf(msg, size, "%s: a profile needs two points", tail);
+            rc = TRIKE_EINVAL;
+        }
+        if (rc != TRIKE_OK)
+            trike_road_free(r);
+        return rc;
+    }
+    return bad(msg, size, spec, "expected haversine:..., double-haversine:..., sine:..., iso8608:C or file:PATH");
+}
+
+double trike_road_height(const trike_road *r, double x)
+{
+    switch (r->kind) {
+    case TRIKE_ROAD_HAVERSINE: {
+        double z = 0.0;
+        for (int i = 0; i < r->nbumps; i++) {
+            double s = (x - r->start[i]) / r->length[i];
+            if (s >= 0.0 && s <= 1.0)
+                z += r->height[i] * 0.5 * (1.0 - cos(TWO_PI * s));
+        }
+        return z;
+    }
+    case TRIKE_ROAD_SINE:
+        return x >= 0.0 ? r->amplitude * sin(TWO_PI * x / r->wavelength) : 0.0;
+    case TRIKE_ROAD_ISO8608: {
+        double z = 0.0;
+        for (int i = 0; i < TRIKE_ROAD_HARMONICS; i++)
+            z += r->amp[i] * cos(TWO_PI * r->n[i] * x + r->phase[i]);
+        return z;
+    }
+    case TRIKE_ROAD_PROFILE: {
+        if (x <= r->px[0])
+            return r->ph[0];
+        if (x >= r->px[r->nprof - 1])
+            return r->ph[r->nprof - 1];
+        int lo = 0, hi = r->nprof - 1;
+        while (hi - lo > 1) {
+            int mid = (lo + hi) / 2;
+            if (r->px[mid] <= x)
+                lo = mid;
+            else
+                hi = mid;
+        }
+        double t = (x - r->px[lo]) / (r->px[hi] - r->px[lo]);
+        return r->ph[lo] + t * (r->ph[hi] - r->ph[lo]);
+    }
+    }
+    return 0.0;
+}
+
+double trike_road_amplitude(const trike_road *r)
+{
+    double a = 0.0;
+    switch (r->kind) {
+    case TRIKE_ROAD_HAVERSINE:
+        for (int i = 0; i < r->nbumps; i++)
+            a = fmax(a, fabs(r->height[i]));
+        return a;
+    case TRIKE_ROAD_SINE:
+        return fabs(r->amplitude);
+    case TRIKE_ROAD_ISO8608:
+        for (int i = 0; i < TRIKE_ROAD_HARMONICS; i++)
+            a += 0.5 * r->amp[i] * r->amp[i];
+        return sqrt(a);
+    case TRIKE_ROAD_PROFILE:
+        for (int i = 0; i < r->nprof; i++)
+            a = fmax(a, fabs(r->ph[i]));
+        return a;
+    }
+    return a;
+}
+
+/* ---- ISO 2631-1 Wk ------------------------------------------------------------------------- */
+
+/* section k as (b2 s^2 + b1 s + b0) / (s^2 + a1 s + a0) */
+static void wk_sections(double b[4][3], double a[4][2])
+{
+    const double Q1 = 1.0 / sqrt(2.0), w1 = TWO_PI * 0.4, w2 = TWO_PI * 100.0, w3 = TWO_PI * 12.5,
+                 w4 = TWO_PI * 12.5, Q4 = 0.63, w5 = TWO_PI * 2.37, Q5 = 0.91, w6 = TWO_PI * 3.35, Q6 = 0.91;
+    /* high pass s^2 / (s^2 + w1 s / Q1 + w1^2) */
+    b[0][2] = 1; b[0][1] = 0; b[0][0] = 0; a[0][1] = w1 / Q1; a[0][0] = w1 * w1;
+    /* low pass w2^2 / (s^2 + w2 s / Q1 + w2^2) */
+    b[1][2] = 0; b[1][1] = 0; b[1][0] = w2 * w2; a[1][1] = w2 / Q1; a[1][0] = w2 * w2;
+    /* a-v transition (1 + s / w3) / (1 + s / (Q4 w4) + s^2 / w4^2) = (w4^2 / w3)(s + w3) / (s^2 + w4 s / Q4 + w4^2) */
+    b[2][2] = 0; b[2][1] = w4 * w4 / w3; b[2][0] = w4 * w4; a[2][1] = w4 / Q4; a[2][0] = w4 * w4;
+    /* upward step ((s / w5)^2 + s / (Q5 w5) + 1) / ((s / w6)^2 + s / (Q6 w6) + 1) (w5 / w6)^2
+       = (s^2 + w5 s / Q5 + w5^2) / (s^2 + w6 s / Q6 + w6^2) */
+    double g = 1.0;
+    b[3][2] = g; b[3][1] = g * w5 / Q5; b[3][0] = g * w5 * w5; a[3][1] = w6 / Q6; a[3][0] = w6 * w6;
+}
+
+double complex trike_wk(double f)
+{
+    double b[4][3], a[4][2];
+    wk_sections(b, a);
+    double complex s = I * TWO_PI * f, h = 1.0;
+    for (int k = 0; k < 4; k++)
+        h *= (b[k][2] * s * s + b[k][1] * s + b[k][0]) / (s * s + a[k][1] * s + a[k][0]);
+    return h;
+}
+
+int trike_wk_ss(trike_ss *sys)
+{
+    int rc = trike_ss_alloc(sys, 8, 1, 1, 0);
+    if (rc != TRIKE_OK)
+        return rc;
+    double b[4][3], a[4][2];
+    wk_sections(b, a);
+    /* series: u -> section 0 -> 1 -> 2 -> 3 -> y; section k: x' = [0 1; -a0 -a1] x + [0; 1] in,
+       out = [b0 - b2 a0, b1 - b2 a1] x + b2 in */
+    double cin[8] = {0}, din = 1.0; /* the input of the current section as c . x + d u */
+    for (int k = 0; k < 4; k++) {
+        int i0 = 2 * k;
+        TRIKE_MAT_AT(sys->A, i0, i0 + 1) = 1.0;
+        TRIKE_MAT_AT(sys->A, i0 + 1, i0) = -a[k][0];
+        TRIKE_MAT_AT(sys->A, i0 + 1, i0 + 1) = -a[k][1];
+        for (int j = 0; j < 8; j++)
+            TRIKE_MAT_AT(sys->A, i0 + 1, j) += cin[j];
+        TRIKE_MAT_AT(sys->B, i0 + 1, 0) = din;
+        double c0 = b[k][0] - b[k][2] * a[k][0], c1 = b[k][1] - b[k][2] * a[k][1];
+        double cn[8];
+        for (int j = 0; j < 8; j++)
+            cn[j] = b[k][2] * cin[j];
+        cn[i0] += c0;
+        cn[i0 + 1] += c1;
+        memcpy(cin, cn, sizeof cin);
+        din *= b[k][2];
+    }
+    for (int j = 0; j < 8; j++)
+        TRIKE_MAT_AT(sys->C, 0, j) = cin[j];
+    TRIKE_MAT_AT(sys->D, 0, 0) = din;
+    return TRIKE_OK;
+}
+
+const char *trike_comfort_category(double a)
+{
+    /* ISO 2631-1:1997 Annex C.2.3 (public transport), the ranges' lower ends as thresholds */
+    return a < 0.315 ? "not uncomfortable"
+           : a < 0.63 ? "a little uncomfortable"
+           : a < 1.0  ? "fairly uncomfortable"
+           : a < 1.6  ? "uncomfortable"
+           : a < 2.5  ? "very uncomfortable"
+                      : "extremely uncomfortable";
+}
+
+/* ---- the ride ------------------------------------------------------------------------------- */
+#include "io/model_impl.h"
+#include "trike/freq.h"
+#include "trike/sim.h"
+
+void trike_ride_free(trike_ride *r)
+{
+    if (!r)
+        return;
+    free(r->t);
+    free(r->road);
+    free(r->body);
+    free(r->acc);
+    free(r->accw);
+    free(r->travel);
+    free(r->tyre);
+    memset(r, 0, sizeof *r);
+}
+
+int trike_ride_run(const trike_model *md, double u, const trike_road *road, double h, int nt,
+                   trike_ride *out, trike_diag *diag)
+{
+    memset(out, 0, sizeof *out);
+    if (!(u > 0.0) || !(h > 0.0) || nt < 2)
+        return TRIKE_EDOMAIN;
+    trike_eval *ev = NULL;
+    const trike_ss *sys;
+    int rc = trike_eval_alloc(md, &ev);
+    if (rc == TRIKE_OK) rc = trike_eval_at(ev, u, &sys, diag);
+    if (rc != TRIKE_OK) {
+        trike_eval_free(ev);
+        return rc;
+    }
+    const int n = sys->n, m = sys->m, p = sys->p;
+    int oacc = trike_names_find(&sys->outputs, "body_acc");
+    int obody = trike_names_find(&sys->outputs, "body");
+    if (obody < 0)
+        obody = trike_names_find(&sys->outputs, "heave");
+    int nroad = 0;
+    double delay[64];
+    for (int j = 0; j < m && j < 64; j++) {
+        const char *nm = sys->inputs.name[j];
+        delay[j] = -1.0;
+        if (!strcmp(nm, "road"))
+            delay[j] = 0.0;
+        else if (!strncmp(nm, "road_", 5)) {
+            delay[j] = 0.0;
+            for (int w = 0; w < md->nwheels; w++)
+                if (!strcmp(md->wheel_name[w], nm + 5))
+                    delay[j] = md->wheel_behind[w];
+        }
+        nroad += delay[j] >= 0.0;
+    }
+    if (nroad == 0 || oacc < 0 || obody < 0) {
+        trike_eval_free(ev);
+        if (diag) {
+            snprintf(diag->file, sizeof diag->file, "%s", trike_model_source(md));
+            diag->line = diag->column = 0;
+            snprintf(diag->message, sizeof diag->message,
+                     "ride needs road inputs (road or road_<wheel>) and body/heave and body_acc outputs");
+        }
+        return TRIKE_ENOTSUP;
+    }
+    /* the vehicle with Wk in series on body_acc: one more output, 8 more states */
+    trike_ss wk, aug;
+    rc = trike_wk_ss(&wk);
+    if (rc == TRIKE_OK) rc = trike_ss_alloc(&aug, n + 8, m, p + 1, 0);
+    if (rc != TRIKE_OK) {
+        trike_eval_free(ev);
+        return rc;
+    }
+    for (int i = 0; i < n; i++) {
+        for (int j = 0; j < n; j++)
+            TRIKE_MAT_AT(aug.A, i, j) = TRIKE_MAT_AT(sys->A, i, j);
+        for (int j = 0; j < m; j++)
+            TRIKE_MAT_AT(aug.B, i, j) = TRIKE_MAT_AT(sys->B, i, j);
+    }
+    for (int i = 0; i < 8; i++) {
+        for (int j = 0; j < 8; j++)
+            TRIKE_MAT_AT(aug.A, n + i, n + j) = TRIKE_MAT_AT(wk.A, i, j);
+        for (int j = 0; j < n; j++)
+            TRIKE_MAT_AT(aug.A, n + i, j) = TRIKE_MAT_AT(wk.B, i, 0) * TRIKE_MAT_AT(sys->C, oacc, j);
+        for (int j = 0; j < m; j++)
+            TRIKE_MAT_AT(aug.B, n + i, j) = TRIKE_MAT_AT(wk.B, i, 0) * TRIKE_MAT_AT(sys->D, oacc, j);
+    }
+    for (int r = 0; r < p; r++) {
+        for (int j = 0; j < n; j++)
+            TRIKE_MAT_AT(aug.C, r, j) = TRIKE_MAT_AT(sys->C, r, j);
+        for (int j = 0; j < m; j++)
+            TRIKE_MAT_AT(aug.D, r, j) = TRIKE_MAT_AT(sys->D, r, j);
+    }
+    for (int j = 0; j < n; j++)
+        TRIKE_MAT_AT(aug.C, p, j) = TRIKE_MAT_AT(wk.D, 0, 0) * TRIKE_MAT_AT(sys->C, oacc, j);
+    for (int j = 0; j < 8; j++)
+        TRIKE_MAT_AT(aug.C, p, n + j) = TRIKE_MAT_AT(wk.C, 0, j);
+    for (int j = 0; j < m; j++)
+        TRIKE_MAT_AT(aug.D, p, j) = TRIKE_MAT_AT(wk.D, 0, 0) * TRIKE_MAT_AT(sys->D, oacc, j);
+    /* inputs and simulation */
+    trike_sim_ws *ws = NULL;
+    double *w = calloc((size_t)nt * m, sizeof *w), *y = malloc((size_t)nt * (p + 1) * sizeof *y);
+    out->t = malloc((size_t)nt * sizeof(double));
+    out->road = malloc((size_t)nt * sizeof(double));
+    out->body = malloc((size_t)nt * sizeof(double));
+    out->acc = malloc((size_t)nt * sizeof(double));
+    out->accw = malloc((size_t)nt * sizeof(double));
+    int trav[8], tyr[8];
+    out->ntravel = 0;
+    for (int r = 0; r < p && out->ntravel < 8; r++) {
+        const char *nm = sys->outputs.name[r];
+        if (!strcmp(nm, "travel") || !strncmp(nm, "travel_", 7)) {
+            trav[out->ntravel] = r;
+            char tf[64];
+            snprintf(tf, sizeof tf, "tyre_force%s", nm + 6);
+            tyr[out->ntravel] = trike_names_find(&sys->outputs, tf);
+            snprintf(out->travel_name[out->ntravel], sizeof out->travel_name[0], "%s", nm[6] ? nm + 7 : "wheel");
+            out->ntravel++;
+        }
+    }
+    out->travel = calloc((size_t)nt * (out->ntravel ? out->ntravel : 1), sizeof(double));
+    out->tyre = calloc((size_t)nt * (out->ntravel ? out->ntravel : 1), sizeof(double));
+    if (!w || !y || !out->t || !out->road || !out->body || !out->acc || !out->accw || !out->travel || !out->tyre)
+        rc = TRIKE_ENOMEM;
+    for (int k = 0; rc == TRIKE_OK && k < nt; k++) {
+        double tk = k * h;
+        out->t[k] = tk;
+        out->road[k] = trike_road_height(road, u * tk);
+        for (int j = 0; j < m && j < 64; j++)
+            if (delay[j] >= 0.0)
+                w[(size_t)k * m + j] = trike_road_height(road, u * tk - delay[j]);
+    }
+    if (rc == TRIKE_OK) rc = trike_sim_ws_alloc(&ws, n + 8, m, p + 1);
+    if (rc == TRIKE_OK) rc = trike_sim_discretize_foh(&aug, h, ws); /* roads vary continuously */
+    if (rc == TRIKE_OK) rc = trike_sim_run(ws, NULL, w, nt, y);
+    if (rc == TRIKE_OK) {
+        double zmax = 0.0, a4 = 0.0, a2 = 0.0, aw2 = 0.0;
+        for (int k = 0; k < nt; k++) {
+            const double *yk = y + (size_t)k * (p + 1);
+            out->body[k] = yk[obody];
+            out->acc[k] = yk[oacc];
+            out->accw[k] = yk[p];
+            for (int q = 0; q < out->ntravel; q++) {
+                out->travel[(size_t)k * out->ntravel + q] = yk[trav[q]];
+                out->tyre[(size_t)k * out->ntravel + q] = tyr[q] >= 0 ? yk[tyr[q]] : NAN;
+                out->max_travel[q] = fmax(out->max_travel[q], fabs(yk[trav[q]]));
+                if (tyr[q] >= 0)
+                    out->max_tyre[q] = fmax(out->max_tyre[q], fabs(yk[tyr[q]]));
+            }
+            zmax = fmax(zmax, fabs(out->body[k]));
+            out->peak_acc = fmax(out->peak_acc, fabs(out->acc[k]));
+            a2 += out->acc[k] * out->acc[k];
+            aw2 += out->accw[k] * out->accw[k];
+            a4 += pow(out->accw[k], 4.0);
+        }
+        out->nt = nt;
+        out->h = h;
+        out->road_amplitude = trike_road_amplitude(road);
+        out->peak_ratio = out->road_amplitude > 0 ? zmax / out->road_amplitude : NAN;
+        out->rms_acc = sqrt(a2 / nt);
+        out->aw_rms = sqrt(aw2 / nt);
+        out->vdv = pow(a4 * h, 0.25);
+        out->comfort = trike_comfort_category(out->aw_rms);
+        /* settling: the last time the body is outside 2 % of its peak, after the road's last input */
+        double tin = 0.0;
+        if (road->kind == TRIKE_ROAD_HAVERSINE) {
+            double dmax = 0.0;
+            for (int j = 0; j < m && j < 64; j++)
+                dmax = fmax(dmax, delay[j]);
+            for (int b = 0; b < road->nbumps; b++)
+                tin = fmax(tin, (road->start[b] + road->length[b] + dmax) / u);
+        }
+        out->settling_time = NAN;
+        if (road->kind == TRIKE_ROAD_HAVERSINE) {
+            int last = -1;
+            for (int k = 0; k < nt; k++)
+                if (fabs(out->body[k]) > 0.02 * zmax)
+                    last = k;
+            double tb = road->start[0] / u;
+            out->settling_time = last >= 0 && last < nt - 1 ? out->t[last + 1] - tb : NAN;
+            (void)tin;
+        }
+        /* random road: the frequency-domain RMS of the weighted acceleration */
+        out->aw_rms_freq = NAN;
+        if (road->kind == TRIKE_ROAD_ISO8608) {
+            trike_freq_ws *fw = NULL;
+            double complex *G = malloc((size_t)p * m * sizeof *G);
+            rc = G ? trike_freq_ws_alloc(&fw, n, m, p) : TRIKE_ENOMEM;
+            if (rc == TRIKE_OK) rc = trike_freq_setup(sys, fw);
+            const int NF = 4000;
+            double f0 = 0.011 * u, f1 = 2.83 * u, acc = 0.0, prev = 0.0, fprev = f0;
+            for (int i = 0; rc == TRIKE_OK && i < NF; i++) {
+                double f = f0 * pow(f1 / f0, (double)i / (NF - 1));
+                rc = trike_freq_eval(fw, I * TWO_PI * f, G);
+                double complex hsum = 0.0;
+                for (int j = 0; j < m && j < 64; j++)
+                    if (delay[j] >= 0.0)
+                        hsum += G[oacc + (size_t)j * p] * cexp(-I * TWO_PI * f * delay[j] / u);
+                double g = pow(cabs(trike_wk(f) * hsum), 2.0) * trike_iso8608_psd(road->iso_class, f / u) / u;
+                if (i > 0)
+                    acc += 0.5 * (g + prev) * (f - fprev);
+                prev = g;
+                fprev = f;
+            }
+            out->aw_rms_freq = sqrt(acc);
+            trike_freq_ws_free(fw);
+            free(G);
+        }
+    }
+    trike_sim_ws_free(ws);
+    free(w);
+    free(y);
+    trike_ss_free(&aug);
+    trike_ss_free(&wk);
+    trike_eval_free(ev);
+    if (rc != TRIKE_OK)
+        trike_ride_free(out);
+    return rc;
+}

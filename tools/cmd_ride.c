@@ -1,0 +1,124 @@
+/* trike ride: the ride over a road profile, with ISO 2631-1 metrics (docs/cli.md#ride). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cli.h"
+
+static const char usage[] =
+    "usage: trike ride [MODEL.yaml] --road SPEC [--speed U] [--t T | 0:T:N] [--plot FILE.svg|png]\n"
+    "                  [--format table|csv|md|json] [-o FILE] [--set KEY=VALUE]\n"
+    "SPEC: haversine:height=H,length=L|duration=D,start=X|start_time=T  double-haversine:...,gap=G\n"
+    "      sine:amplitude=A,wavelength=L   iso8608:C[,seed=N]   file:PATH (distance,height)\n"
+    "Peak body displacement over road amplitude, settling time, peak and RMS body acceleration,\n"
+    "ISO 2631-1 Wk-weighted RMS and VDV with the comfort category, suspension travel and tyre\n"
+    "load. Default time: the bump plus 5 s (20 s on other roads), 1 ms steps.\n";
+
+int cmd_ride(int argc, char **argv)
+{
+    const char *spec = NULL, *tgrid = NULL;
+    char *args[256];
+    int k = 1;
+    args[0] = argv[0];
+    for (int i = 1; i < argc && k < 255; i++) {
+        if (!strcmp(argv[i], "--road") && i + 1 < argc)
+            spec = argv[++i];
+        else if (!strcmp(argv[i], "--t") && i + 1 < argc)
+            tgrid = argv[++i];
+        else
+            args[k++] = argv[i];
+    }
+    args[k] = NULL;
+    cli_opts o = {0};
+    int code = cli_parse(k, args, &o, CLI_SPEED | CLI_PLOT, usage);
+    if (code >= 0)
+        return code;
+    if (!spec)
+        return cli_fail("ride: give --road (see trike ride --help)");
+    trike_model *model = NULL;
+    if ((code = cli_load_model(&o, &model)) >= 0)
+        return code;
+    double *us = NULL, u;
+    int nu = 0;
+    trike_road road = {0};
+    trike_ride ride = {0};
+    if ((code = cli_speeds(&o, model, &us, &nu)) >= 0)
+        goto done;
+    u = us[0];
+    if (!(u > 0.0)) {
+        code = cli_fail("ride: the speed must be > 0 (--speed)");
+        goto done;
+    }
+    char msg[512];
+    int rc = trike_road_parse(spec, u, &road, msg, sizeof msg);
+    if (rc != TRIKE_OK) {
+        code = cli_fail("%s", msg);
+        goto done;
+    }
+    double T = 20.0, h = 1e-3;
+    if (road.kind == TRIKE_ROAD_HAVERSINE)
+        T = (road.start[road.nbumps - 1] + road.length[road.nbumps - 1] + 3.0) / u + 5.0;
+    if (tgrid) {
+        char *c1 = strchr(tgrid, ':'), *end;
+        if (!c1) {
+            T = strtod(tgrid, &end);
+            if (*end || !(T > 0))
+                code = cli_fail("--t '%s': expected T (s) or 0:T:N", tgrid);
+        } else {
+            double *tt;
+            int n2;
+            if (strtod(tgrid, NULL) != 0.0 || trike_parse_speeds(tgrid, &tt, &n2) != TRIKE_OK || n2 < 2)
+                code = cli_fail("--t '%s': expected T (s) or 0:T:N", tgrid);
+            else {
+                T = tt[n2 - 1];
+                h = tt[1] - tt[0];
+                free(tt);
+            }
+        }
+        if (code >= 0)
+            goto done;
+    }
+    int nt = (int)fmin(ceil(T / h) + 1.0, 2000001.0);
+    trike_diag d = {0};
+    rc = trike_ride_run(model, u, &road, h, nt, &ride, &d);
+    if (rc != TRIKE_OK) {
+        code = d.message[0] ? cli_fail_diag(rc, &d) : cli_fail("ride: %s", trike_strerror(rc));
+        goto done;
+    }
+    if (o.plot) {
+        double *y = malloc((size_t)nt * 3 * sizeof *y);
+        trike_names nm;
+        if (!y || trike_names_alloc(&nm, 3, "") != TRIKE_OK) {
+            free(y);
+            code = cli_fail("out of memory");
+            goto done;
+        }
+        trike_names_set(&nm, 0, "road [m]");
+        trike_names_set(&nm, 1, "body [m]");
+        trike_names_set(&nm, 2, "body acceleration [m/s^2]");
+        for (int i = 0; i < nt; i++) {
+            y[3 * i] = ride.road[i];
+            y[3 * i + 1] = ride.body[i];
+            y[3 * i + 2] = ride.acc[i];
+        }
+        int sel[3] = {0, 1, 2};
+        char title[200];
+        snprintf(title, sizeof title, "%s at %g km/h", spec, u * 3.6);
+        rc = trike_plot_time(ride.t, nt, y, 3, sel, 3, &nm, title, o.plot, &d);
+        free(y);
+        trike_names_free(&nm);
+        if (rc != TRIKE_OK) {
+            code = cli_fail_diag(rc, &d);
+            goto done;
+        }
+    }
+    if ((code = cli_open_output(&o)) < 0) {
+        rc = trike_ride_write(&ride, u, o.fmt, o.out);
+        code = cli_close_output(&o, rc == TRIKE_OK ? EXIT_OK : cli_fail("ride: %s", trike_strerror(rc)));
+    }
+done:
+    trike_ride_free(&ride);
+    trike_road_free(&road);
+    free(us);
+    trike_model_free(model);
+    return code;
+}
