@@ -2,12 +2,16 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <cblas.h>
 #include "linalg/eig.h"
 #include "trike/sim.h"
 #include "trike/status.h"
 
+#define SIM_BLOCK 256 /* steps per block: the input and output terms go through BLAS-3 */
+
 struct trike_sim_ws {
     int n, m, p, ready, foh;
+    double *xb, *gb, *dw; /* n x SIM_BLOCK states and forcing, m x (SIM_BLOCK) input differences */
     trike_expm_ws *ex2;
     trike_mat M2, EM2, gamma2;
     trike_expm_ws *ex;
@@ -24,6 +28,9 @@ void trike_sim_ws_free(trike_sim_ws *ws)
         return;
     trike_expm_ws_free(ws->ex);
     trike_expm_ws_free(ws->ex2);
+    free(ws->xb);
+    free(ws->gb);
+    free(ws->dw);
     trike_mat_free(&ws->M2);
     trike_mat_free(&ws->EM2);
     trike_mat_free(&ws->gamma2);
@@ -71,7 +78,10 @@ int trike_sim_ws_alloc(trike_sim_ws **out, int n, int m, int p)
         ws->xn = calloc((size_t)n, sizeof(double));
         ws->lam = calloc((size_t)n, sizeof(double complex));
         ws->b0 = calloc((size_t)n, sizeof(double));
-        if (!ws->x || !ws->xn || !ws->lam || !ws->b0)
+        ws->xb = malloc((size_t)n * SIM_BLOCK * sizeof(double));
+        ws->gb = malloc((size_t)n * SIM_BLOCK * sizeof(double));
+        ws->dw = malloc((size_t)(m > 0 ? m : 1) * SIM_BLOCK * sizeof(double));
+        if (!ws->x || !ws->xn || !ws->lam || !ws->b0 || !ws->xb || !ws->gb || !ws->dw)
             rc = TRIKE_ENOMEM;
     }
     if (rc != TRIKE_OK) {
@@ -148,37 +158,51 @@ int trike_sim_discretize_foh(const trike_ss *sys, double h, trike_sim_ws *ws)
 const trike_mat *trike_sim_phi(const trike_sim_ws *ws) { return &ws->phi; }
 const trike_mat *trike_sim_gamma(const trike_sim_ws *ws) { return &ws->gamma; }
 
+/* Blocks of SIM_BLOCK steps: G = Gamma W (+ Gamma2 dW) and Y = C X + D W are matrix products
+ * over the whole block (the samples are already column-major m x B and p x B with leading
+ * dimensions m and p); only x_{k+1} = Phi x_k + g_k is serial, n^2 per step. */
 int trike_sim_run(trike_sim_ws *ws, const double *x0, const double *w, int nt, double *y)
 {
     if (!ws->ready)
         return TRIKE_EINVAL;
     const int n = ws->n, m = ws->m, p = ws->p;
+    double *x = ws->x;
     for (int i = 0; i < n; i++)
-        ws->x[i] = x0 ? x0[i] : 0.0;
-    for (int k = 0; k < nt; k++) {
-        const double *wk = w ? w + (size_t)k * m : NULL;
-        for (int r = 0; r < p; r++) {
-            double acc = 0.0;
-            for (int i = 0; i < n; i++)
-                acc += TRIKE_MAT_AT(ws->C, r, i) * ws->x[i];
-            for (int j = 0; wk && j < m; j++)
-                acc += TRIKE_MAT_AT(ws->D, r, j) * wk[j];
-            y[(size_t)k * p + r] = acc;
+        x[i] = x0 ? x0[i] : 0.0;
+    const double *phi = ws->phi.data;
+    for (int k0 = 0; k0 < nt; k0 += SIM_BLOCK) {
+        const int B = nt - k0 < SIM_BLOCK ? nt - k0 : SIM_BLOCK;
+        const double *wb = w ? w + (size_t)k0 * m : NULL;
+        if (wb && m > 0) {
+            cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, n, B, m, 1.0, ws->gamma.data, ws->gamma.ld,
+                        wb, m, 0.0, ws->gb, n);
+            if (ws->foh) {
+                for (int j = 0; j < B; j++)
+                    for (int q = 0; q < m; q++)
+                        ws->dw[(size_t)j * m + q] = k0 + j + 1 < nt ? wb[(size_t)(j + 1) * m + q] - wb[(size_t)j * m + q] : 0.0;
+                cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, n, B, m, 1.0, ws->gamma2.data,
+                            ws->gamma2.ld, ws->dw, m, 1.0, ws->gb, n);
+            }
+        } else {
+            memset(ws->gb, 0, (size_t)n * B * sizeof(double));
         }
-        for (int i = 0; i < n; i++) {
-            double acc = 0.0;
-            for (int j = 0; j < n; j++)
-                acc += TRIKE_MAT_AT(ws->phi, i, j) * ws->x[j];
-            for (int j = 0; wk && j < m; j++)
-                acc += TRIKE_MAT_AT(ws->gamma, i, j) * wk[j];
-            if (ws->foh && wk && k + 1 < nt)
-                for (int j = 0; j < m; j++)
-                    acc += TRIKE_MAT_AT(ws->gamma2, i, j) * (wk[m + j] - wk[j]);
-            ws->xn[i] = acc;
+        for (int j = 0; j < B; j++) {
+            double *xj = ws->xb + (size_t)j * n, *g = ws->gb + (size_t)j * n, *xn = ws->xn;
+            memcpy(xj, x, (size_t)n * sizeof(double));
+            memcpy(xn, g, (size_t)n * sizeof(double));
+            for (int c = 0; c < n; c++) {
+                const double xc = x[c], *pc = phi + (size_t)c * ws->phi.ld;
+                for (int i = 0; i < n; i++)
+                    xn[i] += pc[i] * xc;
+            }
+            memcpy(x, xn, (size_t)n * sizeof(double));
         }
-        double *t = ws->x;
-        ws->x = ws->xn;
-        ws->xn = t;
+        double *yb = y + (size_t)k0 * p;
+        cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, p, B, n, 1.0, ws->C.data, ws->C.ld, ws->xb, n, 0.0,
+                    yb, p);
+        if (wb && m > 0)
+            cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, p, B, m, 1.0, ws->D.data, ws->D.ld, wb, m, 1.0,
+                        yb, p);
     }
     return TRIKE_OK;
 }

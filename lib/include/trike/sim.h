@@ -6,7 +6,8 @@
  * Anal. Appl. 31 (2009) 970-989, without its backward-error correction term).
  * Discretization: zero-order hold, exp([[A, B], [0, 0]] h) = [[Phi, Gamma], [0, I]], exact for
  * inputs constant over each step. Simulation: x_{k+1} = Phi x_k + Gamma w_k, y_k = C x_k + D w_k,
- * O(n^2 + n m) per step and nothing allocated per step. theory.md section 11.
+ * in blocks of 256 steps whose input and output terms are matrix products (BLAS-3); the serial
+ * part is n^2 per step; nothing is allocated per step. theory.md section 11.
  */
 #ifndef TRIKE_SIM_H
 #define TRIKE_SIM_H
