@@ -253,6 +253,12 @@ static void test_lti_commands(void **state)
     assert_int_equal(run(m4), 2);
     const char *m5[] = {"sim", TRIKE_TEST_DATA "/loop-golden.yaml", "--signal", "sine:freq=-1", NULL};
     assert_int_equal(run(m5), 2);
+    /* the free response of x' = A x from x0 = e3: y = 25 x3, x3(0) = 1 */
+    const char *m6[] = {"sim", TRIKE_TEST_DATA "/loop-golden.yaml", "--signal", "initial", "--x0", "0,0,1", "--t", "0:1:3", "-f", "csv", NULL};
+    assert_int_equal(run(m6), 0);
+    assert_non_null(strstr(out, "t_s,y\r\n0,25\r\n"));
+    const char *m7[] = {"sim", TRIKE_TEST_DATA "/loop-golden.yaml", "--signal", "initial", "--x0", "1", NULL};
+    assert_int_equal(run(m7), 2);
     const char *b6[] = {"limits", TRIKE_TEST_DATA "/loop-golden.yaml", NULL};
     assert_int_equal(run(b6), 2);
     assert_non_null(strstr(err, "limits need kind three_wheeler"));

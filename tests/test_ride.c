@@ -157,6 +157,39 @@ static void test_iso8608(void **state)
     }
     s2 /= N;
     assert_true(fabs(s2 - exact) <= 0.18 * exact);
+    /* the estimated PSD: periodograms of 50 segments of 1024 m (dx = 0.25 m) averaged over the
+       bins of a +-10 % band around n = 0.1 and n = 0.5 cycles/m, against Gd averaged over the
+       same bins; with K segments and b bins the estimator's relative standard deviation is
+       1/sqrt(K b) (chi-square with 2 K b degrees of freedom): 4 sigma */
+    const int K = 50, L = 4096;
+    const double dx = 0.25, len = L * dx;
+    const double bands[2] = {0.1, 0.5};
+    double *prof = malloc((size_t)K * L * sizeof *prof);
+    assert_non_null(prof);
+    for (int i = 0; i < K * L; i++)
+        prof[i] = trike_road_height(&road, i * dx);
+    for (int q = 0; q < 2; q++) {
+        int j0 = (int)ceil(0.9 * bands[q] * len), j1 = (int)floor(1.1 * bands[q] * len), b = j1 - j0 + 1;
+        double est = 0.0, ref = 0.0;
+        for (int j = j0; j <= j1; j++)
+            ref += trike_iso8608_psd(2, j / len) / b;
+        for (int seg = 0; seg < K; seg++)
+            for (int j = j0; j <= j1; j++) {
+                double complex acc = 0.0, rot = cexp(-I * TWO_PI * j / (double)L), ph = 1.0;
+                const double *z = prof + (size_t)seg * L;
+                for (int i = 0; i < L; i++) {
+                    acc += z[i] * ph;
+                    ph *= rot;
+                }
+                /* one-sided PSD of a profile sampled at dx over length len */
+                est += 2.0 * dx * dx / len * creal(acc * conj(acc)) / (K * b);
+            }
+        double sd = 1.0 / sqrt((double)K * b);
+        if (!(fabs(est / ref - 1.0) <= 4.0 * sd))
+            fail_msg("ISO 8608 PSD at n = %g: estimated %.4g, class C %.4g (%.1f sigma)", bands[q], est, ref,
+                     fabs(est / ref - 1.0) / sd);
+    }
+    free(prof);
     /* class steps: each class 4x the previous */
     assert_true(fabs(trike_iso8608_psd(1, 0.1) / trike_iso8608_psd(0, 0.1) - 4.0) <= 1e-15);
     assert_true(fabs(trike_iso8608_psd(0, 0.1) - 16e-6) <= 1e-20);

@@ -7,11 +7,13 @@
 
 static const char usage[] =
     "usage: trike sim [MODEL.yaml] [--input NAME|K] [--output NAME|K[,NAME...]] [--speed U]\n"
-    "                 [--signal step|impulse|sine:freq=F,amp=A|FILE.csv] [--t 0:T:N]\n"
+    "                 [--signal step|impulse|initial|sine:freq=F,amp=A|FILE.csv] [--x0 X1,X2,...]\n"
+    "                 [--t 0:T:N]\n"
     "                 [--plot FILE.svg|png] [--format table|csv|md|json] [-o FILE] [--set KEY=VALUE]\n"
     "Time response from rest to an input on one channel, by exact (zero-order-hold)\n"
     "discretization: a unit step, a unit impulse, a sine (F in Hz) or samples t,value from a CSV\n"
-    "file (uniform t from 0). Without --t: to 5 time constants of the slowest mode with 20\n"
+    "file (uniform t from 0); initial: the free response from the state --x0. Without --t: to\n"
+    "5 time constants of the slowest mode with 20\n"
     "samples per period of the fastest. Without --output: every output.\n";
 
 static int read_signal(const char *path, double **t, double **w, int *n)
@@ -74,7 +76,7 @@ static int read_signal(const char *path, double **t, double **w, int *n)
 
 int cmd_sim(int argc, char **argv)
 {
-    const char *signal = "step", *tgrid = NULL;
+    const char *signal = "step", *tgrid = NULL, *x0s = NULL;
     char *args[256];
     int k = 1;
     args[0] = argv[0];
@@ -83,6 +85,8 @@ int cmd_sim(int argc, char **argv)
             signal = argv[++i];
         else if (!strcmp(argv[i], "--t") && i + 1 < argc)
             tgrid = argv[++i];
+        else if (!strcmp(argv[i], "--x0") && i + 1 < argc)
+            x0s = argv[++i];
         else
             args[k++] = argv[i];
     }
@@ -118,7 +122,27 @@ int cmd_sim(int argc, char **argv)
         for (nsel = 0; nsel < sys->p && nsel < 64; nsel++)
             sel[nsel] = nsel;
     }
-    int kind = !strcmp(signal, "step") ? 0 : !strcmp(signal, "impulse") ? 1 : !strncmp(signal, "sine", 4) ? 2 : 3;
+    int kind = !strcmp(signal, "step") ? 0 : !strcmp(signal, "impulse") ? 1 : !strncmp(signal, "sine", 4) ? 2
+             : !strcmp(signal, "initial") ? 4 : 3;
+    double x0[256] = {0};
+    if (kind == 4) {
+        int nx = 0;
+        char buf[4096];
+        snprintf(buf, sizeof buf, "%s", x0s ? x0s : "");
+        for (char *tok = strtok(buf, ","); tok && nx < 256; tok = strtok(NULL, ",")) {
+            char *end;
+            x0[nx] = strtod(tok, &end);
+            if (*end || !isfinite(x0[nx])) {
+                code = cli_fail("--x0: expected %d numbers", sys->n);
+                goto done;
+            }
+            nx++;
+        }
+        if (nx != sys->n) {
+            code = cli_fail("--signal initial needs --x0 with %d numbers (the states: trike info), got %d", sys->n, nx);
+            goto done;
+        }
+    }
     double freq = 1.0, amp = 1.0;
     if (kind == 2 && signal[4]) {
         char buf[256];
@@ -142,6 +166,10 @@ int cmd_sim(int argc, char **argv)
         }
     }
     if (kind == 3) {
+        if (!strchr(signal, '.')) {
+            code = cli_fail("--signal '%s': expected step, impulse, initial, sine:freq=F,amp=A or a CSV file", signal);
+            goto done;
+        }
         if ((code = read_signal(signal, &t, &w, &nt)) >= 0)
             goto done;
     } else {
@@ -175,8 +203,8 @@ int cmd_sim(int argc, char **argv)
         }
     }
     y = malloc((size_t)nt * sys->p * sizeof *y);
-    double *wall = kind >= 2 ? calloc((size_t)nt * sys->m, sizeof *wall) : NULL;
-    int rc = y && t && (kind < 2 || (w && wall)) ? TRIKE_OK : TRIKE_ENOMEM;
+    double *wall = kind == 2 || kind == 3 ? calloc((size_t)nt * sys->m, sizeof *wall) : NULL;
+    int rc = y && t && (!(kind == 2 || kind == 3) || (w && wall)) ? TRIKE_OK : TRIKE_ENOMEM;
     if (rc == TRIKE_OK) rc = trike_sim_ws_alloc(&ws, sys->n, sys->m, sys->p);
     if (rc == TRIKE_OK) rc = trike_sim_discretize(sys, t[1] - t[0], ws);
     if (rc == TRIKE_OK) {
@@ -184,6 +212,8 @@ int cmd_sim(int argc, char **argv)
             rc = trike_sim_step(ws, in, nt, y);
         else if (kind == 1)
             rc = trike_sim_impulse(ws, in, nt, y);
+        else if (kind == 4)
+            rc = trike_sim_run(ws, x0, NULL, nt, y);
         else {
             for (int i = 0; i < nt; i++)
                 wall[(size_t)i * sys->m + in] = w[i];
