@@ -99,6 +99,25 @@ static void test_parse_speed(void **state)
     assert_int_equal(trike_parse_speeds("1:2", &v, &n), TRIKE_EINVAL);
     assert_int_equal(trike_parse_speeds("1:2:0", &v, &n), TRIKE_EINVAL);
     assert_int_equal(trike_parse_speeds("", &v, &n), TRIKE_EINVAL);
+    assert_int_equal(trike_parse_speeds("1:2:3:4", &v, &n), TRIKE_EINVAL);
+    assert_int_equal(trike_parse_speeds("1:2:1", &v, &n), TRIKE_EINVAL);
+
+    /* Frequencies: Hz to rad/s, log spacing with exact end points (0.1, 1, 10 for three). */
+    const double twopi = 6.283185307179586;
+    assert_int_equal(trike_parse_freqs("0.1:10:3", 0, &v, &n), TRIKE_OK);
+    assert_int_equal(n, 3);
+    assert_true(v[0] == twopi * 0.1 && v[2] == twopi * 10.0);
+    assert_true(fabs(v[1] - twopi) <= 4 * DBL_EPSILON * twopi);
+    free(v);
+    assert_int_equal(trike_parse_freqs("0, 2.5 ,4", 1, &v, &n), TRIKE_OK);
+    assert_int_equal(n, 3);
+    assert_true(v[0] == 0.0 && v[1] == 2.5 && v[2] == 4.0);
+    free(v);
+    assert_int_equal(trike_parse_freqs("0:10:5", 0, &v, &n), TRIKE_EINVAL); /* log range from 0 */
+    assert_int_equal(trike_parse_freqs("1,-2", 0, &v, &n), TRIKE_EINVAL);
+    assert_int_equal(trike_parse_freqs("1,,2", 0, &v, &n), TRIKE_EINVAL);
+    assert_int_equal(trike_parse_freqs("1,nan", 0, &v, &n), TRIKE_EINVAL);
+    assert_int_equal(trike_parse_freqs("1:10", 0, &v, &n), TRIKE_EINVAL);
 }
 
 static char *capture(void (*fn)(FILE *, void *), void *arg)

@@ -29,6 +29,77 @@ int trike_parse_speed(const char *s, double *u)
     return TRIKE_OK;
 }
 
+/* Split "a:b:k" in place; returns 1 for a range (*mid and *last point at b and k), 0 for a
+ * list, -1 for a malformed range such as "a:b" or "a:b:k:l". */
+static int split_range(char *buf, char **mid, char **last)
+{
+    char *c1 = strchr(buf, ':');
+    if (!c1)
+        return 0;
+    char *c2 = strchr(c1 + 1, ':');
+    if (!c2 || strchr(c2 + 1, ':'))
+        return -1;
+    *c1 = *c2 = '\0';
+    *mid = c1 + 1;
+    *last = c2 + 1;
+    return 1;
+}
+
+/* The count of a range: a whole number in [1, max], with 1 only for a == b. */
+static int parse_count(const char *s, long max, double a, double b, long *k)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (end == s || *end || errno || v < 1 || v > max || (v == 1 && a != b))
+        return TRIKE_EINVAL;
+    *k = v;
+    return TRIKE_OK;
+}
+
+/* A comma-separated list, each item read by one() and multiplied by scale. An empty item
+ * ("1,,2") is an error. */
+static int parse_list(char *buf, int (*one)(const char *, double *), double scale, double **out,
+                      int *n)
+{
+    int count = 1;
+    for (const char *p = buf; *p; p++)
+        count += *p == ',';
+    double *v = malloc((size_t)count * sizeof(double));
+    if (!v)
+        return TRIKE_ENOMEM;
+    int k = 0;
+    char *save = NULL;
+    for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        if (one(tok, &v[k]) != TRIKE_OK) {
+            free(v);
+            return TRIKE_EINVAL;
+        }
+        v[k++] *= scale;
+    }
+    if (k != count) {
+        free(v);
+        return TRIKE_EINVAL;
+    }
+    *out = v;
+    *n = k;
+    return TRIKE_OK;
+}
+
+/* A frequency list item: a finite number >= 0, surrounding blanks allowed. */
+static int parse_freq(const char *s, double *f)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    while (isspace((unsigned char)*end))
+        end++;
+    if (end == s || *end || errno || !isfinite(v) || v < 0.0)
+        return TRIKE_EINVAL;
+    *f = v;
+    return TRIKE_OK;
+}
+
 int trike_parse_speeds(const char *s, double **out, int *n)
 {
     *out = NULL;
@@ -36,57 +107,26 @@ int trike_parse_speeds(const char *s, double **out, int *n)
     size_t len = strlen(s);
     if (len == 0 || len > 4096)
         return TRIKE_EINVAL;
-    char buf[4097];
+    char buf[4097], *mid, *last;
     memcpy(buf, s, len + 1);
-    char *c1 = strchr(buf, ':');
-    if (c1) {
-        char *c2 = strchr(c1 + 1, ':');
-        if (!c2 || strchr(c2 + 1, ':'))
-            return TRIKE_EINVAL;
-        *c1 = *c2 = '\0';
-        double a, b;
-        char *end;
-        errno = 0;
-        long k = strtol(c2 + 1, &end, 10);
-        if (trike_parse_speed(buf, &a) || trike_parse_speed(c1 + 1, &b) || *end || end == c2 + 1 ||
-            errno || k < 1 || k > 100000000)
-            return TRIKE_EINVAL;
-        if (k == 1 && a != b)
-            return TRIKE_EINVAL;
-        double *u = malloc((size_t)k * sizeof(double));
-        if (!u)
-            return TRIKE_ENOMEM;
-        for (long i = 0; i < k; i++)
-            u[i] = k == 1 ? a : a + (b - a) * (double)i / (double)(k - 1);
-        if (k > 1)
-            u[k - 1] = b; /* exact end point */
-        *out = u;
-        *n = (int)k;
-        return TRIKE_OK;
-    }
-    int count = 1;
-    for (const char *p = buf; *p; p++)
-        count += *p == ',';
-    double *u = malloc((size_t)count * sizeof(double));
+    int r = split_range(buf, &mid, &last);
+    if (r < 0)
+        return TRIKE_EINVAL;
+    if (r == 0)
+        return parse_list(buf, trike_parse_speed, 1.0, out, n);
+    double a, b;
+    long k;
+    if (trike_parse_speed(buf, &a) || trike_parse_speed(mid, &b) ||
+        parse_count(last, 100000000, a, b, &k))
+        return TRIKE_EINVAL;
+    double *u = malloc((size_t)k * sizeof(double));
     if (!u)
         return TRIKE_ENOMEM;
-    int k = 0;
-    char *save = NULL;
-    for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-        while (isspace((unsigned char)*tok))
-            tok++;
-        if (trike_parse_speed(tok, &u[k]) != TRIKE_OK) {
-            free(u);
-            return TRIKE_EINVAL;
-        }
-        k++;
-    }
-    if (k != count) { /* an empty item such as "1,,2" */
-        free(u);
-        return TRIKE_EINVAL;
-    }
+    for (long i = 0; i < k; i++)
+        u[i] = k == 1 ? a : a + (b - a) * (double)i / (double)(k - 1);
+    u[k - 1] = b; /* exact end point */
     *out = u;
-    *n = k;
+    *n = (int)k;
     return TRIKE_OK;
 }
 
@@ -98,59 +138,27 @@ int trike_parse_freqs(const char *s, int rad, double **out, int *n)
     if (len == 0 || len > 4096)
         return TRIKE_EINVAL;
     const double f = rad ? 1.0 : 6.283185307179586476925286766559;
-    char buf[4097];
+    char buf[4097], *mid, *last;
     memcpy(buf, s, len + 1);
-    char *c1 = strchr(buf, ':');
-    if (c1) {
-        char *c2 = strchr(c1 + 1, ':');
-        if (!c2 || strchr(c2 + 1, ':'))
-            return TRIKE_EINVAL;
-        *c1 = *c2 = '\0';
-        char *e1, *e2, *e3;
-        errno = 0;
-        double a = strtod(buf, &e1), b = strtod(c1 + 1, &e2);
-        long k = strtol(c2 + 1, &e3, 10);
-        if (*e1 || *e2 || *e3 || e1 == buf || e2 == c1 + 1 || e3 == c2 + 1 || errno ||
-            !(a > 0.0) || !(b > 0.0) || !isfinite(a) || !isfinite(b) || k < 1 || k > 10000000 ||
-            (k == 1 && a != b))
-            return TRIKE_EINVAL;
-        double *w = malloc((size_t)k * sizeof(double));
-        if (!w)
-            return TRIKE_ENOMEM;
-        double la = log10(a), lb = log10(b);
-        for (long i = 0; i < k; i++)
-            w[i] = f * (k == 1 ? a : pow(10.0, la + (lb - la) * (double)i / (double)(k - 1)));
-        w[0] = f * a;
-        w[k - 1] = f * b;
-        *out = w;
-        *n = (int)k;
-        return TRIKE_OK;
-    }
-    int count = 1;
-    for (const char *p = buf; *p; p++)
-        count += *p == ',';
-    double *w = malloc((size_t)count * sizeof(double));
+    int r = split_range(buf, &mid, &last);
+    if (r < 0)
+        return TRIKE_EINVAL;
+    if (r == 0)
+        return parse_list(buf, parse_freq, f, out, n);
+    double a, b;
+    long k;
+    if (parse_freq(buf, &a) || parse_freq(mid, &b) || !(a > 0.0) || !(b > 0.0) ||
+        parse_count(last, 10000000, a, b, &k))
+        return TRIKE_EINVAL;
+    double *w = malloc((size_t)k * sizeof(double));
     if (!w)
         return TRIKE_ENOMEM;
-    int k = 0;
-    char *save = NULL;
-    for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-        char *end;
-        errno = 0;
-        double v = strtod(tok, &end);
-        while (isspace((unsigned char)*end))
-            end++;
-        if (end == tok || *end || errno || !isfinite(v) || v < 0.0) {
-            free(w);
-            return TRIKE_EINVAL;
-        }
-        w[k++] = f * v;
-    }
-    if (k != count) {
-        free(w);
-        return TRIKE_EINVAL;
-    }
+    double la = log10(a), lb = log10(b);
+    for (long i = 0; i < k; i++)
+        w[i] = f * (k == 1 ? a : pow(10.0, la + (lb - la) * (double)i / (double)(k - 1)));
+    w[0] = f * a;
+    w[k - 1] = f * b;
     *out = w;
-    *n = k;
+    *n = (int)k;
     return TRIKE_OK;
 }
