@@ -16,8 +16,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <trike/trike.h>
+#include "bench.h"
 
 static unsigned long long rng = 88172645463325252ULL;
 static double urand(void) /* xorshift64: deterministic systems for every run */
@@ -26,19 +26,6 @@ static double urand(void) /* xorshift64: deterministic systems for every run */
     rng ^= rng >> 7;
     rng ^= rng << 17;
     return (double)(rng >> 11) / 9007199254740992.0;
-}
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int cmpd(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
 }
 
 /* A = Q diag-block Q^T with stable eigenvalues (real and complex, |.| in 0.05..50), Q random
@@ -217,7 +204,7 @@ int main(int argc, char **argv)
                 trike_freq_response(ws, w, NW, G);
                 tm[r] = (now() - t0) / NW * 1e6;
             }
-            qsort(tm, (size_t)reps, sizeof tm[0], cmpd);
+            sort_times(tm, reps);
             double err = 0;
             for (int q = 0; q < nref; q++) {
                 long double complex d = G[q * STEP] - ref[q];

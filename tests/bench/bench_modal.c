@@ -8,21 +8,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <trike/trike.h>
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
+#include "bench.h"
 
 int main(int argc, char **argv)
 {
@@ -62,7 +49,7 @@ int main(int argc, char **argv)
         }
         t[r] = (now() - t0) / (double)n * 1e6;
     }
-    qsort(t, (size_t)reps, sizeof t[0], cmp);
+    sort_times(t, reps);
     printf("trike %s: %ld speeds, %d states: median %.3f us/speed (min %.3f, max %.3f) [checksum %.6g]\n",
            flags ? "eigenvalues only" : "full modal analysis", n, ns, t[reps / 2], t[0],
            t[reps - 1], check);

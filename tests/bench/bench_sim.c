@@ -7,21 +7,8 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <time.h>
 #include <trike/trike.h>
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int cmpd(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
+#include "bench.h"
 
 static void dump(FILE *fp, const trike_mat *m)
 {
@@ -70,7 +57,7 @@ int main(int argc, char **argv)
         trike_sim_run(ws, NULL, w, (int)N, y);
         t[r] = (now() - t0) / (double)N * 1e6;
     }
-    qsort(t, (size_t)R, sizeof t[0], cmpd);
+    sort_times(t, R);
     printf("trike sim: %d states, %d inputs, %d outputs, %ld steps: median %.4f us/step [y %.6g]\n", n, mi, p, N,
            t[R / 2], y[(size_t)(N - 1) * p]);
     trike_sim_ws_free(ws);

@@ -7,21 +7,8 @@
  */
 #include <stdio.h>
 #include <stdlib.h>
-#include <time.h>
 #include <trike/trike.h>
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int cmpd(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
+#include "bench.h"
 
 int main(int argc, char **argv)
 {
@@ -82,8 +69,8 @@ int main(int argc, char **argv)
                        sw.npts, sw.ncrit);
             trike_sweep_free(&sw);
         }
-    qsort(t1, (size_t)R, sizeof t1[0], cmpd);
-    qsort(t2, (size_t)R, sizeof t2[0], cmpd);
+    sort_times(t1, R);
+    sort_times(t2, R);
     printf("trike sweep, 1 thread:  median %.3f us/speed\n", t1[R / 2]);
     printf("trike sweep, 2 threads: median %.3f us/speed\n", t2[R / 2]);
     free(u);
