@@ -97,6 +97,20 @@ static void range(const double *y, int n, double *lo, double *hi)
     *hi += pad;
 }
 
+/* One panel: viewport (fractions of the page), world window, light grid, framed axes with
+ * ticks and numeric labels (xopt: PLplot's x-axis options, "l" for log), axis labels. */
+static void axes(double vx0, double vx1, double vy0, double vy1, double xmin, double xmax, double ymin,
+                 double ymax, const char *xopt, const char *xlab, const char *ylab, const char *title)
+{
+    plvpor(vx0, vx1, vy0, vy1);
+    plwind(xmin, xmax, ymin, ymax);
+    plcol0(15);
+    plbox("g", 0.0, 0, "g", 0.0, 0);
+    plcol0(1);
+    plbox(xopt, 0.0, 0, "bcnstv", 0.0, 0);
+    pllab(xlab, ylab, title);
+}
+
 int trike_plot_bode(const trike_bode *b, const trike_channel_info *ch, const char *path,
                     trike_diag *diag)
 {
@@ -125,28 +139,16 @@ int trike_plot_bode(const trike_bode *b, const trike_channel_info *ch, const cha
     snprintf(title, sizeof title, "%s / %s at u = %g m/s", ch->output_name, ch->input_name, ch->speed);
     pladv(0);
     /* magnitude */
-    plvpor(0.11, 0.95, 0.56, 0.92);
-    range(ym, n, &lo, &hi);
-    plwind(xlo, xhi, lo, hi);
-    plcol0(15);
-    plbox("g", 0.0, 0, "g", 0.0, 0);
-    plcol0(1);
     plschr(0, 0.9);
-    plbox("bclnst", 0.0, 0, "bcnstv", 0.0, 0);
-    pllab("", "magnitude [dB]", title);
+    range(ym, n, &lo, &hi);
+    axes(0.11, 0.95, 0.56, 0.92, xlo, xhi, lo, hi, "bclnst", "", "magnitude [dB]", title);
     plcol0(2);
     plwidth(2.0);
     plline(n, x, ym);
     plwidth(1.0);
     /* phase */
-    plvpor(0.11, 0.95, 0.10, 0.46);
     range(yp, n, &lo, &hi);
-    plwind(xlo, xhi, lo, hi);
-    plcol0(15);
-    plbox("g", 0.0, 0, "g", 0.0, 0);
-    plcol0(1);
-    plbox("bcnlst", 0.0, 0, "bcnstv", 0.0, 0);
-    pllab("frequency [Hz]", "phase [deg]", "");
+    axes(0.11, 0.95, 0.10, 0.46, xlo, xhi, lo, hi, "bcnlst", "frequency [Hz]", "phase [deg]", "");
     plcol0(3);
     plwidth(2.0);
     plline(n, x, yp);
@@ -185,13 +187,8 @@ int trike_plot_sweep(const trike_sweep *sw, const char *path, trike_diag *diag)
     pladv(0);
     plschr(0, 0.75);
     /* frequency against speed */
-    plvpor(0.08, 0.48, 0.56, 0.92);
-    plwind(umin, umax, 0.0, fmax_ * 1.05 + 1e-9);
-    plcol0(15);
-    plbox("g", 0.0, 0, "g", 0.0, 0);
-    plcol0(1);
-    plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
-    pllab("speed [m/s]", "natural frequency [Hz]", "modes against speed");
+    axes(0.08, 0.48, 0.56, 0.92, umin, umax, 0.0, fmax_ * 1.05 + 1e-9, "bcnst", "speed [m/s]",
+         "natural frequency [Hz]", "modes against speed");
     for (int b = 0; b < n; b++) {
         int np2 = 0;
         for (int k = 0; k < np; k++) {
@@ -208,13 +205,8 @@ int trike_plot_sweep(const trike_sweep *sw, const char *path, trike_diag *diag)
         plptex(x[np2 - 1], y[np2 - 1], 1.0, 0.0, 1.0, sw->label[b]);
     }
     /* damping ratio against speed */
-    plvpor(0.58, 0.98, 0.56, 0.92);
-    plwind(umin, umax, fmax(zmin, -1.0) - 0.05, fmin(zmax, 1.0) + 0.05);
-    plcol0(15);
-    plbox("g", 0.0, 0, "g", 0.0, 0);
-    plcol0(1);
-    plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
-    pllab("speed [m/s]", "damping ratio [-]", "zeta < 0: unstable");
+    axes(0.58, 0.98, 0.56, 0.92, umin, umax, fmax(zmin, -1.0) - 0.05, fmin(zmax, 1.0) + 0.05, "bcnst",
+         "speed [m/s]", "damping ratio [-]", "zeta < 0: unstable");
     PLFLT zx[2] = {umin, umax}, zy[2] = {0.0, 0.0};
     plwidth(2.0);
     plline(2, zx, zy);
@@ -235,14 +227,9 @@ int trike_plot_sweep(const trike_sweep *sw, const char *path, trike_diag *diag)
         plline(np2, x, y);
     }
     /* root locus over speed */
-    plvpor(0.08, 0.98, 0.08, 0.44);
     double pad = 0.05 * (rmax - rmin + 1e-9);
-    plwind(rmin - pad, rmax + pad, 0.0, imax * 1.05 + 1e-9);
-    plcol0(15);
-    plbox("g", 0.0, 0, "g", 0.0, 0);
-    plcol0(1);
-    plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
-    pllab("real part [1/s]", "imaginary part [rad/s]", "root locus over speed (blue: low, red: high speed)");
+    axes(0.08, 0.98, 0.08, 0.44, rmin - pad, rmax + pad, 0.0, imax * 1.05 + 1e-9, "bcnst",
+         "real part [1/s]", "imaginary part [rad/s]", "root locus over speed (blue: low, red: high speed)");
     PLFLT ry[2] = {0.0, imax * 1.05 + 1e-9}, rx[2] = {0.0, 0.0};
     plline(2, rx, ry);
     for (int k = 0; k < np; k++) {
@@ -291,13 +278,8 @@ int trike_plot_time(const double *t, int nt, const double *y, int p, const int *
         double lo, hi;
         range(v, nt, &lo, &hi);
         double y1 = top - q * (hgt + gap);
-        plvpor(0.12, 0.96, y1 - hgt, y1);
-        plwind(t[0], t[nt - 1], lo, hi);
-        plcol0(15);
-        plbox("g", 0.0, 0, "g", 0.0, 0);
-        plcol0(1);
-        plbox(q == nsel - 1 ? "bcnst" : "bcst", 0.0, 0, "bcnstv", 0.0, 0);
-        pllab(q == nsel - 1 ? "time [s]" : "", names->name[sel[q]], q == 0 ? title : "");
+        axes(0.12, 0.96, y1 - hgt, y1, t[0], t[nt - 1], lo, hi, q == nsel - 1 ? "bcnst" : "bcst",
+             q == nsel - 1 ? "time [s]" : "", names->name[sel[q]], q == 0 ? title : "");
         plcol0(2 + q % 7);
         plwidth(2.0);
         plline(nt, x, v);
