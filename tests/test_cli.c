@@ -9,6 +9,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <pthread.h>
 #include <unistd.h>
 #include "support.h"
 
@@ -274,6 +275,47 @@ static void test_lti_commands(void **state)
     assert_non_null(strstr(err, "mass must be > 0 (kg), got -1"));
 }
 
+/* A plot of many points must not put its coordinates on the stack: 20000 frequencies (three
+ * 160 kB coordinate arrays) are drawn from a thread with a 256 kB stack, which a stack-array
+ * implementation overflows (it crashed `trike bode --freq 0.1:10:1000000 --plot`). */
+enum { BIG_NW = 20000 };
+static double big_w[BIG_NW], big_db[BIG_NW], big_ph[BIG_NW];
+
+static void *plot_big(void *path)
+{
+    trike_bode b = {.cap = BIG_NW, .nw = BIG_NW, .w = big_w, .mag_db = big_db, .phase_deg = big_ph};
+    for (int k = 0; k < BIG_NW; k++) {
+        big_w[k] = pow(10.0, -1.0 + 3.0 * k / (BIG_NW - 1)); /* |1 / (jw + 1)| */
+        big_db[k] = -10.0 * log10(1.0 + big_w[k] * big_w[k]);
+        big_ph[k] = -atan(big_w[k]) * 57.29577951308232;
+    }
+    trike_channel_info ch = {1.0, "u", "y"};
+    static int rc;
+    rc = trike_plot_bode(&b, &ch, path, NULL);
+    return &rc;
+}
+
+static void test_plot_small_stack(void **state)
+{
+    (void)state;
+    char png[] = "/tmp/trike-test-XXXXXX.png";
+    int fd = mkstemps(png, 4);
+    assert_true(fd >= 0);
+    pthread_attr_t at;
+    pthread_t th;
+    void *res;
+    assert_int_equal(pthread_attr_init(&at), 0);
+    assert_int_equal(pthread_attr_setstacksize(&at, 256 * 1024), 0);
+    assert_int_equal(pthread_create(&th, &at, plot_big, png), 0);
+    assert_int_equal(pthread_join(th, &res), 0);
+    pthread_attr_destroy(&at);
+    assert_int_equal(*(int *)res, TRIKE_OK);
+    char head[4];
+    assert_true(read(fd, head, 4) == 4 && !memcmp(head, "\x89PNG", 4));
+    close(fd);
+    unlink(png);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -281,6 +323,7 @@ int main(void)
         cmocka_unit_test(test_bad_usage),
         cmocka_unit_test(test_modes_output),
         cmocka_unit_test(test_lti_commands),
+        cmocka_unit_test(test_plot_small_stack),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

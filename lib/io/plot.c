@@ -77,6 +77,27 @@ static void plot_close(void)
     pthread_mutex_unlock(&plot_lock);
 }
 
+/* Allocates the plot's coordinate buffer (len values, on the heap: a plot may have millions of
+ * points) and opens the stream; plot_end closes it and frees the buffer. */
+static int plot_begin(const char *path, size_t len, PLFLT **buf, trike_diag *d)
+{
+    *buf = malloc(len * sizeof **buf);
+    if (!*buf)
+        return fail(d, path, TRIKE_ENOMEM, "out of memory");
+    int rc = plot_open(path, d);
+    if (rc != TRIKE_OK) {
+        free(*buf);
+        *buf = NULL;
+    }
+    return rc;
+}
+
+static void plot_end(PLFLT *buf)
+{
+    plot_close();
+    free(buf);
+}
+
 static void range(const double *y, int n, double *lo, double *hi)
 {
     *lo = INFINITY;
@@ -119,11 +140,12 @@ int trike_plot_bode(const trike_bode *b, const trike_channel_info *ch, const cha
     for (int k = 0; k < b->nw; k++)
         if (!(b->w[k] > 0.0))
             return fail(diag, path, TRIKE_EINVAL, "a Bode plot needs frequencies > 0 (log axis)");
-    int rc = plot_open(path, diag);
+    const int n = b->nw;
+    PLFLT *x;
+    int rc = plot_begin(path, 3 * (size_t)n, &x, diag);
     if (rc != TRIKE_OK)
         return rc;
-    const int n = b->nw;
-    PLFLT x[n], ym[n], yp[n];
+    PLFLT *ym = x + n, *yp = ym + n;
     for (int k = 0; k < n; k++) {
         x[k] = log10(b->w[k] / 6.283185307179586476925286766559);
         ym[k] = isfinite(b->mag_db[k]) ? b->mag_db[k] : NAN;
@@ -152,7 +174,7 @@ int trike_plot_bode(const trike_bode *b, const trike_channel_info *ch, const cha
     plcol0(3);
     plwidth(2.0);
     plline(n, x, yp);
-    plot_close();
+    plot_end(x);
     return TRIKE_OK;
 }
 
@@ -160,17 +182,12 @@ int trike_plot_sweep(const trike_sweep *sw, const char *path, trike_diag *diag)
 {
     if (sw->npts < 2)
         return fail(diag, path, TRIKE_EINVAL, "a sweep plot needs at least two speeds");
-    int rc = plot_open(path, diag);
+    const int n = sw->n, np = sw->npts;
+    PLFLT *x;
+    int rc = plot_begin(path, 2 * (size_t)np, &x, diag);
     if (rc != TRIKE_OK)
         return rc;
-    const int n = sw->n, np = sw->npts;
-    PLFLT *x = malloc((size_t)np * sizeof *x), *y = malloc((size_t)np * sizeof *y);
-    if (!x || !y) {
-        free(x);
-        free(y);
-        plot_close();
-        return fail(diag, path, TRIKE_ENOMEM, "out of memory");
-    }
+    PLFLT *y = x + np;
     double umin = sw->speeds[0], umax = sw->speeds[np - 1], fmax_ = 0.0, zmin = 0.0, zmax = 0.0;
     double rmin = 0.0, rmax = 0.0, imax = 0.0;
     for (int k = 0; k < np; k++)
@@ -244,9 +261,7 @@ int trike_plot_sweep(const trike_sweep *sw, const char *path, trike_diag *diag)
             plpoin(1, &px, &py, 1);
         }
     }
-    free(x);
-    free(y);
-    plot_close();
+    plot_end(x);
     return TRIKE_OK;
 }
 
@@ -257,16 +272,11 @@ int trike_plot_time(const double *t, int nt, const double *y, int p, const int *
         return fail(diag, path, TRIKE_EINVAL, "a time plot needs two samples and an output");
     if (nsel > 6)
         nsel = 6;
-    int rc = plot_open(path, diag);
+    PLFLT *x;
+    int rc = plot_begin(path, 2 * (size_t)nt, &x, diag);
     if (rc != TRIKE_OK)
         return rc;
-    PLFLT *x = malloc((size_t)nt * sizeof *x), *v = malloc((size_t)nt * sizeof *v);
-    if (!x || !v) {
-        free(x);
-        free(v);
-        plot_close();
-        return fail(diag, path, TRIKE_ENOMEM, "out of memory");
-    }
+    PLFLT *v = x + nt;
     for (int k = 0; k < nt; k++)
         x[k] = t[k];
     pladv(0);
@@ -285,8 +295,6 @@ int trike_plot_time(const double *t, int nt, const double *y, int p, const int *
         plline(nt, x, v);
         plwidth(1.0);
     }
-    free(x);
-    free(v);
-    plot_close();
+    plot_end(x);
     return TRIKE_OK;
 }
