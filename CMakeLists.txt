@@ -18,7 +18,8 @@ endif()
 include(GNUInstallDirs)
 include(cmake/TrikeDeps.cmake)
 
-add_compile_options(-Wall -Wextra)
+# -Wvla: no variable-length arrays, a size from the input must not decide the stack depth
+add_compile_options(-Wall -Wextra -Wvla)
 # POSIX.1-2008 for strtok_r, strncasecmp, getopt_long is in glibc with _DEFAULT_SOURCE
 add_compile_definitions(_POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
 if(TRIKE_WERROR)
