@@ -20,6 +20,7 @@ set(TRIKE_SOURCES
   lti/sos.c
   lti/modal.c
   lti/freq.c
+  lti/freq_modal.c
   lti/tf.c
   lti/zeros.c
   lti/margin.c
@@ -84,3 +85,7 @@ install(FILES ${PROJECT_BINARY_DIR}/include/trike/version.h
 # are finite by construction (checked at set-up), and the quotients' |b|^2 cannot overflow
 # for matrices of physical size, so the textbook formulas are exact enough and 2-3x faster.
 set_source_files_properties(lti/freq.c PROPERTIES COMPILE_OPTIONS "-fcx-limited-range")
+# The error-free transformations of the modal set-up need every rounding where it is written
+# (no fused multiply-add the source does not ask for); -O3 vectorises the per-frequency sums
+# (their four lanes of partial sums are written out, so no reassociation is needed).
+set_source_files_properties(lti/freq_modal.c PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-O3")

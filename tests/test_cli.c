@@ -195,6 +195,19 @@ static void test_lti_commands(void **state)
     assert_int_equal(run(b4), 2);
     const char *b5[] = {"modes", TRIKE_TEST_DATA "/loop-golden.yaml", "--freq", "1", NULL};
     assert_int_equal(run(b5), 2);
+    /* --rtol: 0 (every point solved) and a tolerance run; out of range is a usage error */
+    const char *r1[] = {"bode", "--freq", "0.1:10:30", "--rtol", "0", "-f", "csv", NULL};
+    assert_int_equal(run(r1), 0);
+    assert_int_equal(lines(out), 31);
+    const char *r2[] = {"bode", "--freq", "0.1:10:30", "--rtol", "1e-10", "-f", "csv", NULL};
+    assert_int_equal(run(r2), 0);
+    assert_int_equal(lines(out), 31);
+    const char *r3[] = {"bode", "--rtol", "-1", NULL};
+    assert_int_equal(run(r3), 2);
+    assert_int_equal(lines(err), 1);
+    assert_non_null(strstr(err, "--rtol '-1'"));
+    const char *r4[] = {"margins", "--rtol", "0", NULL};
+    assert_int_equal(run(r4), 2);
     /* limits: three-wheelers only; the default vehicle's JSON */
     /* sweep: the bicycle's weave speed in the table; shards merged through files equal the
      * single run byte for byte; --vary; a sweep plot */

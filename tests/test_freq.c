@@ -81,13 +81,16 @@ static const char *case_name(struct fy_node *cs, char *buf, size_t size)
     return buf;
 }
 
-static void test_frequency_response(void **state)
+/* rtol: the modal path's tolerance (0: every point by the Hessenberg solve). Every point is
+ * judged against H_exact as above; a point the modal path returned must moreover be within
+ * its advertised bound, |H - H_exact| <= rtol |H_exact| (to first order in rtol). */
+static void check_frequency_response(double rtol)
 {
-    (void)state;
     struct fy_node *cases = ts_at(fy_document_root(doc), "/cases");
     int nc = ts_count(cases);
     double worst_ratio = 0.0, worst_err = 0.0;
-    long points = 0, better = 0;
+    long points = 0, better = 0, n_modal = 0, n_points = 0;
+    double worst_modal = 0.0;
     for (int c = 0; c < nc; c++) {
         struct fy_node *cs = fy_node_sequence_get_by_index(cases, c);
         char name[64];
@@ -103,7 +106,17 @@ static void test_frequency_response(void **state)
         trike_freq_ws *ws;
         assert_int_equal(trike_freq_ws_alloc(&ws, sys.n, sys.m, sys.p), TRIKE_OK);
         assert_int_equal(trike_freq_setup(&sys, ws), TRIKE_OK);
-        assert_int_equal(trike_freq_response(ws, w, nw, G), TRIKE_OK);
+        trike_freq_set_tolerance(ws, rtol);
+        char *modal = malloc((size_t)nw);
+        for (int k = 0; k < nw; k++) {
+            unsigned long before, after;
+            trike_freq_counts(ws, &before, NULL);
+            assert_int_equal(trike_freq_eval(ws, I * w[k], G + (size_t)k * sys.p * sys.m), TRIKE_OK);
+            trike_freq_counts(ws, &after, NULL);
+            modal[k] = after > before;
+            n_modal += modal[k];
+        }
+        n_points += nw;
         struct fy_node *chs = ts_at(cs, "/channels");
         for (int q = 0; q < ts_count(chs); q++) {
             struct fy_node *ch = fy_node_sequence_get_by_index(chs, q);
@@ -126,6 +139,13 @@ static void test_frequency_response(void **state)
                 if (!(e <= tol))
                     fail_msg("%s channel %d->%d w = %g: error %.3g > tol %.3g (Octave %.3g)",
                              name, in, out, w[k], e, tol, eo);
+                if (modal[k]) {
+                    double em = cabs(got - ex) / cabs(ex);
+                    if (!(em <= rtol * (1.0 + 1e-3)))
+                        fail_msg("%s channel %d->%d w = %g: modal error %.3g above its bound %.3g",
+                                 name, in, out, w[k], em, rtol);
+                    worst_modal = fmax(worst_modal, em);
+                }
                 worst_err = fmax(worst_err, e);
                 if (eo > 0)
                     worst_ratio = fmax(worst_ratio, e / eo);
@@ -134,13 +154,36 @@ static void test_frequency_response(void **state)
             }
         }
         trike_freq_ws_free(ws);
+        free(modal);
         free(G);
         free(w);
         trike_ss_free(&sys);
     }
-    print_message("%ld points: worst error %.3g; trike at least as accurate as Octave at %ld "
-                  "(%.1f%%)\n", points, worst_err, better, 100.0 * better / points);
+    print_message("rtol %g: %ld points: worst error %.3g; trike at least as accurate as Octave "
+                  "at %ld (%.1f%%); %.1f%% of frequencies by the modal path, worst error there "
+                  "%.3g\n", rtol, points, worst_err, better, 100.0 * better / points,
+                  100.0 * n_modal / n_points, worst_modal);
 }
+
+static void test_frequency_response(void **state)
+{
+    (void)state;
+    check_frequency_response(TRIKE_FREQ_DEFAULT_RTOL);
+}
+
+static void test_frequency_response_strict(void **state)
+{
+    (void)state;
+    check_frequency_response(1e-14);
+}
+
+static void test_frequency_response_hessenberg(void **state)
+{
+    (void)state;
+    check_frequency_response(0.0);
+}
+
+
 
 static void test_transfer_functions(void **state)
 {
@@ -259,6 +302,76 @@ static void test_transfer_functions(void **state)
 /* H(s) = 1 / ((s^2 + 0.02 s + 1)(s^2 + 0.04 s + 4)(s^2 + 0.06 s + 9)) sampled at 6 points:
  * the exact continuous phase is -sum of atan2 terms, falling from 0 to -540 deg; with arg(H)
  * alone it would wrap twice. Also the integrator DC gain and the automatic grid. */
+/* The modal path on systems it must handle or decline: a Jordan block (defective: no
+ * eigenvector basis), a repeated but diagonalisable eigenvalue, and a high-frequency
+ * roll-off of relative degree 3 where partial fractions cancel. Analytic H, every point
+ * within max(1e-13 |H|, the bound) whichever path answered. */
+static void test_modal_path_cases(void **state)
+{
+    (void)state;
+    enum { NW = 200 };
+    double w[NW];
+    for (int k = 0; k < NW; k++)
+        w[k] = pow(10.0, -3.0 + 7.0 * k / (NW - 1));
+    for (int kind = 0; kind < 3; kind++) {
+        trike_ss sys;
+        const int n = 3;
+        assert_int_equal(trike_ss_alloc(&sys, n, 1, 1, 0), TRIKE_OK);
+        trike_mat_set_zero(&sys.A);
+        trike_mat_set_zero(&sys.B);
+        trike_mat_set_zero(&sys.C);
+        if (kind == 0) { /* A = -I + N: H = 1/(s+1)^3 */
+            for (int i = 0; i < n; i++)
+                TRIKE_MAT_AT(sys.A, i, i) = -1.0;
+            TRIKE_MAT_AT(sys.A, 0, 1) = TRIKE_MAT_AT(sys.A, 1, 2) = 1.0;
+            TRIKE_MAT_AT(sys.B, 2, 0) = 1.0;
+            TRIKE_MAT_AT(sys.C, 0, 0) = 1.0;
+        } else if (kind == 1) { /* diag(-1, -1, -2): H = 3/(s+1) + 3/(s+2) */
+            TRIKE_MAT_AT(sys.A, 0, 0) = TRIKE_MAT_AT(sys.A, 1, 1) = -1.0;
+            TRIKE_MAT_AT(sys.A, 2, 2) = -2.0;
+            for (int i = 0; i < n; i++) {
+                TRIKE_MAT_AT(sys.B, i, 0) = 1.0;
+                TRIKE_MAT_AT(sys.C, 0, i) = i + 1.0;
+            }
+        } else { /* companion form of 6/((s+1)(s+2)(s+3)) = 6/(s^3 + 6 s^2 + 11 s + 6) */
+            TRIKE_MAT_AT(sys.A, 0, 1) = TRIKE_MAT_AT(sys.A, 1, 2) = 1.0;
+            TRIKE_MAT_AT(sys.A, 2, 0) = -6.0;
+            TRIKE_MAT_AT(sys.A, 2, 1) = -11.0;
+            TRIKE_MAT_AT(sys.A, 2, 2) = -6.0;
+            TRIKE_MAT_AT(sys.B, 2, 0) = 6.0;
+            TRIKE_MAT_AT(sys.C, 0, 0) = 1.0;
+        }
+        trike_freq_ws *ws;
+        assert_int_equal(trike_freq_ws_alloc(&ws, n, 1, 1), TRIKE_OK);
+        assert_int_equal(trike_freq_setup(&sys, ws), TRIKE_OK);
+        double worst = 0;
+        for (int k = 0; k < NW; k++) {
+            long double complex s = I * (long double)w[k], ex;
+            if (kind == 0)
+                ex = 1.0L / ((s + 1) * (s + 1) * (s + 1));
+            else if (kind == 1)
+                ex = 3.0L / (s + 1) + 3.0L / (s + 2);
+            else
+                ex = 6.0L / ((s + 1) * (s + 2) * (s + 3));
+            double complex g;
+            assert_int_equal(trike_freq_eval(ws, I * w[k], &g), TRIKE_OK);
+            double e = (double)(cabsl(g - ex) / cabsl(ex));
+            worst = fmax(worst, e);
+            if (!(e <= TRIKE_FREQ_DEFAULT_RTOL))
+                fail_msg("case %d w = %g: error %.3g", kind, w[k], e);
+        }
+        unsigned long nm, ns;
+        trike_freq_counts(ws, &nm, &ns);
+        print_message("case %d: %lu points modal, %lu solved, worst error %.3g\n", kind, nm, ns, worst);
+        if (kind == 0)
+            assert_true(nm == 0); /* no eigenvector basis: never the modal path */
+        if (kind == 1)
+            assert_true(nm > NW / 2); /* an exactly repeated eigenvalue is no obstacle */
+        trike_freq_ws_free(ws);
+        trike_ss_free(&sys);
+    }
+}
+
 static void test_bode_phase(void **state)
 {
     (void)state;
@@ -337,6 +450,9 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_frequency_response),
+        cmocka_unit_test(test_frequency_response_strict),
+        cmocka_unit_test(test_frequency_response_hessenberg),
+        cmocka_unit_test(test_modal_path_cases),
         cmocka_unit_test(test_transfer_functions),
         cmocka_unit_test(test_bode_phase),
     };

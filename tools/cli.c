@@ -44,7 +44,7 @@ int cli_fail_diag(int status, const trike_diag *d)
 int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *usage)
 {
     enum { OPT_SPEED = 256, OPT_SPEEDS, OPT_OUTFILE, OPT_INPUT, OPT_FREQ, OPT_RAD, OPT_PLOT,
-           OPT_OUTPUT };
+           OPT_OUTPUT, OPT_RTOL };
     static const struct option longopts[] = {
         {"format", required_argument, NULL, 'f'},
         {"output", required_argument, NULL, OPT_OUTPUT},
@@ -55,12 +55,14 @@ int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *u
         {"input", required_argument, NULL, OPT_INPUT},
         {"freq", required_argument, NULL, OPT_FREQ},
         {"rad", no_argument, NULL, OPT_RAD},
+        {"rtol", required_argument, NULL, OPT_RTOL},
         {"plot", required_argument, NULL, OPT_PLOT},
         {"quiet", no_argument, NULL, 'q'},
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0}};
     o->cmd = argv[0];
     o->fmt = TRIKE_FORMAT_TABLE;
+    o->rtol = TRIKE_FREQ_DEFAULT_RTOL;
     opterr = 0;
     optind = 1;
     int c;
@@ -97,6 +99,17 @@ int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *u
                 return cli_fail("%s: '--rad' does not apply to this command", o->cmd);
             o->rad = 1;
             break;
+        case OPT_RTOL: {
+            if (!(accept & CLI_FREQ))
+                return cli_fail("%s: '--rtol' does not apply to this command", o->cmd);
+            char *end;
+            double r = strtod(optarg, &end);
+            if (end == optarg || *end || !(r >= 0.0 && r < 1.0))
+                return cli_fail("--rtol '%s': expected a relative tolerance 0 <= R < 1 (0: every "
+                                "point by the refined Hessenberg solve)", optarg);
+            o->rtol = r;
+            break;
+        }
         case OPT_PLOT:
             if (!(accept & CLI_PLOT))
                 return cli_fail("%s: '--plot' does not apply to this command", o->cmd);

@@ -21,6 +21,7 @@ typedef struct cli_opts {
     const char *output;     /* --output channel or NULL */
     const char *freq;       /* --freq or NULL */
     int rad;                /* --rad */
+    double rtol;            /* --rtol: the frequency response's modal-path tolerance */
     const char *plot;       /* --plot FILE or NULL */
     int quiet;
     FILE *out;

@@ -4,11 +4,13 @@
 
 static const char usage[] =
     "usage: trike bode [MODEL.yaml] [--input NAME|K] [--output NAME|K] [--speed U]\n"
-    "                  [--freq A:B:N | F1,F2,...] [--rad] [--plot FILE.svg|FILE.png]\n"
+    "                  [--freq A:B:N | F1,F2,...] [--rad] [--rtol R] [--plot FILE.svg|FILE.png]\n"
     "                  [--format table|csv|md|json] [-o FILE] [--set KEY=VALUE]\n"
     "Frequency response H(jw) = output / input: magnitude (absolute and dB) and phase, continuous\n"
     "over the grid. --freq in Hz (log-spaced A..B, N points) or rad/s with --rad; default: 400\n"
-    "points from a decade below the slowest pole or zero to a decade above the fastest.\n";
+    "points from a decade below the slowest pole or zero to a decade above the fastest.\n"
+    "--rtol R: a point is taken from the modal evaluation when its error bound is at most R\n"
+    "relative (default 1e-13), else solved (Hessenberg, refined); 0 solves every point.\n";
 
 int cmd_bode(int argc, char **argv)
 {
@@ -20,6 +22,7 @@ int cmd_bode(int argc, char **argv)
     trike_eval *ev = NULL;
     trike_tf_ws *ws = NULL;
     trike_freq_ws *fw = NULL;
+    trike_ss siso = {0};
     trike_tf tf = {0};
     trike_bode bode = {0};
     double *w = NULL;
@@ -45,10 +48,21 @@ int cmd_bode(int argc, char **argv)
     }
     int rc = trike_tf_ws_alloc(&ws, sys->n, sys->m, sys->p);
     if (rc == TRIKE_OK) rc = trike_tf_alloc(&tf, sys->n);
-    if (rc == TRIKE_OK) rc = trike_freq_ws_alloc(&fw, sys->n, sys->m, sys->p);
-    if (rc == TRIKE_OK) rc = trike_bode_alloc(&bode, nw, sys->m, sys->p);
+    /* the channel alone: one solve per point, and the modal path judged on it only */
+    if (rc == TRIKE_OK) rc = trike_ss_alloc(&siso, sys->n, 1, 1, 0);
+    if (rc == TRIKE_OK) {
+        trike_mat_copy(&sys->A, &siso.A);
+        for (int i = 0; i < sys->n; i++) {
+            TRIKE_MAT_AT(siso.B, i, 0) = TRIKE_MAT_AT(sys->B, i, in);
+            TRIKE_MAT_AT(siso.C, 0, i) = TRIKE_MAT_AT(sys->C, out, i);
+        }
+        TRIKE_MAT_AT(siso.D, 0, 0) = TRIKE_MAT_AT(sys->D, out, in);
+    }
+    if (rc == TRIKE_OK) rc = trike_freq_ws_alloc(&fw, sys->n, 1, 1);
+    if (rc == TRIKE_OK) rc = trike_bode_alloc(&bode, nw, 1, 1);
     if (rc == TRIKE_OK) rc = trike_tf_compute(sys, in, out, &tf, ws);
-    if (rc == TRIKE_OK) rc = trike_freq_setup(sys, fw);
+    if (rc == TRIKE_OK) rc = trike_freq_setup(&siso, fw);
+    if (rc == TRIKE_OK) trike_freq_set_tolerance(fw, o.rtol);
     if (rc == TRIKE_OK && !o.freq)
         trike_tf_auto_grid(&tf, w, nw);
     if (rc == TRIKE_OK) rc = trike_bode_compute(&tf, fw, w, nw, &bode);
@@ -79,6 +93,7 @@ done:
     free(w);
     trike_bode_free(&bode);
     trike_freq_ws_free(fw);
+    trike_ss_free(&siso);
     trike_tf_free(&tf);
     trike_tf_ws_free(ws);
     trike_eval_free(ev);

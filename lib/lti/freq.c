@@ -24,6 +24,7 @@
 #include <lapacke.h>
 #include "trike/freq.h"
 #include "trike/status.h"
+#include "lti/freq_modal.h"
 
 /* the factored matrix is stored by rows, so that the row operations of the elimination and
  * the back substitution run over contiguous memory */
@@ -32,6 +33,11 @@
 struct trike_freq_ws {
     int n, m, p;
     int refine;
+    double rtol;           /* bound the modal evaluation must meet; 0: Hessenberg always */
+    freq_modal *fm;
+    double *ab, *bb, *cb;  /* balanced A, B, C (column-major) for the modal set-up */
+    int modal_built;
+    unsigned long n_modal, n_solved;
     double *h;             /* n x n Hessenberg (real) */
     double *q;             /* n x n orthogonal Q */
     double *a, *b, *c;     /* the original A (by rows), B, C */
@@ -67,6 +73,10 @@ void trike_freq_ws_free(trike_freq_ws *ws)
     free(ws->lu);
     free(ws->x);
     free(ws->swap);
+    free(ws->ab);
+    free(ws->bb);
+    free(ws->cb);
+    freq_modal_free(ws->fm);
     free(ws);
 }
 
@@ -83,6 +93,11 @@ int trike_freq_ws_alloc(trike_freq_ws **out, int n, int m, int p)
     ws->m = m;
     ws->p = p;
     ws->refine = 1;
+    ws->rtol = TRIKE_FREQ_DEFAULT_RTOL;
+    ws->fm = freq_modal_alloc(n, m, p);
+    ws->ab = malloc(N * N * sizeof(double));
+    ws->bb = malloc(N * M * sizeof(double));
+    ws->cb = malloc(P * N * sizeof(double));
     ws->h = malloc(N * N * sizeof(double));
     ws->q = malloc(N * N * sizeof(double));
     ws->a = malloc(N * N * sizeof(double));
@@ -98,7 +113,7 @@ int trike_freq_ws_alloc(trike_freq_ws **out, int n, int m, int p)
     ws->lu = malloc(N * N * sizeof(double complex));
     ws->x = malloc(N * M * sizeof(double complex));
     ws->swap = malloc(N * sizeof(int));
-    if (!ws->h || !ws->q || !ws->a || !ws->b || !ws->c || !ws->y || !ws->r || !ws->bt || !ws->ct || !ws->d || !ws->scale || !ws->tau || !ws->lu || !ws->x ||
+    if (!ws->fm || !ws->ab || !ws->bb || !ws->cb || !ws->h || !ws->q || !ws->a || !ws->b || !ws->c || !ws->y || !ws->r || !ws->bt || !ws->ct || !ws->d || !ws->scale || !ws->tau || !ws->lu || !ws->x ||
         !ws->swap) {
         trike_freq_ws_free(ws);
         return TRIKE_ENOMEM;
@@ -177,8 +192,33 @@ int trike_freq_setup(const trike_ss *sys, trike_freq_ws *ws)
                 acc += ws->c[i + (size_t)k * p] * ws->scale[k] * ws->q[k + (size_t)j * n];
             ws->ct[i + (size_t)j * p] = acc;
         }
+    /* the balanced system (dgebal's scaling is by powers of 2: exact) for the modal path */
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++)
+            ws->ab[i + (size_t)j * n] = ws->a[(size_t)i * n + j] * (ws->scale[j] / ws->scale[i]);
+    for (int j = 0; j < m; j++)
+        for (int i = 0; i < n; i++)
+            ws->bb[i + (size_t)j * n] = ws->b[i + (size_t)j * n] / ws->scale[i];
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < p; i++)
+            ws->cb[i + (size_t)j * p] = ws->c[i + (size_t)j * p] * ws->scale[j];
+    ws->modal_built = 0; /* the decomposition is made by the first evaluation that wants it */
+    ws->n_modal = ws->n_solved = 0;
     ws->ready = 1;
     return TRIKE_OK;
+}
+
+void trike_freq_set_tolerance(trike_freq_ws *ws, double rtol)
+{
+    ws->rtol = rtol > 0.0 && rtol < 1.0 ? rtol : 0.0;
+}
+
+void trike_freq_counts(const trike_freq_ws *ws, unsigned long *modal, unsigned long *solved)
+{
+    if (modal)
+        *modal = ws->n_modal;
+    if (solved)
+        *solved = ws->n_solved;
 }
 
 void trike_freq_set_refinement(trike_freq_ws *ws, int on)
@@ -228,6 +268,15 @@ int trike_freq_eval(trike_freq_ws *ws, double complex s, double complex *G)
     const int n = ws->n, m = ws->m, p = ws->p;
     if (!ws->ready)
         return TRIKE_EINVAL;
+    if (ws->rtol > 0.0 && !ws->modal_built) {
+        freq_modal_setup(ws->fm, ws->ab, ws->bb, ws->cb, ws->d);
+        ws->modal_built = 1;
+    }
+    if (ws->rtol > 0.0 && freq_modal_eval(ws->fm, s, ws->rtol, G)) {
+        ws->n_modal++;
+        return TRIKE_OK;
+    }
+    ws->n_solved++;
     double complex *lu = ws->lu, *x = ws->x;
     /* lu = s I - H (upper Hessenberg), x = B'' */
     for (int j = 0; j < n; j++) {

@@ -304,7 +304,9 @@ int trike_bode_compute(const trike_tf *tf, trike_freq_ws *fw, const double *w, i
         } else if (rc != TRIKE_OK) {
             return rc;
         }
-        double complex h = b->g[tf->output + (size_t)tf->input * (size_t)trike_freq_outputs(fw)];
+        const int siso = trike_freq_inputs(fw) == 1 && trike_freq_outputs(fw) == 1;
+        double complex h = siso ? b->g[0]
+                                : b->g[tf->output + (size_t)tf->input * (size_t)trike_freq_outputs(fw)];
         b->h[k] = h;
         b->mag[k] = cabs(h);
         b->mag_db[k] = b->mag[k] > 0.0 ? 20.0 * log10(b->mag[k]) : -INFINITY;

@@ -5,11 +5,13 @@
  *
  * For each n it writes OUTDIR/sys_n<N>.txt (A, B, C, D, the frequencies) so that the Octave
  * and scipy sides of tests/bench/run time exactly the same systems, and OUTDIR/ref_n<N>.txt:
- * H at every 250th frequency from an independent reference, a dense LU in long double
- * refined with __float128 residuals (accurate to ~1e-19 relative, far below the errors
- * measured). It prints the median time per frequency of trike (with its default refinement
- * and without it), the flop rate against the 8 n^2-per-frequency model, and the accuracy
- * (max relative error over the sampled points) of each.
+ * H at every 25th frequency (every 250th for n = 200) from an independent reference, a dense
+ * LU in long double refined with __float128 residuals (accurate to ~1e-19 relative, far below
+ * the errors measured). It prints the median time per frequency of trike's default (the modal
+ * path where its error bound is at most 1e-13 relative, the refined Hessenberg solve
+ * elsewhere), with the bound 1e-14, and of the Hessenberg solve alone with and without
+ * refinement; the flop rate against the 8 n^2-per-frequency model; the accuracy (max relative
+ * error over the sampled points) of each, and the share of points the modal path answered.
  */
 #include <math.h>
 #include <quadmath.h>
@@ -155,14 +157,16 @@ int main(int argc, char **argv)
         fprintf(stderr, "usage: bench_freq OUTDIR [REPEATS]\n");
         return 2;
     }
-    const int reps = argc > 2 ? atoi(argv[2]) : 5, NW = 10000, STEP = 250;
+    const int reps = argc > 2 ? atoi(argv[2]) : 5, NW = 10000;
     const int sizes[] = {4, 20, 50, 200};
     double *w = malloc(NW * sizeof *w);
     for (int k = 0; k < NW; k++)
         w[k] = pow(10.0, -2.0 + 4.0 * k / (NW - 1));
-    printf("%-5s %-22s %12s %12s %14s\n", "n", "method", "us/freq", "Gflop/s", "max rel error");
+    printf("%-5s %-26s %12s %12s %14s %10s\n", "n", "method", "us/freq", "Gflop/s", "max rel error",
+           "modal");
     for (size_t t = 0; t < sizeof sizes / sizeof sizes[0]; t++) {
         int n = sizes[t];
+        const int STEP = n <= 50 ? 25 : 250;
         trike_ss sys;
         make_system(n, &sys);
         char path[1024];
@@ -195,14 +199,24 @@ int main(int argc, char **argv)
         trike_freq_ws_alloc(&ws, n, 1, 1);
         trike_freq_setup(&sys, ws);
         double complex *G = malloc(NW * sizeof *G);
-        for (int refine = 1; refine >= 0; refine--) {
-            trike_freq_set_refinement(ws, refine);
+        /* default (modal path, bound 1e-13, with the refined Hessenberg fallback), a tighter
+         * bound, then the Hessenberg solve alone with and without refinement */
+        static const struct { const char *name; double rtol; int refine; } variants[] = {
+            {"trike", TRIKE_FREQ_DEFAULT_RTOL, 1},
+            {"trike --rtol 1e-14", 1e-14, 1},
+            {"trike --rtol 0", 0.0, 1},
+            {"trike --rtol 0, unrefined", 0.0, 0}};
+        for (size_t v = 0; v < sizeof variants / sizeof variants[0]; v++) {
+            trike_freq_set_tolerance(ws, variants[v].rtol);
+            trike_freq_set_refinement(ws, variants[v].refine);
             double tm[64];
+            unsigned long nmodal = 0, nsolved = 0;
             for (int r = 0; r < reps; r++) {
                 double t0 = now();
                 trike_freq_setup(&sys, ws); /* set-up counted: the whole job */
                 trike_freq_response(ws, w, NW, G);
                 tm[r] = (now() - t0) / NW * 1e6;
+                trike_freq_counts(ws, &nmodal, &nsolved);
             }
             sort_times(tm, reps);
             double err = 0;
@@ -210,8 +224,8 @@ int main(int argc, char **argv)
                 long double complex d = G[q * STEP] - ref[q];
                 err = fmax(err, (double)(cabsl(d) / cabsl(ref[q])));
             }
-            printf("%-5d %-22s %12.3f %12.3f %14.3g\n", n, refine ? "trike" : "trike (no refinement)",
-                   tm[reps / 2], 8.0 * n * n / (tm[reps / 2] * 1e3), err);
+            printf("%-5d %-26s %12.3f %12.3f %14.3g %9.1f%%\n", n, variants[v].name, tm[reps / 2],
+                   8.0 * n * n / (tm[reps / 2] * 1e3), err, 100.0 * nmodal / (nmodal + nsolved));
         }
         free(G);
         free(ref);

@@ -16,6 +16,6 @@ function freq_octave(dir, reps)
     H = squeeze(H);
     href = ref(:, 2) + 1i * ref(:, 3);
     err = max(abs(H(ref(:, 1)) - href) ./ abs(href));
-    printf("%-5d %-22s %12.3f %12s %14.3g\n", n, "octave freqresp", median(t), "-", err);
+    printf("%-5d %-26s %12.3f %12s %14.3g\n", n, "octave freqresp", median(t), "-", err);
   end
 end

@@ -23,6 +23,6 @@ def main(d, reps):
         href = ref[:, 1] + 1j * ref[:, 2]
         idx = ref[:, 0].astype(int) - 1
         err = np.max(np.abs(H[idx] - href) / np.abs(href))
-        print(f"{n:<5d} {'scipy freqresp':<22s} {np.median(ts):12.3f} {'-':>12s} {err:14.3g}")
+        print(f"{n:<5d} {'scipy freqresp':<26s} {np.median(ts):12.3f} {'-':>12s} {err:14.3g}")
 
 main(sys.argv[1], int(sys.argv[2]) if len(sys.argv) > 2 else 5)

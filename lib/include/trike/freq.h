@@ -6,7 +6,9 @@
  * O(n^2 m + p n m)): one LU factorisation of the Hessenberg matrix s I - H with partial
  * pivoting between adjacent rows, m triangular solves, G = C'' X + D (Laub 1981; SLICOT
  * TB05AD), then one step of mixed-precision iterative refinement against the original A.
- * Never polynomial evaluation. theory.md section 4.
+ * Before that, each point is tried by partial fractions from an eigendecomposition with a
+ * rigorous error bound (O(n m p); see trike_freq_set_tolerance). Never polynomial evaluation.
+ * theory.md section 4.
  */
 #ifndef TRIKE_FREQ_H
 #define TRIKE_FREQ_H
@@ -32,6 +34,18 @@ int trike_freq_setup(const trike_ss *sys, trike_freq_ws *ws);
  * eigenvalue of A to working precision (an exactly zero pivot) every entry of G is set to
  * INFINITY and TRIKE_ESINGULAR is returned. Allocates nothing; ws is modified. */
 int trike_freq_eval(trike_freq_ws *ws, double complex s, double complex *G);
+
+/* The modal fast path (theory.md 4.3): G(s) is first evaluated from an eigendecomposition of
+ * A (made by the first evaluation after set-up that uses it, O(n^3); allocates nothing),
+ * O(n m p) per point, together with an a-posteriori bound on its error; the
+ * value is returned when the bound is at most rtol |G_ij| for every entry, and otherwise the
+ * point is solved by the Hessenberg method below. rtol = 0 turns the fast path off (every point
+ * solved). Default TRIKE_FREQ_DEFAULT_RTOL. */
+#define TRIKE_FREQ_DEFAULT_RTOL 1e-13
+void trike_freq_set_tolerance(trike_freq_ws *ws, double rtol);
+
+/* How many points since the last set-up took the modal path and how many were solved. */
+void trike_freq_counts(const trike_freq_ws *ws, unsigned long *modal, unsigned long *solved);
 
 /* Iterative refinement of each solution against the original A with an extended-precision
  * residual (on by default; theory.md 4.2). Off: about 3x faster, error up to eps cond(sI-A). */

@@ -84,8 +84,10 @@ int trike_bode_alloc(trike_bode *b, int nw, int m, int p);
 void trike_bode_free(trike_bode *b);
 
 /* Bode data of the channel of tf at the nw frequencies w (rad/s, copied into b->w), with fw
- * set up (trike_freq_setup) on the same system. TRIKE_EDIM, TRIKE_EDOMAIN. Points at a pole
- * on the imaginary axis get INFINITY magnitude (and the return TRIKE_ESINGULAR). */
+ * set up (trike_freq_setup) on the same system, or on the channel alone (a 1 x 1 workspace
+ * with A, that input's column of B, that output's row of C: one solve per point instead of
+ * m, and the modal path judged on that channel only). TRIKE_EDIM, TRIKE_EDOMAIN. Points at a
+ * pole on the imaginary axis get INFINITY magnitude (and the return TRIKE_ESINGULAR). */
 int trike_bode_compute(const trike_tf *tf, trike_freq_ws *fw, const double *w, int nw,
                        trike_bode *b);
 
