@@ -85,6 +85,8 @@ install(FILES ${PROJECT_BINARY_DIR}/include/trike/version.h
 # are finite by construction (checked at set-up), and the quotients' |b|^2 cannot overflow
 # for matrices of physical size, so the textbook formulas are exact enough and 2-3x faster.
 set_source_files_properties(lti/freq.c PROPERTIES COMPILE_OPTIONS "-fcx-limited-range")
+# sweep.c: the same for its O(n^2) complex loops, and -O3 to vectorise its small products
+set_source_files_properties(lti/sweep.c PROPERTIES COMPILE_OPTIONS "-fcx-limited-range;-O3")
 # The error-free transformations of the modal set-up need every rounding where it is written
 # (no fused multiply-add the source does not ask for); -O3 vectorises the per-frequency sums
 # (their four lanes of partial sums are written out, so no reassociation is needed).

@@ -8,8 +8,10 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include "support.h"
 
@@ -112,13 +114,14 @@ static void test_threads(void **state)
 {
     (void)state;
     trike_model *m = load_file(TRIKE_TEST_DATA "/auto-rickshaw.yaml");
-    double u[30];
-    for (int k = 0; k < 30; k++)
-        u[k] = 1.0 + 0.5 * k;
+    enum { NS = 300 }; /* several continuation segments, so that two threads share them */
+    double u[NS];
+    for (int k = 0; k < NS; k++)
+        u[k] = 1.0 + 14.5 * k / (NS - 1);
     trike_sweep a, b;
     trike_sweep_opts o1 = {1, 10, 1e-12}, o2 = {2, 10, 1e-12};
-    assert_int_equal(trike_sweep_run(m, u, 30, &o1, &a, NULL), TRIKE_OK);
-    assert_int_equal(trike_sweep_run(m, u, 30, &o2, &b, NULL), TRIKE_OK);
+    assert_int_equal(trike_sweep_run(m, u, NS, &o1, &a, NULL), TRIKE_OK);
+    assert_int_equal(trike_sweep_run(m, u, NS, &o2, &b, NULL), TRIKE_OK);
     assert_int_equal(a.npts, b.npts);
     assert_memory_equal(a.speeds, b.speeds, (size_t)a.npts * sizeof *a.speeds);
     assert_memory_equal(a.eig, b.eig, (size_t)a.npts * a.n * sizeof *a.eig);
@@ -138,20 +141,73 @@ static void test_threads(void **state)
     trike_model_free(m);
 }
 
-/* sharding: the shards' sweeps merged equal the single run exactly */
+/* The continuation's eigenvalues against a fresh eigendecomposition (trike_modal) at every
+ * speed of a fine grid of the default vehicle: each within 1e-12 (|lambda| + 64 eps ||A||_F)
+ * of the nearest fresh one, i.e. as accurate as the fresh computation itself. */
+static void test_continuation_accuracy(void **state)
+{
+    (void)state;
+    trike_model *m = load_file(TRIKE_TEST_DATA "/auto-rickshaw.yaml");
+    enum { NS = 2000 };
+    double *u = malloc(NS * sizeof *u);
+    for (int k = 0; k < NS; k++)
+        u[k] = 1.0 + 19.0 * k / (NS - 1);
+    trike_sweep sw;
+    assert_int_equal(trike_sweep_run(m, u, NS, NULL, &sw, NULL), TRIKE_OK);
+    const int n = sw.n;
+    trike_eval *ev;
+    trike_modal_ws *ws;
+    trike_modes modes;
+    assert_int_equal(trike_eval_alloc(m, &ev), TRIKE_OK);
+    assert_int_equal(trike_modal_ws_alloc(&ws, n), TRIKE_OK);
+    assert_int_equal(trike_modes_alloc(&modes, n, n), TRIKE_OK);
+    double worst = 0.0;
+    for (int k = 0; k < sw.npts; k++) {
+        const trike_ss *sys;
+        assert_int_equal(trike_eval_at(ev, sw.speeds[k], &sys, NULL), TRIKE_OK);
+        assert_int_equal(trike_modal(&sys->A, TRIKE_MODAL_VALUES_ONLY, &modes, ws), TRIKE_OK);
+        double na = 0.0;
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < n; i++)
+                na = hypot(na, TRIKE_MAT_AT(sys->A, i, j));
+        for (int b = 0; b < n; b++) {
+            double complex lam = sw.eig[(size_t)k * n + b], key = cimag(lam) < 0 ? conj(lam) : lam;
+            double best = INFINITY;
+            for (int q = 0; q < modes.count; q++)
+                best = fmin(best, cabs(modes.mode[q].eigenvalue - key));
+            /* relative to |lambda|, with the backward-error floor eps ||A|| of any eigensolver */
+            double rel = best / (cabs(lam) + 64.0 * DBL_EPSILON * na);
+            worst = fmax(worst, rel);
+            if (!(rel <= 1e-12))
+                fail_msg("u = %.17g branch %d: %.17g%+.17gi is %.3g from the nearest fresh eigenvalue",
+                         sw.speeds[k], b, creal(lam), cimag(lam), best);
+        }
+    }
+    print_message("%d speeds: worst distance to a fresh eigenvalue %.3g relative\n", sw.npts, worst);
+    trike_modes_free(&modes);
+    trike_modal_ws_free(ws);
+    trike_eval_free(ev);
+    trike_sweep_free(&sw);
+    free(u);
+    trike_model_free(m);
+}
+
+/* sharding: the shards' sweeps (trike_sweep_run_range on the whole grid) merged equal the
+ * single run exactly */
 static void test_shard_merge(void **state)
 {
     (void)state;
     trike_model *m = load_file(TRIKE_TEST_DATA "/auto-rickshaw.yaml");
-    double u[39];
-    for (int k = 0; k < 39; k++)
-        u[k] = 1.0 + 0.5 * k;
+    enum { NS = 301 }; /* shards that cut the 64-speed continuation segments in the middle */
+    double u[NS];
+    for (int k = 0; k < NS; k++)
+        u[k] = 1.0 + 19.0 * k / (NS - 1);
     trike_sweep full, sh[4], merged;
-    assert_int_equal(trike_sweep_run(m, u, 39, NULL, &full, NULL), TRIKE_OK);
+    assert_int_equal(trike_sweep_run(m, u, NS, NULL, &full, NULL), TRIKE_OK);
     for (int s = 0; s < 4; s++) {
         int a, b;
-        trike_sweep_shard_range(39, s, 4, &a, &b);
-        assert_int_equal(trike_sweep_run(m, u + a, b - a + 1, NULL, &sh[s], NULL), TRIKE_OK);
+        trike_sweep_shard_range(NS, s, 4, &a, &b);
+        assert_int_equal(trike_sweep_run_range(m, u, NS, a, b, NULL, &sh[s], NULL), TRIKE_OK);
     }
     assert_int_equal(trike_sweep_merge(m, sh, 4, &merged, NULL), TRIKE_OK);
     assert_int_equal(merged.npts, full.npts);
@@ -182,6 +238,7 @@ int main(void)
         cmocka_unit_test(test_crossing_and_veering),
         cmocka_unit_test(test_threads),
         cmocka_unit_test(test_shard_merge),
+        cmocka_unit_test(test_continuation_accuracy),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

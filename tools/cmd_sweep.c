@@ -172,7 +172,7 @@ int cmd_sweep(int argc, char **argv)
         }
         trike_sweep_shard_range(nu, shard_k - 1, shard_n, &first, &last);
     }
-    int rc = trike_sweep_run(model, u + first, last - first + 1, &so, &sw, &d);
+    int rc = trike_sweep_run_range(model, u, nu, first, last, &so, &sw, &d);
     if (rc != TRIKE_OK) {
         code = d.message[0] ? cli_fail_diag(rc, &d)
                             : cli_fail("sweep: %s%s", trike_strerror(rc),

@@ -609,6 +609,41 @@ int trike_eval_at(trike_eval *ev, double u, const trike_ss **sys, trike_diag *di
     return TRIKE_OK;
 }
 
+int trike_eval_state_matrix(trike_eval *ev, double u, const trike_mat **A, trike_diag *diag)
+{
+    const trike_model *md = ev->model;
+    *A = NULL;
+    const int fast = ev->pre ? ev->pre_status == TRIKE_OK
+                             : md->kind != TRIKE_KIND_SECOND_ORDER && !md->present[SS_E];
+    if (!fast || !isfinite(u) || (u == 0.0 && trike_model_needs_speed(md))) {
+        const trike_ss *sys;
+        int rc = trike_eval_at(ev, u, &sys, diag);
+        if (rc == TRIKE_OK)
+            *A = &sys->A;
+        return rc;
+    }
+    int rc;
+    if (md->kind == TRIKE_KIND_SECOND_ORDER) {
+        /* A = [0 I; -(M^-1 K)(u) -(M^-1 C)(u)]: the first block row is constant */
+        const int nq = md->nq;
+        trike_mat ak = trike_mat_view(&ev->ss.A, nq, 0, nq, nq);
+        trike_mat ac = trike_mat_view(&ev->ss.A, nq, nq, nq, nq);
+        rc = trike_spmat_eval(&ev->pre_mat[0], u, &ak);
+        if (rc == TRIKE_OK) rc = trike_spmat_eval(&ev->pre_mat[1], u, &ac);
+        if (rc != TRIKE_OK)
+            return rc;
+        for (int j = 0; j < 2 * nq; j++)
+            for (int i = nq; i < 2 * nq; i++)
+                TRIKE_MAT_AT(ev->ss.A, i, j) = -TRIKE_MAT_AT(ev->ss.A, i, j);
+    } else {
+        rc = trike_spmat_eval(ev->pre ? &ev->pre_mat[0] : &md->mat[SS_A], u, &ev->ss.A);
+        if (rc != TRIKE_OK)
+            return rc;
+    }
+    *A = &ev->ss.A;
+    return TRIKE_OK;
+}
+
 const trike_sos *trike_eval_sos(const trike_eval *ev)
 {
     return ev->has_sos ? &ev->sos : NULL;

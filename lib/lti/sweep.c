@@ -5,6 +5,8 @@
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
+#include <cblas.h>
+#include <lapacke.h>
 #include "trike/io.h"
 #include "trike/modal.h"
 #include "trike/sweep.h"
@@ -56,10 +58,10 @@ static int ctx_init(ctx *c, const trike_model *md)
 /* the n eigenvalues at u (each member of a pair separately) with unit right eigenvectors */
 static int point(ctx *c, double u, double complex *eig, double complex *vec, trike_diag *diag)
 {
-    const trike_ss *sys;
-    int rc = trike_eval_at(c->ev, u, &sys, diag);
+    const trike_mat *A;
+    int rc = trike_eval_state_matrix(c->ev, u, &A, diag);
     if (rc == TRIKE_OK)
-        rc = trike_modal(&sys->A, vec ? TRIKE_MODAL_NO_COND : TRIKE_MODAL_VALUES_ONLY, &c->modes, c->ws);
+        rc = trike_modal(A, vec ? TRIKE_MODAL_NO_COND : TRIKE_MODAL_VALUES_ONLY, &c->modes, c->ws);
     if (rc != TRIKE_OK)
         return rc;
     const int n = c->n;
@@ -82,23 +84,580 @@ static int point(ctx *c, double u, double complex *eig, double complex *vec, tri
     return TRIKE_OK;
 }
 
+/* ---- continuation along the grid ----------------------------------------------------------
+ *
+ * theory.md 10.1. The grid is cut into segments of SEG = 256 speeds at fixed grid indices. Each
+ * segment starts with a full eigendecomposition (dgeev: A X = X L, real X with the 2 x 2
+ * blocks of complex pairs, Y = X^-1 by LU) and continues speed by speed: X and Y are predicted
+ * by quadratic extrapolation from the last three speeds, Y is made the inverse of the predicted
+ * X by one Newton-Schulz step, M = Y A(u) X is formed (four n^3 products in all), and in the
+ * complex eigenbasis M = L + O is near-diagonal. Its eigenvalues, which are A(u)'s exactly, are
+ * the diagonal plus the second-order terms sum_j O_ij O_ji / (m_ii - m_jj), with an error of
+ * third order in eta = max |O_ij / (m_jj - m_ii)|: accepted when eta <= 1e-6 (then below
+ * n^2 1e-18 times the gaps), after up to four Newton steps of simultaneous diagonalisation
+ * X <- X (I + E), E_ij = O_ij / (m_jj - m_ii), where the prediction was poor. Otherwise (two
+ * eigenvalues too close: a crossing, a real pair about to turn complex) the speed starts a new
+ * chain with a full decomposition, and the serial pass matches the chains by assignment.
+ * Within a chain the continuation itself keeps each branch's identity. A segment's work
+ * depends only on the grid from its first index, so the result is the same for any number of
+ * threads and for shards cut anywhere (trike_sweep_run_range). */
+
+enum { SEG = 256 };
+
+typedef struct cont {
+    int n, nh;               /* nh: speeds in the history (0: the next point starts a chain) */
+    int ld;                  /* leading dimension of the real n x n matrices: n rounded up to
+                                a multiple of 4, the padding rows kept zero (for the kernel) */
+    int *kind;               /* per column of X: 0 real, 1 first (p) and 2 second (q) of a pair */
+    double *hx[3], *hy[3];   /* history: X and Y at the last three speeds, newest first */
+    double hu[3];
+    double *x, *y, *g, *w, *m, *er, *a; /* n x n scratch */
+    double complex *mc, *ec;
+    double *dr, *di, *q;     /* n: the diagonal of mc, |E_ij|^2 of one column */
+    double *wr, *wi, *work;
+    lapack_int lwork, *ipiv;
+} cont;
+
+static void cont_free(cont *c)
+{
+    free(c->kind);
+    for (int q = 0; q < 3; q++) {
+        free(c->hx[q]);
+        free(c->hy[q]);
+    }
+    free(c->x);
+    free(c->y);
+    free(c->g);
+    free(c->w);
+    free(c->m);
+    free(c->er);
+    free(c->a);
+    free(c->mc);
+    free(c->ec);
+    free(c->dr);
+    free(c->di);
+    free(c->q);
+    free(c->wr);
+    free(c->wi);
+    free(c->work);
+    free(c->ipiv);
+    memset(c, 0, sizeof *c);
+}
+
+static int cont_init(cont *c, int n)
+{
+    memset(c, 0, sizeof *c);
+    c->n = n;
+    c->ld = (n + 3) / 4 * 4;
+    const size_t NN = (size_t)n * (size_t)n, LN = (size_t)c->ld * (size_t)n;
+    c->kind = malloc((size_t)n * sizeof *c->kind);
+    int ok = c->kind != NULL;
+    for (int q = 0; q < 3; q++) {
+        c->hx[q] = calloc(LN, sizeof(double));
+        c->hy[q] = calloc(LN, sizeof(double));
+        ok = ok && c->hx[q] && c->hy[q];
+    }
+    double **mats[] = {&c->x, &c->y, &c->g, &c->w, &c->m, &c->er, &c->a};
+    for (size_t q = 0; q < sizeof mats / sizeof mats[0]; q++) {
+        *mats[q] = calloc(LN, sizeof(double));
+        ok = ok && *mats[q];
+    }
+    c->mc = malloc(NN * sizeof(double complex));
+    c->ec = malloc(NN * sizeof(double complex));
+    c->dr = malloc((size_t)n * sizeof(double));
+    c->di = malloc((size_t)n * sizeof(double));
+    c->q = malloc((size_t)n * sizeof(double));
+    c->wr = malloc((size_t)n * sizeof(double));
+    c->wi = malloc((size_t)n * sizeof(double));
+    c->ipiv = malloc((size_t)n * sizeof(lapack_int));
+    ok = ok && c->mc && c->ec && c->dr && c->di && c->q && c->wr && c->wi && c->ipiv;
+    double q1 = 0, q2 = 0;
+    if (ok) {
+        lapack_int i1 = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'V', n, c->a, c->ld, c->wr,
+                                           c->wi, NULL, 1, c->x, c->ld, &q1, -1);
+        lapack_int i2 = LAPACKE_dgetri_work(LAPACK_COL_MAJOR, n, c->y, c->ld, c->ipiv, &q2, -1);
+        ok = !i1 && !i2;
+    }
+    c->lwork = (lapack_int)fmax(fmax(q1, q2), 4.0 * n);
+    c->work = ok ? malloc((size_t)c->lwork * sizeof(double)) : NULL;
+    if (!c->work) {
+        cont_free(c);
+        return TRIKE_ENOMEM;
+    }
+    return TRIKE_OK;
+}
+
+/* the chain's eigenvalues and unit eigenvectors (chain order) from the real basis X */
+static void cont_vectors(const cont *c, const double *x, double complex *vec)
+{
+    const int n = c->n, ld = c->ld;
+    for (int j = 0; j < n; j++) {
+        const double *p = x + (size_t)j * ld;
+        double complex *v = vec + (size_t)j * n;
+        if (c->kind[j] == 0) {
+            for (int i = 0; i < n; i++)
+                v[i] = p[i];
+        } else {
+            const double *q = c->kind[j] == 1 ? p + ld : p;
+            const double *pp = c->kind[j] == 1 ? p : p - ld;
+            double sg = c->kind[j] == 1 ? 1.0 : -1.0;
+            for (int i = 0; i < n; i++)
+                v[i] = pp[i] + I * sg * q[i];
+        }
+        double nr = 0.0;
+        for (int i = 0; i < n; i++)
+            nr = hypot(nr, cabs(v[i]));
+        for (int i = 0; i < n; i++)
+            v[i] = nr > 0.0 ? v[i] / nr : 0.0;
+    }
+}
+
+static void push_history(cont *c, double u, const double *x, const double *y)
+{
+    const size_t NN = (size_t)c->ld * (size_t)c->n;
+    double *tx = c->hx[2], *ty = c->hy[2];
+    c->hx[2] = c->hx[1];
+    c->hy[2] = c->hy[1];
+    c->hx[1] = c->hx[0];
+    c->hy[1] = c->hy[0];
+    c->hx[0] = tx;
+    c->hy[0] = ty;
+    c->hu[2] = c->hu[1];
+    c->hu[1] = c->hu[0];
+    c->hu[0] = u;
+    memcpy(c->hx[0], x, NN * sizeof(double));
+    memcpy(c->hy[0], y, NN * sizeof(double));
+    c->nh = c->nh < 3 ? c->nh + 1 : 3;
+}
+
+/* a chain starts at u: the full decomposition. eig (and vec if not NULL) in chain order. */
+static int cont_start(cont *c, ctx *cx, double u, double complex *eig, double complex *vec,
+                      trike_diag *diag)
+{
+    const int n = c->n, ld = c->ld;
+    const trike_mat *A;
+    c->nh = 0;
+    int rc = trike_eval_state_matrix(cx->ev, u, &A, diag);
+    if (rc != TRIKE_OK)
+        return rc;
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++)
+            c->a[i + (size_t)j * ld] = TRIKE_MAT_AT(*A, i, j);
+    if (LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'V', n, c->a, ld, c->wr, c->wi, NULL, 1, c->x,
+                           ld, c->work, c->lwork) != 0)
+        return TRIKE_ENOCONV;
+    for (int j = 0; j < n; j++) {
+        if (c->wi[j] == 0.0) {
+            c->kind[j] = 0;
+            eig[j] = c->wr[j];
+        } else if (j + 1 < n && c->wi[j] > 0.0) {
+            c->kind[j] = 1;
+            c->kind[j + 1] = 2;
+            eig[j] = c->wr[j] + I * c->wi[j];
+            eig[j + 1] = conj(eig[j]);
+            j++;
+        } else {
+            return TRIKE_ENOCONV;
+        }
+    }
+    if (vec)
+        cont_vectors(c, c->x, vec);
+    /* Y = X^-1; a singular X (a defective eigenvalue) leaves the chain at this one point */
+    memcpy(c->y, c->x, (size_t)ld * n * sizeof(double));
+    if (LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, n, n, c->y, ld, c->ipiv) != 0 ||
+        LAPACKE_dgetri_work(LAPACK_COL_MAJOR, n, c->y, ld, c->ipiv, c->work, c->lwork) != 0)
+        return TRIKE_OK;
+    push_history(c, u, c->x, c->y);
+    return TRIKE_OK;
+}
+
+/* Mc = T^-1 M T for the pair structure: T maps the real basis [p q] to [p + iq, p - iq] */
+static void complexify(const cont *c, const double *m, double complex *mc)
+{
+    const int n = c->n, ld = c->ld;
+    for (int j = 0; j < n; j++) {
+        const double *mj = m + (size_t)j * ld;
+        double complex *cj = mc + (size_t)j * n;
+        if (c->kind[j] == 1) {
+            const double *mq = mj + ld;
+            double complex *cq = cj + n;
+            for (int i = 0; i < n; i++) {
+                cj[i] = mj[i] + I * mq[i];
+                cq[i] = mj[i] - I * mq[i];
+            }
+            j++;
+        } else {
+            for (int i = 0; i < n; i++)
+                cj[i] = mj[i];
+        }
+    }
+    for (int i = 0; i < n; i++) {
+        if (c->kind[i] != 1)
+            continue;
+        for (int j = 0; j < n; j++) {
+            double complex a = mc[i + (size_t)j * n], b = mc[i + 1 + (size_t)j * n];
+            mc[i + (size_t)j * n] = 0.5 * (a - I * b);
+            mc[i + 1 + (size_t)j * n] = 0.5 * (a + I * b);
+        }
+        i++;
+    }
+}
+
+/* er = Re(T ec T^-1) (real by the conjugate symmetry of ec) */
+static void realify(const cont *c, double complex *ec, double *er)
+{
+    const int n = c->n;
+    for (int i = 0; i < n; i++) {
+        if (c->kind[i] != 1)
+            continue;
+        for (int j = 0; j < n; j++) {
+            double complex a = ec[i + (size_t)j * n], b = ec[i + 1 + (size_t)j * n];
+            ec[i + (size_t)j * n] = a + b;
+            ec[i + 1 + (size_t)j * n] = I * (a - b);
+        }
+        i++;
+    }
+    for (int j = 0; j < n; j++) {
+        const double complex *zj = ec + (size_t)j * n;
+        double *rj = er + (size_t)j * c->ld;
+        if (c->kind[j] == 1) {
+            const double complex *zq = zj + n;
+            double *rq = rj + c->ld;
+            for (int i = 0; i < n; i++) {
+                rj[i] = creal(0.5 * (zj[i] + zq[i]));
+                rq[i] = creal(0.5 * I * (zq[i] - zj[i]));
+            }
+            j++;
+        } else {
+            for (int i = 0; i < n; i++)
+                rj[i] = creal(zj[i]);
+        }
+    }
+}
+
+/* C = alpha A B + beta C for n x n matrices with leading dimension ld, a multiple of 4 whose
+ * padding rows are zero. For the small n of vehicle models a register-blocked kernel (8 x 4
+ * blocks of C in AVX2 registers) beats a BLAS call, whose set-up and thread checks cost as
+ * much as the 2 n^3 flops at n = 17 (0.65 against 1.05 us); without AVX2, or beyond n = 64,
+ * BLAS. */
+typedef double v4d __attribute__((vector_size(32)));
+#define LD4(d, p) memcpy(&(d), (p), sizeof(v4d))
+#define OUT4(cp, acc)                                                                             \
+    do {                                                                                          \
+        v4d o_ = alpha * (acc);                                                                   \
+        if (beta != 0.0) {                                                                        \
+            v4d c_;                                                                               \
+            LD4(c_, (cp));                                                                        \
+            o_ += beta * c_;                                                                      \
+        }                                                                                         \
+        memcpy((cp), &o_, sizeof(v4d));                                                           \
+    } while (0)
+
+#if defined(__GNUC__) && defined(__x86_64__)
+#define HAVE_KERNEL 1
+__attribute__((target("arch=x86-64-v3"))) static void
+gemm_kernel(int n, int ld, double alpha, const double *restrict A, const double *restrict B,
+            double beta, double *restrict C)
+{
+    int j = 0;
+    for (; j + 4 <= n; j += 4) {
+        const double *b0 = B + (size_t)j * ld, *b1 = b0 + ld, *b2 = b1 + ld, *b3 = b2 + ld;
+        double *c0 = C + (size_t)j * ld, *c1 = c0 + ld, *c2 = c1 + ld, *c3 = c2 + ld;
+        int i = 0;
+        for (; i + 8 <= ld; i += 8) {
+            v4d s00 = {0}, s01 = {0}, s10 = {0}, s11 = {0}, s20 = {0}, s21 = {0}, s30 = {0},
+                s31 = {0};
+            for (int k = 0; k < n; k++) {
+                v4d a0, a1;
+                LD4(a0, A + (size_t)k * ld + i);
+                LD4(a1, A + (size_t)k * ld + i + 4);
+                const double x0 = b0[k], x1 = b1[k], x2 = b2[k], x3 = b3[k];
+                s00 += a0 * x0;
+                s01 += a1 * x0;
+                s10 += a0 * x1;
+                s11 += a1 * x1;
+                s20 += a0 * x2;
+                s21 += a1 * x2;
+                s30 += a0 * x3;
+                s31 += a1 * x3;
+            }
+            OUT4(c0 + i, s00);
+            OUT4(c0 + i + 4, s01);
+            OUT4(c1 + i, s10);
+            OUT4(c1 + i + 4, s11);
+            OUT4(c2 + i, s20);
+            OUT4(c2 + i + 4, s21);
+            OUT4(c3 + i, s30);
+            OUT4(c3 + i + 4, s31);
+        }
+        for (; i < ld; i += 4) {
+            v4d s0 = {0}, s1 = {0}, s2 = {0}, s3 = {0};
+            for (int k = 0; k < n; k++) {
+                v4d a0;
+                LD4(a0, A + (size_t)k * ld + i);
+                s0 += a0 * b0[k];
+                s1 += a0 * b1[k];
+                s2 += a0 * b2[k];
+                s3 += a0 * b3[k];
+            }
+            OUT4(c0 + i, s0);
+            OUT4(c1 + i, s1);
+            OUT4(c2 + i, s2);
+            OUT4(c3 + i, s3);
+        }
+    }
+    for (; j < n; j++) {
+        const double *b0 = B + (size_t)j * ld;
+        double *c0 = C + (size_t)j * ld;
+        for (int i = 0; i < ld; i += 4) {
+            v4d s0 = {0};
+            for (int k = 0; k < n; k++) {
+                v4d a0;
+                LD4(a0, A + (size_t)k * ld + i);
+                s0 += a0 * b0[k];
+            }
+            OUT4(c0 + i, s0);
+        }
+    }
+}
+#endif
+
+static void gemm(int n, int ld, double alpha, const double *A, const double *B, double beta,
+                 double *C)
+{
+#ifdef HAVE_KERNEL
+    if (n <= 64 && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+        gemm_kernel(n, ld, alpha, A, B, beta, C);
+        return;
+    }
+#endif
+    cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, n, n, n, alpha, A, ld, B, ld, beta, C,
+                ld);
+}
+
+/* one speed by continuation; 0 when the chain cannot continue (state unchanged). Its O(n^2)
+ * loops are vectorised: an AVX2 clone where the processor has it. */
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__)
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
+static int cont_step(cont *c, ctx *cx, double u, double complex *eig, int *ok, trike_diag *diag)
+{
+    const int n = c->n, ld = c->ld;
+    const size_t NN = (size_t)ld * (size_t)n; /* the real matrices, padding included */
+    *ok = 0;
+    if (c->nh == 0)
+        return TRIKE_OK;
+    const trike_mat *A;
+    int rc = trike_eval_state_matrix(cx->ev, u, &A, diag);
+    if (rc != TRIKE_OK)
+        return rc;
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++)
+            c->a[i + (size_t)j * ld] = TRIKE_MAT_AT(*A, i, j);
+    /* prediction: Lagrange extrapolation through the history's speeds */
+    double wgt[3] = {1.0, 0.0, 0.0};
+    if (c->nh >= 2) {
+        int q = c->nh;
+        for (int i = 0; i < q; i++) {
+            double l = 1.0;
+            for (int k = 0; k < q; k++)
+                if (k != i)
+                    l *= (u - c->hu[k]) / (c->hu[i] - c->hu[k]);
+            wgt[i] = l;
+        }
+    }
+    {
+        const double w0 = wgt[0], w1 = c->nh >= 2 ? wgt[1] : 0.0, w2 = c->nh >= 3 ? wgt[2] : 0.0;
+        const double *restrict x0 = c->hx[0], *restrict x1 = c->hx[c->nh >= 2 ? 1 : 0],
+                     *restrict x2 = c->hx[c->nh >= 3 ? 2 : 0];
+        const double *restrict y0 = c->hy[0], *restrict y1 = c->hy[c->nh >= 2 ? 1 : 0],
+                     *restrict y2 = c->hy[c->nh >= 3 ? 2 : 0];
+        double *restrict x = c->x, *restrict y = c->y;
+        for (size_t e = 0; e < NN; e++) {
+            x[e] = w0 * x0[e] + w1 * x1[e] + w2 * x2[e];
+            y[e] = w0 * y0[e] + w1 * y1[e] + w2 * y2[e];
+        }
+    }
+    for (int it = 0; it < 5; it++) {
+        /* Newton-Schulz, Y <- Y (2 I - X Y), until Y is X^-1 to 1e-14: the residual
+         * r = ||X Y - I||_inf squares at each step, so one step suffices once r^2 <= 1e-14 */
+        for (int sch = 0; (it > 0 || c->nh >= 2) && sch < 4; sch++) {
+            gemm(n, ld, 1.0, c->x, c->y, 0.0, c->g);
+            double *restrict rows = c->q, r = 0.0;
+            for (int i = 0; i < n; i++)
+                rows[i] = 0.0;
+            for (int j = 0; j < n; j++) {
+                const double *restrict gj = c->g + (size_t)j * ld;
+                for (int i = 0; i < n; i++)
+                    rows[i] += fabs(gj[i] - (i == j ? 1.0 : 0.0));
+            }
+            for (int i = 0; i < n; i++)
+                r = rows[i] > r || isnan(rows[i]) ? rows[i] : r;
+            if (!(r < 0.5))
+                return TRIKE_OK; /* the prediction is no inverse pair: a new chain */
+            if (r <= 4.0 * n * DBL_EPSILON)
+                break;
+            gemm(n, ld, -1.0, c->y, c->g, 0.0, c->w);
+            for (size_t e = 0; e < NN; e++)
+                c->y[e] = 2.0 * c->y[e] + c->w[e];
+            if (r * r <= 1e-14) /* the new residual: at most r^2, 1e-14 relative on M */
+                break;
+        }
+        gemm(n, ld, 1.0, c->a, c->x, 0.0, c->w);
+        gemm(n, ld, 1.0, c->y, c->w, 0.0, c->m);
+        complexify(c, c->m, c->mc);
+        /* E_ij = m_ij / (m_jj - m_ii) and eta^2 = max |E_ij|^2, column by column in a loop the
+         * compiler vectorises (the quotients written out; 0/0 where m_ij = 0 and the gap is 0
+         * fixed up afterwards: nothing to correct there) */
+        for (int i = 0; i < n; i++) {
+            c->dr[i] = creal(c->mc[i + (size_t)i * n]);
+            c->di[i] = cimag(c->mc[i + (size_t)i * n]);
+        }
+        double eta2 = 0.0;
+        for (int j = 0; j < n; j++) {
+            const double djr = c->dr[j], dji = c->di[j];
+            const double complex *restrict mj = c->mc + (size_t)j * n;
+            double complex *restrict ej = c->ec + (size_t)j * n;
+            double *restrict q = c->q;
+            const double *restrict dr = c->dr, *restrict di = c->di;
+            for (int i = 0; i < n; i++) {
+                const double ar = creal(mj[i]), ai = cimag(mj[i]);
+                const double gr = djr - dr[i], gi = dji - di[i];
+                const double inv = 1.0 / (gr * gr + gi * gi);
+                ej[i] = (ar * gr + ai * gi) * inv + I * ((ai * gr - ar * gi) * inv);
+                q[i] = (ar * ar + ai * ai) * inv;
+            }
+            ej[j] = 0.0;
+            q[j] = 0.0;
+            for (int i = 0; i < n; i++) {
+                if (isnan(q[i]) && mj[i] == 0.0) { /* an exactly repeated, uncoupled pair */
+                    ej[i] = 0.0;
+                    q[i] = 0.0;
+                }
+                eta2 = q[i] > eta2 || isnan(q[i]) ? q[i] : eta2;
+            }
+        }
+        if (!(eta2 <= 0.04))
+            return TRIKE_OK; /* not close to diagonal (eta > 0.2): a new chain */
+        const int accept = eta2 <= 1e-12; /* eta <= 1e-6 */
+        if (accept) {
+            for (int i = 0; i < n; i++) {
+                if (c->kind[i] == 2) {
+                    eig[i] = conj(eig[i - 1]);
+                    continue;
+                }
+                double complex mii = c->mc[i + (size_t)i * n], s2 = 0.0;
+                for (int j = 0; j < n; j++)
+                    if (j != i)
+                        s2 += c->mc[i + (size_t)j * n] * c->ec[j + (size_t)i * n];
+                /* ec[j][i] = m_ji / (m_ii - m_jj): the second-order term m_ij m_ji / (m_ii - m_jj) */
+                eig[i] = c->kind[i] == 0 ? creal(mii + s2) : mii + s2;
+            }
+        }
+        /* X <- X (I + E), Y <- (I - E) Y (then X Y = I - X E^2 Y). When the step is accepted
+         * with eta below 1e-9, Y is left the inverse of the X before the step: off by
+         * about cond(X) eta, which the Newton-Schulz step at the next speed removes in one
+         * step (each stored Y is within its own eta of the exact inverse, so nothing
+         * accumulates), and the product (I - E) Y is saved. */
+        realify(c, c->ec, c->er);
+        gemm(n, ld, 1.0, c->x, c->er, 0.0, c->w);
+        const int keep_y = accept && eta2 <= 1e-18;
+        if (!keep_y)
+            gemm(n, ld, 1.0, c->er, c->y, 0.0, c->g);
+        for (size_t e = 0; e < NN; e++) {
+            c->x[e] += c->w[e];
+            if (!keep_y)
+                c->y[e] -= c->g[e];
+        }
+        if (accept) {
+            push_history(c, u, c->x, c->y);
+            *ok = 1;
+            return TRIKE_OK;
+        }
+    }
+    return TRIKE_OK;
+}
+
 /* ---- the grid, in parallel ---------------------------------------------------------------- */
 
 typedef struct job {
     ctx c;
+    cont k;
     const double *u;
-    int ns, first, stride;
-    double complex *eig, *vec;
+    int c0, last, nseg, first_seg, stride;
+    double complex *eig;   /* per point, chain order */
+    char *start;           /* 1 where a chain starts */
+    long *vs, *ve;         /* per point: offset of the start/end eigenvectors in this job's pool */
+    double complex *pool;
+    long npool, cap;
     int rc;
     trike_diag diag;
 } job;
 
+static long pool_add(job *j)
+{
+    const size_t NN = (size_t)j->c.n * (size_t)j->c.n;
+    if (j->npool == j->cap) {
+        long cap = j->cap ? 2 * j->cap : 8;
+        double complex *p = realloc(j->pool, (size_t)cap * NN * sizeof *p);
+        if (!p)
+            return -1;
+        j->pool = p;
+        j->cap = cap;
+    }
+    return j->npool++;
+}
+
+static int run_segment(job *j, int s0, int s1)
+{
+    const int n = j->c.n;
+    const size_t NN = (size_t)n * (size_t)n;
+    for (int k = s0; k <= s1; k++) {
+        double complex *e = j->eig + (size_t)(k - j->c0) * n;
+        int ok = 0, rc = TRIKE_OK;
+        if (k > s0)
+            rc = cont_step(&j->k, &j->c, j->u[k], e, &ok, &j->diag);
+        if (rc != TRIKE_OK)
+            return rc;
+        if (!ok) {
+            if (k > s0 && j->ve[k - 1 - j->c0] < 0) { /* the previous chain ends at k - 1 */
+                long off = pool_add(j);
+                if (off < 0)
+                    return TRIKE_ENOMEM;
+                cont_vectors(&j->k, j->k.hx[0], j->pool + (size_t)off * NN);
+                j->ve[k - 1 - j->c0] = off;
+            }
+            long off = pool_add(j);
+            if (off < 0)
+                return TRIKE_ENOMEM;
+            rc = cont_start(&j->k, &j->c, j->u[k], e, j->pool + (size_t)off * NN, &j->diag);
+            if (rc != TRIKE_OK)
+                return rc;
+            j->start[k - j->c0] = 1;
+            j->vs[k - j->c0] = off;
+            if (j->k.nh == 0) /* no inverse: the chain is this point alone */
+                j->ve[k - j->c0] = off;
+        }
+    }
+    if (j->ve[s1 - j->c0] < 0) {
+        long off = pool_add(j);
+        if (off < 0)
+            return TRIKE_ENOMEM;
+        cont_vectors(&j->k, j->k.hx[0], j->pool + (size_t)off * NN);
+        j->ve[s1 - j->c0] = off;
+    }
+    return TRIKE_OK;
+}
+
 static void *run_job(void *arg)
 {
     job *j = arg;
-    const int n = j->c.n;
-    for (int k = j->first; k < j->ns && j->rc == TRIKE_OK; k += j->stride)
-        j->rc = point(&j->c, j->u[k], j->eig + (size_t)k * n, j->vec + (size_t)k * n * n, &j->diag);
+    for (int s = j->first_seg; s < j->nseg && j->rc == TRIKE_OK; s += j->stride) {
+        int s0 = j->c0 + s * SEG, s1 = s0 + SEG - 1;
+        if (s1 > j->last)
+            s1 = j->last;
+        j->rc = run_segment(j, s0, s1);
+    }
     return NULL;
 }
 
@@ -163,7 +722,8 @@ typedef struct track {
     int n, max_refine;
     int npts, cap;
     double *u;
-    double complex *eig, *vec;   /* branch-ordered */
+    double complex *eig;         /* branch-ordered */
+    double complex *lastvec;     /* the last point's eigenvectors, branch-ordered */
     double *cost, *wd;
     int *perm, *wi;
     double complex *tmp_eig, *tmp_vec; /* scratch for midpoints: (max_refine + 1) levels */
@@ -183,17 +743,14 @@ static int push(track *t, double u, const double complex *eig, const double comp
         if (!e2)
             return TRIKE_ENOMEM;
         t->eig = e2;
-        double complex *v2 = realloc(t->vec, (size_t)cap * n * n * sizeof *v2);
-        if (!v2)
-            return TRIKE_ENOMEM;
-        t->vec = v2;
         t->cap = cap;
     }
     t->u[t->npts] = u;
     for (int b = 0; b < n; b++) {
         int j = perm ? perm[b] : b;
         t->eig[(size_t)t->npts * n + b] = eig[j];
-        memcpy(t->vec + ((size_t)t->npts * n + b) * n, vec + (size_t)j * n, (size_t)n * sizeof *vec);
+        if (vec)
+            memcpy(t->lastvec + (size_t)b * n, vec + (size_t)j * n, (size_t)n * sizeof *vec);
     }
     t->npts++;
     return TRIKE_OK;
@@ -203,7 +760,7 @@ static int push(track *t, double u, const double complex *eig, const double comp
 static int match(track *t, double u, const double complex *eig, const double complex *vec, int depth)
 {
     const int n = t->n, last = t->npts - 1;
-    const double complex *pe = t->eig + (size_t)last * n, *pv = t->vec + (size_t)last * n * n;
+    const double complex *pe = t->eig + (size_t)last * n, *pv = t->lastvec;
     double scale = 0.0;
     for (int i = 0; i < n; i++)
         scale = fmax(scale, fmax(cabs(pe[i]), cabs(eig[i])));
@@ -398,8 +955,9 @@ void trike_sweep_free(trike_sweep *sw)
     memset(sw, 0, sizeof *sw);
 }
 
-int trike_sweep_run(const trike_model *model, const double *speeds, int ns,
-                    const trike_sweep_opts *opts, trike_sweep *out, trike_diag *diag)
+int trike_sweep_run_range(const trike_model *model, const double *speeds, int ns, int first,
+                          int last, const trike_sweep_opts *opts, trike_sweep *out,
+                          trike_diag *diag)
 {
     memset(out, 0, sizeof *out);
     trike_sweep_opts o = {1, 10, 1e-12};
@@ -412,34 +970,50 @@ int trike_sweep_run(const trike_model *model, const double *speeds, int ns,
         if (!(o.rtol > 0.0))
             o.rtol = 1e-12;
     }
-    if (ns < 1)
+    if (ns < 1 || first < 0 || last >= ns || first > last)
         return TRIKE_EINVAL;
     for (int k = 0; k < ns; k++)
         if (!isfinite(speeds[k]) || (k > 0 && !(speeds[k] > speeds[k - 1])))
             return TRIKE_EINVAL;
     const int n = trike_model_nstates(model);
-    int T = o.threads > ns ? ns : o.threads;
+    /* the segments that cover [first, last], from the segment boundary at or before first */
+    const int c0 = first / SEG * SEG, np = last - c0 + 1, nseg = (np + SEG - 1) / SEG;
+    int T = o.threads > nseg ? nseg : o.threads;
+    if (T > 64)
+        T = 64;
     job *jobs = calloc((size_t)T, sizeof *jobs);
-    double complex *geig = malloc((size_t)ns * n * sizeof *geig);
-    double complex *gvec = malloc((size_t)ns * n * n * sizeof *gvec);
-    int rc = jobs && geig && gvec ? TRIKE_OK : TRIKE_ENOMEM;
+    double complex *geig = malloc((size_t)np * n * sizeof *geig);
+    char *start = calloc((size_t)np, 1);
+    long *vs = malloc((size_t)np * sizeof *vs), *ve = malloc((size_t)np * sizeof *ve);
+    int rc = jobs && geig && start && vs && ve ? TRIKE_OK : TRIKE_ENOMEM;
+    for (int k = 0; rc == TRIKE_OK && k < np; k++)
+        vs[k] = ve[k] = -1;
     int started = 0;
     for (int t = 0; rc == TRIKE_OK && t < T; t++) {
         rc = ctx_init(&jobs[t].c, model);
+        if (rc == TRIKE_OK) {
+            rc = cont_init(&jobs[t].k, n);
+            if (rc != TRIKE_OK)
+                ctx_free(&jobs[t].c);
+        }
         if (rc == TRIKE_OK)
             started++;
         jobs[t].u = speeds;
-        jobs[t].ns = ns;
-        jobs[t].first = t;
+        jobs[t].c0 = c0;
+        jobs[t].last = last;
+        jobs[t].nseg = nseg;
+        jobs[t].first_seg = t;
         jobs[t].stride = T;
         jobs[t].eig = geig;
-        jobs[t].vec = gvec;
+        jobs[t].start = start;
+        jobs[t].vs = vs;
+        jobs[t].ve = ve;
         jobs[t].rc = TRIKE_OK;
     }
     if (rc == TRIKE_OK) {
         pthread_t th[64];
-        int nth = T > 64 ? 64 : T, made = 0;
-        for (int t = 1; t < nth; t++)
+        int made = 0;
+        for (int t = 1; t < T; t++)
             if (pthread_create(&th[t], NULL, run_job, &jobs[t]) == 0)
                 made = t;
             else
@@ -456,28 +1030,49 @@ int trike_sweep_run(const trike_model *model, const double *speeds, int ns,
                     *diag = jobs[t].diag;
             }
     }
-    /* tracking (serial, deterministic) */
+    /* tracking (serial, deterministic): within a chain the continuation keeps the order; chains
+     * are joined by assignment */
     track tr = {0};
+    int *cur = NULL;
     if (rc == TRIKE_OK) {
         tr.c = &jobs[0].c;
         tr.n = n;
         tr.max_refine = o.max_refine;
-        tr.cap = ns + 16;
+        tr.cap = last - first + 1 + 16;
         tr.u = malloc((size_t)tr.cap * sizeof *tr.u);
         tr.eig = malloc((size_t)tr.cap * n * sizeof *tr.eig);
-        tr.vec = malloc((size_t)tr.cap * n * n * sizeof *tr.vec);
+        tr.lastvec = malloc((size_t)n * n * sizeof *tr.lastvec);
         tr.cost = malloc((size_t)n * n * sizeof *tr.cost);
         tr.wd = malloc(4 * ((size_t)n + 1) * sizeof *tr.wd);
         tr.perm = malloc((size_t)n * sizeof *tr.perm);
         tr.wi = malloc(3 * ((size_t)n + 1) * sizeof *tr.wi);
         tr.tmp_eig = malloc(((size_t)o.max_refine + 1) * n * sizeof *tr.tmp_eig);
         tr.tmp_vec = malloc(((size_t)o.max_refine + 1) * n * n * sizeof *tr.tmp_vec);
+        cur = malloc((size_t)n * sizeof *cur);
         tr.diag = diag;
-        if (!tr.u || !tr.eig || !tr.vec || !tr.cost || !tr.wd || !tr.perm || !tr.wi || !tr.tmp_eig || !tr.tmp_vec)
+        if (!tr.u || !tr.eig || !tr.lastvec || !tr.cost || !tr.wd || !tr.perm || !tr.wi ||
+            !tr.tmp_eig || !tr.tmp_vec || !cur)
             rc = TRIKE_ENOMEM;
-        if (rc == TRIKE_OK) rc = push(&tr, speeds[0], geig, gvec, NULL);
-        for (int k = 1; rc == TRIKE_OK && k < ns; k++)
-            rc = match(&tr, speeds[k], geig + (size_t)k * n, gvec + (size_t)k * n * n, 0);
+        for (int b = 0; rc == TRIKE_OK && b < n; b++)
+            cur[b] = b;
+        if (rc == TRIKE_OK) rc = push(&tr, speeds[first], geig + (size_t)(first - c0) * n, NULL, cur);
+        const size_t NN = (size_t)n * (size_t)n;
+        for (int k = first + 1; rc == TRIKE_OK && k <= last; k++) {
+            const int i = k - c0;
+            const double complex *e = geig + (size_t)i * n;
+            if (!start[i]) {
+                rc = push(&tr, speeds[k], e, NULL, cur);
+                continue;
+            }
+            /* a new chain: the previous one's end vectors, in branch order, then assignment */
+            const job *jp = &jobs[((i - 1) / SEG) % T], *jk = &jobs[(i / SEG) % T];
+            const double complex *pv = jp->pool + (size_t)ve[i - 1] * NN;
+            for (int b = 0; b < n; b++)
+                memcpy(tr.lastvec + (size_t)b * n, pv + (size_t)cur[b] * n, (size_t)n * sizeof *pv);
+            rc = match(&tr, speeds[k], e, jk->pool + (size_t)vs[i] * NN, 0);
+            if (rc == TRIKE_OK)
+                memcpy(cur, tr.perm, (size_t)n * sizeof *cur);
+        }
     }
     if (rc == TRIKE_OK) {
         out->n = n;
@@ -501,21 +1096,37 @@ int trike_sweep_run(const trike_model *model, const double *speeds, int ns,
     }
     free(tr.u);
     free(tr.eig);
-    free(tr.vec);
+    free(tr.lastvec);
     free(tr.cost);
     free(tr.wd);
     free(tr.perm);
     free(tr.wi);
     free(tr.tmp_eig);
     free(tr.tmp_vec);
-    for (int t = 0; t < started; t++)
+    free(cur);
+    for (int t = 0; t < started; t++) {
         ctx_free(&jobs[t].c);
+        cont_free(&jobs[t].k);
+        free(jobs[t].pool);
+    }
     free(jobs);
     free(geig);
-    free(gvec);
+    free(start);
+    free(vs);
+    free(ve);
     if (rc != TRIKE_OK)
         trike_sweep_free(out);
     return rc;
+}
+
+int trike_sweep_run(const trike_model *model, const double *speeds, int ns,
+                    const trike_sweep_opts *opts, trike_sweep *out, trike_diag *diag)
+{
+    if (ns < 1) {
+        memset(out, 0, sizeof *out);
+        return TRIKE_EINVAL;
+    }
+    return trike_sweep_run_range(model, speeds, ns, 0, ns - 1, opts, out, diag);
 }
 
 /* ---- shards ------------------------------------------------------------------------------- */

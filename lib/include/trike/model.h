@@ -115,6 +115,12 @@ void trike_eval_free(trike_eval *ev);
  * condition number, naming the matrix's place in the file). Allocates nothing. */
 int trike_eval_at(trike_eval *ev, double u, const trike_ss **sys, trike_diag *diag);
 
+/* The state matrix A at speed u alone (what an eigenvalue sweep needs), into storage owned by
+ * ev like trike_eval_at's, which it equals; B, C, D are not rebuilt when A can be formed
+ * without them (a constant mass or descriptor matrix). Same returns as trike_eval_at.
+ * Allocates nothing. */
+int trike_eval_state_matrix(trike_eval *ev, double u, const trike_mat **A, trike_diag *diag);
+
 /* The second-order form at the last speed evaluated (NULL for state_space models). */
 const trike_sos *trike_eval_sos(const trike_eval *ev);
 

@@ -1,8 +1,12 @@
 /* trike/sweep.h - eigenvalues over speed, tracked into branches, and critical speeds
  *
- * At each speed of the grid the model is built and all n eigenvalues with their right
- * eigenvectors computed (in parallel over speeds, one workspace per thread); then, serially,
- * consecutive speeds are matched by an optimal assignment (Hungarian algorithm) on a cost
+ * The eigenvalues are followed along the grid by continuation (theory.md 10.1): each segment
+ * of 256 speeds starts with a full eigendecomposition and continues from speed to speed by one
+ * Newton step of simultaneous diagonalisation on a predicted eigenvector basis (four n^3
+ * products, certified by how close to diagonal the transformed matrix is), which keeps each
+ * branch's identity; segments run in parallel. Where continuation is not safe (eigenvalues
+ * too close) a new chain starts, and chains are matched, serially, by an optimal assignment
+ * (Hungarian algorithm) on a cost
  * that adds the eigenvalues' distance and, as a tie-break, 1 - MAC of their eigenvectors
  * (modal assurance criterion); where the assignment is ambiguous or a branch moves more than
  * half way to its nearest neighbour the interval is halved and matched again (adaptive
@@ -60,6 +64,13 @@ typedef struct trike_sweep {
 int trike_sweep_run(const trike_model *model, const double *speeds, int ns,
                     const trike_sweep_opts *opts, trike_sweep *out, trike_diag *diag);
 void trike_sweep_free(trike_sweep *sw);
+
+/* The sweep of the grid indices first..last of speeds[0..ns-1] (a shard): exactly the part of
+ * the whole grid's sweep on those speeds, because the continuation's segments are fixed by the
+ * grid index (it may compute up to 255 speeds before first). TRIKE_EINVAL also for a bad range. */
+int trike_sweep_run_range(const trike_model *model, const double *speeds, int ns, int first,
+                          int last, const trike_sweep_opts *opts, trike_sweep *out,
+                          trike_diag *diag);
 
 /* Orders the critical speeds by speed, then branch (trike_sweep_run does). */
 void trike_sweep_sort_criticals(trike_sweep *sw);
