@@ -33,16 +33,18 @@ static trike_model *load_text(const char *text)
     return m;
 }
 
-static void test_bicycle(void **state)
+/* on a coarse grid (every point a fresh decomposition) and on a fine one (continuation, with
+ * chains restarted at the transition) */
+static void check_bicycle(int ns)
 {
-    (void)state;
     trike_model *m = load_file(TRIKE_TEST_DATA "/bicycle-benchmark.yaml");
-    double u[21];
-    for (int k = 0; k < 21; k++)
-        u[k] = 0.5 * k;
+    double *u = malloc((size_t)ns * sizeof *u);
+    for (int k = 0; k < ns; k++)
+        u[k] = 10.0 * k / (ns - 1);
     trike_sweep sw;
     trike_sweep_opts o = {2, 10, 1e-12};
-    assert_int_equal(trike_sweep_run(m, u, 21, &o, &sw, NULL), TRIKE_OK);
+    assert_int_equal(trike_sweep_run(m, u, ns, &o, &sw, NULL), TRIKE_OK);
+    free(u);
     const double ref[3] = {0.68428307889246, 4.29238253634111, 6.02426201538837};
     const trike_critical_kind kind[3] = {TRIKE_CRIT_REAL_TO_COMPLEX, TRIKE_CRIT_STABILISING,
                                          TRIKE_CRIT_DESTABILISING};
@@ -82,6 +84,13 @@ static void test_bicycle(void **state)
     fy_document_destroy(doc);
     trike_sweep_free(&sw);
     trike_model_free(m);
+}
+
+static void test_bicycle(void **state)
+{
+    (void)state;
+    check_bicycle(21);
+    check_bicycle(2001);
 }
 
 /* lambda_1 = -1 - u and lambda_2 = -3 + u cross at u = 1; with eps = 0.05 coupling they veer:

@@ -1,6 +1,7 @@
 /* bench_sweep: the default vehicle's modal sweep over N speeds (default 10^5, 1..20 m/s):
- * trike_sweep_run (eigenvalues and eigenvectors at every speed, tracking, refinement and
- * critical speeds) with 1 and 2 threads, median of R repeats. Writes OUTDIR/sweep_A.txt: the
+ * trike_sweep_run (continuation along the grid with a full eigendecomposition every 256
+ * speeds and wherever continuation is not safe, tracking, refinement and critical speeds;
+ * docs/theory.md 10) with 1 and 2 threads, median of R repeats. Writes OUTDIR/sweep_A.txt: the
  * coefficients of A(u) = A_m / u + A_0 + u A_1 (recovered from A(1), A(2), A(4)) so that the
  * Octave side times eig over the same matrices.
  *   bench_sweep OUTDIR [N] [R]
