@@ -142,6 +142,6 @@ critical_speeds:
 - label: "steer"
   kind: "complex to real"
   speed: 4.9857275410654545
-- label: "steer"
+- label: "yaw/sideslip"
   kind: "real to complex"
   speed: 10.959720088265243

@@ -774,6 +774,25 @@ static int match(track *t, double u, const double complex *eig, const double com
             t->cost[(size_t)i * n + j] = cabs(pe[i] - eig[j]) / scale + 0.05 * (1.0 - mac);
         }
     hungarian(t->cost, n, t->perm, t->wd, t->wi);
+    /* Two real branches that merge into a conjugate pair (or a pair that splits into two real
+     * eigenvalues) are equally close to both members: the assignment is a tie, decided by
+     * rounding. A convention makes it reproducible: the lower (more negative) real branch
+     * continues as the member with Im > 0, which reports the transition (criticals), and
+     * the member with Im > 0 continues as the lower real branch. */
+    for (int b1 = 0; b1 < n; b1++)
+        for (int b2 = b1 + 1; b2 < n; b2++) {
+            double complex p1 = pe[b1], p2 = pe[b2], e1 = eig[t->perm[b1]], e2 = eig[t->perm[b2]];
+            int swap = 0;
+            if (cimag(p1) == 0.0 && cimag(p2) == 0.0 && cimag(e1) != 0.0 && e1 == conj(e2))
+                swap = (creal(p1) < creal(p2)) != (cimag(e1) > 0.0) && creal(p1) != creal(p2);
+            else if (cimag(e1) == 0.0 && cimag(e2) == 0.0 && cimag(p1) != 0.0 && p1 == conj(p2))
+                swap = (cimag(p1) > 0.0) != (creal(e1) < creal(e2)) && creal(e1) != creal(e2);
+            if (swap) {
+                int q = t->perm[b1];
+                t->perm[b1] = t->perm[b2];
+                t->perm[b2] = q;
+            }
+        }
     int refine = 0;
     for (int i = 0; i < n && !refine; i++) {
         double c1 = t->cost[(size_t)i * n + t->perm[i]], c2 = INFINITY, gap = INFINITY;
