@@ -58,6 +58,7 @@ struct freq_modal {
     double *invr, *invi, *q2;                    /* n: 1 / (s - lambda'), 1 / |s - lambda'|^2 */
     double foff, fdiag, berr, cerr;
     double round, round2; /* rounding constants of the double and the extended pass */
+    int extended;         /* long double really carries a 64-bit significand here */
 };
 
 void freq_modal_free(freq_modal *fm)
@@ -133,8 +134,12 @@ freq_modal *freq_modal_alloc(int n, int m, int p)
      * reciprocal and the complex product (5 eps); the sum of n terms in four lanes (n / 8 +
      * 1.5 eps): all deterministic worst cases (u = eps / 2), relative to sum |t_i| */
     fm->round = (11.0 + n / 8.0) * DBL_EPSILON;
-    /* the extended pass: the data alone, and n + 20 extended roundings */
+    /* the extended pass: the data alone, and n + 20 extended roundings. It is used only where
+     * long double arithmetic is what it claims (an emulator such as valgrind rounds it to
+     * double, and the pass would then promise more than it does). */
     fm->round2 = 4.0 * DBL_EPSILON + (n + 20.0) * LDBL_EPSILON;
+    volatile long double one = 1.0L, tiny = LDBL_EPSILON;
+    fm->extended = LDBL_MANT_DIG > DBL_MANT_DIG && one + tiny != one;
     return fm;
 }
 
@@ -604,7 +609,7 @@ int freq_modal_eval(freq_modal *fm, double complex s, double rtol, double comple
             }
             /* the extended pass can only remove the rounding part */
             const double bound2 = fm->round2 * (s1 + fabs(dd)) + small;
-            if (!(bound2 * bound2 <= 0.25 * rtol * rtol * mag2))
+            if (!fm->extended || !(bound2 * bound2 <= 0.25 * rtol * rtol * mag2))
                 return 0;
             if (!extended_pass(fm, s, r, col, small, rtol, G + r + (size_t)col * p))
                 return 0;
