@@ -110,6 +110,60 @@ static void test_second_order_vs_hand_built(void **state)
     trike_model_free(m);
 }
 
+/* trike_eval_state_matrix gives exactly trike_eval_at's A, for every kind of model: a
+ * second-order one with constant M, state space with and without a (constant or
+ * speed-dependent) E, the vehicle kinds; and the same errors */
+static void test_state_matrix_alone(void **state)
+{
+    (void)state;
+    const char *texts[] = {
+        "format: trike/1\nkind: state_space\nA: {0: [[0, 1], [-4, -0.4]], 1: [[0, 0], [0, -1]]}\n"
+        "B: [[0], [1]]\nE: [[1, 0], [0, 4]]\n",
+        "format: trike/1\nkind: state_space\nA: {0: [[0, 1], [-4, -0.4]], -1: [[0, 0], [0, -1]]}\n"
+        "B: [[0], [1]]\nE: {0: [[1, 0], [0, 4]], 1: [[0, 0], [0, 1]]}\n",
+        "format: trike/1\nkind: state_space\nA: {0: [[0, 1], [-4, -0.4]], 2: [[0, 0], [1, -1]]}\n"
+        "B: [[0], [1]]\n",
+        "format: trike/1\nkind: second_order\nM: [[2, 0.1], [0.1, 1]]\nC: {1: [[0.3, 1], [0, 0.2]]}\n"
+        "K: {0: [[5, 0], [0, 3]], 2: [[0, 1], [0, 0.5]]}\nF: [[1], [0]]\n",
+        "format: trike/1\nkind: second_order\nM: {0: [[2, 0], [0, 1]], 1: [[0.1, 0], [0, 0]]}\n"
+        "C: [[0.3, 0], [0, 0.2]]\nK: [[5, 0], [0, 3]]\nF: [[1], [0]]\n"};
+    const char *files[] = {TRIKE_TEST_DATA "/auto-rickshaw.yaml", TRIKE_TEST_DATA "/bicycle-benchmark.yaml",
+                           TRIKE_TEST_DATA "/golden-car.yaml"};
+    const int nt = (int)(sizeof texts / sizeof texts[0]), nf = (int)(sizeof files / sizeof files[0]);
+    for (int q = 0; q < nt + nf; q++) {
+        trike_model *m;
+        if (q < nt) {
+            m = read_ok(texts[q], NULL, 0);
+        } else {
+            trike_diag d;
+            assert_int_equal(trike_model_read_file(files[q - nt], NULL, 0, &m, &d), TRIKE_OK);
+        }
+        trike_eval *e1, *e2;
+        assert_int_equal(trike_eval_alloc(m, &e1), TRIKE_OK);
+        assert_int_equal(trike_eval_alloc(m, &e2), TRIKE_OK);
+        const double us[] = {0.7, 3.0, 8.33, 19.5};
+        for (int k = 0; k < 4; k++) {
+            const trike_ss *sys;
+            const trike_mat *A;
+            assert_int_equal(trike_eval_at(e1, us[k], &sys, NULL), TRIKE_OK);
+            assert_int_equal(trike_eval_state_matrix(e2, us[k], &A, NULL), TRIKE_OK);
+            assert_int_equal(A->rows, sys->A.rows);
+            for (int j = 0; j < A->cols; j++)
+                for (int i = 0; i < A->rows; i++)
+                    assert_true(TRIKE_MAT_AT(*A, i, j) == TRIKE_MAT_AT(sys->A, i, j));
+        }
+        /* u = 0 where the model has 1/u: the same domain error */
+        const trike_mat *A;
+        trike_diag d = {0};
+        if (trike_model_needs_speed(m))
+            assert_int_equal(trike_eval_state_matrix(e2, 0.0, &A, &d), TRIKE_EDOMAIN);
+        assert_int_equal(trike_eval_state_matrix(e2, NAN, &A, &d), TRIKE_EDOMAIN);
+        trike_eval_free(e1);
+        trike_eval_free(e2);
+        trike_model_free(m);
+    }
+}
+
 static void test_descriptor_state_space(void **state)
 {
     (void)state;
@@ -291,6 +345,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_second_order_vs_hand_built),
         cmocka_unit_test(test_descriptor_state_space),
+        cmocka_unit_test(test_state_matrix_alone),
         cmocka_unit_test(test_overrides),
         cmocka_unit_test(test_default_model),
         cmocka_unit_test(test_errors),

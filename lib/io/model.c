@@ -530,6 +530,23 @@ static int domain(const trike_eval *ev, double u, trike_diag *diag)
     return TRIKE_EDOMAIN;
 }
 
+/* A = [0 I; -(M^-1 K)(u) -(M^-1 C)(u)] of a second-order model whose M is constant (the first
+ * block row was set at allocation) */
+static int pre_second_order_a(trike_eval *ev, double u)
+{
+    const int nq = ev->model->nq;
+    trike_mat ak = trike_mat_view(&ev->ss.A, nq, 0, nq, nq);
+    trike_mat ac = trike_mat_view(&ev->ss.A, nq, nq, nq, nq);
+    int rc = trike_spmat_eval(&ev->pre_mat[0], u, &ak);
+    if (rc == TRIKE_OK) rc = trike_spmat_eval(&ev->pre_mat[1], u, &ac);
+    if (rc != TRIKE_OK)
+        return rc;
+    for (int j = 0; j < 2 * nq; j++)
+        for (int i = nq; i < 2 * nq; i++)
+            TRIKE_MAT_AT(ev->ss.A, i, j) = -TRIKE_MAT_AT(ev->ss.A, i, j);
+    return TRIKE_OK;
+}
+
 int trike_eval_at(trike_eval *ev, double u, const trike_ss **sys, trike_diag *diag)
 {
     const trike_model *md = ev->model;
@@ -550,19 +567,12 @@ int trike_eval_at(trike_eval *ev, double u, const trike_ss **sys, trike_diag *di
         if (rc != TRIKE_OK)
             return rc;
         if (ev->pre) {
-            /* A = [0 I; -(M^-1 K)(u) -(M^-1 C)(u)], B = [0; (M^-1 F)(u)] */
-            const int nq = md->nq;
-            trike_mat ak = trike_mat_view(&ev->ss.A, nq, 0, nq, nq);
-            trike_mat ac = trike_mat_view(&ev->ss.A, nq, nq, nq, nq);
-            trike_mat bf = trike_mat_view(&ev->ss.B, nq, 0, nq, md->nw);
-            rc = trike_spmat_eval(&ev->pre_mat[0], u, &ak);
-            if (rc == TRIKE_OK) rc = trike_spmat_eval(&ev->pre_mat[1], u, &ac);
+            /* B = [0; (M^-1 F)(u)] */
+            trike_mat bf = trike_mat_view(&ev->ss.B, md->nq, 0, md->nq, md->nw);
+            rc = pre_second_order_a(ev, u);
             if (rc == TRIKE_OK) rc = trike_spmat_eval(&ev->pre_mat[2], u, &bf);
             if (rc != TRIKE_OK)
                 return rc;
-            for (int j = 0; j < 2 * nq; j++)
-                for (int i = nq; i < 2 * nq; i++)
-                    TRIKE_MAT_AT(ev->ss.A, i, j) = -TRIKE_MAT_AT(ev->ss.A, i, j);
             *sys = &ev->ss;
             return TRIKE_OK;
         }
@@ -624,17 +634,9 @@ int trike_eval_state_matrix(trike_eval *ev, double u, const trike_mat **A, trike
     }
     int rc;
     if (md->kind == TRIKE_KIND_SECOND_ORDER) {
-        /* A = [0 I; -(M^-1 K)(u) -(M^-1 C)(u)]: the first block row is constant */
-        const int nq = md->nq;
-        trike_mat ak = trike_mat_view(&ev->ss.A, nq, 0, nq, nq);
-        trike_mat ac = trike_mat_view(&ev->ss.A, nq, nq, nq, nq);
-        rc = trike_spmat_eval(&ev->pre_mat[0], u, &ak);
-        if (rc == TRIKE_OK) rc = trike_spmat_eval(&ev->pre_mat[1], u, &ac);
+        rc = pre_second_order_a(ev, u);
         if (rc != TRIKE_OK)
             return rc;
-        for (int j = 0; j < 2 * nq; j++)
-            for (int i = nq; i < 2 * nq; i++)
-                TRIKE_MAT_AT(ev->ss.A, i, j) = -TRIKE_MAT_AT(ev->ss.A, i, j);
     } else {
         rc = trike_spmat_eval(ev->pre ? &ev->pre_mat[0] : &md->mat[SS_A], u, &ev->ss.A);
         if (rc != TRIKE_OK)

@@ -187,23 +187,36 @@ static int cont_init(cont *c, int n)
     return TRIKE_OK;
 }
 
-/* the chain's eigenvalues and unit eigenvectors (chain order) from the real basis X */
-static void cont_vectors(const cont *c, const double *x, double complex *vec)
+/* out = X T (n x n complex, leading dimension n): T maps the real columns [p q] of a pair to
+ * [p + iq, p - iq] and leaves real columns alone */
+static void to_complex_columns(const cont *c, const double *x, double complex *out)
 {
     const int n = c->n, ld = c->ld;
     for (int j = 0; j < n; j++) {
         const double *p = x + (size_t)j * ld;
-        double complex *v = vec + (size_t)j * n;
-        if (c->kind[j] == 0) {
+        double complex *v = out + (size_t)j * n;
+        if (c->kind[j] == 1) {
+            const double *q = p + ld;
+            double complex *w = v + n;
+            for (int i = 0; i < n; i++) {
+                v[i] = p[i] + I * q[i];
+                w[i] = p[i] - I * q[i];
+            }
+            j++;
+        } else {
             for (int i = 0; i < n; i++)
                 v[i] = p[i];
-        } else {
-            const double *q = c->kind[j] == 1 ? p + ld : p;
-            const double *pp = c->kind[j] == 1 ? p : p - ld;
-            double sg = c->kind[j] == 1 ? 1.0 : -1.0;
-            for (int i = 0; i < n; i++)
-                v[i] = pp[i] + I * sg * q[i];
         }
+    }
+}
+
+/* the chain's unit eigenvectors (chain order) from the real basis X */
+static void cont_vectors(const cont *c, const double *x, double complex *vec)
+{
+    const int n = c->n;
+    to_complex_columns(c, x, vec);
+    for (int j = 0; j < n; j++) {
+        double complex *v = vec + (size_t)j * n;
         double nr = 0.0;
         for (int i = 0; i < n; i++)
             nr = hypot(nr, cabs(v[i]));
@@ -274,23 +287,8 @@ static int cont_start(cont *c, ctx *cx, double u, double complex *eig, double co
 /* Mc = T^-1 M T for the pair structure: T maps the real basis [p q] to [p + iq, p - iq] */
 static void complexify(const cont *c, const double *m, double complex *mc)
 {
-    const int n = c->n, ld = c->ld;
-    for (int j = 0; j < n; j++) {
-        const double *mj = m + (size_t)j * ld;
-        double complex *cj = mc + (size_t)j * n;
-        if (c->kind[j] == 1) {
-            const double *mq = mj + ld;
-            double complex *cq = cj + n;
-            for (int i = 0; i < n; i++) {
-                cj[i] = mj[i] + I * mq[i];
-                cq[i] = mj[i] - I * mq[i];
-            }
-            j++;
-        } else {
-            for (int i = 0; i < n; i++)
-                cj[i] = mj[i];
-        }
-    }
+    const int n = c->n;
+    to_complex_columns(c, m, mc);
     for (int i = 0; i < n; i++) {
         if (c->kind[i] != 1)
             continue;
