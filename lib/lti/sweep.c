@@ -3,6 +3,7 @@
 #include <float.h>
 #include <math.h>
 #include <pthread.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 #include <cblas.h>
@@ -582,7 +583,10 @@ typedef struct job {
     ctx c;
     cont k;
     const double *u;
-    int c0, last, nseg, first_seg, stride;
+    int c0, last, nseg, id;
+    atomic_int *next;      /* the next segment to take: dynamic, for balance; a segment's
+                              result does not depend on which thread computes it */
+    int *owner;            /* per segment: the job that computed it (whose pool holds its vectors) */
     double complex *eig;   /* per point, chain order */
     char *start;           /* 1 where a chain starts */
     long *vs, *ve;         /* per point: offset of the start/end eigenvectors in this job's pool */
@@ -650,7 +654,11 @@ static int run_segment(job *j, int s0, int s1)
 static void *run_job(void *arg)
 {
     job *j = arg;
-    for (int s = j->first_seg; s < j->nseg && j->rc == TRIKE_OK; s += j->stride) {
+    while (j->rc == TRIKE_OK) {
+        int s = atomic_fetch_add(j->next, 1);
+        if (s >= j->nseg)
+            break;
+        j->owner[s] = j->id;
         int s0 = j->c0 + s * SEG, s1 = s0 + SEG - 1;
         if (s1 > j->last)
             s1 = j->last;
@@ -1002,7 +1010,10 @@ int trike_sweep_run_range(const trike_model *model, const double *speeds, int ns
     double complex *geig = malloc((size_t)np * n * sizeof *geig);
     char *start = calloc((size_t)np, 1);
     long *vs = malloc((size_t)np * sizeof *vs), *ve = malloc((size_t)np * sizeof *ve);
-    int rc = jobs && geig && start && vs && ve ? TRIKE_OK : TRIKE_ENOMEM;
+    int *owner = malloc((size_t)nseg * sizeof *owner);
+    atomic_int next;
+    atomic_init(&next, 0);
+    int rc = jobs && geig && start && vs && ve && owner ? TRIKE_OK : TRIKE_ENOMEM;
     for (int k = 0; rc == TRIKE_OK && k < np; k++)
         vs[k] = ve[k] = -1;
     int started = 0;
@@ -1019,8 +1030,9 @@ int trike_sweep_run_range(const trike_model *model, const double *speeds, int ns
         jobs[t].c0 = c0;
         jobs[t].last = last;
         jobs[t].nseg = nseg;
-        jobs[t].first_seg = t;
-        jobs[t].stride = T;
+        jobs[t].id = t;
+        jobs[t].next = &next;
+        jobs[t].owner = owner;
         jobs[t].eig = geig;
         jobs[t].start = start;
         jobs[t].vs = vs;
@@ -1055,7 +1067,7 @@ int trike_sweep_run_range(const trike_model *model, const double *speeds, int ns
         tr.c = &jobs[0].c;
         tr.n = n;
         tr.max_refine = o.max_refine;
-        tr.cap = last - first + 1 + 16;
+        tr.cap = last - first + 1 + (last - first + 1) / 64 + 64; /* room for refinement: no regrowth in the common case */
         tr.u = malloc((size_t)tr.cap * sizeof *tr.u);
         tr.eig = malloc((size_t)tr.cap * n * sizeof *tr.eig);
         tr.lastvec = malloc((size_t)n * n * sizeof *tr.lastvec);
@@ -1082,7 +1094,7 @@ int trike_sweep_run_range(const trike_model *model, const double *speeds, int ns
                 continue;
             }
             /* a new chain: the previous one's end vectors, in branch order, then assignment */
-            const job *jp = &jobs[((i - 1) / SEG) % T], *jk = &jobs[(i / SEG) % T];
+            const job *jp = &jobs[owner[(i - 1) / SEG]], *jk = &jobs[owner[i / SEG]];
             const double complex *pv = jp->pool + (size_t)ve[i - 1] * NN;
             for (int b = 0; b < n; b++)
                 memcpy(tr.lastvec + (size_t)b * n, pv + (size_t)cur[b] * n, (size_t)n * sizeof *pv);
@@ -1131,6 +1143,7 @@ int trike_sweep_run_range(const trike_model *model, const double *speeds, int ns
     free(start);
     free(vs);
     free(ve);
+    free(owner);
     if (rc != TRIKE_OK)
         trike_sweep_free(out);
     return rc;
