@@ -231,6 +231,39 @@ static void test_lti_commands(void **state)
     assert_int_equal(run(s6), 2);
     unlink(sf1);
     unlink(sf2);
+    /* a grid longer than a continuation segment (256 speeds), three shards cutting segments,
+     * the merge written with -o NAME.json (a value, not a shard): the single run's bytes */
+    const char *g1 = "/tmp/trike-test-full.json", *g2 = "/tmp/trike-test-merged.json";
+    const char *gs[3] = {"/tmp/trike-test-g1.json", "/tmp/trike-test-g2.json", "/tmp/trike-test-g3.json"};
+    const char *w1[] = {"sweep", "--speeds", "1:20:700", "-o", g1, "-f", "json", NULL};
+    assert_int_equal(run(w1), 0);
+    for (int q = 0; q < 3; q++) {
+        char sh[8];
+        snprintf(sh, sizeof sh, "%d/3", q + 1);
+        const char *mq[] = {"sweep", "--speeds", "1:20:700", "--shard", sh, "-o", gs[q], NULL};
+        assert_int_equal(run(mq), 0);
+    }
+    const char *w2[] = {"merge", gs[0], gs[1], gs[2], "-f", "json", "-o", g2, NULL};
+    assert_int_equal(run(w2), 0);
+    FILE *fa = fopen(g1, "rb"), *fb = fopen(g2, "rb");
+    assert_non_null(fa);
+    assert_non_null(fb);
+    long same = 0;
+    for (int ca, cb;; same++) {
+        ca = fgetc(fa);
+        cb = fgetc(fb);
+        if (ca != cb)
+            fail_msg("merged shards differ from the single run at byte %ld", same);
+        if (ca == EOF)
+            break;
+    }
+    assert_true(same > 100000);
+    fclose(fa);
+    fclose(fb);
+    unlink(g1);
+    unlink(g2);
+    for (int q = 0; q < 3; q++)
+        unlink(gs[q]);
     const char *s7[] = {"sweep", "--vary", "steering.trail=0.06:0.08:2", "--speeds", "1:20:20", "-f", "csv", NULL};
     assert_int_equal(run(s7), 0);
     assert_non_null(strstr(out, "steering.trail,0.059999999999999998"));

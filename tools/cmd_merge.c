@@ -16,12 +16,23 @@ int cmd_merge(int argc, char **argv)
     int nf = 0, k = 1;
     char *args[256];
     args[0] = argv[0];
-    for (int i = 1; i < argc && k < 255; i++) {
+    /* the shards are the positional arguments ending in .json; an option's value (-o x.json)
+     * is not one */
+    static const char *const valued[] = {"-o", "--output", "--output-file", "-f", "--format",
+                                         "-s", "--set"};
+    for (int i = 1; i < argc && k < 254; i++) {
         size_t len = strlen(argv[i]);
-        if (len > 5 && !strcmp(argv[i] + len - 5, ".json") && nf < 256)
-            files[nf++] = argv[i];
-        else
+        int takes = 0;
+        for (size_t q = 0; q < sizeof valued / sizeof valued[0]; q++)
+            takes |= !strcmp(argv[i], valued[q]);
+        if (takes && i + 1 < argc) {
             args[k++] = argv[i];
+            args[k++] = argv[++i];
+        } else if (argv[i][0] != '-' && len > 5 && !strcmp(argv[i] + len - 5, ".json") && nf < 256) {
+            files[nf++] = argv[i];
+        } else {
+            args[k++] = argv[i];
+        }
     }
     args[k] = NULL;
     cli_opts o = {0};
