@@ -40,19 +40,25 @@ int trike_sweep_read_json(const char *path, trike_sweep *out, trike_diag *diag)
         rc = trike_yaml_fail(&y, NULL, TRIKE_ENOMEM, "out of memory");
         goto done;
     }
+    /* sequences are walked with their iterator: fy_node_sequence_get_by_index walks the list
+     * from its head, which made reading a 10^5-speed shard quadratic */
+    void *it = NULL;
     for (int k = 0; rc == TRIKE_OK && k < out->npts; k++)
-        rc = trike_yaml_number(&y, fy_node_sequence_get_by_index(sp, k), "speeds[]", &out->speeds[k]);
+        rc = trike_yaml_number(&y, fy_node_sequence_iterate(sp, &it), "speeds[]", &out->speeds[k]);
+    void *bit = NULL;
     for (int b = 0; rc == TRIKE_OK && b < out->n; b++) {
-        struct fy_node *bn = fy_node_sequence_get_by_index(br, b), *ev = trike_yaml_get(bn, "eigenvalues", NULL);
+        struct fy_node *bn = fy_node_sequence_iterate(br, &bit), *ev = trike_yaml_get(bn, "eigenvalues", NULL);
         struct fy_node *lb = trike_yaml_get(bn, "label", NULL);
         if (lb) rc = trike_yaml_string(&y, lb, "label", out->label[b], sizeof out->label[b]);
         if (rc == TRIKE_OK && (!ev || fy_node_get_type(ev) != FYNT_SEQUENCE || fy_node_sequence_item_count(ev) != out->npts))
             rc = trike_yaml_fail(&y, bn, TRIKE_EMODEL, "branch %d: eigenvalues must list one [re, im] per speed", b);
+        void *eit = NULL;
         for (int k = 0; rc == TRIKE_OK && k < out->npts; k++)
-            rc = cplx(&y, fy_node_sequence_get_by_index(ev, k), "eigenvalue", &out->eig[(size_t)k * out->n + b]);
+            rc = cplx(&y, fy_node_sequence_iterate(ev, &eit), "eigenvalue", &out->eig[(size_t)k * out->n + b]);
     }
+    void *cit = NULL;
     for (int i = 0; rc == TRIKE_OK && i < nc; i++) {
-        struct fy_node *c = fy_node_sequence_get_by_index(cr, i);
+        struct fy_node *c = fy_node_sequence_iterate(cr, &cit);
         trike_critical *t = &out->crit[i];
         double bb;
         char kind[32] = "";
