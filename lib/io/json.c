@@ -37,19 +37,28 @@ struct fy_node *trike_json_bool(trike_json *j, int v)
                       : fy_node_create_scalar(j->doc, "false", 5));
 }
 
+void trike_json_format_num(double v, char buf[40])
+{
+    if (!isfinite(v)) {
+        memcpy(buf, "null", 5);
+        return;
+    }
+    if (v == 0.0)
+        v = 0.0; /* no "-0" */
+    /* the shortest of %.15g, %.16g, %.17g that reads back exactly */
+    for (int d = 15; d <= 17; d++) {
+        snprintf(buf, 40, "%.*g", d, v);
+        if (strtod(buf, NULL) == v)
+            break;
+    }
+}
+
 struct fy_node *trike_json_num(trike_json *j, double v)
 {
     if (!isfinite(v))
         return trike_json_null(j);
-    if (v == 0.0)
-        v = 0.0; /* no "-0" */
-    /* the shortest of %.15g, %.16g, %.17g that reads back exactly */
     char buf[40];
-    for (int d = 15; d <= 17; d++) {
-        snprintf(buf, sizeof buf, "%.*g", d, v);
-        if (strtod(buf, NULL) == v)
-            break;
-    }
+    trike_json_format_num(v, buf);
     return check(j, fy_node_create_scalar_copy(j->doc, buf, FY_NT));
 }
 
@@ -65,14 +74,9 @@ struct fy_node *trike_json_num_or_inf(trike_json *j, double v)
     return trike_json_num(j, v);
 }
 
-struct fy_node *trike_json_str(trike_json *j, const char *s)
+size_t trike_json_quote(const char *s, char *buf, size_t cap)
 {
-    size_t n = strlen(s), cap = 6 * n + 3, k = 0;
-    char *buf = malloc(cap);
-    if (!buf) {
-        j->failed = 1;
-        return NULL;
-    }
+    size_t k = 0;
     buf[k++] = '"';
     for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
         if (*p == '"' || *p == '\\') {
@@ -86,6 +90,18 @@ struct fy_node *trike_json_str(trike_json *j, const char *s)
     }
     buf[k++] = '"';
     buf[k] = '\0';
+    return k;
+}
+
+struct fy_node *trike_json_str(trike_json *j, const char *s)
+{
+    size_t cap = 6 * strlen(s) + 3;
+    char *buf = malloc(cap);
+    if (!buf) {
+        j->failed = 1;
+        return NULL;
+    }
+    size_t k = trike_json_quote(s, buf, cap);
     /* the document keeps (and later frees) the source text of the nodes it builds */
     return check(j, fy_node_build_from_malloc_string(j->doc, buf, k));
 }

@@ -408,38 +408,92 @@ int trike_limits_write(const trike_limits *lim, trike_format fmt, FILE *fp)
 /* ---- sweep ------------------------------------------------------------------------------- */
 #include "trike/sweep.h"
 
+/* The sweep's JSON is written as it goes, in the layout libfyaml's emitter gives the other
+ * writers (two-space indent, one value per line): a 10^5-speed sweep has 3.4 million numbers,
+ * and building them into a document first took 24 s where this takes a few. */
+static void json_indent(FILE *fp, int level)
+{
+    for (int i = 0; i < level; i++)
+        fputs("  ", fp);
+}
+
+static void json_num_line(FILE *fp, int level, double v, int last)
+{
+    char buf[40];
+    trike_json_format_num(v, buf);
+    json_indent(fp, level);
+    fputs(buf, fp);
+    fputs(last ? "\n" : ",\n", fp);
+}
+
+static void json_complex_lines(FILE *fp, int level, double complex z, int last)
+{
+    json_indent(fp, level);
+    fputs("[\n", fp);
+    json_num_line(fp, level + 1, creal(z), 0);
+    json_num_line(fp, level + 1, cimag(z), 1);
+    json_indent(fp, level);
+    fputs(last ? "]\n" : "],\n", fp);
+}
+
+static void json_str_field(FILE *fp, int level, const char *key, const char *val)
+{
+    char buf[6 * sizeof(((trike_critical *)0)->label) + 64];
+    trike_json_quote(val, buf, sizeof buf);
+    json_indent(fp, level);
+    fprintf(fp, "\"%s\": %s,\n", key, buf);
+}
+
+static int sweep_json(const trike_sweep *sw, FILE *fp)
+{
+    const int n = sw->n;
+    fputs("{\n  \"speeds\": [", fp);
+    fputs(sw->npts ? "\n" : "]", fp);
+    for (int k = 0; k < sw->npts; k++)
+        json_num_line(fp, 2, sw->speeds[k], k + 1 == sw->npts);
+    if (sw->npts)
+        fputs("  ]", fp);
+    fputs(",\n  \"branches\": [", fp);
+    fputs(n ? "\n" : "]", fp);
+    for (int b = 0; b < n; b++) {
+        fputs("    {\n", fp);
+        json_str_field(fp, 3, "label", sw->label[b]);
+        fputs("      \"eigenvalues\": [", fp);
+        fputs(sw->npts ? "\n" : "]", fp);
+        for (int k = 0; k < sw->npts; k++)
+            json_complex_lines(fp, 4, sw->eig[(size_t)k * n + b], k + 1 == sw->npts);
+        fputs(sw->npts ? "      ]\n" : "\n", fp);
+        fputs(b + 1 < n ? "    },\n" : "    }\n", fp);
+    }
+    if (n)
+        fputs("  ]", fp);
+    fputs(",\n  \"critical_speeds\": [", fp);
+    fputs(sw->ncrit ? "\n" : "]", fp);
+    for (int i = 0; i < sw->ncrit; i++) {
+        const trike_critical *c = &sw->crit[i];
+        fputs("    {\n", fp);
+        fprintf(fp, "      \"branch\": %d,\n", c->branch);
+        json_str_field(fp, 3, "label", c->label);
+        json_str_field(fp, 3, "kind", trike_critical_kind_name(c->kind));
+        char buf[40];
+        trike_json_format_num(c->speed, buf);
+        fprintf(fp, "      \"speed\": %s,\n      \"eigenvalue\": [\n", buf);
+        json_num_line(fp, 4, creal(c->eigenvalue), 0);
+        json_num_line(fp, 4, cimag(c->eigenvalue), 1);
+        fputs("      ]\n", fp);
+        fputs(i + 1 < sw->ncrit ? "    },\n" : "    }\n", fp);
+    }
+    if (sw->ncrit)
+        fputs("  ]", fp);
+    fputs("\n}\n", fp);
+    return ferror(fp) ? TRIKE_EIO : TRIKE_OK;
+}
+
 int trike_sweep_write(const trike_sweep *sw, trike_format fmt, FILE *fp)
 {
     const int n = sw->n;
-    if (fmt == TRIKE_FORMAT_JSON) {
-        trike_json j;
-        if (trike_json_begin(&j) != TRIKE_OK)
-            return TRIKE_ENOMEM;
-        struct fy_node *o = trike_json_map(&j), *sp = real_list(&j, sw->speeds, sw->npts),
-                       *br = trike_json_seq(&j), *cr = trike_json_seq(&j);
-        for (int b = 0; b < n; b++) {
-            struct fy_node *bo = trike_json_map(&j), *ev = trike_json_seq(&j);
-            trike_json_put(&j, bo, "label", trike_json_str(&j, sw->label[b]));
-            for (int k = 0; k < sw->npts; k++)
-                trike_json_push(&j, ev, trike_json_complex(&j, sw->eig[(size_t)k * n + b]));
-            trike_json_put(&j, bo, "eigenvalues", ev);
-            trike_json_push(&j, br, bo);
-        }
-        for (int i = 0; i < sw->ncrit; i++) {
-            const trike_critical *c = &sw->crit[i];
-            struct fy_node *co = trike_json_map(&j);
-            trike_json_put(&j, co, "branch", trike_json_int(&j, c->branch));
-            trike_json_put(&j, co, "label", trike_json_str(&j, c->label));
-            trike_json_put(&j, co, "kind", trike_json_str(&j, trike_critical_kind_name(c->kind)));
-            trike_json_put(&j, co, "speed", trike_json_num(&j, c->speed));
-            trike_json_put(&j, co, "eigenvalue", trike_json_complex(&j, c->eigenvalue));
-            trike_json_push(&j, cr, co);
-        }
-        trike_json_put(&j, o, "speeds", sp);
-        trike_json_put(&j, o, "branches", br);
-        trike_json_put(&j, o, "critical_speeds", cr);
-        return trike_json_finish(&j, o, fp);
-    }
+    if (fmt == TRIKE_FORMAT_JSON)
+        return sweep_json(sw, fp);
     trike_table *t;
     int rc;
     if (fmt == TRIKE_FORMAT_CSV) {
