@@ -4,6 +4,7 @@ add_library(trike_test_support STATIC support.c)
 target_link_libraries(trike_test_support PUBLIC trike_static PkgConfig::TRIKE_CMOCKA PkgConfig::TRIKE_FYAML)
 target_compile_definitions(trike_test_support PUBLIC
   TRIKE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  TRIKE_EXAMPLES="${PROJECT_SOURCE_DIR}/examples"
   TRIKE_CLI_PATH="$<TARGET_FILE:trike_cli>")
 target_include_directories(trike_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${PROJECT_SOURCE_DIR}/lib)

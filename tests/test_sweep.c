@@ -151,16 +151,15 @@ static void test_threads(void **state)
 }
 
 /* The continuation's eigenvalues against a fresh eigendecomposition (trike_modal) at every
- * speed of a fine grid of the default vehicle: each within 1e-12 (|lambda| + 64 eps ||A||_F)
- * of the nearest fresh one, i.e. as accurate as the fresh computation itself. */
-static void test_continuation_accuracy(void **state)
+ * speed of fine grids of every kind of model: each within 1e-13 |lambda| + 4 eps ||A||_F of
+ * the nearest fresh one, i.e. as accurate as the fresh computation itself. */
+static void check_continuation(const char *path, double u0, double u1)
 {
-    (void)state;
-    trike_model *m = load_file(TRIKE_TEST_DATA "/auto-rickshaw.yaml");
+    trike_model *m = load_file(path);
     enum { NS = 2000 };
     double *u = malloc(NS * sizeof *u);
     for (int k = 0; k < NS; k++)
-        u[k] = 1.0 + 19.0 * k / (NS - 1);
+        u[k] = u0 + (u1 - u0) * k / (NS - 1);
     trike_sweep sw;
     assert_int_equal(trike_sweep_run(m, u, NS, NULL, &sw, NULL), TRIKE_OK);
     const int n = sw.n;
@@ -184,21 +183,33 @@ static void test_continuation_accuracy(void **state)
             double best = INFINITY;
             for (int q = 0; q < modes.count; q++)
                 best = fmin(best, cabs(modes.mode[q].eigenvalue - key));
-            /* relative to |lambda|, with the backward-error floor eps ||A|| of any eigensolver */
-            double rel = best / (cabs(lam) + 64.0 * DBL_EPSILON * na);
+            /* 1e-13 relative to |lambda|, or the backward-error floor 4 eps ||A||_F of any
+             * eigensolver for eigenvalues much smaller than ||A|| */
+            double rel = best / (1e-13 * cabs(lam) + 4.0 * DBL_EPSILON * na);
             worst = fmax(worst, rel);
-            if (!(rel <= 1e-12))
+            if (!(rel <= 1.0))
                 fail_msg("u = %.17g branch %d: %.17g%+.17gi is %.3g from the nearest fresh eigenvalue",
                          sw.speeds[k], b, creal(lam), cimag(lam), best);
         }
     }
-    print_message("%d speeds: worst distance to a fresh eigenvalue %.3g relative\n", sw.npts, worst);
+    print_message("%s: %d speeds: worst distance to a fresh eigenvalue %.3g of its tolerance\n",
+                  strrchr(path, '/') + 1, sw.npts, worst);
     trike_modes_free(&modes);
     trike_modal_ws_free(ws);
     trike_eval_free(ev);
     trike_sweep_free(&sw);
     free(u);
     trike_model_free(m);
+}
+
+static void test_continuation_accuracy(void **state)
+{
+    (void)state;
+    check_continuation(TRIKE_TEST_DATA "/auto-rickshaw.yaml", 1.0, 20.0);
+    check_continuation(TRIKE_TEST_DATA "/bicycle-benchmark.yaml", 0.1, 10.0);
+    check_continuation(TRIKE_TEST_DATA "/golden-car.yaml", 1.0, 30.0);
+    check_continuation(TRIKE_EXAMPLES "/tadpole.yaml", 1.0, 25.0);
+    check_continuation(TRIKE_EXAMPLES "/quarter-car.yaml", 1.0, 25.0);
 }
 
 /* sharding: the shards' sweeps (trike_sweep_run_range on the whole grid) merged equal the
