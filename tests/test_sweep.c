@@ -13,6 +13,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include "support.h"
 
 static trike_model *load_file(const char *path)
@@ -251,6 +252,77 @@ static void test_shard_merge(void **state)
     trike_model_free(m);
 }
 
+/* A sweep written as JSON reads back exactly, by the fast path (trike_sweep_write's own
+ * layout) and by the general reader (the same document laid out otherwise: keys reordered,
+ * an escaped label, other whitespace); a malformed file is refused with its line. */
+static void write_text(const char *path, const char *text)
+{
+    FILE *fp = fopen(path, "w");
+    assert_non_null(fp);
+    fputs(text, fp);
+    fclose(fp);
+}
+
+static void assert_same_sweep(const trike_sweep *a, const trike_sweep *b)
+{
+    assert_int_equal(a->n, b->n);
+    assert_int_equal(a->npts, b->npts);
+    assert_memory_equal(a->speeds, b->speeds, (size_t)a->npts * sizeof *a->speeds);
+    assert_memory_equal(a->eig, b->eig, (size_t)a->npts * a->n * sizeof *a->eig);
+    for (int i = 0; i < a->n; i++)
+        assert_string_equal(a->label[i], b->label[i]);
+    assert_int_equal(a->ncrit, b->ncrit);
+    for (int i = 0; i < a->ncrit; i++) {
+        assert_int_equal(a->crit[i].branch, b->crit[i].branch);
+        assert_int_equal(a->crit[i].kind, b->crit[i].kind);
+        assert_true(a->crit[i].speed == b->crit[i].speed);
+        assert_true(a->crit[i].eigenvalue == b->crit[i].eigenvalue);
+        assert_string_equal(a->crit[i].label, b->crit[i].label);
+    }
+}
+
+static void test_json_round_trip(void **state)
+{
+    (void)state;
+    trike_model *m = load_file(TRIKE_TEST_DATA "/bicycle-benchmark.yaml");
+    double u[41];
+    for (int k = 0; k < 41; k++)
+        u[k] = 0.25 * k;
+    trike_sweep sw, back;
+    assert_int_equal(trike_sweep_run(m, u, 41, NULL, &sw, NULL), TRIKE_OK);
+    const char *path = "/tmp/trike-test-sweep.json";
+    FILE *fp = fopen(path, "w");
+    assert_non_null(fp);
+    assert_int_equal(trike_sweep_write(&sw, TRIKE_FORMAT_JSON, fp), TRIKE_OK);
+    fclose(fp);
+    assert_int_equal(trike_sweep_read_json(path, &back, NULL), TRIKE_OK);
+    assert_same_sweep(&sw, &back);
+    trike_sweep_free(&back);
+    /* the general reader: a hand-written two-speed sweep, keys in another order */
+    write_text(path, "{\"critical_speeds\": [{\"kind\": \"stabilising\", \"branch\": 1, \"speed\": 1.5,\n"
+                     "  \"label\": \"we\\\"ave\", \"eigenvalue\": [0, 2]}],\n"
+                     " \"speeds\": [1, 2], \"branches\": [{\"eigenvalues\": [[-1, 0], [-2, 0]], \"label\": \"a\"},\n"
+                     "  {\"label\": \"we\\\"ave\", \"eigenvalues\": [[0.5, 2], [-0.5, 2]]}]}\n");
+    assert_int_equal(trike_sweep_read_json(path, &back, NULL), TRIKE_OK);
+    assert_int_equal(back.n, 2);
+    assert_int_equal(back.npts, 2);
+    assert_true(back.eig[3] == -0.5 + 2.0 * I);
+    assert_string_equal(back.label[1], "we\"ave");
+    assert_int_equal(back.ncrit, 1);
+    assert_true(back.crit[0].kind == TRIKE_CRIT_STABILISING && back.crit[0].speed == 1.5);
+    trike_sweep_free(&back);
+    /* a branch one eigenvalue short: refused, naming the line */
+    write_text(path, "{\"speeds\": [1, 2],\n \"branches\": [{\"label\": \"a\", \"eigenvalues\": [[-1, 0]]}],\n"
+                     " \"critical_speeds\": []}\n");
+    trike_diag d = {0};
+    assert_int_equal(trike_sweep_read_json(path, &back, &d), TRIKE_EMODEL);
+    assert_int_equal(d.line, 2);
+    assert_non_null(strstr(d.message, "one [re, im] per speed"));
+    unlink(path);
+    trike_sweep_free(&sw);
+    trike_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -259,6 +331,7 @@ int main(void)
         cmocka_unit_test(test_threads),
         cmocka_unit_test(test_shard_merge),
         cmocka_unit_test(test_continuation_accuracy),
+        cmocka_unit_test(test_json_round_trip),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,8 +1,203 @@
-/* Reading a sweep back from the JSON that trike_sweep_write emits (shards for trike merge). */
+/* Reading a sweep back from the JSON that trike_sweep_write emits (shards for trike merge).
+ *
+ * A shard of 10^5 speeds is 135 MB of JSON. The general reader (libfyaml's document, then
+ * the checks below) takes about 20 s for that, so the exact layout trike_sweep_write emits is
+ * first read by a one-pass parser of just that structure (a few s, mostly strtod). Anything
+ * else (keys in another order, an escape in a label, a null, a syntax error, a short list)
+ * makes the fast path give up, and the general reader takes over with its file:line:column
+ * messages: the fast path never reports an error itself. */
+#include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "io/yaml.h"
 #include "trike/sweep.h"
+
+typedef struct cursor {
+    const char *p, *end;
+} cursor;
+
+static void skip_ws(cursor *c)
+{
+    while (c->p < c->end && (*c->p == ' ' || *c->p == '\n' || *c->p == '\r' || *c->p == '\t'))
+        c->p++;
+}
+
+static int lit(cursor *c, const char *s)
+{
+    skip_ws(c);
+    size_t n = strlen(s);
+    if ((size_t)(c->end - c->p) < n || memcmp(c->p, s, n) != 0)
+        return 0;
+    c->p += n;
+    return 1;
+}
+
+/* a JSON number (the text is NUL-terminated, so strtod cannot run past it) */
+static int number(cursor *c, double *v)
+{
+    skip_ws(c);
+    if (c->p >= c->end || !(*c->p == '-' || (*c->p >= '0' && *c->p <= '9')))
+        return 0;
+    char *e;
+    *v = strtod(c->p, &e);
+    if (e == c->p || e > c->end || !isfinite(*v))
+        return 0;
+    c->p = e;
+    return 1;
+}
+
+/* a string without escapes that fits buf */
+static int string(cursor *c, char *buf, size_t cap)
+{
+    if (!lit(c, "\""))
+        return 0;
+    size_t k = 0;
+    while (c->p < c->end && *c->p != '"') {
+        if (*c->p == '\\' || (unsigned char)*c->p < 0x20 || k + 1 >= cap)
+            return 0;
+        buf[k++] = *c->p++;
+    }
+    if (c->p >= c->end)
+        return 0;
+    c->p++;
+    buf[k] = '\0';
+    return 1;
+}
+
+/* [re, im] */
+static int pair(cursor *c, double complex *z)
+{
+    double re, im;
+    if (!lit(c, "[") || !number(c, &re) || !lit(c, ",") || !number(c, &im) || !lit(c, "]"))
+        return 0;
+    *z = re + I * im;
+    return 1;
+}
+
+static int grow(void **p, size_t *cap, size_t need, size_t size)
+{
+    if (need <= *cap)
+        return 1;
+    size_t c = *cap ? *cap : 64;
+    while (c < need)
+        c *= 2;
+    void *q = realloc(*p, c * size);
+    if (!q)
+        return 0;
+    *p = q;
+    *cap = c;
+    return 1;
+}
+
+/* 1 with out filled, or 0 (out empty) when the text is not exactly trike_sweep_write's layout */
+static int read_fast(const char *text, size_t len, trike_sweep *out)
+{
+    cursor c = {text, text + len};
+    double *speeds = NULL;
+    double complex *bm = NULL; /* branch-major eigenvalues while the branch count is unknown */
+    char(*label)[48] = NULL;
+    trike_critical *crit = NULL;
+    size_t cs = 0, cb = 0, cl = 0, cc = 0;
+    int npts = 0, n = 0, ncrit = 0, ok = lit(&c, "{") && lit(&c, "\"speeds\"") && lit(&c, ":") && lit(&c, "[");
+    if (ok && !lit(&c, "]")) {
+        do {
+            ok = grow((void **)&speeds, &cs, (size_t)npts + 1, sizeof *speeds) && number(&c, &speeds[npts]);
+            npts += ok;
+        } while (ok && lit(&c, ","));
+        ok = ok && lit(&c, "]");
+    }
+    ok = ok && npts > 0 && lit(&c, ",") && lit(&c, "\"branches\"") && lit(&c, ":") && lit(&c, "[");
+    if (ok && !lit(&c, "]")) {
+        do {
+            ok = grow((void **)&label, &cl, (size_t)n + 1, sizeof *label) &&
+                 grow((void **)&bm, &cb, (size_t)(n + 1) * (size_t)npts, sizeof *bm) && lit(&c, "{") &&
+                 lit(&c, "\"label\"") && lit(&c, ":") && string(&c, label[n], sizeof label[n]) &&
+                 lit(&c, ",") && lit(&c, "\"eigenvalues\"") && lit(&c, ":") && lit(&c, "[");
+            for (int k = 0; ok && k < npts; k++)
+                ok = (k == 0 || lit(&c, ",")) && pair(&c, &bm[(size_t)n * npts + k]);
+            ok = ok && lit(&c, "]") && lit(&c, "}");
+            n += ok;
+        } while (ok && lit(&c, ","));
+        ok = ok && lit(&c, "]");
+    }
+    ok = ok && n > 0 && lit(&c, ",") && lit(&c, "\"critical_speeds\"") && lit(&c, ":") && lit(&c, "[");
+    if (ok && !lit(&c, "]")) {
+        do {
+            ok = grow((void **)&crit, &cc, (size_t)ncrit + 1, sizeof *crit);
+            trike_critical *t = ok ? &crit[ncrit] : NULL;
+            double bb = -1;
+            char kind[32];
+            ok = ok && lit(&c, "{") && lit(&c, "\"branch\"") && lit(&c, ":") && number(&c, &bb) &&
+                 lit(&c, ",") && lit(&c, "\"label\"") && lit(&c, ":") && string(&c, t->label, sizeof t->label) &&
+                 lit(&c, ",") && lit(&c, "\"kind\"") && lit(&c, ":") && string(&c, kind, sizeof kind) &&
+                 lit(&c, ",") && lit(&c, "\"speed\"") && lit(&c, ":") && number(&c, &t->speed) &&
+                 lit(&c, ",") && lit(&c, "\"eigenvalue\"") && lit(&c, ":") && pair(&c, &t->eigenvalue) &&
+                 lit(&c, "}") && bb >= 0 && bb < n && bb == (int)bb;
+            int kk = -1;
+            for (int q = 0; ok && q < 4; q++)
+                if (!strcmp(kind, trike_critical_kind_name((trike_critical_kind)q)))
+                    kk = q;
+            ok = ok && kk >= 0;
+            if (ok) {
+                t->branch = (int)bb;
+                t->kind = (trike_critical_kind)kk;
+            }
+            ncrit += ok;
+        } while (ok && lit(&c, ","));
+        ok = ok && lit(&c, "]");
+    }
+    ok = ok && lit(&c, "}");
+    skip_ws(&c);
+    ok = ok && c.p == c.end;
+    if (ok) {
+        out->n = n;
+        out->npts = npts;
+        out->speeds = speeds;
+        out->label = label;
+        out->ncrit = ncrit;
+        out->crit = crit ? crit : calloc(1, sizeof *crit);
+        out->eig = malloc((size_t)npts * (size_t)n * sizeof *out->eig);
+        ok = out->crit && out->eig;
+        for (int b = 0; ok && b < n; b++)
+            for (int k = 0; k < npts; k++)
+                out->eig[(size_t)k * n + b] = bm[(size_t)b * npts + k];
+        free(bm);
+        if (!ok) {
+            trike_sweep_free(out);
+            memset(out, 0, sizeof *out);
+        }
+        return ok;
+    }
+    free(speeds);
+    free(bm);
+    free(label);
+    free(crit);
+    return 0;
+}
+
+/* the whole file, NUL-terminated; NULL when it cannot be read (the general reader reports) */
+static char *slurp(const char *path, size_t *len)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return NULL;
+    char *buf = NULL;
+    if (fseek(fp, 0, SEEK_END) == 0) {
+        long sz = ftell(fp);
+        if (sz >= 0 && fseek(fp, 0, SEEK_SET) == 0 && (buf = malloc((size_t)sz + 1)) != NULL) {
+            if (fread(buf, 1, (size_t)sz, fp) != (size_t)sz) {
+                free(buf);
+                buf = NULL;
+            } else {
+                buf[sz] = '\0';
+                *len = (size_t)sz;
+            }
+        }
+    }
+    fclose(fp);
+    return buf;
+}
 
 static int cplx(trike_yaml *y, struct fy_node *n, const char *what, double complex *z)
 {
@@ -18,6 +213,12 @@ static int cplx(trike_yaml *y, struct fy_node *n, const char *what, double compl
 int trike_sweep_read_json(const char *path, trike_sweep *out, trike_diag *diag)
 {
     memset(out, 0, sizeof *out);
+    size_t len = 0;
+    char *text = slurp(path, &len);
+    int fast = text && memchr(text, '\0', len) == NULL && read_fast(text, len, out);
+    free(text);
+    if (fast)
+        return TRIKE_OK;
     trike_yaml y;
     int rc = trike_yaml_open(&y, path, NULL, 0, diag);
     if (rc != TRIKE_OK)
