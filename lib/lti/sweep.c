@@ -244,19 +244,28 @@ static void push_history(cont *c, double u, const double *x, const double *y)
     c->nh = c->nh < 3 ? c->nh + 1 : 3;
 }
 
+/* A(u) into the padded c->a */
+static int load_a(cont *c, ctx *cx, double u, trike_diag *diag)
+{
+    const trike_mat *A;
+    int rc = trike_eval_state_matrix(cx->ev, u, &A, diag);
+    if (rc != TRIKE_OK)
+        return rc;
+    for (int j = 0; j < c->n; j++)
+        for (int i = 0; i < c->n; i++)
+            c->a[i + (size_t)j * c->ld] = TRIKE_MAT_AT(*A, i, j);
+    return TRIKE_OK;
+}
+
 /* a chain starts at u: the full decomposition. eig (and vec if not NULL) in chain order. */
 static int cont_start(cont *c, ctx *cx, double u, double complex *eig, double complex *vec,
                       trike_diag *diag)
 {
     const int n = c->n, ld = c->ld;
-    const trike_mat *A;
     c->nh = 0;
-    int rc = trike_eval_state_matrix(cx->ev, u, &A, diag);
+    int rc = load_a(c, cx, u, diag);
     if (rc != TRIKE_OK)
         return rc;
-    for (int j = 0; j < n; j++)
-        for (int i = 0; i < n; i++)
-            c->a[i + (size_t)j * ld] = TRIKE_MAT_AT(*A, i, j);
     if (LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'V', n, c->a, ld, c->wr, c->wi, NULL, 1, c->x,
                            ld, c->work, c->lwork) != 0)
         return TRIKE_ENOCONV;
@@ -446,13 +455,9 @@ static int cont_step(cont *c, ctx *cx, double u, double complex *eig, int *ok, t
     *ok = 0;
     if (c->nh == 0)
         return TRIKE_OK;
-    const trike_mat *A;
-    int rc = trike_eval_state_matrix(cx->ev, u, &A, diag);
+    int rc = load_a(c, cx, u, diag);
     if (rc != TRIKE_OK)
         return rc;
-    for (int j = 0; j < n; j++)
-        for (int i = 0; i < n; i++)
-            c->a[i + (size_t)j * ld] = TRIKE_MAT_AT(*A, i, j);
     /* prediction: Lagrange extrapolation through the history's speeds */
     double wgt[3] = {1.0, 0.0, 0.0};
     if (c->nh >= 2) {
