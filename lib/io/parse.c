@@ -29,10 +29,15 @@ int trike_parse_speed(const char *s, double *u)
     return TRIKE_OK;
 }
 
-/* Split "a:b:k" in place; returns 1 for a range (*mid and *last point at b and k), 0 for a
- * list, -1 for a malformed range such as "a:b" or "a:b:k:l". */
-static int split_range(char *buf, char **mid, char **last)
+/* Copies s (1..4096 characters) into buf and splits "a:b:k" there; returns 1 for a range
+ * (*mid and *last point at b and k), 0 for a list, -1 for an empty or too long text or a
+ * malformed range such as "a:b" or "a:b:k:l". */
+static int split_range(const char *s, char buf[4097], char **mid, char **last)
 {
+    size_t len = strlen(s);
+    if (len == 0 || len > 4096)
+        return -1;
+    memcpy(buf, s, len + 1);
     char *c1 = strchr(buf, ':');
     if (!c1)
         return 0;
@@ -104,12 +109,8 @@ int trike_parse_speeds(const char *s, double **out, int *n)
 {
     *out = NULL;
     *n = 0;
-    size_t len = strlen(s);
-    if (len == 0 || len > 4096)
-        return TRIKE_EINVAL;
     char buf[4097], *mid, *last;
-    memcpy(buf, s, len + 1);
-    int r = split_range(buf, &mid, &last);
+    int r = split_range(s, buf, &mid, &last);
     if (r < 0)
         return TRIKE_EINVAL;
     if (r == 0)
@@ -134,13 +135,9 @@ int trike_parse_freqs(const char *s, int rad, double **out, int *n)
 {
     *out = NULL;
     *n = 0;
-    size_t len = strlen(s);
-    if (len == 0 || len > 4096)
-        return TRIKE_EINVAL;
     const double f = rad ? 1.0 : 6.283185307179586476925286766559;
     char buf[4097], *mid, *last;
-    memcpy(buf, s, len + 1);
-    int r = split_range(buf, &mid, &last);
+    int r = split_range(s, buf, &mid, &last);
     if (r < 0)
         return TRIKE_EINVAL;
     if (r == 0)
