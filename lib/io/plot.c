@@ -120,6 +120,22 @@ static void range(const double *y, int n, double *lo, double *hi)
 
 /* One panel: viewport (fractions of the page), world window, light grid, framed axes with
  * ticks and numeric labels (xopt: PLplot's x-axis options, "l" for log), axis labels. */
+/* branch b of a sweep against speed, the member with Im >= 0: natural frequency in Hz
+ * (zeta = 0) or damping ratio (zeta = 1); returns the number of points */
+static int branch_curve(const trike_sweep *sw, int b, int zeta, PLFLT *x, PLFLT *y)
+{
+    int np2 = 0;
+    for (int k = 0; k < sw->npts; k++) {
+        double complex l = sw->eig[(size_t)k * sw->n + b];
+        if (cimag(l) < 0)
+            continue;
+        double m = cabs(l);
+        x[np2] = sw->speeds[k];
+        y[np2++] = zeta ? (m > 0 ? -creal(l) / m : 0.0) : m / 6.283185307179586;
+    }
+    return np2;
+}
+
 static void axes(double vx0, double vx1, double vy0, double vy1, double xmin, double xmax, double ymin,
                  double ymax, const char *xopt, const char *xlab, const char *ylab, const char *title)
 {
@@ -207,14 +223,7 @@ int trike_plot_sweep(const trike_sweep *sw, const char *path, trike_diag *diag)
     axes(0.08, 0.48, 0.56, 0.92, umin, umax, 0.0, fmax_ * 1.05 + 1e-9, "bcnst", "speed [m/s]",
          "natural frequency [Hz]", "modes against speed");
     for (int b = 0; b < n; b++) {
-        int np2 = 0;
-        for (int k = 0; k < np; k++) {
-            double complex l = sw->eig[(size_t)k * n + b];
-            if (cimag(l) < 0)
-                continue;
-            x[np2] = sw->speeds[k];
-            y[np2++] = cabs(l) / 6.283185307179586;
-        }
+        int np2 = branch_curve(sw, b, 0, x, y);
         if (np2 < 2)
             continue;
         plcol0(2 + b % 7);
@@ -229,15 +238,7 @@ int trike_plot_sweep(const trike_sweep *sw, const char *path, trike_diag *diag)
     plline(2, zx, zy);
     plwidth(1.0);
     for (int b = 0; b < n; b++) {
-        int np2 = 0;
-        for (int k = 0; k < np; k++) {
-            double complex l = sw->eig[(size_t)k * n + b];
-            if (cimag(l) < 0)
-                continue;
-            double m = cabs(l);
-            x[np2] = sw->speeds[k];
-            y[np2++] = m > 0 ? -creal(l) / m : 0.0;
-        }
+        int np2 = branch_curve(sw, b, 1, x, y);
         if (np2 < 2)
             continue;
         plcol0(2 + b % 7);
