@@ -40,6 +40,7 @@ set(TRIKE_SOURCES
   io/plot.c
   io/sweep_json.c
   io/check.c
+  io/vehicle_yaml.c
   vehicle/quarter_car.c
   vehicle/three_wheeler.c
   vehicle/limits.c

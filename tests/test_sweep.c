@@ -138,14 +138,18 @@ static void test_threads(void **state)
     assert_int_equal(a.ncrit, b.ncrit);
     for (int i = 0; i < a.ncrit; i++)
         assert_true(a.crit[i].speed == b.crit[i].speed);
-    /* the default vehicle's wobble becomes stable between 4 and 6 m/s (docs/validation.md) */
-    int wob = 0;
+    /* with the contact point's steer-rate slip (theory.md 8.2) the default vehicle's wobble is
+       damped at every speed, as Karanam & Ghosal's rigid model is (docs/validation.md): no
+       critical speed of the wobble, and its branch stays in the left half-plane */
     for (int i = 0; i < a.ncrit; i++)
-        if (!strcmp(a.crit[i].label, "wobble") && a.crit[i].kind == TRIKE_CRIT_STABILISING) {
-            wob++;
-            assert_true(a.crit[i].speed > 4.0 && a.crit[i].speed < 6.0);
-        }
-    assert_int_equal(wob, 1);
+        assert_true(strcmp(a.crit[i].label, "wobble") != 0);
+    int wob = -1;
+    for (int b2 = 0; b2 < a.n; b2++)
+        if (!strcmp(a.label[b2], "wobble"))
+            wob = b2;
+    assert_true(wob >= 0);
+    for (int k = 0; k < a.npts; k++)
+        assert_true(creal(a.eig[(size_t)k * a.n + wob]) < 0.0);
     trike_sweep_free(&a);
     trike_sweep_free(&b);
     trike_model_free(m);

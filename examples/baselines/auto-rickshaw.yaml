@@ -18,130 +18,120 @@ tolerances:
 modes:
 - speed: 4
   label: "steer"
-  frequency_hz: 0.38215605087731586
+  frequency_hz: 0.4674159695223662
   damping: 1
 - speed: 4
   label: "weave"
-  frequency_hz: 1.4060124701115206
-  damping: 0.34283709980424948
-- speed: 4
-  label: "bounce"
-  frequency_hz: 1.4876611126008239
-  damping: 0.20734429159864828
+  frequency_hz: 1.15344937656962
+  damping: 0.30231898218792336
 - speed: 4
   label: "pitch"
-  frequency_hz: 1.9200191300449443
-  damping: 0.27128723101051477
+  frequency_hz: 1.487661112600825
+  damping: 0.2073442915986485
 - speed: 4
-  label: "wobble"
-  frequency_hz: 5.2381292905900398
-  damping: -0.010711528204497851
-- speed: 4
-  label: "steer"
-  frequency_hz: 6.9801667094080742
-  damping: 1
-- speed: 4
-  label: "yaw/sideslip"
-  frequency_hz: 8.2099567506507505
-  damping: 1
-- speed: 4
-  label: "wheel hop rear (anti-phase)"
-  frequency_hz: 15.229504785819195
-  damping: 0.40982458142459971
-- speed: 4
-  label: "wheel hop rear (in phase)"
-  frequency_hz: 15.35323599131952
-  damping: 0.41342272274391362
-- speed: 4
-  label: "wheel hop front"
-  frequency_hz: 16.702683764431871
-  damping: 0.31141928092267346
-- speed: 8.3300000000000001
-  label: "steer"
-  frequency_hz: 0.95637985972338491
-  damping: 1
-- speed: 8.3300000000000001
-  label: "roll"
-  frequency_hz: 1.3817792268392843
-  damping: 0.31892181909444167
-- speed: 8.3300000000000001
-  label: "bounce"
-  frequency_hz: 1.4876611126008235
-  damping: 0.20734429159864948
-- speed: 8.3300000000000001
-  label: "pitch"
-  frequency_hz: 1.9200191300449421
-  damping: 0.27128723101051405
-- speed: 8.3300000000000001
-  label: "yaw/sideslip"
-  frequency_hz: 3.7106447320172999
-  damping: 1
-- speed: 8.3300000000000001
-  label: "wobble"
-  frequency_hz: 5.6953734584452542
-  damping: 0.041492672853154743
-- speed: 8.3300000000000001
-  label: "steer"
-  frequency_hz: 10.73038618807391
-  damping: 1
-- speed: 8.3300000000000001
-  label: "wheel hop rear (anti-phase)"
-  frequency_hz: 15.240934882456354
-  damping: 0.4134467771272306
-- speed: 8.3300000000000001
-  label: "wheel hop rear (in phase)"
-  frequency_hz: 15.353235991319504
-  damping: 0.41342272274391356
-- speed: 8.3300000000000001
-  label: "wheel hop front"
-  frequency_hz: 16.702683764431896
-  damping: 0.31141928092267318
-- speed: 14
-  label: "roll"
-  frequency_hz: 1.3994829670387474
-  damping: 0.26974364215153335
-- speed: 14
-  label: "bounce"
-  frequency_hz: 1.4876611126008217
-  damping: 0.20734429159864859
-- speed: 14
-  label: "roll"
-  frequency_hz: 1.8859846778244369
-  damping: 0.85568813757410334
-- speed: 14
   label: "pitch"
   frequency_hz: 1.9200191300449423
-  damping: 0.27128723101051405
+  damping: 0.271287231010515
+- speed: 4
+  label: "weave"
+  frequency_hz: 5.079227437181428
+  damping: 0.9879894811024024
+- speed: 4
+  label: "wobble"
+  frequency_hz: 5.817821189445002
+  damping: 0.10993960917372037
+- speed: 4
+  label: "yaw/sideslip"
+  frequency_hz: 15.245081806722583
+  damping: 0.41063483464743444
+- speed: 4
+  label: "wheel hop rear (in phase)"
+  frequency_hz: 15.353235991319533
+  damping: 0.4134227227439144
+- speed: 4
+  label: "wheel hop front"
+  frequency_hz: 16.70268376443194
+  damping: 0.3114192809226735
+- speed: 8.33
+  label: "weave"
+  frequency_hz: 1.082220548494217
+  damping: 0.24110860108405682
+- speed: 8.33
+  label: "pitch"
+  frequency_hz: 1.4876611126008217
+  damping: 0.20734429159864878
+- speed: 8.33
+  label: "roll (real)"
+  frequency_hz: 1.698594467585042
+  damping: 1
+- speed: 8.33
+  label: "roll (real)"
+  frequency_hz: 1.8897741775995713
+  damping: 1
+- speed: 8.33
+  label: "pitch"
+  frequency_hz: 1.9200191300449414
+  damping: 0.27128723101051483
+- speed: 8.33
+  label: "wobble"
+  frequency_hz: 5.781193781122889
+  damping: 0.12977721197029074
+- speed: 8.33
+  label: "steer"
+  frequency_hz: 8.786544814651009
+  damping: 1
+- speed: 8.33
+  label: "yaw/sideslip"
+  frequency_hz: 15.268470025185172
+  damping: 0.41315679296292734
+- speed: 8.33
+  label: "wheel hop rear (in phase)"
+  frequency_hz: 15.353235991319533
+  damping: 0.41342272274391456
+- speed: 8.33
+  label: "wheel hop front"
+  frequency_hz: 16.70268376443189
+  damping: 0.3114192809226736
+- speed: 14
+  label: "yaw/sideslip"
+  frequency_hz: 1.0796206998288802
+  damping: 0.1705875268104141
+- speed: 14
+  label: "pitch"
+  frequency_hz: 1.487661112600824
+  damping: 0.207344291598649
+- speed: 14
+  label: "roll"
+  frequency_hz: 1.8103471368524378
+  damping: 0.7612299387108488
+- speed: 14
+  label: "pitch"
+  frequency_hz: 1.9200191300449432
+  damping: 0.2712872310105148
 - speed: 14
   label: "wobble"
-  frequency_hz: 5.898870948117299
-  damping: 0.086441788152774604
-- speed: 14
-  label: "wheel hop rear (anti-phase)"
-  frequency_hz: 15.253894346529995
-  damping: 0.41439289728795081
-- speed: 14
-  label: "wheel hop rear (in phase)"
-  frequency_hz: 15.353235991319488
-  damping: 0.41342272274391351
+  frequency_hz: 5.716060173760438
+  damping: 0.1326644516276957
 - speed: 14
   label: "tyre lag front"
-  frequency_hz: 16.173812883685706
+  frequency_hz: 14.78283486411908
   damping: 1
 - speed: 14
+  label: "yaw/sideslip"
+  frequency_hz: 15.280231790998757
+  damping: 0.4136126412563917
+- speed: 14
+  label: "wheel hop rear (in phase)"
+  frequency_hz: 15.353235991319508
+  damping: 0.4134227227439146
+- speed: 14
   label: "wheel hop front"
-  frequency_hz: 16.702683764431896
-  damping: 0.31141928092267379
+  frequency_hz: 16.702683764431903
+  damping: 0.3114192809226738
 critical_speeds:
 - label: "steer"
-  kind: "real to complex"
-  speed: 4.1951185913957225
-- label: "wobble"
-  kind: "stabilising"
-  speed: 4.8503784524969857
-- label: "steer"
   kind: "complex to real"
-  speed: 4.9857275410654545
-- label: "yaw/sideslip"
+  speed: 5.275041607965621
+- label: "roll (real)"
   kind: "real to complex"
-  speed: 10.959720088265243
+  speed: 8.347159460807095

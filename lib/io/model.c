@@ -230,6 +230,53 @@ static int read_common(trike_yaml *y, trike_model *md)
     return TRIKE_OK;
 }
 
+/* what every model gets after its kind's reader or builder: default mode labels */
+static int finish(trike_model *md)
+{
+    if (md->labels.count == 0)
+        return trike_names_copy(&md->coords, &md->labels);
+    return TRIKE_OK;
+}
+
+int trike_model_build(trike_model **out, trike_diag *diag, const trike_three_wheeler *tw,
+                      const trike_quarter_car *qc)
+{
+    *out = NULL;
+    if (diag) {
+        memset(diag, 0, sizeof *diag);
+        snprintf(diag->file, sizeof diag->file, "%s", "<parameters>");
+    }
+    trike_model *md = calloc(1, sizeof *md);
+    if (!md)
+        return TRIKE_ENOMEM;
+    snprintf(md->source, sizeof md->source, "%s", "<parameters>");
+    int rc = tw ? trike_vehicle_build_three_wheeler(tw, md, diag) : trike_vehicle_build_quarter_car(qc, md, diag);
+    if (rc == TRIKE_OK)
+        rc = finish(md);
+    if (rc == TRIKE_OK && trike_model_needs_speed(md) && md->has_speed && md->speed == 0.0) {
+        rc = TRIKE_EMODEL;
+        if (diag)
+            snprintf(diag->message, sizeof diag->message, "%s",
+                     "speed must be > 0: the model has negative powers of speed");
+    }
+    if (rc != TRIKE_OK) {
+        trike_model_free(md);
+        return rc;
+    }
+    for (int i = 0; i < md->nwarn; i++)
+        snprintf(md->warn[i].file, sizeof md->warn[i].file, "%s", "<parameters>");
+    *out = md;
+    return TRIKE_OK;
+}
+
+int trike_model_warning(const trike_model *model, int i, const trike_diag **warning)
+{
+    if (i < 0 || i >= model->nwarn)
+        return 0;
+    *warning = &model->warn[i];
+    return 1;
+}
+
 static int read_model(const char *file, const char *text, size_t len, const trike_override *ov,
                       size_t nov, trike_model **out, trike_diag *diag)
 {
@@ -253,8 +300,8 @@ static int read_model(const char *file, const char *text, size_t len, const trik
              : md->kind == TRIKE_KIND_SECOND_ORDER ? read_second_order(&y, md)
              : md->kind == TRIKE_KIND_QUARTER_CAR  ? trike_vehicle_read_quarter_car(&y, md)
                                                    : trike_vehicle_read_three_wheeler(&y, md);
-    if (rc == TRIKE_OK && md->labels.count == 0)
-        rc = trike_names_copy(&md->coords, &md->labels);
+    if (rc == TRIKE_OK)
+        rc = finish(md);
     if (rc == TRIKE_OK && trike_model_needs_speed(md) && md->has_speed && md->speed == 0.0)
         rc = trike_yaml_fail(&y, trike_yaml_get(y.root, "speed", NULL), TRIKE_EMODEL,
                              "speed must be > 0: the model has negative powers of speed");

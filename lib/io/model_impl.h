@@ -5,6 +5,7 @@
 
 #include "io/yaml.h"
 #include "trike/model.h"
+#include "trike/vehicle.h"
 
 enum { MAXMAT = 5 };
 enum { SS_A, SS_B, SS_C, SS_D, SS_E };
@@ -38,16 +39,33 @@ struct trike_model {
     int nwheels;
     char wheel_name[8][32];
     double wheel_behind[8];
+    /* vehicle kinds: the typed parameters the model was built from, and derived geometry */
+    trike_three_wheeler tw;
+    trike_tw_geometry twg;
+    trike_quarter_car qc;
+    /* the parameter a builder's error or warning is about ("wheels.front.x"; "" the whole
+       model), so that a file reader can point at its place */
+    char err_key[96];
+    int nwarn;
+    char warn_key[TRIKE_MODEL_MAX_WARNINGS][96];
+    trike_diag warn[TRIKE_MODEL_MAX_WARNINGS];
 };
 
 
-/* Vehicle builders: read the kind's keys from y->root and fill md's state-space matrices
- * (slots SS_A..SS_D as constant or speed-dependent terms), names and labels. */
+/* Vehicle builders (lib/vehicle/): validate the typed parameters and fill md's state-space
+ * matrices (constant or speed-dependent terms), names and labels. On TRIKE_EMODEL
+ * diag->message says why and md->err_key names the parameter. */
+int trike_vehicle_build_quarter_car(const trike_quarter_car *p, trike_model *md, trike_diag *diag);
+int trike_vehicle_build_three_wheeler(const trike_three_wheeler *p, trike_model *md, trike_diag *diag);
+
+/* File readers of the vehicle kinds (lib/io/vehicle_yaml.c): the keys of y->root into the
+ * typed parameters, then the builder; errors and warnings located at the key's node. */
 int trike_vehicle_read_quarter_car(trike_yaml *y, trike_model *md);
 int trike_vehicle_read_three_wheeler(trike_yaml *y, trike_model *md);
-/* Wheelbase, track of the two-wheel axle and the CG's distance from the single wheel's axle
- * (the CG at the origin) of three wheel positions. */
-void trike_three_wheeler_geometry(double x0, double y0, double x1, double y1, double x2, double y2,
-                                  double *wheelbase, double *track, double *single_to_cg);
+
+/* A new model from typed parameters (exactly one of tw, qc), with the post-processing that
+ * a file's model gets. */
+int trike_model_build(trike_model **out, trike_diag *diag, const trike_three_wheeler *tw,
+                      const trike_quarter_car *qc);
 
 #endif

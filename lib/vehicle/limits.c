@@ -1,84 +1,204 @@
-/* Static limits and steady-state handling of a three-wheeler (trike/limits.h; theory.md 9). */
+/* Static limits and steady-state handling of a three-wheeler (trike/limits.h; theory.md 9).
+ *
+ * Geometry comes from the model's typed parameters (trike_model_tw_geometry); everything
+ * else from the model's own steady state at u: x_ss = -A^-1 B for every input at once
+ * (LAPACK dgesvx, with its forward error bound), y_ss = C x_ss + D. The roll gradient and
+ * the load changes per lateral acceleration do not depend on u (in steady state a_y = u r
+ * and the roll equation (8.3) involves only a_y and phi), so a model without a speed is
+ * evaluated at TRIKE_LIMITS_REF_SPEED for them. */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
-#include "io/model_impl.h"
+#include "linalg/solve.h"
 #include "trike/limits.h"
-#include "trike/tf.h"
+#include "trike/vehicle.h"
 
 #define G_ACC 9.80665
+#define TRIKE_LIMITS_REF_SPEED 10.0 /* m/s */
 
-static double param(const trike_model *md, const char *name)
+typedef struct steady {
+    int n, m, p;
+    double *y;    /* p x m, column-major: y_ss per unit of each input */
+    double *xerr; /* m: forward error bound of each column, times ||x||_inf */
+} steady;
+
+/* y_ss = D - C A^-1 B at u; TRIKE_ESINGULAR when A is (numerically) singular */
+static int steady_state(const trike_model *md, double u, steady *st)
 {
-    const char *n;
-    double v;
-    for (int i = 0; trike_model_param(md, i, &n, &v); i++)
-        if (!strncmp(n, name, strlen(name)) && n[strlen(name)] == ' ')
-            return v;
-    return NAN;
+    trike_eval *ev = NULL;
+    const trike_ss *sys;
+    trike_lsolver ls = {0};
+    int rc = trike_eval_alloc(md, &ev);
+    if (rc == TRIKE_OK) rc = trike_eval_at(ev, u, &sys, NULL);
+    if (rc == TRIKE_OK) {
+        st->n = sys->n;
+        st->m = sys->m;
+        st->p = sys->p;
+        st->y = calloc((size_t)sys->p * sys->m, sizeof *st->y);
+        st->xerr = calloc((size_t)sys->m, sizeof *st->xerr);
+        rc = st->y && st->xerr ? trike_lsolve_alloc(&ls, sys->n, sys->m) : TRIKE_ENOMEM;
+    }
+    if (rc == TRIKE_OK) {
+        const trike_mat *rhs[1] = {&sys->B};
+        double rcond;
+        rc = trike_lsolve(&ls, &sys->A, rhs, 1, 1e3 * DBL_EPSILON, &rcond);
+    }
+    if (rc == TRIKE_OK) {
+        const int n = sys->n;
+        for (int j = 0; j < sys->m; j++) {
+            const double *x = ls.x + (size_t)j * n; /* A x = B: x_ss = -x */
+            double xn = 0.0;
+            for (int k = 0; k < n; k++)
+                xn = fmax(xn, fabs(x[k]));
+            st->xerr[j] = ls.ferr[j] * xn;
+            for (int i = 0; i < sys->p; i++) {
+                double s = TRIKE_MAT_AT(sys->D, i, j);
+                for (int k = 0; k < n; k++)
+                    s -= TRIKE_MAT_AT(sys->C, i, k) * x[k];
+                st->y[i + (size_t)j * sys->p] = s;
+            }
+        }
+    }
+    trike_lsolve_free(&ls);
+    trike_eval_free(ev);
+    return rc;
+}
+
+static int find(const trike_names *nm, const char *s)
+{
+    return trike_names_find(nm, s);
+}
+
+/* the input that steers (T_steer, or the first kinematic steer angle) or, without, Mz */
+static int reference_input(const trike_names *in)
+{
+    int j = find(in, "T_steer");
+    for (int k = 0; j < 0 && k < in->count; k++)
+        if (!strncmp(in->name[k], "steer_", 6))
+            j = k;
+    return j >= 0 ? j : find(in, "Mz");
+}
+
+/* K = (u / G - L) / u^2 from the steady yaw gain per road-wheel steer angle */
+static void understeer(const trike_model *md, const steady *st, double u, double L, trike_limits *out)
+{
+    const trike_names *in = trike_model_inputs(md), *on = trike_model_outputs(md);
+    const int o_r = find(on, "yaw_rate"), o_dl = find(on, "steer"), jT = find(in, "T_steer");
+    const int p = st->p;
+    double G = 0.0, relG = 0.0, xerr = 0.0;
+    if (jT >= 0 && o_dl >= 0) {
+        /* a steering assembly: r / (cos(eps) delta) for a handlebar torque */
+        const double ce = cos(trike_model_three_wheeler(md)->steering.caster);
+        const double r = st->y[o_r + (size_t)jT * p], d = st->y[o_dl + (size_t)jT * p];
+        G = r / (ce * d);
+        relG = st->xerr[jT] / fabs(r) + st->xerr[jT] / fabs(d);
+        snprintf(out->steer_input, sizeof out->steer_input, "%s", "T_steer");
+    } else {
+        int any = 0;
+        for (int j = 0; j < in->count; j++)
+            if (!strncmp(in->name[j], "steer_", 6)) {
+                G += st->y[o_r + (size_t)j * p];
+                xerr += st->xerr[j];
+                any = 1;
+            }
+        if (!any)
+            return;
+        relG = xerr / fabs(G);
+        snprintf(out->steer_input, sizeof out->steer_input, "%s", "steer angles");
+    }
+    if (!(isfinite(G) && G != 0.0))
+        return;
+    const double uG = u / G;
+    out->has_understeer = 1;
+    out->understeer = (uG - L) / (u * u);
+    out->understeer_tol = (8.0 * st->n * DBL_EPSILON + relG) * (fabs(uG) + L) / (u * u);
+    out->neutral = fabs(out->understeer) <= out->understeer_tol;
+    out->oversteer = !out->neutral && out->understeer < 0.0;
+    out->char_speed = out->neutral ? INFINITY : sqrt(L / fabs(out->understeer));
 }
 
 int trike_limits_compute(const trike_model *md, double u, double radius, const double *mu,
                          int nmu, trike_limits *out)
 {
     memset(out, 0, sizeof *out);
-    if (trike_model_kind(md) != TRIKE_KIND_THREE_WHEELER)
+    const trike_three_wheeler *tw = trike_model_three_wheeler(md);
+    const trike_tw_geometry *g = trike_model_tw_geometry(md);
+    if (!tw)
         return TRIKE_ENOTSUP;
-    if (!(u > 0.0) || !isfinite(u) || !(radius >= 0.0) || !isfinite(radius) || nmu < 0 ||
+    if (!(u >= 0.0) || !isfinite(u) || !(radius >= 0.0) || !isfinite(radius) || nmu < 0 ||
         nmu > TRIKE_LIMITS_MAX_SURFACES - 4)
-        return u > 0.0 ? TRIKE_EINVAL : TRIKE_EDOMAIN;
+        return TRIKE_EINVAL;
     static const char *const names[4] = {"dry", "wet", "snowy", "icy"};
     static const double table1[4] = {0.90, 0.60, 0.20, 0.05};
     out->speed = u;
     out->radius = radius;
-    out->wheelbase = param(md, "wheelbase");
-    out->track = param(md, "track");
-    out->cg_to_single_axle = param(md, "cg_from_single_axle");
-    out->cg_height = param(md, "cg_height");
+    out->wheelbase = g->wheelbase;
+    out->track = g->track;
+    out->cg_to_single_axle = g->cg_to_single;
+    out->cg_height = tw->cg_height;
+    out->roll_arm = tw->roll_arm;
+    out->mass = tw->mass;
+    const trike_tw_wheel *w = tw->wheel;
+    out->sprung_mass = g->sprung_mass;
     out->tip_ay = G_ACC * out->track * out->cg_to_single_axle / (2.0 * out->wheelbase * out->cg_height);
-    out->tip_speed = radius > 0 ? sqrt(out->tip_ay * radius) : 0.0;
     for (int i = 0; i < 4 + nmu; i++) {
         double m = i < 4 ? table1[i] : mu[i - 4];
         if (!(m > 0.0) || !isfinite(m))
             return TRIKE_EINVAL;
-        snprintf(out->surface[i], sizeof out->surface[i], i < 4 ? "%s" : "mu = %s", i < 4 ? names[i] : "");
-        if (i >= 4)
+        if (i < 4)
+            snprintf(out->surface[i], sizeof out->surface[i], "%s", names[i]);
+        else
             snprintf(out->surface[i], sizeof out->surface[i], "mu = %g", m);
         out->mu[i] = m;
         out->skid_ay[i] = m * G_ACC;
-        out->skid_speed[i] = radius > 0 ? sqrt(out->skid_ay[i] * radius) : 0.0;
-        out->tips_first[i] = out->tip_ay < out->skid_ay[i];
         out->nsurf++;
     }
-    /* lumped single-track understeer gradient */
-    double m = param(md, "mass"), cf = param(md, "front_cornering_stiffness"),
-           cr = param(md, "rear_cornering_stiffness"), a = param(md, "front_axle_x"),
-           b = -param(md, "rear_axle_x");
-    double L = a + b;
-    out->understeer = (m / L) * (b / cf - a / cr);
-    out->oversteer = out->understeer < 0.0;
-    out->char_speed = out->understeer == 0.0 ? INFINITY : sqrt(L / fabs(out->understeer));
-    /* steady-state yaw-rate gains: DC gains of yaw_rate / each input */
-    trike_eval *ev = NULL;
-    trike_tf_ws *ws = NULL;
-    trike_tf tf = {0};
-    const trike_ss *sys;
-    int rc = trike_eval_alloc(md, &ev);
-    if (rc == TRIKE_OK) rc = trike_eval_at(ev, u, &sys, NULL);
-    if (rc == TRIKE_OK) rc = trike_tf_ws_alloc(&ws, sys->n, sys->m, sys->p);
-    if (rc == TRIKE_OK) rc = trike_tf_alloc(&tf, sys->n);
-    int oyaw = rc == TRIKE_OK ? trike_names_find(&sys->outputs, "yaw_rate") : -1;
-    for (int j = 0; rc == TRIKE_OK && j < sys->m && out->ninputs < TRIKE_LIMITS_MAX_INPUTS; j++) {
-        if (!strncmp(sys->inputs.name[j], "road_", 5))
-            continue;
-        rc = trike_tf_compute(sys, j, oyaw, &tf, ws);
-        if (rc == TRIKE_OK) {
-            snprintf(out->input[out->ninputs], sizeof out->input[0], "%s", sys->inputs.name[j]);
-            out->yaw_gain[out->ninputs++] = tf.dcgain;
+    /* the steady state: roll gradient, load changes, yaw gains */
+    steady st = {0};
+    int rc = steady_state(md, u > 0.0 ? u : TRIKE_LIMITS_REF_SPEED, &st);
+    if (rc == TRIKE_OK) {
+        const trike_names *in = trike_model_inputs(md), *on = trike_model_outputs(md);
+        const int jr = reference_input(in), o_ay = find(on, "lateral_acc"), o_phi = find(on, "roll");
+        const double ay = st.y[o_ay + (size_t)jr * st.p];
+        out->roll_gradient = st.y[o_phi + (size_t)jr * st.p] / ay;
+        out->tip_ay_roll = G_ACC * out->track * out->cg_to_single_axle /
+                           (2.0 * out->wheelbase *
+                            (out->cg_height + out->sprung_mass / out->mass * G_ACC * out->roll_arm * out->roll_gradient));
+        out->liftoff_ay = INFINITY;
+        for (int i = 0; i < TRIKE_TW_WHEELS; i++) {
+            char nm[64];
+            snprintf(nm, sizeof nm, "tyre_force_%s", w[i].name);
+            const double c = st.y[find(on, nm) + (size_t)jr * st.p] / ay; /* N per m/s^2 */
+            const double a = g->static_load[i] / fabs(c);
+            if (c != 0.0 && (a < out->liftoff_ay * (1.0 - 1e-12) || (a <= out->liftoff_ay && c < 0.0))) {
+                out->liftoff_ay = a;
+                snprintf(out->liftoff_wheel, sizeof out->liftoff_wheel, "%s", w[i].name);
+            }
+        }
+        if (u > 0.0) {
+            understeer(md, &st, u, g->wheelbase, out);
+            const int o_r = find(on, "yaw_rate");
+            for (int j = 0; j < in->count && out->ninputs < TRIKE_LIMITS_MAX_INPUTS; j++) {
+                if (!strncmp(in->name[j], "road_", 5))
+                    continue;
+                snprintf(out->input[out->ninputs], sizeof out->input[0], "%s", in->name[j]);
+                out->yaw_gain[out->ninputs++] = st.y[o_r + (size_t)j * st.p];
+            }
         }
     }
-    trike_tf_free(&tf);
-    trike_tf_ws_free(ws);
-    trike_eval_free(ev);
-    return rc;
+    free(st.y);
+    free(st.xerr);
+    if (rc != TRIKE_OK)
+        return rc;
+    const double s = radius > 0.0 ? radius : 0.0;
+    out->tip_speed = sqrt(out->tip_ay * s);
+    out->tip_speed_roll = sqrt(out->tip_ay_roll * s);
+    out->liftoff_speed = isfinite(out->liftoff_ay) ? sqrt(out->liftoff_ay * s) : INFINITY;
+    for (int i = 0; i < out->nsurf; i++) {
+        out->skid_speed[i] = sqrt(out->skid_ay[i] * s);
+        out->tips_first[i] = out->liftoff_ay < out->skid_ay[i];
+    }
+    return TRIKE_OK;
 }

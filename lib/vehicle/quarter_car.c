@@ -13,29 +13,16 @@
  * suspension travel z_s - z_u, tyre deflection z_u - r and the tyre's spring force
  * k_t (r - z_u) (its damping part needs r' and is left out).
  */
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include "io/model_impl.h"
+#include "trike/vehicle.h"
 
-/* a physical parameter: a finite number, > 0 (positive) or >= 0 */
-static int param(trike_yaml *y, const char *key, const char *unit, int positive, int required,
-                 double dflt, double *out)
+void trike_quarter_car_init(trike_quarter_car *p)
 {
-    struct fy_node *kn, *v = trike_yaml_get(y->root, key, &kn);
-    if (!v) {
-        if (required)
-            return trike_yaml_fail(y, y->root, TRIKE_EMODEL, "missing key '%s' (%s, required for kind %s)",
-                                   key, unit, "quarter_car");
-        *out = dflt;
-        return TRIKE_OK;
-    }
-    int rc = trike_yaml_number(y, v, key, out);
-    if (rc != TRIKE_OK)
-        return rc;
-    if (positive ? !(*out > 0.0) : !(*out >= 0.0))
-        return trike_yaml_fail(y, v, TRIKE_EMODEL, "%s must be %s (%s), got %g", key,
-                               positive ? "> 0" : ">= 0", unit, *out);
-    return TRIKE_OK;
+    memset(p, 0, sizeof *p);
+    p->speed = -1.0;
 }
 
 static int set_names(trike_names *n, int count, const char *const *names)
@@ -46,29 +33,50 @@ static int set_names(trike_names *n, int count, const char *const *names)
     return rc;
 }
 
-int trike_vehicle_read_quarter_car(trike_yaml *y, trike_model *md)
+/* each parameter finite and > 0 (positive) or >= 0; the message names it */
+static int validate(const trike_quarter_car *p, trike_model *md, trike_diag *diag)
 {
-    static const char *const keys[] = {"format", "kind", "name", "description", "speed",
-                                       "sprung_mass", "unsprung_mass", "spring_stiffness",
-                                       "damping", "tyre_stiffness", "tyre_damping", NULL};
-    int rc = trike_yaml_check_keys(y, y->root, keys, "a quarter_car model");
-    double ms, mu, k, c, kt, ct;
-    if (rc == TRIKE_OK) rc = param(y, "sprung_mass", "kg", 1, 1, 0, &ms);
-    if (rc == TRIKE_OK) rc = param(y, "unsprung_mass", "kg", 1, 1, 0, &mu);
-    if (rc == TRIKE_OK) rc = param(y, "spring_stiffness", "N/m", 1, 1, 0, &k);
-    if (rc == TRIKE_OK) rc = param(y, "damping", "N s/m", 0, 1, 0, &c);
-    if (rc == TRIKE_OK) rc = param(y, "tyre_stiffness", "N/m", 1, 1, 0, &kt);
-    if (rc == TRIKE_OK) rc = param(y, "tyre_damping", "N s/m", 0, 0, 0.0, &ct);
+    static const char *const key[6] = {"sprung_mass", "unsprung_mass", "spring_stiffness", "damping",
+                                       "tyre_stiffness", "tyre_damping"};
+    static const char *const unit[6] = {"kg", "kg", "N/m", "N s/m", "N/m", "N s/m"};
+    static const int positive[6] = {1, 1, 1, 0, 1, 0};
+    const double v[6] = {p->sprung_mass, p->unsprung_mass, p->spring_stiffness, p->damping, p->tyre_stiffness,
+                         p->tyre_damping};
+    for (int i = 0; i < 6; i++)
+        if (!isfinite(v[i]) || (positive[i] ? !(v[i] > 0.0) : !(v[i] >= 0.0))) {
+            snprintf(md->err_key, sizeof md->err_key, "%s", key[i]);
+            if (diag)
+                snprintf(diag->message, sizeof diag->message, "%s must be %s (%s), got %g", key[i],
+                         positive[i] ? "> 0" : ">= 0", unit[i], v[i]);
+            return TRIKE_EMODEL;
+        }
+    return TRIKE_OK;
+}
+
+int trike_vehicle_build_quarter_car(const trike_quarter_car *p, trike_model *md, trike_diag *diag)
+{
+    md->err_key[0] = '\0';
+    int rc = validate(p, md, diag);
     if (rc != TRIKE_OK)
         return rc;
-    const int n = 4, m = 1, p = 6;
+    md->kind = TRIKE_KIND_QUARTER_CAR;
+    md->qc = *p;
+    if (p->name[0])
+        snprintf(md->name, sizeof md->name, "%s", p->name);
+    if (p->speed >= 0.0) {
+        md->speed = p->speed;
+        md->has_speed = 1;
+    }
+    const double ms = p->sprung_mass, mu = p->unsprung_mass, k = p->spring_stiffness, c = p->damping,
+                 kt = p->tyre_stiffness, ct = p->tyre_damping;
+    const int n = 4, m = 1, np = 6;
     md->n = n;
     md->m = m;
-    md->p = p;
+    md->p = np;
     md->nq = 2;
     md->nmat = 4;
     static const char *const mn[4] = {"A", "B", "C", "D"};
-    const int rows[4] = {n, n, p, p}, cols[4] = {n, m, n, m};
+    const int rows[4] = {n, n, np, np}, cols[4] = {n, m, n, m};
     trike_mat *T[4];
     for (int i = 0; i < 4 && rc == TRIKE_OK; i++) {
         md->matname[i] = mn[i];
@@ -78,7 +86,7 @@ int trike_vehicle_read_quarter_car(trike_yaml *y, trike_model *md)
         rc = trike_spmat_term(&md->mat[i], 0, &T[i]);
     }
     if (rc != TRIKE_OK)
-        return trike_yaml_fail(y, NULL, rc, "out of memory");
+        return rc;
     trike_mat *A = T[0], *B = T[1], *C = T[2], *D = T[3];
     /* M = diag(ms, mu); K = [k -k; -k k + kt]; C = [c -c; -c c + ct]; F = [0; kt]; G = [0; ct] */
     const double g2 = ct / mu; /* (M^-1 G)_wheel */
@@ -115,11 +123,11 @@ int trike_vehicle_read_quarter_car(trike_yaml *y, trike_model *md)
     static const char *const lb[] = {"bounce", "wheel hop"};
     rc = set_names(&md->states, n, st);
     if (rc == TRIKE_OK) rc = set_names(&md->inputs, m, in);
-    if (rc == TRIKE_OK) rc = set_names(&md->outputs, p, out);
+    if (rc == TRIKE_OK) rc = set_names(&md->outputs, np, out);
     if (rc == TRIKE_OK) rc = set_names(&md->coords, 2, co);
     if (rc == TRIKE_OK) rc = set_names(&md->labels, 2, lb);
     if (rc != TRIKE_OK)
-        return trike_yaml_fail(y, NULL, rc, "out of memory");
+        return rc;
     static const char *const pn[] = {"sprung_mass [kg]", "unsprung_mass [kg]", "spring_stiffness [N/m]",
                                      "damping [N s/m]", "tyre_stiffness [N/m]", "tyre_damping [N s/m]"};
     const double pv[] = {ms, mu, k, c, kt, ct};
@@ -129,4 +137,14 @@ int trike_vehicle_read_quarter_car(trike_yaml *y, trike_model *md)
         md->params[i] = pv[i];
     }
     return TRIKE_OK;
+}
+
+int trike_model_from_quarter_car(const trike_quarter_car *p, trike_model **out, trike_diag *diag)
+{
+    return trike_model_build(out, diag, NULL, p);
+}
+
+const trike_quarter_car *trike_model_quarter_car(const trike_model *md)
+{
+    return md->kind == TRIKE_KIND_QUARTER_CAR ? &md->qc : NULL;
 }

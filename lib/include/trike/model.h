@@ -89,6 +89,11 @@ void trike_model_mode_label(const trike_model *model, const struct trike_mode *m
 int trike_model_mode_dominant(const trike_model *model, const struct trike_mode *mode, int *idx,
                               double *amp, int max);
 
+/* Plausibility warnings found while building the model (a steering trail of 75 m: given in
+ * mm?), each with its file:line:column where it came from a file. Returns 0 past the last. */
+#define TRIKE_MODEL_MAX_WARNINGS 8
+int trike_model_warning(const trike_model *model, int i, const trike_diag **warning);
+
 /* The i-th physical parameter of a vehicle model ("sprung_mass [kg]", value in SI units);
  * returns 0 past the last (generic models have none). */
 int trike_model_param(const trike_model *model, int i, const char **name, double *value);

@@ -14,6 +14,7 @@
 #include "trike/sim.h"
 #include "trike/ride.h"
 #include "trike/model.h"
+#include "trike/vehicle.h"
 #include "trike/io.h"
 #include "trike/plot.h"
 #include "trike/limits.h"
