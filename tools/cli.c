@@ -44,7 +44,7 @@ int cli_fail_diag(int status, const trike_diag *d)
 int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *usage)
 {
     enum { OPT_SPEED = 256, OPT_SPEEDS, OPT_OUTFILE, OPT_INPUT, OPT_FREQ, OPT_RAD, OPT_PLOT,
-           OPT_OUTPUT, OPT_RTOL };
+           OPT_OUTPUT, OPT_RTOL, OPT_STRICT };
     static const struct option longopts[] = {
         {"format", required_argument, NULL, 'f'},
         {"output", required_argument, NULL, OPT_OUTPUT},
@@ -58,6 +58,7 @@ int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *u
         {"rtol", required_argument, NULL, OPT_RTOL},
         {"plot", required_argument, NULL, OPT_PLOT},
         {"quiet", no_argument, NULL, 'q'},
+        {"strict", no_argument, NULL, OPT_STRICT},
         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0}};
     o->cmd = argv[0];
@@ -136,6 +137,9 @@ int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *u
         case 'q':
             o->quiet = 1;
             break;
+        case OPT_STRICT:
+            o->strict = 1;
+            break;
         case 'h':
             fputs(usage, stdout);
             return EXIT_OK;
@@ -159,7 +163,23 @@ int cli_load_model(const cli_opts *o, trike_model **model)
     trike_diag d;
     int rc = o->model_path ? trike_model_read_file(o->model_path, o->ov, o->nov, model, &d)
                            : trike_model_read_default(o->ov, o->nov, model, &d);
-    return rc == TRIKE_OK ? -1 : cli_fail_diag(rc, &d);
+    if (rc != TRIKE_OK)
+        return cli_fail_diag(rc, &d);
+    /* plausibility warnings: printed (unless -q), and errors with --strict */
+    const trike_diag *w;
+    int nw = 0;
+    for (int i = 0; trike_model_warning(*model, i, &w); i++, nw++) {
+        char buf[1024];
+        trike_diag_format(w, buf, sizeof buf);
+        if (!o->quiet || o->strict)
+            fprintf(stderr, "trike: %s%s\n", o->strict ? "" : "warning: ", buf);
+    }
+    if (nw > 0 && o->strict) {
+        trike_model_free(*model);
+        *model = NULL;
+        return EXIT_USAGE;
+    }
+    return -1;
 }
 
 int cli_speeds(const cli_opts *o, const trike_model *model, double **u, int *n)

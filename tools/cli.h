@@ -24,6 +24,7 @@ typedef struct cli_opts {
     double rtol;            /* --rtol: the frequency response's modal-path tolerance */
     const char *plot;       /* --plot FILE or NULL */
     int quiet;
+    int strict; /* --strict: plausibility warnings are errors (exit 2) */
     FILE *out;
 } cli_opts;
 

@@ -56,11 +56,15 @@ static int built(trike_yaml *y, trike_model *md, int rc)
             snprintf(msg, sizeof msg, "%s", y->diag->message);
         return trike_yaml_fail(y, md->err_key[0] ? node_of(y, md->err_key) : y->root, rc, "%s", msg);
     }
+    /* warnings are placed like errors (a --set override is named as such) */
+    trike_diag *keep = y->diag;
     for (int i = 0; i < md->nwarn; i++) {
-        trike_diag *w = &md->warn[i];
-        snprintf(w->file, sizeof w->file, "%s", y->file);
-        trike_yaml_where(y, node_of(y, md->warn_key[i]), &w->line, &w->column);
+        char msg[512];
+        snprintf(msg, sizeof msg, "%s", md->warn[i].message);
+        y->diag = &md->warn[i];
+        trike_yaml_fail(y, node_of(y, md->warn_key[i]), TRIKE_OK, "%s", msg);
     }
+    y->diag = keep;
     return TRIKE_OK;
 }
 

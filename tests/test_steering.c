@@ -1,0 +1,560 @@
+/* The three-wheeler's physics term by term (theory.md 8), each against an independent result:
+ * Pacejka's towed-wheel shimmy cubic (with the contact point's steer-rate slip), closed forms
+ * for the fork inertia's yaw coupling, the flop moment and the spin's gyroscopic steer-roll
+ * coupling, an independent derivation and implementation of the whole handling + steering
+ * model (tests/data/three-wheeler-independent.json), the load-transfer balance in steady
+ * state, and the limits against closed forms. Models are built with the typed API
+ * (trike/vehicle.h) and, where a file is involved, compared with it bit for bit. */
+#include <complex.h>
+#include <float.h>
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+#include "support.h"
+#include "trike/trike.h"
+
+#define G_ACC 9.80665
+
+/* the single-track layout of the default vehicle, no suspensions, no steering section */
+static void base(trike_three_wheeler *p)
+{
+    trike_three_wheeler_init(p);
+    p->mass = 680;
+    p->sprung_mass = 630;
+    p->yaw_inertia = 420;
+    p->roll_inertia = 95;
+    p->cg_height = 0.62;
+    p->roll_arm = 0.5;
+    p->roll_stiffness = 17000;
+    p->roll_damping = 1500;
+    const double x[3] = {1.3, -0.7, -0.7}, y[3] = {0, 0.575, -0.575}, C[3] = {14000, 13000, 13000};
+    const double Cg[3] = {700, 650, 650};
+    static const char *const nm[3] = {"front", "rl", "rr"};
+    for (int i = 0; i < 3; i++) {
+        trike_tw_wheel *w = &p->wheel[i];
+        snprintf(w->name, sizeof w->name, "%s", nm[i]);
+        w->x = x[i];
+        w->y = y[i];
+        w->cornering_stiffness = C[i];
+        w->camber_stiffness = Cg[i];
+    }
+    p->wheel[0].steered = 1;
+}
+
+static void steering(trike_three_wheeler *p)
+{
+    trike_tw_steering *s = &p->steering;
+    s->present = 1;
+    s->inertia = 0.3;
+    s->damping = 3.0;
+    s->caster = 0.35;
+    s->trail = 0.07;
+    s->relaxation_length = 0.15;
+    s->handlebar_inertia = 0.3;
+    s->rider_stiffness = 60;
+    s->rider_damping = 6;
+    s->wheel_spin_inertia = 0.22;
+    s->wheel_radius = 0.21;
+    p->wheel[0].roll_camber = -1.0;
+}
+
+static trike_model *build(const trike_three_wheeler *p)
+{
+    trike_model *m;
+    trike_diag d;
+    int rc = trike_model_from_three_wheeler(p, &m, &d);
+    if (rc != TRIKE_OK)
+        fail_msg("build: %s", d.message);
+    return m;
+}
+
+/* all eigenvalues at u */
+static int eigenvalues(const trike_model *m, double u, double complex *lam)
+{
+    trike_eval *ev;
+    const trike_ss *sys;
+    trike_modal_ws *ws;
+    trike_modes md;
+    assert_int_equal(trike_eval_alloc(m, &ev), TRIKE_OK);
+    assert_int_equal(trike_eval_at(ev, u, &sys, NULL), TRIKE_OK);
+    assert_int_equal(trike_modal_ws_alloc(&ws, sys->n), TRIKE_OK);
+    assert_int_equal(trike_modes_alloc(&md, sys->n, sys->n), TRIKE_OK);
+    assert_int_equal(trike_modal(&sys->A, TRIKE_MODAL_VALUES_ONLY, &md, ws), TRIKE_OK);
+    int n = 0;
+    for (int k = 0; k < md.count; k++) {
+        lam[n++] = md.mode[k].eigenvalue;
+        if (cimag(md.mode[k].eigenvalue) > 0.0)
+            lam[n++] = conj(md.mode[k].eigenvalue);
+    }
+    trike_modes_free(&md);
+    trike_modal_ws_free(ws);
+    trike_eval_free(ev);
+    return n;
+}
+
+/* the computed eigenvalue nearest to z */
+static double complex nearest(const double complex *lam, int n, double complex z)
+{
+    int best = 0;
+    for (int k = 1; k < n; k++)
+        if (cabs(lam[k] - z) < cabs(lam[best] - z))
+            best = k;
+    return lam[best];
+}
+
+/* roots of a x^3 + b x^2 + c x + d by the companion matrix (LAPACK through trike_modal) */
+static void cubic_roots(double a, double b, double c, double d, double complex *r)
+{
+    trike_mat M;
+    trike_modal_ws *ws;
+    trike_modes md;
+    assert_int_equal(trike_mat_alloc(&M, 3, 3), TRIKE_OK);
+    trike_mat_set_zero(&M);
+    TRIKE_MAT_AT(M, 0, 0) = -b / a;
+    TRIKE_MAT_AT(M, 0, 1) = -c / a;
+    TRIKE_MAT_AT(M, 0, 2) = -d / a;
+    TRIKE_MAT_AT(M, 1, 0) = 1.0;
+    TRIKE_MAT_AT(M, 2, 1) = 1.0;
+    assert_int_equal(trike_modal_ws_alloc(&ws, 3), TRIKE_OK);
+    assert_int_equal(trike_modes_alloc(&md, 3, 3), TRIKE_OK);
+    assert_int_equal(trike_modal(&M, TRIKE_MODAL_VALUES_ONLY, &md, ws), TRIKE_OK);
+    int n = 0;
+    for (int k = 0; k < md.count; k++) {
+        r[n++] = md.mode[k].eigenvalue;
+        if (cimag(md.mode[k].eigenvalue) > 0.0)
+            r[n++] = conj(md.mode[k].eigenvalue);
+    }
+    assert_int_equal(n, 3);
+    trike_modes_free(&md);
+    trike_modal_ws_free(ws);
+    trike_mat_free(&M);
+}
+
+/* a frame that cannot move: mass, inertias and roll stiffness so large that the vehicle's own
+   modes are ~1e-9 of the steering's; caster 0 (no flop), no spin, no roll camber */
+static void frozen_frame(trike_three_wheeler *p)
+{
+    base(p);
+    p->mass = p->sprung_mass = 1e12;
+    p->yaw_inertia = p->roll_inertia = 1e12;
+    p->roll_stiffness = 1e14;
+    p->roll_damping = 0;
+    p->wheel[0].camber_stiffness = 0;
+    trike_tw_steering *s = &p->steering;
+    memset(s, 0, sizeof *s);
+    s->present = 1;
+}
+
+/* Pacejka's towed wheel (MODELS.md): I sigma s^3 + (I V + k sigma) s^2 + (k V + e^2 C) s
+   + e C V = 0, stable iff (I V + k sigma)(k V + e^2 C) > I sigma e C V; with a pneumatic
+   trail t_p the moment arm is e + t_p and the slip arm e: I sigma s^3 + (I V + k sigma) s^2
+   + (k V + e (e + t_p) C) s + (e + t_p) C V = 0 */
+static void test_towed_wheel(void **state)
+{
+    (void)state;
+    static const struct {
+        double In, C, e, sigma, k, V, tp;
+    } cases[] = {
+        {0.6, 14000, 0.2, 0.15, 0.0, 8.33, 0},  /* the case: -5.23 +- 75.65i, -45.07 */
+        {0.6, 14000, 0.1, 0.15, 0.0, 8.33, 0},  /* e < sigma, undamped: unstable */
+        {0.6, 14000, 0.1, 0.15, 2.0, 8.33, 0},  /* damping cures it */
+        {0.3, 20000, 0.05, 0.3, 1.0, 20.0, 0},  /* unstable */
+        {1.2, 9000, 0.07, 0.12, 0.5, 3.0, 0},
+        {0.6, 14000, 0.07, 0.15, 3.0, 8.33, 0.02},
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        trike_three_wheeler p;
+        frozen_frame(&p);
+        p.wheel[0].cornering_stiffness = cases[c].C;
+        p.steering.inertia = cases[c].In;
+        p.steering.trail = cases[c].e;
+        p.steering.relaxation_length = cases[c].sigma;
+        p.steering.damping = cases[c].k;
+        p.steering.pneumatic_trail = cases[c].tp;
+        trike_model *m = build(&p);
+        double complex lam[32], r[3];
+        int n = eigenvalues(m, cases[c].V, lam);
+        const double In = cases[c].In, C = cases[c].C, e = cases[c].e, sg = cases[c].sigma, k = cases[c].k;
+        const double V = cases[c].V, tp = cases[c].tp;
+        cubic_roots(In * sg, In * V + k * sg, k * V + e * (e + tp) * C, (e + tp) * C * V, r);
+        int unstable = 0;
+        for (int q = 0; q < 3; q++) {
+            double complex got = nearest(lam, n, r[q]);
+            if (!(cabs(got - r[q]) <= 1e-8 * cabs(r[q])))
+                fail_msg("case %zu: root %.12g%+.12gi, model %.12g%+.12gi", c, creal(r[q]), cimag(r[q]), creal(got),
+                         cimag(got));
+            unstable |= creal(got) > 0.0;
+        }
+        const int hurwitz = (In * V + k * sg) * (k * V + e * (e + tp) * C) > In * sg * (e + tp) * C * V;
+        if (unstable == hurwitz)
+            fail_msg("case %zu: Hurwitz says %s", c, hurwitz ? "stable" : "unstable");
+        if (c == 0) {
+            double complex got = nearest(lam, n, -5.23 + 75.65 * I);
+            assert_true(fabs(creal(got) + 5.2334) < 1e-4 && fabs(cimag(got) - 75.6514) < 1e-4);
+        }
+        trike_model_free(m);
+    }
+}
+
+/* the fork's inertia acts on the axis's absolute acceleration: with a yawing frame (lateral
+   motion and roll frozen), no trail, the yaw-steer pair I_z r' + c I_s delta'' = 0,
+   I_s (delta'' + c r') = -k delta gives w^2 = k / (I_s (1 - c^2 I_s / I_z)) */
+static void test_fork_inertia(void **state)
+{
+    (void)state;
+    trike_three_wheeler p;
+    frozen_frame(&p);
+    p.yaw_inertia = 2.0;
+    p.wheel[0].cornering_stiffness = 1e-9;
+    p.wheel[1].cornering_stiffness = p.wheel[2].cornering_stiffness = 1e-9;
+    p.steering.inertia = 0.5;
+    p.steering.caster = 0.4;
+    p.steering.trail = 0.0;
+    p.steering.rider_stiffness = 80;
+    trike_model *m = build(&p);
+    double complex lam[32];
+    int n = eigenvalues(m, 5.0, lam);
+    const double c = cos(0.4), w = sqrt(80 / (0.5 * (1 - c * c * 0.5 / 2.0)));
+    double complex got = nearest(lam, n, I * w);
+    if (!(cabs(got - I * w) <= 1e-8 * w))
+        fail_msg("%.15g%+.15gi vs %.15gi", creal(got), cimag(got), w);
+    trike_model_free(m);
+}
+
+/* the flop moment F_z t_n sin(eps) delta: frame frozen in yaw and roll, (almost) no tyre:
+   I_s l^2 + c_s l + k_r - F_z t cos(eps) sin(eps) = 0 */
+static void test_flop(void **state)
+{
+    (void)state;
+    trike_three_wheeler p;
+    base(&p);
+    p.yaw_inertia = p.roll_inertia = 1e12;
+    p.roll_stiffness = 1e14;
+    for (int i = 0; i < 3; i++) {
+        p.wheel[i].cornering_stiffness = 1e-9;
+        p.wheel[i].camber_stiffness = 0;
+    }
+    trike_tw_steering *s = &p.steering;
+    s->present = 1;
+    s->inertia = 0.4;
+    s->damping = 2.0;
+    s->caster = 0.35;
+    s->trail = 0.08;
+    s->rider_stiffness = 30;
+    trike_model *m = build(&p);
+    const double Fz = 680 * G_ACC * 0.7 / 2.0, kf = 30 - Fz * 0.08 * cos(0.35) * sin(0.35);
+    double complex lam[32], r[2];
+    int n = eigenvalues(m, 5.0, lam);
+    double complex disc = csqrt(4.0 - 4 * 0.4 * kf);
+    r[0] = (-2.0 + disc) / 0.8;
+    r[1] = (-2.0 - disc) / 0.8;
+    for (int q = 0; q < 2; q++) {
+        double complex got = nearest(lam, n, r[q]);
+        if (!(cabs(got - r[q]) <= 1e-8 * cabs(r[q])))
+            fail_msg("root %.15g%+.15gi, model %.15g%+.15gi", creal(r[q]), cimag(r[q]), creal(got), cimag(got));
+    }
+    /* the frame drops as the wheel steers: with k_r below F_z t_n sin(eps) the steer diverges */
+    assert_true(kf < 0.0 && creal(r[0]) > 0.0);
+    trike_model_free(m);
+}
+
+/* the spin's gyroscopic steer-roll coupling: zero trail, caster 0, fork leaning with the body,
+   lateral and yaw motion frozen: (I_x s^2 + K)(I_s s^2 + k_r) + H^2 s^2 = 0 */
+static void test_gyroscopic(void **state)
+{
+    (void)state;
+    trike_three_wheeler p;
+    base(&p);
+    p.mass = p.sprung_mass = 1e12;
+    p.yaw_inertia = 1e12;
+    p.roll_arm = 0.0;
+    p.roll_inertia = 40.0;
+    p.roll_stiffness = 9000.0;
+    p.roll_damping = 0.0;
+    for (int i = 0; i < 3; i++) {
+        p.wheel[i].cornering_stiffness = 1e-9;
+        p.wheel[i].camber_stiffness = 0;
+    }
+    p.wheel[0].roll_camber = -1.0;
+    trike_tw_steering *s = &p.steering;
+    s->present = 1;
+    s->inertia = 0.5;
+    s->trail = 0.0;
+    s->rider_stiffness = 50;
+    s->wheel_spin_inertia = 0.3;
+    s->wheel_radius = 0.25;
+    const double u = 12.0, H = 0.3 * u / 0.25, a = 40 * 0.5, b = 40 * 50 + 0.5 * 9000 + H * H, c = 9000 * 50;
+    trike_model *m = build(&p);
+    double complex lam[32];
+    int n = eigenvalues(m, u, lam);
+    const double s2[2] = {(-b + sqrt(b * b - 4 * a * c)) / (2 * a), (-b - sqrt(b * b - 4 * a * c)) / (2 * a)};
+    for (int q = 0; q < 2; q++) {
+        double complex r = I * sqrt(-s2[q]), got = nearest(lam, n, r);
+        if (!(cabs(got - r) <= 1e-8 * cabs(r)))
+            fail_msg("root %.15gi, model %.15g%+.15gi", cimag(r), creal(got), cimag(got));
+    }
+    trike_model_free(m);
+}
+
+/* the whole handling + steering model against an independent derivation and numpy
+   implementation (tests/data/README.md): cases A (rigid column) and B (flexible column,
+   pneumatic trail) at 2, 5, 8.33 and 15 m/s, 12 significant digits */
+static void test_independent(void **state)
+{
+    (void)state;
+    struct fy_document *doc = ts_load("three-wheeler-independent.json");
+    struct fy_node *cases = ts_at(fy_document_root(doc), "/cases");
+    for (int c = 0; c < ts_count(cases); c++) {
+        struct fy_node *cn = fy_node_sequence_get_by_index(cases, c);
+        char which = fy_node_get_scalar0(ts_at(cn, "/case"))[0];
+        double u = ts_num(ts_at(cn, "/speed"));
+        trike_three_wheeler p;
+        base(&p);
+        steering(&p);
+        if (which == 'B') {
+            p.steering.column_stiffness = 2000;
+            p.steering.pneumatic_trail = 0.02;
+        }
+        trike_model *m = build(&p);
+        double complex lam[32], ref[32];
+        int n = eigenvalues(m, u, lam);
+        struct fy_node *ev = ts_at(cn, "/eigenvalues");
+        assert_int_equal(ts_count(ev), n);
+        for (int k = 0; k < n; k++)
+            ref[k] = ts_complex(fy_node_sequence_get_by_index(ev, k));
+        double err = ts_match_max_relerr(lam, ref, n, 1.0);
+        if (!(err <= 1e-10))
+            fail_msg("case %c at %g m/s: %.3g", which, u, err);
+        trike_model_free(m);
+    }
+    fy_document_destroy(doc);
+}
+
+/* steady state per unit of input j: y = D - C A^-1 B by the frequency response at 0 */
+static void dc(const trike_model *m, double u, double complex *G, const trike_ss **sysp, trike_eval **evp)
+{
+    trike_freq_ws *fw;
+    assert_int_equal(trike_eval_alloc(m, evp), TRIKE_OK);
+    assert_int_equal(trike_eval_at(*evp, u, sysp, NULL), TRIKE_OK);
+    const trike_ss *sys = *sysp;
+    assert_int_equal(trike_freq_ws_alloc(&fw, sys->n, sys->m, sys->p), TRIKE_OK);
+    assert_int_equal(trike_freq_setup(sys, fw), TRIKE_OK);
+    assert_int_equal(trike_freq_eval(fw, 0.0, G), TRIKE_OK);
+    trike_freq_ws_free(fw);
+}
+
+static double out(const trike_ss *sys, const double complex *G, const char *name, int j)
+{
+    int o = trike_names_find(&sys->outputs, name);
+    assert_true(o >= 0);
+    return creal(G[o + (size_t)j * sys->p]);
+}
+
+/* MODELS.md: in steady cornering sum_i y_i dFz_i = -(m h a_y + m_s g h_r phi), to which the
+   steered wheel's spin adds -H r and its load, displaced -t_n delta by the steer, +F_z t_n
+   delta (theory.md 8.6); delta and tadpole, with and without suspensions, every input */
+static void test_load_balance(void **state)
+{
+    (void)state;
+    for (int variant = 0; variant < 4; variant++) {
+        trike_three_wheeler p;
+        base(&p);
+        const int tadpole = variant & 1, susp = variant & 2;
+        if (tadpole) {
+            /* two steered front wheels at x = 0.8, y = +-0.6, one rear wheel 1.2 m behind */
+            const double x[3] = {0.8, 0.8, -1.2}, y[3] = {0.6, -0.6, 0};
+            for (int i = 0; i < 3; i++) {
+                p.wheel[i].x = x[i];
+                p.wheel[i].y = y[i];
+                p.wheel[i].steered = i < 2;
+                p.wheel[i].cambered = i < 2;
+                p.wheel[i].roll_camber = i < 2 ? -0.3 : 0.0;
+            }
+        } else {
+            steering(&p);
+            p.wheel[1].cambered = p.wheel[2].cambered = 1;
+        }
+        for (int i = 0; i < 3; i++) {
+            p.wheel[i].radius = 0.21;
+            if (susp) {
+                p.wheel[i].has_suspension = 1;
+                p.wheel[i].suspension = (trike_tw_suspension){20000 + 3000 * i, 1200, 15 + i, 140000};
+            }
+        }
+        if (susp) {
+            p.sprung_mass = 0; /* mass less the unsprung masses */
+            p.pitch_inertia = 380;
+            p.roll_stiffness = 3000;
+        }
+        trike_model *m = build(&p);
+        const trike_tw_geometry *g = trike_model_tw_geometry(m);
+        const double u = 9.0;
+        double complex G[4096];
+        const trike_ss *sys;
+        trike_eval *ev;
+        dc(m, u, G, &sys, &ev);
+        const double Hu = p.steering.present ? p.steering.wheel_spin_inertia / p.steering.wheel_radius : 0.0;
+        const double tnFz = p.steering.present ? p.steering.trail * cos(p.steering.caster) * g->static_load[0] : 0.0;
+        for (int j = 0; j < sys->m; j++) {
+            if (!strncmp(sys->inputs.name[j], "road_", 5))
+                continue;
+            double ay = out(sys, G, "lateral_acc", j), phi = out(sys, G, "roll", j), r = out(sys, G, "yaw_rate", j);
+            double dl = p.steering.present ? out(sys, G, "steer", j) : 0.0;
+            double lhs = 0.0, scale = 0.0;
+            for (int i = 0; i < 3; i++) {
+                char nm[64];
+                snprintf(nm, sizeof nm, "tyre_force_%s", p.wheel[i].name);
+                double f = out(sys, G, nm, j);
+                lhs += p.wheel[i].y * f;
+                scale += fabs(p.wheel[i].y * f);
+            }
+            double rhs = -(p.mass * p.cg_height * ay + g->sprung_mass * G_ACC * p.roll_arm * phi + Hu * u * r) +
+                         tnFz * dl;
+            if (!(fabs(lhs - rhs) <= 1e-10 * scale))
+                fail_msg("variant %d input %s: sum y dFz = %.15g, balance %.15g", variant, sys->inputs.name[j], lhs,
+                         rhs);
+            /* and the vertical loads change by nothing in total, nor in pitch */
+            double sum = 0.0, pitch = 0.0;
+            for (int i = 0; i < 3; i++) {
+                char nm[64];
+                snprintf(nm, sizeof nm, "tyre_force_%s", p.wheel[i].name);
+                sum += out(sys, G, nm, j);
+                pitch += p.wheel[i].x * out(sys, G, nm, j);
+            }
+            assert_true(fabs(sum) <= 1e-10 * scale && fabs(pitch) <= 1e-10 * scale);
+        }
+        trike_eval_free(ev);
+        trike_model_free(m);
+    }
+}
+
+/* limits against closed forms (theory.md 9), kinematic steer: K = (m/L)(b/C_f - a/C_r)
+   - (sum_front C_g e / C_f - sum_rear C_g e / C_r) with e the camber per unit a_y
+   (roll camber kappa R, camber loop k_ay + k_phi R + k_r / u); tip-over with the roll's
+   CG shift; lift-off from a static solve of the wheel loads */
+static void test_limits_closed_form(void **state)
+{
+    (void)state;
+    for (int variant = 0; variant < 3; variant++) {
+        trike_three_wheeler p;
+        base(&p);
+        p.wheel[0].roll_camber = -1.0;
+        if (variant >= 1)
+            p.wheel[1].roll_camber = p.wheel[2].roll_camber = 0.2;
+        if (variant == 2) {
+            p.wheel[1].cambered = p.wheel[2].cambered = 1;
+            p.camber_control = (trike_tw_camber_control){1, -0.02, 0.5, 0.1, 0.05};
+        }
+        trike_model *m = build(&p);
+        const double u = 11.0;
+        trike_limits lim;
+        assert_int_equal(trike_limits_compute(m, u, 30.0, NULL, 0, &lim), TRIKE_OK);
+        const double ms = 630, hr = 0.5, R = ms * hr / (17000 - ms * G_ACC * hr);
+        const double a = 1.3, b = 0.7, L = 2.0, Cf = 14000, Cr = 26000;
+        double ef = -R * 700, er = 0.0;
+        for (int i = 1; i < 3; i++) {
+            double e = p.wheel[i].roll_camber * R;
+            if (variant == 2)
+                e += -0.02 + 0.5 * R + 0.1 / u;
+            er += 650 * e;
+        }
+        const double K = (680 / L) * (b / Cf - a / Cr) - (ef / Cf - er / Cr);
+        if (!(fabs(lim.understeer - K) <= 1e-12 * fabs(K) + 4 * lim.understeer_tol))
+            fail_msg("variant %d: K %.15g, closed form %.15g", variant, lim.understeer, K);
+        assert_true(fabs(lim.roll_gradient - R) <= 1e-12 * R);
+        const double tip = G_ACC * 1.15 * 1.3 / (2 * L * (0.62 + ms / 680 * G_ACC * hr * R));
+        assert_true(fabs(lim.tip_ay_roll - tip) <= 1e-12 * tip);
+        /* lift-off: the rear wheels' static load m g a / (2 L) against the overturning
+           moment (m h + m_s g h_r R) a_y shared by the track: no spin, no steering section */
+        const double lift = 680 * G_ACC * a / (2 * L) * 1.15 / (680 * 0.62 + ms * G_ACC * hr * R);
+        assert_true(fabs(lim.liftoff_ay - lift) <= 1e-10 * lift);
+        assert_true(fabs(lim.liftoff_ay - lim.tip_ay_roll) <= 1e-10 * lift);
+        assert_true(fabs(lim.liftoff_speed - sqrt(lift * 30.0)) <= 1e-10 * lim.liftoff_speed);
+        trike_model_free(m);
+    }
+    /* exactly load-proportional stiffnesses, no camber: neutral within the rounding level,
+       and the verdict says so instead of a sign chosen by rounding */
+    trike_three_wheeler p;
+    base(&p);
+    for (int i = 0; i < 3; i++)
+        p.wheel[i].camber_stiffness = 0.0;
+    p.wheel[0].cornering_stiffness = 6.0 * 680 * G_ACC * 0.7 / 2.0;
+    p.wheel[1].cornering_stiffness = p.wheel[2].cornering_stiffness = 6.0 * 680 * G_ACC * 1.3 / 4.0;
+    trike_model *m = build(&p);
+    trike_limits lim;
+    assert_int_equal(trike_limits_compute(m, 8.33, 0.0, NULL, 0, &lim), TRIKE_OK);
+    assert_true(lim.has_understeer && lim.neutral && !lim.oversteer && isinf(lim.char_speed));
+    assert_true(lim.understeer_tol < 1e-12);
+    /* without a speed the static limits, roll gradient and lift-off are still there */
+    assert_int_equal(trike_limits_compute(m, 0.0, 0.0, NULL, 0, &lim), TRIKE_OK);
+    assert_true(!lim.has_understeer && lim.ninputs == 0 && lim.liftoff_ay > 0.0 && lim.tip_ay > 0.0);
+    trike_model_free(m);
+}
+
+/* the typed API and the file give the same model, bit for bit; the file's errors and
+   warnings point at their keys */
+static void test_typed_equals_file(void **state)
+{
+    (void)state;
+    trike_model *mf, *mt;
+    trike_diag d;
+    assert_int_equal(trike_model_read_file(TRIKE_EXAMPLES "/auto-rickshaw.yaml", NULL, 0, &mf, &d), TRIKE_OK);
+    trike_three_wheeler p = *trike_model_three_wheeler(mf);
+    assert_string_equal(p.wheel[0].name, "front");
+    assert_true(p.steering.present && p.steering.trail == 0.070);
+    assert_int_equal(trike_model_from_three_wheeler(&p, &mt, &d), TRIKE_OK);
+    trike_eval *e1, *e2;
+    const trike_ss *s1, *s2;
+    assert_int_equal(trike_eval_alloc(mf, &e1), TRIKE_OK);
+    assert_int_equal(trike_eval_alloc(mt, &e2), TRIKE_OK);
+    assert_int_equal(trike_eval_at(e1, 7.0, &s1, NULL), TRIKE_OK);
+    assert_int_equal(trike_eval_at(e2, 7.0, &s2, NULL), TRIKE_OK);
+    assert_int_equal(s1->n, s2->n);
+    assert_memory_equal(s1->A.data, s2->A.data, (size_t)s1->n * s1->n * sizeof(double));
+    assert_memory_equal(s1->B.data, s2->B.data, (size_t)s1->n * s1->m * sizeof(double));
+    assert_memory_equal(s1->C.data, s2->C.data, (size_t)s1->p * s1->n * sizeof(double));
+    trike_eval_free(e1);
+    trike_eval_free(e2);
+    trike_model_free(mt);
+    /* a typed error names the parameter */
+    p.wheel[1].cornering_stiffness = -1;
+    assert_int_equal(trike_model_from_three_wheeler(&p, &mt, &d), TRIKE_EMODEL);
+    assert_null(mt);
+    assert_string_equal(d.message, "wheels.rear_left.cornering_stiffness must be > 0 (N/rad), got -1");
+    trike_model_free(mf);
+
+    /* a roll axis under the ground is an error; a trail of 75 m a warning with the mm hint */
+    static const trike_override bad[] = {{"roll_arm", "0.7"}};
+    assert_int_equal(trike_model_read_file(TRIKE_EXAMPLES "/auto-rickshaw.yaml", bad, 1, &mf, &d), TRIKE_EMODEL);
+    assert_non_null(strstr(d.message, "roll_arm (0.7 m) must be below cg_height"));
+    static const trike_override mm[] = {{"steering.trail", "75"}};
+    assert_int_equal(trike_model_read_file(TRIKE_EXAMPLES "/auto-rickshaw.yaml", mm, 1, &mf, &d), TRIKE_OK);
+    const trike_diag *w;
+    assert_true(trike_model_warning(mf, 0, &w));
+    assert_non_null(strstr(w->message, "steering.trail = 75 m is implausible"));
+    assert_non_null(strstr(w->message, "0.075 m, given in mm?"));
+    assert_string_equal(w->file, "--set steering.trail=75");
+    assert_false(trike_model_warning(mf, 1, &w));
+    trike_model_free(mf);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_towed_wheel),
+        cmocka_unit_test(test_fork_inertia),
+        cmocka_unit_test(test_flop),
+        cmocka_unit_test(test_gyroscopic),
+        cmocka_unit_test(test_independent),
+        cmocka_unit_test(test_load_balance),
+        cmocka_unit_test(test_limits_closed_form),
+        cmocka_unit_test(test_typed_equals_file),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
