@@ -7,9 +7,11 @@
 static const char usage[] =
     "usage: trike limits [MODEL.yaml] [--speed U] [--radius R] [--mu M1,M2,...]\n"
     "                    [--format table|csv|md|json] [-o FILE] [--set KEY=VALUE]\n"
-    "Skid threshold a_y = mu g per surface (dry, wet, snowy, icy and any --mu), static\n"
-    "tip-over threshold, which comes first and at what speed on --radius R (m), understeer\n"
-    "gradient, characteristic or critical speed, steady-state yaw-rate gain of each input.\n";
+    "Skid threshold a_y = mu g per surface (dry, wet, snowy, icy and any --mu), tip-over\n"
+    "threshold (rigid and with the roll's CG shift), inner-wheel lift-off from the model's\n"
+    "steady tyre loads, which comes first and at what speed on --radius R (m); at --speed (or\n"
+    "the model's nominal speed) the understeer gradient from the steady yaw gain, the\n"
+    "characteristic or critical speed and the steady-state yaw-rate gain of each input.\n";
 
 int cmd_limits(int argc, char **argv)
 {
@@ -50,19 +52,23 @@ int cmd_limits(int argc, char **argv)
     trike_model *model = NULL;
     if ((code = cli_load_model(&o, &model)) >= 0)
         return code;
-    double *u = NULL;
+    double *u = NULL, u0 = 0.0;
     int nu = 0;
-    if ((code = cli_speeds(&o, model, &u, &nu)) >= 0)
+    /* without --speed on a model without a nominal speed: the limits that need none */
+    if ((o.speed || trike_model_speed(model, &u0)) && (code = cli_speeds(&o, model, &u, &nu)) >= 0)
         goto done;
+    if (u)
+        u0 = u[0];
     trike_limits lim;
-    int rc = trike_limits_compute(model, u[0], radius, mu, nmu, &lim);
+    int rc = trike_limits_compute(model, u0, radius, mu, nmu, &lim);
     if (rc == TRIKE_ENOTSUP) {
         code = cli_fail("limits: %s is a %s model; limits need kind three_wheeler", trike_model_source(model),
                         trike_kind_name(trike_model_kind(model)));
         goto done;
     }
     if (rc != TRIKE_OK) {
-        code = cli_fail("limits: %s%s", trike_strerror(rc), rc == TRIKE_EDOMAIN ? " (give --speed > 0)" : "");
+        code = cli_fail("limits: %s%s", trike_strerror(rc),
+                        rc == TRIKE_ESINGULAR ? " (the model has no steady state at this speed)" : "");
         goto done;
     }
     if ((code = cli_open_output(&o)) < 0) {

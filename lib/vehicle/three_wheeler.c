@@ -711,8 +711,8 @@ static int set_names(const trike_three_wheeler *p, const layout *L, trike_model 
     NAME(L->iphid, "d_roll", "roll");
     NAME(L->idl, "steer", "wobble");
     NAME(L->idld, "d_steer", "wobble");
-    NAME(L->idh, "handlebar", "handlebar");
-    NAME(L->idhd, "d_handlebar", "handlebar");
+    NAME(L->idh, "handlebar", "wobble");
+    NAME(L->idhd, "d_handlebar", "wobble");
     NAME(L->iz, "heave", "bounce");
     NAME(L->izd, "d_heave", "bounce");
     NAME(L->ith, "pitch", "pitch");
