@@ -336,6 +336,47 @@ static void test_independent(void **state)
     fy_document_destroy(doc);
 }
 
+/* a flexible column has two steering modes: the fork and handlebar turning together (wobble,
+   6.48 Hz in case B at 8.33 m/s by the independent reference) and against each other (column
+   torsion, 19.08 Hz); each gets its own label */
+static void test_column_labels(void **state)
+{
+    (void)state;
+    trike_three_wheeler p;
+    base(&p);
+    steering(&p);
+    p.steering.column_stiffness = 2000;
+    p.steering.pneumatic_trail = 0.02;
+    trike_model *m = build(&p);
+    trike_eval *ev;
+    const trike_ss *sys;
+    trike_modal_ws *ws;
+    trike_modes md;
+    assert_int_equal(trike_eval_alloc(m, &ev), TRIKE_OK);
+    assert_int_equal(trike_eval_at(ev, 8.33, &sys, NULL), TRIKE_OK);
+    assert_int_equal(trike_modal_ws_alloc(&ws, sys->n), TRIKE_OK);
+    assert_int_equal(trike_modes_alloc(&md, sys->n, sys->n), TRIKE_OK);
+    assert_int_equal(trike_modal(&sys->A, TRIKE_MODAL_FULL, &md, ws), TRIKE_OK);
+    int wobble = 0, torsion = 0;
+    for (int k = 0; k < md.count; k++) {
+        char l[64];
+        trike_model_mode_label(m, &md.mode[k], l, sizeof l);
+        if (!strcmp(l, "wobble")) {
+            wobble++;
+            assert_true(fabs(md.mode[k].wd_hz - 6.48097) < 1e-4);
+        } else if (!strcmp(l, "column torsion")) {
+            torsion++;
+            assert_true(fabs(md.mode[k].wd_hz - 19.0768) < 1e-4);
+        }
+    }
+    assert_int_equal(wobble, 1);
+    assert_int_equal(torsion, 1);
+    trike_modes_free(&md);
+    trike_modal_ws_free(ws);
+    trike_eval_free(ev);
+    trike_model_free(m);
+}
+
 /* steady state per unit of input j: y = D - C A^-1 B by the frequency response at 0 */
 static void dc(const trike_model *m, double u, double complex *G, const trike_ss **sysp, trike_eval **evp)
 {
@@ -552,6 +593,7 @@ int main(void)
         cmocka_unit_test(test_flop),
         cmocka_unit_test(test_gyroscopic),
         cmocka_unit_test(test_independent),
+        cmocka_unit_test(test_column_labels),
         cmocka_unit_test(test_load_balance),
         cmocka_unit_test(test_limits_closed_form),
         cmocka_unit_test(test_typed_equals_file),

@@ -741,7 +741,7 @@ void trike_model_mode_label(const trike_model *md, const trike_mode *mode, char 
     const int unstable = creal(mode->eigenvalue) > 0.0;
     /* a flexible column: the fork against the handlebar is the column's torsion, the two
        turning together the wobble (theory.md 8.4) */
-    const int ist = trike_names_find(&md->states, "steer"), ihb = trike_names_find(&md->states, "handlebar");
+    const int ist = md->label_steer, ihb = md->label_handlebar;
     if (!strcmp(l, "wobble") && ist >= 0 && ihb >= 0 &&
         creal(mode->shape[ist] * conj(mode->shape[ihb])) < 0.0) {
         snprintf(buf, size, "%s", "column torsion");

@@ -35,6 +35,7 @@ struct trike_model {
     int has_label_weights;
     double label_weight[64];
     int label_by_angle[64];
+    int label_steer, label_handlebar; /* the fork's and handlebar's angle states, or -1 */
     /* three_wheeler: the wheels' names and their distance behind the front-most wheel (m) */
     int nwheels;
     char wheel_name[8][32];

@@ -66,26 +66,21 @@ static int steady_state(const trike_model *md, double u, steady *st)
     return rc;
 }
 
-static int find(const trike_names *nm, const char *s)
-{
-    return trike_names_find(nm, s);
-}
-
 /* the input that steers (T_steer, or the first kinematic steer angle) or, without, Mz */
 static int reference_input(const trike_names *in)
 {
-    int j = find(in, "T_steer");
+    int j = trike_names_find(in, "T_steer");
     for (int k = 0; j < 0 && k < in->count; k++)
         if (!strncmp(in->name[k], "steer_", 6))
             j = k;
-    return j >= 0 ? j : find(in, "Mz");
+    return j >= 0 ? j : trike_names_find(in, "Mz");
 }
 
 /* K = (u / G - L) / u^2 from the steady yaw gain per road-wheel steer angle */
 static void understeer(const trike_model *md, const steady *st, double u, double L, trike_limits *out)
 {
     const trike_names *in = trike_model_inputs(md), *on = trike_model_outputs(md);
-    const int o_r = find(on, "yaw_rate"), o_dl = find(on, "steer"), jT = find(in, "T_steer");
+    const int o_r = trike_names_find(on, "yaw_rate"), o_dl = trike_names_find(on, "steer"), jT = trike_names_find(in, "T_steer");
     const int p = st->p;
     double G = 0.0, relG = 0.0, xerr = 0.0;
     if (jT >= 0 && o_dl >= 0) {
@@ -160,26 +155,36 @@ int trike_limits_compute(const trike_model *md, double u, double radius, const d
     int rc = steady_state(md, u > 0.0 ? u : TRIKE_LIMITS_REF_SPEED, &st);
     if (rc == TRIKE_OK) {
         const trike_names *in = trike_model_inputs(md), *on = trike_model_outputs(md);
-        const int jr = reference_input(in), o_ay = find(on, "lateral_acc"), o_phi = find(on, "roll");
+        const int jr = reference_input(in), o_ay = trike_names_find(on, "lateral_acc"), o_phi = trike_names_find(on, "roll");
         const double ay = st.y[o_ay + (size_t)jr * st.p];
         out->roll_gradient = st.y[o_phi + (size_t)jr * st.p] / ay;
         out->tip_ay_roll = G_ACC * out->track * out->cg_to_single_axle /
                            (2.0 * out->wheelbase *
                             (out->cg_height + out->sprung_mass / out->mass * G_ACC * out->roll_arm * out->roll_gradient));
+        /* the first wheel to lift in either turning direction; of a mirrored pair the one
+           that unloads in a left turn (a_y > 0) */
         out->liftoff_ay = INFINITY;
+        int first = -1;
+        double c_first = 0.0;
         for (int i = 0; i < TRIKE_TW_WHEELS; i++) {
             char nm[64];
             snprintf(nm, sizeof nm, "tyre_force_%s", w[i].name);
-            const double c = st.y[find(on, nm) + (size_t)jr * st.p] / ay; /* N per m/s^2 */
+            const double c = st.y[trike_names_find(on, nm) + (size_t)jr * st.p] / ay; /* N per m/s^2 */
+            if (c == 0.0)
+                continue;
             const double a = g->static_load[i] / fabs(c);
-            if (c != 0.0 && (a < out->liftoff_ay * (1.0 - 1e-12) || (a <= out->liftoff_ay && c < 0.0))) {
-                out->liftoff_ay = a;
-                snprintf(out->liftoff_wheel, sizeof out->liftoff_wheel, "%s", w[i].name);
+            const int mirror = first >= 0 && fabs(a - out->liftoff_ay) <= 8 * DBL_EPSILON * a;
+            if (first < 0 || (mirror ? c < c_first : a < out->liftoff_ay)) {
+                out->liftoff_ay = mirror ? fmin(a, out->liftoff_ay) : a;
+                first = i;
+                c_first = c;
             }
         }
+        if (first >= 0)
+            snprintf(out->liftoff_wheel, sizeof out->liftoff_wheel, "%s", w[first].name);
         if (u > 0.0) {
             understeer(md, &st, u, g->wheelbase, out);
-            const int o_r = find(on, "yaw_rate");
+            const int o_r = trike_names_find(on, "yaw_rate");
             for (int j = 0; j < in->count && out->ninputs < TRIKE_LIMITS_MAX_INPUTS; j++) {
                 if (!strncmp(in->name[j], "road_", 5))
                     continue;

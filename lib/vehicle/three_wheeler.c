@@ -143,8 +143,11 @@ static int validate_wheel(ctx *c, const trike_three_wheeler *p, int i)
     }
     if (rc == TRIKE_OK && w->has_suspension != p->wheel[0].has_suspension)
         rc = fail(c, "wheels", TRIKE_EMODEL, "give a suspension for every wheel or for none");
-    if (rc == TRIKE_OK && (w->radius > 2.0))
-        plausible_length(c, "wheels", w->radius, 2.0);
+    if (rc == TRIKE_OK) {
+        char key[80];
+        snprintf(key, sizeof key, "%sradius", pre);
+        plausible_length(c, key, w->radius, 2.0);
+    }
     return rc;
 }
 
@@ -656,14 +659,14 @@ static int assemble_accelerations(const trike_three_wheeler *p, const trike_tw_g
            wheels' statics; the springs' own share is k_t (r - z_u). Where the steering axis
            does not lean with the body (lean < 1), the spin's moment H r and the steered load
            displaced by -t_n delta reach the ground without rolling the body. */
-        const double free_share = 1.0 - steer_lean(p);
-        const double tn = p->steering.trail * cos(p->steering.caster);
+        const double free_share = 1.0 - steer_lean(p), Hu = spin_momentum(p);
+        const double tnFz = p->steering.trail * cos(p->steering.caster) * steered_load(p, g);
         for (int i = 0; i < 3; i++) {
             AC(0, L->otf[i], L->iphi) += -Sinv[i][2] * p->roll_stiffness;
             AC(0, L->otf[i], L->iphid) += -Sinv[i][2] * p->roll_damping;
             if (L->idl >= 0 && free_share != 0.0) {
-                AC(1, L->otf[i], L->ir) += -Sinv[i][2] * free_share * spin_momentum(p);
-                AC(0, L->otf[i], L->idl) += Sinv[i][2] * free_share * steered_load(p, g) * tn;
+                AC(1, L->otf[i], L->ir) += -Sinv[i][2] * free_share * Hu;
+                AC(0, L->otf[i], L->idl) += Sinv[i][2] * free_share * tnFz;
             }
         }
         if (L->igc >= 0) {
@@ -778,6 +781,8 @@ static void set_label_weights(const trike_three_wheeler *p, const trike_tw_geome
             ca0 = p->wheel[i].cornering_stiffness;
     const double len = fmax(g->wheelbase, 0.5);
     md->has_label_weights = 1;
+    md->label_steer = L->idl;
+    md->label_handlebar = L->idh;
     md->label_weight[L->iv] = 1.0 / fmax(p->speed, 1.0);
     md->label_weight[L->ir] = 1.0;
     md->label_by_angle[L->ir] = 1;
