@@ -16,6 +16,7 @@ set(TRIKE_SOURCES
   linalg/mat.c
   linalg/status.c
   linalg/solve.c
+  linalg/assign.c
   lti/ss.c
   lti/sos.c
   lti/modal.c

@@ -8,6 +8,7 @@
 #include <string.h>
 #include <cblas.h>
 #include <lapacke.h>
+#include "linalg/assign.h"
 #include "trike/io.h"
 #include "trike/modal.h"
 #include "trike/sweep.h"
@@ -672,60 +673,6 @@ static void *run_job(void *arg)
     return NULL;
 }
 
-/* ---- assignment ---------------------------------------------------------------------------- */
-
-/* Hungarian algorithm (Kuhn 1955, Munkres 1957; the O(n^3) potentials form): p[i] = column
- * assigned to row i minimising sum cost[i][p[i]]. work: 4 (n + 1) doubles + 3 (n + 1) ints. */
-static void hungarian(const double *cost, int n, int *p, double *wd, int *wi)
-{
-    double *uu = wd, *vv = wd + (n + 1), *minv = wd + 2 * (n + 1);
-    int *pp = wi, *way = wi + (n + 1), *used = wi + 2 * (n + 1);
-    for (int i = 0; i <= n; i++) {
-        uu[i] = vv[i] = 0.0;
-        pp[i] = way[i] = 0;
-    }
-    for (int i = 1; i <= n; i++) {
-        pp[0] = i;
-        int j0 = 0;
-        for (int j = 0; j <= n; j++) {
-            minv[j] = INFINITY;
-            used[j] = 0;
-        }
-        do {
-            used[j0] = 1;
-            int i0 = pp[j0], j1 = 0;
-            double delta = INFINITY;
-            for (int j = 1; j <= n; j++)
-                if (!used[j]) {
-                    double cur = cost[(size_t)(i0 - 1) * n + (j - 1)] - uu[i0] - vv[j];
-                    if (cur < minv[j]) {
-                        minv[j] = cur;
-                        way[j] = j0;
-                    }
-                    if (minv[j] < delta) {
-                        delta = minv[j];
-                        j1 = j;
-                    }
-                }
-            for (int j = 0; j <= n; j++)
-                if (used[j]) {
-                    uu[pp[j]] += delta;
-                    vv[j] -= delta;
-                } else {
-                    minv[j] -= delta;
-                }
-            j0 = j1;
-        } while (pp[j0] != 0);
-        do {
-            int j1 = way[j0];
-            pp[j0] = pp[j1];
-            j0 = j1;
-        } while (j0);
-    }
-    for (int j = 1; j <= n; j++)
-        p[pp[j] - 1] = j - 1;
-}
-
 /* ---- tracking with refinement ------------------------------------------------------------- */
 
 typedef struct track {
@@ -784,7 +731,7 @@ static int match(track *t, double u, const double complex *eig, const double com
             double mac = creal(dot * conj(dot));
             t->cost[(size_t)i * n + j] = cabs(pe[i] - eig[j]) / scale + 0.05 * (1.0 - mac);
         }
-    hungarian(t->cost, n, t->perm, t->wd, t->wi);
+    trike_assign(t->cost, n, t->perm, t->wd, t->wi);
     /* Two real branches that merge into a conjugate pair (or a pair that splits into two real
      * eigenvalues) are equally close to both members: the assignment is a tie, decided by
      * rounding. A convention makes it reproducible: the lower (more negative) real branch
