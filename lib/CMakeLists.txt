@@ -45,6 +45,7 @@ set(TRIKE_SOURCES
   vehicle/quarter_car.c
   vehicle/three_wheeler.c
   vehicle/limits.c
+  vehicle/labels.c
   vehicle/ride.c
   ${PROJECT_BINARY_DIR}/default_model.c)
 

@@ -377,6 +377,77 @@ static void test_column_labels(void **state)
     trike_model_free(m);
 }
 
+/* labels stay put while a parameter varies: for each parameter the modes of the default
+   vehicle at 12 m/s are followed along 31 values in the test itself (nearest eigenvalue, each
+   value a separate --set; ranges where no real pair turns into an oscillation, at 8.33 m/s the
+   roll is at that transition), and each mode's label must be the same at every value; at each
+   value the labels are distinct */
+static void test_label_stability(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *key;
+        double a, b;
+    } sweeps[] = {{"steering.damping", 0.5, 12.0},   {"steering.trail", 0.05, 0.10},
+                  {"roll_arm", 0.40, 0.56},          {"steering.relaxation_length", 0.10, 0.25},
+                  {"wheels.front.cornering_stiffness", 9000, 20000}, {"yaw_inertia", 300, 600}};
+    enum { NV = 31, MAXM = 32 };
+    for (size_t c = 0; c < sizeof sweeps / sizeof sweeps[0]; c++) {
+        double complex prev[MAXM];
+        trike_label prev_label[MAXM];
+        int nprev = 0;
+        for (int v = 0; v < NV; v++) {
+            char val[32];
+            snprintf(val, sizeof val, "%.17g", sweeps[c].a + (sweeps[c].b - sweeps[c].a) * v / (NV - 1));
+            trike_override ov = {sweeps[c].key, val};
+            trike_model *m;
+            trike_diag d;
+            assert_int_equal(trike_model_read_file(TRIKE_EXAMPLES "/auto-rickshaw.yaml", &ov, 1, &m, &d), TRIKE_OK);
+            trike_eval *ev;
+            const trike_ss *sys;
+            trike_modal_ws *ws;
+            trike_modes md;
+            assert_int_equal(trike_eval_alloc(m, &ev), TRIKE_OK);
+            assert_int_equal(trike_eval_at(ev, 12.0, &sys, NULL), TRIKE_OK);
+            assert_int_equal(trike_modal_ws_alloc(&ws, sys->n), TRIKE_OK);
+            assert_int_equal(trike_modes_alloc(&md, sys->n, sys->n), TRIKE_OK);
+            assert_int_equal(trike_modal(&sys->A, TRIKE_MODAL_FULL, &md, ws), TRIKE_OK);
+            trike_label lab[MAXM];
+            assert_true(md.count <= MAXM);
+            assert_int_equal(trike_model_label_modes(m, 12.0, &md, lab), TRIKE_OK);
+            for (int k = 0; k < md.count; k++)
+                for (int q = 0; q < k; q++)
+                    if (!strcmp(lab[k], lab[q]))
+                        fail_msg("%s = %s: two modes are labelled '%s'", sweeps[c].key, val, lab[k]);
+            if (v > 0) {
+                assert_int_equal(md.count, nprev);
+                int taken[MAXM] = {0};
+                for (int k = 0; k < md.count; k++) {
+                    int best = -1;
+                    for (int q = 0; q < nprev; q++)
+                        if (!taken[q] && (best < 0 || cabs(prev[q] - md.mode[k].eigenvalue) <
+                                                          cabs(prev[best] - md.mode[k].eigenvalue)))
+                            best = q;
+                    taken[best] = 1;
+                    if (strcmp(prev_label[best], lab[k]))
+                        fail_msg("%s = %s: the mode at %.4g%+.4gi was '%s', now '%s'", sweeps[c].key, val,
+                                 creal(md.mode[k].eigenvalue), cimag(md.mode[k].eigenvalue), prev_label[best],
+                                 lab[k]);
+                }
+            }
+            nprev = md.count;
+            for (int k = 0; k < md.count; k++) {
+                prev[k] = md.mode[k].eigenvalue;
+                snprintf(prev_label[k], sizeof prev_label[k], "%s", lab[k]);
+            }
+            trike_modes_free(&md);
+            trike_modal_ws_free(ws);
+            trike_eval_free(ev);
+            trike_model_free(m);
+        }
+    }
+}
+
 /* steady state per unit of input j: y = D - C A^-1 B by the frequency response at 0 */
 static void dc(const trike_model *m, double u, double complex *G, const trike_ss **sysp, trike_eval **evp)
 {
@@ -594,6 +665,7 @@ int main(void)
         cmocka_unit_test(test_gyroscopic),
         cmocka_unit_test(test_independent),
         cmocka_unit_test(test_column_labels),
+        cmocka_unit_test(test_label_stability),
         cmocka_unit_test(test_load_balance),
         cmocka_unit_test(test_limits_closed_form),
         cmocka_unit_test(test_typed_equals_file),

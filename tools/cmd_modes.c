@@ -25,12 +25,14 @@ int cmd_modes(int argc, char **argv)
     trike_modal_ws *ws = NULL;
     trike_modes *modes = NULL;
     trike_modes_report *rep = NULL;
+    trike_label *labels = NULL;
     if ((code = cli_speeds(&o, model, &u, &nu)) >= 0)
         goto done;
     const int n = trike_model_nstates(model), nc = trike_model_ncoords(model);
     modes = calloc((size_t)nu, sizeof *modes);
     rep = calloc((size_t)nu, sizeof *rep);
-    int rc = modes && rep ? TRIKE_OK : TRIKE_ENOMEM;
+    labels = calloc((size_t)nu * n, sizeof *labels);
+    int rc = modes && rep && labels ? TRIKE_OK : TRIKE_ENOMEM;
     if (rc == TRIKE_OK) rc = trike_eval_alloc(model, &ev);
     if (rc == TRIKE_OK) rc = trike_modal_ws_alloc(&ws, n);
     for (int i = 0; rc == TRIKE_OK && i < nu; i++)
@@ -54,6 +56,13 @@ int cmd_modes(int argc, char **argv)
                 code = EXIT_NUMERIC; /* the model gave a non-finite state matrix */
             goto done;
         }
+        /* labels that follow the modes from the model's reference (without --set) */
+        rc = trike_model_label_modes(model, u[i], &modes[i], labels + (size_t)i * n);
+        if (rc != TRIKE_OK) {
+            code = cli_fail("modes: %s", trike_strerror(rc));
+            goto done;
+        }
+        rep[i].mode_labels = labels + (size_t)i * n;
         rep[i].speed = u[i];
         rep[i].modes = &modes[i];
         rep[i].coords = trike_model_coords(model);
@@ -70,6 +79,7 @@ done:
         trike_modes_free(&modes[i]);
     free(modes);
     free(rep);
+    free(labels);
     trike_modal_ws_free(ws);
     trike_eval_free(ev);
     free(u);

@@ -190,12 +190,15 @@ int cmd_sweep(int argc, char **argv)
         if (rc == TRIKE_OK) rc = trike_modes_alloc(&modes, trike_model_nstates(model), trike_model_ncoords(model));
         if (rc == TRIKE_OK) rc = trike_eval_at(ev, u0, &sys, &d);
         if (rc == TRIKE_OK) rc = trike_modal(&sys->A, TRIKE_MODAL_FULL, &modes, ws);
+        trike_label *labels = rc == TRIKE_OK ? calloc((size_t)trike_model_nstates(model), sizeof *labels) : NULL;
+        if (rc == TRIKE_OK) rc = labels ? trike_model_label_modes(model, u0, &modes, labels) : TRIKE_ENOMEM;
         if (rc == TRIKE_OK) {
-            trike_modes_report rep = {u0, &modes, trike_model_coords(model), trike_model_labels(model), model};
+            trike_modes_report rep = {u0, &modes, trike_model_coords(model), trike_model_labels(model), model, labels};
             fprintf(o.out, "modes at %g m/s (%g km/h)\n", u0, u0 * 3.6);
             rc = trike_modes_write(&rep, 1, o.fmt, o.out);
             fputc('\n', o.out);
         }
+        free(labels);
     }
     if (rc == TRIKE_OK)
         rc = trike_sweep_write(&sw, o.fmt, o.out);

@@ -25,7 +25,7 @@ modes:
   frequency_hz: 1.15344937656962
   damping: 0.30231898218792336
 - speed: 4
-  label: "pitch"
+  label: "bounce"
   frequency_hz: 1.487661112600825
   damping: 0.2073442915986485
 - speed: 4
@@ -33,7 +33,7 @@ modes:
   frequency_hz: 1.9200191300449423
   damping: 0.271287231010515
 - speed: 4
-  label: "weave"
+  label: "weave 2"
   frequency_hz: 5.079227437181428
   damping: 0.9879894811024024
 - speed: 4
@@ -41,11 +41,11 @@ modes:
   frequency_hz: 5.817821189445002
   damping: 0.10993960917372037
 - speed: 4
-  label: "yaw/sideslip"
+  label: "wheel hop rear_left+rear_right (anti-phase)"
   frequency_hz: 15.245081806722583
   damping: 0.41063483464743444
 - speed: 4
-  label: "wheel hop rear (in phase)"
+  label: "wheel hop rear_left+rear_right (in phase)"
   frequency_hz: 15.353235991319533
   damping: 0.4134227227439144
 - speed: 4
@@ -57,7 +57,7 @@ modes:
   frequency_hz: 1.082220548494217
   damping: 0.24110860108405682
 - speed: 8.33
-  label: "pitch"
+  label: "bounce"
   frequency_hz: 1.4876611126008217
   damping: 0.20734429159864878
 - speed: 8.33
@@ -65,7 +65,7 @@ modes:
   frequency_hz: 1.698594467585042
   damping: 1
 - speed: 8.33
-  label: "roll (real)"
+  label: "roll (real) 2"
   frequency_hz: 1.8897741775995713
   damping: 1
 - speed: 8.33
@@ -81,11 +81,11 @@ modes:
   frequency_hz: 8.786544814651009
   damping: 1
 - speed: 8.33
-  label: "yaw/sideslip"
+  label: "wheel hop rear_left+rear_right (anti-phase)"
   frequency_hz: 15.268470025185172
   damping: 0.41315679296292734
 - speed: 8.33
-  label: "wheel hop rear (in phase)"
+  label: "wheel hop rear_left+rear_right (in phase)"
   frequency_hz: 15.353235991319533
   damping: 0.41342272274391456
 - speed: 8.33
@@ -97,7 +97,7 @@ modes:
   frequency_hz: 1.0796206998288802
   damping: 0.1705875268104141
 - speed: 14
-  label: "pitch"
+  label: "bounce"
   frequency_hz: 1.487661112600824
   damping: 0.207344291598649
 - speed: 14
@@ -117,11 +117,11 @@ modes:
   frequency_hz: 14.78283486411908
   damping: 1
 - speed: 14
-  label: "yaw/sideslip"
+  label: "wheel hop rear_left+rear_right (anti-phase)"
   frequency_hz: 15.280231790998757
   damping: 0.4136126412563917
 - speed: 14
-  label: "wheel hop rear (in phase)"
+  label: "wheel hop rear_left+rear_right (in phase)"
   frequency_hz: 15.353235991319508
   damping: 0.4134227227439146
 - speed: 14
@@ -132,6 +132,6 @@ critical_speeds:
 - label: "steer"
   kind: "complex to real"
   speed: 5.275041607965621
-- label: "roll (real)"
+- label: "roll (real) 2"
   kind: "real to complex"
   speed: 8.347159460807095

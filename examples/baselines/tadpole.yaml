@@ -22,34 +22,34 @@ modes:
   damping: 0.4586987580419129
 - speed: 6
   label: "camber actuator"
-  frequency_hz: 3.0322595538271599
+  frequency_hz: 3.03225955382716
   damping: 1
 - speed: 6
-  label: "camber actuator"
-  frequency_hz: 4.9061927038635229
-  damping: 0.99516401353906259
+  label: "camber actuator 2"
+  frequency_hz: 4.906192703863523
+  damping: 0.9951640135390626
 - speed: 12
   label: "camber actuator"
   frequency_hz: 1.5124053581387595
   damping: 1
 - speed: 12
   label: "roll"
-  frequency_hz: 2.2451816554446671
-  damping: 0.55662914151344034
+  frequency_hz: 2.245181655444667
+  damping: 0.5566291415134403
 - speed: 12
-  label: "camber actuator"
+  label: "camber actuator 2"
   frequency_hz: 3.0833775992450905
-  damping: 0.89479340497897675
+  damping: 0.8947934049789767
 - speed: 20
   label: "yaw/sideslip"
-  frequency_hz: 0.73822528471496474
+  frequency_hz: 0.7382252847149647
   damping: 1
 - speed: 20
   label: "camber actuator"
   frequency_hz: 2.3444896178014867
-  damping: 0.86271060610846106
+  damping: 0.8627106061084611
 - speed: 20
   label: "roll"
   frequency_hz: 2.521707328005419
-  damping: 0.53661544873909761
+  damping: 0.5366154487390976
 critical_speeds: []

@@ -348,11 +348,10 @@ int trike_check_run(const char *path, const trike_override *ov, size_t nov, trik
         if (rc == TRIKE_OK) rc = trike_modal(&sys->A, TRIKE_MODAL_FULL, &modes, ws);
         if (rc != TRIKE_OK)
             break;
-        char labels[64][48];
-        for (int k = 0; k < modes.count && k < 64; k++) {
-            trike_model_mode_label(model, &modes.mode[k], labels[k], sizeof labels[k]);
+        trike_label *labels = calloc((size_t)modes.count + 1, sizeof *labels);
+        rc = labels ? trike_model_label_modes(model, u, &modes, labels) : TRIKE_ENOMEM;
+        for (int k = 0; k < modes.count && k < 64; k++)
             used[k] = 0;
-        }
         for (int q = i; rc == TRIKE_OK && q < b.nm; q++) {
             const bmode *m = &b.m[q];
             if (m->speed != u)
@@ -384,6 +383,7 @@ int trike_check_run(const char *path, const trike_override *ov, size_t nov, trik
                 snprintf(name, sizeof name, "%.47s at %g m/s: new mode (%.4g Hz)", labels[k], u, modes.mode[k].wn_hz);
                 rc = add_row(out, name, NAN, modes.mode[k].wn_hz, NAN, TRIKE_CHECK_NEW);
             }
+        free(labels);
     }
     /* critical speeds */
     if (rc == TRIKE_OK && b.nc > 0) {
@@ -578,9 +578,10 @@ int trike_check_init(const trike_model *model, const char *model_ref, const doub
         const trike_ss *sys;
         rc = trike_eval_at(ev, speeds[i], &sys, NULL);
         if (rc == TRIKE_OK) rc = trike_modal(&sys->A, TRIKE_MODAL_FULL, &modes, ws);
+        trike_label *labels = rc == TRIKE_OK ? calloc((size_t)modes.count + 1, sizeof *labels) : NULL;
+        if (rc == TRIKE_OK) rc = labels ? trike_model_label_modes(model, speeds[i], &modes, labels) : TRIKE_ENOMEM;
         for (int k = 0; rc == TRIKE_OK && k < modes.count; k++) {
-            char label[48];
-            trike_model_mode_label(model, &modes.mode[k], label, sizeof label);
+            const char *label = labels[k];
             struct fy_node *m = trike_json_map(&j);
             trike_json_put(&j, m, "speed", trike_json_num(&j, speeds[i]));
             trike_json_put(&j, m, "label", trike_json_str(&j, label));
@@ -588,6 +589,7 @@ int trike_check_init(const trike_model *model, const char *model_ref, const doub
             trike_json_put(&j, m, "damping", trike_json_num(&j, modes.mode[k].zeta));
             trike_json_push(&j, ml, m);
         }
+        free(labels);
     }
     trike_json_put(&j, o, "modes", ml);
     if (rc == TRIKE_OK && ns >= 2) {

@@ -239,7 +239,7 @@ static int finish(trike_model *md)
 }
 
 int trike_model_build(trike_model **out, trike_diag *diag, const trike_three_wheeler *tw,
-                      const trike_quarter_car *qc)
+                      const trike_quarter_car *qc, const trike_three_wheeler *ref)
 {
     *out = NULL;
     if (diag) {
@@ -265,6 +265,10 @@ int trike_model_build(trike_model **out, trike_diag *diag, const trike_three_whe
     }
     for (int i = 0; i < md->nwarn; i++)
         snprintf(md->warn[i].file, sizeof md->warn[i].file, "%s", "<parameters>");
+    if (tw && ref) {
+        md->has_ref = 1;
+        md->tw_ref = *ref;
+    }
     *out = md;
     return TRIKE_OK;
 }
@@ -275,6 +279,21 @@ int trike_model_warning(const trike_model *model, int i, const trike_diag **warn
         return 0;
     *warning = &model->warn[i];
     return 1;
+}
+
+/* the parameters of the file without its overrides, whose labels an overridden model
+   inherits (lib/vehicle/labels.c); none when the file alone is no valid vehicle */
+static void reference_of(const char *file, const char *text, size_t len, trike_model *md)
+{
+    trike_yaml y;
+    if (trike_yaml_open(&y, file, text, len, NULL) != TRIKE_OK)
+        return;
+    trike_three_wheeler p;
+    if (trike_vehicle_read_three_wheeler_params(&y, &p) == TRIKE_OK) {
+        md->tw_ref = p;
+        md->has_ref = 1;
+    }
+    trike_yaml_close(&y);
 }
 
 static int read_model(const char *file, const char *text, size_t len, const trike_override *ov,
@@ -306,6 +325,8 @@ static int read_model(const char *file, const char *text, size_t len, const trik
         rc = trike_yaml_fail(&y, trike_yaml_get(y.root, "speed", NULL), TRIKE_EMODEL,
                              "speed must be > 0: the model has negative powers of speed");
     trike_yaml_close(&y);
+    if (rc == TRIKE_OK && nov > 0 && md->kind == TRIKE_KIND_THREE_WHEELER)
+        reference_of(file, text, len, md);
     if (rc != TRIKE_OK) {
         trike_model_free(md);
         return rc;
@@ -698,42 +719,48 @@ const trike_sos *trike_eval_sos(const trike_eval *ev)
     return ev->has_sos ? &ev->sos : NULL;
 }
 
+/* a coordinate's amplitude in a mode, made comparable as an angle (theory.md 8.4) */
+static double label_amp(const trike_model *md, const trike_mode *mode, int i)
+{
+    const double mag = cabs(mode->eigenvalue), a = cabs(mode->shape[i]) * md->label_weight[i];
+    switch (md->label_by_angle[i]) {
+    case 1:
+        return a / fmax(mag, 1e-6);
+    case 2:
+        return a / fmax(md->label_uref, mag * md->label_len);
+    default:
+        return a;
+    }
+}
+
 void trike_model_mode_label(const trike_model *md, const trike_mode *mode, char *buf, size_t size)
 {
     if (!md->has_label_weights || !mode->shape) {
         trike_mode_label(mode, &md->labels, buf, size);
         return;
     }
-    double best = -1.0, mag = cabs(mode->eigenvalue);
+    double best = -1.0;
     int k = 0;
     for (int i = 0; i < md->nq && i < 64; i++) {
-        double wgt = md->label_weight[i];
-        if (wgt == 0.0)
+        if (md->label_weight[i] == 0.0)
             continue;
-        double a = cabs(mode->shape[i]) * wgt / (md->label_by_angle[i] ? fmax(mag, 1e-6) : 1.0);
+        double a = label_amp(md, mode, i);
         if (a > best) {
             best = a;
             k = i;
         }
     }
     const char *l = md->labels.name[k];
-    /* two wheels hopping together (a symmetric pair): name the pair and the phase, so that
-       the label does not flip between left and right with rounding */
+    /* two wheels hopping together (a symmetric pair): name both, as written, in the order of
+       the file, and the phase, so that the label does not flip between them with rounding */
     if (!strncmp(l, "wheel hop ", 10)) {
         for (int j = 0; j < md->nq && j < 64; j++) {
-            if (j == k || md->label_weight[j] == 0.0 || strncmp(md->labels.name[j], "wheel hop ", 10))
+            if (j == k || md->label_weight[j] == 0.0 || strncmp(md->labels.name[j], "wheel hop ", 10) ||
+                !strcmp(md->labels.name[j], l) || label_amp(md, mode, j) < 0.9 * best)
                 continue;
-            double a = cabs(mode->shape[j]) * md->label_weight[j];
-            if (a < 0.9 * best || !strcmp(md->labels.name[j], l))
-                continue;
-            const char *p = l + 10, *q = md->labels.name[j] + 10;
-            size_t c = 0;
-            while (p[c] && p[c] == q[c])
-                c++;
-            while (c > 0 && (p[c - 1] == '_' || p[c - 1] == '-'))
-                c--;
+            const int a = j < k ? j : k, b = j < k ? k : j;
             double complex ph = mode->shape[k] * conj(mode->shape[j]);
-            snprintf(buf, size, "wheel hop %.*s (%s)", (int)(c ? c : strlen(p)), p,
+            snprintf(buf, size, "wheel hop %s+%s (%s)", md->labels.name[a] + 10, md->labels.name[b] + 10,
                      creal(ph) >= 0.0 ? "in phase" : "anti-phase");
             return;
         }
@@ -767,11 +794,11 @@ int trike_model_mode_dominant(const trike_model *md, const trike_mode *mode, int
         }
         return k;
     }
-    double mag = fmax(cabs(mode->eigenvalue), 1e-6), big = 0.0;
+    double big = 0.0;
     const int n = md->nq < 64 ? md->nq : 64;
     double a[64];
     for (int i = 0; i < n; i++) {
-        a[i] = cabs(mode->shape[i]) * md->label_weight[i] / (md->label_by_angle[i] ? mag : 1.0);
+        a[i] = label_amp(md, mode, i);
         big = fmax(big, a[i]);
     }
     int k = 0;

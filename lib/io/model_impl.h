@@ -36,6 +36,9 @@ struct trike_model {
     double label_weight[64];
     int label_by_angle[64];
     int label_steer, label_handlebar; /* the fork's and handlebar's angle states, or -1 */
+    /* label_by_angle 2 (lateral velocity): amplitude / max(label_uref, |lambda| label_len),
+       the sideslip angle of a slow mode, the lateral displacement over label_len of a fast one */
+    double label_uref, label_len;
     /* three_wheeler: the wheels' names and their distance behind the front-most wheel (m) */
     int nwheels;
     char wheel_name[8][32];
@@ -44,6 +47,10 @@ struct trike_model {
     trike_three_wheeler tw;
     trike_tw_geometry twg;
     trike_quarter_car qc;
+    /* three_wheeler: the parameters whose mode labels this model inherits (lib/vehicle/labels.c):
+       the file without its --set overrides, or a C caller's reference */
+    int has_ref;
+    trike_three_wheeler tw_ref;
     /* the parameter a builder's error or warning is about ("wheels.front.x"; "" the whole
        model), so that a file reader can point at its place */
     char err_key[96];
@@ -67,6 +74,10 @@ int trike_vehicle_read_three_wheeler(trike_yaml *y, trike_model *md);
 /* A new model from typed parameters (exactly one of tw, qc), with the post-processing that
  * a file's model gets. */
 int trike_model_build(trike_model **out, trike_diag *diag, const trike_three_wheeler *tw,
-                      const trike_quarter_car *qc);
+                      const trike_quarter_car *qc, const trike_three_wheeler *ref);
+
+/* The three_wheeler parameters of a document, read but not built (TRIKE_EMODEL etc. as the
+ * reader). */
+int trike_vehicle_read_three_wheeler_params(trike_yaml *y, trike_three_wheeler *p);
 
 #endif

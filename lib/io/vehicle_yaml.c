@@ -224,7 +224,7 @@ static int read_camber_control(trike_yaml *y, struct fy_node *cc, trike_tw_cambe
     return rc;
 }
 
-int trike_vehicle_read_three_wheeler(trike_yaml *y, trike_model *md)
+int trike_vehicle_read_three_wheeler_params(trike_yaml *y, trike_three_wheeler *out)
 {
     static const char *const keys[] = {"format", "kind", "name", "description", "speed", "mass",
                                        "sprung_mass", "yaw_inertia", "roll_inertia", "pitch_inertia",
@@ -254,6 +254,14 @@ int trike_vehicle_read_three_wheeler(trike_yaml *y, trike_model *md)
     if (st) rc = read_steering(y, st, &p.steering);
     struct fy_node *cc = rc == TRIKE_OK ? trike_yaml_get(R, "camber_control", NULL) : NULL;
     if (cc) rc = read_camber_control(y, cc, &p.camber_control);
+    *out = p;
+    return rc;
+}
+
+int trike_vehicle_read_three_wheeler(trike_yaml *y, trike_model *md)
+{
+    trike_three_wheeler p;
+    int rc = trike_vehicle_read_three_wheeler_params(y, &p);
     if (rc != TRIKE_OK)
         return rc;
     return built(y, md, trike_vehicle_build_three_wheeler(&p, md, y->diag));

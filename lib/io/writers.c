@@ -66,7 +66,9 @@ static int modes_json(const trike_modes_report *rep, int nrep, FILE *fp)
             const trike_mode *m = &ms->mode[k];
             struct fy_node *mo = trike_json_map(&j);
             char label[96];
-            if (rep[r].model)
+            if (rep[r].mode_labels)
+                snprintf(label, sizeof label, "%s", rep[r].mode_labels[k]);
+            else if (rep[r].model)
                 trike_model_mode_label(rep[r].model, m, label, sizeof label);
             else
                 trike_mode_label(m, rep[r].labels ? rep[r].labels : rep[r].coords, label, sizeof label);
@@ -148,7 +150,9 @@ int trike_modes_write(const trike_modes_report *rep, int nrep, trike_format fmt,
             else
                 snprintf(c[q++], sizeof c[0], "-");
             snprintf(c[q++], sizeof c[0], "%s", stability(m));
-            if (rep[r].model)
+            if (rep[r].mode_labels)
+                snprintf(c[q], sizeof c[0], "%s", rep[r].mode_labels[k]);
+            else if (rep[r].model)
                 trike_model_mode_label(rep[r].model, m, c[q], sizeof c[0]);
             else
                 trike_mode_label(m, rep[r].labels ? rep[r].labels : rep[r].coords, c[q], sizeof c[0]);

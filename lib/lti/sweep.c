@@ -892,6 +892,8 @@ static int label_branches(ctx *c, const trike_model *model, trike_sweep *out, tr
     const trike_ss *sys;
     int rc = trike_eval_at(c->ev, out->speeds[kb], &sys, diag);
     if (rc == TRIKE_OK) rc = trike_modal(&sys->A, TRIKE_MODAL_FULL, &c->modes, c->ws);
+    trike_label *labels = rc == TRIKE_OK ? calloc((size_t)c->modes.count + 1, sizeof *labels) : NULL;
+    if (rc == TRIKE_OK) rc = labels ? trike_model_label_modes(model, out->speeds[kb], &c->modes, labels) : TRIKE_ENOMEM;
     for (int b = 0; rc == TRIKE_OK && b < n; b++) {
         double complex lam = out->eig[(size_t)kb * n + b];
         double complex key = cimag(lam) < 0 ? conj(lam) : lam;
@@ -899,8 +901,9 @@ static int label_branches(ctx *c, const trike_model *model, trike_sweep *out, tr
         for (int m = 1; m < c->modes.count; m++)
             if (cabs(c->modes.mode[m].eigenvalue - key) < cabs(c->modes.mode[best].eigenvalue - key))
                 best = m;
-        trike_model_mode_label(model, &c->modes.mode[best], out->label[b], sizeof out->label[b]);
+        snprintf(out->label[b], sizeof out->label[b], "%s", labels[best]);
     }
+    free(labels);
     for (int i = 0; i < out->ncrit; i++)
         snprintf(out->crit[i].label, sizeof out->crit[i].label, "%s", out->label[out->crit[i].branch]);
     return rc;

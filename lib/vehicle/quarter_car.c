@@ -141,7 +141,7 @@ int trike_vehicle_build_quarter_car(const trike_quarter_car *p, trike_model *md,
 
 int trike_model_from_quarter_car(const trike_quarter_car *p, trike_model **out, trike_diag *diag)
 {
-    return trike_model_build(out, diag, NULL, p);
+    return trike_model_build(out, diag, NULL, p, NULL);
 }
 
 const trike_quarter_car *trike_model_quarter_car(const trike_model *md)

@@ -779,11 +779,16 @@ static void set_label_weights(const trike_three_wheeler *p, const trike_tw_geome
     for (int i = 0; i < 3; i++)
         if (p->wheel[i].steered)
             ca0 = p->wheel[i].cornering_stiffness;
-    const double len = fmax(g->wheelbase, 0.5);
+    /* translations over half the wheelbase: a pitch angle theta moves the axles by about
+       L theta / 2, so a heave z compares with theta as z / (L / 2) */
+    const double len = fmax(0.5 * g->wheelbase, 0.25);
     md->has_label_weights = 1;
+    md->label_uref = fmax(p->speed, 1.0);
+    md->label_len = len;
     md->label_steer = L->idl;
     md->label_handlebar = L->idh;
-    md->label_weight[L->iv] = 1.0 / fmax(p->speed, 1.0);
+    md->label_weight[L->iv] = 1.0;
+    md->label_by_angle[L->iv] = 2;
     md->label_weight[L->ir] = 1.0;
     md->label_by_angle[L->ir] = 1;
     md->label_weight[L->iphi] = 1.0;
@@ -929,7 +934,13 @@ int trike_vehicle_build_three_wheeler(const trike_three_wheeler *p, trike_model 
 
 int trike_model_from_three_wheeler(const trike_three_wheeler *p, trike_model **out, trike_diag *diag)
 {
-    return trike_model_build(out, diag, p, NULL);
+    return trike_model_build(out, diag, p, NULL, NULL);
+}
+
+int trike_model_from_three_wheeler_ref(const trike_three_wheeler *p, const trike_three_wheeler *reference,
+                                       trike_model **out, trike_diag *diag)
+{
+    return trike_model_build(out, diag, p, NULL, reference);
 }
 
 const trike_three_wheeler *trike_model_three_wheeler(const trike_model *md)

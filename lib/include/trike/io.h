@@ -12,6 +12,7 @@
 #include "trike/status.h"
 #include "trike/modal.h"
 #include "trike/model.h"
+#include "trike/vehicle.h"
 #include "trike/tf.h"
 #include "trike/margin.h"
 
@@ -47,6 +48,7 @@ typedef struct trike_modes_report {
     const trike_names *coords;  /* names of the ncoord shape entries */
     const trike_names *labels;  /* mode label per coordinate (NULL: the coordinate names) */
     const trike_model *model;   /* when set, labels come from trike_model_mode_label */
+    const trike_label *mode_labels; /* when set, the label of each mode (trike_model_label_modes) */
 } trike_modes_report;
 
 /* Writes nrep mode reports. Text/CSV/Markdown: one row per mode with speed, eigenvalue,
