@@ -39,10 +39,6 @@ struct trike_model {
     /* label_by_angle 2 (lateral velocity): amplitude / max(label_uref, |lambda| label_len),
        the sideslip angle of a slow mode, the lateral displacement over label_len of a fast one */
     double label_uref, label_len;
-    /* three_wheeler: the wheels' names and their distance behind the front-most wheel (m) */
-    int nwheels;
-    char wheel_name[8][32];
-    double wheel_behind[8];
     /* vehicle kinds: the typed parameters the model was built from, and derived geometry */
     trike_three_wheeler tw;
     trike_tw_geometry twg;

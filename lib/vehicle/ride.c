@@ -325,8 +325,8 @@ const char *trike_comfort_category(double a)
 }
 
 /* ---- the ride ------------------------------------------------------------------------------- */
-#include "io/model_impl.h"
 #include "trike/freq.h"
+#include "trike/vehicle.h"
 #include "trike/sim.h"
 
 void trike_ride_free(trike_ride *r)
@@ -364,16 +364,21 @@ int trike_ride_run(const trike_model *md, double u, const trike_road *road, doub
         obody = trike_names_find(&sys->outputs, "heave");
     int nroad = 0;
     double delay[64];
+    const trike_three_wheeler *tw = trike_model_three_wheeler(md);
     for (int j = 0; j < m && j < 64; j++) {
         const char *nm = sys->inputs.name[j];
         delay[j] = -1.0;
         if (!strcmp(nm, "road"))
             delay[j] = 0.0;
-        else if (!strncmp(nm, "road_", 5)) {
+        else if (!strncmp(nm, "road_", 5) && tw) {
+            /* each wheel meets the road its distance behind the front-most wheel later */
+            double xf = -INFINITY;
+            for (int w = 0; w < TRIKE_TW_WHEELS; w++)
+                xf = fmax(xf, tw->wheel[w].x);
             delay[j] = 0.0;
-            for (int w = 0; w < md->nwheels; w++)
-                if (!strcmp(md->wheel_name[w], nm + 5))
-                    delay[j] = md->wheel_behind[w];
+            for (int w = 0; w < TRIKE_TW_WHEELS; w++)
+                if (!strcmp(tw->wheel[w].name, nm + 5))
+                    delay[j] = xf - tw->wheel[w].x;
         }
         nroad += delay[j] >= 0.0;
     }

@@ -897,14 +897,6 @@ int trike_vehicle_build_three_wheeler(const trike_three_wheeler *p, trike_model 
     if (rc == TRIKE_OK) rc = set_names(p, &L, md);
     if (rc == TRIKE_OK) {
         set_label_weights(p, &g, &L, md);
-        md->nwheels = 3;
-        double xf = p->wheel[0].x;
-        for (int i = 0; i < 3; i++)
-            xf = fmax(xf, p->wheel[i].x);
-        for (int i = 0; i < 3; i++) {
-            snprintf(md->wheel_name[i], sizeof md->wheel_name[i], "%s", p->wheel[i].name);
-            md->wheel_behind[i] = xf - p->wheel[i].x;
-        }
         double cf = 0, cr = 0;
         for (int i = 0; i < 3; i++)
             *(p->wheel[i].x > 0 ? &cf : &cr) += p->wheel[i].cornering_stiffness;
