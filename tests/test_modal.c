@@ -5,6 +5,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
+#include <complex.h>
 #include <math.h>
 #include <stdlib.h>
 #include "support.h"
@@ -155,6 +156,95 @@ static void test_ordering_and_dominance(void **state)
     teardown_f(&f);
 }
 
+/* a random orthogonal Q (Householder products of a fixed LCG's vectors) */
+static void orthogonal(int n, unsigned seed, double *Q)
+{
+    for (int i = 0; i < n * n; i++)
+        Q[i] = (i % (n + 1)) == 0;
+    double v[16];
+    for (int k = 0; k < n; k++) {
+        double nv = 0.0;
+        for (int i = 0; i < n; i++) {
+            seed = seed * 1103515245u + 12345u;
+            v[i] = (double)(seed >> 8) / (1u << 24) - 0.5;
+            nv += v[i] * v[i];
+        }
+        for (int j = 0; j < n; j++) { /* Q := Q (I - 2 v v^T / nv) */
+            double d = 0.0;
+            for (int i = 0; i < n; i++)
+                d += Q[j + (size_t)i * n] * v[i];
+            for (int i = 0; i < n; i++)
+                Q[j + (size_t)i * n] -= 2.0 * d * v[i] / nv;
+        }
+    }
+}
+
+/* neutral modes (theory.md 3.2): a rotated integrator and a rotated double integrator at
+   matrix norms 1e-3..1e6 come out with real parts of rounding size and either sign; each is
+   neutral (zeta 0, time constant infinite), never stable or unstable, while a real part just
+   above the rounding level of ||A|| is classified by its sign */
+static void test_neutral(void **state)
+{
+    (void)state;
+    enum { N = 5 };
+    const double norms[] = {1e-3, 1.0, 4.0, 1e3, 1e6};
+    for (size_t c = 0; c < sizeof norms / sizeof norms[0]; c++)
+        for (int kind = 0; kind < 3; kind++) {
+            double D[N * N] = {0}, Q[N * N];
+            const double g = norms[c];
+            /* kind 0: diag(0, -g, -2g, ...); 1: a double integrator [0 g; 0 0] and stable rest;
+               2: diag(-1e-9 g, ...) at 1e-9 of the norm: stable, not neutral */
+            for (int i = 0; i < N; i++)
+                D[i + i * N] = -g * i;
+            if (kind == 1)
+                D[0 + 1 * N] = g, D[1 + 1 * N] = 0.0;
+            if (kind == 2)
+                D[0] = -1e-9 * g;
+            orthogonal(N, 7u + (unsigned)(c * 3 + kind), Q);
+            trike_mat A;
+            assert_int_equal(trike_mat_alloc(&A, N, N), TRIKE_OK);
+            for (int i = 0; i < N; i++)
+                for (int j = 0; j < N; j++) {
+                    double s = 0.0; /* Q D Q^T */
+                    for (int k = 0; k < N; k++)
+                        for (int l = 0; l < N; l++)
+                            s += Q[i + k * N] * D[k + l * N] * Q[j + l * N];
+                    TRIKE_MAT_AT(A, i, j) = s;
+                }
+            trike_modal_ws *ws;
+            trike_modes md;
+            assert_int_equal(trike_modal_ws_alloc(&ws, N), TRIKE_OK);
+            assert_int_equal(trike_modes_alloc(&md, N, N), TRIKE_OK);
+            /* without eigenvectors there is no condition number: a defective double integrator
+               needs it (its computed pair is sqrt(eps) ||A|| apart), a simple one does not */
+            for (int flags = 0; flags <= (kind == 1 ? 0 : 1); flags++) {
+                assert_int_equal(trike_modal(&A, flags, &md, ws), TRIKE_OK);
+                int neutral = 0;
+                for (int k = 0; k < md.count; k++) {
+                    const trike_mode *m = &md.mode[k];
+                    if (cabs(m->eigenvalue) < 0.5 * g) { /* the integrator(s) */
+                        if (kind == 2) {
+                            assert_int_equal(m->stability, TRIKE_STABLE);
+                            assert_true(isfinite(m->time_constant));
+                            continue;
+                        }
+                        if (m->stability != TRIKE_NEUTRAL)
+                            fail_msg("norm %g kind %d: %.3g%+.3gi is %s", g, kind, creal(m->eigenvalue),
+                                     cimag(m->eigenvalue), trike_stability_name(m->stability));
+                        assert_true(m->zeta == 0.0 && isinf(m->time_constant));
+                        neutral++;
+                    } else {
+                        assert_int_equal(m->stability, TRIKE_STABLE);
+                    }
+                }
+                assert_true(kind == 2 || neutral >= 1);
+            }
+            trike_modes_free(&md);
+            trike_modal_ws_free(ws);
+            trike_mat_free(&A);
+        }
+}
+
 static void test_errors(void **state)
 {
     (void)state;
@@ -185,6 +275,7 @@ int main(void)
         cmocka_unit_test(test_mass_spring_damper), cmocka_unit_test(test_overdamped_and_zero),
         cmocka_unit_test(test_condition_number),   cmocka_unit_test(test_ordering_and_dominance),
         cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_neutral),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

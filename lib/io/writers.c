@@ -17,13 +17,6 @@ void trike_mode_label(const trike_mode *mode, const trike_names *labels, char *b
         snprintf(buf, size, "-");
 }
 
-/* "neutral" when Re lambda is within rounding of zero: 16 eps cond |lambda| (section 3.4) */
-static const char *stability(const trike_mode *m)
-{
-    double re = creal(m->eigenvalue);
-    double tol = 16.0 * DBL_EPSILON * (m->cond > 1.0 ? m->cond : 1.0) * cabs(m->eigenvalue);
-    return re < -tol ? "stable" : re > tol ? "UNSTABLE" : "neutral";
-}
 
 static void dominant_list(const trike_mode *m, const trike_names *coords, const trike_model *md,
                           char *buf, size_t size, const char *sep)
@@ -78,7 +71,7 @@ static int modes_json(const trike_modes_report *rep, int nrep, FILE *fp)
             trike_json_put(&j, mo, "wd_hz", trike_json_num(&j, m->wd_hz));
             trike_json_put(&j, mo, "zeta", trike_json_num(&j, m->zeta));
             trike_json_put(&j, mo, "time_constant", trike_json_num_or_inf(&j, m->time_constant));
-            trike_json_put(&j, mo, "stability", trike_json_str(&j, stability(m)));
+            trike_json_put(&j, mo, "stability", trike_json_str(&j, trike_stability_name(m->stability)));
             trike_json_put(&j, mo, "label", trike_json_str(&j, label));
             if (m->shape) {
                 trike_json_put(&j, mo, "cond", trike_json_num_or_inf(&j, m->cond));
@@ -149,7 +142,7 @@ int trike_modes_write(const trike_modes_report *rep, int nrep, trike_format fmt,
                 trike_fmt_num(c[q++], sizeof c[0], m->cond, csv ? 17 : 3);
             else
                 snprintf(c[q++], sizeof c[0], "-");
-            snprintf(c[q++], sizeof c[0], "%s", stability(m));
+            snprintf(c[q++], sizeof c[0], "%s", trike_stability_name(m->stability));
             if (rep[r].mode_labels)
                 snprintf(c[q], sizeof c[0], "%s", rep[r].mode_labels[k]);
             else if (rep[r].model)

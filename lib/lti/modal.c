@@ -8,6 +8,7 @@
  * Van Loan, 4th ed., section 7.2.2), computed here for the original, unbalanced matrix, as
  * MATLAB's condeig does.
  */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -176,6 +177,11 @@ static double eig_cond(const double *vl, const double *vr, int n, int j, int pai
     return (d > 0.0 && isfinite(c)) ? c : INFINITY;
 }
 
+const char *trike_stability_name(trike_stability s)
+{
+    return s == TRIKE_STABLE ? "stable" : s == TRIKE_UNSTABLE ? "UNSTABLE" : "neutral";
+}
+
 int trike_modal(const trike_mat *A, int flags, trike_modes *out, trike_modal_ws *ws)
 {
     const int n = ws->n;
@@ -212,8 +218,6 @@ int trike_modal(const trike_mat *A, int flags, trike_modes *out, trike_modal_ws 
         m->oscillatory = pair;
         m->wn_hz = mag / TWO_PI;
         m->wd_hz = im / TWO_PI;
-        m->zeta = mag > 0.0 ? (pair ? -re / mag : (re > 0.0 ? -1.0 : 1.0)) : 0.0;
-        m->time_constant = re != 0.0 ? 1.0 / fabs(re) : INFINITY;
         m->shape = out->shape_store + (size_t)count * (size_t)out->ncoord;
         m->ndominant = 0;
         if (vectors) {
@@ -223,6 +227,19 @@ int trike_modal(const trike_mat *A, int flags, trike_modes *out, trike_modal_ws 
         } else {
             m->shape = NULL;
             m->cond = 0.0;
+        }
+        /* the computed real part is known to eps ||A|| / s_i (s_i = 1 / cond, LAPACK's
+           eigenvalue error bound, with ||A|| the balanced 1-norm; a defective eigenvalue,
+           cond infinite, to about sqrt(eps) ||A||); within it the mode is neutral: no sign, no
+           damping, an infinite time constant (theory.md 3.2) */
+        m->rounding_level = 16.0 * DBL_EPSILON * fmax(1.0, isfinite(m->cond) ? m->cond : 1.0 / sqrt(DBL_EPSILON)) * abnrm;
+        m->stability = re < -m->rounding_level ? TRIKE_STABLE : re > m->rounding_level ? TRIKE_UNSTABLE : TRIKE_NEUTRAL;
+        if (m->stability == TRIKE_NEUTRAL) {
+            m->zeta = 0.0;
+            m->time_constant = INFINITY;
+        } else {
+            m->zeta = pair ? -re / mag : (re > 0.0 ? -1.0 : 1.0);
+            m->time_constant = 1.0 / fabs(re);
         }
         count++;
         if (pair)

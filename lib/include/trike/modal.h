@@ -28,10 +28,22 @@ extern "C" {
 #define TRIKE_MODE_MAX_DOMINANT 4
 #define TRIKE_MODE_DOMINANT_RATIO 0.3
 
+/* A mode's stability, decided against the rounding level of its computed real part. */
+typedef enum trike_stability {
+    TRIKE_STABLE = 0,
+    TRIKE_NEUTRAL = 1,  /* |Re lambda| <= rounding_level: zeta 0, time constant infinite */
+    TRIKE_UNSTABLE = 2
+} trike_stability;
+
+/* "stable", "neutral", "UNSTABLE" */
+const char *trike_stability_name(trike_stability s);
+
 typedef struct trike_mode {
     double complex eigenvalue; /* 1/s; Im >= 0 */
     int oscillatory;           /* 1 for a complex pair, 0 for a real eigenvalue */
     double wn_hz, wd_hz, zeta, time_constant, cond;
+    trike_stability stability;
+    double rounding_level;     /* 1/s: 16 eps max(1, cond) ||A|| (cond 1 where not computed) */
     double complex *shape;     /* ncoord entries (NULL with TRIKE_MODAL_VALUES_ONLY) */
     int ndominant;
     int dominant[TRIKE_MODE_MAX_DOMINANT]; /* 0-based coordinate indices */
