@@ -385,6 +385,77 @@ static void test_limits(void **state)
     trike_model_free(m);
 }
 
+/* zeros at the origin by structure (road displacement to body acceleration: two) are reported
+   at exactly 0, counted, and the verdict says so instead of "right half-plane"; a genuine pair
+   at +-1e-6 (poles of modulus 1) is not snapped; the automatic Bode grid starts from the
+   slowest non-zero pole or zero */
+static void test_origin_zeros(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *file, *in, *out;
+    } cases[] = {{TRIKE_EXAMPLES "/quarter-car.yaml", "road", "body_acc"},
+                 {TRIKE_EXAMPLES "/auto-rickshaw.yaml", "road_front", "body_acc"},
+                 {TRIKE_EXAMPLES "/auto-rickshaw.yaml", "road_rear_left", "body_acc"}};
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        trike_model *m;
+        trike_diag d;
+        assert_int_equal(trike_model_read_file(cases[c].file, NULL, 0, &m, &d), TRIKE_OK);
+        trike_eval *ev;
+        const trike_ss *sys;
+        assert_int_equal(trike_eval_alloc(m, &ev), TRIKE_OK);
+        assert_int_equal(trike_eval_at(ev, 8.33, &sys, NULL), TRIKE_OK);
+        trike_tf_ws *ws;
+        trike_tf tf;
+        assert_int_equal(trike_tf_ws_alloc(&ws, sys->n, sys->m, sys->p), TRIKE_OK);
+        assert_int_equal(trike_tf_alloc(&tf, sys->n), TRIKE_OK);
+        assert_int_equal(trike_tf_compute(sys, trike_names_find(&sys->inputs, cases[c].in),
+                                          trike_names_find(&sys->outputs, cases[c].out), &tf, ws),
+                         TRIKE_OK);
+        assert_int_equal(tf.zeros_at_origin, 2);
+        assert_int_equal(tf.zeros_rhp, 0);
+        assert_int_equal(tf.integrators, -2);
+        assert_false(tf.minimum_phase);
+        int exact = 0;
+        for (int i = 0; i < tf.nzeros; i++)
+            exact += tf.zeros[i] == 0.0;
+        assert_int_equal(exact, 2);
+        double w[20], pmin = INFINITY;
+        trike_tf_auto_grid(&tf, w, 20);
+        for (int i = 0; i < tf.npoles; i++)
+            pmin = fmin(pmin, cabs(tf.poles[i]));
+        for (int i = 0; i < tf.nzeros; i++)
+            if (tf.zeros[i] != 0.0)
+                pmin = fmin(pmin, cabs(tf.zeros[i]));
+        assert_true(fabs(w[0] - 0.1 * pmin) <= 1e-12 * pmin);
+        trike_tf_free(&tf);
+        trike_tf_ws_free(ws);
+        trike_eval_free(ev);
+        trike_model_free(m);
+    }
+    /* H = (s^2 - 1e-12) / (s + 1)^3: zeros at +-1e-6, one in the right half-plane */
+    trike_model *m = load("format: trike/1\nkind: state_space\nA: [[0, 1, 0], [0, 0, 1], [-1, -3, -3]]\n"
+                          "B: [[0], [0], [1]]\nC: [[-1e-12, 0, 1]]\n");
+    trike_eval *ev;
+    const trike_ss *sys;
+    assert_int_equal(trike_eval_alloc(m, &ev), TRIKE_OK);
+    assert_int_equal(trike_eval_at(ev, 0.0, &sys, NULL), TRIKE_OK);
+    trike_tf_ws *ws;
+    trike_tf tf;
+    assert_int_equal(trike_tf_ws_alloc(&ws, 3, 1, 1), TRIKE_OK);
+    assert_int_equal(trike_tf_alloc(&tf, 3), TRIKE_OK);
+    assert_int_equal(trike_tf_compute(sys, 0, 0, &tf, ws), TRIKE_OK);
+    assert_int_equal(tf.nzeros, 2);
+    assert_int_equal(tf.zeros_at_origin, 0);
+    assert_int_equal(tf.zeros_rhp, 1);
+    for (int i = 0; i < 2; i++)
+        assert_true(fabs(cabs(tf.zeros[i]) - 1e-6) <= 1e-9);
+    trike_tf_free(&tf);
+    trike_tf_ws_free(ws);
+    trike_eval_free(ev);
+    trike_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -393,6 +464,7 @@ int main(void)
         cmocka_unit_test(test_default_vehicle),
         cmocka_unit_test(test_three_wheeler_bad_input),
         cmocka_unit_test(test_limits),
+        cmocka_unit_test(test_origin_zeros),
         cmocka_unit_test(test_golden_car),
         cmocka_unit_test(test_quarter_car_responses),
         cmocka_unit_test(test_quarter_car_bad_input),

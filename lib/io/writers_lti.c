@@ -61,6 +61,9 @@ int trike_tf_write(const trike_tf *tf, const trike_channel_info *ch, trike_forma
         trike_json_put(&j, o, "dcgain", trike_json_num_or_inf(&j, tf->dcgain));
         trike_json_put(&j, o, "relative_degree", trike_json_int(&j, tf->reldeg));
         trike_json_put(&j, o, "minimum_phase", trike_json_bool(&j, tf->minimum_phase));
+        trike_json_put(&j, o, "zeros_at_origin", trike_json_int(&j, tf->zeros_at_origin));
+        trike_json_put(&j, o, "zeros_on_imaginary_axis", trike_json_int(&j, tf->zeros_on_axis));
+        trike_json_put(&j, o, "zeros_right_half_plane", trike_json_int(&j, tf->zeros_rhp));
         trike_json_put(&j, o, "integrators", trike_json_int(&j, tf->integrators));
         trike_json_put(&j, o, "identically_zero", trike_json_bool(&j, tf->identically_zero));
         trike_json_put(&j, o, "coefficients_reliable", trike_json_bool(&j, !tf->coeff_warning));
@@ -92,7 +95,12 @@ int trike_tf_write(const trike_tf *tf, const trike_channel_info *ch, trike_forma
         ROW("DC gain", "%s%s", dc,
             tf->integrators > 0 ? "  (integrators in the loop)" : tf->integrators < 0 ? "  (zeros at s = 0)" : "");
         ROW("relative degree", "%d", tf->reldeg);
-        ROW("minimum phase", "%s", tf->minimum_phase ? "yes" : "no (a zero in the right half-plane)");
+        ROW("minimum phase", "%s", tf->minimum_phase ? "yes"
+                                   : tf->zeros_rhp ? "no (a zero in the right half-plane)"
+                                   : tf->zeros_at_origin == tf->zeros_on_axis ? "no (a zero at the origin)"
+                                                                              : "no (a zero on the imaginary axis)");
+        if (tf->zeros_at_origin)
+            ROW("zeros at origin", "%d (within the rounding level of s = 0)", tf->zeros_at_origin);
         if (tf->integrators)
             ROW("integrators", "%d", tf->integrators);
     }

@@ -110,6 +110,26 @@ static void poly_from_roots(const double complex *r, int k, double scale, double
         out[i] = scale * creal(tmp[i]);
 }
 
+/* Zeros within the rounding level of the origin are at the origin. An m-fold zero at 0
+ * computed backward stably spreads into a cluster of radius about (eps)^(1/m) S around it, S
+ * the system's scale (the largest pole modulus), with its centroid at rounding size eps S. So
+ * the m smallest computed zeros are set to exactly 0 when their radius is at most
+ * (16 eps)^(1/m) S and their centroid within 64 eps S, for the largest such m (theory.md 5).
+ * z sorted by modulus. Returns m. */
+static int snap_origin(double complex *z, int nz, double S)
+{
+    int m = 0;
+    double complex sum = 0.0;
+    for (int k = 1; k <= nz; k++) {
+        sum += z[k - 1];
+        if (cabs(z[k - 1]) <= pow(16.0 * DBL_EPSILON, 1.0 / k) * S && cabs(sum) / k <= 64.0 * DBL_EPSILON * S)
+            m = k;
+    }
+    for (int k = 0; k < m; k++)
+        z[k] = 0.0;
+    return m;
+}
+
 int trike_tf_compute(const trike_ss *sys, int input, int output, trike_tf *tf, trike_tf_ws *ws)
 {
     const int n = sys->n;
@@ -147,10 +167,19 @@ int trike_tf_compute(const trike_ss *sys, int input, int output, trike_tf *tf, t
     trike_sort_complex(tf->zeros, tf->nzeros);
     tf->identically_zero = zero_tf;
     tf->reldeg = tf->npoles - tf->nzeros;
-    tf->minimum_phase = 1;
-    for (int i = 0; i < tf->nzeros; i++)
-        if (creal(tf->zeros[i]) >= 0.0)
-            tf->minimum_phase = 0;
+    double S = DBL_MIN;
+    for (int i = 0; i < tf->npoles; i++)
+        S = fmax(S, cabs(tf->poles[i]));
+    tf->zeros_at_origin = snap_origin(tf->zeros, tf->nzeros, S);
+    if (tf->zeros_at_origin)
+        trike_sort_complex(tf->zeros, tf->nzeros);
+    const double t_axis = 16.0 * DBL_EPSILON * S;
+    tf->zeros_on_axis = tf->zeros_rhp = 0;
+    for (int i = 0; i < tf->nzeros; i++) {
+        tf->zeros_on_axis += fabs(creal(tf->zeros[i])) <= t_axis;
+        tf->zeros_rhp += creal(tf->zeros[i]) > t_axis;
+    }
+    tf->minimum_phase = tf->zeros_on_axis == 0 && tf->zeros_rhp == 0;
     /* gain */
     double big = 0.0;
     for (int i = 0; i < tf->npoles; i++)

@@ -35,7 +35,11 @@ typedef struct trike_tf {
     double gain;            /* k */
     int reldeg;             /* npoles - nzeros */
     int identically_zero;   /* H(s) = 0 for all s (no zeros or gain are defined) */
-    int minimum_phase;      /* every zero has Re < 0 (1 when there are none) */
+    int minimum_phase;      /* every zero has Re < -t (1 when there are none), t below */
+    int zeros_at_origin;    /* zeros snapped to exactly 0 (theory.md 5) */
+    int zeros_on_axis;      /* zeros with |Re z| <= t = 16 eps S, S the largest pole modulus
+                               (those at the origin included) */
+    int zeros_rhp;          /* zeros with Re z > t */
     int integrators;        /* poles at s = 0 minus zeros at s = 0 (can be negative) */
     double dcgain;          /* H(0); +-INFINITY with integrators > 0, 0 when < 0 */
     double *num;            /* nzeros + 1 coefficients, highest power first */
