@@ -48,6 +48,25 @@ static double residual(const trike_ss *sys, int in, int out, int phase, double w
 
 static int outdone;
 
+/* a gain margin in a limit (w = 0 or inf; Octave's margin does not look there): L(0), or the
+   feed-through d, is real and negative and the margin is its inverse */
+static void check_limit(const char *label, const trike_ss *sys, int in, int out, double gm, double w)
+{
+    double complex h0 = TRIKE_MAT_AT(sys->D, out, in);
+    if (w == 0.0) {
+        trike_freq_ws *fw;
+        assert_int_equal(trike_freq_ws_alloc(&fw, sys->n, sys->m, sys->p), TRIKE_OK);
+        assert_int_equal(trike_freq_setup(sys, fw), TRIKE_OK);
+        double complex *G = malloc((size_t)sys->p * sys->m * sizeof *G);
+        assert_int_equal(trike_freq_eval(fw, 0.0, G), TRIKE_OK);
+        h0 = G[out + (size_t)in * sys->p];
+        free(G);
+        trike_freq_ws_free(fw);
+    }
+    if (!(creal(h0) < 0.0 && fabs(gm * fabs(creal(h0)) - 1.0) <= 1e-12))
+        fail_msg("%s: gm %.17g at w = %g, L there %.17g", label, gm, w, creal(h0));
+}
+
 /* got/ref at frequencies wg/wr: agree to 1e-8, or trike is exact where Octave is not */
 static void check_crossing(const char *what, const char *label, const trike_ss *sys, int in,
                            int out, int phase, double got, double ref, double wg, double wr)
@@ -149,8 +168,13 @@ static void test_octave_cases(void **state)
             struct fy_node *gm = ts_at(ch, "/margins/gm"), *wcg = ts_at(ch, "/margins/wcg");
             struct fy_node *pm = ts_at(ch, "/margins/pm"), *wcp = ts_at(ch, "/margins/wcp");
             if (ts_is_null(wcg) || isinf(ts_num(gm))) {
-                if (mg.has_gm)
+                /* Octave's margin ignores the limits w = 0 and w -> inf, MATLAB's allmargin
+                   reports them: there L(0) or d must be real, negative and 1 / gm */
+                if (mg.has_gm && (mg.w_pc == 0.0 || isinf(mg.w_pc))) {
+                    check_limit(label, &sys, in, out, mg.gm, mg.w_pc);
+                } else if (mg.has_gm) {
                     fail_msg("%s: gm %.17g at %g where Octave has none", label, mg.gm, mg.w_pc);
+                }
             } else {
                 if (!mg.has_gm) {
                     double rr = residual(&sys, in, out, 1, ts_num(wcg));
@@ -159,7 +183,20 @@ static void test_octave_cases(void **state)
                     outdone++; /* Octave's crossing is none: L(jw) is not real there */
                     continue;
                 }
-                check_crossing("gm", label, &sys, in, out, 1, mg.gm, ts_num(gm), mg.w_pc, ts_num(wcg));
+                if (mg.w_pc == 0.0 || isinf(mg.w_pc)) {
+                    /* the headline is a limit closer to 0 dB; Octave's crossing is in the list */
+                    check_limit(label, &sys, in, out, mg.gm, mg.w_pc);
+                    int near = -1;
+                    for (int i = 0; i < mg.ncross; i++)
+                        if (mg.cross[i].kind == TRIKE_CROSS_PHASE && isfinite(mg.cross[i].w) && mg.cross[i].w > 0 &&
+                            (near < 0 || fabs(mg.cross[i].w - ts_num(wcg)) < fabs(mg.cross[near].w - ts_num(wcg))))
+                            near = i;
+                    assert_true(near >= 0);
+                    check_crossing("gm", label, &sys, in, out, 1, mg.cross[near].margin, ts_num(gm),
+                                   mg.cross[near].w, ts_num(wcg));
+                } else {
+                    check_crossing("gm", label, &sys, in, out, 1, mg.gm, ts_num(gm), mg.w_pc, ts_num(wcg));
+                }
             }
             if (ts_is_null(wcp)) {
                 assert_true(ts_num(pm) == 180.0); /* Octave's "no crossing" */
@@ -261,6 +298,55 @@ static void test_golden(void **state)
 /* L(s) = 0.5 (s^2 + 0.2 s + 1) ... a loop whose |L| crosses 1 three times: the lightly
  * damped resonance of k / (s (s^2 + 0.1 s + 1)) pokes above 1 between two crossings of the
  * integrator's slope. |L(jw)| = k / (w |1 - w^2 + 0.1 j w|). */
+/* gain margins in the limits w = 0 and w -> inf (allmargin's), against closed forms:
+   L = (s + 3)/((s - 1)(s + 2)): L(0) = -1.5, gm 2/3 (-3.52 dB) at 0 rad/s, the closed loop
+   s^2 + (1 + k) s + 3k - 2 stable for gains above 2/3 (the issue's MATLAB result);
+   L = (1 - 2s)/(s + 1): d = -2, gm 1/2 at w = inf, the closed loop (1 - 2k) s + 1 + k stable
+   for k < 1/2 only, so unstable at k = 1; L = (10 s + 1)/(s^2 (s + 10)) (MathWorks' answer
+   748412): phase -180 deg at both ends, gm 0 at w = 0 (the headline, as MATLAB's margin) and
+   inf at w = inf */
+static void test_limit_margins(void **state)
+{
+    (void)state;
+    static const struct {
+        double num[4], den[4];
+        int nn, nd;
+        double gm, w;
+        int lower, upper, stable;
+    } cases[] = {{{1, 3}, {1, 1, -2}, 2, 3, 2.0 / 3.0, 0.0, 1, 0, 1},
+                 {{-2, 1}, {1, 1}, 2, 2, 0.5, INFINITY, 1, 0, 0},
+                 {{10, 1}, {1, 10, 0, 0}, 2, 4, 0.0, 0.0, 1, 0, 1}};
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        trike_ss sys;
+        ss_from_tf(cases[c].num, cases[c].nn, cases[c].den, cases[c].nd, &sys);
+        trike_margins_ws *ws;
+        trike_margins mg;
+        assert_int_equal(trike_margins_ws_alloc(&ws, sys.n, 1, 1), TRIKE_OK);
+        assert_int_equal(trike_margins_alloc(&mg, sys.n), TRIKE_OK);
+        assert_int_equal(trike_margins_compute(&sys, 0, 0, &mg, ws), TRIKE_OK);
+        assert_true(mg.has_gm);
+        if (!(fabs(mg.gm - cases[c].gm) <= 8 * DBL_EPSILON * fmax(cases[c].gm, 1.0) && mg.w_pc == cases[c].w))
+            fail_msg("case %zu: gm %.17g at %g, expected %.17g at %g", c, mg.gm, mg.w_pc, cases[c].gm, cases[c].w);
+        assert_int_equal(mg.has_gm_lower, cases[c].lower);
+        assert_int_equal(mg.has_gm_upper, cases[c].upper);
+        assert_true(mg.gm_lower == mg.gm);
+        assert_int_equal(mg.stable, cases[c].stable);
+        if (c == 0)
+            assert_true(fabs(mg.gm_db - 20 * log10(2.0 / 3.0)) <= 1e-12);
+        if (c == 2) { /* both ends listed */
+            int at0 = 0, atinf = 0;
+            for (int i = 0; i < mg.ncross; i++) {
+                at0 += mg.cross[i].w == 0.0 && mg.cross[i].margin == 0.0;
+                atinf += isinf(mg.cross[i].w) && isinf(mg.cross[i].margin);
+            }
+            assert_true(at0 == 1 && atinf == 1);
+        }
+        trike_margins_free(&mg);
+        trike_margins_ws_free(ws);
+        trike_ss_free(&sys);
+    }
+}
+
 static void test_several_crossings(void **state)
 {
     (void)state;
@@ -305,6 +391,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_octave_cases),
         cmocka_unit_test(test_golden),
+        cmocka_unit_test(test_limit_margins),
         cmocka_unit_test(test_several_crossings),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -213,8 +213,12 @@ static struct fy_node *margins_json(trike_json *j, const trike_margins *mg, cons
     struct fy_node *o = trike_json_map(j);
     channel_json(j, o, ch);
     trike_json_put(j, o, "gm", mg->has_gm ? trike_json_num(j, mg->gm) : trike_json_null(j));
-    trike_json_put(j, o, "gm_db", mg->has_gm ? trike_json_num(j, mg->gm_db) : trike_json_null(j));
-    trike_json_put(j, o, "w_pc", mg->has_gm ? trike_json_num(j, mg->w_pc) : trike_json_null(j));
+    trike_json_put(j, o, "gm_db", mg->has_gm ? trike_json_num_or_inf(j, mg->gm_db) : trike_json_null(j));
+    trike_json_put(j, o, "w_pc", mg->has_gm ? trike_json_num_or_inf(j, mg->w_pc) : trike_json_null(j));
+    trike_json_put(j, o, "gm_lower", mg->has_gm_lower ? trike_json_num(j, mg->gm_lower) : trike_json_null(j));
+    trike_json_put(j, o, "w_lower", mg->has_gm_lower ? trike_json_num_or_inf(j, mg->w_lower) : trike_json_null(j));
+    trike_json_put(j, o, "gm_upper", mg->has_gm_upper ? trike_json_num(j, mg->gm_upper) : trike_json_null(j));
+    trike_json_put(j, o, "w_upper", mg->has_gm_upper ? trike_json_num_or_inf(j, mg->w_upper) : trike_json_null(j));
     trike_json_put(j, o, "pm_deg", mg->has_pm ? trike_json_num(j, mg->pm_deg) : trike_json_null(j));
     trike_json_put(j, o, "w_gc", mg->has_pm ? trike_json_num(j, mg->w_gc) : trike_json_null(j));
     trike_json_put(j, o, "delay_margin", mg->has_pm ? trike_json_num(j, mg->delay_margin) : trike_json_null(j));
@@ -224,15 +228,15 @@ static struct fy_node *margins_json(trike_json *j, const trike_margins *mg, cons
         const trike_crossing *x = &mg->cross[i];
         struct fy_node *c = trike_json_map(j);
         trike_json_put(j, c, "kind", trike_json_str(j, x->kind == TRIKE_CROSS_GAIN ? "gain" : "phase"));
-        trike_json_put(j, c, "w", trike_json_num(j, x->w));
-        trike_json_put(j, c, "mag", trike_json_num(j, x->mag));
+        trike_json_put(j, c, "w", trike_json_num_or_inf(j, x->w));
+        trike_json_put(j, c, "mag", trike_json_num_or_inf(j, x->mag));
         trike_json_put(j, c, "phase_deg", trike_json_num(j, x->phase_deg));
         if (x->kind == TRIKE_CROSS_GAIN) {
             trike_json_put(j, c, "pm_deg", trike_json_num(j, x->margin));
             trike_json_put(j, c, "delay_margin", trike_json_num(j, x->delay));
         } else {
-            trike_json_put(j, c, "gm", trike_json_num(j, x->margin));
-            trike_json_put(j, c, "gm_db", trike_json_num(j, 20.0 * log10(x->margin)));
+            trike_json_put(j, c, "gm", trike_json_num_or_inf(j, x->margin));
+            trike_json_put(j, c, "gm_db", trike_json_num_or_inf(j, 20.0 * log10(x->margin)));
         }
         trike_json_push(j, cr, c);
     }
@@ -312,11 +316,21 @@ int trike_margins_write(const trike_margins *mg, const trike_channel_info *ch, i
             rc = trike_table_add_row(t, cells);
         }
         if (rc == TRIKE_OK && fmt != TRIKE_FORMAT_CSV) {
-            char gm[64], pm[64], dm[64];
+            char gm[256], pm[64], dm[64];
+            char lim[160] = "";
             if (mg->has_gm)
                 snprintf(gm, sizeof gm, "%.6g (%.4g dB) at %.6g rad/s", mg->gm, mg->gm_db, mg->w_pc);
             else
                 snprintf(gm, sizeof gm, "none (inf): the phase never reaches -180 deg");
+            if (mg->has_gm_lower && mg->has_gm_upper) { /* the headline is one of them */
+                char lo[64] = "none", up[64] = "none";
+                if (mg->has_gm_lower)
+                    snprintf(lo, sizeof lo, "%.6g at %.6g rad/s", mg->gm_lower, mg->w_lower);
+                if (mg->has_gm_upper)
+                    snprintf(up, sizeof up, "%.6g at %.6g rad/s", mg->gm_upper, mg->w_upper);
+                snprintf(lim, sizeof lim, "; lower %s, upper %s", lo, up);
+            }
+            strncat(gm, lim, sizeof gm - strlen(gm) - 1);
             if (mg->has_pm)
                 snprintf(pm, sizeof pm, "%.6g deg at %.6g rad/s", mg->pm_deg, mg->w_gc);
             else

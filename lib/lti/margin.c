@@ -278,6 +278,49 @@ static double crossings_on_grid(trike_margins *mg, trike_margins_ws *ws, trike_c
     return big;
 }
 
+/* a phase crossing in a limit w = 0 or w = inf, where L is real */
+static void add_limit(trike_margins *mg, double w, double mag, double phase_deg)
+{
+    if (mg->ncross == mg->cap)
+        return;
+    trike_crossing *c = &mg->cross[mg->ncross++];
+    c->kind = TRIKE_CROSS_PHASE;
+    c->w = w;
+    c->mag = mag;
+    c->phase_deg = phase_deg;
+    c->margin = 1.0 / mag;
+    c->delay = 0.0;
+}
+
+/* the phase of L tends to -180 deg (mod 360) */
+static int at_minus_180(double phase_deg)
+{
+    return fabs(remainder(phase_deg + 180.0, 360.0)) < 1.0;
+}
+
+/* allmargin's crossings at w = 0 and w -> inf (margin.h): from L(0) and d where finite, from
+   the phase far below and far above the dynamics (1e-6 lo and 1e6 hi, where it is within
+   1e-4 deg of its limit) where L grows without bound or vanishes */
+static void add_limits(trike_margins *mg, trike_margins_ws *ws, double d, int integrators, double lo, double hi)
+{
+    if (integrators == 0) {
+        double complex h0;
+        if (trike_freq_eval(ws->freq, 0.0, &h0) == TRIKE_OK && isfinite(creal(h0)) && creal(h0) < 0.0)
+            add_limit(mg, 0.0, fabs(creal(h0)), -180.0);
+    } else {
+        double complex h = loop_at(ws, 1e-6 * lo);
+        if (isfinite(creal(h)) && at_minus_180(carg(h) * 180.0 / M_PI))
+            add_limit(mg, 0.0, INFINITY, -180.0);
+    }
+    if (d < 0.0) {
+        add_limit(mg, INFINITY, -d, -180.0);
+    } else if (d == 0.0) {
+        double complex h = loop_at(ws, 1e6 * hi);
+        if (h != 0.0 && isfinite(creal(h)) && at_minus_180(carg(h) * 180.0 / M_PI))
+            add_limit(mg, INFINITY, 0.0, -180.0);
+    }
+}
+
 static int by_frequency(const void *pa, const void *pb)
 {
     const trike_crossing *a = pa, *b = pb;
@@ -314,12 +357,18 @@ int trike_margins_compute(const trike_ss *sys, int input, int output, trike_marg
     rc = trike_eigv_run(&ws->eig2, n, a, n, ws->lam);
     if (rc != TRIKE_OK)
         return rc;
+    double amax = 0.0;
+    for (int i = 0; i < n; i++)
+        amax = fmax(amax, cabs(ws->lam[i]));
+    int integrators = 0;
     for (int i = 0; i < n; i++) {
         double r = cabs(ws->lam[i]);
-        if (r > 0) {
-            lo = fmin(lo, r);
-            hi = fmax(hi, r);
+        if (r <= sqrt(DBL_EPSILON) * amax) {
+            integrators++;
+            continue;
         }
+        lo = fmin(lo, r);
+        hi = fmax(hi, r);
     }
     if (!(hi > 0)) {
         lo = 1.0;
@@ -381,6 +430,7 @@ int trike_margins_compute(const trike_ss *sys, int input, int output, trike_marg
         if (!(mg->cross[i].kind == TRIKE_CROSS_PHASE && mg->cross[i].mag < 1e-13 * big))
             mg->cross[kept++] = mg->cross[i];
     mg->ncross = kept;
+    add_limits(mg, ws, d, integrators, lo, hi);
     qsort(mg->cross, (size_t)mg->ncross, sizeof *mg->cross, by_frequency);
 
     /* the reported margins */
@@ -408,6 +458,17 @@ int trike_margins_compute(const trike_ss *sys, int input, int output, trike_marg
             mg->delay_margin = fmin(mg->delay_margin, x->delay);
         }
     }
+    /* a margin of inf (|L| -> 0 at w -> inf) bounds nothing: the upper one is the smallest
+       finite margin >= 1, the headline the upper one, else the lower one (MATLAB's choice:
+       1 / s^2 reports gm = 0 at w = 0), else none */
+    mg->has_gm_lower = best_out >= 0;
+    mg->gm_lower = best_out >= 0 ? mg->cross[best_out].margin : 0.0;
+    mg->w_lower = best_out >= 0 ? mg->cross[best_out].w : 0.0;
+    mg->has_gm_upper = best_in >= 0 && isfinite(mg->cross[best_in].margin);
+    mg->gm_upper = mg->has_gm_upper ? mg->cross[best_in].margin : INFINITY;
+    mg->w_upper = mg->has_gm_upper ? mg->cross[best_in].w : 0.0;
+    if (best_in >= 0 && !mg->has_gm_upper)
+        best_in = -1;
     int g = best_in >= 0 ? best_in : best_out;
     if (g >= 0) {
         mg->has_gm = 1;

@@ -17,6 +17,14 @@
  *            reports the same angle in (0, 360]); the crossing chosen is the one with the
  *            smallest angle in (0, 360], as Octave chooses; none (INFINITY) when |L| never
  *            crosses 1 (Octave says 180, MATLAB Inf)
+ *   gm_lower, gm_upper  every gain margin bounds the stable gains: the largest margin below 1
+ *            (the closed loop needs more gain than that) and the smallest at or above 1, each
+ *            none when absent, as MATLAB's allmargin lists them;
+ *   phase crossings in the limits (allmargin's): at w = 0 when L(0) is real and negative
+ *            (gm = 1 / |L(0)|) or when L has integrators whose low-frequency phase is -180
+ *            deg (gm = 0), at w = inf when the feed-through d < 0 (gm = 1 / |d|) or when
+ *            d = 0 and the high-frequency phase tends to -180 deg (gm = inf); w is 0 or
+ *            INFINITY there
  *   delay_margin  min over gain crossovers of pm / w (pm + 360 deg when pm < 0), s
  *   stable   every eigenvalue of the closed loop A - b c / (1 + d) has Re < 0
  */
@@ -48,6 +56,9 @@ typedef struct trike_margins {
     int ncross;
     trike_crossing *cross;     /* sorted by frequency */
     double gm, gm_db, w_pc;    /* INFINITY / NAN-free: w_pc = 0 when there is no gm */
+    double gm_lower, w_lower;  /* the largest gm < 1 and its w (has_gm_lower) */
+    double gm_upper, w_upper;  /* the smallest gm >= 1 and its w (has_gm_upper) */
+    int has_gm_lower, has_gm_upper;
     double pm_deg, w_gc;       /* INFINITY and w_gc = 0 when there is no pm */
     double delay_margin;       /* INFINITY when there is no gain crossover */
     int has_gm, has_pm;
