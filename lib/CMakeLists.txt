@@ -20,6 +20,7 @@ set(TRIKE_SOURCES
   lti/ss.c
   lti/sos.c
   lti/modal.c
+  lti/sensitivity.c
   lti/freq.c
   lti/freq_modal.c
   lti/tf.c
@@ -42,6 +43,7 @@ set(TRIKE_SOURCES
   io/sweep_json.c
   io/check.c
   io/vehicle_yaml.c
+  io/param_deriv.c
   vehicle/quarter_car.c
   vehicle/three_wheeler.c
   vehicle/limits.c

@@ -57,7 +57,7 @@ static int pipeline(const char *src, FILE *sink)
     const trike_ss *sys = NULL;
     if (rc == TRIKE_OK) rc = trike_eval_at(ev, 3.0, &sys, NULL);
     if (rc == TRIKE_OK) rc = trike_modal(&sys->A, 0, &modes, ws);
-    trike_modes_report rep = {3.0, &modes, m ? trike_model_coords(m) : NULL, m ? trike_model_labels(m) : NULL, m, NULL};
+    trike_modes_report rep = {.speed = 3.0, .modes = &modes, .coords = m ? trike_model_coords(m) : NULL, .labels = m ? trike_model_labels(m) : NULL, .model = m};
     for (int f = 0; rc == TRIKE_OK && f < 4; f++)
         rc = trike_modes_write(&rep, 1, (trike_format)f, sink);
     for (int f = 0; rc == TRIKE_OK && f < 4; f++)

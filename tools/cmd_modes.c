@@ -1,19 +1,45 @@
 /* trike modes: eigenvalues, frequencies, damping and mode shapes at one or more speeds
  * (docs/cli.md#modes). */
 #include <stdlib.h>
+#include <string.h>
 #include "cli.h"
 
 static const char usage[] =
     "usage: trike modes [MODEL.yaml] [--speed U | U1,U2,... | A:B:N] [--format table|csv|md|json]\n"
-    "                   [-o FILE] [--set KEY=VALUE]\n"
+    "                   [-o FILE] [--set KEY=VALUE] [--sensitivity KEY[,KEY...]]\n"
     "Modal analysis at each speed (m/s; 30km/h and mph accepted): eigenvalue, natural and damped\n"
     "frequency (Hz), damping ratio, time constant, eigenvalue condition number, stability,\n"
-    "label and dominant coordinates. Without --speed: the model's nominal speed (else 0).\n";
+    "label and dominant coordinates. Without --speed: the model's nominal speed (else 0).\n"
+    "--sensitivity adds d(eigenvalue)/d(parameter) for each --set KEY (at most 8), from the\n"
+    "left and right eigenvectors and dA/dp (theory.md 3.5).\n";
 
 int cmd_modes(int argc, char **argv)
 {
+    /* --sensitivity is this command's own: taken out before the common parser */
+    char sens_buf[512] = "", *args[256];
+    const char *keys[TRIKE_MODES_MAX_SENS];
+    int nkeys = 0, k = 1;
+    args[0] = argv[0];
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--sensitivity") && i + 1 < argc) {
+            if (sens_buf[0] || strlen(argv[i + 1]) >= sizeof sens_buf)
+                return cli_fail("modes: give --sensitivity once, a comma-separated list of keys");
+            snprintf(sens_buf, sizeof sens_buf, "%s", argv[++i]);
+            continue;
+        }
+        if (k == 255)
+            return cli_fail("modes: too many arguments");
+        args[k++] = argv[i];
+    }
+    args[k] = NULL;
+    char *save = NULL;
+    for (char *tok = strtok_r(sens_buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        if (nkeys == TRIKE_MODES_MAX_SENS)
+            return cli_fail("modes: --sensitivity takes at most %d keys", TRIKE_MODES_MAX_SENS);
+        keys[nkeys++] = tok;
+    }
     cli_opts o = {0};
-    int code = cli_parse(argc, argv, &o, CLI_SPEED, usage);
+    int code = cli_parse(k, args, &o, CLI_SPEED, usage);
     if (code >= 0)
         return code;
     trike_model *model = NULL;
@@ -26,13 +52,26 @@ int cmd_modes(int argc, char **argv)
     trike_modes *modes = NULL;
     trike_modes_report *rep = NULL;
     trike_label *labels = NULL;
+    trike_param_deriv *pd[TRIKE_MODES_MAX_SENS] = {0};
+    trike_sens_ws *sw = NULL;
+    double complex *sens = NULL;
     if ((code = cli_speeds(&o, model, &u, &nu)) >= 0)
         goto done;
     const int n = trike_model_nstates(model), nc = trike_model_ncoords(model);
     modes = calloc((size_t)nu, sizeof *modes);
     rep = calloc((size_t)nu, sizeof *rep);
     labels = calloc((size_t)nu * n, sizeof *labels);
-    int rc = modes && rep && labels ? TRIKE_OK : TRIKE_ENOMEM;
+    sens = nkeys ? calloc((size_t)nu * n * nkeys, sizeof *sens) : NULL;
+    int rc = modes && rep && labels && (sens || !nkeys) ? TRIKE_OK : TRIKE_ENOMEM;
+    for (int q = 0; rc == TRIKE_OK && q < nkeys; q++) {
+        trike_diag d = {0};
+        rc = trike_param_deriv_alloc(o.model_path, o.ov, o.nov, keys[q], &pd[q], &d);
+        if (rc != TRIKE_OK) {
+            code = cli_fail_diag(rc, &d);
+            goto done;
+        }
+    }
+    if (rc == TRIKE_OK && nkeys) rc = trike_sens_ws_alloc(&sw, n);
     if (rc == TRIKE_OK) rc = trike_eval_alloc(model, &ev);
     if (rc == TRIKE_OK) rc = trike_modal_ws_alloc(&ws, n);
     for (int i = 0; rc == TRIKE_OK && i < nu; i++)
@@ -63,6 +102,27 @@ int cmd_modes(int argc, char **argv)
             goto done;
         }
         rep[i].mode_labels = labels + (size_t)i * n;
+        if (nkeys) {
+            const trike_mat *dA[TRIKE_MODES_MAX_SENS];
+            for (int q = 0; rc == TRIKE_OK && q < nkeys; q++) {
+                trike_diag d = {0};
+                rc = trike_param_deriv_at(pd[q], u[i], &dA[q], &d);
+                if (rc != TRIKE_OK) {
+                    code = rc == TRIKE_EDIM ? cli_fail("modes: --sensitivity %s changes the model's states", keys[q])
+                                            : cli_fail_diag(rc, &d);
+                    goto done;
+                }
+            }
+            double complex *si = sens + (size_t)i * n * nkeys;
+            rc = trike_eig_sensitivity(&sys->A, &modes[i], dA, nkeys, si, sw);
+            if (rc != TRIKE_OK) {
+                code = cli_fail("modes: sensitivity at u = %g m/s: %s", u[i], trike_strerror(rc));
+                goto done;
+            }
+            rep[i].nsens = nkeys;
+            rep[i].sens_key = keys;
+            rep[i].sens = si;
+        }
         rep[i].speed = u[i];
         rep[i].modes = &modes[i];
         rep[i].coords = trike_model_coords(model);
@@ -80,6 +140,10 @@ done:
     free(modes);
     free(rep);
     free(labels);
+    free(sens);
+    trike_sens_ws_free(sw);
+    for (int q = 0; q < nkeys; q++)
+        trike_param_deriv_free(pd[q]);
     trike_modal_ws_free(ws);
     trike_eval_free(ev);
     free(u);

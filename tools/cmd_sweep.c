@@ -193,7 +193,7 @@ int cmd_sweep(int argc, char **argv)
         trike_label *labels = rc == TRIKE_OK ? calloc((size_t)trike_model_nstates(model), sizeof *labels) : NULL;
         if (rc == TRIKE_OK) rc = labels ? trike_model_label_modes(model, u0, &modes, labels) : TRIKE_ENOMEM;
         if (rc == TRIKE_OK) {
-            trike_modes_report rep = {u0, &modes, trike_model_coords(model), trike_model_labels(model), model, labels};
+            trike_modes_report rep = {.speed = u0, .modes = &modes, .coords = trike_model_coords(model), .labels = trike_model_labels(model), .model = model, .mode_labels = labels};
             fprintf(o.out, "modes at %g m/s (%g km/h)\n", u0, u0 * 3.6);
             rc = trike_modes_write(&rep, 1, o.fmt, o.out);
             fputc('\n', o.out);

@@ -73,6 +73,13 @@ static int modes_json(const trike_modes_report *rep, int nrep, FILE *fp)
             trike_json_put(&j, mo, "time_constant", trike_json_num_or_inf(&j, m->time_constant));
             trike_json_put(&j, mo, "stability", trike_json_str(&j, trike_stability_name(m->stability)));
             trike_json_put(&j, mo, "label", trike_json_str(&j, label));
+            if (rep[r].nsens > 0) {
+                struct fy_node *sn = trike_json_map(&j);
+                for (int q = 0; q < rep[r].nsens; q++)
+                    trike_json_put(&j, sn, rep[r].sens_key[q],
+                                   trike_json_complex(&j, rep[r].sens[(size_t)q * ms->count + k]));
+                trike_json_put(&j, mo, "sensitivity", sn);
+            }
             if (m->shape) {
                 trike_json_put(&j, mo, "cond", trike_json_num_or_inf(&j, m->cond));
                 struct fy_node *sh = trike_json_map(&j), *dom = trike_json_seq(&j);
@@ -108,20 +115,36 @@ int trike_modes_write(const trike_modes_report *rep, int nrep, trike_format fmt,
     static const char *const hdr_csv[] = {"speed_m_s", "mode", "re", "im", "wn_hz", "wd_hz", "zeta",
                                           "time_constant_s", "cond", "stability", "label",
                                           "dominant"};
-    const int nc = csv ? 12 : 11;
+    const int nbase = csv ? 12 : 11, ns = nrep > 0 ? rep[0].nsens : 0;
+    if (ns < 0 || ns > TRIKE_MODES_MAX_SENS)
+        return TRIKE_EINVAL;
+    const int nc = nbase + (csv ? 2 : 1) * ns;
+    const char *hdr[12 + 2 * TRIKE_MODES_MAX_SENS];
+    char shdr[2 * TRIKE_MODES_MAX_SENS][96];
+    for (int j = 0; j < nbase; j++)
+        hdr[j] = csv ? hdr_csv[j] : hdr_text[j];
+    for (int q = 0, j = nbase; q < ns; q++) {
+        for (int part = 0; part < (csv ? 2 : 1); part++, j++) {
+            if (csv)
+                snprintf(shdr[j - nbase], sizeof shdr[0], "d_%s_%s", rep[0].sens_key[q], part ? "im" : "re");
+            else
+                snprintf(shdr[j - nbase], sizeof shdr[0], "d(lambda)/d(%s)", rep[0].sens_key[q]);
+            hdr[j] = shdr[j - nbase];
+        }
+    }
     trike_table *t;
-    int rc = trike_table_alloc(&t, nc, csv ? hdr_csv : hdr_text);
+    int rc = trike_table_alloc(&t, nc, hdr);
     if (rc != TRIKE_OK)
         return rc;
     for (int j = 0; j < nc; j++)
-        if (!(j == nc - 1 || j == nc - 2 || j == nc - 3))
+        if (!(j == nbase - 1 || j == nbase - 2 || j == nbase - 3))
             trike_table_set_numeric(t, j);
     for (int r = 0; r < nrep && rc == TRIKE_OK; r++) {
         const trike_modes *ms = rep[r].modes;
         for (int k = 0; k < ms->count && rc == TRIKE_OK; k++) {
             const trike_mode *m = &ms->mode[k];
-            char c[12][160];
-            const char *cells[12];
+            char c[12 + 2 * TRIKE_MODES_MAX_SENS][160];
+            const char *cells[12 + 2 * TRIKE_MODES_MAX_SENS];
             int q = 0;
             trike_fmt_num(c[q++], sizeof c[0], rep[r].speed, dg);
             snprintf(c[q++], sizeof c[0], "%d", k + 1);
@@ -154,6 +177,17 @@ int trike_modes_write(const trike_modes_report *rep, int nrep, trike_format fmt,
                 dominant_list(m, rep[r].coords, rep[r].model, c[q++], sizeof c[0], csv ? ";" : " ");
             else
                 snprintf(c[q++], sizeof c[0], "-");
+            for (int e = 0; e < ns && rep[r].nsens == ns; e++) {
+                const double complex v = rep[r].sens[(size_t)e * ms->count + k];
+                if (csv) {
+                    trike_fmt_num(c[q++], sizeof c[0], creal(v), dg);
+                    trike_fmt_num(c[q++], sizeof c[0], cimag(v), dg);
+                } else if (m->oscillatory) {
+                    snprintf(c[q++], sizeof c[0], "%.6g %c %.6gi", creal(v), cimag(v) < 0 ? '-' : '+', fabs(cimag(v)));
+                } else {
+                    trike_fmt_num(c[q++], sizeof c[0], creal(v), dg);
+                }
+            }
             for (int i = 0; i < nc; i++)
                 cells[i] = c[i];
             rc = trike_table_add_row(t, cells);

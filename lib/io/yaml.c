@@ -461,6 +461,21 @@ static struct fy_node *seq_element(struct fy_node *seq, const char *comp)
     return NULL;
 }
 
+struct fy_node *trike_yaml_lookup(trike_yaml *y, const char *key)
+{
+    char path[256];
+    if (!key || !key[0] || strlen(key) >= sizeof path)
+        return NULL;
+    snprintf(path, sizeof path, "%s", key);
+    struct fy_node *cur = y->root;
+    char *save = NULL;
+    for (char *comp = strtok_r(path, ".", &save); comp && cur; comp = strtok_r(NULL, ".", &save)) {
+        enum fy_node_type t = fy_node_get_type(cur);
+        cur = t == FYNT_MAPPING ? trike_yaml_get(cur, comp, NULL) : t == FYNT_SEQUENCE ? seq_element(cur, comp) : NULL;
+    }
+    return cur;
+}
+
 static int ov_fail(trike_yaml *y, const trike_override *o, const char *msg, const char *comp)
 {
     if (y->diag) {

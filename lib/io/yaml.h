@@ -26,6 +26,9 @@ int trike_yaml_open(trike_yaml *y, const char *file, const char *text, size_t le
                     trike_diag *diag);
 void trike_yaml_close(trike_yaml *y);
 
+/* The node at a dotted KEY path of the document (as --set names it), or NULL. */
+struct fy_node *trike_yaml_lookup(trike_yaml *y, const char *key);
+
 /* Applies KEY=VALUE overrides to the document (docs/file-format.md, "Overrides"). */
 int trike_yaml_apply_overrides(trike_yaml *y, const trike_override *ov, size_t nov);
 

@@ -49,11 +49,18 @@ typedef struct trike_modes_report {
     const trike_names *labels;  /* mode label per coordinate (NULL: the coordinate names) */
     const trike_model *model;   /* when set, labels come from trike_model_mode_label */
     const trike_label *mode_labels; /* when set, the label of each mode (trike_model_label_modes) */
+    int nsens;                  /* eigenvalue sensitivities to nsens parameters (<= 8) */
+    const char *const *sens_key;            /* their --set keys */
+    const double complex *sens; /* sens[k * modes->count + i]: d lambda_i / d key_k */
 } trike_modes_report;
+
+#define TRIKE_MODES_MAX_SENS 8
 
 /* Writes nrep mode reports. Text/CSV/Markdown: one row per mode with speed, eigenvalue,
  * wn, wd, zeta, time constant, condition number, label and dominant coordinates. JSON: the
- * object {"speed", "modes": [...]} of DESIGN.md for one report, an array of them for more. */
+ * object {"speed", "modes": [...]} of DESIGN.md for one report, an array of them for more.
+ * With sensitivities: a column per key (CSV: d_KEY_re, d_KEY_im), JSON "sensitivity":
+ * {"KEY": [re, im]} in each mode. */
 int trike_modes_write(const trike_modes_report *rep, int nrep, trike_format fmt, FILE *fp);
 
 /* Label of a mode: the label of its dominant coordinate (labels: one per coordinate, e.g.

@@ -129,6 +129,24 @@ int trike_eval_state_matrix(trike_eval *ev, double u, const trike_mat **A, trike
 /* The second-order form at the last speed evaluated (NULL for state_space models). */
 const trike_sos *trike_eval_sos(const trike_eval *ev);
 
+/* ---- the derivative of A(u) with respect to a parameter (lib/io/param_deriv.c) ------- */
+
+/* For the numeric value at KEY (a --set key) of a model file (path NULL: the default model)
+ * with overrides ov: dA/dp at any speed, by central differences at p +- h and p +- h/2 with
+ * one Richardson step (error O(h^4)), h = 1e-3 |p| (1e-3 when p = 0): four models built once.
+ * TRIKE_EMODEL (diag says why: no such key, not a number), TRIKE_ENOMEM, and the readers'
+ * codes. */
+typedef struct trike_param_deriv trike_param_deriv;
+int trike_param_deriv_alloc(const char *path, const trike_override *ov, size_t nov, const char *key,
+                            trike_param_deriv **out, trike_diag *diag);
+void trike_param_deriv_free(trike_param_deriv *d);
+/* The parameter's value p and step h. */
+double trike_param_deriv_value(const trike_param_deriv *d);
+double trike_param_deriv_step(const trike_param_deriv *d);
+/* dA/dp at speed u into storage owned by d (valid until the next call); the models'
+ * evaluation errors. Allocates nothing. */
+int trike_param_deriv_at(trike_param_deriv *d, double u, const trike_mat **dA, trike_diag *diag);
+
 #ifdef __cplusplus
 }
 #endif

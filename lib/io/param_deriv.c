@@ -1,0 +1,114 @@
+/* The derivative of a model's state matrix with respect to one of its parameters
+ * (trike/model.h; theory.md 3.5).
+ *
+ * Any number a --set key reaches is a parameter. The model is read four more times with the
+ * key overridden to p +- h and p +- h/2, and
+ *     D(h) = (A(p + h) - A(p - h)) / (2 h),   dA/dp = (4 D(h/2) - D(h)) / 3 + O(h^4)
+ * (Richardson's extrapolation of the central difference). A is smooth in its parameters (the
+ * builders are rational in them), so with h = 1e-3 |p| the truncation error is ~1e-12 of the
+ * derivative and the rounding error eps ||A|| / h ~ 1e-13 of ||A|| / |p|. The models are read
+ * once; evaluating them at a speed allocates nothing. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "io/model_impl.h"
+
+struct trike_param_deriv {
+    double p, h;
+    trike_model *m[4]; /* p + h, p - h, p + h/2, p - h/2 */
+    trike_eval *ev[4];
+    trike_mat dA;
+};
+
+void trike_param_deriv_free(trike_param_deriv *d)
+{
+    if (!d)
+        return;
+    for (int k = 0; k < 4; k++) {
+        trike_eval_free(d->ev[k]);
+        trike_model_free(d->m[k]);
+    }
+    trike_mat_free(&d->dA);
+    free(d);
+}
+
+/* the number at key in the document with its overrides */
+static int value_of(const char *path, const trike_override *ov, size_t nov, const char *key, double *v,
+                    trike_diag *diag)
+{
+    trike_yaml y;
+    const char *text = path ? NULL : trike_model_default_text();
+    int rc = trike_yaml_open(&y, path ? path : "<default>", text, text ? strlen(text) : 0, diag);
+    if (rc != TRIKE_OK)
+        return rc;
+    rc = trike_yaml_apply_overrides(&y, ov, nov);
+    struct fy_node *n = rc == TRIKE_OK ? trike_yaml_lookup(&y, key) : NULL;
+    if (rc == TRIKE_OK && !n)
+        rc = trike_yaml_fail(&y, NULL, TRIKE_EMODEL, "parameter '%s': the model has no such key", key);
+    if (rc == TRIKE_OK && fy_node_get_type(n) != FYNT_SCALAR)
+        rc = trike_yaml_fail(&y, n, TRIKE_EMODEL, "parameter '%s' is not a number", key);
+    if (rc == TRIKE_OK)
+        rc = trike_yaml_number(&y, n, key, v);
+    trike_yaml_close(&y);
+    return rc;
+}
+
+int trike_param_deriv_alloc(const char *path, const trike_override *ov, size_t nov, const char *key,
+                            trike_param_deriv **out, trike_diag *diag)
+{
+    *out = NULL;
+    if (diag)
+        memset(diag, 0, sizeof *diag);
+    if (nov >= TRIKE_YAML_MAX_OVERRIDES)
+        return TRIKE_EINVAL;
+    trike_param_deriv *d = calloc(1, sizeof *d);
+    trike_override *all = malloc((nov + 1) * sizeof *all);
+    int rc = d && all ? TRIKE_OK : TRIKE_ENOMEM;
+    if (rc == TRIKE_OK) rc = value_of(path, ov, nov, key, &d->p, diag);
+    if (rc == TRIKE_OK) {
+        d->h = d->p != 0.0 ? 1e-3 * fabs(d->p) : 1e-3;
+        if (nov) memcpy(all, ov, nov * sizeof *all);
+        static const double at[4] = {1.0, -1.0, 0.5, -0.5};
+        for (int k = 0; rc == TRIKE_OK && k < 4; k++) {
+            char val[40];
+            snprintf(val, sizeof val, "%.17g", d->p + at[k] * d->h);
+            all[nov] = (trike_override){key, val};
+            rc = path ? trike_model_read_file(path, all, nov + 1, &d->m[k], diag)
+                      : trike_model_read_default(all, nov + 1, &d->m[k], diag);
+            if (rc == TRIKE_OK) rc = trike_eval_alloc(d->m[k], &d->ev[k]);
+        }
+    }
+    if (rc == TRIKE_OK) rc = trike_mat_alloc(&d->dA, d->m[0]->n, d->m[0]->n);
+    free(all);
+    if (rc != TRIKE_OK) {
+        trike_param_deriv_free(d);
+        return rc;
+    }
+    *out = d;
+    return TRIKE_OK;
+}
+
+double trike_param_deriv_value(const trike_param_deriv *d) { return d->p; }
+double trike_param_deriv_step(const trike_param_deriv *d) { return d->h; }
+
+int trike_param_deriv_at(trike_param_deriv *d, double u, const trike_mat **dA, trike_diag *diag)
+{
+    const trike_mat *A[4];
+    for (int k = 0; k < 4; k++) {
+        int rc = trike_eval_state_matrix(d->ev[k], u, &A[k], diag);
+        if (rc != TRIKE_OK)
+            return rc;
+        if (A[k]->rows != d->dA.rows)
+            return TRIKE_EDIM; /* the parameter changed the model's structure */
+    }
+    const int n = d->dA.rows;
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++) {
+            double d1 = (TRIKE_MAT_AT(*A[0], i, j) - TRIKE_MAT_AT(*A[1], i, j)) / (2.0 * d->h);
+            double d2 = (TRIKE_MAT_AT(*A[2], i, j) - TRIKE_MAT_AT(*A[3], i, j)) / d->h;
+            TRIKE_MAT_AT(d->dA, i, j) = (4.0 * d2 - d1) / 3.0;
+        }
+    *dA = &d->dA;
+    return TRIKE_OK;
+}

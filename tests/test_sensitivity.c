@@ -1,0 +1,145 @@
+/* Eigenvalue sensitivities d lambda / dp (theory.md 3.5) against differences of the
+ * eigenvalues themselves: each mode followed (nearest eigenvalue) to models read with the
+ * parameter at p +- h' and p +- h'/2, h' = 1e-3 |p|, with one
+ * Richardson step. The library differentiates A and uses the eigenvectors; the test never
+ * sees either. Bicycle benchmark (matrix entries as parameters), the default vehicle and the
+ * tadpole, several keys and speeds (away from the roll transition of the default vehicle at
+ * 8.35 m/s, where the eigenvalue's high derivatives make difference quotients converge slowly:
+ * there the test's h must shrink to 6e-5 to agree), to 1e-6 relative. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "support.h"
+#include "trike/trike.h"
+
+enum { MAXN = 40 };
+
+static int eigs(const char *path, const trike_override *ov, size_t nov, double u, double complex *lam)
+{
+    trike_model *m;
+    trike_diag d;
+    if (trike_model_read_file(path, ov, nov, &m, &d) != TRIKE_OK)
+        fail_msg("%s", d.message);
+    trike_eval *ev;
+    const trike_ss *sys;
+    trike_modal_ws *ws;
+    trike_modes md;
+    assert_int_equal(trike_eval_alloc(m, &ev), TRIKE_OK);
+    assert_int_equal(trike_eval_at(ev, u, &sys, NULL), TRIKE_OK);
+    assert_int_equal(trike_modal_ws_alloc(&ws, sys->n), TRIKE_OK);
+    assert_int_equal(trike_modes_alloc(&md, sys->n, sys->n), TRIKE_OK);
+    assert_int_equal(trike_modal(&sys->A, TRIKE_MODAL_VALUES_ONLY, &md, ws), TRIKE_OK);
+    int n = md.count;
+    for (int k = 0; k < n; k++)
+        lam[k] = md.mode[k].eigenvalue;
+    trike_modes_free(&md);
+    trike_modal_ws_free(ws);
+    trike_eval_free(ev);
+    trike_model_free(m);
+    return n;
+}
+
+static double complex nearest(const double complex *l, int n, double complex z)
+{
+    int b = 0;
+    for (int k = 1; k < n; k++)
+        if (cabs(l[k] - z) < cabs(l[b] - z))
+            b = k;
+    return l[b];
+}
+
+static void check(const char *path, const char *key, double u)
+{
+    trike_param_deriv *pd;
+    trike_diag d;
+    if (trike_param_deriv_alloc(path, NULL, 0, key, &pd, &d) != TRIKE_OK)
+        fail_msg("%s: %s", key, d.message);
+    const double p = trike_param_deriv_value(pd);
+    trike_model *m;
+    assert_int_equal(trike_model_read_file(path, NULL, 0, &m, &d), TRIKE_OK);
+    trike_eval *ev;
+    const trike_ss *sys;
+    trike_modal_ws *ws;
+    trike_sens_ws *sw;
+    trike_modes md;
+    assert_int_equal(trike_eval_alloc(m, &ev), TRIKE_OK);
+    assert_int_equal(trike_eval_at(ev, u, &sys, NULL), TRIKE_OK);
+    const int n = sys->n;
+    assert_int_equal(trike_modal_ws_alloc(&ws, n), TRIKE_OK);
+    assert_int_equal(trike_sens_ws_alloc(&sw, n), TRIKE_OK);
+    assert_int_equal(trike_modes_alloc(&md, n, n), TRIKE_OK);
+    assert_int_equal(trike_modal(&sys->A, TRIKE_MODAL_FULL, &md, ws), TRIKE_OK);
+    const trike_mat *dA;
+    assert_int_equal(trike_param_deriv_at(pd, u, &dA, NULL), TRIKE_OK);
+    double complex s[MAXN];
+    assert_int_equal(trike_eig_sensitivity(&sys->A, &md, &dA, 1, s, sw), TRIKE_OK);
+    /* the independent derivative of each eigenvalue */
+    const double h = p != 0.0 ? 1e-3 * fabs(p) : 1e-3, at[4] = {1.0, -1.0, 0.5, -0.5};
+    double complex l[4][MAXN];
+    int nl[4];
+    for (int k = 0; k < 4; k++) {
+        char val[40];
+        snprintf(val, sizeof val, "%.17g", p + at[k] * h);
+        trike_override ov = {key, val};
+        nl[k] = eigs(path, &ov, 1, u, l[k]);
+    }
+    for (int i = 0; i < md.count; i++) {
+        const double complex z = md.mode[i].eigenvalue;
+        double complex d1 = (nearest(l[0], nl[0], z) - nearest(l[1], nl[1], z)) / (2 * h);
+        double complex d2 = (nearest(l[2], nl[2], z) - nearest(l[3], nl[3], z)) / h;
+        double complex ref = (4.0 * d2 - d1) / 3.0;
+        double floor = 1e-3 * cabs(z) / fmax(fabs(p), 1e-3);
+        if (!(cabs(s[i] - ref) <= 1e-6 * fmax(cabs(ref), floor)))
+            fail_msg("%s at %g m/s, mode %.6g%+.6gi: %.10g%+.10gi, differences %.10g%+.10gi", key, u, creal(z),
+                     cimag(z), creal(s[i]), cimag(s[i]), creal(ref), cimag(ref));
+    }
+    trike_modes_free(&md);
+    trike_sens_ws_free(sw);
+    trike_modal_ws_free(ws);
+    trike_eval_free(ev);
+    trike_model_free(m);
+    trike_param_deriv_free(pd);
+}
+
+static void test_bicycle(void **state)
+{
+    (void)state;
+    check(TRIKE_EXAMPLES "/bicycle-benchmark.yaml", "M.1.1", 5.0);
+    check(TRIKE_EXAMPLES "/bicycle-benchmark.yaml", "C.1.1.2", 3.0);
+    check(TRIKE_EXAMPLES "/bicycle-benchmark.yaml", "K.2.2.2", 6.5);
+}
+
+static void test_default_vehicle(void **state)
+{
+    (void)state;
+    static const char *const keys[] = {"steering.trail", "steering.damping", "roll_arm",
+                                       "wheels.front.cornering_stiffness", "steering.relaxation_length"};
+    for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) {
+        check(TRIKE_EXAMPLES "/auto-rickshaw.yaml", keys[k], 6.0);
+        check(TRIKE_EXAMPLES "/auto-rickshaw.yaml", keys[k], 15.0);
+    }
+}
+
+static void test_tadpole(void **state)
+{
+    (void)state;
+    check(TRIKE_EXAMPLES "/tadpole.yaml", "camber_control.gain_lateral_acc", 12.0);
+    check(TRIKE_EXAMPLES "/tadpole.yaml", "wheels.rear.cornering_stiffness", 8.0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_bicycle),
+        cmocka_unit_test(test_default_vehicle),
+        cmocka_unit_test(test_tadpole),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
