@@ -1,4 +1,4 @@
-/* Eigenvalue sensitivities d lambda / dp (theory.md 3.5) against differences of the
+/* Eigenvalue sensitivities d lambda / dp (theory.md 3.6) against differences of the
  * eigenvalues themselves: each mode followed (nearest eigenvalue) to models read with the
  * parameter at p +- h' and p +- h'/2, h' = 1e-3 |p|, with one
  * Richardson step. The library differentiates A and uses the eigenvectors; the test never
@@ -134,12 +134,81 @@ static void test_tadpole(void **state)
     check(TRIKE_EXAMPLES "/tadpole.yaml", "wheels.rear.cornering_stiffness", 8.0);
 }
 
+/* the critical speed of a branch of the given kind on [a, b], model read with an override */
+static double crit_speed(const char *path, const trike_override *ov, size_t nov, trike_critical_kind kind,
+                         double a, double b, double complex *lam)
+{
+    trike_model *m;
+    trike_diag d;
+    assert_int_equal(trike_model_read_file(path, ov, nov, &m, &d), TRIKE_OK);
+    enum { NS = 60 };
+    double u[NS];
+    for (int k = 0; k < NS; k++)
+        u[k] = a + (b - a) * k / (NS - 1);
+    trike_sweep sw;
+    trike_sweep_opts o = {1, 30, 1e-14};
+    assert_int_equal(trike_sweep_run(m, u, NS, &o, &sw, NULL), TRIKE_OK);
+    double us = NAN;
+    for (int i = 0; i < sw.ncrit; i++)
+        if (sw.crit[i].kind == kind) {
+            us = sw.crit[i].speed;
+            if (lam)
+                *lam = sw.crit[i].eigenvalue;
+        }
+    trike_sweep_free(&sw);
+    trike_model_free(m);
+    assert_true(isfinite(us));
+    return us;
+}
+
+/* d(critical speed)/dp by the implicit function theorem against differences of refined
+   critical speeds at p +- h, p +- h/2 (Richardson): the bicycle's weave speed (stabilising)
+   and capsize speed (destabilising) for a stiffness and a mass entry; the capsize speed, where
+   det(g K0 + v^2 K2) = 0, does not depend on M at all */
+static void test_critical_speed(void **state)
+{
+    (void)state;
+    const char *path = TRIKE_EXAMPLES "/bicycle-benchmark.yaml";
+    static const char *const keys[] = {"K.2.2.2", "M.1.1", "C.1.1.2"};
+    static const trike_critical_kind kinds[] = {TRIKE_CRIT_STABILISING, TRIKE_CRIT_DESTABILISING};
+    trike_model *m;
+    trike_diag d;
+    assert_int_equal(trike_model_read_file(path, NULL, 0, &m, &d), TRIKE_OK);
+    for (size_t k = 0; k < 3; k++) {
+        trike_param_deriv *pd;
+        assert_int_equal(trike_param_deriv_alloc(path, NULL, 0, keys[k], &pd, &d), TRIKE_OK);
+        const double p = trike_param_deriv_value(pd), h = 2e-3 * fabs(p), at[4] = {1, -1, 0.5, -0.5};
+        for (int q = 0; q < 2; q++) {
+            double complex lam = 0.0;
+            const double u0 = crit_speed(path, NULL, 0, kinds[q], 3.0, 8.0, &lam);
+            double dudp;
+            assert_int_equal(trike_param_deriv_critical(pd, m, u0, lam, &dudp, &d), TRIKE_OK);
+            double us[4];
+            for (int e = 0; e < 4; e++) {
+                char val[40];
+                snprintf(val, sizeof val, "%.17g", p + at[e] * h);
+                trike_override ov = {keys[k], val};
+                us[e] = crit_speed(path, &ov, 1, kinds[q], 3.0, 8.0, NULL);
+            }
+            const double d1 = (us[0] - us[1]) / (2 * h), d2 = (us[2] - us[3]) / h, ref = (4 * d2 - d1) / 3;
+            const double floor = 1e-4 * u0 / fabs(p);
+            if (!(fabs(dudp - ref) <= 1e-6 * fmax(fabs(ref), floor)))
+                fail_msg("%s, %s: du/dp %.12g, differences %.12g", keys[k], trike_critical_kind_name(kinds[q]), dudp, ref);
+            if (k == 1 && q == 1)
+                assert_true(fabs(dudp) <= 1e-10 * u0 / fabs(p));
+        }
+        trike_param_deriv_free(pd);
+    }
+    trike_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bicycle),
         cmocka_unit_test(test_default_vehicle),
         cmocka_unit_test(test_tadpole),
+        cmocka_unit_test(test_critical_speed),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

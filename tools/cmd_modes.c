@@ -11,7 +11,7 @@ static const char usage[] =
     "frequency (Hz), damping ratio, time constant, eigenvalue condition number, stability,\n"
     "label and dominant coordinates. Without --speed: the model's nominal speed (else 0).\n"
     "--sensitivity adds d(eigenvalue)/d(parameter) for each --set KEY (at most 8), from the\n"
-    "left and right eigenvectors and dA/dp (theory.md 3.5).\n";
+    "left and right eigenvectors and dA/dp (theory.md 3.6).\n";
 
 int cmd_modes(int argc, char **argv)
 {

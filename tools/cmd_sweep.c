@@ -1,4 +1,5 @@
 /* trike sweep: modes against speed, tracked branches and critical speeds (docs/cli.md#sweep). */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -14,7 +15,9 @@ static const char usage[] =
     "Default speeds: 0.5 .. 2 x nominal (or 1..20 m/s), 40 points.\n"
     "  --vary KEY=A:B:N  repeat for N values of a model parameter: critical speeds against it\n"
     "  --shard K/N       compute part K of N of the speeds (JSON) for trike merge\n"
-    "  --plot FILE.svg   frequency, damping ratio and root locus against speed\n";
+    "  --plot FILE.svg   frequency, damping ratio and root locus against speed\n"
+    "  --sensitivity KEY[,KEY...]  d(critical speed)/d(parameter) of each critical speed where a\n"
+    "                    mode changes stability (implicit function theorem; theory.md 3.6)\n";
 
 /* --vary KEY=A:B:N: the sweep for each value, critical speeds against the parameter */
 static int sweep_vary(cli_opts *o, const char *vary, int threads)
@@ -100,6 +103,7 @@ int cmd_sweep(int argc, char **argv)
 {
     int threads = (int)sysconf(_SC_NPROCESSORS_ONLN);
     const char *vary = NULL, *shard = NULL;
+    char sens_buf[512] = "";
     char *args[256];
     int k = 1;
     args[0] = argv[0];
@@ -119,6 +123,12 @@ int cmd_sweep(int argc, char **argv)
             shard = argv[++i];
             continue;
         }
+        if (!strcmp(argv[i], "--sensitivity") && i + 1 < argc) {
+            if (sens_buf[0] || strlen(argv[i + 1]) >= sizeof sens_buf)
+                return cli_fail("sweep: give --sensitivity once, a comma-separated list of keys");
+            snprintf(sens_buf, sizeof sens_buf, "%s", argv[++i]);
+            continue;
+        }
         args[k++] = argv[i];
     }
     args[k] = NULL;
@@ -126,6 +136,16 @@ int cmd_sweep(int argc, char **argv)
     int code = cli_parse(k, args, &o, CLI_SPEED | CLI_PLOT, usage);
     if (code >= 0)
         return code;
+    const char *keys[TRIKE_MODES_MAX_SENS];
+    int nkeys = 0;
+    char *save = NULL;
+    for (char *tok = strtok_r(sens_buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        if (nkeys == TRIKE_MODES_MAX_SENS)
+            return cli_fail("sweep: --sensitivity takes at most %d keys", TRIKE_MODES_MAX_SENS);
+        keys[nkeys++] = tok;
+    }
+    if (nkeys && (vary || shard || o.fmt == TRIKE_FORMAT_CSV))
+        return cli_fail("sweep: --sensitivity goes with a plain sweep written as a table, md or json");
     if (vary)
         return sweep_vary(&o, vary, threads);
     int shard_k = 0, shard_n = 0;
@@ -200,8 +220,32 @@ int cmd_sweep(int argc, char **argv)
         }
         free(labels);
     }
+    double *dudp = NULL;
+    if (rc == TRIKE_OK && nkeys) {
+        /* d(critical speed)/dp where a mode changes stability; NaN for the other transitions */
+        dudp = malloc(((size_t)sw.ncrit * nkeys + 1) * sizeof *dudp);
+        rc = dudp ? TRIKE_OK : TRIKE_ENOMEM;
+        for (int q = 0; rc == TRIKE_OK && q < nkeys; q++) {
+            trike_param_deriv *pd = NULL;
+            trike_diag pdg = {0};
+            rc = trike_param_deriv_alloc(o.model_path, o.ov, o.nov, keys[q], &pd, &pdg);
+            if (rc != TRIKE_OK) {
+                free(dudp);
+                code = cli_close_output(&o, cli_fail_diag(rc, &pdg));
+                goto done;
+            }
+            for (int i = 0; rc == TRIKE_OK && i < sw.ncrit; i++) {
+                const trike_critical *c = &sw.crit[i];
+                dudp[(size_t)i * nkeys + q] = NAN;
+                if (c->kind == TRIKE_CRIT_STABILISING || c->kind == TRIKE_CRIT_DESTABILISING)
+                    rc = trike_param_deriv_critical(pd, model, c->speed, c->eigenvalue, &dudp[(size_t)i * nkeys + q], &pdg);
+            }
+            trike_param_deriv_free(pd);
+        }
+    }
     if (rc == TRIKE_OK)
-        rc = trike_sweep_write(&sw, o.fmt, o.out);
+        rc = trike_sweep_write_sens(&sw, nkeys, keys, dudp, o.fmt, o.out);
+    free(dudp);
     if (rc == TRIKE_OK && o.plot) {
         trike_diag pd = {0};
         rc = trike_plot_sweep(&sw, o.plot, &pd);

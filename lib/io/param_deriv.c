@@ -1,5 +1,5 @@
 /* The derivative of a model's state matrix with respect to one of its parameters
- * (trike/model.h; theory.md 3.5).
+ * (trike/model.h; theory.md 3.6).
  *
  * Any number a --set key reaches is a parameter. The model is read four more times with the
  * key overridden to p +- h and p +- h/2, and
@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "io/model_impl.h"
+#include "trike/modal.h"
 
 struct trike_param_deriv {
     double p, h;
@@ -111,4 +112,64 @@ int trike_param_deriv_at(trike_param_deriv *d, double u, const trike_mat **dA, t
         }
     *dA = &d->dA;
     return TRIKE_OK;
+}
+
+int trike_param_deriv_critical(trike_param_deriv *d, const trike_model *model, double u_crit,
+                               double complex lam, double *dudp, trike_diag *diag)
+{
+    *dudp = NAN;
+    trike_eval *ev = NULL;
+    trike_modal_ws *ws = NULL;
+    trike_sens_ws *sw = NULL;
+    trike_modes md = {0};
+    trike_mat Au[4] = {{0}}, dAu = {0};
+    const int n = model->n;
+    int rc = trike_eval_alloc(model, &ev);
+    if (rc == TRIKE_OK) rc = trike_modal_ws_alloc(&ws, n);
+    if (rc == TRIKE_OK) rc = trike_sens_ws_alloc(&sw, n);
+    if (rc == TRIKE_OK) rc = trike_modes_alloc(&md, n, n);
+    if (rc == TRIKE_OK) rc = trike_mat_alloc(&dAu, n, n);
+    for (int k = 0; rc == TRIKE_OK && k < 4; k++)
+        rc = trike_mat_alloc(&Au[k], n, n);
+    /* A at u* +- h and u* +- h/2, then at u* itself (the modes) */
+    const double h = 1e-3 * fabs(u_crit), at[4] = {1.0, -1.0, 0.5, -0.5};
+    for (int k = 0; rc == TRIKE_OK && k < 4; k++) {
+        const trike_mat *A;
+        rc = trike_eval_state_matrix(ev, u_crit + at[k] * h, &A, diag);
+        if (rc == TRIKE_OK) rc = trike_mat_copy(A, &Au[k]);
+    }
+    for (int j = 0; rc == TRIKE_OK && j < n; j++)
+        for (int i = 0; i < n; i++) {
+            double d1 = (TRIKE_MAT_AT(Au[0], i, j) - TRIKE_MAT_AT(Au[1], i, j)) / (2.0 * h);
+            double d2 = (TRIKE_MAT_AT(Au[2], i, j) - TRIKE_MAT_AT(Au[3], i, j)) / h;
+            TRIKE_MAT_AT(dAu, i, j) = (4.0 * d2 - d1) / 3.0;
+        }
+    const trike_mat *A = NULL, *dAp = NULL;
+    if (rc == TRIKE_OK) rc = trike_param_deriv_at(d, u_crit, &dAp, diag);
+    if (rc == TRIKE_OK) rc = trike_eval_state_matrix(ev, u_crit, &A, diag);
+    if (rc == TRIKE_OK) rc = trike_modal(A, TRIKE_MODAL_FULL, &md, ws);
+    if (rc == TRIKE_OK) {
+        double complex s[2 * 64], *sv = n <= 64 ? s : malloc(2 * (size_t)md.count * sizeof *sv);
+        const trike_mat *dd[2] = {dAp, &dAu};
+        rc = sv ? trike_eig_sensitivity(A, &md, dd, 2, sv, sw) : TRIKE_ENOMEM;
+        if (rc == TRIKE_OK) {
+            const double complex key = cimag(lam) < 0 ? conj(lam) : lam;
+            int best = 0;
+            for (int m = 1; m < md.count; m++)
+                if (cabs(md.mode[m].eigenvalue - key) < cabs(md.mode[best].eigenvalue - key))
+                    best = m;
+            const double rp = creal(sv[best]), ru = creal(sv[md.count + best]);
+            *dudp = ru != 0.0 ? -rp / ru : NAN;
+        }
+        if (sv != s)
+            free(sv);
+    }
+    for (int k = 0; k < 4; k++)
+        trike_mat_free(&Au[k]);
+    trike_mat_free(&dAu);
+    trike_modes_free(&md);
+    trike_sens_ws_free(sw);
+    trike_modal_ws_free(ws);
+    trike_eval_free(ev);
+    return rc;
 }

@@ -498,7 +498,7 @@ static void json_str_field(FILE *fp, int level, const char *key, const char *val
     fprintf(fp, "\"%s\": %s,\n", key, buf);
 }
 
-static int sweep_json(const trike_sweep *sw, FILE *fp)
+static int sweep_json(const trike_sweep *sw, int nk, const char *const *keys, const double *dudp, FILE *fp)
 {
     const int n = sw->n;
     fputs("{\n  \"speeds\": [", fp);
@@ -534,7 +534,17 @@ static int sweep_json(const trike_sweep *sw, FILE *fp)
         fprintf(fp, "      \"speed\": %s,\n      \"eigenvalue\": [\n", buf);
         json_num_line(fp, 4, creal(c->eigenvalue), 0);
         json_num_line(fp, 4, cimag(c->eigenvalue), 1);
-        fputs("      ]\n", fp);
+        fputs(nk ? "      ],\n      \"sensitivity\": {\n" : "      ]\n", fp);
+        for (int q = 0; q < nk; q++) {
+            const double v = dudp[(size_t)i * nk + q];
+            trike_json_format_num(v, buf);
+            char key[6 * 96 + 8];
+            trike_json_quote(keys[q], key, sizeof key);
+            json_indent(fp, 4);
+            fprintf(fp, "%s: %s%s\n", key, isfinite(v) ? buf : "null", q + 1 < nk ? "," : "");
+        }
+        if (nk)
+            fputs("      }\n", fp);
         fputs(i + 1 < sw->ncrit ? "    },\n" : "    }\n", fp);
     }
     if (sw->ncrit)
@@ -545,9 +555,17 @@ static int sweep_json(const trike_sweep *sw, FILE *fp)
 
 int trike_sweep_write(const trike_sweep *sw, trike_format fmt, FILE *fp)
 {
+    return trike_sweep_write_sens(sw, 0, NULL, NULL, fmt, fp);
+}
+
+int trike_sweep_write_sens(const trike_sweep *sw, int nk, const char *const *keys, const double *dudp,
+                           trike_format fmt, FILE *fp)
+{
     const int n = sw->n;
+    if (nk < 0 || nk > TRIKE_MODES_MAX_SENS || (nk && fmt == TRIKE_FORMAT_CSV))
+        return TRIKE_EINVAL;
     if (fmt == TRIKE_FORMAT_JSON)
-        return sweep_json(sw, fp);
+        return sweep_json(sw, nk, keys, dudp, fp);
     trike_table *t;
     int rc;
     if (fmt == TRIKE_FORMAT_CSV) {
@@ -565,16 +583,33 @@ int trike_sweep_write(const trike_sweep *sw, trike_format fmt, FILE *fp)
                 rc = trike_table_add_row(t, cells);
             }
     } else {
-        static const char *const hdr[] = {"critical speed [m/s]", "[km/h]", "mode", "what happens", "eigenvalue there [1/s]"};
-        rc = trike_table_alloc(&t, 5, hdr);
+        const char *hdr[5 + TRIKE_MODES_MAX_SENS] = {"critical speed [m/s]", "[km/h]", "mode", "what happens",
+                                                     "eigenvalue there [1/s]"};
+        char sh[TRIKE_MODES_MAX_SENS][96];
+        for (int q = 0; q < nk; q++) {
+            snprintf(sh[q], sizeof sh[q], "d(speed)/d(%s)", keys[q]);
+            hdr[5 + q] = sh[q];
+        }
+        rc = trike_table_alloc(&t, 5 + nk, hdr);
         if (rc == TRIKE_OK) {
             trike_table_set_numeric(t, 0);
             trike_table_set_numeric(t, 1);
+            for (int q = 0; q < nk; q++)
+                trike_table_set_numeric(t, 5 + q);
         }
         for (int i = 0; rc == TRIKE_OK && i < sw->ncrit; i++) {
             const trike_critical *c = &sw->crit[i];
-            char cc[5][96];
-            const char *cells[5] = {cc[0], cc[1], cc[2], cc[3], cc[4]};
+            char cc[5 + TRIKE_MODES_MAX_SENS][96];
+            const char *cells[5 + TRIKE_MODES_MAX_SENS];
+            for (int q = 0; q < 5 + nk; q++)
+                cells[q] = cc[q];
+            for (int q = 0; q < nk; q++) {
+                const double v = dudp[(size_t)i * nk + q];
+                if (isfinite(v))
+                    snprintf(cc[5 + q], sizeof cc[0], "%.6g", v);
+                else
+                    snprintf(cc[5 + q], sizeof cc[0], "-");
+            }
             snprintf(cc[0], sizeof cc[0], "%.10g", c->speed);
             snprintf(cc[1], sizeof cc[1], "%.6g", c->speed * 3.6);
             snprintf(cc[2], sizeof cc[2], "%s", c->label);

@@ -1,4 +1,4 @@
-/* First-order eigenvalue sensitivities (trike/modal.h; theory.md 3.5).
+/* First-order eigenvalue sensitivities (trike/modal.h; theory.md 3.6).
  *
  * For a simple eigenvalue lambda of A with right and left eigenvectors x and y
  * (A x = lambda x, y^H A = lambda y^H), a perturbation A + t dA moves it by

@@ -94,6 +94,12 @@ struct trike_sweep;
  * (speed, branch, label, re, im); JSON: {"speeds", "branches": [{"label", "eigenvalues"}],
  * "critical_speeds": [{"branch", "label", "kind", "speed", "eigenvalue"}]}. */
 int trike_sweep_write(const struct trike_sweep *sw, trike_format fmt, FILE *fp);
+/* The same with d(critical speed)/d(parameter) for nk keys (dudp[i * nk + k] for critical
+ * speed i, NaN where undefined: shown "-" / null): a column per key in tables, "sensitivity":
+ * {"KEY": value} in each JSON critical speed. TRIKE_EINVAL for CSV (which has no critical
+ * speeds). */
+int trike_sweep_write_sens(const struct trike_sweep *sw, int nk, const char *const *keys, const double *dudp,
+                           trike_format fmt, FILE *fp);
 
 struct trike_limits;
 /* trike limits: per surface the skid threshold, the tip-over threshold, which comes first and

@@ -80,7 +80,7 @@ enum {
  * distinct out and ws. */
 int trike_modal(const trike_mat *A, int flags, trike_modes *out, trike_modal_ws *ws);
 
-/* ---- eigenvalue sensitivities (lib/lti/sensitivity.c; theory.md 3.5) ---------------- */
+/* ---- eigenvalue sensitivities (lib/lti/sensitivity.c; theory.md 3.6) ---------------- */
 
 typedef struct trike_sens_ws trike_sens_ws;
 int trike_sens_ws_alloc(trike_sens_ws **ws, int n);

@@ -8,6 +8,7 @@
 #ifndef TRIKE_MODEL_H
 #define TRIKE_MODEL_H
 
+#include <complex.h>
 #include <stddef.h>
 #include "trike/status.h"
 #include "trike/ss.h"
@@ -146,6 +147,15 @@ double trike_param_deriv_step(const trike_param_deriv *d);
 /* dA/dp at speed u into storage owned by d (valid until the next call); the models'
  * evaluation errors. Allocates nothing. */
 int trike_param_deriv_at(trike_param_deriv *d, double u, const trike_mat **dA, trike_diag *diag);
+
+/* The derivative of a critical speed u* where a branch's real part crosses zero (eigenvalue
+ * lam there), by the implicit function theorem on Re lambda(u, p) = 0:
+ *     du* / dp = -Re(d lambda / dp) / Re(d lambda / du),
+ * both from the eigenvector formula at u* (dA/du by the same Richardson difference, in u).
+ * model: the one d was made for. *dudp = NaN where Re(d lambda / du) is zero. Allocates its
+ * own workspaces (a setup-type call). */
+int trike_param_deriv_critical(trike_param_deriv *d, const trike_model *model, double u_crit,
+                               double complex lam, double *dudp, trike_diag *diag);
 
 #ifdef __cplusplus
 }
