@@ -25,6 +25,7 @@ set(TRIKE_SOURCES
   lti/freq_modal.c
   lti/tf.c
   lti/zeros.c
+  lti/minreal.c
   lti/margin.c
   lti/sweep.c
   lti/sim.c

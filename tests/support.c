@@ -155,3 +155,27 @@ int ts_run_cli(const char *const *args, char *out, size_t outsz, char *err, size
     unlink(errpath);
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
+
+/* a random orthogonal Q (Householder products of a fixed LCG's vectors) */
+void ts_orthogonal(int n, unsigned seed, double *Q)
+{
+    for (int i = 0; i < n * n; i++)
+        Q[i] = (i % (n + 1)) == 0;
+    double v[64];
+    for (int k = 0; k < n; k++) {
+        double nv = 0.0;
+        for (int i = 0; i < n; i++) {
+            seed = seed * 1103515245u + 12345u;
+            v[i] = (double)(seed >> 8) / (1u << 24) - 0.5;
+            nv += v[i] * v[i];
+        }
+        for (int j = 0; j < n; j++) { /* Q := Q (I - 2 v v^T / nv) */
+            double d = 0.0;
+            for (int i = 0; i < n; i++)
+                d += Q[j + (size_t)i * n] * v[i];
+            for (int i = 0; i < n; i++)
+                Q[j + (size_t)i * n] -= 2.0 * d * v[i] / nv;
+        }
+    }
+}
+

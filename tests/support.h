@@ -29,6 +29,10 @@ double complex ts_complex(struct fy_node *n);
 double ts_match_max_relerr(const double complex *got, const double complex *ref, int n,
                            double floor);
 
+/* A pseudo-random orthogonal n x n matrix (n <= 64; column-major), products of Householder
+ * reflections of a fixed linear congruential sequence started at seed. */
+void ts_orthogonal(int n, unsigned seed, double *Q);
+
 /* Runs the trike CLI (TRIKE_CLI_PATH) with args; captures stdout and stderr into buffers.
  * Returns the exit status (or -1). */
 int ts_run_cli(const char *const *args, char *out, size_t outsz, char *err, size_t errsz);

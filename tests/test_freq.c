@@ -372,6 +372,89 @@ static void test_modal_path_cases(void **state)
     }
 }
 
+/* Minimal realizations (theory.md 5.1): a block-diagonal system whose second block the input
+   cannot reach (case 0), the output cannot see (1), or both (2: an uncontrollable and an
+   unobservable block), mixed by a pseudo-random orthogonal similarity; the hidden blocks'
+   eigenvalues are removed and listed, the visible block's are the poles, the zeros and the
+   gain those of the visible block's transfer function, and --full gives back all poles */
+static void test_minimal_realization(void **state)
+{
+    (void)state;
+    /* the visible block: H1 = (s + 3) / ((s + 1)(s^2 + 0.4 s + 4)), companion form */
+    const double a1[3][3] = {{-1.4, -4.4, -4.0}, {1, 0, 0}, {0, 1, 0}}, b1[3] = {1, 0, 0}, c1[3] = {0, 1, 3};
+    const double complex p1[3] = {-1.0, -0.2 + 1.98997487421324i, -0.2 - 1.98997487421324i};
+    /* hidden blocks: eigenvalues -7 +- 2i and -0.5 (a lightly damped one at 3i - 0.01) */
+    const double a2[3][3] = {{-7, 2, 0}, {-2, -7, 0}, {0, 0, -0.5}};
+    const double a3[2][2] = {{-0.01, 3}, {-3, -0.01}};
+    for (int kind = 0; kind < 3; kind++) {
+        const int n = kind == 2 ? 8 : 6;
+        double D[64] = {0}, bd[8] = {0}, cd[8] = {0}, Q[64];
+        for (int i = 0; i < 3; i++) {
+            for (int j = 0; j < 3; j++) {
+                D[i + j * n] = a1[i][j];
+                D[(3 + i) + (3 + j) * n] = a2[i][j];
+            }
+            bd[i] = b1[i];
+            cd[i] = c1[i];
+            bd[3 + i] = kind == 1 ? 1.0 + i : 0.0; /* kind 1: reachable but unseen */
+            cd[3 + i] = kind == 0 ? 2.0 - i : 0.0; /* kind 0: seen but unreachable */
+        }
+        if (kind == 2) { /* an unobservable block too: reached, unseen */
+            for (int i = 0; i < 2; i++)
+                for (int j = 0; j < 2; j++)
+                    D[(6 + i) + (6 + j) * n] = a3[i][j];
+            bd[6] = 1.0;
+            bd[7] = -1.0;
+        }
+        ts_orthogonal(n, 11u + (unsigned)kind, Q);
+        trike_ss sys;
+        assert_int_equal(trike_ss_alloc(&sys, n, 1, 1, 0), TRIKE_OK);
+        for (int i = 0; i < n; i++) {
+            double sb = 0.0, sc = 0.0;
+            for (int k = 0; k < n; k++) {
+                sb += Q[i + k * n] * bd[k];
+                sc += cd[k] * Q[i + k * n]; /* (c Q^T)_i */
+            }
+            TRIKE_MAT_AT(sys.B, i, 0) = sb;
+            TRIKE_MAT_AT(sys.C, 0, i) = sc;
+            for (int j = 0; j < n; j++) {
+                double v = 0.0;
+                for (int k = 0; k < n; k++)
+                    for (int l = 0; l < n; l++)
+                        v += Q[i + k * n] * D[k + l * n] * Q[j + l * n];
+                TRIKE_MAT_AT(sys.A, i, j) = v;
+            }
+        }
+        trike_tf_ws *ws;
+        trike_tf tf;
+        assert_int_equal(trike_tf_ws_alloc(&ws, n, 1, 1), TRIKE_OK);
+        assert_int_equal(trike_tf_alloc(&tf, n), TRIKE_OK);
+        assert_int_equal(trike_tf_compute(&sys, 0, 0, &tf, ws), TRIKE_OK);
+        assert_true(tf.minimal);
+        if (tf.npoles != 3)
+            fail_msg("kind %d: %d poles, %d removed", kind, tf.npoles, tf.nremoved);
+        assert_int_equal(tf.nremoved, n - 3);
+        double e = ts_match_max_relerr(tf.poles, p1, 3, 1.0);
+        if (!(e <= 1e-13))
+            fail_msg("kind %d: poles off by %.3g", kind, e);
+        assert_int_equal(tf.nzeros, 1);
+        assert_true(cabs(tf.zeros[0] + 3.0) <= 1e-13 * 3.0);
+        assert_true(fabs(tf.gain - 1.0) <= 1e-13);
+        double complex hidden[5] = {-7 + 2 * I, -7 - 2 * I, -0.5, -0.01 + 3 * I, -0.01 - 3 * I};
+        e = ts_match_max_relerr(tf.removed, hidden, n - 3, 1.0);
+        if (!(e <= 1e-12))
+            fail_msg("kind %d: removed modes off by %.3g", kind, e);
+        trike_tf_ws_set_full(ws, 1);
+        assert_int_equal(trike_tf_compute(&sys, 0, 0, &tf, ws), TRIKE_OK);
+        assert_int_equal(tf.npoles, n);
+        assert_int_equal(tf.nremoved, 0);
+        assert_false(tf.minimal);
+        trike_tf_free(&tf);
+        trike_tf_ws_free(ws);
+        trike_ss_free(&sys);
+    }
+}
+
 static void test_bode_phase(void **state)
 {
     (void)state;
@@ -455,6 +538,7 @@ int main(void)
         cmocka_unit_test(test_modal_path_cases),
         cmocka_unit_test(test_transfer_functions),
         cmocka_unit_test(test_bode_phase),
+        cmocka_unit_test(test_minimal_realization),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

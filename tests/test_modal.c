@@ -156,29 +156,6 @@ static void test_ordering_and_dominance(void **state)
     teardown_f(&f);
 }
 
-/* a random orthogonal Q (Householder products of a fixed LCG's vectors) */
-static void orthogonal(int n, unsigned seed, double *Q)
-{
-    for (int i = 0; i < n * n; i++)
-        Q[i] = (i % (n + 1)) == 0;
-    double v[16];
-    for (int k = 0; k < n; k++) {
-        double nv = 0.0;
-        for (int i = 0; i < n; i++) {
-            seed = seed * 1103515245u + 12345u;
-            v[i] = (double)(seed >> 8) / (1u << 24) - 0.5;
-            nv += v[i] * v[i];
-        }
-        for (int j = 0; j < n; j++) { /* Q := Q (I - 2 v v^T / nv) */
-            double d = 0.0;
-            for (int i = 0; i < n; i++)
-                d += Q[j + (size_t)i * n] * v[i];
-            for (int i = 0; i < n; i++)
-                Q[j + (size_t)i * n] -= 2.0 * d * v[i] / nv;
-        }
-    }
-}
-
 /* neutral modes (theory.md 3.2): a rotated integrator and a rotated double integrator at
    matrix norms 1e-3..1e6 come out with real parts of rounding size and either sign; each is
    neutral (zeta 0, time constant infinite), never stable or unstable, while a real part just
@@ -200,7 +177,7 @@ static void test_neutral(void **state)
                 D[0 + 1 * N] = g, D[1 + 1 * N] = 0.0;
             if (kind == 2)
                 D[0] = -1e-9 * g;
-            orthogonal(N, 7u + (unsigned)(c * 3 + kind), Q);
+            ts_orthogonal(N, 7u + (unsigned)(c * 3 + kind), Q);
             trike_mat A;
             assert_int_equal(trike_mat_alloc(&A, N, N), TRIKE_OK);
             for (int i = 0; i < N; i++)

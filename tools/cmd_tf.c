@@ -1,16 +1,33 @@
 /* trike tf: the transfer function of one channel at one speed (docs/cli.md#tf). */
+#include <string.h>
 #include "cli.h"
 
 static const char usage[] =
     "usage: trike tf [MODEL.yaml] [--input NAME|K] [--output NAME|K] [--speed U]\n"
-    "                [--format table|csv|md|json] [-o FILE] [--set KEY=VALUE]\n"
+    "                [--format table|csv|md|json] [-o FILE] [--set KEY=VALUE] [--full]\n"
     "Poles, zeros, gain, relative degree, minimum-phase flag, DC gain (+-inf with\n"
-    "integrators) and numerator/denominator coefficients of H = output / input.\n";
+    "integrators) and numerator/denominator coefficients of H = output / input, from the\n"
+    "channel's minimal realization; the modes it cannot see are listed apart. --full keeps\n"
+    "every eigenvalue of A as a pole (cancelling pole-zero pairs then show).\n";
 
 int cmd_tf(int argc, char **argv)
 {
+    /* --full is this command's own */
+    char *args[256];
+    int k = 1, full = 0;
+    args[0] = argv[0];
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--full")) {
+            full = 1;
+            continue;
+        }
+        if (k == 255)
+            return cli_fail("tf: too many arguments");
+        args[k++] = argv[i];
+    }
+    args[k] = NULL;
     cli_opts o = {0};
-    int code = cli_parse(argc, argv, &o, CLI_SPEED | CLI_CHANNEL, usage);
+    int code = cli_parse(k, args, &o, CLI_SPEED | CLI_CHANNEL, usage);
     if (code >= 0)
         return code;
     trike_model *model = NULL;
@@ -27,6 +44,7 @@ int cmd_tf(int argc, char **argv)
         goto done;
     int rc = trike_tf_ws_alloc(&ws, sys->n, sys->m, sys->p);
     if (rc == TRIKE_OK) rc = trike_tf_alloc(&tf, sys->n);
+    if (rc == TRIKE_OK) trike_tf_ws_set_full(ws, full);
     if (rc == TRIKE_OK) rc = trike_tf_compute(sys, in, out, &tf, ws);
     if (rc != TRIKE_OK) {
         code = cli_fail("tf: %s", trike_strerror(rc));

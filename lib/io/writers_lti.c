@@ -67,6 +67,8 @@ int trike_tf_write(const trike_tf *tf, const trike_channel_info *ch, trike_forma
         trike_json_put(&j, o, "integrators", trike_json_int(&j, tf->integrators));
         trike_json_put(&j, o, "identically_zero", trike_json_bool(&j, tf->identically_zero));
         trike_json_put(&j, o, "coefficients_reliable", trike_json_bool(&j, !tf->coeff_warning));
+        trike_json_put(&j, o, "minimal", trike_json_bool(&j, tf->minimal));
+        trike_json_put(&j, o, "removed_modes", complex_list(&j, tf->removed, tf->nremoved));
         return trike_json_finish(&j, o, fp);
     }
     const int dg = fmt == TRIKE_FORMAT_CSV ? 17 : 6;
@@ -116,6 +118,13 @@ int trike_tf_write(const trike_tf *tf, const trike_channel_info *ch, trike_forma
         snprintf(k2, sizeof k2, "zero %d", i + 1);
         root_text(val, sizeof val, tf->zeros[i]);
         snprintf(key, sizeof key, "%s", k2);
+        if (rc == TRIKE_OK) rc = trike_table_add_row(t, row);
+    }
+    /* the modes this channel cannot see, kept apart (--full shows them as poles) */
+    for (int i = 0; i < tf->nremoved; i++) {
+        snprintf(key, sizeof key, "hidden mode %d", i + 1);
+        root_text(val, sizeof val, tf->removed[i]);
+        strncat(val, i == 0 ? "  (uncontrollable or unobservable: not a pole of H)" : "", sizeof val - strlen(val) - 1);
         if (rc == TRIKE_OK) rc = trike_table_add_row(t, row);
     }
     if (!tf->identically_zero) {

@@ -15,6 +15,7 @@
 #include <string.h>
 #include <lapacke.h>
 #include "linalg/eig.h"
+#include "lti/minreal.h"
 #include "lti/zeros.h"
 #include "trike/freq.h"
 #include "trike/tf.h"
@@ -26,7 +27,10 @@ struct trike_tf_ws {
     trike_freq_ws *freq;
     trike_eigv eig;
     trike_zeros_ws zeros;
+    trike_minreal_ws minreal;
+    int full;                /* 1: keep the modes the channel cannot see */
     double complex *tmp;     /* n + 1 */
+    double complex *all;     /* n: the eigenvalues of the whole A */
 };
 
 void trike_tf_ws_free(trike_tf_ws *ws)
@@ -37,7 +41,9 @@ void trike_tf_ws_free(trike_tf_ws *ws)
     trike_freq_ws_free(ws->freq);
     trike_eigv_free(&ws->eig);
     trike_zeros_ws_free(&ws->zeros);
+    trike_minreal_ws_free(&ws->minreal);
     free(ws->tmp);
+    free(ws->all);
     free(ws);
 }
 
@@ -57,7 +63,10 @@ int trike_tf_ws_alloc(trike_tf_ws **out, int n, int m, int p)
     if (rc == TRIKE_OK) rc = trike_freq_ws_alloc(&ws->freq, n, 1, 1);
     if (rc == TRIKE_OK) rc = trike_eigv_alloc(&ws->eig, n);
     if (rc == TRIKE_OK) rc = trike_zeros_ws_alloc(&ws->zeros, n);
+    if (rc == TRIKE_OK) rc = trike_minreal_ws_alloc(&ws->minreal, n);
     if (rc == TRIKE_OK && !(ws->tmp = malloc((N + 1) * sizeof(double complex))))
+        rc = TRIKE_ENOMEM;
+    if (rc == TRIKE_OK && !(ws->all = malloc(N * sizeof(double complex))))
         rc = TRIKE_ENOMEM;
     if (rc != TRIKE_OK) {
         trike_tf_ws_free(ws);
@@ -77,7 +86,8 @@ int trike_tf_alloc(trike_tf *tf, int n)
     tf->zeros = calloc(N, sizeof(double complex));
     tf->num = calloc(N + 1, sizeof(double));
     tf->den = calloc(N + 1, sizeof(double));
-    if (!tf->poles || !tf->zeros || !tf->num || !tf->den) {
+    tf->removed = calloc(N, sizeof(double complex));
+    if (!tf->poles || !tf->zeros || !tf->num || !tf->den || !tf->removed) {
         trike_tf_free(tf);
         return TRIKE_ENOMEM;
     }
@@ -93,6 +103,7 @@ void trike_tf_free(trike_tf *tf)
     free(tf->zeros);
     free(tf->num);
     free(tf->den);
+    free(tf->removed);
     memset(tf, 0, sizeof *tf);
 }
 
@@ -130,6 +141,11 @@ static int snap_origin(double complex *z, int nz, double S)
     return m;
 }
 
+void trike_tf_ws_set_full(trike_tf_ws *ws, int full)
+{
+    ws->full = full != 0;
+}
+
 int trike_tf_compute(const trike_ss *sys, int input, int output, trike_tf *tf, trike_tf_ws *ws)
 {
     const int n = sys->n;
@@ -152,16 +168,56 @@ int trike_tf_compute(const trike_ss *sys, int input, int output, trike_tf *tf, t
     int rc = trike_freq_setup(&ws->siso, ws->freq);
     if (rc != TRIKE_OK)
         return rc;
-    /* poles */
-    rc = trike_eigv_run(&ws->eig, n, sys->A.data, sys->A.ld, tf->poles);
+    /* the channel's minimal realization (theory.md 5.1), unless every mode is wanted */
+    const double *ar = ws->siso.A.data, *br = ws->siso.B.data, *cr = ws->siso.C.data;
+    int nr = n, lda = ws->siso.A.ld;
+    if (!ws->full) {
+        rc = trike_siso_minreal(&ws->minreal, n, ws->siso.A.data, ws->siso.A.ld, ws->siso.B.data,
+                                ws->siso.C.data, 1, &nr);
+        if (rc != TRIKE_OK)
+            return rc;
+        if (nr < n) { /* else the channel itself is minimal: keep its own realization */
+            ar = ws->minreal.a;
+            br = ws->minreal.b;
+            cr = ws->minreal.c;
+            lda = ws->minreal.n;
+        }
+    }
+    tf->minimal = !ws->full;
+    /* poles: the reduced system's; the removed ones are the rest of A's eigenvalues */
+    rc = nr > 0 ? trike_eigv_run(&ws->eig, nr, ar, lda, tf->poles) : TRIKE_OK;
     if (rc != TRIKE_OK)
         return rc;
-    trike_sort_complex(tf->poles, n);
-    tf->npoles = n;
+    trike_sort_complex(tf->poles, nr);
+    tf->npoles = nr;
+    tf->nremoved = 0;
+    if (nr < n) {
+        rc = trike_eigv_run(&ws->eig, n, sys->A.data, sys->A.ld, ws->all);
+        if (rc != TRIKE_OK)
+            return rc;
+        /* each kept pole claims its nearest eigenvalue of A; the unclaimed are removed */
+        for (int i = 0; i < nr; i++) {
+            int best = -1;
+            for (int j = 0; j < n; j++)
+                if (isfinite(creal(ws->all[j])) && (best < 0 || cabs(ws->all[j] - tf->poles[i]) <
+                                                                  cabs(ws->all[best] - tf->poles[i])))
+                    best = j;
+            if (best >= 0)
+                ws->all[best] = INFINITY;
+        }
+        for (int j = 0; j < n; j++)
+            if (isfinite(creal(ws->all[j])))
+                tf->removed[tf->nremoved++] = ws->all[j];
+        trike_sort_complex(tf->removed, tf->nremoved);
+    }
     /* zeros */
     int zero_tf = 0;
-    rc = trike_siso_zeros(&ws->zeros, n, ws->siso.A.data, ws->siso.A.ld, ws->siso.B.data,
-                          ws->siso.C.data, 1, d, tf->zeros, &tf->nzeros, &zero_tf);
+    rc = nr > 0 ? trike_siso_zeros(&ws->zeros, nr, ar, lda, br, cr, 1, d, tf->zeros, &tf->nzeros, &zero_tf)
+                : TRIKE_OK;
+    if (nr == 0) {
+        tf->nzeros = 0;
+        zero_tf = d == 0.0;
+    }
     if (rc != TRIKE_OK)
         return rc;
     trike_sort_complex(tf->zeros, tf->nzeros);

@@ -45,6 +45,10 @@ typedef struct trike_tf {
     double *num;            /* nzeros + 1 coefficients, highest power first */
     double *den;            /* npoles + 1, monic */
     int coeff_warning;      /* order > TRIKE_TF_COEFF_MAX_ORDER */
+    int minimal;            /* poles and zeros are the channel's minimal realization's */
+    int nremoved;           /* eigenvalues of A the channel cannot see (uncontrollable from the
+                               input or unobservable at the output), removed from poles */
+    double complex *removed;
 } trike_tf;
 
 int trike_tf_alloc(trike_tf *tf, int n);
@@ -54,6 +58,11 @@ typedef struct trike_tf_ws trike_tf_ws;
 /* Workspace for systems of n states, m inputs, p outputs. */
 int trike_tf_ws_alloc(trike_tf_ws **ws, int n, int m, int p);
 void trike_tf_ws_free(trike_tf_ws *ws);
+
+/* By default trike_tf_compute works on the channel's minimal realization (the orthogonal
+ * controllability/observability staircase, theory.md 5.1) and lists the modes it removed;
+ * full = 1 keeps all n eigenvalues of A as poles (the cancelling pole-zero pairs then show). */
+void trike_tf_ws_set_full(trike_tf_ws *ws, int full);
 
 /* The transfer function from input `input` to output `output` (0-based). TRIKE_EDIM,
  * TRIKE_EINVAL (channel out of range), TRIKE_EDOMAIN, TRIKE_ENOCONV, TRIKE_ENOTSUP
