@@ -347,6 +347,68 @@ static void test_limit_margins(void **state)
     }
 }
 
+/* margins are a property of L alone: a hidden undamped block (unreachable, 0 +- 3i) mixed in
+   by an orthogonal similarity changes no crossing (the minimal realization drops it; without
+   it the Hamiltonian has an extra imaginary pair), but it does make the closed loop not
+   asymptotically stable */
+static void test_hidden_modes(void **state)
+{
+    (void)state;
+    const double num[] = {25}, den[] = {1, 10, 10, 10};
+    trike_ss vis;
+    ss_from_tf(num, 1, den, 4, &vis);
+    const int n = 5;
+    double D[25] = {0}, Q[25], bd[5] = {0}, cd[5] = {0};
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++)
+            D[i + j * n] = TRIKE_MAT_AT(vis.A, i, j);
+        bd[i] = TRIKE_MAT_AT(vis.B, i, 0);
+        cd[i] = TRIKE_MAT_AT(vis.C, 0, i);
+    }
+    D[3 + 4 * n] = 3.0;
+    D[4 + 3 * n] = -3.0;
+    cd[3] = 1.0; /* seen, never reached */
+    ts_orthogonal(n, 5u, Q);
+    trike_ss sys;
+    assert_int_equal(trike_ss_alloc(&sys, n, 1, 1, 0), TRIKE_OK);
+    for (int i = 0; i < n; i++) {
+        double sb = 0.0, sc = 0.0;
+        for (int k = 0; k < n; k++) {
+            sb += Q[i + k * n] * bd[k];
+            sc += cd[k] * Q[i + k * n];
+        }
+        TRIKE_MAT_AT(sys.B, i, 0) = sb;
+        TRIKE_MAT_AT(sys.C, 0, i) = sc;
+        for (int j = 0; j < n; j++) {
+            double v = 0.0;
+            for (int k = 0; k < n; k++)
+                for (int l = 0; l < n; l++)
+                    v += Q[i + k * n] * D[k + l * n] * Q[j + l * n];
+            TRIKE_MAT_AT(sys.A, i, j) = v;
+        }
+    }
+    trike_margins_ws *w1, *w2;
+    trike_margins m1, m2;
+    assert_int_equal(trike_margins_ws_alloc(&w1, 3, 1, 1), TRIKE_OK);
+    assert_int_equal(trike_margins_ws_alloc(&w2, n, 1, 1), TRIKE_OK);
+    assert_int_equal(trike_margins_alloc(&m1, 3), TRIKE_OK);
+    assert_int_equal(trike_margins_alloc(&m2, n), TRIKE_OK);
+    assert_int_equal(trike_margins_compute(&vis, 0, 0, &m1, w1), TRIKE_OK);
+    assert_int_equal(trike_margins_compute(&sys, 0, 0, &m2, w2), TRIKE_OK);
+    assert_int_equal(m1.ncross, m2.ncross);
+    for (int i = 0; i < m1.ncross; i++)
+        assert_true(fabs(m1.cross[i].w - m2.cross[i].w) <= 1e-12 * m1.cross[i].w &&
+                    fabs(m1.cross[i].margin - m2.cross[i].margin) <= 1e-10 * fabs(m1.cross[i].margin));
+    assert_true(fabs(m2.gm - 3.6) <= 1e-12 * 3.6);
+    assert_true(m1.stable && !m2.stable);
+    trike_margins_free(&m1);
+    trike_margins_free(&m2);
+    trike_margins_ws_free(w1);
+    trike_margins_ws_free(w2);
+    trike_ss_free(&vis);
+    trike_ss_free(&sys);
+}
+
 static void test_several_crossings(void **state)
 {
     (void)state;
@@ -392,6 +454,7 @@ int main(void)
         cmocka_unit_test(test_octave_cases),
         cmocka_unit_test(test_golden),
         cmocka_unit_test(test_limit_margins),
+        cmocka_unit_test(test_hidden_modes),
         cmocka_unit_test(test_several_crossings),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

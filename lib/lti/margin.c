@@ -26,6 +26,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "linalg/eig.h"
+#include "lti/minreal.h"
 #include "lti/zeros.h"
 #include "trike/freq.h"
 #include "trike/margin.h"
@@ -40,6 +41,7 @@ struct trike_margins_ws {
     double *h;               /* 2n x 2n */
     double *b2, *c2;         /* 2n */
     double complex *lam;     /* 2n */
+    trike_minreal_ws minreal;
 };
 
 void trike_margins_ws_free(trike_margins_ws *ws)
@@ -48,6 +50,7 @@ void trike_margins_ws_free(trike_margins_ws *ws)
         return;
     trike_ss_free(&ws->siso);
     trike_freq_ws_free(ws->freq);
+    trike_minreal_ws_free(&ws->minreal);
     trike_eigv_free(&ws->eig2);
     trike_zeros_ws_free(&ws->zeros2);
     free(ws->h);
@@ -73,6 +76,7 @@ int trike_margins_ws_alloc(trike_margins_ws **out, int n, int m, int p)
     if (rc == TRIKE_OK) rc = trike_freq_ws_alloc(&ws->freq, n, 1, 1);
     if (rc == TRIKE_OK) rc = trike_eigv_alloc(&ws->eig2, 2 * n);
     if (rc == TRIKE_OK) rc = trike_zeros_ws_alloc(&ws->zeros2, 2 * n);
+    if (rc == TRIKE_OK) rc = trike_minreal_ws_alloc(&ws->minreal, n);
     if (rc == TRIKE_OK) {
         ws->h = malloc(N2 * N2 * sizeof(double));
         ws->b2 = malloc(N2 * sizeof(double));
@@ -330,18 +334,18 @@ static int by_frequency(const void *pa, const void *pb)
 int trike_margins_compute(const trike_ss *sys, int input, int output, trike_margins *mg,
                           trike_margins_ws *ws)
 {
-    const int n = sys->n;
-    if (n != ws->n || sys->m != ws->m || sys->p != ws->p || mg->cap < 2 * n + 2)
+    const int nf = sys->n;
+    if (nf != ws->n || sys->m != ws->m || sys->p != ws->p || mg->cap < 2 * nf + 2)
         return TRIKE_EDIM;
     if (input < 0 || input >= sys->m || output < 0 || output >= sys->p)
         return TRIKE_EINVAL;
     if (sys->E.data)
         return TRIKE_ENOTSUP;
     trike_mat_copy(&sys->A, &ws->siso.A);
-    double *b = ws->siso.B.data, *c = ws->siso.C.data;
-    for (int i = 0; i < n; i++) {
-        b[i] = TRIKE_MAT_AT(sys->B, i, input);
-        c[i] = TRIKE_MAT_AT(sys->C, output, i);
+    double *bf = ws->siso.B.data, *cf = ws->siso.C.data;
+    for (int i = 0; i < nf; i++) {
+        bf[i] = TRIKE_MAT_AT(sys->B, i, input);
+        cf[i] = TRIKE_MAT_AT(sys->C, output, i);
     }
     const double d = TRIKE_MAT_AT(sys->D, output, input);
     TRIKE_MAT_AT(ws->siso.D, 0, 0) = d;
@@ -349,8 +353,17 @@ int trike_margins_compute(const trike_ss *sys, int input, int output, trike_marg
     if (rc != TRIKE_OK)
         return rc;
     mg->ncross = 0;
-    const int n2 = 2 * n;
-    const double *a = ws->siso.A.data;
+    const double *af = ws->siso.A.data;
+    /* the crossings of L are those of the channel's minimal realization (theory.md 5.1): hidden
+       modes add nothing to L(jw) but spurious imaginary eigenvalues of the Hamiltonian where
+       they are undamped; the closed loop below keeps them */
+    int nr = nf;
+    rc = trike_siso_minreal(&ws->minreal, nf, af, nf, bf, cf, 1, &nr);
+    if (rc != TRIKE_OK)
+        return rc;
+    const int n = nr, n2 = 2 * nr;
+    const double *a = nr < nf ? ws->minreal.a : af, *b = nr < nf ? ws->minreal.b : bf,
+                 *c = nr < nf ? ws->minreal.c : cf;
 
     /* the frequency range of the loop's dynamics, for the grid scans */
     double lo = INFINITY, hi = 0.0;
@@ -486,14 +499,14 @@ int trike_margins_compute(const trike_ss *sys, int input, int output, trike_marg
     mg->stable = 0;
     if (mg->well_posed) {
         double *h = ws->h;
-        for (int j = 0; j < n; j++)
-            for (int i = 0; i < n; i++)
-                h[i + (size_t)j * n] = a[i + (size_t)j * n] - b[i] * c[j] / (1.0 + d);
-        rc = trike_eigv_run(&ws->eig2, n, h, n, ws->lam);
+        for (int j = 0; j < nf; j++)
+            for (int i = 0; i < nf; i++)
+                h[i + (size_t)j * nf] = af[i + (size_t)j * nf] - bf[i] * cf[j] / (1.0 + d);
+        rc = trike_eigv_run(&ws->eig2, nf, h, nf, ws->lam);
         if (rc != TRIKE_OK)
             return rc;
         mg->stable = 1;
-        for (int i = 0; i < n; i++)
+        for (int i = 0; i < nf; i++)
             if (!(creal(ws->lam[i]) < 0.0))
                 mg->stable = 0;
     }
