@@ -17,6 +17,7 @@ set(TRIKE_SOURCES
   linalg/status.c
   linalg/solve.c
   linalg/assign.c
+  linalg/balance.c
   lti/ss.c
   lti/sos.c
   lti/modal.c

@@ -24,6 +24,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <lapacke.h>
+#include "linalg/balance.h"
 #include "lti/minreal.h"
 #include "trike/status.h"
 
@@ -123,50 +124,6 @@ static int reach(trike_minreal_ws *ws, int k, double *a, int lda, double *b, dou
     return r;
 }
 
-/* A diagonal similarity by powers of 2 that balances the rows and columns of the whole
- * system matrix [A b; c 0] (as SLICOT's TB01ID; Parlett & Reinsch 1969 for A alone): the
- * orthogonal steps then work on comparable numbers (vehicle states mix newtons and radians),
- * and b and c take part, so that no input or output is scaled out of proportion (balancing A
- * alone lets rounding-level entries of A blow b up). */
-static void balance(int n, double *a, int lda, double *b, double *c)
-{
-    for (int sweep = 0, changed = 1; changed && sweep < 64; sweep++) {
-        changed = 0;
-        for (int i = 0; i < n; i++) {
-            double r = fabs(b[i]), col = fabs(c[i]);
-            for (int j = 0; j < n; j++)
-                if (j != i) {
-                    r += fabs(a[i + (size_t)j * lda]);
-                    col += fabs(a[j + (size_t)i * lda]);
-                }
-            if (r == 0.0 || col == 0.0)
-                continue;
-            double f = 1.0, g = r / 2.0, sum = r + col;
-            while (col < g) {
-                f *= 2.0;
-                col *= 4.0;
-                g /= 4.0;
-            }
-            g = r * 2.0;
-            while (col >= g) {
-                f /= 2.0;
-                col /= 4.0;
-                g *= 4.0;
-            }
-            if ((r / f + col) >= 0.95 * sum)
-                continue;
-            /* state i scaled by f: row i / f... column i * f; b_i / f, c_i * f */
-            changed = 1;
-            for (int j = 0; j < n; j++) {
-                a[i + (size_t)j * lda] /= f;
-                a[j + (size_t)i * lda] *= f;
-            }
-            b[i] /= f;
-            c[i] *= f;
-        }
-    }
-}
-
 int trike_siso_minreal(trike_minreal_ws *ws, int n, const double *a_in, int lda_in, const double *b_in,
                        const double *c_in, int ldc, int *nr)
 {
@@ -183,7 +140,7 @@ int trike_siso_minreal(trike_minreal_ws *ws, int n, const double *a_in, int lda_
     *nr = 0;
     if (n == 0)
         return TRIKE_OK;
-    balance(n, a, lda, b, c);
+    trike_siso_balance(n, a, lda, b, c);
     double nb = 0.0, nc = 0.0;
     for (int i = 0; i < n; i++) {
         nb = hypot(nb, b[i]);
