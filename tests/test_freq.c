@@ -36,6 +36,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <lapacke.h>
 #include "support.h"
 
 static struct fy_document *doc;
@@ -455,6 +456,83 @@ static void test_minimal_realization(void **state)
     }
 }
 
+/* the 9 zeros of a chain at -k/c: N masses of 1 kg, springs k = 1e4 N/m (the first to the
+   ground), dampers c = 1e-4 k (proportional), force on the first mass, position of the last;
+   its zeros are (c s + k)^(N - 1): an (N - 1)-fold cluster at -1e4. Against the exact value
+   (within 1 %) and against plain QZ (dggev, no deflation) on the balanced pencil run here: as
+   many zeros near -1e4 and none less accurate */
+static void test_chain_zeros(void **state)
+{
+    (void)state;
+    const int sizes[3] = {5, 10, 20};
+    for (int q = 0; q < 3; q++) {
+        const int N = sizes[q], n = 2 * N, K = n + 1;
+        trike_ss sys;
+        assert_int_equal(trike_ss_alloc(&sys, n, 1, 1, 0), TRIKE_OK);
+        for (int i = 0; i < N; i++) {
+            TRIKE_MAT_AT(sys.A, i, N + i) = 1.0;
+            for (int j = 0; j < N; j++) {
+                double kij = i == j ? (i < N - 1 ? 2e4 : 1e4) : (abs(i - j) == 1 ? -1e4 : 0.0);
+                TRIKE_MAT_AT(sys.A, N + i, j) = -kij;
+                TRIKE_MAT_AT(sys.A, N + i, N + j) = -1e-4 * kij;
+            }
+        }
+        TRIKE_MAT_AT(sys.B, N, 0) = 1.0;
+        TRIKE_MAT_AT(sys.C, 0, N - 1) = 1.0;
+        trike_tf_ws *ws;
+        trike_tf tf;
+        assert_int_equal(trike_tf_ws_alloc(&ws, n, 1, 1), TRIKE_OK);
+        assert_int_equal(trike_tf_alloc(&tf, n), TRIKE_OK);
+        assert_int_equal(trike_tf_compute(&sys, 0, 0, &tf, ws), TRIKE_OK);
+        int near = 0;
+        double worst = 0.0;
+        for (int i = 0; i < tf.nzeros; i++)
+            if (cabs(tf.zeros[i] + 1e4) < 0.05e4) {
+                near++;
+                worst = fmax(worst, cabs(tf.zeros[i] + 1e4) / 1e4);
+            }
+        /* plain QZ on the pencil balanced by dgebal */
+        double *S = calloc((size_t)K * K, sizeof *S), *T = calloc((size_t)K * K, sizeof *T);
+        double *ar = malloc(K * sizeof *ar), *ai = malloc(K * sizeof *ai), *be = malloc(K * sizeof *be);
+        double *sc = malloc(K * sizeof *sc), dummy = 0.0;
+        for (int j = 0; j < n; j++) {
+            for (int i = 0; i < n; i++)
+                S[i + (size_t)j * K] = TRIKE_MAT_AT(sys.A, i, j);
+            S[j + (size_t)n * K] = TRIKE_MAT_AT(sys.B, j, 0);
+            S[n + (size_t)j * K] = TRIKE_MAT_AT(sys.C, 0, j);
+            T[j + (size_t)j * K] = 1.0;
+        }
+        lapack_int ilo, ihi;
+        assert_int_equal(LAPACKE_dgebal(LAPACK_COL_MAJOR, 'S', K, S, K, &ilo, &ihi, sc), 0);
+        assert_int_equal(LAPACKE_dggev(LAPACK_COL_MAJOR, 'N', 'N', K, S, K, T, K, ar, ai, be, &dummy, 1, &dummy, 1), 0);
+        int near_qz = 0;
+        double worst_qz = 0.0;
+        for (int i = 0; i < K; i++) {
+            if (be[i] == 0.0)
+                continue;
+            double complex zq = (ar[i] + I * ai[i]) / be[i];
+            if (cabs(zq + 1e4) < 0.05e4) {
+                near_qz++;
+                worst_qz = fmax(worst_qz, cabs(zq + 1e4) / 1e4);
+            }
+        }
+        print_message("chain of %d: %d zeros near -1e4, worst %.2g relative (plain QZ: %d, %.2g)\n", N, near, worst,
+                      near_qz, worst_qz);
+        if (near != N - 1 || near < near_qz || !(worst <= 1e-2) || !(worst <= worst_qz * (1 + 1e-6)))
+            fail_msg("chain of %d: %d zeros near -1e4, worst %.3g (plain QZ %d, %.3g)", N, near, worst, near_qz,
+                     worst_qz);
+        free(S);
+        free(T);
+        free(ar);
+        free(ai);
+        free(be);
+        free(sc);
+        trike_tf_free(&tf);
+        trike_tf_ws_free(ws);
+        trike_ss_free(&sys);
+    }
+}
+
 static void test_bode_phase(void **state)
 {
     (void)state;
@@ -539,6 +617,7 @@ int main(void)
         cmocka_unit_test(test_transfer_functions),
         cmocka_unit_test(test_bode_phase),
         cmocka_unit_test(test_minimal_realization),
+        cmocka_unit_test(test_chain_zeros),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

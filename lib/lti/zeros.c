@@ -45,6 +45,7 @@ void trike_zeros_ws_free(trike_zeros_ws *ws)
     free(ws->alphai);
     free(ws->beta);
     free(ws->qzwork);
+    free(ws->zq);
     *ws = (trike_zeros_ws){0};
 }
 
@@ -65,8 +66,9 @@ int trike_zeros_ws_alloc(trike_zeros_ws *ws, int n)
     ws->alphar = malloc(K * sizeof(double));
     ws->alphai = malloc(K * sizeof(double));
     ws->beta = malloc(K * sizeof(double));
+    ws->zq = malloc(K * sizeof(double complex));
     if (!ws->a || !ws->b || !ws->c || !ws->work || !ws->s || !ws->t || !ws->alphar ||
-        !ws->alphai || !ws->beta) {
+        !ws->alphai || !ws->beta || !ws->zq) {
         trike_zeros_ws_free(ws);
         return TRIKE_ENOMEM;
     }
@@ -102,9 +104,9 @@ static double normf(const double *a, int k, int lda)
     return s;
 }
 
-int trike_siso_zeros(trike_zeros_ws *ws, int k, const double *a_in, int lda_in,
-                     const double *b_in, const double *c_in, int ldc, double d,
-                     double complex *z, int *nz, int *zero_tf)
+static int deflated_zeros(trike_zeros_ws *ws, int k, const double *a_in, int lda_in,
+                          const double *b_in, const double *c_in, int ldc, double d,
+                          double complex *z, int *nz, int *zero_tf)
 {
     double *a = ws->a, *b = ws->b, *c = ws->c;
     const int lda = ws->n;
@@ -206,3 +208,68 @@ int trike_siso_zeros(trike_zeros_ws *ws, int k, const double *a_in, int lda_in,
     }
 }
 
+
+/* Plain QZ (dggev) on the whole pencil [[A, b], [c, d]] - s diag(I, 0) after balancing the
+ * system matrix S = [[A, b], [c, d]] (dgebal, which leaves diag(I, 0) as it is): its infinite eigenvalues come out with beta at rounding level (dggev deflates
+ * the zero diagonal of the triangular factor exactly where the structure allows), the finite
+ * ones are the zeros. Infinite: |beta| <= sqrt(eps) ||T||_F |alpha| / ||S||_F, i.e. beyond
+ * ||S|| / (||T|| sqrt(eps)): the infinite eigenvalues form Jordan blocks, and a block of two
+ * moves by sqrt(eps) in the chordal metric (a zero that far out cannot be told from it). */
+static int plain_zeros(trike_zeros_ws *ws, int k, const double *a_in, int lda_in, const double *b_in,
+                       const double *c_in, int ldc, double d, double complex *z, int *nz)
+{
+    const int K = k + 1;
+    double *S = ws->s, *T = ws->t;
+    for (int j = 0; j < K; j++)
+        for (int i = 0; i < K; i++) {
+            S[i + (size_t)j * K] = i < k && j < k ? a_in[i + (size_t)j * lda_in]
+                                 : i < k         ? b_in[i]
+                                 : j < k         ? c_in[(size_t)j * ldc]
+                                                 : d;
+            T[i + (size_t)j * K] = (i == j && i < k) ? 1.0 : 0.0;
+        }
+    /* balance S by a diagonal similarity (dgebal, scaling only); diag(I, 0) is unchanged */
+    lapack_int ilo, ihi;
+    if (LAPACKE_dgebal_work(LAPACK_COL_MAJOR, 'S', K, S, K, &ilo, &ihi, ws->beta) != 0)
+        return TRIKE_ELAPACK;
+    double ns = 0.0;
+    for (size_t i = 0; i < (size_t)K * K; i++)
+        ns = hypot(ns, S[i]);
+    const double nt = sqrt((double)k);
+    double dummy = 0.0;
+    lapack_int info = LAPACKE_dggev_work(LAPACK_COL_MAJOR, 'N', 'N', K, S, K, T, K, ws->alphar, ws->alphai,
+                                         ws->beta, &dummy, 1, &dummy, 1, ws->qzwork, ws->lqz);
+    if (info < 0)
+        return TRIKE_ELAPACK;
+    if (info > 0)
+        return TRIKE_ENOCONV;
+    *nz = 0;
+    for (int i = 0; i < K; i++) {
+        double al = hypot(ws->alphar[i], ws->alphai[i]);
+        if (!(fabs(ws->beta[i]) > sqrt(DBL_EPSILON) * nt * al / fmax(ns, DBL_MIN)))
+            continue;
+        z[(*nz)++] = (ws->alphar[i] + I * ws->alphai[i]) / ws->beta[i];
+    }
+    return TRIKE_OK;
+}
+
+int trike_siso_zeros(trike_zeros_ws *ws, int k, const double *a, int lda, const double *b, const double *c,
+                     int ldc, double d, double complex *z, int *nz, int *zero_tf)
+{
+    if (k > ws->n || k < 0)
+        return TRIKE_EDIM;
+    int rc = deflated_zeros(ws, k, a, lda, b, c, ldc, d, z, nz, zero_tf);
+    if (rc != TRIKE_OK || *zero_tf || k == 0)
+        return rc;
+    /* the deflation's rank decisions may call a cluster of far zeros infinite (a chain with
+       proportional damping: 9 zeros at -k/c); plain QZ on the balanced pencil then finds more:
+       it is taken whenever it finds at least as many (theory.md 5) */
+    int nq = 0;
+    rc = plain_zeros(ws, k, a, lda, b, c, ldc, d, ws->zq, &nq);
+    if (rc == TRIKE_OK && nq >= *nz) {
+        for (int i = 0; i < nq; i++)
+            z[i] = ws->zq[i];
+        *nz = nq;
+    }
+    return rc == TRIKE_ENOCONV ? TRIKE_OK : rc;
+}

@@ -10,6 +10,7 @@ typedef struct trike_zeros_ws {
     /* the final (k + 1)-pencil and LAPACK dggev storage */
     double *s, *t, *alphar, *alphai, *beta, *qzwork;
     int lqz;
+    double complex *zq; /* n + 1: plain QZ's zeros */
 } trike_zeros_ws;
 
 int trike_zeros_ws_alloc(trike_zeros_ws *ws, int n);
