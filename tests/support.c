@@ -179,3 +179,26 @@ void ts_orthogonal(int n, unsigned seed, double *Q)
     }
 }
 
+
+void ts_mixed_ss(int n, unsigned seed, const double *D, const double *bd, const double *cd, trike_ss *sys)
+{
+    double Q[64 * 64];
+    ts_orthogonal(n, seed, Q);
+    assert_int_equal(trike_ss_alloc(sys, n, 1, 1, 0), TRIKE_OK);
+    for (int i = 0; i < n; i++) {
+        double sb = 0.0, sc = 0.0;
+        for (int k = 0; k < n; k++) {
+            sb += Q[i + k * n] * bd[k];
+            sc += cd[k] * Q[i + k * n]; /* (c Q^T)_i */
+        }
+        TRIKE_MAT_AT(sys->B, i, 0) = sb;
+        TRIKE_MAT_AT(sys->C, 0, i) = sc;
+        for (int j = 0; j < n; j++) {
+            double v = 0.0;
+            for (int k = 0; k < n; k++)
+                for (int l = 0; l < n; l++)
+                    v += Q[i + k * n] * D[k + l * n] * Q[j + l * n];
+            TRIKE_MAT_AT(sys->A, i, j) = v;
+        }
+    }
+}

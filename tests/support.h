@@ -33,6 +33,10 @@ double ts_match_max_relerr(const double complex *got, const double complex *ref,
  * reflections of a fixed linear congruential sequence started at seed. */
 void ts_orthogonal(int n, unsigned seed, double *Q);
 
+/* The single-input single-output system (Q D Q^T, Q bd, cd Q^T) of order n for Q =
+ * ts_orthogonal(n, seed): a block-structured system hidden by an orthogonal similarity. */
+void ts_mixed_ss(int n, unsigned seed, const double *D, const double *bd, const double *cd, trike_ss *sys);
+
 /* Runs the trike CLI (TRIKE_CLI_PATH) with args; captures stdout and stderr into buffers.
  * Returns the exit status (or -1). */
 int ts_run_cli(const char *const *args, char *out, size_t outsz, char *err, size_t errsz);

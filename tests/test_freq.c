@@ -389,7 +389,7 @@ static void test_minimal_realization(void **state)
     const double a3[2][2] = {{-0.01, 3}, {-3, -0.01}};
     for (int kind = 0; kind < 3; kind++) {
         const int n = kind == 2 ? 8 : 6;
-        double D[64] = {0}, bd[8] = {0}, cd[8] = {0}, Q[64];
+        double D[64] = {0}, bd[8] = {0}, cd[8] = {0};
         for (int i = 0; i < 3; i++) {
             for (int j = 0; j < 3; j++) {
                 D[i + j * n] = a1[i][j];
@@ -407,25 +407,8 @@ static void test_minimal_realization(void **state)
             bd[6] = 1.0;
             bd[7] = -1.0;
         }
-        ts_orthogonal(n, 11u + (unsigned)kind, Q);
         trike_ss sys;
-        assert_int_equal(trike_ss_alloc(&sys, n, 1, 1, 0), TRIKE_OK);
-        for (int i = 0; i < n; i++) {
-            double sb = 0.0, sc = 0.0;
-            for (int k = 0; k < n; k++) {
-                sb += Q[i + k * n] * bd[k];
-                sc += cd[k] * Q[i + k * n]; /* (c Q^T)_i */
-            }
-            TRIKE_MAT_AT(sys.B, i, 0) = sb;
-            TRIKE_MAT_AT(sys.C, 0, i) = sc;
-            for (int j = 0; j < n; j++) {
-                double v = 0.0;
-                for (int k = 0; k < n; k++)
-                    for (int l = 0; l < n; l++)
-                        v += Q[i + k * n] * D[k + l * n] * Q[j + l * n];
-                TRIKE_MAT_AT(sys.A, i, j) = v;
-            }
-        }
+        ts_mixed_ss(n, 11u + (unsigned)kind, D, bd, cd, &sys);
         trike_tf_ws *ws;
         trike_tf tf;
         assert_int_equal(trike_tf_ws_alloc(&ws, n, 1, 1), TRIKE_OK);

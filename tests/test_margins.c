@@ -358,7 +358,7 @@ static void test_hidden_modes(void **state)
     trike_ss vis;
     ss_from_tf(num, 1, den, 4, &vis);
     const int n = 5;
-    double D[25] = {0}, Q[25], bd[5] = {0}, cd[5] = {0};
+    double D[25] = {0}, bd[5] = {0}, cd[5] = {0};
     for (int i = 0; i < 3; i++) {
         for (int j = 0; j < 3; j++)
             D[i + j * n] = TRIKE_MAT_AT(vis.A, i, j);
@@ -368,25 +368,8 @@ static void test_hidden_modes(void **state)
     D[3 + 4 * n] = 3.0;
     D[4 + 3 * n] = -3.0;
     cd[3] = 1.0; /* seen, never reached */
-    ts_orthogonal(n, 5u, Q);
     trike_ss sys;
-    assert_int_equal(trike_ss_alloc(&sys, n, 1, 1, 0), TRIKE_OK);
-    for (int i = 0; i < n; i++) {
-        double sb = 0.0, sc = 0.0;
-        for (int k = 0; k < n; k++) {
-            sb += Q[i + k * n] * bd[k];
-            sc += cd[k] * Q[i + k * n];
-        }
-        TRIKE_MAT_AT(sys.B, i, 0) = sb;
-        TRIKE_MAT_AT(sys.C, 0, i) = sc;
-        for (int j = 0; j < n; j++) {
-            double v = 0.0;
-            for (int k = 0; k < n; k++)
-                for (int l = 0; l < n; l++)
-                    v += Q[i + k * n] * D[k + l * n] * Q[j + l * n];
-            TRIKE_MAT_AT(sys.A, i, j) = v;
-        }
-    }
+    ts_mixed_ss(n, 5u, D, bd, cd, &sys);
     trike_margins_ws *w1, *w2;
     trike_margins m1, m2;
     assert_int_equal(trike_margins_ws_alloc(&w1, 3, 1, 1), TRIKE_OK);

@@ -67,19 +67,17 @@ static void check(const char *path, const char *key, double u)
     trike_eval *ev;
     const trike_ss *sys;
     trike_modal_ws *ws;
-    trike_sens_ws *sw;
     trike_modes md;
     assert_int_equal(trike_eval_alloc(m, &ev), TRIKE_OK);
     assert_int_equal(trike_eval_at(ev, u, &sys, NULL), TRIKE_OK);
     const int n = sys->n;
     assert_int_equal(trike_modal_ws_alloc(&ws, n), TRIKE_OK);
-    assert_int_equal(trike_sens_ws_alloc(&sw, n), TRIKE_OK);
     assert_int_equal(trike_modes_alloc(&md, n, n), TRIKE_OK);
     assert_int_equal(trike_modal(&sys->A, TRIKE_MODAL_FULL, &md, ws), TRIKE_OK);
     const trike_mat *dA;
     assert_int_equal(trike_param_deriv_at(pd, u, &dA, NULL), TRIKE_OK);
     double complex s[MAXN];
-    assert_int_equal(trike_eig_sensitivity(&sys->A, &md, &dA, 1, s, sw), TRIKE_OK);
+    assert_int_equal(trike_eig_sensitivity(&md, ws, &dA, 1, s), TRIKE_OK);
     /* the independent derivative of each eigenvalue */
     const double h = p != 0.0 ? 1e-3 * fabs(p) : 1e-3, at[4] = {1.0, -1.0, 0.5, -0.5};
     double complex l[4][MAXN];
@@ -101,7 +99,6 @@ static void check(const char *path, const char *key, double u)
                      cimag(z), creal(s[i]), cimag(s[i]), creal(ref), cimag(ref));
     }
     trike_modes_free(&md);
-    trike_sens_ws_free(sw);
     trike_modal_ws_free(ws);
     trike_eval_free(ev);
     trike_model_free(m);

@@ -53,7 +53,6 @@ int cmd_modes(int argc, char **argv)
     trike_modes_report *rep = NULL;
     trike_label *labels = NULL;
     trike_param_deriv *pd[TRIKE_MODES_MAX_SENS] = {0};
-    trike_sens_ws *sw = NULL;
     double complex *sens = NULL;
     if ((code = cli_speeds(&o, model, &u, &nu)) >= 0)
         goto done;
@@ -71,7 +70,7 @@ int cmd_modes(int argc, char **argv)
             goto done;
         }
     }
-    if (rc == TRIKE_OK && nkeys) rc = trike_sens_ws_alloc(&sw, n);
+
     if (rc == TRIKE_OK) rc = trike_eval_alloc(model, &ev);
     if (rc == TRIKE_OK) rc = trike_modal_ws_alloc(&ws, n);
     for (int i = 0; rc == TRIKE_OK && i < nu; i++)
@@ -114,7 +113,7 @@ int cmd_modes(int argc, char **argv)
                 }
             }
             double complex *si = sens + (size_t)i * n * nkeys;
-            rc = trike_eig_sensitivity(&sys->A, &modes[i], dA, nkeys, si, sw);
+            rc = trike_eig_sensitivity(&modes[i], ws, dA, nkeys, si); /* ws: this speed's modal */
             if (rc != TRIKE_OK) {
                 code = cli_fail("modes: sensitivity at u = %g m/s: %s", u[i], trike_strerror(rc));
                 goto done;
@@ -141,7 +140,6 @@ done:
     free(rep);
     free(labels);
     free(sens);
-    trike_sens_ws_free(sw);
     for (int q = 0; q < nkeys; q++)
         trike_param_deriv_free(pd[q]);
     trike_modal_ws_free(ws);

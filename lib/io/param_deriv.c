@@ -120,13 +120,11 @@ int trike_param_deriv_critical(trike_param_deriv *d, const trike_model *model, d
     *dudp = NAN;
     trike_eval *ev = NULL;
     trike_modal_ws *ws = NULL;
-    trike_sens_ws *sw = NULL;
     trike_modes md = {0};
     trike_mat Au[4] = {{0}}, dAu = {0};
     const int n = model->n;
     int rc = trike_eval_alloc(model, &ev);
     if (rc == TRIKE_OK) rc = trike_modal_ws_alloc(&ws, n);
-    if (rc == TRIKE_OK) rc = trike_sens_ws_alloc(&sw, n);
     if (rc == TRIKE_OK) rc = trike_modes_alloc(&md, n, n);
     if (rc == TRIKE_OK) rc = trike_mat_alloc(&dAu, n, n);
     for (int k = 0; rc == TRIKE_OK && k < 4; k++)
@@ -151,7 +149,7 @@ int trike_param_deriv_critical(trike_param_deriv *d, const trike_model *model, d
     if (rc == TRIKE_OK) {
         double complex s[2 * 64], *sv = n <= 64 ? s : malloc(2 * (size_t)md.count * sizeof *sv);
         const trike_mat *dd[2] = {dAp, &dAu};
-        rc = sv ? trike_eig_sensitivity(A, &md, dd, 2, sv, sw) : TRIKE_ENOMEM;
+        rc = sv ? trike_eig_sensitivity(&md, ws, dd, 2, sv) : TRIKE_ENOMEM;
         if (rc == TRIKE_OK) {
             const double complex key = cimag(lam) < 0 ? conj(lam) : lam;
             int best = 0;
@@ -168,7 +166,6 @@ int trike_param_deriv_critical(trike_param_deriv *d, const trike_model *model, d
         trike_mat_free(&Au[k]);
     trike_mat_free(&dAu);
     trike_modes_free(&md);
-    trike_sens_ws_free(sw);
     trike_modal_ws_free(ws);
     trike_eval_free(ev);
     return rc;

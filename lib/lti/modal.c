@@ -13,16 +13,12 @@
 #include <stdlib.h>
 #include <string.h>
 #include <lapacke.h>
+#include "lti/modal_ws.h"
 #include "trike/modal.h"
 #include "trike/status.h"
 
 #define TWO_PI 6.283185307179586476925286766559
 
-struct trike_modal_ws {
-    int n;
-    lapack_int lwork;
-    double *a, *wr, *wi, *vl, *vr, *scale, *work;
-};
 
 void trike_modal_ws_free(trike_modal_ws *ws)
 {
@@ -189,6 +185,7 @@ int trike_modal(const trike_mat *A, int flags, trike_modes *out, trike_modal_ws 
         return TRIKE_EDIM;
     const int vectors = !(flags & TRIKE_MODAL_VALUES_ONLY);
     const int left = vectors && !(flags & TRIKE_MODAL_NO_COND);
+    ws->have_vectors = 0;
     for (int j = 0; j < n; j++)
         for (int i = 0; i < n; i++) {
             double a = TRIKE_MAT_AT(*A, i, j);
@@ -207,6 +204,7 @@ int trike_modal(const trike_mat *A, int flags, trike_modes *out, trike_modal_ws 
         return TRIKE_ELAPACK;
     if (info > 0)
         return TRIKE_ENOCONV;
+    ws->have_vectors = left;
 
     int count = 0;
     for (int j = 0; j < n; j++) {

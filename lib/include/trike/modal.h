@@ -82,16 +82,13 @@ int trike_modal(const trike_mat *A, int flags, trike_modes *out, trike_modal_ws 
 
 /* ---- eigenvalue sensitivities (lib/lti/sensitivity.c; theory.md 3.6) ---------------- */
 
-typedef struct trike_sens_ws trike_sens_ws;
-int trike_sens_ws_alloc(trike_sens_ws **ws, int n);
-void trike_sens_ws_free(trike_sens_ws *ws);
-
-/* d lambda = y^H dA x / (y^H x) for every mode of A (modes: trike_modal's result for this A)
- * and each of the nd derivative matrices dA[k] (n x n): out[k * modes->count + i] for mode i,
- * NaN for a defective eigenvalue. TRIKE_EDIM, TRIKE_EDOMAIN, TRIKE_ENOCONV. Allocates
- * nothing. */
-int trike_eig_sensitivity(const trike_mat *A, const trike_modes *modes, const trike_mat *const *dA, int nd,
-                          double complex *out, trike_sens_ws *ws);
+/* d lambda = y^H dA x / (y^H x) for every mode, from the eigenvectors the last
+ * trike_modal(A, TRIKE_MODAL_FULL, modes, ws) left in ws, for each of the nd derivative
+ * matrices dA[k] (n x n): out[k * modes->count + i] for mode i, NaN for a defective
+ * eigenvalue. TRIKE_EINVAL when that call computed no left eigenvectors, TRIKE_EDIM.
+ * Allocates nothing. */
+int trike_eig_sensitivity(const trike_modes *modes, const trike_modal_ws *ws, const trike_mat *const *dA, int nd,
+                          double complex *out);
 
 #ifdef __cplusplus
 }
