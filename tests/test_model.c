@@ -10,6 +10,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <pthread.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include "support.h"
 
 #define EPS DBL_EPSILON
@@ -340,6 +343,73 @@ static void test_singular_mass(void **state)
     trike_model_free(m);
 }
 
+/* a writer thread for the pipe test */
+static void *feed(void *arg)
+{
+    const char *path = arg;
+    FILE *fp = fopen(path, "w");
+    if (fp) {
+        fputs("format: trike/1\nkind: quarter_car\nsprung_mass: 250\nunsprung_mass: 30\n"
+              "spring_stiffness: 16000\ndamping: 1000\ntyre_stiffness: 160000\n", fp);
+        fclose(fp);
+    }
+    return NULL;
+}
+
+/* input paths (issue 14): a model from a pipe (libfyaml's file reader crashed on unseekable
+   streams: files are now read into memory first); the 2-byte file that made libfyaml's
+   directive scanner spin forever (tests/data/bad/directive-hang.yaml), also as a --set value;
+   invalid UTF-8, a NUL byte, an empty file and a directory: each a clean error with its place */
+static void test_input_paths(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/trike-test-XXXXXX", fifo[64];
+    assert_non_null(mkdtemp(dir));
+    snprintf(fifo, sizeof fifo, "%s/model.yaml", dir);
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    pthread_t th;
+    assert_int_equal(pthread_create(&th, NULL, feed, fifo), 0);
+    trike_model *m;
+    trike_diag d;
+    int rc = trike_model_read_file(fifo, NULL, 0, &m, &d);
+    pthread_join(th, NULL);
+    if (rc != TRIKE_OK)
+        fail_msg("pipe: %s", d.message);
+    assert_int_equal(trike_model_kind(m), TRIKE_KIND_QUARTER_CAR);
+    trike_model_free(m);
+    unlink(fifo);
+    static const struct {
+        const char *bytes;
+        size_t len;
+        int rc, line, col;
+        const char *needle;
+    } cases[] = {
+        {"%\x97", 2, TRIKE_EPARSE, 1, 1, "YAML directives"},
+        {"format: trike/1\nname: \xff\n", 24, TRIKE_EPARSE, 2, 7, "not valid UTF-8"},
+        {"format: trike/1\nkind\0: x\n", 24, TRIKE_EPARSE, 2, 5, "a NUL byte"},
+        {"", 0, TRIKE_EMODEL, 0, 0, "the file is empty"},
+    };
+    char path[96];
+    snprintf(path, sizeof path, "%s/bad.yaml", dir);
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        FILE *fp = fopen(path, "wb");
+        assert_non_null(fp);
+        fwrite(cases[i].bytes, 1, cases[i].len, fp);
+        fclose(fp);
+        rc = trike_model_read_file(path, NULL, 0, &m, &d);
+        if (rc != cases[i].rc || d.line != cases[i].line || d.column != cases[i].col || !strstr(d.message, cases[i].needle))
+            fail_msg("case %zu: %d at %d:%d: %s", i, rc, d.line, d.column, d.message);
+    }
+    unlink(path);
+    assert_int_equal(trike_model_read_file(TRIKE_TEST_DATA "/bad/directive-hang.yaml", NULL, 0, &m, &d), TRIKE_EPARSE);
+    assert_int_equal(trike_model_read_file(dir, NULL, 0, &m, &d), TRIKE_EIO);
+    assert_non_null(strstr(d.message, "directory"));
+    rmdir(dir);
+    const trike_override ov = {"name", "%\x97"};
+    assert_int_equal(trike_model_read_default(&ov, 1, &m, &d), TRIKE_EMODEL);
+    assert_non_null(strstr(d.message, "YAML directives"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -350,6 +420,7 @@ int main(void)
         cmocka_unit_test(test_default_model),
         cmocka_unit_test(test_errors),
         cmocka_unit_test(test_singular_mass),
+        cmocka_unit_test(test_input_paths),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

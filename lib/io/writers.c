@@ -313,7 +313,10 @@ int trike_info_write(const trike_model *md, trike_format fmt, FILE *fp)
     double pval;
     for (int i = 0; trike_model_param(md, i, &pname, &pval); i++)
         ROW(pname, "%g", pval);
-    ROW("static limits", "none: a %s model has no vehicle geometry", trike_kind_name(trike_model_kind(md)));
+    if (trike_model_kind(md) == TRIKE_KIND_THREE_WHEELER)
+        ROW("static limits", "trike limits: skid, tip-over (rigid and with roll), lift-off, understeer");
+    else
+        ROW("static limits", "none: a %s model has no vehicle geometry", trike_kind_name(trike_model_kind(md)));
 #undef ROW
     if (rc == TRIKE_OK)
         rc = trike_table_write(t, fmt, fp);

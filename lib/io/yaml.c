@@ -69,6 +69,102 @@ static void capture_diag(struct fy_diag *d, void *user, const char *buf, size_t 
     c->got = 1;
 }
 
+/* The whole of a file or of standard input, NUL-terminated; the error's message in msg. */
+static int read_all(const char *file, char **out, size_t *len, char *msg, size_t msize)
+{
+    *out = NULL;
+    *len = 0;
+    const int is_stdin = !strcmp(file, "-");
+    FILE *fp = is_stdin ? stdin : fopen(file, "rb");
+    if (!fp) {
+        snprintf(msg, msize, "cannot open %s: %s", strstr(file, ".json") ? "file" : "model file", strerror(errno));
+        return TRIKE_EIO;
+    }
+    size_t cap = 0, n = 0;
+    char *buf = NULL;
+    int rc = TRIKE_OK;
+    for (;;) {
+        if (n + 1 >= cap) {
+            size_t ncap = cap ? 2 * cap : 65536;
+            if (ncap > TRIKE_YAML_MAX_BYTES + 1) {
+                if (n >= TRIKE_YAML_MAX_BYTES) {
+                    snprintf(msg, msize, "the file is larger than %zu bytes", TRIKE_YAML_MAX_BYTES);
+                    rc = TRIKE_EIO;
+                    break;
+                }
+                ncap = TRIKE_YAML_MAX_BYTES + 1;
+            }
+            char *nb = realloc(buf, ncap);
+            if (!nb) {
+                snprintf(msg, msize, "out of memory");
+                rc = TRIKE_ENOMEM;
+                break;
+            }
+            buf = nb;
+            cap = ncap;
+        }
+        size_t got = fread(buf + n, 1, cap - 1 - n, fp);
+        n += got;
+        if (got == 0) {
+            if (ferror(fp)) {
+                snprintf(msg, msize, "cannot read the file: %s", errno == EISDIR ? "it is a directory" : strerror(errno));
+                rc = TRIKE_EIO;
+            }
+            break;
+        }
+    }
+    if (!is_stdin)
+        fclose(fp);
+    if (rc != TRIKE_OK) {
+        free(buf);
+        return rc;
+    }
+    buf[n] = '\0';
+    *out = buf;
+    *len = n;
+    return TRIKE_OK;
+}
+
+/* the bytes a YAML parser is given: text, valid UTF-8, no directives (libfyaml 0.7 spins
+   forever in its directive scanner on "%\x97"); 0 or the 1-based line and column of the
+   first offence with its message */
+static int check_text(const char *t, size_t len, int *line, int *col, const char **why)
+{
+    int ln = 1, cl = 1, bol = 1;
+    for (size_t i = 0; i < len;) {
+        const unsigned char c = (unsigned char)t[i];
+        int extra = c < 0x80 ? 0 : (c & 0xE0) == 0xC0 ? 1 : (c & 0xF0) == 0xE0 ? 2 : (c & 0xF8) == 0xF0 ? 3 : -1;
+        *line = ln;
+        *col = cl;
+        if (c == 0) {
+            *why = "a NUL byte: this is not a text file";
+            return 1;
+        }
+        if (bol && c == '%') {
+            *why = "YAML directives (lines starting with '%') are not supported in trike files";
+            return 1;
+        }
+        if (extra < 0 || (extra == 1 && c < 0xC2) || i + (size_t)extra >= len + (extra ? 0 : 1)) {
+            *why = "not valid UTF-8 text";
+            return 1;
+        }
+        for (int k = 1; k <= extra; k++)
+            if (i + (size_t)k >= len || ((unsigned char)t[i + k] & 0xC0) != 0x80) {
+                *why = "not valid UTF-8 text";
+                return 1;
+            }
+        bol = c == '\n';
+        if (c == '\n') {
+            ln++;
+            cl = 1;
+        } else {
+            cl++;
+        }
+        i += 1 + (size_t)extra;
+    }
+    return 0;
+}
+
 int trike_yaml_open(trike_yaml *y, const char *file, const char *text, size_t len,
                     trike_diag *diag)
 {
@@ -76,14 +172,23 @@ int trike_yaml_open(trike_yaml *y, const char *file, const char *text, size_t le
     y->file = file;
     y->diag = diag;
     if (!text) {
-        FILE *fp = fopen(file, "rb");
-        if (!fp) {
-            char msg[300];
-            snprintf(msg, sizeof msg, "cannot open %s: %s", strstr(file, ".json") ? "file" : "model file", strerror(errno));
+        char msg[300];
+        int rc = read_all(!strcmp(file, "/dev/stdin") ? "-" : file, &y->buf, &len, msg, sizeof msg);
+        if (rc != TRIKE_OK) {
             diag_set(diag, file, 0, 0, msg);
-            return TRIKE_EIO;
+            return rc;
         }
-        fclose(fp);
+        text = y->buf;
+    }
+    {
+        int line = 0, col = 0;
+        const char *why = NULL;
+        if (len == 0 || check_text(text, len, &line, &col, &why)) {
+            diag_set(diag, file, len ? line : 0, len ? col : 0, len ? why : "the file is empty");
+            free(y->buf);
+            y->buf = NULL;
+            return len ? TRIKE_EPARSE : TRIKE_EMODEL;
+        }
     }
     struct diag_capture cap = {0};
     struct fy_diag_cfg dc;
@@ -106,8 +211,7 @@ int trike_yaml_open(trike_yaml *y, const char *file, const char *text, size_t le
     memset(&pc, 0, sizeof pc);
     pc.flags = FYPCF_QUIET | FYPCF_DEFAULT_VERSION_1_2;
     pc.diag = fyd;
-    y->doc = text ? fy_document_build_from_string(&pc, text, len)
-                  : fy_document_build_from_file(&pc, file);
+    y->doc = fy_document_build_from_string(&pc, text, len);
     int rc = TRIKE_OK;
     if (!y->doc) {
         if (cap.got)
@@ -133,6 +237,8 @@ void trike_yaml_close(trike_yaml *y)
     if (y->doc)
         fy_document_destroy(y->doc);
     y->doc = NULL;
+    free(y->buf);
+    y->buf = NULL;
     y->root = NULL;
 }
 
@@ -502,6 +608,11 @@ int trike_yaml_apply_overrides(trike_yaml *y, const trike_override *ov, size_t n
         if (!o->key || !o->value || !o->key[0] || strlen(o->key) >= sizeof path)
             return ov_fail(y, o, "an override is KEY=VALUE with a non-empty KEY%s", "");
         snprintf(path, sizeof path, "%s", o->key);
+        int line, col;
+        const char *why;
+        if (check_text(o->value, strlen(o->value), &line, &col, &why) ||
+            check_text(o->key, strlen(o->key), &line, &col, &why))
+            return ov_fail(y, o, "%s", why);
         struct fy_node *val = fy_node_build_from_string(y->doc, o->value, FY_NT);
         if (!val || !o->value[0]) {
             if (val)

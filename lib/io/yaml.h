@@ -19,9 +19,17 @@ typedef struct trike_yaml {
     size_t nov;
     struct fy_node *ov_node[TRIKE_YAML_MAX_OVERRIDES];
     const trike_override *ov;
+    char *buf; /* the file's bytes (the document refers to them) */
 } trike_yaml;
 
-/* Parses a file (text == NULL) or a string. TRIKE_EIO, TRIKE_EPARSE, TRIKE_ENOMEM. */
+/* The largest model, baseline or shard file read: larger ones are refused before reading. */
+#define TRIKE_YAML_MAX_BYTES ((size_t)1 << 30)
+
+/* Parses a file (text == NULL; "-" or "/dev/stdin" is standard input, pipes work) or a string.
+ * The bytes are read into memory first (libfyaml's file reader needs a seekable file), and
+ * checked before the parser sees them: no NUL byte (a binary file), valid UTF-8, no YAML
+ * directive (a line starting with '%'), at most TRIKE_YAML_MAX_BYTES. TRIKE_EIO,
+ * TRIKE_EPARSE, TRIKE_ENOMEM. */
 int trike_yaml_open(trike_yaml *y, const char *file, const char *text, size_t len,
                     trike_diag *diag);
 void trike_yaml_close(trike_yaml *y);
