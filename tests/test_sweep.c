@@ -327,6 +327,31 @@ static void test_json_round_trip(void **state)
     trike_model_free(m);
 }
 
+/* a shard that claims more eigenvalues than it can hold (65536 speeds x 65537 branches in
+   330 kB: the product overflowed an int and the reader wrote past its block) is refused before
+   anything is allocated for it */
+static void test_shard_too_large(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/trike-shard-XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    FILE *fp = fdopen(fd, "w");
+    fputs("{\"speeds\": [", fp);
+    for (int k = 0; k < 65536; k++)
+        fputs(k ? ",1" : "1", fp);
+    fputs("], \"branches\": [", fp);
+    for (int b = 0; b < 65537; b++)
+        fputs(b ? ",{}" : "{}", fp);
+    fputs("], \"critical_speeds\": []}", fp);
+    fclose(fp);
+    trike_sweep sw;
+    trike_diag d;
+    assert_int_equal(trike_sweep_read_json(path, &sw, &d), TRIKE_EMODEL);
+    assert_non_null(strstr(d.message, "65536 speeds x 65537 branches cannot be listed"));
+    unlink(path);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -336,6 +361,7 @@ int main(void)
         cmocka_unit_test(test_shard_merge),
         cmocka_unit_test(test_continuation_accuracy),
         cmocka_unit_test(test_json_round_trip),
+        cmocka_unit_test(test_shard_too_large),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

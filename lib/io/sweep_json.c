@@ -8,6 +8,7 @@
  * messages: the fast path never reports an error itself. */
 #include <math.h>
 #include <stdio.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include "io/yaml.h"
@@ -233,8 +234,18 @@ int trike_sweep_read_json(const char *path, trike_sweep *out, trike_diag *diag)
     out->npts = fy_node_sequence_item_count(sp);
     out->n = fy_node_sequence_item_count(br);
     int nc = fy_node_sequence_item_count(cr);
-    out->speeds = malloc((size_t)(out->npts > 0 ? out->npts : 1) * sizeof *out->speeds);
-    out->eig = malloc((size_t)(out->npts * out->n > 0 ? out->npts * out->n : 1) * sizeof *out->eig);
+    /* sizes in size_t, refused before allocating when the product would overflow (65536
+       speeds times 65537 branches overflowed an int and wrote past a 1 MB block) */
+    const size_t np = out->npts > 0 ? (size_t)out->npts : 1, nb = out->n > 0 ? (size_t)out->n : 1;
+    /* each of the npts x n eigenvalues takes at least 5 bytes ([0,0]) of the text */
+    if (np > SIZE_MAX / sizeof *out->eig / nb || np * nb > y.len / 5 + 1) {
+        rc = trike_yaml_fail(&y, br, TRIKE_EMODEL,
+                             "%d speeds x %d branches cannot be listed in %zu bytes: each branch must list one "
+                             "[re, im] per speed", out->npts, out->n, y.len);
+        goto done;
+    }
+    out->speeds = malloc(np * sizeof *out->speeds);
+    out->eig = malloc(np * nb * sizeof *out->eig);
     out->label = calloc((size_t)(out->n > 0 ? out->n : 1), sizeof *out->label);
     out->crit = calloc((size_t)nc + 1, sizeof *out->crit);
     if (!out->speeds || !out->eig || !out->label || !out->crit) {

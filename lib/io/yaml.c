@@ -180,6 +180,7 @@ int trike_yaml_open(trike_yaml *y, const char *file, const char *text, size_t le
         }
         text = y->buf;
     }
+    y->len = len;
     {
         int line = 0, col = 0;
         const char *why = NULL;

@@ -20,6 +20,7 @@ typedef struct trike_yaml {
     struct fy_node *ov_node[TRIKE_YAML_MAX_OVERRIDES];
     const trike_override *ov;
     char *buf; /* the file's bytes (the document refers to them) */
+    size_t len; /* the text's length in bytes */
 } trike_yaml;
 
 /* The largest model, baseline or shard file read: larger ones are refused before reading. */
