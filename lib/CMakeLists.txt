@@ -46,6 +46,7 @@ set(TRIKE_SOURCES
   io/check.c
   io/vehicle_yaml.c
   io/param_deriv.c
+  io/csv.c
   vehicle/quarter_car.c
   vehicle/three_wheeler.c
   vehicle/limits.c

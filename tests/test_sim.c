@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include "support.h"
 
 #define EPS DBL_EPSILON
@@ -171,9 +172,66 @@ static void test_octave_steps(void **state)
     fy_document_destroy(doc);
 }
 
+/* the one strict two-column CSV reader of signals and road profiles: /dev/zero stops at its
+   first byte, "+0,0.9" is data (not a header), extra columns, trailing text, a line too long
+   to hold and non-finite numbers are errors at their line and column; a header, comments,
+   blank lines and CRLF ends are accepted */
+static void test_csv_reader(void **state)
+{
+    (void)state;
+    double *x, *y;
+    int n;
+    char msg[512];
+    assert_int_equal(trike_csv_read_pairs("/dev/zero", &x, &y, &n, msg, sizeof msg), TRIKE_EINVAL);
+    assert_non_null(strstr(msg, "/dev/zero:1:1: a NUL byte"));
+    char path[] = "/tmp/trike-csv-XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    close(fd);
+    static const struct {
+        const char *text;
+        int rc, n;
+        const char *needle;
+    } cases[] = {
+        {"t,value\r\n# a comment\n\n+0,0.9\r\n0.1 ; 1\n", TRIKE_OK, 2, NULL},
+        {"0,0\n0.1,1,2\n", TRIKE_EINVAL, 0, ":2:6: more than two columns"},
+        {"0,0\n0.1,1 m\n", TRIKE_EINVAL, 0, ":2:7: unexpected text"},
+        {"0,0\nx,1\n", TRIKE_EINVAL, 0, ":2:1: expected a number"},
+        {"0,nan\n", TRIKE_EINVAL, 0, ":1:1: expected finite numbers"},
+        {"0 1\n", TRIKE_EINVAL, 0, ":1:3: expected ','"},
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        FILE *fp = fopen(path, "w");
+        fputs(cases[c].text, fp);
+        fclose(fp);
+        int rc = trike_csv_read_pairs(path, &x, &y, &n, msg, sizeof msg);
+        if (rc != cases[c].rc || (rc == TRIKE_OK && n != cases[c].n) ||
+            (cases[c].needle && !strstr(msg, cases[c].needle)))
+            fail_msg("case %zu: %d (%d rows): %s", c, rc, n, rc == TRIKE_OK ? "" : msg);
+        if (rc == TRIKE_OK) {
+            assert_true(x[0] == 0.0 && y[0] == 0.9 && x[1] == 0.1 && y[1] == 1.0);
+            free(x);
+            free(y);
+        }
+    }
+    FILE *fp = fopen(path, "w");
+    for (int i = 0; i < TRIKE_CSV_MAX_LINE + 10; i++)
+        fputc('1', fp);
+    fputs(",2\n", fp);
+    fclose(fp);
+    assert_int_equal(trike_csv_read_pairs(path, &x, &y, &n, msg, sizeof msg), TRIKE_EINVAL);
+    assert_non_null(strstr(msg, "a line longer than"));
+    unlink(path);
+    /* a road profile from /dev/zero: the same clean error */
+    trike_road r;
+    assert_int_equal(trike_road_parse("file:/dev/zero", 8.0, &r, msg, sizeof msg), TRIKE_EINVAL);
+    assert_non_null(strstr(msg, "a NUL byte"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_csv_reader),
         cmocka_unit_test(test_expm_closed_forms),
         cmocka_unit_test(test_zoh_exact),
         cmocka_unit_test(test_octave_steps),

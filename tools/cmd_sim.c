@@ -18,51 +18,12 @@ static const char usage[] =
 
 static int read_signal(const char *path, double **t, double **w, int *n)
 {
-    FILE *fp = fopen(path, "r");
-    if (!fp)
-        return cli_fail("%s: cannot open the signal file: %s", path, strerror(errno));
-    int cap = 1024, k = 0, line = 0;
-    *t = malloc((size_t)cap * sizeof **t);
-    *w = malloc((size_t)cap * sizeof **w);
-    char buf[512];
+    char msg[600];
+    int rc = trike_csv_read_pairs(path, t, w, n, msg, sizeof msg);
+    if (rc != TRIKE_OK)
+        return cli_fail("%s", msg);
+    const int k = *n;
     int code = -1;
-    while (code < 0 && fgets(buf, sizeof buf, fp)) {
-        line++;
-        char *p = buf;
-        while (*p == ' ' || *p == '\t')
-            p++;
-        if (*p == '#' || *p == '\n' || *p == '\r' || *p == '\0' || (k == 0 && (*p == 't' || *p == 'T')))
-            continue; /* comments, blank lines, a header */
-        char *end;
-        double a = strtod(p, &end);
-        while (*end == ' ' || *end == '\t')
-            end++;
-        if (end == p || (*end != ',' && *end != ';')) {
-            code = cli_fail("%s:%d:1: expected 't,value'", path, line);
-            break;
-        }
-        char *q = end + 1;
-        double b = strtod(q, &end);
-        while (*end == ' ' || *end == '\t' || *end == '\r' || *end == '\n')
-            end++;
-        if (end == q || *end || !isfinite(a) || !isfinite(b)) {
-            code = cli_fail("%s:%d:%d: expected a finite number", path, line, (int)(q - buf) + 1);
-            break;
-        }
-        if (k == cap) {
-            cap *= 2;
-            double *t2 = realloc(*t, (size_t)cap * sizeof **t), *w2 = realloc(*w, (size_t)cap * sizeof **w);
-            if (t2) *t = t2;
-            if (w2) *w = w2;
-            if (!t2 || !w2) {
-                code = cli_fail("out of memory");
-                break;
-            }
-        }
-        (*t)[k] = a;
-        (*w)[k++] = b;
-    }
-    fclose(fp);
     if (code < 0 && k < 2)
         code = cli_fail("%s: a signal needs at least two samples", path);
     if (code < 0 && (*t)[0] != 0.0)

@@ -3,6 +3,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "trike/io.h"
 #include "trike/ride.h"
 #include "trike/status.h"
 
@@ -135,49 +136,12 @@ int trike_road_parse(const char *spec, double u, trike_road *r, char *msg, size_
     }
     if (kl == 4 && !strncmp(spec, "file", 4)) {
         r->kind = TRIKE_ROAD_PROFILE;
-        FILE *fp = fopen(tail, "r");
-        if (!fp) {
-            snprintf(msg, size, "%s: cannot open the road profile", tail);
-            return TRIKE_EIO;
-        }
-        int cap = 256, line = 0;
-        r->px = malloc((size_t)cap * sizeof *r->px);
-        r->ph = malloc((size_t)cap * sizeof *r->ph);
-        char buf[256];
-        int rc = r->px && r->ph ? TRIKE_OK : TRIKE_ENOMEM;
-        while (rc == TRIKE_OK && fgets(buf, sizeof buf, fp)) {
-            line++;
-            char *p = buf, *end;
-            while (*p == ' ')
-                p++;
-            if (*p == '#' || *p == '\n' || *p == '\r' || !*p || (r->nprof == 0 && (*p < '0' || *p > '9') && *p != '-' && *p != '.'))
-                continue;
-            double x = strtod(p, &end);
-            if (end == p || *end != ',') {
-                snprintf(msg, size, "%s:%d:1: expected 'distance,height'", tail, line);
+        int rc = trike_csv_read_pairs(tail, &r->px, &r->ph, &r->nprof, msg, size);
+        for (int i = 1; rc == TRIKE_OK && i < r->nprof; i++)
+            if (!(r->px[i] > r->px[i - 1])) {
+                snprintf(msg, size, "%s: row %d: the distances must increase", tail, i + 1);
                 rc = TRIKE_EINVAL;
-                break;
             }
-            double z = strtod(end + 1, &p);
-            if (p == end + 1 || !isfinite(x) || !isfinite(z) || (r->nprof && !(x > r->px[r->nprof - 1]))) {
-                snprintf(msg, size, "%s:%d: expected finite numbers with increasing distance", tail, line);
-                rc = TRIKE_EINVAL;
-                break;
-            }
-            if (r->nprof == cap) {
-                cap *= 2;
-                double *a = realloc(r->px, (size_t)cap * sizeof *a), *b = realloc(r->ph, (size_t)cap * sizeof *b);
-                if (a) r->px = a;
-                if (b) r->ph = b;
-                if (!a || !b) {
-                    rc = TRIKE_ENOMEM;
-                    break;
-                }
-            }
-            r->px[r->nprof] = x;
-            r->ph[r->nprof++] = z;
-        }
-        fclose(fp);
         if (rc == TRIKE_OK && r->nprof < 2) {
             snprintf(msg, size, "%s: a profile needs two points", tail);
             rc = TRIKE_EINVAL;
@@ -326,6 +290,7 @@ const char *trike_comfort_category(double a)
 
 /* ---- the ride ------------------------------------------------------------------------------- */
 #include "trike/freq.h"
+#include "trike/io.h"
 #include "trike/vehicle.h"
 #include "trike/sim.h"
 

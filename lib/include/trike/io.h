@@ -72,6 +72,14 @@ void trike_mode_label(const trike_mode *mode, const trike_names *labels, char *b
  * of states/inputs/outputs/coordinates and the matrices with their speed dependence. */
 int trike_info_write(const trike_model *model, trike_format fmt, FILE *fp);
 
+/* Two-column numeric CSV (lib/io/csv.c): the rows of path as x[i], y[i] (allocated; the
+ * caller frees both), strict: a row is two finite numbers separated by ',' or ';' and nothing
+ * else; blank lines and '#' comments are skipped; the first other line may be a header when
+ * its first field is not a number. TRIKE_EIO (cannot open or read), TRIKE_EINVAL (msg:
+ * "file:line:column: what"), TRIKE_ENOMEM. */
+#define TRIKE_CSV_MAX_LINE 4096
+int trike_csv_read_pairs(const char *path, double **x, double **y, int *n, char *msg, size_t size);
+
 /* Parses a speed "8.33", "8.33m/s", "30km/h", "30 kph" into m/s. TRIKE_EINVAL. */
 int trike_parse_speed(const char *s, double *u);
 /* Parses a speed list "1,2,5" (each as trike_parse_speed) or a range "A:B:N" (N linearly
