@@ -220,10 +220,39 @@ static void test_random_road_rms(void **state)
     trike_model_free(m);
 }
 
+/* road specs are strict: a unit suffix, text, NaN, an unknown or repeated key, a negative or
+   fractional seed are errors naming the key, never silent defaults */
+static void test_road_spec_errors(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *spec, *needle;
+    } cases[] = {
+        {"haversine:height=0.1m", "height: '0.1m' is not a finite number"},
+        {"haversine:height=abc", "height: 'abc'"},
+        {"haversine:height=nan", "height: 'nan'"},
+        {"haversine:height=0.1,height=0.2", "'height' is given twice"},
+        {"haversine:lenght=2", "unknown key 'lenght'"},
+        {"sine:amplitud=0.05", "unknown key 'amplitud' (amplitude, wavelength)"},
+        {"iso8608:C,seed=abc", "seed: 'abc'"},
+        {"iso8608:C,seed=-1", "seed must be a whole number"},
+        {"iso8608:C,seed=1.5", "seed must be a whole number"},
+        {"haversine:0.05", "'0.05' is not KEY=VALUE"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        trike_road road;
+        char msg[256] = "";
+        int rc = trike_road_parse(cases[i].spec, 8.0, &road, msg, sizeof msg);
+        if (rc != TRIKE_EINVAL || !strstr(msg, cases[i].needle))
+            fail_msg("%s: %d: %s", cases[i].spec, rc, msg);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_wk),
+        cmocka_unit_test(test_road_spec_errors),
         cmocka_unit_test(test_haversine_convolution),
         cmocka_unit_test(test_iso8608),
         cmocka_unit_test(test_random_road_rms),

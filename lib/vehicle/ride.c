@@ -1,4 +1,5 @@
 /* Road profiles, the ISO 2631-1 Wk weighting and comfort categories (trike/ride.h). */
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -23,27 +24,60 @@ void trike_road_free(trike_road *road)
     road->px = road->ph = NULL;
 }
 
-/* key=value pairs of a spec's tail into a small table */
-static int getkv(const char *tail, const char *key, double *v)
-{
-    size_t kl = strlen(key);
-    for (const char *p = tail; p && *p;) {
-        if (!strncmp(p, key, kl) && p[kl] == '=') {
-            char *end;
-            *v = strtod(p + kl + 1, &end);
-            return (*end == ',' || *end == '\0') && isfinite(*v) ? 1 : -1;
-        }
-        p = strchr(p, ',');
-        if (p)
-            p++;
-    }
-    return 0;
-}
-
 static int bad(char *msg, size_t size, const char *spec, const char *why)
 {
     snprintf(msg, size, "--road '%s': %s", spec, why);
     return TRIKE_EINVAL;
+}
+
+/* The KEY=NUMBER pairs of a spec's tail, strictly: every key one of keys[0..nk-1], given at
+ * most once, every value a whole finite number ("0.1m" and "abc" are errors, not defaults).
+ * have[i] = 1 and val[i] for the keys given. */
+static int parse_kv(const char *spec, const char *tail, const char *const *keys, int nk, double *val, int *have,
+                    char *msg, size_t size)
+{
+    for (int i = 0; i < nk; i++)
+        have[i] = 0;
+    for (const char *p = tail; *p;) {
+        const char *eq = strchr(p, '='), *comma = strchr(p, ',');
+        if (!comma)
+            comma = p + strlen(p);
+        if (!eq || eq > comma) {
+            char why[96];
+            snprintf(why, sizeof why, "'%.*s' is not KEY=VALUE", (int)(comma - p), p);
+            return bad(msg, size, spec, why);
+        }
+        int k = -1;
+        for (int i = 0; i < nk; i++)
+            if ((size_t)(eq - p) == strlen(keys[i]) && !strncmp(p, keys[i], (size_t)(eq - p)))
+                k = i;
+        if (k < 0) {
+            char why[256] = "";
+            snprintf(why, sizeof why, "unknown key '%.*s' (", (int)(eq - p), p);
+            for (int i = 0; i < nk; i++) {
+                strncat(why, keys[i], sizeof why - strlen(why) - 1);
+                strncat(why, i + 1 < nk ? ", " : ")", sizeof why - strlen(why) - 1);
+            }
+            return bad(msg, size, spec, why);
+        }
+        if (have[k]) {
+            char why[96];
+            snprintf(why, sizeof why, "'%s' is given twice", keys[k]);
+            return bad(msg, size, spec, why);
+        }
+        char *end;
+        errno = 0;
+        val[k] = strtod(eq + 1, &end);
+        if (end == eq + 1 || end != comma || !isfinite(val[k])) {
+            char why[128];
+            snprintf(why, sizeof why, "%s: '%.*s' is not a finite number (SI units, no unit suffix)", keys[k],
+                     (int)(comma - eq - 1), eq + 1);
+            return bad(msg, size, spec, why);
+        }
+        have[k] = 1;
+        p = *comma ? comma + 1 : comma;
+    }
+    return TRIKE_OK;
 }
 
 int trike_road_parse(const char *spec, double u, trike_road *r, char *msg, size_t size)
@@ -52,31 +86,22 @@ int trike_road_parse(const char *spec, double u, trike_road *r, char *msg, size_
     const char *colon = strchr(spec, ':');
     const char *tail = colon ? colon + 1 : "";
     size_t kl = colon ? (size_t)(colon - spec) : strlen(spec);
-    double h = 0.05, len = 0.0, dur = 0.25, st = 0.0, stt = 0.5, gap = 0.0, v;
+    double h = 0.05, len = 0.0, dur = 0.25, st = 0.0, stt = 0.5, gap = 0.0;
     if ((kl == 9 && !strncmp(spec, "haversine", 9)) || (kl == 16 && !strncmp(spec, "double-haversine", 16))) {
         r->kind = TRIKE_ROAD_HAVERSINE;
-        int known = 0;
-        const char *keys[] = {"height", "length", "duration", "start", "start_time", "gap"};
-        for (const char *p = tail; *p;) { /* every key must be known */
-            int ok = 0;
-            for (int i = 0; i < 6; i++)
-                ok |= !strncmp(p, keys[i], strlen(keys[i])) && p[strlen(keys[i])] == '=';
-            if (!ok)
-                return bad(msg, size, spec, "unknown key (height, length or duration, start or start_time, gap)");
-            p = strchr(p, ',');
-            if (!p)
-                break;
-            p++;
-        }
-        (void)known;
-        if (getkv(tail, "height", &v) == 1) h = v;
-        int hl = getkv(tail, "length", &v);
-        if (hl == 1) len = v;
-        if (getkv(tail, "duration", &v) == 1) dur = v;
-        int hs = getkv(tail, "start", &v);
-        if (hs == 1) st = v;
-        if (getkv(tail, "start_time", &v) == 1) stt = v;
-        if (getkv(tail, "gap", &v) == 1) gap = v;
+        static const char *const keys[] = {"height", "length", "duration", "start", "start_time", "gap"};
+        double kv[6];
+        int have[6];
+        int rc = parse_kv(spec, tail, keys, 6, kv, have, msg, size);
+        if (rc != TRIKE_OK)
+            return rc;
+        if (have[0]) h = kv[0];
+        const int hl = have[1] ? 1 : 0, hs = have[3] ? 1 : 0;
+        if (have[1]) len = kv[1];
+        if (have[2]) dur = kv[2];
+        if (have[3]) st = kv[3];
+        if (have[4]) stt = kv[4];
+        if (have[5]) gap = kv[5];
         if (hl != 1)
             len = dur * u;
         if (hs != 1)
@@ -101,8 +126,14 @@ int trike_road_parse(const char *spec, double u, trike_road *r, char *msg, size_
         r->kind = TRIKE_ROAD_SINE;
         r->amplitude = 0.01;
         r->wavelength = 5.0;
-        if (getkv(tail, "amplitude", &v) == 1) r->amplitude = v;
-        if (getkv(tail, "wavelength", &v) == 1) r->wavelength = v;
+        static const char *const keys[] = {"amplitude", "wavelength"};
+        double kv[2];
+        int have[2];
+        int rc = parse_kv(spec, tail, keys, 2, kv, have, msg, size);
+        if (rc != TRIKE_OK)
+            return rc;
+        if (have[0]) r->amplitude = kv[0];
+        if (have[1]) r->wavelength = kv[1];
         if (!(r->wavelength > 0.0))
             return bad(msg, size, spec, "wavelength must be > 0 m");
         return TRIKE_OK;
@@ -116,8 +147,16 @@ int trike_road_parse(const char *spec, double u, trike_road *r, char *msg, size_
             return bad(msg, size, spec, "give a class A..H, e.g. iso8608:C");
         r->iso_class = c - 'A';
         r->seed = 1;
-        if (tail[1] == ',' && getkv(tail + 2, "seed", &v) == 1)
-            r->seed = (unsigned long)v;
+        static const char *const keys[] = {"seed"};
+        double kv[1];
+        int have[1];
+        int rc = parse_kv(spec, tail[1] == ',' ? tail + 2 : "", keys, 1, kv, have, msg, size);
+        if (rc != TRIKE_OK)
+            return rc;
+        if (have[0] && !(kv[0] >= 0.0 && kv[0] <= 4294967295.0 && kv[0] == floor(kv[0])))
+            return bad(msg, size, spec, "seed must be a whole number from 0 to 4294967295");
+        if (have[0])
+            r->seed = (unsigned long)kv[0];
         /* harmonic superposition, log-spaced bands over the ISO range 0.011 .. 2.83 cycles/m */
         unsigned long long s = 0x9E3779B97F4A7C15ULL ^ (unsigned long long)r->seed;
         const double n0 = 0.011, n1 = 2.83;
