@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <pthread.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include "support.h"
 
@@ -362,6 +363,54 @@ static void test_plot_small_stack(void **state)
     unlink(png);
 }
 
+static long file_size(const char *path)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return -1;
+    fseek(fp, 0, SEEK_END);
+    long n = ftell(fp);
+    fclose(fp);
+    return n;
+}
+
+/* -o writes through a temporary file: a command that fails leaves the old file as it was, a
+   full disk exits 3 with a message, the file's mode is kept, a link keeps pointing at the
+   file it names, and no temporary file is left behind */
+static void test_atomic_output(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/trike-out-XXXXXX", path[96], link[96];
+    assert_non_null(mkdtemp(dir));
+    snprintf(path, sizeof path, "%s/keep.yaml", dir);
+    snprintf(link, sizeof link, "%s/link.yaml", dir);
+    FILE *fp = fopen(path, "w");
+    fputs("old\n", fp);
+    fclose(fp);
+    chmod(path, 0640);
+    const char *bad_init[] = {"check", "--init", BAD "unknown-key.yaml", "-o", path, NULL};
+    assert_int_equal(run(bad_init), 2);
+    assert_int_equal(file_size(path), 4);
+    const char *bad_sweep[] = {"sweep", "--speeds", "x", "-o", path, NULL};
+    assert_int_equal(run(bad_sweep), 2);
+    assert_int_equal(file_size(path), 4);
+    assert_int_equal(symlink(path, link), 0);
+    const char *good[] = {"modes", "-f", "json", "-o", link, NULL};
+    assert_int_equal(run(good), 0);
+    struct stat st;
+    assert_int_equal(lstat(link, &st), 0);
+    assert_true(S_ISLNK(st.st_mode));
+    assert_int_equal(stat(path, &st), 0);
+    assert_int_equal(st.st_mode & 0777, 0640);
+    assert_true(file_size(path) > 100);
+    const char *full[] = {"modes", "-o", "/dev/full", NULL};
+    assert_int_equal(run(full), 3);
+    assert_non_null(strstr(err, "writing '/dev/full' failed"));
+    unlink(link);
+    unlink(path);
+    assert_int_equal(rmdir(dir), 0); /* nothing else left in it */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -370,6 +419,7 @@ int main(void)
         cmocka_unit_test(test_modes_output),
         cmocka_unit_test(test_lti_commands),
         cmocka_unit_test(test_plot_small_stack),
+        cmocka_unit_test(test_atomic_output),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -2,6 +2,10 @@
 #include <getopt.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <limits.h>
+#include <unistd.h>
+#include <sys/stat.h>
+#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
 #include "cli.h"
@@ -217,13 +221,46 @@ int cli_speeds(const cli_opts *o, const trike_model *model, double **u, int *n)
 
 int cli_open_output(cli_opts *o)
 {
+    o->out_tmp[0] = '\0';
     if (!o->out_path) {
         o->out = stdout;
         return -1;
     }
-    o->out = fopen(o->out_path, "w");
-    if (!o->out)
-        return cli_fail("cannot write '%s'", o->out_path);
+    /* a device or pipe (/dev/stdout, /dev/null) is written in place; a file (or the file a
+       link points to) through a temporary file beside it */
+    struct stat st;
+    char real[4096];
+    const char *target = o->out_path;
+    if (stat(o->out_path, &st) == 0 && !S_ISREG(st.st_mode)) {
+        o->out = fopen(o->out_path, "w");
+        return o->out ? -1 : cli_fail("cannot write '%s': %s", o->out_path, strerror(errno));
+    }
+    if (realpath(o->out_path, real))
+        target = real;
+    if (strlen(target) + 16 >= sizeof o->out_tmp)
+        return cli_fail("cannot write '%s': the path is too long", o->out_path);
+    const char *slash = strrchr(target, '/');
+    int dlen = slash ? (int)(slash - target) + 1 : 0;
+    snprintf(o->out_tmp, sizeof o->out_tmp, "%.*s.%s.XXXXXX", dlen, target, slash ? slash + 1 : target);
+    int fd = mkstemp(o->out_tmp);
+    if (fd < 0) {
+        o->out_tmp[0] = '\0';
+        return cli_fail("cannot write '%s': %s", o->out_path, strerror(errno));
+    }
+    /* the new file gets the old one's mode, or the usual 0666 less the umask */
+    mode_t um = umask(0);
+    umask(um);
+    if (fchmod(fd, stat(target, &st) == 0 ? st.st_mode & 07777 : 0666 & ~um) != 0) {
+        /* not fatal: the mode stays mkstemp's 0600 */
+    }
+    o->out = fdopen(fd, "w");
+    if (!o->out) {
+        close(fd);
+        unlink(o->out_tmp);
+        o->out_tmp[0] = '\0';
+        return cli_fail("cannot write '%s': %s", o->out_path, strerror(errno));
+    }
+    snprintf(o->out_final, sizeof o->out_final, "%s", target);
     return -1;
 }
 
@@ -232,11 +269,23 @@ int cli_close_output(cli_opts *o, int code)
     if (!o->out)
         return code;
     int bad = fflush(o->out) != 0 || ferror(o->out);
+    if (o->out_tmp[0] && !bad)
+        bad |= fsync(fileno(o->out)) != 0;
     if (o->out != stdout)
         bad |= fclose(o->out) != 0;
     o->out = NULL;
-    if (bad && code == EXIT_OK)
-        return cli_fail("writing '%s' failed", o->out_path ? o->out_path : "stdout");
+    if (o->out_tmp[0]) {
+        if (bad || code != EXIT_OK || rename(o->out_tmp, o->out_final) != 0) {
+            bad |= code == EXIT_OK;
+            unlink(o->out_tmp);
+        }
+        o->out_tmp[0] = '\0';
+    }
+    if (bad && code == EXIT_OK) {
+        cli_fail("writing '%s' failed%s%s", o->out_path ? o->out_path : "stdout", errno ? ": " : "",
+                 errno ? strerror(errno) : "");
+        return EXIT_NUMERIC;
+    }
     return code;
 }
 

@@ -26,6 +26,8 @@ typedef struct cli_opts {
     int quiet;
     int strict; /* --strict: plausibility warnings are errors (exit 2) */
     FILE *out;
+    char out_tmp[4096];     /* the temporary file -o writes, renamed onto out_final when done */
+    char out_final[4096];   /* out_path, or the file it links to */
 } cli_opts;
 
 /* Option flags a subcommand accepts beyond --format/-o/--set/-q/--help. */
@@ -61,7 +63,9 @@ int cli_system_at(const cli_opts *o, const trike_model *model, trike_eval **ev,
 
 /* Opens o->out (the --output file or stdout). Returns -1 or an exit code. */
 int cli_open_output(cli_opts *o);
-/* Closes the output; returns code, or EXIT_USAGE when writing failed. */
+/* Closes the output; returns code, or EXIT_NUMERIC (3) when writing failed. A file given with
+ * -o is written to a temporary file in its directory, flushed and checked, then renamed onto
+ * it: a failure (or a code other than EXIT_OK) leaves the old file as it was. */
 int cli_close_output(cli_opts *o, int code);
 
 #endif
