@@ -92,9 +92,15 @@ install(FILES ${PROJECT_BINARY_DIR}/include/trike/version.h
 # __muldc3/__divdc3 (Annex G inf/nan recovery) for every complex multiply. The operands there
 # are finite by construction (checked at set-up), and the quotients' |b|^2 cannot overflow
 # for matrices of physical size, so the textbook formulas are exact enough and 2-3x faster.
-set_source_files_properties(lti/freq.c PROPERTIES COMPILE_OPTIONS "-fcx-limited-range")
+# (gcc's flag; clang before 18 has none, and computes them the careful way.)
+include(CheckCCompilerFlag)
+check_c_compiler_flag(-fcx-limited-range TRIKE_HAVE_CX_LIMITED_RANGE)
+if(TRIKE_HAVE_CX_LIMITED_RANGE)
+  set(TRIKE_CX_FLAG -fcx-limited-range)
+endif()
+set_source_files_properties(lti/freq.c PROPERTIES COMPILE_OPTIONS "${TRIKE_CX_FLAG}")
 # sweep.c: the same for its O(n^2) complex loops, and -O3 to vectorise its small products
-set_source_files_properties(lti/sweep.c PROPERTIES COMPILE_OPTIONS "-fcx-limited-range;-O3")
+set_source_files_properties(lti/sweep.c PROPERTIES COMPILE_OPTIONS "${TRIKE_CX_FLAG};-O3")
 # The error-free transformations of the modal set-up need every rounding where it is written
 # (no fused multiply-add the source does not ask for); -O3 vectorises the per-frequency sums
 # (their four lanes of partial sums are written out, so no reassociation is needed).

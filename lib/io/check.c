@@ -139,7 +139,7 @@ static int read_baseline(const char *path, baseline *b, trike_diag *diag)
     struct fy_node *sw = rc == TRIKE_OK ? trike_yaml_get(y.root, "sweep", NULL) : NULL;
     if (sw) {
         static const char *const sk[] = {"from", "to", "points", NULL};
-        double pts;
+        double pts = 0.0;
         rc = trike_yaml_check_keys(&y, sw, sk, "sweep");
         if (rc == TRIKE_OK) rc = req_num(&y, sw, "from", "sweep", &b->from);
         if (rc == TRIKE_OK) rc = req_num(&y, sw, "to", "sweep", &b->to);

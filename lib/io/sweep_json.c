@@ -204,7 +204,7 @@ static int cplx(trike_yaml *y, struct fy_node *n, const char *what, double compl
 {
     if (!n || fy_node_get_type(n) != FYNT_SEQUENCE || fy_node_sequence_item_count(n) != 2)
         return trike_yaml_fail(y, n, TRIKE_EMODEL, "%s must be [re, im]", what);
-    double re, im;
+    double re = 0.0, im = 0.0;
     int rc = trike_yaml_number(y, fy_node_sequence_get_by_index(n, 0), what, &re);
     if (rc == TRIKE_OK) rc = trike_yaml_number(y, fy_node_sequence_get_by_index(n, 1), what, &im);
     *z = re + I * im;

@@ -523,7 +523,7 @@ typedef long long v4i __attribute__((vector_size(32)));
 #define ABS4(v) ((v4d)((v4i)(v) & absmask))
 #define HSUM(v) (((v)[0] + (v)[1]) + ((v)[2] + (v)[3]))
 
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__)
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__)
 __attribute__((target_clones("avx2", "default")))
 #endif
 int freq_modal_eval(freq_modal *fm, double complex s, double rtol, double complex *G)

@@ -446,7 +446,7 @@ static void gemm(int n, int ld, double alpha, const double *A, const double *B, 
 
 /* one speed by continuation; 0 when the chain cannot continue (state unchanged). Its O(n^2)
  * loops are vectorised: an AVX2 clone where the processor has it. */
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__)
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__)
 __attribute__((target_clones("arch=x86-64-v3", "default")))
 #endif
 static int cont_step(cont *c, ctx *cx, double u, double complex *eig, int *ok, trike_diag *diag)
