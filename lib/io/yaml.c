@@ -372,7 +372,8 @@ int trike_yaml_number(trike_yaml *y, struct fy_node *n, const char *what, double
         end++;
     if (!end || end == buf || *end != '\0')
         return trike_yaml_fail(y, n, TRIKE_EMODEL, "%s must be a number, got '%s'", what, buf);
-    if (!isfinite(v) || errno == ERANGE)
+    /* overflow is an error; underflow (a subnormal, or below it to 0) is a number */
+    if (!isfinite(v))
         return trike_yaml_fail(y, n, TRIKE_EMODEL, "%s is out of the range of double: '%s'", what, buf);
     *out = v;
     return TRIKE_OK;
@@ -402,8 +403,9 @@ static int matrix_shape(trike_yaml *y, struct fy_node *n, const char *what, int 
                                "%s must be a matrix written as a list of rows, e.g. [[1, 0], [0, 1]]",
                                what);
     int r = fy_node_sequence_item_count(n), c = -1;
+    void *it = NULL; /* the iterator: get_by_index walks from the head (quadratic) */
     for (int i = 0; i < r; i++) {
-        struct fy_node *row = fy_node_sequence_get_by_index(n, i);
+        struct fy_node *row = fy_node_sequence_iterate(n, &it);
         if (fy_node_get_type(row) != FYNT_SEQUENCE)
             return trike_yaml_fail(y, row, TRIKE_EMODEL,
                                    "%s: row %d must be a list of numbers, e.g. [1, 0]", what, i + 1);
@@ -432,13 +434,30 @@ int trike_yaml_matrix(trike_yaml *y, struct fy_node *n, const char *what, int ro
     rc = trike_mat_alloc(&m, r, c);
     if (rc != TRIKE_OK)
         return trike_yaml_fail(y, n, rc, "out of memory reading %s", what);
+    /* sequences walked with their iterators: one pass over the entries (get_by_index walks
+       from the head, which made a 2000-state matrix O(n^3): 30 s) */
+    void *rit = NULL;
     for (int i = 0; i < r && rc == TRIKE_OK; i++) {
-        struct fy_node *row = fy_node_sequence_get_by_index(n, i);
+        struct fy_node *row = fy_node_sequence_iterate(n, &rit);
+        void *eit = NULL;
         for (int j = 0; j < c && rc == TRIKE_OK; j++) {
+            struct fy_node *e = fy_node_sequence_iterate(row, &eit);
+            double *dst = &TRIKE_MAT_AT(m, i, j);
+            size_t len;
+            const char *str = fy_node_get_type(e) == FYNT_SCALAR ? fy_node_get_scalar(e, &len) : NULL;
+            char *end;
+            char tmp[64];
+            /* the common case, a plain number, without the message's formatting */
+            if (str && len > 0 && len < sizeof tmp) {
+                memcpy(tmp, str, len);
+                tmp[len] = '\0';
+                *dst = strtod(tmp, &end);
+                if (*end == '\0' && isfinite(*dst) && !fy_node_is_alias(e))
+                    continue;
+            }
             char ew[96];
             snprintf(ew, sizeof ew, "%s[%d][%d]", what, i + 1, j + 1);
-            rc = trike_yaml_number(y, fy_node_sequence_get_by_index(row, j), ew,
-                                   &TRIKE_MAT_AT(m, i, j));
+            rc = trike_yaml_number(y, e, ew, dst);
         }
     }
     if (rc != TRIKE_OK) {
