@@ -136,15 +136,29 @@ static int branch_curve(const trike_sweep *sw, int b, int zeta, PLFLT *x, PLFLT 
     return np2;
 }
 
+/* y tick labels written out in full (0.002, not 2 with a "(x10^-3)" that PLplot puts above
+   the panel, where a title or the panel above hides it: a single-pane plot read 0-6 for data
+   of 0-6e-3); a tick within 1e-9 of the range of zero is 0 */
+static void tick_label(PLINT axis, PLFLT value, char *label, PLINT length, PLPointer data)
+{
+    (void)axis;
+    const double span = *(const double *)data;
+    snprintf(label, (size_t)length, "%.6g", fabs(value) < 1e-9 * span ? 0.0 : value);
+}
+
 static void axes(double vx0, double vx1, double vy0, double vy1, double xmin, double xmax, double ymin,
                  double ymax, const char *xopt, const char *xlab, const char *ylab, const char *title)
 {
+    static double span; /* under plot_lock: one plot at a time */
+    span = ymax - ymin;
     plvpor(vx0, vx1, vy0, vy1);
     plwind(xmin, xmax, ymin, ymax);
     plcol0(15);
     plbox("g", 0.0, 0, "g", 0.0, 0);
     plcol0(1);
-    plbox(xopt, 0.0, 0, "bcnstv", 0.0, 0);
+    plslabelfunc(tick_label, &span);
+    plbox(xopt, 0.0, 0, "bcnstvo", 0.0, 0);
+    plslabelfunc(NULL, NULL);
     pllab(xlab, ylab, title);
 }
 

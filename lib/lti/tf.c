@@ -304,15 +304,31 @@ double complex trike_tf_eval_coeffs(const trike_tf *tf, double complex s)
     return nu / de;
 }
 
+/* arg of jw - r on the branch continuous in w; at w -> 0+ a root at the origin gives +pi/2 */
+static double factor_arg(double w, double complex r)
+{
+    if (w == 0.0 && r == 0.0)
+        return M_PI / 2.0;
+    return atan2(w - cimag(r), -creal(r));
+}
+
+static double factor_phase(const trike_tf *tf, double w)
+{
+    double ph = tf->gain < 0.0 ? M_PI : 0.0;
+    for (int i = 0; i < tf->nzeros; i++)
+        ph += factor_arg(w, tf->zeros[i]);
+    for (int i = 0; i < tf->npoles; i++)
+        ph -= factor_arg(w, tf->poles[i]);
+    return ph;
+}
+
 double trike_tf_phase_deg(const trike_tf *tf, double w, double complex h)
 {
     const double deg = 180.0 / M_PI;
-    double ph = tf->gain < 0.0 ? M_PI : 0.0;
-    for (int i = 0; i < tf->nzeros; i++)
-        ph += atan2(w - cimag(tf->zeros[i]), -creal(tf->zeros[i]));
-    for (int i = 0; i < tf->npoles; i++)
-        ph -= atan2(w - cimag(tf->poles[i]), -creal(tf->poles[i]));
-    double phd = ph * deg;
+    /* the branch whose low-frequency limit (w -> 0+) lies in (-180, 180] deg: a positive DC
+       gain starts at 0 deg, not 360 */
+    const double ph0 = factor_phase(tf, 0.0) * deg;
+    double phd = factor_phase(tf, w) * deg - 360.0 * ceil((ph0 - 180.0) / 360.0);
     if (h != 0.0 && isfinite(creal(h)) && isfinite(cimag(h))) {
         double a = carg(h) * deg;
         phd = a + 360.0 * nearbyint((phd - a) / 360.0);
