@@ -30,6 +30,7 @@ set(TRIKE_SOURCES
   lti/margin.c
   lti/sweep.c
   lti/sim.c
+  lti/stepinfo.c
   linalg/expm.c
   linalg/eig.c
   io/yaml.c

@@ -228,10 +228,83 @@ static void test_csv_reader(void **state)
     assert_non_null(strstr(msg, "a NUL byte"));
 }
 
+/* the analytic unit step of wn^2 / (s^2 + 2 zeta wn s + wn^2) */
+static double step2(double zeta, double wn, double t)
+{
+    const double wd = wn * sqrt(1 - zeta * zeta);
+    return 1.0 - exp(-zeta * wn * t) * (cos(wd * t) + zeta / sqrt(1 - zeta * zeta) * sin(wd * t));
+}
+
+/* the first time after a where step2 - level changes sign, by bisection on [a, b] */
+static double bisect(double zeta, double wn, double level, double a, double b)
+{
+    for (int i = 0; i < 200; i++) {
+        double m = 0.5 * (a + b);
+        if ((step2(zeta, wn, a) - level) * (step2(zeta, wn, m) - level) <= 0)
+            b = m;
+        else
+            a = m;
+    }
+    return 0.5 * (a + b);
+}
+
+/* step figures (MATLAB's stepinfo definitions) of a simulated second-order system against
+   closed forms: overshoot 100 exp(-zeta pi / sqrt(1 - zeta^2)) %, peak time pi / wd, and the
+   rise (10 -> 90 %) and 2 % settling times from the analytic response by bisection */
+static void test_step_info(void **state)
+{
+    (void)state;
+    const double zetas[3] = {0.1, 0.4, 0.7}, wn = 3.0;
+    for (int c = 0; c < 3; c++) {
+        const double z = zetas[c], wd = wn * sqrt(1 - z * z);
+        trike_ss sys;
+        assert_int_equal(trike_ss_alloc(&sys, 2, 1, 1, 0), TRIKE_OK);
+        TRIKE_MAT_AT(sys.A, 0, 1) = 1.0;
+        TRIKE_MAT_AT(sys.A, 1, 0) = -wn * wn;
+        TRIKE_MAT_AT(sys.A, 1, 1) = -2 * z * wn;
+        TRIKE_MAT_AT(sys.B, 1, 0) = wn * wn;
+        TRIKE_MAT_AT(sys.C, 0, 0) = 1.0;
+        enum { NT = 100001 };
+        const double T = 20.0, dt = T / (NT - 1);
+        double *t = malloc(NT * sizeof *t), *y = malloc(NT * sizeof *y);
+        for (int k = 0; k < NT; k++)
+            t[k] = k * dt;
+        trike_sim_ws *ws;
+        assert_int_equal(trike_sim_ws_alloc(&ws, 2, 1, 1), TRIKE_OK);
+        assert_int_equal(trike_sim_discretize(&sys, dt, ws), TRIKE_OK);
+        assert_int_equal(trike_sim_step(ws, 0, NT, y), TRIKE_OK);
+        trike_step_info si;
+        assert_int_equal(trike_step_info_compute(t, y, NT, 1, 1.0, &si), TRIKE_OK);
+        const double os = 100 * exp(-z * M_PI / sqrt(1 - z * z)), tp = M_PI / wd;
+        const double tr = bisect(z, wn, 0.9, 0, tp) - bisect(z, wn, 0.1, 0, tp);
+        /* settling: the last crossing of the 2 % band, searched backwards from the envelope */
+        double ts = 0.0;
+        for (double a = T; a > 0; a -= 1e-3)
+            if (fabs(step2(z, wn, a) - 1.0) > 0.02) {
+                double lvl = step2(z, wn, a) > 1 ? 1.02 : 0.98;
+                ts = bisect(z, wn, lvl, a, a + 1e-3);
+                break;
+            }
+        if (!(fabs(si.overshoot_pct - os) <= 1e-6 * os && fabs(si.peak_time - tp) <= dt &&
+              fabs(si.rise_time - tr) <= 1e-6 * tr && fabs(si.settling_time - ts) <= 1e-6 * ts &&
+              si.undershoot_pct == 0.0))
+            fail_msg("zeta %g: overshoot %.10g (%.10g), peak time %.8g (%.8g), rise %.10g (%.10g), settling "
+                     "%.10g (%.10g)", z, si.overshoot_pct, os, si.peak_time, tp, si.rise_time, tr, si.settling_time, ts);
+        /* an integrator's final value is infinite: only the peak */
+        assert_int_equal(trike_step_info_compute(t, y, NT, 1, INFINITY, &si), TRIKE_OK);
+        assert_true(isnan(si.overshoot_pct) && isnan(si.settling_time) && si.peak > 0);
+        trike_sim_ws_free(ws);
+        trike_ss_free(&sys);
+        free(t);
+        free(y);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_csv_reader),
+        cmocka_unit_test(test_step_info),
         cmocka_unit_test(test_expm_closed_forms),
         cmocka_unit_test(test_zoh_exact),
         cmocka_unit_test(test_octave_steps),

@@ -196,8 +196,27 @@ int cmd_sim(int argc, char **argv)
             goto done;
         }
     }
+    /* a step: the figures of each output against its DC gain (the final value) */
+    trike_step_info si[64];
+    if (kind == 0) {
+        trike_tf_ws *tw = NULL;
+        trike_tf tf = {0};
+        rc = trike_tf_ws_alloc(&tw, sys->n, sys->m, sys->p);
+        if (rc == TRIKE_OK) rc = trike_tf_alloc(&tf, sys->n);
+        for (int q = 0; rc == TRIKE_OK && q < nsel; q++) {
+            rc = trike_tf_compute(sys, in, sel[q], &tf, tw);
+            if (rc == TRIKE_OK)
+                rc = trike_step_info_compute(t, y + sel[q], nt, (size_t)sys->p, tf.dcgain, &si[q]);
+        }
+        trike_tf_free(&tf);
+        trike_tf_ws_free(tw);
+        if (rc != TRIKE_OK) {
+            code = cli_fail("sim: step figures: %s", trike_strerror(rc));
+            goto done;
+        }
+    }
     if ((code = cli_open_output(&o)) < 0) {
-        rc = trike_sim_write(t, nt, y, sys->p, sel, nsel, &sys->outputs, o.fmt, o.out);
+        rc = trike_sim_write_step(t, nt, y, sys->p, sel, nsel, &sys->outputs, kind == 0 ? si : NULL, o.fmt, o.out);
         code = cli_close_output(&o, rc == TRIKE_OK ? EXIT_OK : cli_fail("sim: %s", trike_strerror(rc)));
     }
 done:

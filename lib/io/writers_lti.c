@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 #include "io/format.h"
+#include "trike/sim.h"
 #include "io/json.h"
 #include "trike/io.h"
 
@@ -646,6 +647,18 @@ int trike_sweep_write_sens(const trike_sweep *sw, int nk, const char *const *key
 int trike_sim_write(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
                     const trike_names *names, trike_format fmt, FILE *fp)
 {
+    return trike_sim_write_step(t, nt, y, p, sel, nsel, names, NULL, fmt, fp);
+}
+
+/* a step figure, null where undefined (NaN) */
+static struct fy_node *num_or_null(trike_json *j, double v)
+{
+    return isfinite(v) ? trike_json_num(j, v) : trike_json_null(j);
+}
+
+int trike_sim_write_step(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
+                         const trike_names *names, const trike_step_info *si, trike_format fmt, FILE *fp)
+{
     if (fmt == TRIKE_FORMAT_JSON) {
         trike_json j;
         if (trike_json_begin(&j) != TRIKE_OK)
@@ -659,7 +672,52 @@ int trike_sim_write(const double *t, int nt, const double *y, int p, const int *
             trike_json_put(&j, outs, names->name[sel[q]], s);
         }
         trike_json_put(&j, o, "outputs", outs);
+        if (si) {
+            struct fy_node *st = trike_json_map(&j);
+            for (int q = 0; q < nsel; q++) {
+                struct fy_node *e = trike_json_map(&j);
+                trike_json_put(&j, e, "final_value", num_or_null(&j, si[q].final_value));
+                trike_json_put(&j, e, "peak", num_or_null(&j, si[q].peak));
+                trike_json_put(&j, e, "peak_time", num_or_null(&j, si[q].peak_time));
+                trike_json_put(&j, e, "overshoot_pct", num_or_null(&j, si[q].overshoot_pct));
+                trike_json_put(&j, e, "undershoot_pct", num_or_null(&j, si[q].undershoot_pct));
+                trike_json_put(&j, e, "rise_time", num_or_null(&j, si[q].rise_time));
+                trike_json_put(&j, e, "settling_time", num_or_null(&j, si[q].settling_time));
+                trike_json_put(&j, st, names->name[sel[q]], e);
+            }
+            trike_json_put(&j, o, "step_info", st);
+        }
         return trike_json_finish(&j, o, fp);
+    }
+    if (si && fmt != TRIKE_FORMAT_CSV) {
+        /* the figures first, one row per output; then the samples */
+        static const char *const sh[] = {"output", "final value", "peak", "peak time [s]", "overshoot [%]",
+                                         "undershoot [%]", "rise time [s]", "settling time [s]"};
+        trike_table *st;
+        int rc = trike_table_alloc(&st, 8, sh);
+        for (int c = 1; rc == TRIKE_OK && c < 8; c++)
+            trike_table_set_numeric(st, c);
+        for (int q = 0; rc == TRIKE_OK && q < nsel; q++) {
+            char c[8][48];
+            const char *cells[8];
+            const double v[7] = {si[q].final_value, si[q].peak, si[q].peak_time, si[q].overshoot_pct,
+                                 si[q].undershoot_pct, si[q].rise_time, si[q].settling_time};
+            snprintf(c[0], sizeof c[0], "%s", names->name[sel[q]]);
+            for (int k = 0; k < 7; k++) {
+                if (isfinite(v[k]))
+                    trike_fmt_num(c[k + 1], sizeof c[0], v[k], 6);
+                else
+                    snprintf(c[k + 1], sizeof c[0], "-");
+            }
+            for (int k = 0; k < 8; k++)
+                cells[k] = c[k];
+            rc = trike_table_add_row(st, cells);
+        }
+        if (rc == TRIKE_OK) rc = trike_table_write(st, fmt, fp);
+        trike_table_free(st);
+        if (rc != TRIKE_OK)
+            return rc;
+        fputc('\n', fp);
     }
     const char *hdr[65];
     char h0[16];

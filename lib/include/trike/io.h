@@ -91,6 +91,14 @@ int trike_parse_speeds(const char *s, double **u, int *n);
  * {"t": [...], "outputs": {"name": [...]}}. y is nt rows of p; sel/nsel pick the outputs. */
 int trike_sim_write(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
                     const trike_names *names, trike_format fmt, FILE *fp);
+/* The same with the step figures of each selected output (si: nsel entries, or NULL): a table
+ * of them before the samples (text, Markdown), "step_info": {OUTPUT: {"final_value", "peak",
+ * "peak_time", "overshoot_pct", "undershoot_pct", "rise_time", "settling_time"}} in JSON (null
+ * where undefined); CSV keeps to the samples. */
+struct trike_step_info;
+int trike_sim_write_step(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
+                         const trike_names *names, const struct trike_step_info *si, trike_format fmt,
+                         FILE *fp);
 
 struct trike_ride;
 /* trike ride: the metrics (text/Markdown: a table; CSV: one row per time with road, body,

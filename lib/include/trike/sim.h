@@ -12,6 +12,7 @@
 #ifndef TRIKE_SIM_H
 #define TRIKE_SIM_H
 
+#include <stddef.h>
 #include "trike/ss.h"
 
 #ifdef __cplusplus
@@ -58,6 +59,17 @@ int trike_sim_impulse(trike_sim_ws *ws, int input, int nt, double *y);
  * mode (10 s without one, at most 10^4 s) with 20 samples per period of the fastest (at
  * least 200 and at most 10^5 samples). */
 int trike_sim_auto_grid(const trike_ss *sys, double *t_end, int *nt);
+
+/* Step-response figures (lib/lti/stepinfo.c; MATLAB's stepinfo definitions, from rest):
+ * final value (the DC gain yf, given), peak max |y| and its time, overshoot and undershoot in
+ * % of yf, rise time 10 % -> 90 % of yf, settling time into the 2 % band (NaN when the
+ * samples end outside it). y[k * stride] at t[k], k < n. Where yf is 0 or not finite (an
+ * integrator) only the peak is defined, the rest NaN. TRIKE_EINVAL for n < 2. Allocates
+ * nothing. */
+typedef struct trike_step_info {
+    double final_value, peak, peak_time, overshoot_pct, undershoot_pct, rise_time, settling_time;
+} trike_step_info;
+int trike_step_info_compute(const double *t, const double *y, int n, size_t stride, double yf, trike_step_info *out);
 
 #ifdef __cplusplus
 }
