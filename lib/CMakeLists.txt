@@ -48,6 +48,7 @@ set(TRIKE_SOURCES
   io/vehicle_yaml.c
   io/param_deriv.c
   io/csv.c
+  io/export.c
   vehicle/quarter_car.c
   vehicle/three_wheeler.c
   vehicle/limits.c

@@ -411,6 +411,50 @@ static void test_atomic_output(void **state)
     assert_int_equal(rmdir(dir), 0); /* nothing else left in it */
 }
 
+/* trike export: the JSON's A read back gives the model's eigenvalues bit for bit (every number
+   shortest-exact), the CSV has one row per matrix entry, the script builds sys = ss(...) */
+static void test_export(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/trike-export-XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    close(fd);
+    const char *args[] = {"export", "--speed", "8.33", "-o", path, NULL};
+    assert_int_equal(run(args), 0);
+    struct fy_document *doc = fy_document_build_from_file(NULL, path);
+    assert_non_null(doc);
+    struct fy_node *A = ts_at(fy_document_root(doc), "/A");
+    const int n = ts_count(A);
+    trike_mat Am;
+    ts_matrix(A, &Am);
+    trike_model *m;
+    trike_diag d;
+    assert_int_equal(trike_model_read_default(NULL, 0, &m, &d), TRIKE_OK);
+    trike_eval *ev;
+    const trike_ss *sys;
+    assert_int_equal(trike_eval_alloc(m, &ev), TRIKE_OK);
+    assert_int_equal(trike_eval_at(ev, 8.33, &sys, NULL), TRIKE_OK);
+    assert_int_equal(n, sys->n);
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++)
+            assert_true(TRIKE_MAT_AT(Am, i, j) == TRIKE_MAT_AT(sys->A, i, j));
+    assert_int_equal(ts_count(ts_at(fy_document_root(doc), "/states")), n);
+    fy_document_destroy(doc);
+    trike_mat_free(&Am);
+    const char *csv[] = {"export", "--speed", "8.33", "-f", "csv", NULL};
+    assert_int_equal(run(csv), 0);
+    assert_int_equal(lines(out), 1 + n * n + n * sys->m + sys->p * n + sys->p * sys->m);
+    const char *mf[] = {"export", "-f", "m", NULL};
+    assert_int_equal(run(mf), 0);
+    assert_non_null(strstr(out, "sys = ss(A, B, C, D, 'StateName', {'lateral_velocity'"));
+    const char *bad[] = {"export", "-f", "xml", NULL};
+    assert_int_equal(run(bad), 2);
+    trike_eval_free(ev);
+    trike_model_free(m);
+    unlink(path);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -420,6 +464,7 @@ int main(void)
         cmocka_unit_test(test_lti_commands),
         cmocka_unit_test(test_plot_small_stack),
         cmocka_unit_test(test_atomic_output),
+        cmocka_unit_test(test_export),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -14,6 +14,7 @@ int cmd_merge(int argc, char **argv);
 int cmd_check(int argc, char **argv);
 int cmd_sim(int argc, char **argv);
 int cmd_ride(int argc, char **argv);
+int cmd_export(int argc, char **argv);
 
 static const struct {
     const char *name;
@@ -31,6 +32,7 @@ static const struct {
     {"sim", cmd_sim, "time response to a step, impulse, sine or signal file (exact ZOH)"},
     {"ride", cmd_ride, "ride over a bump or road: peak ratio, settling, ISO 2631 weighted RMS, VDV"},
     {"limits", cmd_limits, "skid and tip-over thresholds, which comes first, understeer, yaw gains"},
+    {"export", cmd_export, "A, B, C, D at --speed with names, as JSON, a MATLAB/Octave script or CSV"},
 };
 
 static void usage(FILE *fp)

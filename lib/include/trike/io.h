@@ -72,6 +72,14 @@ void trike_mode_label(const trike_mode *mode, const trike_names *labels, char *b
  * of states/inputs/outputs/coordinates and the matrices with their speed dependence. */
 int trike_info_write(const trike_model *model, trike_format fmt, FILE *fp);
 
+/* trike export (lib/io/export.c): the system at speed u with the names of its states, inputs
+ * and outputs, every number in its shortest exact form. JSON {"model", "speed", "states",
+ * "inputs", "outputs", "A", "B", "C", "D"[, "E"]}; a MATLAB/Octave script defining A..D and
+ * sys = ss(A, B, C, D, 'StateName', ...) (dss with E); CSV rows matrix,row,column,row_name,
+ * column_name,value (1-based). */
+typedef enum trike_export_format { TRIKE_EXPORT_JSON, TRIKE_EXPORT_M, TRIKE_EXPORT_CSV } trike_export_format;
+int trike_export_write(const trike_ss *sys, double u, const char *model_name, trike_export_format fmt, FILE *fp);
+
 /* Two-column numeric CSV (lib/io/csv.c): the rows of path as x[i], y[i] (allocated; the
  * caller frees both), strict: a row is two finite numbers separated by ',' or ';' and nothing
  * else; blank lines and '#' comments are skipped; the first other line may be a header when

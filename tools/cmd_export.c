@@ -1,0 +1,57 @@
+/* trike export: the model's A, B, C, D at one speed for other tools (docs/cli.md#export). */
+#include <string.h>
+#include "cli.h"
+
+static const char usage[] =
+    "usage: trike export [MODEL.yaml] [--speed U] [--format json|m|csv] [-o FILE] [--set KEY=VALUE]\n"
+    "The state-space system at the speed (the model's nominal one by default): A, B, C, D (and E\n"
+    "for a descriptor model) with the names of states, inputs and outputs, every number exact.\n"
+    "json (default): {speed, states, inputs, outputs, A, B, C, D}; m: a MATLAB/Octave script\n"
+    "that builds sys = ss(A, B, C, D, ...) with the names; csv: matrix,row,column,... rows.\n";
+
+int cmd_export(int argc, char **argv)
+{
+    /* --format m is this command's own (the common parser knows table|csv|md|json) */
+    char *args[256];
+    int k = 1;
+    trike_export_format ef = TRIKE_EXPORT_JSON;
+    args[0] = argv[0];
+    for (int i = 1; i < argc; i++) {
+        if ((!strcmp(argv[i], "--format") || !strcmp(argv[i], "-f")) && i + 1 < argc) {
+            const char *f = argv[++i];
+            if (!strcmp(f, "json"))
+                ef = TRIKE_EXPORT_JSON;
+            else if (!strcmp(f, "m") || !strcmp(f, "matlab") || !strcmp(f, "octave"))
+                ef = TRIKE_EXPORT_M;
+            else if (!strcmp(f, "csv"))
+                ef = TRIKE_EXPORT_CSV;
+            else
+                return cli_fail("export: --format '%s': expected json, m or csv", f);
+            continue;
+        }
+        if (k == 255)
+            return cli_fail("export: too many arguments");
+        args[k++] = argv[i];
+    }
+    args[k] = NULL;
+    cli_opts o = {0};
+    int code = cli_parse(k, args, &o, CLI_SPEED, usage);
+    if (code >= 0)
+        return code;
+    trike_model *model = NULL;
+    trike_eval *ev = NULL;
+    const trike_ss *sys;
+    double u;
+    if ((code = cli_load_model(&o, &model)) >= 0)
+        return code;
+    if ((code = cli_system_at(&o, model, &ev, &sys, &u)) >= 0)
+        goto done;
+    if ((code = cli_open_output(&o)) < 0) {
+        int rc = trike_export_write(sys, u, trike_model_name(model), ef, o.out);
+        code = cli_close_output(&o, rc == TRIKE_OK ? EXIT_OK : cli_fail("export: %s", trike_strerror(rc)));
+    }
+done:
+    trike_eval_free(ev);
+    trike_model_free(model);
+    return code;
+}
