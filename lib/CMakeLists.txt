@@ -49,6 +49,7 @@ set(TRIKE_SOURCES
   io/param_deriv.c
   io/csv.c
   io/export.c
+  io/suggest.c
   vehicle/quarter_car.c
   vehicle/three_wheeler.c
   vehicle/limits.c

@@ -455,6 +455,29 @@ static void test_export(void **state)
     unlink(path);
 }
 
+/* help for mistakes: the nearest command, option, --set key (reported as the override, not
+   as a place in the model file) and channel name */
+static void test_suggestions(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *args[6];
+        const char *needle;
+    } cases[] = {
+        {{"mdoes", NULL}, "unknown command 'mdoes': did you mean 'modes'?"},
+        {{"modes", "--speeed", "3", NULL}, "unknown option '--speeed': did you mean '--speed'?"},
+        {{"modes", "--set", "steering.trial=0.08", NULL},
+         "--set steering.trial=0.08: unknown key 'trial' in steering: did you mean 'trail'?"},
+        {{"tf", "--input", "T_stere", "--output", "yaw_rate", NULL}, "did you mean 'T_steer'?"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        int rc = run(cases[i].args);
+        if (rc != 2 || !strstr(err, cases[i].needle))
+            fail_msg("case %zu: exit %d: %s", i, rc, err);
+    }
+    assert_null(trike_closest("zzzzzz", (const char *const[]){"modes", "sweep", NULL}, -1));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -465,6 +488,7 @@ int main(void)
         cmocka_unit_test(test_plot_small_stack),
         cmocka_unit_test(test_atomic_output),
         cmocka_unit_test(test_export),
+        cmocka_unit_test(test_suggestions),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -150,9 +150,18 @@ int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *u
         case ':':
             return cli_fail("%s: option '%s' needs a value (see trike %s --help)", o->cmd,
                             argv[optind - 1], o->cmd);
-        default:
-            return cli_fail("%s: unknown option '%s' (see trike %s --help)", o->cmd,
-                            argv[optind - 1], o->cmd);
+        default: {
+            /* the closest long option ("--speeed" -> "--speed") */
+            const char *arg = argv[optind - 1], *cand[32];
+            int nc = 0;
+            for (int i = 0; longopts[i].name && nc < 32; i++)
+                cand[nc++] = longopts[i].name;
+            const char *near = !strncmp(arg, "--", 2) ? trike_closest(arg + 2, cand, nc) : NULL;
+            if (near)
+                return cli_fail("%s: unknown option '%s': did you mean '--%s'? (see trike %s --help)", o->cmd, arg,
+                                near, o->cmd);
+            return cli_fail("%s: unknown option '%s' (see trike %s --help)", o->cmd, arg, o->cmd);
+        }
         }
     }
     if (optind < argc)
@@ -311,6 +320,10 @@ static int find_channel(const char *what, const char *s, const trike_names *name
         strncat(list, i ? ", " : "", sizeof list - strlen(list) - 1);
         strncat(list, names->name[i], sizeof list - strlen(list) - 1);
     }
+    const char *near = trike_closest(s, (const char *const *)names->name, names->count);
+    if (near)
+        return cli_fail("--%s '%s': no such %s: did you mean '%s'? (the model has %s; or give a 1-based index)",
+                        what, s, what, near, list);
     return cli_fail("--%s '%s': no such %s (the model has %s; or give a 1-based index)", what, s,
                     what, list);
 }

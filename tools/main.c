@@ -66,5 +66,11 @@ int main(int argc, char **argv)
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         if (!strcmp(argv[1], commands[i].name))
             return commands[i].run(argc - 1, argv + 1);
+    const char *names[sizeof commands / sizeof commands[0]];
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        names[i] = commands[i].name;
+    const char *near = trike_closest(argv[1], names, (int)(sizeof names / sizeof names[0]));
+    if (near)
+        return cli_fail("unknown command '%s': did you mean '%s'? (see trike --help)", argv[1], near);
     return cli_fail("unknown command '%s' (see trike --help)", argv[1]);
 }

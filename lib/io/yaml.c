@@ -14,6 +14,7 @@
 #include <string.h>
 #include <strings.h>
 #include "io/yaml.h"
+#include "trike/io.h"
 
 static void diag_set(trike_diag *d, const char *file, int line, int col, const char *msg)
 {
@@ -334,13 +335,20 @@ int trike_yaml_check_keys(trike_yaml *y, struct fy_node *map, const char *const 
             if (strlen(allowed[i]) == len && memcmp(allowed[i], s, len) == 0)
                 ok = 1;
         if (!ok) {
-            char list[300] = "";
+            char list[300] = "", word[64] = "";
             for (int i = 0; allowed[i]; i++) {
                 strncat(list, i ? ", " : "", sizeof list - strlen(list) - 1);
                 strncat(list, allowed[i], sizeof list - strlen(list) - 1);
             }
-            return trike_yaml_fail(y, k, TRIKE_EMODEL, "unknown key '%.*s' in %s (allowed: %s)",
-                                   s ? (int)(len > 60 ? 60 : len) : 1, s ? s : "?", what, list);
+            snprintf(word, sizeof word, "%.*s", s ? (int)(len > 60 ? 60 : len) : 1, s ? s : "?");
+            const char *near = trike_closest(word, allowed, -1);
+            char hint[96] = "";
+            if (near)
+                snprintf(hint, sizeof hint, ": did you mean '%s'?", near);
+            /* a key a --set override added is reported as the override's */
+            struct fy_node *at = override_of(y, fy_node_pair_value(p)) >= 0 ? fy_node_pair_value(p) : k;
+            return trike_yaml_fail(y, at, TRIKE_EMODEL, "unknown key '%s' in %s%s (allowed: %s)", word, what, hint,
+                                   list);
         }
     }
     return TRIKE_OK;

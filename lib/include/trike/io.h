@@ -80,6 +80,10 @@ int trike_info_write(const trike_model *model, trike_format fmt, FILE *fp);
 typedef enum trike_export_format { TRIKE_EXPORT_JSON, TRIKE_EXPORT_M, TRIKE_EXPORT_CSV } trike_export_format;
 int trike_export_write(const trike_ss *sys, double u, const char *model_name, trike_export_format fmt, FILE *fp);
 
+/* The candidate closest to a mistyped word ("trial" -> "trail"), or NULL when none is within
+ * 1 edit (words up to 4 letters), 2 (up to 8) or 3 (longer); n < 0: cand is NULL-terminated. */
+const char *trike_closest(const char *word, const char *const *cand, int n);
+
 /* Two-column numeric CSV (lib/io/csv.c): the rows of path as x[i], y[i] (allocated; the
  * caller frees both), strict: a row is two finite numbers separated by ',' or ';' and nothing
  * else; blank lines and '#' comments are skipped; the first other line may be a header when
