@@ -478,6 +478,30 @@ static void test_suggestions(void **state)
     assert_null(trike_closest("zzzzzz", (const char *const[]){"modes", "sweep", NULL}, -1));
 }
 
+/* -o FILE.json picks JSON when --format does not say; more arguments than a command takes
+   are an error, not silently dropped */
+static void test_output_extension(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/trike-ext-XXXXXX.json";
+    int fd = mkstemps(path, 5);
+    assert_true(fd >= 0);
+    close(fd);
+    const char *args[] = {"modes", "-o", path, NULL};
+    assert_int_equal(run(args), 0);
+    FILE *fp = fopen(path, "r");
+    assert_true(fp && fgetc(fp) == '{');
+    fclose(fp);
+    unlink(path);
+    const char *many[300];
+    many[0] = "limits";
+    for (int i = 1; i < 299; i++)
+        many[i] = "-q";
+    many[299] = NULL;
+    assert_int_equal(run(many), 2);
+    assert_non_null(strstr(err, "too many arguments"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -489,6 +513,7 @@ int main(void)
         cmocka_unit_test(test_atomic_output),
         cmocka_unit_test(test_export),
         cmocka_unit_test(test_suggestions),
+        cmocka_unit_test(test_output_extension),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -67,6 +67,7 @@ int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *u
         {NULL, 0, NULL, 0}};
     o->cmd = argv[0];
     o->fmt = TRIKE_FORMAT_TABLE;
+    int fmt_given = 0;
     o->rtol = TRIKE_FREQ_DEFAULT_RTOL;
     opterr = 0;
     optind = 1;
@@ -76,6 +77,7 @@ int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *u
         case 'f':
             if (trike_format_parse(optarg, &o->fmt) != TRIKE_OK)
                 return cli_fail("--format '%s': expected table, csv, md or json", optarg);
+            fmt_given = 1;
             break;
         case OPT_OUTPUT:
             if (accept & CLI_CHANNEL)
@@ -164,6 +166,10 @@ int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *u
         }
         }
     }
+    /* -o FILE.json|.csv|.md picks the format when --format does not */
+    const char *dot = o->out_path ? strrchr(o->out_path, '.') : NULL;
+    if (!fmt_given && dot && (!strcmp(dot, ".json") || !strcmp(dot, ".csv") || !strcmp(dot, ".md")))
+        trike_format_parse(dot + 1, &o->fmt);
     if (optind < argc)
         o->model_path = argv[optind++];
     if (optind < argc)

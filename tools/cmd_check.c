@@ -50,7 +50,9 @@ int cmd_check(int argc, char **argv)
     int init = 0, update = 0, k = 1;
     char *args[256];
     args[0] = argv[0];
-    for (int i = 1; i < argc && k < 255; i++) {
+    for (int i = 1; i < argc; i++) {
+        if (k >= 255)
+            return cli_fail("%s: too many arguments (at most 254)", argv[0]);
         if (!strcmp(argv[i], "--junit") && i + 1 < argc)
             junit = argv[++i];
         else if (!strcmp(argv[i], "--init"))

@@ -20,7 +20,9 @@ int cmd_limits(int argc, char **argv)
     int nmu = 0, k = 1;
     char *args[256];
     args[0] = argv[0];
-    for (int i = 1; i < argc && k < 255; i++) {
+    for (int i = 1; i < argc; i++) {
+        if (k >= 255)
+            return cli_fail("%s: too many arguments (at most 254)", argv[0]);
         if ((!strcmp(argv[i], "--radius") || !strcmp(argv[i], "--mu")) && i + 1 < argc) {
             char *end;
             if (!strcmp(argv[i], "--radius")) {

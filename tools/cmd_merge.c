@@ -20,7 +20,9 @@ int cmd_merge(int argc, char **argv)
      * is not one */
     static const char *const valued[] = {"-o", "--output", "--output-file", "-f", "--format",
                                          "-s", "--set"};
-    for (int i = 1; i < argc && k < 254; i++) {
+    for (int i = 1; i < argc; i++) {
+        if (k >= 253 || nf >= 256)
+            return cli_fail("merge: too many arguments (at most 253 options and 256 shards)");
         size_t len = strlen(argv[i]);
         int takes = 0;
         for (size_t q = 0; q < sizeof valued / sizeof valued[0]; q++)
@@ -28,7 +30,7 @@ int cmd_merge(int argc, char **argv)
         if (takes && i + 1 < argc) {
             args[k++] = argv[i];
             args[k++] = argv[++i];
-        } else if (argv[i][0] != '-' && len > 5 && !strcmp(argv[i] + len - 5, ".json") && nf < 256) {
+        } else if (argv[i][0] != '-' && len > 5 && !strcmp(argv[i] + len - 5, ".json")) {
             files[nf++] = argv[i];
         } else {
             args[k++] = argv[i];

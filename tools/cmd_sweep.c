@@ -107,7 +107,9 @@ int cmd_sweep(int argc, char **argv)
     char *args[256];
     int k = 1;
     args[0] = argv[0];
-    for (int i = 1; i < argc && k < 255; i++) {
+    for (int i = 1; i < argc; i++) {
+        if (k >= 255)
+            return cli_fail("%s: too many arguments (at most 254)", argv[0]);
         if (!strcmp(argv[i], "--threads") && i + 1 < argc) {
             char *end;
             threads = (int)strtol(argv[++i], &end, 10);
