@@ -405,6 +405,11 @@ static void test_input_paths(void **state)
     assert_int_equal(trike_model_read_file(dir, NULL, 0, &m, &d), TRIKE_EIO);
     assert_non_null(strstr(d.message, "directory"));
     rmdir(dir);
+    static const trike_override empty[] = {{".", "1"}, {"steering..trail", "1"}, {"mass.", "1"}};
+    for (int i = 0; i < 3; i++) {
+        assert_int_equal(trike_model_read_default(&empty[i], 1, &m, &d), TRIKE_EMODEL);
+        assert_non_null(strstr(d.message, "empty component"));
+    }
     const trike_override ov = {"name", "%\x97"};
     assert_int_equal(trike_model_read_default(&ov, 1, &m, &d), TRIKE_EMODEL);
     assert_non_null(strstr(d.message, "YAML directives"));

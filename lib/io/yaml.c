@@ -636,6 +636,9 @@ int trike_yaml_apply_overrides(trike_yaml *y, const trike_override *ov, size_t n
         if (!o->key || !o->value || !o->key[0] || strlen(o->key) >= sizeof path)
             return ov_fail(y, o, "an override is KEY=VALUE with a non-empty KEY%s", "");
         snprintf(path, sizeof path, "%s", o->key);
+        /* every component named: "." or "a..b" would walk nowhere and be ignored */
+        if (path[0] == '.' || path[strlen(path) - 1] == '.' || strstr(path, ".."))
+            return ov_fail(y, o, "the key has an empty component (KEY is a.b.c)%s", "");
         int line, col;
         const char *why;
         if (check_text(o->value, strlen(o->value), &line, &col, &why) ||
