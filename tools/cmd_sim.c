@@ -62,7 +62,7 @@ int cmd_sim(int argc, char **argv)
     trike_eval *ev = NULL;
     trike_sim_ws *ws = NULL;
     double *t = NULL, *w = NULL, *y = NULL, u;
-    int nt = 0, in, sel[64], nsel = 0;
+    int nt = 0, in, sel[TRIKE_SIM_MAX_OUTPUTS], nsel = 0;
     const trike_ss *sys;
     if ((code = cli_load_model(&o, &model)) >= 0)
         return code;
@@ -73,7 +73,11 @@ int cmd_sim(int argc, char **argv)
     if (o.output) {
         char buf[1024];
         snprintf(buf, sizeof buf, "%s", o.output);
-        for (char *tok = strtok(buf, ","); tok && nsel < 64; tok = strtok(NULL, ",")) {
+        for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+            if (nsel == TRIKE_SIM_MAX_OUTPUTS) {
+                code = cli_fail("sim: --output: at most %d outputs", TRIKE_SIM_MAX_OUTPUTS);
+                goto done;
+            }
             cli_opts oo = {0};
             oo.output = tok;
             int dummy;
@@ -82,7 +86,12 @@ int cmd_sim(int argc, char **argv)
             nsel++;
         }
     } else {
-        for (nsel = 0; nsel < sys->p && nsel < 64; nsel++)
+        if (sys->p > TRIKE_SIM_MAX_OUTPUTS) {
+            code = cli_fail("sim: the model has %d outputs; choose at most %d with --output", sys->p,
+                            TRIKE_SIM_MAX_OUTPUTS);
+            goto done;
+        }
+        for (nsel = 0; nsel < sys->p; nsel++)
             sel[nsel] = nsel;
     }
     int kind = !strcmp(signal, "step") ? 0 : !strcmp(signal, "impulse") ? 1 : !strncmp(signal, "sine", 4) ? 2
@@ -199,7 +208,7 @@ int cmd_sim(int argc, char **argv)
         }
     }
     /* a step: the figures of each output against its DC gain (the final value) */
-    trike_step_info si[64];
+    trike_step_info si[TRIKE_SIM_MAX_OUTPUTS];
     if (kind == 0) {
         trike_tf_ws *tw = NULL;
         trike_tf tf = {0};

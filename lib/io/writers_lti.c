@@ -719,9 +719,9 @@ int trike_sim_write_step(const double *t, int nt, const double *y, int p, const 
             return rc;
         fputc('\n', fp);
     }
-    const char *hdr[65];
+    const char *hdr[TRIKE_SIM_MAX_OUTPUTS + 1];
     char h0[16];
-    if (nsel > 64)
+    if (nsel > TRIKE_SIM_MAX_OUTPUTS)
         return TRIKE_EINVAL;
     snprintf(h0, sizeof h0, "%s", fmt == TRIKE_FORMAT_CSV ? "t_s" : "t [s]");
     hdr[0] = h0;
@@ -732,8 +732,8 @@ int trike_sim_write_step(const double *t, int nt, const double *y, int p, const 
     for (int q = 0; rc == TRIKE_OK && q <= nsel; q++)
         trike_table_set_numeric(tb, q);
     const int dg = fmt == TRIKE_FORMAT_CSV ? 17 : 6;
-    char cells[65][40];
-    const char *row[65];
+    char cells[TRIKE_SIM_MAX_OUTPUTS + 1][40];
+    const char *row[TRIKE_SIM_MAX_OUTPUTS + 1];
     for (int q = 0; q <= nsel; q++)
         row[q] = cells[q];
     for (int k = 0; rc == TRIKE_OK && k < nt; k++) {

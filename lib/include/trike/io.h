@@ -101,6 +101,7 @@ int trike_parse_speeds(const char *s, double **u, int *n);
 
 /* trike sim: one row per time with the selected outputs (text/CSV/Markdown); JSON
  * {"t": [...], "outputs": {"name": [...]}}. y is nt rows of p; sel/nsel pick the outputs. */
+#define TRIKE_SIM_MAX_OUTPUTS 256 /* nsel at most this (TRIKE_EINVAL beyond) */
 int trike_sim_write(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
                     const trike_names *names, trike_format fmt, FILE *fp);
 /* The same with the step figures of each selected output (si: nsel entries, or NULL): a table
