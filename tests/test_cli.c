@@ -220,7 +220,14 @@ static void test_lti_commands(void **state)
     const char *s2[] = {"sweep", "--speeds", "1:20:20", "-f", "json", NULL};
     assert_int_equal(run(s2), 0);
     snprintf(full, sizeof full, "%s", out);
-    const char *sf1 = "/tmp/trike-test-shard1.json", *sf2 = "/tmp/trike-test-shard2.json";
+    /* per-process names: two suites running at once must not share files */
+    char sf1[64], sf2[64], g1[64], g2[64], gsb[3][64];
+    snprintf(sf1, sizeof sf1, "/tmp/trike-test-%d-shard1.json", (int)getpid());
+    snprintf(sf2, sizeof sf2, "/tmp/trike-test-%d-shard2.json", (int)getpid());
+    snprintf(g1, sizeof g1, "/tmp/trike-test-%d-full.json", (int)getpid());
+    snprintf(g2, sizeof g2, "/tmp/trike-test-%d-merged.json", (int)getpid());
+    for (int q = 0; q < 3; q++)
+        snprintf(gsb[q], sizeof gsb[q], "/tmp/trike-test-%d-g%d.json", (int)getpid(), q + 1);
     const char *s3[] = {"sweep", "--speeds", "1:20:20", "--shard", "1/2", "-o", sf1, NULL};
     const char *s4[] = {"sweep", "--speeds", "1:20:20", "--shard", "2/2", "-o", sf2, NULL};
     assert_int_equal(run(s3), 0);
@@ -234,8 +241,7 @@ static void test_lti_commands(void **state)
     unlink(sf2);
     /* a grid longer than a continuation segment (256 speeds), three shards cutting segments,
      * the merge written with -o NAME.json (a value, not a shard): the single run's bytes */
-    const char *g1 = "/tmp/trike-test-full.json", *g2 = "/tmp/trike-test-merged.json";
-    const char *gs[3] = {"/tmp/trike-test-g1.json", "/tmp/trike-test-g2.json", "/tmp/trike-test-g3.json"};
+    const char *gs[3] = {gsb[0], gsb[1], gsb[2]};
     const char *w1[] = {"sweep", "--speeds", "1:20:700", "-o", g1, "-f", "json", NULL};
     assert_int_equal(run(w1), 0);
     for (int q = 0; q < 3; q++) {

@@ -294,7 +294,8 @@ static void test_json_round_trip(void **state)
         u[k] = 0.25 * k;
     trike_sweep sw, back;
     assert_int_equal(trike_sweep_run(m, u, 41, NULL, &sw, NULL), TRIKE_OK);
-    const char *path = "/tmp/trike-test-sweep.json";
+    char path[64];
+    snprintf(path, sizeof path, "/tmp/trike-test-%d-sweep.json", (int)getpid());
     FILE *fp = fopen(path, "w");
     assert_non_null(fp);
     assert_int_equal(trike_sweep_write(&sw, TRIKE_FORMAT_JSON, fp), TRIKE_OK);
