@@ -138,6 +138,19 @@ static double json_number(const char *text, const char *key)
     return strtod(p + strlen(pat), NULL);
 }
 
+/* the file at path begins with magic (a plot replaces its file by a rename, so it is read
+ * by its name, not through a descriptor opened before) */
+static int file_starts(const char *path, const char *magic)
+{
+    char head[16] = {0};
+    const size_t n = strlen(magic);
+    FILE *fp = fopen(path, "rb");
+    const int ok = fp && fread(head, 1, n, fp) == n && !memcmp(head, magic, n);
+    if (fp)
+        fclose(fp);
+    return ok;
+}
+
 static void test_lti_commands(void **state)
 {
     (void)state;
@@ -175,11 +188,10 @@ static void test_lti_commands(void **state)
     assert_int_equal(run(a5), 0);
     const char *a6[] = {"bode", TRIKE_TEST_DATA "/loop-golden.yaml", "--plot", png, "--rad", "--freq", "0.1:100:50", NULL};
     assert_int_equal(run(a6), 0);
-    char head[8] = {0};
-    assert_true(read(f1, head, 5) == 5 && !memcmp(head, "<?xml", 5));
-    assert_true(read(f2, head, 4) == 4 && !memcmp(head, "\x89PNG", 4));
     close(f1);
     close(f2);
+    assert_true(file_starts(svg, "<?xml"));
+    assert_true(file_starts(png, "\x89PNG"));
     unlink(svg);
     unlink(png);
     /* bad channel, bad frequencies, bad plot file: exit 2, one line */
@@ -192,6 +204,23 @@ static void test_lti_commands(void **state)
     const char *b3[] = {"bode", TRIKE_TEST_DATA "/loop-golden.yaml", "--plot", "/tmp/x.jpg", NULL};
     assert_int_equal(run(b3), 2);
     assert_non_null(strstr(err, ".svg or .png"));
+    /* a plot that cannot be created is bad usage; one whose write fails (a full device) exits 3 */
+    const char *b3a[] = {"bode", TRIKE_TEST_DATA "/loop-golden.yaml", "--plot", "/nonexistent-dir/x.svg", NULL};
+    assert_int_equal(run(b3a), 2);
+    assert_non_null(strstr(err, "cannot create the plot file"));
+    if (access("/dev/full", W_OK) == 0) {
+        char full[] = "/tmp/trike-test-XXXXXX.svg";
+        int ff = mkstemps(full, 4);
+        assert_true(ff >= 0);
+        close(ff);
+        unlink(full);
+        assert_int_equal(symlink("/dev/full", full), 0);
+        const char *b3b[] = {"bode", TRIKE_TEST_DATA "/loop-golden.yaml", "--plot", full, NULL};
+        assert_int_equal(run(b3b), 3);
+        assert_int_equal(lines(err), 1);
+        assert_non_null(strstr(err, "writing the plot failed"));
+        unlink(full);
+    }
     const char *b4[] = {"tf", TRIKE_TEST_DATA "/loop-golden.yaml", "--speed", "1,2", NULL};
     assert_int_equal(run(b4), 2);
     const char *b5[] = {"modes", TRIKE_TEST_DATA "/loop-golden.yaml", "--freq", "1", NULL};
@@ -275,11 +304,10 @@ static void test_lti_commands(void **state)
     assert_int_equal(run(s7), 0);
     assert_non_null(strstr(out, "steering.trail,0.059999999999999998"));
     char svg2[] = "/tmp/trike-test-XXXXXX.svg";
-    int f3 = mkstemps(svg2, 4);
+    close(mkstemps(svg2, 4));
     const char *s8[] = {"sweep", "--speeds", "1:20:20", "--plot", svg2, NULL};
     assert_int_equal(run(s8), 0);
-    assert_true(read(f3, head, 5) == 5 && !memcmp(head, "<?xml", 5));
-    close(f3);
+    assert_true(file_starts(svg2, "<?xml"));
     unlink(svg2);
     const char *s9[] = {"sweep", "--speeds", "5,3,1", NULL};
     assert_int_equal(run(s9), 2);
@@ -363,9 +391,8 @@ static void test_plot_small_stack(void **state)
     assert_int_equal(pthread_join(th, &res), 0);
     pthread_attr_destroy(&at);
     assert_int_equal(*(int *)res, TRIKE_OK);
-    char head[4];
-    assert_true(read(fd, head, 4) == 4 && !memcmp(head, "\x89PNG", 4));
     close(fd);
+    assert_true(file_starts(png, "\x89PNG"));
     unlink(png);
 }
 

@@ -45,6 +45,12 @@ int cli_fail_diag(int status, const trike_diag *d)
     return cli_exit_code(status);
 }
 
+int cli_fail_plot(int status, const trike_diag *d)
+{
+    const int code = cli_fail_diag(status, d);
+    return status == TRIKE_EIO ? EXIT_NUMERIC : code;
+}
+
 int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *usage)
 {
     enum { OPT_SPEED = 256, OPT_SPEEDS, OPT_OUTFILE, OPT_INPUT, OPT_FREQ, OPT_RAD, OPT_PLOT,

@@ -81,7 +81,7 @@ int cmd_bode(int argc, char **argv)
         trike_diag d = {0};
         rc = trike_plot_bode(&bode, &ch, o.plot, &d);
         if (rc != TRIKE_OK) {
-            code = cli_fail_diag(rc, &d);
+            code = cli_fail_plot(rc, &d);
             goto done;
         }
     }

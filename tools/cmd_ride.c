@@ -109,7 +109,7 @@ int cmd_ride(int argc, char **argv)
         free(y);
         trike_names_free(&nm);
         if (rc != TRIKE_OK) {
-            code = cli_fail_diag(rc, &d);
+            code = cli_fail_plot(rc, &d);
             goto done;
         }
     }

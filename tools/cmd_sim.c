@@ -203,7 +203,7 @@ int cmd_sim(int argc, char **argv)
         trike_diag d = {0};
         rc = trike_plot_time(t, nt, y, sys->p, sel, nsel, &sys->outputs, title, o.plot, &d);
         if (rc != TRIKE_OK) {
-            code = cli_fail_diag(rc, &d);
+            code = cli_fail_plot(rc, &d);
             goto done;
         }
     }

@@ -252,7 +252,7 @@ int cmd_sweep(int argc, char **argv)
         trike_diag pd = {0};
         rc = trike_plot_sweep(&sw, o.plot, &pd);
         if (rc != TRIKE_OK) {
-            code = cli_close_output(&o, cli_fail_diag(rc, &pd));
+            code = cli_close_output(&o, cli_fail_plot(rc, &pd));
             goto done;
         }
     }

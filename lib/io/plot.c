@@ -4,6 +4,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <plplot.h>
 #include "trike/plot.h"
 #include "trike/sweep.h"
@@ -27,7 +29,14 @@ static int fail(trike_diag *d, const char *path, int status, const char *msg)
     return status;
 }
 
-/* checks the file and the device, then opens a PLplot stream on it; the lock is held after */
+/* The plot is drawn into a temporary file beside the target (in TMPDIR for a device or pipe
+ * target), checked to be complete (an SVG ends with </svg>, a PNG with its IEND chunk: PLplot
+ * says nothing when the disk is full), and then renamed onto the target (or copied to the
+ * device with checked writes), so a failure leaves the old file and is reported. Under
+ * plot_lock: one plot at a time. */
+static char tmp_path[4096];
+static int to_device;
+
 static int plot_open(const char *path, trike_diag *d)
 {
     const char *dot = strrchr(path, '.');
@@ -38,11 +47,21 @@ static int plot_open(const char *path, trike_diag *d)
         dev = "pngcairo";
     else
         return fail(d, path, TRIKE_EINVAL, "a plot file must end in .svg or .png");
-    FILE *fp = fopen(path, "w");
-    if (!fp)
-        return fail(d, path, TRIKE_EIO, "cannot write the plot file");
-    fclose(fp);
     pthread_mutex_lock(&plot_lock);
+    struct stat st;
+    to_device = stat(path, &st) == 0 && !S_ISREG(st.st_mode);
+    const char *slash = strrchr(path, '/'), *tmpdir = getenv("TMPDIR");
+    const int dlen = slash ? (int)(slash - path) + 1 : 0;
+    if (to_device)
+        snprintf(tmp_path, sizeof tmp_path, "%s/trike-plot-XXXXXX%s", tmpdir && tmpdir[0] ? tmpdir : "/tmp", dot);
+    else
+        snprintf(tmp_path, sizeof tmp_path, "%.*s.%s.XXXXXX%s", dlen, path, slash ? slash + 1 : path, dot);
+    int fd = strlen(tmp_path) + 1 < sizeof tmp_path ? mkstemps(tmp_path, (int)strlen(dot)) : -1;
+    if (fd < 0) {
+        pthread_mutex_unlock(&plot_lock);
+        return fail(d, path, TRIKE_EINVAL, "cannot create the plot file there");
+    }
+    close(fd);
     const char **menu, **names;
     int ndev = 64;
     const char *menus[64], *devs[64];
@@ -53,6 +72,7 @@ static int plot_open(const char *path, trike_diag *d)
     for (int i = 0; i < ndev; i++)
         have |= !strcmp(names[i], dev);
     if (!have) {
+        unlink(tmp_path);
         pthread_mutex_unlock(&plot_lock);
         return fail(d, path, TRIKE_ENOTSUP,
                     !strcmp(dev, "pngcairo") ? "PLplot has no PNG device: install the Debian package plplot-driver-cairo"
@@ -60,7 +80,7 @@ static int plot_open(const char *path, trike_diag *d)
     }
     plsabort(quiet_abort);
     plsdev(dev);
-    plsfnam(path);
+    plsfnam(tmp_path);
     plspage(0.0, 0.0, 960, 720, 0, 0);
     plscolbg(255, 255, 255);
     for (int i = 0; i < 8; i++)
@@ -71,10 +91,58 @@ static int plot_open(const char *path, trike_diag *d)
     return TRIKE_OK;
 }
 
-static void plot_close(void)
+/* the drawn file is whole: an SVG's last tag is </svg>, a PNG's last chunk IEND */
+static int complete(const char *file, const char *path)
+{
+    FILE *fp = fopen(file, "rb");
+    if (!fp)
+        return 0;
+    char tail[64] = "";
+    long n = 0;
+    if (fseek(fp, 0, SEEK_END) == 0 && (n = ftell(fp)) > 0) {
+        long k = n < 63 ? n : 63;
+        fseek(fp, n - k, SEEK_SET);
+        k = (long)fread(tail, 1, (size_t)k, fp);
+        tail[k] = '\0';
+        n = k;
+    }
+    fclose(fp);
+    const char *dot = strrchr(path, '.');
+    if (dot && (dot[1] == 's' || dot[1] == 'S'))
+        return strstr(tail, "</svg>") != NULL;
+    return n >= 12 && !memcmp(tail + n - 8, "IEND", 4);
+}
+
+static int plot_close(const char *path, trike_diag *d)
 {
     plend();
+    int rc = TRIKE_OK;
+    if (!complete(tmp_path, path)) {
+        rc = fail(d, path, TRIKE_EIO, "writing the plot failed (a full disk?): the old file is kept");
+    } else if (to_device) {
+        FILE *in = fopen(tmp_path, "rb"), *out = in ? fopen(path, "wb") : NULL;
+        char buf[65536];
+        size_t got;
+        int bad = !in || !out;
+        while (!bad && (got = fread(buf, 1, sizeof buf, in)) > 0)
+            bad = fwrite(buf, 1, got, out) != got;
+        if (out)
+            bad |= fclose(out) != 0;
+        if (in)
+            fclose(in);
+        if (bad)
+            rc = fail(d, path, TRIKE_EIO, "writing the plot failed");
+    } else {
+        struct stat st;
+        mode_t um = umask(0);
+        umask(um);
+        if (chmod(tmp_path, stat(path, &st) == 0 ? st.st_mode & 07777 : 0666 & ~um) != 0 ||
+            rename(tmp_path, path) != 0)
+            rc = fail(d, path, TRIKE_EIO, "cannot write the plot file");
+    }
+    unlink(tmp_path); /* gone already after a rename */
     pthread_mutex_unlock(&plot_lock);
+    return rc;
 }
 
 /* Allocates the plot's coordinate buffer (len values, on the heap: a plot may have millions of
@@ -92,10 +160,10 @@ static int plot_begin(const char *path, size_t len, PLFLT **buf, trike_diag *d)
     return rc;
 }
 
-static void plot_end(PLFLT *buf)
+static int plot_end(PLFLT *buf, const char *path, trike_diag *d)
 {
-    plot_close();
     free(buf);
+    return plot_close(path, d);
 }
 
 static void range(const double *y, int n, double *lo, double *hi)
@@ -204,8 +272,7 @@ int trike_plot_bode(const trike_bode *b, const trike_channel_info *ch, const cha
     plcol0(3);
     plwidth(2.0);
     plline(n, x, yp);
-    plot_end(x);
-    return TRIKE_OK;
+    return plot_end(x, path, diag);
 }
 
 int trike_plot_sweep(const trike_sweep *sw, const char *path, trike_diag *diag)
@@ -276,8 +343,7 @@ int trike_plot_sweep(const trike_sweep *sw, const char *path, trike_diag *diag)
             plpoin(1, &px, &py, 1);
         }
     }
-    plot_end(x);
-    return TRIKE_OK;
+    return plot_end(x, path, diag);
 }
 
 int trike_plot_time(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
@@ -310,6 +376,5 @@ int trike_plot_time(const double *t, int nt, const double *y, int p, const int *
         plline(nt, x, v);
         plwidth(1.0);
     }
-    plot_end(x);
-    return TRIKE_OK;
+    return plot_end(x, path, diag);
 }

@@ -17,8 +17,10 @@ extern "C" {
 #endif
 
 /* Bode plot: magnitude (dB) and phase (deg) panes on a log frequency axis in Hz.
- * TRIKE_EINVAL (extension not .svg/.png), TRIKE_EIO (cannot write the file), TRIKE_ENOTSUP
- * (PLplot device missing: install plplot-driver-cairo for PNG); diag says which. */
+ * The plot is drawn beside path and renamed onto it once complete (a device is copied to),
+ * so a failure leaves the old file. TRIKE_EINVAL (extension not .svg/.png, or no file can be
+ * created there), TRIKE_EIO (writing failed: a full disk), TRIKE_ENOTSUP (PLplot device
+ * missing: install plplot-driver-cairo for PNG); diag says which. */
 int trike_plot_bode(const trike_bode *b, const trike_channel_info *ch, const char *path,
                     trike_diag *diag);
 
