@@ -151,6 +151,16 @@ static void frozen_frame(trike_three_wheeler *p)
     s->present = 1;
 }
 
+/* (almost) no tyre forces: no cornering (a tiny stiffness keeps the slip states defined) and
+   no camber thrust on any wheel */
+static void no_tyres(trike_three_wheeler *p)
+{
+    for (int i = 0; i < 3; i++) {
+        p->wheel[i].cornering_stiffness = 1e-9;
+        p->wheel[i].camber_stiffness = 0;
+    }
+}
+
 /* Pacejka's towed wheel (MODELS.md): I sigma s^3 + (I V + k sigma) s^2 + (k V + e^2 C) s
    + e C V = 0, stable iff (I V + k sigma)(k V + e^2 C) > I sigma e C V; with a pneumatic
    trail t_p the moment arm is e + t_p and the slip arm e: I sigma s^3 + (I V + k sigma) s^2
@@ -236,10 +246,7 @@ static void test_flop(void **state)
     base(&p);
     p.yaw_inertia = p.roll_inertia = 1e12;
     p.roll_stiffness = 1e14;
-    for (int i = 0; i < 3; i++) {
-        p.wheel[i].cornering_stiffness = 1e-9;
-        p.wheel[i].camber_stiffness = 0;
-    }
+    no_tyres(&p);
     trike_tw_steering *s = &p.steering;
     s->present = 1;
     s->inertia = 0.4;
@@ -277,10 +284,7 @@ static void test_gyroscopic(void **state)
     p.roll_inertia = 40.0;
     p.roll_stiffness = 9000.0;
     p.roll_damping = 0.0;
-    for (int i = 0; i < 3; i++) {
-        p.wheel[i].cornering_stiffness = 1e-9;
-        p.wheel[i].camber_stiffness = 0;
-    }
+    no_tyres(&p);
     p.wheel[0].roll_camber = -1.0;
     trike_tw_steering *s = &p.steering;
     s->present = 1;
