@@ -361,13 +361,13 @@ int trike_margins_compute(const trike_ss *sys, int input, int output, trike_marg
     rc = trike_siso_minreal(&ws->minreal, nf, af, nf, bf, cf, 1, &nr);
     if (rc != TRIKE_OK)
         return rc;
-    const int n = nr, n2 = 2 * nr;
+    const int n = nr, n2 = 2 * nr, lda = nr < nf ? ws->minreal.n : nf;
     const double *a = nr < nf ? ws->minreal.a : af, *b = nr < nf ? ws->minreal.b : bf,
                  *c = nr < nf ? ws->minreal.c : cf;
 
     /* the frequency range of the loop's dynamics, for the grid scans */
     double lo = INFINITY, hi = 0.0;
-    rc = trike_eigv_run(&ws->eig2, n, a, n, ws->lam);
+    rc = trike_eigv_run(&ws->eig2, n, a, lda, ws->lam);
     if (rc != TRIKE_OK)
         return rc;
     double amax = 0.0;
@@ -396,7 +396,7 @@ int trike_margins_compute(const trike_ss *sys, int input, int output, trike_marg
         double *h = ws->h;
         for (int j = 0; j < n; j++)
             for (int i = 0; i < n; i++) {
-                double f = a[i + (size_t)j * n] + b[i] * d * c[j] / R;
+                double f = a[i + (size_t)j * lda] + b[i] * d * c[j] / R;
                 h[i + (size_t)j * n2] = f;                     /* H11 */
                 h[(n + j) + (size_t)(n + i) * n2] = -f;        /* H22 = -H11^T */
                 h[i + (size_t)(n + j) * n2] = b[i] * b[j] / R; /* H12 */
@@ -418,8 +418,8 @@ int trike_margins_compute(const trike_ss *sys, int input, int output, trike_marg
                 h[i + (size_t)j * n2] = 0.0;
         for (int j = 0; j < n; j++)
             for (int i = 0; i < n; i++) {
-                h[i + (size_t)j * n2] = a[i + (size_t)j * n];
-                h[(n + i) + (size_t)(n + j) * n2] = -a[i + (size_t)j * n];
+                h[i + (size_t)j * n2] = a[i + (size_t)j * lda];
+                h[(n + i) + (size_t)(n + j) * n2] = -a[i + (size_t)j * lda];
             }
         for (int i = 0; i < n; i++) {
             ws->b2[i] = ws->b2[n + i] = b[i];
