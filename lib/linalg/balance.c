@@ -21,19 +21,18 @@ void trike_siso_balance(int n, double *a, int lda, double *b, double *c)
                 }
             if (r == 0.0 || col == 0.0)
                 continue;
-            double f = 1.0, g = r / 2.0, sum = r + col;
-            while (col < g) {
+            /* EISPACK's BALANC: f = 2^k with r/2 <= c f^2 < 2 r, so that the scaled sums
+               r / f and c f are within a factor 2; taken only if it shrinks r + c by 5 % */
+            double f = 1.0, sum = r + col;
+            while (col < r / 2.0 && f < 0x1p500) {
                 f *= 2.0;
                 col *= 4.0;
-                g /= 4.0;
             }
-            g = r * 2.0;
-            while (col >= g) {
+            while (col >= r * 2.0 && f > 0x1p-500) {
                 f /= 2.0;
                 col /= 4.0;
-                g *= 4.0;
             }
-            if ((r / f + col) >= 0.95 * sum)
+            if ((col + r) / f >= 0.95 * sum)
                 continue;
             /* state i scaled by f: row i / f... column i * f; b_i / f, c_i * f */
             changed = 1;
