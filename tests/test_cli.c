@@ -483,6 +483,16 @@ static void test_export(void **state)
     assert_non_null(strstr(out, "sys = ss(A, B, C, D, 'StateName', {'lateral_velocity'"));
     const char *bad[] = {"export", "-f", "xml", NULL};
     assert_int_equal(run(bad), 2);
+    /* -o FILE.csv or .m picks the format (it wrote JSON), and --format=m is the same as -f m */
+    char xf[] = "/tmp/trike-test-XXXXXX.csv";
+    close(mkstemps(xf, 4));
+    const char *oc[] = {"export", "-o", xf, NULL};
+    assert_int_equal(run(oc), 0);
+    assert_true(file_starts(xf, "matrix,row,column"));
+    unlink(xf);
+    const char *fm[] = {"export", "--format=m", NULL};
+    assert_int_equal(run(fm), 0);
+    assert_non_null(strstr(out, "sys = ss(A, B, C, D"));
     trike_eval_free(ev);
     trike_model_free(m);
     unlink(path);

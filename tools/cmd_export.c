@@ -15,10 +15,13 @@ int cmd_export(int argc, char **argv)
     char *args[256];
     int k = 1;
     trike_export_format ef = TRIKE_EXPORT_JSON;
+    int ef_given = 0;
     args[0] = argv[0];
     for (int i = 1; i < argc; i++) {
-        if ((!strcmp(argv[i], "--format") || !strcmp(argv[i], "-f")) && i + 1 < argc) {
-            const char *f = argv[++i];
+        const int joined = !strncmp(argv[i], "--format=", 9);
+        if (joined || ((!strcmp(argv[i], "--format") || !strcmp(argv[i], "-f")) && i + 1 < argc)) {
+            const char *f = joined ? argv[i] + 9 : argv[++i];
+            ef_given = 1;
             if (!strcmp(f, "json"))
                 ef = TRIKE_EXPORT_JSON;
             else if (!strcmp(f, "m") || !strcmp(f, "matlab") || !strcmp(f, "octave"))
@@ -38,6 +41,10 @@ int cmd_export(int argc, char **argv)
     int code = cli_parse(k, args, &o, CLI_SPEED, usage);
     if (code >= 0)
         return code;
+    /* without --format, -o FILE.json|.m|.csv picks it, as in the other commands */
+    const char *dot = o.out_path ? strrchr(o.out_path, '.') : NULL;
+    if (!ef_given && dot)
+        ef = !strcmp(dot, ".m") ? TRIKE_EXPORT_M : !strcmp(dot, ".csv") ? TRIKE_EXPORT_CSV : ef;
     trike_model *model = NULL;
     trike_eval *ev = NULL;
     const trike_ss *sys;
