@@ -551,7 +551,7 @@ static int sweep_json(const trike_sweep *sw, int nk, const char *const *keys, co
             char key[6 * 96 + 8];
             trike_json_quote(keys[q], key, sizeof key);
             json_indent(fp, 4);
-            fprintf(fp, "%s: %s%s\n", key, isfinite(v) ? buf : "null", q + 1 < nk ? "," : "");
+            fprintf(fp, "%s: %s%s\n", key, buf, q + 1 < nk ? "," : ""); /* null if not finite */
         }
         if (nk)
             fputs("      }\n", fp);
@@ -650,12 +650,6 @@ int trike_sim_write(const double *t, int nt, const double *y, int p, const int *
     return trike_sim_write_step(t, nt, y, p, sel, nsel, names, NULL, fmt, fp);
 }
 
-/* a step figure, null where undefined (NaN) */
-static struct fy_node *num_or_null(trike_json *j, double v)
-{
-    return isfinite(v) ? trike_json_num(j, v) : trike_json_null(j);
-}
-
 int trike_sim_write_step(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
                          const trike_names *names, const trike_step_info *si, trike_format fmt, FILE *fp)
 {
@@ -676,13 +670,13 @@ int trike_sim_write_step(const double *t, int nt, const double *y, int p, const 
             struct fy_node *st = trike_json_map(&j);
             for (int q = 0; q < nsel; q++) {
                 struct fy_node *e = trike_json_map(&j);
-                trike_json_put(&j, e, "final_value", num_or_null(&j, si[q].final_value));
-                trike_json_put(&j, e, "peak", num_or_null(&j, si[q].peak));
-                trike_json_put(&j, e, "peak_time", num_or_null(&j, si[q].peak_time));
-                trike_json_put(&j, e, "overshoot_pct", num_or_null(&j, si[q].overshoot_pct));
-                trike_json_put(&j, e, "undershoot_pct", num_or_null(&j, si[q].undershoot_pct));
-                trike_json_put(&j, e, "rise_time", num_or_null(&j, si[q].rise_time));
-                trike_json_put(&j, e, "settling_time", num_or_null(&j, si[q].settling_time));
+                trike_json_put(&j, e, "final_value", trike_json_num(&j, si[q].final_value));
+                trike_json_put(&j, e, "peak", trike_json_num(&j, si[q].peak));
+                trike_json_put(&j, e, "peak_time", trike_json_num(&j, si[q].peak_time));
+                trike_json_put(&j, e, "overshoot_pct", trike_json_num(&j, si[q].overshoot_pct));
+                trike_json_put(&j, e, "undershoot_pct", trike_json_num(&j, si[q].undershoot_pct));
+                trike_json_put(&j, e, "rise_time", trike_json_num(&j, si[q].rise_time));
+                trike_json_put(&j, e, "settling_time", trike_json_num(&j, si[q].settling_time));
                 trike_json_put(&j, st, names->name[sel[q]], e);
             }
             trike_json_put(&j, o, "step_info", st);
