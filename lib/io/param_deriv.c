@@ -93,6 +93,17 @@ int trike_param_deriv_alloc(const char *path, const trike_override *ov, size_t n
 double trike_param_deriv_value(const trike_param_deriv *d) { return d->p; }
 double trike_param_deriv_step(const trike_param_deriv *d) { return d->h; }
 
+/* (4 D(h/2) - D(h)) / 3 from A at x + h, x - h, x + h/2, x - h/2 (the file's comment) */
+static void richardson(const trike_mat *const A[4], double h, trike_mat *out)
+{
+    for (int j = 0; j < out->cols; j++)
+        for (int i = 0; i < out->rows; i++) {
+            const double d1 = (TRIKE_MAT_AT(*A[0], i, j) - TRIKE_MAT_AT(*A[1], i, j)) / (2.0 * h);
+            const double d2 = (TRIKE_MAT_AT(*A[2], i, j) - TRIKE_MAT_AT(*A[3], i, j)) / h;
+            TRIKE_MAT_AT(*out, i, j) = (4.0 * d2 - d1) / 3.0;
+        }
+}
+
 int trike_param_deriv_at(trike_param_deriv *d, double u, const trike_mat **dA, trike_diag *diag)
 {
     const trike_mat *A[4];
@@ -103,13 +114,7 @@ int trike_param_deriv_at(trike_param_deriv *d, double u, const trike_mat **dA, t
         if (A[k]->rows != d->dA.rows)
             return TRIKE_EDIM; /* the parameter changed the model's structure */
     }
-    const int n = d->dA.rows;
-    for (int j = 0; j < n; j++)
-        for (int i = 0; i < n; i++) {
-            double d1 = (TRIKE_MAT_AT(*A[0], i, j) - TRIKE_MAT_AT(*A[1], i, j)) / (2.0 * d->h);
-            double d2 = (TRIKE_MAT_AT(*A[2], i, j) - TRIKE_MAT_AT(*A[3], i, j)) / d->h;
-            TRIKE_MAT_AT(d->dA, i, j) = (4.0 * d2 - d1) / 3.0;
-        }
+    richardson(A, d->h, &d->dA);
     *dA = &d->dA;
     return TRIKE_OK;
 }
@@ -136,12 +141,10 @@ int trike_param_deriv_critical(trike_param_deriv *d, const trike_model *model, d
         rc = trike_eval_state_matrix(ev, u_crit + at[k] * h, &A, diag);
         if (rc == TRIKE_OK) rc = trike_mat_copy(A, &Au[k]);
     }
-    for (int j = 0; rc == TRIKE_OK && j < n; j++)
-        for (int i = 0; i < n; i++) {
-            double d1 = (TRIKE_MAT_AT(Au[0], i, j) - TRIKE_MAT_AT(Au[1], i, j)) / (2.0 * h);
-            double d2 = (TRIKE_MAT_AT(Au[2], i, j) - TRIKE_MAT_AT(Au[3], i, j)) / h;
-            TRIKE_MAT_AT(dAu, i, j) = (4.0 * d2 - d1) / 3.0;
-        }
+    if (rc == TRIKE_OK) {
+        const trike_mat *Ap[4] = {&Au[0], &Au[1], &Au[2], &Au[3]};
+        richardson(Ap, h, &dAu);
+    }
     const trike_mat *A = NULL, *dAp = NULL;
     if (rc == TRIKE_OK) rc = trike_param_deriv_at(d, u_crit, &dAp, diag);
     if (rc == TRIKE_OK) rc = trike_eval_state_matrix(ev, u_crit, &A, diag);
