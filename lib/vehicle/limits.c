@@ -156,7 +156,20 @@ int trike_limits_compute(const trike_model *md, double u, double radius, const d
     if (rc == TRIKE_OK) {
         const trike_names *in = trike_model_inputs(md), *on = trike_model_outputs(md);
         const int jr = reference_input(in), o_ay = trike_names_find(on, "lateral_acc"), o_phi = trike_names_find(on, "roll");
-        const double ay = st.y[o_ay + (size_t)jr * st.p];
+        int o_fz[TRIKE_TW_WHEELS];
+        for (int i = 0; i < TRIKE_TW_WHEELS; i++) {
+            char nm[64];
+            snprintf(nm, sizeof nm, "tyre_force_%s", w[i].name);
+            o_fz[i] = trike_names_find(on, nm);
+        }
+        /* the builder's channels; a model without them is not a three-wheeler's */
+        const int have = jr >= 0 && o_ay >= 0 && o_phi >= 0 && o_fz[0] >= 0 && o_fz[1] >= 0 && o_fz[2] >= 0;
+        const double ay = have ? st.y[o_ay + (size_t)jr * st.p] : 0.0;
+        if (!(ay != 0.0)) {
+            free(st.y);
+            free(st.xerr);
+            return TRIKE_EMODEL;
+        }
         out->roll_gradient = st.y[o_phi + (size_t)jr * st.p] / ay;
         out->tip_ay_roll = G_ACC * out->track * out->cg_to_single_axle /
                            (2.0 * out->wheelbase *
@@ -167,9 +180,7 @@ int trike_limits_compute(const trike_model *md, double u, double radius, const d
         int first = -1;
         double c_first = 0.0;
         for (int i = 0; i < TRIKE_TW_WHEELS; i++) {
-            char nm[64];
-            snprintf(nm, sizeof nm, "tyre_force_%s", w[i].name);
-            const double c = st.y[trike_names_find(on, nm) + (size_t)jr * st.p] / ay; /* N per m/s^2 */
+            const double c = st.y[o_fz[i] + (size_t)jr * st.p] / ay; /* N per m/s^2 */
             if (c == 0.0)
                 continue;
             const double a = g->static_load[i] / fabs(c);
@@ -185,7 +196,7 @@ int trike_limits_compute(const trike_model *md, double u, double radius, const d
         if (u > 0.0) {
             understeer(md, &st, u, g->wheelbase, out);
             const int o_r = trike_names_find(on, "yaw_rate");
-            for (int j = 0; j < in->count && out->ninputs < TRIKE_LIMITS_MAX_INPUTS; j++) {
+            for (int j = 0; o_r >= 0 && j < in->count && out->ninputs < TRIKE_LIMITS_MAX_INPUTS; j++) {
                 if (!strncmp(in->name[j], "road_", 5))
                     continue;
                 snprintf(out->input[out->ninputs], sizeof out->input[0], "%s", in->name[j]);
