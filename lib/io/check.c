@@ -327,10 +327,11 @@ int trike_check_run(const char *path, const trike_override *ov, size_t nov, trik
     trike_modal_ws *ws = NULL;
     trike_modes modes = {0};
     int *used = calloc((size_t)n, sizeof *used);
+    trike_label *labels = calloc((size_t)n + 1, sizeof *labels); /* a mode per eigenvalue at most */
     double *actual_f = calloc((size_t)b.nm + 1, sizeof(double)), *actual_z = calloc((size_t)b.nm + 1, sizeof(double));
     double *actual_s = calloc((size_t)b.nc + 1, sizeof(double)), *actual_g = calloc((size_t)b.ng + 1, sizeof(double)),
            *actual_p = calloc((size_t)b.ng + 1, sizeof(double));
-    if (!used || !actual_f || !actual_z || !actual_s || !actual_g || !actual_p)
+    if (!used || !labels || !actual_f || !actual_z || !actual_s || !actual_g || !actual_p)
         rc = TRIKE_ENOMEM;
     if (rc == TRIKE_OK) rc = trike_eval_alloc(model, &ev);
     if (rc == TRIKE_OK) rc = trike_modal_ws_alloc(&ws, n);
@@ -348,8 +349,7 @@ int trike_check_run(const char *path, const trike_override *ov, size_t nov, trik
         if (rc == TRIKE_OK) rc = trike_modal(&sys->A, TRIKE_MODAL_FULL, &modes, ws);
         if (rc != TRIKE_OK)
             break;
-        trike_label *labels = calloc((size_t)modes.count + 1, sizeof *labels);
-        rc = labels ? trike_model_label_modes(model, u, &modes, labels) : TRIKE_ENOMEM;
+        rc = trike_model_label_modes(model, u, &modes, labels);
         for (int k = 0; k < modes.count && k < 64; k++)
             used[k] = 0;
         for (int q = i; rc == TRIKE_OK && q < b.nm; q++) {
@@ -383,7 +383,6 @@ int trike_check_run(const char *path, const trike_override *ov, size_t nov, trik
                 snprintf(name, sizeof name, "%.47s at %g m/s: new mode (%.4g Hz)", labels[k], u, modes.mode[k].wn_hz);
                 rc = add_row(out, name, NAN, modes.mode[k].wn_hz, NAN, TRIKE_CHECK_NEW);
             }
-        free(labels);
     }
     /* critical speeds */
     if (rc == TRIKE_OK && b.nc > 0) {
@@ -529,6 +528,7 @@ int trike_check_run(const char *path, const trike_override *ov, size_t nov, trik
         }
     }
     free(used);
+    free(labels);
     free(actual_f);
     free(actual_z);
     free(actual_s);
@@ -556,6 +556,9 @@ int trike_check_init(const trike_model *model, const char *model_ref, const doub
     if (rc == TRIKE_OK) rc = trike_eval_alloc(model, &ev);
     if (rc == TRIKE_OK) rc = trike_modal_ws_alloc(&ws, n);
     if (rc == TRIKE_OK) rc = trike_modes_alloc(&modes, n, trike_model_ncoords(model));
+    trike_label *labels = rc == TRIKE_OK ? calloc((size_t)n + 1, sizeof *labels) : NULL;
+    if (rc == TRIKE_OK && !labels)
+        rc = TRIKE_ENOMEM;
     if (rc != TRIKE_OK) {
         trike_json_abort(&j);
         goto done;
@@ -578,8 +581,7 @@ int trike_check_init(const trike_model *model, const char *model_ref, const doub
         const trike_ss *sys;
         rc = trike_eval_at(ev, speeds[i], &sys, NULL);
         if (rc == TRIKE_OK) rc = trike_modal(&sys->A, TRIKE_MODAL_FULL, &modes, ws);
-        trike_label *labels = rc == TRIKE_OK ? calloc((size_t)modes.count + 1, sizeof *labels) : NULL;
-        if (rc == TRIKE_OK) rc = labels ? trike_model_label_modes(model, speeds[i], &modes, labels) : TRIKE_ENOMEM;
+        if (rc == TRIKE_OK) rc = trike_model_label_modes(model, speeds[i], &modes, labels);
         for (int k = 0; rc == TRIKE_OK && k < modes.count; k++) {
             const char *label = labels[k];
             struct fy_node *m = trike_json_map(&j);
@@ -589,7 +591,6 @@ int trike_check_init(const trike_model *model, const char *model_ref, const doub
             trike_json_put(&j, m, "damping", trike_json_num(&j, modes.mode[k].zeta));
             trike_json_push(&j, ml, m);
         }
-        free(labels);
     }
     trike_json_put(&j, o, "modes", ml);
     if (rc == TRIKE_OK && ns >= 2) {
@@ -616,6 +617,7 @@ int trike_check_init(const trike_model *model, const char *model_ref, const doub
     else
         trike_json_abort(&j);
 done:
+    free(labels);
     trike_modes_free(&modes);
     trike_modal_ws_free(ws);
     trike_eval_free(ev);
