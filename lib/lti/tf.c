@@ -223,9 +223,11 @@ int trike_tf_compute(const trike_ss *sys, int input, int output, trike_tf *tf, t
     trike_sort_complex(tf->zeros, tf->nzeros);
     tf->identically_zero = zero_tf;
     tf->reldeg = tf->npoles - tf->nzeros;
-    double S = DBL_MIN;
+    /* the poles' scale, for the origin and axis tests, the gain's point and the DC limit */
+    double pmax = 0.0;
     for (int i = 0; i < tf->npoles; i++)
-        S = fmax(S, cabs(tf->poles[i]));
+        pmax = fmax(pmax, cabs(tf->poles[i]));
+    const double S = fmax(pmax, DBL_MIN);
     tf->zeros_at_origin = snap_origin(tf->zeros, tf->nzeros, S);
     if (tf->zeros_at_origin)
         trike_sort_complex(tf->zeros, tf->nzeros);
@@ -237,9 +239,7 @@ int trike_tf_compute(const trike_ss *sys, int input, int output, trike_tf *tf, t
     }
     tf->minimum_phase = tf->zeros_on_axis == 0 && tf->zeros_rhp == 0;
     /* gain */
-    double big = 0.0;
-    for (int i = 0; i < tf->npoles; i++)
-        big = fmax(big, cabs(tf->poles[i]));
+    double big = pmax;
     for (int i = 0; i < tf->nzeros; i++)
         big = fmax(big, cabs(tf->zeros[i]));
     double complex s0 = 2.0 * big + 1.0, h0;
@@ -259,10 +259,7 @@ int trike_tf_compute(const trike_ss *sys, int input, int output, trike_tf *tf, t
     poly_from_roots(tf->zeros, tf->nzeros, tf->gain, ws->tmp, tf->num);
     tf->coeff_warning = tf->npoles > TRIKE_TF_COEFF_MAX_ORDER;
     /* DC gain */
-    double pmax = 0.0;
-    for (int i = 0; i < tf->npoles; i++)
-        pmax = fmax(pmax, cabs(tf->poles[i]));
-    double at0 = sqrt(DBL_EPSILON) * fmax(pmax, DBL_MIN);
+    double at0 = sqrt(DBL_EPSILON) * S;
     int p0 = 0, z0 = 0;
     double complex lim = tf->gain;
     for (int i = 0; i < tf->npoles; i++) {
