@@ -67,15 +67,6 @@ int trike_minreal_ws_alloc(trike_minreal_ws *ws, int n)
     return rc;
 }
 
-static double normf(const double *a, int k, int lda)
-{
-    double s = 0.0;
-    for (int j = 0; j < k; j++)
-        for (int i = 0; i < k; i++)
-            s = hypot(s, a[i + (size_t)j * lda]);
-    return s;
-}
-
 /* One staircase step on (a, b, c) of order k (leading dimension lda): an orthogonal
  * similarity after which b = beta e1 and a is upper Hessenberg; returns the order of the part
  * b reaches (the first negligible subdiagonal), with c transformed alike. */
@@ -146,7 +137,7 @@ int trike_siso_minreal(trike_minreal_ws *ws, int n, const double *a_in, int lda_
         nb = hypot(nb, b[i]);
         nc = hypot(nc, c[i]);
     }
-    const double na = normf(a, n, lda);
+    const double na = LAPACKE_dlange_work(LAPACK_COL_MAJOR, 'F', n, n, a, lda, NULL);
     /* controllability on (A, b, c) */
     const double tol = 100.0 * n * DBL_EPSILON;
     int k = reach(ws, n, a, lda, b, c, tol * nb, tol * na);

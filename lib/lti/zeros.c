@@ -95,15 +95,6 @@ static double norm2(const double *x, int k)
     return s;
 }
 
-static double normf(const double *a, int k, int lda)
-{
-    double s = 0.0;
-    for (int j = 0; j < k; j++)
-        for (int i = 0; i < k; i++)
-            s = hypot(s, a[i + (size_t)j * lda]);
-    return s;
-}
-
 static int deflated_zeros(trike_zeros_ws *ws, int k, const double *a_in, int lda_in,
                           const double *b_in, const double *c_in, int ldc, double d,
                           double complex *z, int *nz, int *zero_tf)
@@ -131,7 +122,7 @@ static int deflated_zeros(trike_zeros_ws *ws, int k, const double *a_in, int lda
     *nz = 0;
     *zero_tf = 0;
     for (;;) {
-        double nb = norm2(b, k), nc = norm2(c, k), na = normf(a, k, lda);
+        double nb = norm2(b, k), nc = norm2(c, k), na = LAPACKE_dlange_work(LAPACK_COL_MAJOR, 'F', k, k, a, lda, NULL);
         double scale = na > DBL_MIN ? na : DBL_MIN;
         double tol = 100.0 * (k + 1) * DBL_EPSILON * nc * nb / scale;
         if (k == 0 || fabs(d) > tol || nb == 0.0 || nc == 0.0) {
