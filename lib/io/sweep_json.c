@@ -177,29 +177,6 @@ static int read_fast(const char *text, size_t len, trike_sweep *out)
     return 0;
 }
 
-/* the whole file, NUL-terminated; NULL when it cannot be read (the general reader reports) */
-static char *slurp(const char *path, size_t *len)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return NULL;
-    char *buf = NULL;
-    if (fseek(fp, 0, SEEK_END) == 0) {
-        long sz = ftell(fp);
-        if (sz >= 0 && fseek(fp, 0, SEEK_SET) == 0 && (buf = malloc((size_t)sz + 1)) != NULL) {
-            if (fread(buf, 1, (size_t)sz, fp) != (size_t)sz) {
-                free(buf);
-                buf = NULL;
-            } else {
-                buf[sz] = '\0';
-                *len = (size_t)sz;
-            }
-        }
-    }
-    fclose(fp);
-    return buf;
-}
-
 static int cplx(trike_yaml *y, struct fy_node *n, const char *what, double complex *z)
 {
     if (!n || fy_node_get_type(n) != FYNT_SEQUENCE || fy_node_sequence_item_count(n) != 2)
@@ -215,15 +192,20 @@ int trike_sweep_read_json(const char *path, trike_sweep *out, trike_diag *diag)
 {
     memset(out, 0, sizeof *out);
     size_t len = 0;
-    char *text = slurp(path, &len);
-    int fast = text && memchr(text, '\0', len) == NULL && read_fast(text, len, out);
-    free(text);
-    if (fast)
+    char *text = NULL, msg[300];
+    if (trike_yaml_read_all(path, &text, &len, msg, sizeof msg) != TRIKE_OK)
+        text = NULL; /* the general reader below reads it again and reports */
+    if (text && memchr(text, '\0', len) == NULL && read_fast(text, len, out)) {
+        free(text);
         return TRIKE_OK;
+    }
+    /* the general reader, on the same bytes (the fast one takes only trike's own layout) */
     trike_yaml y;
-    int rc = trike_yaml_open(&y, path, NULL, 0, diag);
-    if (rc != TRIKE_OK)
+    int rc = trike_yaml_open(&y, path, text, text ? len : 0, diag);
+    if (rc != TRIKE_OK) {
+        free(text);
         return rc;
+    }
     struct fy_node *sp = trike_yaml_get(y.root, "speeds", NULL), *br = trike_yaml_get(y.root, "branches", NULL),
                    *cr = trike_yaml_get(y.root, "critical_speeds", NULL);
     if (!sp || !br || !cr || fy_node_get_type(sp) != FYNT_SEQUENCE || fy_node_get_type(br) != FYNT_SEQUENCE ||
@@ -292,6 +274,7 @@ int trike_sweep_read_json(const char *path, trike_sweep *out, trike_diag *diag)
     }
 done:
     trike_yaml_close(&y);
+    free(text);
     if (rc != TRIKE_OK)
         trike_sweep_free(out);
     return rc;

@@ -70,12 +70,11 @@ static void capture_diag(struct fy_diag *d, void *user, const char *buf, size_t 
     c->got = 1;
 }
 
-/* The whole of a file or of standard input, NUL-terminated; the error's message in msg. */
-static int read_all(const char *file, char **out, size_t *len, char *msg, size_t msize)
+int trike_yaml_read_all(const char *file, char **out, size_t *len, char *msg, size_t msize)
 {
     *out = NULL;
     *len = 0;
-    const int is_stdin = !strcmp(file, "-");
+    const int is_stdin = !strcmp(file, "-") || !strcmp(file, "/dev/stdin");
     FILE *fp = is_stdin ? stdin : fopen(file, "rb");
     if (!fp) {
         snprintf(msg, msize, "cannot open %s: %s", strstr(file, ".json") ? "file" : "model file", strerror(errno));
@@ -174,7 +173,7 @@ int trike_yaml_open(trike_yaml *y, const char *file, const char *text, size_t le
     y->diag = diag;
     if (!text) {
         char msg[300];
-        int rc = read_all(!strcmp(file, "/dev/stdin") ? "-" : file, &y->buf, &len, msg, sizeof msg);
+        int rc = trike_yaml_read_all(file, &y->buf, &len, msg, sizeof msg);
         if (rc != TRIKE_OK) {
             diag_set(diag, file, 0, 0, msg);
             return rc;

@@ -26,6 +26,10 @@ typedef struct trike_yaml {
 /* The largest model, baseline or shard file read: larger ones are refused before reading. */
 #define TRIKE_YAML_MAX_BYTES ((size_t)1 << 30)
 
+/* The whole of a file ("-" or "/dev/stdin": standard input; pipes work), NUL-terminated, at
+ * most TRIKE_YAML_MAX_BYTES; on failure the message in msg. TRIKE_EIO, TRIKE_ENOMEM. */
+int trike_yaml_read_all(const char *file, char **out, size_t *len, char *msg, size_t msize);
+
 /* Parses a file (text == NULL; "-" or "/dev/stdin" is standard input, pipes work) or a string.
  * The bytes are read into memory first (libfyaml's file reader needs a seekable file), and
  * checked before the parser sees them: no NUL byte (a binary file), valid UTF-8, no YAML
