@@ -332,14 +332,9 @@ int trike_margins_write(const trike_margins *mg, const trike_channel_info *ch, i
                 snprintf(gm, sizeof gm, "%.6g (%.4g dB) at %.6g rad/s", mg->gm, mg->gm_db, mg->w_pc);
             else
                 snprintf(gm, sizeof gm, "none (inf): the phase never reaches -180 deg");
-            if (mg->has_gm_lower && mg->has_gm_upper) { /* the headline is one of them */
-                char lo[64] = "none", up[64] = "none";
-                if (mg->has_gm_lower)
-                    snprintf(lo, sizeof lo, "%.6g at %.6g rad/s", mg->gm_lower, mg->w_lower);
-                if (mg->has_gm_upper)
-                    snprintf(up, sizeof up, "%.6g at %.6g rad/s", mg->gm_upper, mg->w_upper);
-                snprintf(lim, sizeof lim, "; lower %s, upper %s", lo, up);
-            }
+            if (mg->has_gm_lower && mg->has_gm_upper) /* the headline is one of them */
+                snprintf(lim, sizeof lim, "; lower %.6g at %.6g rad/s, upper %.6g at %.6g rad/s", mg->gm_lower,
+                         mg->w_lower, mg->gm_upper, mg->w_upper);
             strncat(gm, lim, sizeof gm - strlen(gm) - 1);
             if (mg->has_pm)
                 snprintf(pm, sizeof pm, "%.6g deg at %.6g rad/s", mg->pm_deg, mg->w_gc);

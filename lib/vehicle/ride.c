@@ -1,5 +1,4 @@
 /* Road profiles, the ISO 2631-1 Wk weighting and comfort categories (trike/ride.h). */
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -66,7 +65,6 @@ static int parse_kv(const char *spec, const char *tail, const char *const *keys,
             return bad(msg, size, spec, why);
         }
         char *end;
-        errno = 0;
         val[k] = strtod(eq + 1, &end);
         if (end == eq + 1 || end != comma || !isfinite(val[k])) {
             char why[128];
@@ -96,17 +94,16 @@ int trike_road_parse(const char *spec, double u, trike_road *r, char *msg, size_
         if (rc != TRIKE_OK)
             return rc;
         if (have[0]) h = kv[0];
-        const int hl = have[1] ? 1 : 0, hs = have[3] ? 1 : 0;
         if (have[1]) len = kv[1];
         if (have[2]) dur = kv[2];
         if (have[3]) st = kv[3];
         if (have[4]) stt = kv[4];
         if (have[5]) gap = kv[5];
-        if (hl != 1)
+        if (!have[1])
             len = dur * u;
-        if (hs != 1)
+        if (!have[3])
             st = stt * u;
-        if (!(len > 0.0) || !(u > 0.0 || hl == 1))
+        if (!(len > 0.0) || !(u > 0.0 || have[1]))
             return bad(msg, size, spec, "the bump needs length > 0 (or duration > 0 and a speed > 0)");
         r->nbumps = 1;
         r->height[0] = h;
@@ -369,6 +366,9 @@ int trike_ride_run(const trike_model *md, double u, const trike_road *road, doub
     int nroad = 0;
     double delay[64];
     const trike_three_wheeler *tw = trike_model_three_wheeler(md);
+    double xf = -INFINITY; /* the front-most wheel */
+    for (int w = 0; tw && w < TRIKE_TW_WHEELS; w++)
+        xf = fmax(xf, tw->wheel[w].x);
     for (int j = 0; j < m && j < 64; j++) {
         const char *nm = sys->inputs.name[j];
         delay[j] = -1.0;
@@ -376,9 +376,6 @@ int trike_ride_run(const trike_model *md, double u, const trike_road *road, doub
             delay[j] = 0.0;
         else if (!strncmp(nm, "road_", 5) && tw) {
             /* each wheel meets the road its distance behind the front-most wheel later */
-            double xf = -INFINITY;
-            for (int w = 0; w < TRIKE_TW_WHEELS; w++)
-                xf = fmax(xf, tw->wheel[w].x);
             delay[j] = 0.0;
             for (int w = 0; w < TRIKE_TW_WHEELS; w++)
                 if (!strcmp(tw->wheel[w].name, nm + 5))
