@@ -439,7 +439,7 @@ static void test_minimal_realization(void **state)
     }
 }
 
-/* the 9 zeros of a chain at -k/c: N masses of 1 kg, springs k = 1e4 N/m (the first to the
+/* the N - 1 zeros of a chain at -k/c (N = 5, 10, 20): N masses of 1 kg, springs k = 1e4 N/m (the first to the
    ground), dampers c = 1e-4 k (proportional), force on the first mass, position of the last;
    its zeros are (c s + k)^(N - 1): an (N - 1)-fold cluster at -1e4. Against the exact value
    (within 1 %) and against plain QZ (dggev, no deflation) on the balanced pencil run here: as

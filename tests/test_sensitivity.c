@@ -37,6 +37,7 @@ static int eigs(const char *path, const trike_override *ov, size_t nov, double u
     assert_int_equal(trike_modes_alloc(&md, sys->n, sys->n), TRIKE_OK);
     assert_int_equal(trike_modal(&sys->A, TRIKE_MODAL_VALUES_ONLY, &md, ws), TRIKE_OK);
     int n = md.count;
+    assert_true(n <= MAXN);
     for (int k = 0; k < n; k++)
         lam[k] = md.mode[k].eigenvalue;
     trike_modes_free(&md);
@@ -71,6 +72,7 @@ static void check(const char *path, const char *key, double u)
     assert_int_equal(trike_eval_alloc(m, &ev), TRIKE_OK);
     assert_int_equal(trike_eval_at(ev, u, &sys, NULL), TRIKE_OK);
     const int n = sys->n;
+    assert_true(n <= MAXN);
     assert_int_equal(trike_modal_ws_alloc(&ws, n), TRIKE_OK);
     assert_int_equal(trike_modes_alloc(&md, n, n), TRIKE_OK);
     assert_int_equal(trike_modal(&sys->A, TRIKE_MODAL_FULL, &md, ws), TRIKE_OK);

@@ -206,7 +206,8 @@ static void test_towed_wheel(void **state)
             fail_msg("case %zu: Hurwitz says %s", c, hurwitz ? "stable" : "unstable");
         if (c == 0) {
             double complex got = nearest(lam, n, -5.23 + 75.65 * I);
-            assert_true(fabs(creal(got) + 5.2334) < 1e-4 && fabs(cimag(got) - 75.6514) < 1e-4);
+            /* the figures, to the half unit of their last printed digit */
+            assert_true(fabs(creal(got) + 5.23) <= 0.005 && fabs(cimag(got) - 75.65) <= 0.005);
         }
         trike_model_free(m);
     }
