@@ -20,6 +20,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -392,6 +393,32 @@ static void test_hidden_modes(void **state)
     trike_ss_free(&sys);
 }
 
+/* a hidden integrator (seen, never reached) makes the full A singular; the w = 0 limit of
+   L = -0.5 / (s + 1) is still found, on the minimal realization: gain margin 2 at w = 0 */
+static void test_hidden_integrator(void **state)
+{
+    (void)state;
+    trike_ss sys;
+    assert_int_equal(trike_ss_alloc(&sys, 2, 1, 1, 0), TRIKE_OK);
+    TRIKE_MAT_AT(sys.A, 0, 0) = -1.0; /* A = diag(-1, 0) */
+    TRIKE_MAT_AT(sys.B, 0, 0) = 1.0;
+    TRIKE_MAT_AT(sys.C, 0, 0) = -0.5;
+    TRIKE_MAT_AT(sys.C, 0, 1) = 1.0;
+    trike_margins_ws *ws;
+    trike_margins mg;
+    assert_int_equal(trike_margins_ws_alloc(&ws, 2, 1, 1), TRIKE_OK);
+    assert_int_equal(trike_margins_alloc(&mg, 2), TRIKE_OK);
+    assert_int_equal(trike_margins_compute(&sys, 0, 0, &mg, ws), TRIKE_OK);
+    int found = 0;
+    for (int i = 0; i < mg.ncross; i++)
+        found |= mg.cross[i].kind == TRIKE_CROSS_PHASE && mg.cross[i].w == 0.0 &&
+                 fabs(mg.cross[i].margin - 2.0) <= 4 * DBL_EPSILON * 2.0;
+    assert_true(found);
+    trike_margins_free(&mg);
+    trike_margins_ws_free(ws);
+    trike_ss_free(&sys);
+}
+
 static void test_several_crossings(void **state)
 {
     (void)state;
@@ -438,6 +465,7 @@ int main(void)
         cmocka_unit_test(test_golden),
         cmocka_unit_test(test_limit_margins),
         cmocka_unit_test(test_hidden_modes),
+        cmocka_unit_test(test_hidden_integrator),
         cmocka_unit_test(test_several_crossings),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -25,6 +25,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <lapacke.h>
 #include "linalg/eig.h"
 #include "lti/minreal.h"
 #include "lti/zeros.h"
@@ -41,6 +42,7 @@ struct trike_margins_ws {
     double *h;               /* 2n x 2n */
     double *b2, *c2;         /* 2n */
     double complex *lam;     /* 2n */
+    lapack_int *ipiv;        /* n: L(0) on the minimal realization */
     trike_minreal_ws minreal;
 };
 
@@ -57,6 +59,7 @@ void trike_margins_ws_free(trike_margins_ws *ws)
     free(ws->b2);
     free(ws->c2);
     free(ws->lam);
+    free(ws->ipiv);
     free(ws);
 }
 
@@ -82,7 +85,8 @@ int trike_margins_ws_alloc(trike_margins_ws **out, int n, int m, int p)
         ws->b2 = malloc(N2 * sizeof(double));
         ws->c2 = malloc(N2 * sizeof(double));
         ws->lam = malloc(N2 * sizeof(double complex));
-        if (!ws->h || !ws->b2 || !ws->c2 || !ws->lam)
+        ws->ipiv = malloc((size_t)n * sizeof *ws->ipiv);
+        if (!ws->h || !ws->b2 || !ws->c2 || !ws->lam || !ws->ipiv)
             rc = TRIKE_ENOMEM;
     }
     if (rc != TRIKE_OK) {
@@ -305,12 +309,35 @@ static int at_minus_180(double phase_deg)
 /* allmargin's crossings at w = 0 and w -> inf (margin.h): from L(0) and d where finite, from
    the phase far below and far above the dynamics (1e-6 lo and 1e6 hi, where it is within
    1e-4 deg of its limit) where L grows without bound or vanishes */
-static void add_limits(trike_margins *mg, trike_margins_ws *ws, double d, int integrators, double lo, double hi)
+/* L(0) = d - c A^-1 b of the minimal realization (order n, leading dimension lda), for a
+   channel whose full A is singular by a mode it cannot see; 0 when that fails too */
+static int minimal_dc(trike_margins_ws *ws, int n, const double *a, int lda, const double *b, const double *c,
+                      double d, double *L0)
+{
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++)
+            ws->h[i + (size_t)j * n] = a[i + (size_t)j * lda];
+    memcpy(ws->b2, b, (size_t)n * sizeof *b);
+    if (n > 0 && LAPACKE_dgesv_work(LAPACK_COL_MAJOR, n, 1, ws->h, n, ws->ipiv, ws->b2, n) != 0)
+        return 0;
+    *L0 = d;
+    for (int i = 0; i < n; i++)
+        *L0 -= c[i] * ws->b2[i];
+    return 1;
+}
+
+static void add_limits(trike_margins *mg, trike_margins_ws *ws, int n, const double *a, int lda, const double *b,
+                       const double *c, double d, int integrators, double lo, double hi)
 {
     if (integrators == 0) {
         double complex h0;
-        if (trike_freq_eval(ws->freq, 0.0, &h0) == TRIKE_OK && isfinite(creal(h0)) && creal(h0) < 0.0)
-            add_limit(mg, 0.0, fabs(creal(h0)), -180.0);
+        double L0 = NAN;
+        if (trike_freq_eval(ws->freq, 0.0, &h0) == TRIKE_OK)
+            L0 = creal(h0);
+        else if (!minimal_dc(ws, n, a, lda, b, c, d, &L0))
+            L0 = NAN;
+        if (isfinite(L0) && L0 < 0.0)
+            add_limit(mg, 0.0, fabs(L0), -180.0);
     } else {
         double complex h = loop_at(ws, 1e-6 * lo);
         if (isfinite(creal(h)) && at_minus_180(carg(h) * 180.0 / M_PI))
@@ -443,7 +470,7 @@ int trike_margins_compute(const trike_ss *sys, int input, int output, trike_marg
         if (!(mg->cross[i].kind == TRIKE_CROSS_PHASE && mg->cross[i].mag < 1e-13 * big))
             mg->cross[kept++] = mg->cross[i];
     mg->ncross = kept;
-    add_limits(mg, ws, d, integrators, lo, hi);
+    add_limits(mg, ws, n, a, lda, b, c, d, integrators, lo, hi);
     qsort(mg->cross, (size_t)mg->ncross, sizeof *mg->cross, by_frequency);
 
     /* the reported margins */
