@@ -45,6 +45,20 @@ int cli_fail_diag(int status, const trike_diag *d)
     return cli_exit_code(status);
 }
 
+int cli_split_keys(char *list, const char **keys, int cap, const char *cmd, const char *opt)
+{
+    int n = 0;
+    char *save = NULL;
+    for (char *tok = strtok_r(list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        if (n == cap) {
+            cli_fail("%s: %s takes at most %d keys", cmd, opt, cap);
+            return -1;
+        }
+        keys[n++] = tok;
+    }
+    return n;
+}
+
 int cli_fail_plot(int status, const trike_diag *d)
 {
     const int code = cli_fail_diag(status, d);

@@ -42,6 +42,9 @@ int cli_fail(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 /* Prints a library diagnostic ("trike: file:line:col: message") and maps the status to an
  * exit code (2 for bad input, 3 for numerical failure). */
 int cli_fail_diag(int status, const trike_diag *d);
+/* Splits a comma-separated list in place into at most cap keys; the count, or -1 after
+ * "trike: CMD: OPT takes at most CAP keys" on stderr. */
+int cli_split_keys(char *list, const char **keys, int cap, const char *cmd, const char *opt);
 /* cli_fail_diag for a plot: a write that failed (TRIKE_EIO) exits 3, like a failed -o. */
 int cli_fail_plot(int status, const trike_diag *d);
 /* The exit code for a library status. */

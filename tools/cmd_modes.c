@@ -32,12 +32,8 @@ int cmd_modes(int argc, char **argv)
         args[k++] = argv[i];
     }
     args[k] = NULL;
-    char *save = NULL;
-    for (char *tok = strtok_r(sens_buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-        if (nkeys == TRIKE_MODES_MAX_SENS)
-            return cli_fail("modes: --sensitivity takes at most %d keys", TRIKE_MODES_MAX_SENS);
-        keys[nkeys++] = tok;
-    }
+    if ((nkeys = cli_split_keys(sens_buf, keys, TRIKE_MODES_MAX_SENS, "modes", "--sensitivity")) < 0)
+        return EXIT_USAGE;
     cli_opts o = {0};
     int code = cli_parse(k, args, &o, CLI_SPEED, usage);
     if (code >= 0)

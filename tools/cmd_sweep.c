@@ -139,13 +139,9 @@ int cmd_sweep(int argc, char **argv)
     if (code >= 0)
         return code;
     const char *keys[TRIKE_MODES_MAX_SENS];
-    int nkeys = 0;
-    char *save = NULL;
-    for (char *tok = strtok_r(sens_buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-        if (nkeys == TRIKE_MODES_MAX_SENS)
-            return cli_fail("sweep: --sensitivity takes at most %d keys", TRIKE_MODES_MAX_SENS);
-        keys[nkeys++] = tok;
-    }
+    const int nkeys = cli_split_keys(sens_buf, keys, TRIKE_MODES_MAX_SENS, "sweep", "--sensitivity");
+    if (nkeys < 0)
+        return EXIT_USAGE;
     if (nkeys && (vary || shard || o.fmt == TRIKE_FORMAT_CSV))
         return cli_fail("sweep: --sensitivity goes with a plain sweep written as a table, md or json");
     if (vary)
