@@ -303,22 +303,35 @@ int cli_close_output(cli_opts *o, int code)
 {
     if (!o->out)
         return code;
-    int bad = fflush(o->out) != 0 || ferror(o->out);
-    if (o->out_tmp[0] && !bad)
-        bad |= fsync(fileno(o->out)) != 0;
-    if (o->out != stdout)
-        bad |= fclose(o->out) != 0;
+    /* err: errno of the first call that failed (0: a stream error without one) */
+    int err = 0, bad = 0;
+    errno = 0;
+    if (fflush(o->out) != 0 || ferror(o->out)) {
+        bad = 1;
+        err = errno;
+    }
+    if (o->out_tmp[0] && !bad && fsync(fileno(o->out)) != 0) {
+        bad = 1;
+        err = errno;
+    }
+    if (o->out != stdout && fclose(o->out) != 0 && !bad) {
+        bad = 1;
+        err = errno;
+    }
     o->out = NULL;
     if (o->out_tmp[0]) {
-        if (bad || code != EXIT_OK || rename(o->out_tmp, o->out_final) != 0) {
-            bad |= code == EXIT_OK;
+        if (bad || code != EXIT_OK) {
+            unlink(o->out_tmp);
+        } else if (rename(o->out_tmp, o->out_final) != 0) {
+            bad = 1;
+            err = errno;
             unlink(o->out_tmp);
         }
         o->out_tmp[0] = '\0';
     }
     if (bad && code == EXIT_OK) {
-        cli_fail("writing '%s' failed%s%s", o->out_path ? o->out_path : "stdout", errno ? ": " : "",
-                 errno ? strerror(errno) : "");
+        cli_fail("writing '%s' failed%s%s", o->out_path ? o->out_path : "stdout", err ? ": " : "",
+                 err ? strerror(err) : "");
         return EXIT_NUMERIC;
     }
     return code;
