@@ -142,8 +142,9 @@ static double json_number(const char *text, const char *key)
  * by its name, not through a descriptor opened before) */
 static int file_starts(const char *path, const char *magic)
 {
-    char head[16] = {0};
+    char head[64] = {0};
     const size_t n = strlen(magic);
+    assert_true(n <= sizeof head);
     FILE *fp = fopen(path, "rb");
     const int ok = fp && fread(head, 1, n, fp) == n && !memcmp(head, magic, n);
     if (fp)
