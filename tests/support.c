@@ -202,3 +202,12 @@ void ts_mixed_ss(int n, unsigned seed, const double *D, const double *bd, const 
         }
     }
 }
+
+double complex ts_nearest(const double complex *lam, int n, double complex z)
+{
+    int best = 0;
+    for (int k = 1; k < n; k++)
+        if (cabs(lam[k] - z) < cabs(lam[best] - z))
+            best = k;
+    return lam[best];
+}

@@ -23,6 +23,8 @@ int ts_count(struct fy_node *n);                  /* items of a sequence */
 void ts_matrix(struct fy_node *n, trike_mat *m);
 /* [re, im] */
 double complex ts_complex(struct fy_node *n);
+/* the entry of lam[0..n-1] nearest to z */
+double complex ts_nearest(const double complex *lam, int n, double complex z);
 
 /* Matches computed values with reference values regardless of order (greedy on the closest
  * pair, then checks each pair): returns the largest error |a - b| / max(|b|, floor). */

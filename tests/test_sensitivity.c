@@ -47,15 +47,6 @@ static int eigs(const char *path, const trike_override *ov, size_t nov, double u
     return n;
 }
 
-static double complex nearest(const double complex *l, int n, double complex z)
-{
-    int b = 0;
-    for (int k = 1; k < n; k++)
-        if (cabs(l[k] - z) < cabs(l[b] - z))
-            b = k;
-    return l[b];
-}
-
 static void check(const char *path, const char *key, double u)
 {
     trike_param_deriv *pd;
@@ -92,8 +83,8 @@ static void check(const char *path, const char *key, double u)
     }
     for (int i = 0; i < md.count; i++) {
         const double complex z = md.mode[i].eigenvalue;
-        double complex d1 = (nearest(l[0], nl[0], z) - nearest(l[1], nl[1], z)) / (2 * h);
-        double complex d2 = (nearest(l[2], nl[2], z) - nearest(l[3], nl[3], z)) / h;
+        double complex d1 = (ts_nearest(l[0], nl[0], z) - ts_nearest(l[1], nl[1], z)) / (2 * h);
+        double complex d2 = (ts_nearest(l[2], nl[2], z) - ts_nearest(l[3], nl[3], z)) / h;
         double complex ref = (4.0 * d2 - d1) / 3.0;
         double floor = 1e-3 * cabs(z) / fmax(fabs(p), 1e-3);
         if (!(cabs(s[i] - ref) <= 1e-6 * fmax(cabs(ref), floor)))

@@ -98,16 +98,6 @@ static int eigenvalues(const trike_model *m, double u, double complex *lam)
     return n;
 }
 
-/* the computed eigenvalue nearest to z */
-static double complex nearest(const double complex *lam, int n, double complex z)
-{
-    int best = 0;
-    for (int k = 1; k < n; k++)
-        if (cabs(lam[k] - z) < cabs(lam[best] - z))
-            best = k;
-    return lam[best];
-}
-
 /* roots of a x^3 + b x^2 + c x + d by the companion matrix (LAPACK through trike_modal) */
 static void cubic_roots(double a, double b, double c, double d, double complex *r)
 {
@@ -195,7 +185,7 @@ static void test_towed_wheel(void **state)
         cubic_roots(In * sg, In * V + k * sg, k * V + e * (e + tp) * C, (e + tp) * C * V, r);
         int unstable = 0;
         for (int q = 0; q < 3; q++) {
-            double complex got = nearest(lam, n, r[q]);
+            double complex got = ts_nearest(lam, n, r[q]);
             if (!(cabs(got - r[q]) <= 1e-8 * cabs(r[q])))
                 fail_msg("case %zu: root %.12g%+.12gi, model %.12g%+.12gi", c, creal(r[q]), cimag(r[q]), creal(got),
                          cimag(got));
@@ -205,7 +195,7 @@ static void test_towed_wheel(void **state)
         if (unstable == hurwitz)
             fail_msg("case %zu: Hurwitz says %s", c, hurwitz ? "stable" : "unstable");
         if (c == 0) {
-            double complex got = nearest(lam, n, -5.23 + 75.65 * I);
+            double complex got = ts_nearest(lam, n, -5.23 + 75.65 * I);
             /* the figures, to the half unit of their last printed digit */
             assert_true(fabs(creal(got) + 5.23) <= 0.005 && fabs(cimag(got) - 75.65) <= 0.005);
         }
@@ -232,7 +222,7 @@ static void test_fork_inertia(void **state)
     double complex lam[32];
     int n = eigenvalues(m, 5.0, lam);
     const double c = cos(0.4), w = sqrt(80 / (0.5 * (1 - c * c * 0.5 / 2.0)));
-    double complex got = nearest(lam, n, I * w);
+    double complex got = ts_nearest(lam, n, I * w);
     if (!(cabs(got - I * w) <= 1e-8 * w))
         fail_msg("%.15g%+.15gi vs %.15gi", creal(got), cimag(got), w);
     trike_model_free(m);
@@ -263,7 +253,7 @@ static void test_flop(void **state)
     r[0] = (-2.0 + disc) / 0.8;
     r[1] = (-2.0 - disc) / 0.8;
     for (int q = 0; q < 2; q++) {
-        double complex got = nearest(lam, n, r[q]);
+        double complex got = ts_nearest(lam, n, r[q]);
         if (!(cabs(got - r[q]) <= 1e-8 * cabs(r[q])))
             fail_msg("root %.15g%+.15gi, model %.15g%+.15gi", creal(r[q]), cimag(r[q]), creal(got), cimag(got));
     }
@@ -300,7 +290,7 @@ static void test_gyroscopic(void **state)
     int n = eigenvalues(m, u, lam);
     const double s2[2] = {(-b + sqrt(b * b - 4 * a * c)) / (2 * a), (-b - sqrt(b * b - 4 * a * c)) / (2 * a)};
     for (int q = 0; q < 2; q++) {
-        double complex r = I * sqrt(-s2[q]), got = nearest(lam, n, r);
+        double complex r = I * sqrt(-s2[q]), got = ts_nearest(lam, n, r);
         if (!(cabs(got - r) <= 1e-8 * cabs(r)))
             fail_msg("root %.15gi, model %.15g%+.15gi", cimag(r), creal(got), cimag(got));
     }
