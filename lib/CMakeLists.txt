@@ -37,6 +37,7 @@ set(TRIKE_SOURCES
   io/model.c
   io/table.c
   io/format.c
+  io/dtoa.c
   io/json.c
   io/writers.c
   io/writers_lti.c

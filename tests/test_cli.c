@@ -303,7 +303,7 @@ static void test_lti_commands(void **state)
         unlink(gs[q]);
     const char *s7[] = {"sweep", "--vary", "steering.trail=0.06:0.08:2", "--speeds", "1:20:20", "-f", "csv", NULL};
     assert_int_equal(run(s7), 0);
-    assert_non_null(strstr(out, "steering.trail,0.059999999999999998"));
+    assert_non_null(strstr(out, "steering.trail,0.06,")); /* the shortest text that reads back as 0.06 */
     char svg2[] = "/tmp/trike-test-XXXXXX.svg";
     close(mkstemps(svg2, 4));
     const char *s8[] = {"sweep", "--speeds", "1:20:20", "--plot", svg2, NULL};

@@ -51,7 +51,7 @@ static int sweep_vary(cli_opts *o, const char *vary, int threads)
     o->nov++;
     for (int i = 0; i < nv && code < 0; i++) {
         double v = nv > 1 ? a + (b - a) * i / (nv - 1) : a;
-        snprintf(val, sizeof val, "%.17g", v);
+        trike_dtoa(v, val);
         o->ov[base].key = key;
         o->ov[base].value = val;
         trike_model *model = NULL;
@@ -79,8 +79,13 @@ static int sweep_vary(cli_opts *o, const char *vary, int threads)
             code = d.message[0] ? cli_fail_diag(rc, &d) : cli_fail("sweep: %s", trike_strerror(rc));
         for (int c = 0; code < 0 && c < sw.ncrit; c++) {
             char sp[32], vv[32];
-            snprintf(sp, sizeof sp, o->fmt == TRIKE_FORMAT_CSV ? "%.17g" : "%.10g", sw.crit[c].speed);
-            snprintf(vv, sizeof vv, o->fmt == TRIKE_FORMAT_CSV ? "%.17g" : "%g", v);
+            if (o->fmt == TRIKE_FORMAT_CSV) {
+                trike_dtoa(sw.crit[c].speed, sp);
+                trike_dtoa(v, vv);
+            } else {
+                snprintf(sp, sizeof sp, "%.10g", sw.crit[c].speed);
+                snprintf(vv, sizeof vv, "%g", v);
+            }
             const char *cells[5] = {key, vv, sp, sw.crit[c].label, trike_critical_kind_name(sw.crit[c].kind)};
             if (trike_table_add_row(t, cells) != TRIKE_OK)
                 code = cli_fail("out of memory");

@@ -656,7 +656,7 @@ int trike_check_write(const trike_check_result *res, trike_format fmt, FILE *fp)
     int rc = trike_table_alloc(&t, 6, hdr);
     for (int k = 2; k < 6 && rc == TRIKE_OK; k++)
         trike_table_set_numeric(t, k);
-    const int dg = fmt == TRIKE_FORMAT_CSV ? 17 : 6;
+    const int dg = fmt == TRIKE_FORMAT_CSV ? TRIKE_FMT_EXACT : 6;
     for (int i = 0; rc == TRIKE_OK && i < res->nrows; i++) {
         const trike_check_row *r = &res->rows[i];
         char c[6][160];

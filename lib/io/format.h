@@ -4,8 +4,12 @@
 
 #include <stddef.h>
 
-/* v with `digits` significant digits into buf; "inf"/"-inf" for infinities and "-" for NaN
- * (a value that does not exist), never "nan"; -0 prints as 0. */
+/* digits for the exact form: the shortest text that reads back as v (trike/dtoa.h) */
+#define TRIKE_FMT_EXACT 17
+
+/* v with `digits` significant digits into buf, or exactly (trike_dtoa) for TRIKE_FMT_EXACT;
+ * "inf"/"-inf" for infinities and "-" for NaN (a value that does not exist), never "nan";
+ * -0 prints as 0. */
 void trike_fmt_num(char *buf, size_t size, double v, int digits);
 
 #endif

@@ -1,11 +1,12 @@
 /* JSON output through libfyaml's emitter in JSON mode (private; io/json.h). Strings are
  * built as double-quoted YAML scalars so that a name such as "1" or "null" stays a string;
- * numbers are plain scalars in the shortest of %.15g..%.17g that reads back exactly. */
+ * numbers are plain scalars in the shortest form that reads back exactly (trike/dtoa.h). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "io/json.h"
+#include "trike/dtoa.h"
 #include "trike/status.h"
 
 int trike_json_begin(trike_json *j)
@@ -43,14 +44,7 @@ void trike_json_format_num(double v, char buf[40])
         memcpy(buf, "null", 5);
         return;
     }
-    if (v == 0.0)
-        v = 0.0; /* no "-0" */
-    /* the shortest of %.15g, %.16g, %.17g that reads back exactly */
-    for (int d = 15; d <= 17; d++) {
-        snprintf(buf, 40, "%.*g", d, v);
-        if (strtod(buf, NULL) == v)
-            break;
-    }
+    trike_dtoa(v == 0.0 ? 0.0 : v, buf); /* no "-0" */
 }
 
 struct fy_node *trike_json_num(trike_json *j, double v)

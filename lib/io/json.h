@@ -15,7 +15,7 @@ typedef struct trike_json {
 int trike_json_begin(trike_json *j); /* TRIKE_ENOMEM */
 struct fy_node *trike_json_map(trike_json *j);
 struct fy_node *trike_json_seq(trike_json *j);
-/* a number in shortest round-trip form (%.17g), or null when not finite */
+/* a number in shortest round-trip form (trike_dtoa), or null when not finite */
 struct fy_node *trike_json_num(trike_json *j, double v);
 /* v as trike_json_num writes it (the shortest form that reads back exactly; null if not finite) */
 void trike_json_format_num(double v, char buf[40]);

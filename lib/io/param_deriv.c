@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "io/model_impl.h"
+#include "trike/dtoa.h"
 #include "trike/modal.h"
 
 struct trike_param_deriv {
@@ -73,7 +74,7 @@ int trike_param_deriv_alloc(const char *path, const trike_override *ov, size_t n
         static const double at[4] = {1.0, -1.0, 0.5, -0.5};
         for (int k = 0; rc == TRIKE_OK && k < 4; k++) {
             char val[40];
-            snprintf(val, sizeof val, "%.17g", d->p + at[k] * d->h);
+            trike_dtoa(d->p + at[k] * d->h, val);
             all[nov] = (trike_override){key, val};
             rc = path ? trike_model_read_file(path, all, nov + 1, &d->m[k], diag)
                       : trike_model_read_default(all, nov + 1, &d->m[k], diag);

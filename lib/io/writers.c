@@ -108,7 +108,7 @@ int trike_modes_write(const trike_modes_report *rep, int nrep, trike_format fmt,
 {
     if (fmt == TRIKE_FORMAT_JSON)
         return modes_json(rep, nrep, fp);
-    const int csv = fmt == TRIKE_FORMAT_CSV, dg = csv ? 17 : 6;
+    const int csv = fmt == TRIKE_FORMAT_CSV, dg = csv ? TRIKE_FMT_EXACT : 6;
     static const char *const hdr_text[] = {"speed [m/s]", "mode", "eigenvalue [1/s]", "wn [Hz]",
                                            "wd [Hz]", "zeta", "tau [s]", "cond", "stability",
                                            "label", "dominant coordinates"};
@@ -162,7 +162,7 @@ int trike_modes_write(const trike_modes_report *rep, int nrep, trike_format fmt,
             trike_fmt_num(c[q++], sizeof c[0], m->zeta, dg);
             trike_fmt_num(c[q++], sizeof c[0], m->time_constant, dg);
             if (m->shape)
-                trike_fmt_num(c[q++], sizeof c[0], m->cond, csv ? 17 : 3);
+                trike_fmt_num(c[q++], sizeof c[0], m->cond, csv ? TRIKE_FMT_EXACT : 3);
             else
                 snprintf(c[q++], sizeof c[0], "-");
             snprintf(c[q++], sizeof c[0], "%s", trike_stability_name(m->stability));

@@ -72,7 +72,7 @@ int trike_tf_write(const trike_tf *tf, const trike_channel_info *ch, trike_forma
         trike_json_put(&j, o, "removed_modes", complex_list(&j, tf->removed, tf->nremoved));
         return trike_json_finish(&j, o, fp);
     }
-    const int dg = fmt == TRIKE_FORMAT_CSV ? 17 : 6;
+    const int dg = fmt == TRIKE_FORMAT_CSV ? TRIKE_FMT_EXACT : 6;
     static const char *const hdr[] = {"quantity", "value"};
     trike_table *t;
     int rc = trike_table_alloc(&t, 2, hdr);
@@ -185,7 +185,7 @@ int trike_bode_write(const trike_bode *b, const trike_channel_info *ch, trike_fo
         trike_json_put(&j, o, "phase_deg", ph);
         return trike_json_finish(&j, o, fp);
     }
-    const int csv = fmt == TRIKE_FORMAT_CSV, dg = csv ? 17 : 6;
+    const int csv = fmt == TRIKE_FORMAT_CSV, dg = csv ? TRIKE_FMT_EXACT : 6;
     static const char *const hdr_t[] = {"f [Hz]", "w [rad/s]", "re", "im", "|H|", "|H| [dB]", "phase [deg]"};
     static const char *const hdr_c[] = {"freq_hz", "w_rad_s", "re", "im", "mag", "mag_db", "phase_deg"};
     trike_table *t;
@@ -266,7 +266,7 @@ int trike_margins_write(const trike_margins *mg, const trike_channel_info *ch, i
             trike_json_push(&j, root, margins_json(&j, &mg[i], &ch[i]));
         return trike_json_finish(&j, root, fp);
     }
-    const int dg = fmt == TRIKE_FORMAT_CSV ? 17 : 6;
+    const int dg = fmt == TRIKE_FORMAT_CSV ? TRIKE_FMT_EXACT : 6;
     int rc;
     trike_table *t;
     if (n > 1) {
@@ -315,12 +315,12 @@ int trike_margins_write(const trike_margins *mg, const trike_channel_info *ch, i
             trike_fmt_num(c[2], sizeof c[2], x->w / TWO_PI, dg);
             trike_fmt_num(c[3], sizeof c[3], x->mag, dg);
             trike_fmt_num(c[4], sizeof c[4], x->phase_deg, dg);
-            if (x->kind == TRIKE_CROSS_GAIN)
-                snprintf(c[5], sizeof c[5], fmt == TRIKE_FORMAT_CSV ? "%.17g" : "pm %.6g deg, delay %.6g s",
-                         x->margin, x->delay);
+            if (fmt == TRIKE_FORMAT_CSV)
+                trike_fmt_num(c[5], sizeof c[5], x->margin, TRIKE_FMT_EXACT);
+            else if (x->kind == TRIKE_CROSS_GAIN)
+                snprintf(c[5], sizeof c[5], "pm %.6g deg, delay %.6g s", x->margin, x->delay);
             else
-                snprintf(c[5], sizeof c[5], fmt == TRIKE_FORMAT_CSV ? "%.17g" : "gm %.6g (%.4g dB)",
-                         x->margin, 20.0 * log10(x->margin));
+                snprintf(c[5], sizeof c[5], "gm %.6g (%.4g dB)", x->margin, 20.0 * log10(x->margin));
             for (int k = 0; k < 6; k++)
                 cells[k] = c[k];
             rc = trike_table_add_row(t, cells);
@@ -403,7 +403,7 @@ int trike_limits_write(const trike_limits *lim, trike_format fmt, FILE *fp)
         trike_json_put(&j, o, "yaw_rate_gain", yg);
         return trike_json_finish(&j, o, fp);
     }
-    const int dg = fmt == TRIKE_FORMAT_CSV ? 17 : 4;
+    const int dg = fmt == TRIKE_FORMAT_CSV ? TRIKE_FMT_EXACT : 4;
     static const char *const hdr_t[] = {"surface", "mu", "skid a_y [m/s^2]", "skid speed [m/s]", "first"};
     static const char *const hdr_c[] = {"surface", "mu", "skid_ay", "skid_speed", "first"};
     trike_table *t;
@@ -580,11 +580,11 @@ int trike_sweep_write_sens(const trike_sweep *sw, int nk, const char *const *key
             for (int b = 0; rc == TRIKE_OK && b < n; b++) {
                 char c[5][64];
                 const char *cells[5] = {c[0], c[1], c[2], c[3], c[4]};
-                trike_fmt_num(c[0], sizeof c[0], sw->speeds[k], 17);
+                trike_fmt_num(c[0], sizeof c[0], sw->speeds[k], TRIKE_FMT_EXACT);
                 snprintf(c[1], sizeof c[1], "%d", b);
                 snprintf(c[2], sizeof c[2], "%s", sw->label[b]);
-                trike_fmt_num(c[3], sizeof c[3], creal(sw->eig[(size_t)k * n + b]), 17);
-                trike_fmt_num(c[4], sizeof c[4], cimag(sw->eig[(size_t)k * n + b]), 17);
+                trike_fmt_num(c[3], sizeof c[3], creal(sw->eig[(size_t)k * n + b]), TRIKE_FMT_EXACT);
+                trike_fmt_num(c[4], sizeof c[4], cimag(sw->eig[(size_t)k * n + b]), TRIKE_FMT_EXACT);
                 rc = trike_table_add_row(t, cells);
             }
     } else {
@@ -720,7 +720,7 @@ int trike_sim_write_step(const double *t, int nt, const double *y, int p, const 
     int rc = trike_table_alloc(&tb, nsel + 1, hdr);
     for (int q = 0; rc == TRIKE_OK && q <= nsel; q++)
         trike_table_set_numeric(tb, q);
-    const int dg = fmt == TRIKE_FORMAT_CSV ? 17 : 6;
+    const int dg = fmt == TRIKE_FORMAT_CSV ? TRIKE_FMT_EXACT : 6;
     char cells[TRIKE_SIM_MAX_OUTPUTS + 1][40];
     const char *row[TRIKE_SIM_MAX_OUTPUTS + 1];
     for (int q = 0; q <= nsel; q++)
@@ -790,10 +790,10 @@ int trike_ride_write(const trike_ride *r, double speed, trike_format fmt, FILE *
         for (int k = 0; rc == TRIKE_OK && k < r->nt; k++) {
             const double v[5] = {r->t[k], r->road[k], r->body[k], r->acc[k], r->accw[k]};
             for (int i = 0; i < 5; i++)
-                trike_fmt_num(c[i], sizeof c[0], v[i], 17);
+                trike_fmt_num(c[i], sizeof c[0], v[i], TRIKE_FMT_EXACT);
             for (int q = 0; q < r->ntravel; q++) {
-                trike_fmt_num(c[5 + 2 * q], sizeof c[0], r->travel[(size_t)k * r->ntravel + q], 17);
-                trike_fmt_num(c[6 + 2 * q], sizeof c[0], r->tyre[(size_t)k * r->ntravel + q], 17);
+                trike_fmt_num(c[5 + 2 * q], sizeof c[0], r->travel[(size_t)k * r->ntravel + q], TRIKE_FMT_EXACT);
+                trike_fmt_num(c[6 + 2 * q], sizeof c[0], r->tyre[(size_t)k * r->ntravel + q], TRIKE_FMT_EXACT);
             }
             rc = trike_table_add_row(t, cells);
         }

@@ -16,6 +16,7 @@
 #include "trike/model.h"
 #include "trike/vehicle.h"
 #include "trike/io.h"
+#include "trike/dtoa.h"
 #include "trike/plot.h"
 #include "trike/limits.h"
 #include "trike/check.h"
