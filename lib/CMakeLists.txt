@@ -41,6 +41,7 @@ set(TRIKE_SOURCES
   io/json.c
   io/writers.c
   io/writers_lti.c
+  io/sim_write.c
   io/parse.c
   io/version.c
   io/plot.c

@@ -254,11 +254,21 @@ int cli_speeds(const cli_opts *o, const trike_model *model, double **u, int *n)
     return -1;
 }
 
+/* Results of hundreds of MB go out in large writes: 256 KiB buffers for the output streams
+ * (stdio's default is 4 KiB; a terminal stays line-buffered). stdout's is set once, before
+ * anything is written to it. */
+#define OUT_BUFFER (1 << 18)
+static char stdout_buffer[OUT_BUFFER];
+
 int cli_open_output(cli_opts *o)
 {
     o->out_tmp[0] = '\0';
     if (!o->out_path) {
         o->out = stdout;
+        static int buffered;
+        if (!buffered && !isatty(fileno(stdout)))
+            setvbuf(stdout, stdout_buffer, _IOFBF, sizeof stdout_buffer);
+        buffered = 1;
         return -1;
     }
     /* a device or pipe (/dev/stdout, /dev/null) is written in place; a file (or the file a
@@ -296,6 +306,8 @@ int cli_open_output(cli_opts *o)
         return cli_fail("cannot write '%s': %s", o->out_path, strerror(errno));
     }
     snprintf(o->out_final, sizeof o->out_final, "%s", target);
+    if ((o->out_buffer = malloc(OUT_BUFFER)))
+        setvbuf(o->out, o->out_buffer, _IOFBF, OUT_BUFFER);
     return -1;
 }
 
@@ -319,6 +331,8 @@ int cli_close_output(cli_opts *o, int code)
         err = errno;
     }
     o->out = NULL;
+    free(o->out_buffer);
+    o->out_buffer = NULL;
     if (o->out_tmp[0]) {
         if (bad || code != EXIT_OK) {
             unlink(o->out_tmp);

@@ -35,6 +35,95 @@ static int read_signal(const char *path, double **t, double **w, int *n)
     return code;
 }
 
+/* --t 0:T:N: N uniform samples from 0 to T seconds (no speed units: this is time) */
+static int parse_grid(const char *s, double *tend, int *nt)
+{
+    char *end;
+    errno = 0;
+    if (strtod(s, &end) != 0.0 || *end != ':')
+        return -1;
+    const double T = strtod(end + 1, &end);
+    if (*end != ':' || !(T > 0.0) || !isfinite(T))
+        return -1;
+    const long n = strtol(end + 1, &end, 10);
+    if (*end || errno || n < 2 || n > 100000000)
+        return -1;
+    *tend = T;
+    *nt = (int)n;
+    return 0;
+}
+
+/* The response as trike_sim_write_stream asks for it, a block at a time: the simulation
+ * starts again from rest when the writer asks for sample 0 again. */
+typedef struct {
+    trike_sim_ws *ws;
+    const trike_ss *sys;
+    int kind, in, nt; /* kind: 0 step, 1 impulse, 2 sine, 3 signal file, 4 initial */
+    double tend, freq, amp;
+    const double *tfile, *wfile, *x0; /* signal file samples; x0: impulse B e_j or --x0 */
+    double *wbuf;                     /* a block of inputs, m per sample */
+} sim_src;
+
+static int sim_fill(void *ctx, int k0, int nk, double *t, double *y)
+{
+    sim_src *s = ctx;
+    const int m = s->sys->m;
+    int rc = k0 == 0 ? trike_sim_start(s->ws, s->kind == 1 || s->kind == 4 ? s->x0 : NULL) : TRIKE_OK;
+    for (int k = 0; k < nk; k++) /* the grid as trike_parse_speeds and the automatic one give it */
+        t[k] = s->kind == 3 ? s->tfile[k0 + k] : k0 + k == s->nt - 1 ? s->tend : s->tend * (k0 + k) / (s->nt - 1);
+    if (rc != TRIKE_OK)
+        return rc;
+    if (s->kind == 0)
+        return trike_sim_advance_step(s->ws, s->in, nk, y);
+    if (s->kind == 1 || s->kind == 4)
+        return trike_sim_advance(s->ws, NULL, nk, NULL, y);
+    memset(s->wbuf, 0, (size_t)nk * m * sizeof *s->wbuf);
+    for (int k = 0; k < nk; k++)
+        s->wbuf[(size_t)k * m + s->in] = s->kind == 2 ? s->amp * sin(2.0 * M_PI * s->freq * t[k]) : s->wfile[k0 + k];
+    return trike_sim_advance(s->ws, s->wbuf, nk, NULL, y);
+}
+
+/* the whole response, for a plot */
+static int sim_all(sim_src *s, double *t, double *y)
+{
+    int rc = TRIKE_OK;
+    for (int k0 = 0; rc == TRIKE_OK && k0 < s->nt; k0 += TRIKE_SIM_STREAM_BLOCK) {
+        const int nk = s->nt - k0 < TRIKE_SIM_STREAM_BLOCK ? s->nt - k0 : TRIKE_SIM_STREAM_BLOCK;
+        rc = sim_fill(s, k0, nk, t + k0, y + (size_t)k0 * s->sys->p);
+    }
+    return rc;
+}
+
+/* a step's figures, each output against its DC gain (the final value), in one pass */
+static int step_figures(sim_src *s, const int *sel, int nsel, trike_step_info *si)
+{
+    const trike_ss *sys = s->sys;
+    trike_tf_ws *tw = NULL;
+    trike_tf tf = {0};
+    trike_step_acc *acc = malloc((size_t)nsel * sizeof *acc);
+    double *t = malloc(TRIKE_SIM_STREAM_BLOCK * sizeof *t), *y = malloc((size_t)TRIKE_SIM_STREAM_BLOCK * sys->p * sizeof *y);
+    int rc = acc && t && y ? trike_tf_ws_alloc(&tw, sys->n, sys->m, sys->p) : TRIKE_ENOMEM;
+    if (rc == TRIKE_OK) rc = trike_tf_alloc(&tf, sys->n);
+    for (int q = 0; rc == TRIKE_OK && q < nsel; q++) {
+        rc = trike_tf_compute(sys, s->in, sel[q], &tf, tw);
+        trike_step_acc_init(&acc[q], tf.dcgain);
+    }
+    for (int k0 = 0; rc == TRIKE_OK && k0 < s->nt; k0 += TRIKE_SIM_STREAM_BLOCK) {
+        const int nk = s->nt - k0 < TRIKE_SIM_STREAM_BLOCK ? s->nt - k0 : TRIKE_SIM_STREAM_BLOCK;
+        rc = sim_fill(s, k0, nk, t, y);
+        for (int q = 0; rc == TRIKE_OK && q < nsel; q++)
+            trike_step_acc_add(&acc[q], t, y + sel[q], nk, (size_t)sys->p);
+    }
+    for (int q = 0; rc == TRIKE_OK && q < nsel; q++)
+        rc = trike_step_acc_finish(&acc[q], &si[q]);
+    trike_tf_free(&tf);
+    trike_tf_ws_free(tw);
+    free(acc);
+    free(t);
+    free(y);
+    return rc;
+}
+
 int cmd_sim(int argc, char **argv)
 {
     const char *signal = "step", *tgrid = NULL, *x0s = NULL;
@@ -61,7 +150,8 @@ int cmd_sim(int argc, char **argv)
     trike_model *model = NULL;
     trike_eval *ev = NULL;
     trike_sim_ws *ws = NULL;
-    double *t = NULL, *w = NULL, *y = NULL, u;
+    double *t = NULL, *w = NULL, u;
+    sim_src src = {0};
     int nt = 0, in, sel[TRIKE_SIM_MAX_OUTPUTS], nsel = 0;
     const trike_ss *sys;
     if ((code = cli_load_model(&o, &model)) >= 0)
@@ -137,6 +227,7 @@ int cmd_sim(int argc, char **argv)
             }
         }
     }
+    src = (sim_src){.sys = sys, .kind = kind, .in = in, .freq = freq, .amp = amp, .x0 = x0};
     if (kind == 3) {
         if (!strchr(signal, '.')) {
             code = cli_fail("--signal '%s': expected step, impulse, initial, sine:freq=F,amp=A or a CSV file", signal);
@@ -144,96 +235,66 @@ int cmd_sim(int argc, char **argv)
         }
         if ((code = read_signal(signal, &t, &w, &nt)) >= 0)
             goto done;
+        src.tfile = t;
+        src.wfile = w;
+        src.tend = t[nt - 1];
+    } else if (tgrid) {
+        if (parse_grid(tgrid, &src.tend, &nt) < 0) {
+            code = cli_fail("--t '%s': expected 0:T:N (N uniform samples from 0 to T s)", tgrid);
+            goto done;
+        }
     } else {
-        double tend;
-        if (tgrid) {
-            double *tt;
-            int n2;
-            char buf[256];
-            snprintf(buf, sizeof buf, "%s", tgrid);
-            char *c1 = strchr(buf, ':');
-            if (!c1 || strtod(buf, NULL) != 0.0 || trike_parse_speeds(tgrid, &tt, &n2) != TRIKE_OK || n2 < 2) {
-                code = cli_fail("--t '%s': expected 0:T:N (N uniform samples from 0 to T s)", tgrid);
-                goto done;
-            }
-            t = tt;
-            nt = n2;
-        } else {
-            int rc = trike_sim_auto_grid(sys, &tend, &nt);
-            if (rc != TRIKE_OK) {
-                code = cli_fail("sim: %s", trike_strerror(rc));
-                goto done;
-            }
-            t = malloc((size_t)nt * sizeof *t);
-            for (int i = 0; t && i < nt; i++)
-                t[i] = tend * i / (nt - 1);
-        }
-        if (kind == 2) {
-            w = malloc((size_t)nt * sizeof *w);
-            for (int i = 0; w && i < nt; i++)
-                w[i] = amp * sin(2.0 * M_PI * freq * t[i]);
+        int rc = trike_sim_auto_grid(sys, &src.tend, &nt);
+        if (rc != TRIKE_OK) {
+            code = cli_fail("sim: %s", trike_strerror(rc));
+            goto done;
         }
     }
-    y = malloc((size_t)nt * sys->p * sizeof *y);
-    double *wall = kind == 2 || kind == 3 ? calloc((size_t)nt * sys->m, sizeof *wall) : NULL;
-    int rc = y && t && (!(kind == 2 || kind == 3) || (w && wall)) ? TRIKE_OK : TRIKE_ENOMEM;
-    if (rc == TRIKE_OK) rc = trike_sim_ws_alloc(&ws, sys->n, sys->m, sys->p);
-    if (rc == TRIKE_OK) rc = trike_sim_discretize(sys, t[1] - t[0], ws);
-    if (rc == TRIKE_OK) {
-        if (kind == 0)
-            rc = trike_sim_step(ws, in, nt, y);
-        else if (kind == 1)
-            rc = trike_sim_impulse(ws, in, nt, y);
-        else if (kind == 4)
-            rc = trike_sim_run(ws, x0, NULL, nt, y);
-        else {
-            for (int i = 0; i < nt; i++)
-                wall[(size_t)i * sys->m + in] = w[i];
-            rc = trike_sim_run(ws, NULL, wall, nt, y);
+    src.nt = nt;
+    if (kind == 1)
+        for (int i = 0; i < sys->n; i++)
+            x0[i] = TRIKE_MAT_AT(sys->B, i, in); /* x(0+) = B e_j */
+    /* the step between samples: the file's, or T / (N - 1) as the grid's first step */
+    const double h = kind == 3 ? t[1] - t[0] : src.tend * 1 / (nt - 1);
+    src.wbuf = malloc((size_t)TRIKE_SIM_STREAM_BLOCK * (sys->m ? sys->m : 1) * sizeof *src.wbuf);
+    int rc = src.wbuf ? trike_sim_ws_alloc(&ws, sys->n, sys->m, sys->p) : TRIKE_ENOMEM;
+    if (rc == TRIKE_OK) rc = trike_sim_discretize(sys, h, ws);
+    src.ws = ws;
+    if (rc == TRIKE_OK && o.plot) {
+        /* a plot draws every sample: the one case that holds the whole response */
+        double *ta = malloc((size_t)nt * sizeof *ta), *ya = malloc((size_t)nt * sys->p * sizeof *ya);
+        rc = ta && ya ? sim_all(&src, ta, ya) : TRIKE_ENOMEM;
+        if (rc == TRIKE_OK) {
+            char title[160];
+            snprintf(title, sizeof title, "%s response to %s at u = %g m/s", signal, sys->inputs.name[in], u);
+            trike_diag d = {0};
+            rc = trike_plot_time(ta, nt, ya, sys->p, sel, nsel, &sys->outputs, title, o.plot, &d);
+            if (rc != TRIKE_OK)
+                code = cli_fail_plot(rc, &d);
         }
+        free(ta);
+        free(ya);
+        if (code >= 0)
+            goto done;
     }
-    free(wall);
     if (rc != TRIKE_OK) {
         code = cli_fail("sim: %s", trike_strerror(rc));
         goto done;
     }
-    if (o.plot) {
-        char title[160];
-        snprintf(title, sizeof title, "%s response to %s at u = %g m/s", signal, sys->inputs.name[in], u);
-        trike_diag d = {0};
-        rc = trike_plot_time(t, nt, y, sys->p, sel, nsel, &sys->outputs, title, o.plot, &d);
-        if (rc != TRIKE_OK) {
-            code = cli_fail_plot(rc, &d);
-            goto done;
-        }
-    }
-    /* a step: the figures of each output against its DC gain (the final value) */
     trike_step_info si[TRIKE_SIM_MAX_OUTPUTS];
-    if (kind == 0) {
-        trike_tf_ws *tw = NULL;
-        trike_tf tf = {0};
-        rc = trike_tf_ws_alloc(&tw, sys->n, sys->m, sys->p);
-        if (rc == TRIKE_OK) rc = trike_tf_alloc(&tf, sys->n);
-        for (int q = 0; rc == TRIKE_OK && q < nsel; q++) {
-            rc = trike_tf_compute(sys, in, sel[q], &tf, tw);
-            if (rc == TRIKE_OK)
-                rc = trike_step_info_compute(t, y + sel[q], nt, (size_t)sys->p, tf.dcgain, &si[q]);
-        }
-        trike_tf_free(&tf);
-        trike_tf_ws_free(tw);
-        if (rc != TRIKE_OK) {
-            code = cli_fail("sim: step figures: %s", trike_strerror(rc));
-            goto done;
-        }
+    if (kind == 0 && o.fmt != TRIKE_FORMAT_CSV && (rc = step_figures(&src, sel, nsel, si)) != TRIKE_OK) {
+        code = cli_fail("sim: step figures: %s", trike_strerror(rc));
+        goto done;
     }
     if ((code = cli_open_output(&o)) < 0) {
-        rc = trike_sim_write_step(t, nt, y, sys->p, sel, nsel, &sys->outputs, kind == 0 ? si : NULL, o.fmt, o.out);
+        rc = trike_sim_write_stream(sim_fill, &src, nt, sys->p, sel, nsel, &sys->outputs,
+                                    kind == 0 && o.fmt != TRIKE_FORMAT_CSV ? si : NULL, o.fmt, o.out);
         code = cli_close_output(&o, rc == TRIKE_OK ? EXIT_OK : cli_fail("sim: %s", trike_strerror(rc)));
     }
 done:
     free(t);
     free(w);
-    free(y);
+    free(src.wbuf);
     trike_sim_ws_free(ws);
     trike_eval_free(ev);
     trike_model_free(model);

@@ -133,10 +133,25 @@ static const char pairs[] = "000102030405060708091011121314151617181920212223242
                             "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
                             "8081828384858687888990919293949596979899";
 
-/* the decimal digits of f (f > 0) right-aligned ending before end; returns their count */
-static int put_digits(unsigned long long f, char *end)
+/* the number of decimal digits of f (0 < f < 10^19) */
+static int ndigits(unsigned long long f)
 {
-    char *p = end;
+    static const unsigned long long p10[] = {10ULL, 100ULL, 1000ULL, 10000ULL, 100000ULL, 1000000ULL,
+                                             10000000ULL, 100000000ULL, 1000000000ULL, 10000000000ULL,
+                                             100000000000ULL, 1000000000000ULL, 10000000000000ULL,
+                                             100000000000000ULL, 1000000000000000ULL,
+                                             10000000000000000ULL, 100000000000000000ULL,
+                                             1000000000000000000ULL};
+    int n = 1;
+    while (n < 19 && f >= p10[n - 1])
+        n++;
+    return n;
+}
+
+/* the nd decimal digits of f into dst[0..nd), two at a time from the end */
+static void put_digits(unsigned long long f, char *dst, int nd)
+{
+    char *p = dst + nd;
     while (f >= 100) {
         const unsigned r = (unsigned)(f % 100);
         f /= 100;
@@ -149,7 +164,6 @@ static int put_digits(unsigned long long f, char *end)
     } else {
         *--p = (char)('0' + f);
     }
-    return (int)(end - p);
 }
 
 size_t trike_dtoa(double v, char *buf)
@@ -169,17 +183,17 @@ size_t trike_dtoa(double v, char *buf)
         memcpy(p, "0", 2);
         return (size_t)(p - buf) + 1;
     }
-    char dig[24];
-    const int nd = put_digits(f, dig + sizeof dig);
-    const char *d = dig + sizeof dig - nd;
+    const int nd = ndigits(f);
     const int x = e + nd - 1; /* decimal exponent of the first digit */
     const int prec = nd > 15 ? nd : 15;
-    if (x < -4 || x >= prec) {
-        *p++ = d[0];
+    if (x < -4 || x >= prec) { /* d.ddde+XX: the digits one place on, the first moved before the point */
+        put_digits(f, p + 1, nd);
+        p[0] = p[1];
         if (nd > 1) {
-            *p++ = '.';
-            memcpy(p, d + 1, (size_t)nd - 1);
-            p += nd - 1;
+            p[1] = '.';
+            p += nd + 1;
+        } else {
+            p += 1;
         }
         *p++ = 'e';
         *p++ = x < 0 ? '-' : '+';
@@ -188,24 +202,23 @@ size_t trike_dtoa(double v, char *buf)
             *p++ = (char)('0' + ax / 100);
         memcpy(p, pairs + 2 * (ax % 100), 2);
         p += 2;
-    } else if (x < 0) {
+    } else if (x < 0) { /* 0.000ddd */
         *p++ = '0';
         *p++ = '.';
         for (int i = 0; i < -x - 1; i++)
             *p++ = '0';
-        memcpy(p, d, (size_t)nd);
+        put_digits(f, p, nd);
         p += nd;
-    } else if (nd <= x + 1) {
-        memcpy(p, d, (size_t)nd);
+    } else if (nd <= x + 1) { /* an integer: ddd000 */
+        put_digits(f, p, nd);
         p += nd;
         for (int i = nd; i <= x; i++)
             *p++ = '0';
-    } else {
-        memcpy(p, d, (size_t)x + 1);
-        p += x + 1;
-        *p++ = '.';
-        memcpy(p, d + x + 1, (size_t)(nd - x - 1));
-        p += nd - x - 1;
+    } else { /* ddd.ddd: the digits after the point moved one place on */
+        put_digits(f, p, nd);
+        memmove(p + x + 2, p + x + 1, (size_t)(nd - x - 1));
+        p[x + 1] = '.';
+        p += nd + 1;
     }
     *p = '\0';
     return (size_t)(p - buf);

@@ -1,6 +1,7 @@
 /* Text tables, CSV (RFC 4180) and Markdown tables of string cells (trike/io.h). */
 #include <stdlib.h>
 #include <string.h>
+#include "io/table.h"
 #include "trike/io.h"
 
 struct trike_table {
@@ -84,7 +85,7 @@ int trike_table_add_row(trike_table *t, const char *const *cells)
 }
 
 /* display width of UTF-8 text: code points, not bytes; '|' is escaped in Markdown */
-static int width(const char *s, trike_format fmt)
+int trike_table_width(const char *s, trike_format fmt)
 {
     int w = 0;
     for (; *s; s++)
@@ -93,7 +94,7 @@ static int width(const char *s, trike_format fmt)
     return w;
 }
 
-static void csv_cell(FILE *fp, const char *s)
+void trike_csv_cell(FILE *fp, const char *s)
 {
     if (strpbrk(s, ",\"\n\r") == NULL) {
         fputs(s, fp);
@@ -117,68 +118,75 @@ static void md_cell(FILE *fp, const char *s)
     }
 }
 
+void trike_table_write_row(FILE *fp, trike_format fmt, int nc, const char *const *cells, const int *w,
+                           const int *numeric, int header)
+{
+    if (fmt == TRIKE_FORMAT_CSV) {
+        for (int j = 0; j < nc; j++) {
+            trike_csv_cell(fp, cells[j]);
+            fputs(j + 1 < nc ? "," : "\r\n", fp);
+        }
+        return;
+    }
+    if (fmt == TRIKE_FORMAT_MD)
+        fputs("| ", fp);
+    for (int j = 0; j < nc; j++) {
+        const char *s = cells[j];
+        int pad = w[j] - trike_table_width(s, fmt);
+        int right = numeric[j] && !header;
+        if (right)
+            fprintf(fp, "%*s", pad, "");
+        if (fmt == TRIKE_FORMAT_MD)
+            md_cell(fp, s);
+        else
+            fputs(s, fp);
+        int last = j + 1 == nc;
+        if (!right && !(last && fmt == TRIKE_FORMAT_TABLE))
+            fprintf(fp, "%*s", pad, "");
+        fputs(last ? (fmt == TRIKE_FORMAT_MD ? " |\n" : "\n") : (fmt == TRIKE_FORMAT_MD ? " | " : "  "), fp);
+    }
+}
+
+void trike_table_write_rule(FILE *fp, trike_format fmt, int nc, const int *w, const int *numeric)
+{
+    if (fmt == TRIKE_FORMAT_MD) {
+        fputs("|", fp);
+        for (int j = 0; j < nc; j++) {
+            fputc(numeric[j] ? '-' : ':', fp);
+            for (int q = 0; q < w[j]; q++)
+                fputc('-', fp);
+            fputs(numeric[j] ? ":|" : "-|", fp);
+        }
+        fputc('\n', fp);
+    } else if (fmt == TRIKE_FORMAT_TABLE) {
+        for (int j = 0; j < nc; j++) {
+            for (int q = 0; q < w[j]; q++)
+                fputc('-', fp);
+            fputs(j + 1 < nc ? "  " : "\n", fp);
+        }
+    }
+}
+
 int trike_table_write(const trike_table *t, trike_format fmt, FILE *fp)
 {
     const int nc = t->ncols, nr = t->nrows + 1;
-    if (fmt == TRIKE_FORMAT_CSV) {
-        for (int i = 0; i < nr; i++)
-            for (int j = 0; j < nc; j++) {
-                csv_cell(fp, t->cells[(size_t)i * nc + j]);
-                fputs(j + 1 < nc ? "," : "\r\n", fp);
-            }
-    } else if (fmt == TRIKE_FORMAT_MD || fmt == TRIKE_FORMAT_TABLE) {
-        int *w = calloc((size_t)nc, sizeof(int));
-        if (!w)
-            return TRIKE_ENOMEM;
-        for (int i = 0; i < nr; i++)
-            for (int j = 0; j < nc; j++) {
-                int cw = width(t->cells[(size_t)i * nc + j], fmt);
-                if (cw > w[j])
-                    w[j] = cw;
-            }
-        for (int i = 0; i < nr; i++) {
-            if (fmt == TRIKE_FORMAT_MD)
-                fputs("| ", fp);
-            for (int j = 0; j < nc; j++) {
-                const char *s = t->cells[(size_t)i * nc + j];
-                int pad = w[j] - width(s, fmt);
-                int right = t->numeric[j] && i > 0;
-                if (right)
-                    fprintf(fp, "%*s", pad, "");
-                if (fmt == TRIKE_FORMAT_MD)
-                    md_cell(fp, s);
-                else
-                    fputs(s, fp);
-                int last = j + 1 == nc;
-                if (!right && !(last && fmt == TRIKE_FORMAT_TABLE))
-                    fprintf(fp, "%*s", pad, "");
-                fputs(last ? (fmt == TRIKE_FORMAT_MD ? " |\n" : "\n")
-                           : (fmt == TRIKE_FORMAT_MD ? " | " : "  "),
-                      fp);
-            }
-            if (i == 0) {
-                if (fmt == TRIKE_FORMAT_MD) {
-                    fputs("|", fp);
-                    for (int j = 0; j < nc; j++) {
-                        fputc(t->numeric[j] ? '-' : ':', fp);
-                        for (int q = 0; q < w[j]; q++)
-                            fputc('-', fp);
-                        fputs(t->numeric[j] ? ":|" : "-|", fp);
-                    }
-                    fputc('\n', fp);
-                } else {
-                    for (int j = 0; j < nc; j++) {
-                        for (int q = 0; q < w[j]; q++)
-                            fputc('-', fp);
-                        fputs(j + 1 < nc ? "  " : "\n", fp);
-                    }
-                }
-            }
-        }
-        free(w);
-    } else {
+    if (fmt != TRIKE_FORMAT_CSV && fmt != TRIKE_FORMAT_MD && fmt != TRIKE_FORMAT_TABLE)
         return TRIKE_EINVAL;
+    int *w = calloc((size_t)nc, sizeof(int));
+    if (!w)
+        return TRIKE_ENOMEM;
+    for (int i = 0; fmt != TRIKE_FORMAT_CSV && i < nr; i++)
+        for (int j = 0; j < nc; j++) {
+            int cw = trike_table_width(t->cells[(size_t)i * nc + j], fmt);
+            if (cw > w[j])
+                w[j] = cw;
+        }
+    for (int i = 0; i < nr; i++) {
+        trike_table_write_row(fp, fmt, nc, (const char *const *)t->cells + (size_t)i * nc, w, t->numeric, i == 0);
+        if (i == 0)
+            trike_table_write_rule(fp, fmt, nc, w, t->numeric);
     }
+    free(w);
     return ferror(fp) ? TRIKE_EIO : TRIKE_OK;
 }
 

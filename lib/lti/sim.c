@@ -161,14 +161,27 @@ const trike_mat *trike_sim_gamma(const trike_sim_ws *ws) { return &ws->gamma; }
 /* Blocks of SIM_BLOCK steps: G = Gamma W (+ Gamma2 dW) and Y = C X + D W are matrix products
  * over the whole block (the samples are already column-major m x B and p x B with leading
  * dimensions m and p); only x_{k+1} = Phi x_k + g_k is serial, n^2 per step. */
-int trike_sim_run(trike_sim_ws *ws, const double *x0, const double *w, int nt, double *y)
+int trike_sim_start(trike_sim_ws *ws, const double *x0)
 {
     if (!ws->ready)
         return TRIKE_EINVAL;
+    for (int i = 0; i < ws->n; i++)
+        ws->x[i] = x0 ? x0[i] : 0.0;
+    return TRIKE_OK;
+}
+
+int trike_sim_run(trike_sim_ws *ws, const double *x0, const double *w, int nt, double *y)
+{
+    int rc = trike_sim_start(ws, x0);
+    return rc == TRIKE_OK ? trike_sim_advance(ws, w, nt, NULL, y) : rc;
+}
+
+int trike_sim_advance(trike_sim_ws *ws, const double *w, int nt, const double *w_next, double *y)
+{
+    if (!ws->ready || nt < 0)
+        return TRIKE_EINVAL;
     const int n = ws->n, m = ws->m, p = ws->p;
     double *x = ws->x;
-    for (int i = 0; i < n; i++)
-        x[i] = x0 ? x0[i] : 0.0;
     const double *phi = ws->phi.data;
     for (int k0 = 0; k0 < nt; k0 += SIM_BLOCK) {
         const int B = nt - k0 < SIM_BLOCK ? nt - k0 : SIM_BLOCK;
@@ -179,7 +192,8 @@ int trike_sim_run(trike_sim_ws *ws, const double *x0, const double *w, int nt, d
             if (ws->foh) {
                 for (int j = 0; j < B; j++)
                     for (int q = 0; q < m; q++)
-                        ws->dw[(size_t)j * m + q] = k0 + j + 1 < nt ? wb[(size_t)(j + 1) * m + q] - wb[(size_t)j * m + q] : 0.0;
+                        ws->dw[(size_t)j * m + q] = k0 + j + 1 < nt ? wb[(size_t)(j + 1) * m + q] - wb[(size_t)j * m + q]
+                                                    : w_next ? w_next[q] - wb[(size_t)j * m + q] : 0.0;
                 cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, n, B, m, 1.0, ws->gamma2.data,
                             ws->gamma2.ld, ws->dw, m, 1.0, ws->gb, n);
             }
@@ -209,11 +223,15 @@ int trike_sim_run(trike_sim_ws *ws, const double *x0, const double *w, int nt, d
 
 int trike_sim_step(trike_sim_ws *ws, int input, int nt, double *y)
 {
-    if (!ws->ready || input < 0 || input >= ws->m)
+    int rc = trike_sim_start(ws, NULL);
+    return rc == TRIKE_OK ? trike_sim_advance_step(ws, input, nt, y) : rc;
+}
+
+int trike_sim_advance_step(trike_sim_ws *ws, int input, int nt, double *y)
+{
+    if (!ws->ready || input < 0 || input >= ws->m || nt < 0)
         return TRIKE_EINVAL;
     const int n = ws->n, p = ws->p;
-    for (int i = 0; i < n; i++)
-        ws->x[i] = 0.0;
     for (int k = 0; k < nt; k++) {
         for (int r = 0; r < p; r++) {
             double acc = TRIKE_MAT_AT(ws->D, r, input);

@@ -11,51 +11,87 @@
 #include "trike/sim.h"
 #include "trike/status.h"
 
-/* the time where g crosses level between samples k - 1 and k */
-static double cross(const double *t, double g0, double g1, int k, double level)
+/* the time where g crosses level between (t0, g0) and (t1, g1) */
+static double cross(double t0, double t1, double g0, double g1, double level)
 {
-    return g1 == g0 ? t[k] : t[k - 1] + (t[k] - t[k - 1]) * (level - g0) / (g1 - g0);
+    return g1 == g0 ? t1 : t0 + (t1 - t0) * (level - g0) / (g1 - g0);
+}
+
+void trike_step_acc_init(trike_step_acc *a, double yf)
+{
+    *a = (trike_step_acc){0};
+    a->yf = yf;
+    a->peak = a->peak_time = a->t10 = a->t90 = a->t0 = NAN;
+    a->gmax = -INFINITY;
+    a->gmin = INFINITY;
+}
+
+void trike_step_acc_add(trike_step_acc *a, const double *t, const double *y, int n, size_t stride)
+{
+    const int has_final = isfinite(a->yf) && a->yf != 0.0;
+    for (int k = 0; k < n; k++, a->n++) {
+        const double yk = y[(size_t)k * stride], tk = t[k];
+        if (a->n == 0) {
+            a->t0 = tk;
+            a->peak = fabs(yk);
+            a->peak_time = tk;
+        } else if (fabs(yk) > a->peak) { /* the first sample of the largest |y| */
+            a->peak = fabs(yk);
+            a->peak_time = tk;
+        }
+        if (!has_final)
+            continue;
+        const double g = yk / a->yf;
+        a->gmax = fmax(a->gmax, g);
+        a->gmin = fmin(a->gmin, g);
+        if (a->n > 0) {
+            const double gp = a->g_prev;
+            if (isnan(a->t10) && gp < 0.1 && g >= 0.1)
+                a->t10 = cross(a->t_prev, tk, gp, g, 0.1);
+            if (isnan(a->t90) && gp < 0.9 && g >= 0.9)
+                a->t90 = cross(a->t_prev, tk, gp, g, 0.9);
+        }
+        if (a->out_state == 1) { /* the sample after the last one outside the band so far */
+            a->next_g = g;
+            a->next_t = tk;
+            a->out_state = 2;
+        }
+        if (fabs(g - 1.0) > 0.02) {
+            a->out_g = g;
+            a->out_t = tk;
+            a->out_state = 1;
+        }
+        a->g_prev = g;
+        a->t_prev = tk;
+    }
+}
+
+int trike_step_acc_finish(const trike_step_acc *a, trike_step_info *out)
+{
+    out->final_value = a->yf;
+    out->peak = out->peak_time = out->overshoot_pct = out->undershoot_pct = NAN;
+    out->rise_time = out->settling_time = NAN;
+    if (a->n < 2)
+        return TRIKE_EINVAL;
+    out->peak = a->peak;
+    out->peak_time = a->peak_time;
+    if (!(isfinite(a->yf) && a->yf != 0.0))
+        return TRIKE_OK; /* no final value: only the peak is defined */
+    out->overshoot_pct = 100.0 * fmax(0.0, a->gmax - 1.0);
+    out->undershoot_pct = 100.0 * fmax(0.0, -a->gmin);
+    out->rise_time = a->t90 - a->t10;
+    if (a->out_state == 0)
+        out->settling_time = a->t0;
+    else if (a->out_state == 2)
+        out->settling_time = cross(a->out_t, a->next_t, a->out_g, a->next_g, a->out_g > 1.0 ? 1.02 : 0.98);
+    return TRIKE_OK;
 }
 
 int trike_step_info_compute(const double *t, const double *y, int n, size_t stride, double yf, trike_step_info *out)
 {
-    out->final_value = yf;
-    out->peak = out->peak_time = out->overshoot_pct = out->undershoot_pct = NAN;
-    out->rise_time = out->settling_time = NAN;
-    if (n < 2 || !t || !y)
-        return TRIKE_EINVAL;
-    int kp = 0;
-    for (int k = 1; k < n; k++)
-        if (fabs(y[(size_t)k * stride]) > fabs(y[(size_t)kp * stride]))
-            kp = k;
-    out->peak = fabs(y[(size_t)kp * stride]);
-    out->peak_time = t[kp];
-    if (!(isfinite(yf) && yf != 0.0))
-        return TRIKE_OK; /* no final value: only the peak is defined */
-    double gmax = -INFINITY, gmin = INFINITY, t10 = NAN, t90 = NAN;
-    int last_out = -1;
-    for (int k = 0; k < n; k++) {
-        const double g = y[(size_t)k * stride] / yf;
-        gmax = fmax(gmax, g);
-        gmin = fmin(gmin, g);
-        if (k > 0) {
-            const double gp = y[(size_t)(k - 1) * stride] / yf;
-            if (isnan(t10) && gp < 0.1 && g >= 0.1)
-                t10 = cross(t, gp, g, k, 0.1);
-            if (isnan(t90) && gp < 0.9 && g >= 0.9)
-                t90 = cross(t, gp, g, k, 0.9);
-        }
-        if (fabs(g - 1.0) > 0.02)
-            last_out = k;
-    }
-    out->overshoot_pct = 100.0 * fmax(0.0, gmax - 1.0);
-    out->undershoot_pct = 100.0 * fmax(0.0, -gmin);
-    out->rise_time = t90 - t10;
-    if (last_out < 0) {
-        out->settling_time = t[0];
-    } else if (last_out + 1 < n) {
-        const double g0 = y[(size_t)last_out * stride] / yf, g1 = y[(size_t)(last_out + 1) * stride] / yf;
-        out->settling_time = cross(t, g0, g1, last_out + 1, g0 > 1.0 ? 1.02 : 0.98);
-    }
-    return TRIKE_OK;
+    trike_step_acc a;
+    trike_step_acc_init(&a, yf);
+    if (n >= 2 && t && y)
+        trike_step_acc_add(&a, t, y, n, stride);
+    return trike_step_acc_finish(&a, out);
 }

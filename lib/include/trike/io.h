@@ -113,6 +113,21 @@ int trike_sim_write_step(const double *t, int nt, const double *y, int p, const 
                          const trike_names *names, const struct trike_step_info *si, trike_format fmt,
                          FILE *fp);
 
+/* The same written as the samples are produced, for responses longer than memory: src(ctx,
+ * k0, nk, t, y) puts samples k0 .. k0 + nk - 1 (nk <= TRIKE_SIM_STREAM_BLOCK) into t[0..nk)
+ * and y (nk rows of p). The writer asks for k0 = 0, TRIKE_SIM_STREAM_BLOCK, ... in order, and
+ * starts again at k0 = 0 for a second pass where the layout needs one (the column widths of
+ * text and Markdown; JSON's columns, one group of them per pass when nt (nsel + 1) exceeds
+ * TRIKE_SIM_STREAM_BUDGET numbers), so src must give the same samples again. CSV is one pass.
+ * Memory: a block of samples (and JSON's column group), whatever nt is. A status other than
+ * TRIKE_OK from src stops the writer and is returned; a write error stops it with TRIKE_EIO. */
+#define TRIKE_SIM_STREAM_BLOCK 4096    /* a multiple of trike_sim_advance's 256 */
+#define TRIKE_SIM_STREAM_BUDGET 4194304 /* numbers JSON holds at a time (32 MB) */
+typedef int (*trike_sim_source)(void *ctx, int k0, int nk, double *t, double *y);
+int trike_sim_write_stream(trike_sim_source src, void *ctx, int nt, int p, const int *sel, int nsel,
+                           const trike_names *names, const struct trike_step_info *si, trike_format fmt,
+                           FILE *fp);
+
 struct trike_ride;
 /* trike ride: the metrics (text/Markdown: a table; CSV: one row per time with road, body,
  * body_acc, body_acc_weighted, travel and tyre force; JSON: metrics and series, docs/cli.md). */

@@ -50,6 +50,18 @@ const trike_mat *trike_sim_gamma(const trike_sim_ws *ws);
  * w may be NULL (free response). Allocates nothing. */
 int trike_sim_run(trike_sim_ws *ws, const double *x0, const double *w, int nt, double *y);
 
+/* The same response in pieces, for results longer than memory: trike_sim_start sets the state
+ * (x0, NULL for zero); each trike_sim_advance runs nt more steps from the state the last call
+ * left, with inputs w (as trike_sim_run), and leaves the state after them. w_next is the
+ * input sample after this piece (m entries), which the first-order hold needs for the last
+ * step; NULL holds the last sample (as trike_sim_run does at the end). Pieces of a multiple
+ * of 256 steps give the same bits as one trike_sim_run. trike_sim_advance_step continues a
+ * unit step on input j the same way (trike_sim_step is start + advance_step). Allocate
+ * nothing. */
+int trike_sim_start(trike_sim_ws *ws, const double *x0);
+int trike_sim_advance(trike_sim_ws *ws, const double *w, int nt, const double *w_next, double *y);
+int trike_sim_advance_step(trike_sim_ws *ws, int input, int nt, double *y);
+
 /* Unit step (input j from t = 0) and unit impulse (x(0+) = B e_j; D's delta at t = 0 left out)
  * responses, nt samples. */
 int trike_sim_step(trike_sim_ws *ws, int input, int nt, double *y);
@@ -70,6 +82,19 @@ typedef struct trike_step_info {
     double final_value, peak, peak_time, overshoot_pct, undershoot_pct, rise_time, settling_time;
 } trike_step_info;
 int trike_step_info_compute(const double *t, const double *y, int n, size_t stride, double yf, trike_step_info *out);
+
+/* The same figures from samples that arrive in pieces (a response longer than memory):
+ * init with yf, add each piece in order, finish. The fields are the accumulator's state. */
+typedef struct trike_step_acc {
+    double yf, peak, peak_time, gmax, gmin, t10, t90, t0;
+    double g_prev, t_prev;               /* the last sample seen */
+    double out_g, out_t, next_g, next_t; /* the last sample outside the 2 % band, its successor */
+    long n;
+    int out_state; /* 0 never outside, 1 outside at the last sample, 2 back inside since */
+} trike_step_acc;
+void trike_step_acc_init(trike_step_acc *a, double yf);
+void trike_step_acc_add(trike_step_acc *a, const double *t, const double *y, int n, size_t stride);
+int trike_step_acc_finish(const trike_step_acc *a, trike_step_info *out); /* TRIKE_EINVAL: n < 2 */
 
 #ifdef __cplusplus
 }
