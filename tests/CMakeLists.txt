@@ -9,12 +9,13 @@ target_compile_definitions(trike_test_support PUBLIC
 target_include_directories(trike_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${PROJECT_SOURCE_DIR}/lib)
 
-foreach(t test_core test_dtoa test_modal test_bicycle test_octave test_model test_cli test_freq test_margins test_vehicle test_steering test_sensitivity test_sweep test_check test_sim test_ride)
+foreach(t test_core test_dtoa test_modal test_bicycle test_octave test_model test_cli test_freq test_margins test_vehicle test_steering test_sensitivity test_sweep test_check test_sim test_ride test_stream)
   add_executable(${t} ${t}.c)
   target_link_libraries(${t} PRIVATE trike_test_support)
   add_test(NAME ${t} COMMAND ${t})
 endforeach()
 add_dependencies(test_cli trike_cli)
+add_dependencies(test_stream trike_cli)
 
 # Fault injection: every allocation trike makes is failed in turn (the libc allocator is
 # wrapped at link time, so the library itself carries no test hook).

@@ -300,11 +300,86 @@ static void test_step_info(void **state)
     }
 }
 
+/* A response in pieces (trike_sim_start/advance, the streaming writers' source) has the bits
+ * of the one-call response: pieces of 4096 steps (a multiple of the 256-step blocks) for the
+ * forced and free responses, any pieces for the step; the first-order hold with the next
+ * piece's first sample. The step figures accumulated over pieces equal the one-call ones. */
+static void test_pieces(void **state)
+{
+    (void)state;
+    enum { N = 8, NT = 10000 + 123 };
+    double D[N * N] = {0}, bd[N], cd[N];
+    for (int i = 0; i < N; i += 2) { /* damped pairs -0.1 (i + 1) +- (i + 2) i, column-major */
+        D[i * N + i] = D[(i + 1) * N + i + 1] = -0.1 * (i + 1);
+        D[(i + 1) * N + i] = i + 2.0;
+        D[i * N + i + 1] = -(i + 2.0);
+    }
+    for (int i = 0; i < N; i++)
+        bd[i] = cd[i] = 1.0;
+    trike_ss sys;
+    ts_mixed_ss(N, 7, D, bd, cd, &sys);
+    double *w = malloc(NT * sizeof *w), *y1 = malloc(NT * sizeof *y1), *y2 = malloc(NT * sizeof *y2);
+    double *t = malloc(NT * sizeof *t), x0[N];
+    for (int k = 0; k < NT; k++) {
+        w[k] = sin(0.01 * k) + (k % 97 == 0);
+        t[k] = 0.01 * k;
+    }
+    for (int i = 0; i < N; i++)
+        x0[i] = 0.1 * (i + 1);
+    trike_sim_ws *ws;
+    assert_int_equal(trike_sim_ws_alloc(&ws, N, 1, 1), TRIKE_OK);
+    for (int foh = 0; foh < 2; foh++) {
+        assert_int_equal((foh ? trike_sim_discretize_foh : trike_sim_discretize)(&sys, 0.01, ws), TRIKE_OK);
+        assert_int_equal(trike_sim_run(ws, x0, w, NT, y1), TRIKE_OK);
+        assert_int_equal(trike_sim_start(ws, x0), TRIKE_OK);
+        for (int k0 = 0; k0 < NT; k0 += 4096) {
+            const int nk = NT - k0 < 4096 ? NT - k0 : 4096;
+            assert_int_equal(trike_sim_advance(ws, w + k0, nk, k0 + nk < NT ? w + k0 + nk : NULL, y2 + k0), TRIKE_OK);
+        }
+        assert_memory_equal(y1, y2, NT * sizeof *y1);
+        assert_int_equal(trike_sim_run(ws, x0, NULL, NT, y1), TRIKE_OK);
+        assert_int_equal(trike_sim_start(ws, x0), TRIKE_OK);
+        for (int k0 = 0; k0 < NT; k0 += 4096) {
+            const int nk = NT - k0 < 4096 ? NT - k0 : 4096;
+            assert_int_equal(trike_sim_advance(ws, NULL, nk, NULL, y2 + k0), TRIKE_OK);
+        }
+        assert_memory_equal(y1, y2, NT * sizeof *y1);
+    }
+    assert_int_equal(trike_sim_step(ws, 0, NT, y1), TRIKE_OK);
+    assert_int_equal(trike_sim_start(ws, NULL), TRIKE_OK);
+    for (int k0 = 0, nk = 1; k0 < NT; k0 += nk, nk = nk * 3 + 1)
+        assert_int_equal(trike_sim_advance_step(ws, 0, NT - k0 < nk ? (nk = NT - k0) : nk, y2 + k0), TRIKE_OK);
+    assert_memory_equal(y1, y2, NT * sizeof *y1);
+    /* the figures: a final value the samples overshoot and settle to within the run, one they
+     * do not reach, and none */
+    const double yfs[3] = {0.9 * y1[NT - 1], 2.0 * y1[NT - 1], INFINITY};
+    for (int c = 0; c < 3; c++) {
+        trike_step_info a, b;
+        assert_int_equal(trike_step_info_compute(t, y1, NT, 1, yfs[c], &a), TRIKE_OK);
+        trike_step_acc acc;
+        trike_step_acc_init(&acc, yfs[c]);
+        for (int k0 = 0, nk = 1; k0 < NT; k0 += nk, nk = nk * 2 + 1)
+            trike_step_acc_add(&acc, t + k0, y1 + k0, NT - k0 < nk ? NT - k0 : nk, 1);
+        assert_int_equal(trike_step_acc_finish(&acc, &b), TRIKE_OK);
+        const double *pa = &a.final_value, *pb = &b.final_value;
+        for (int f = 0; f < 7; f++)
+            if (!(pa[f] == pb[f] || (isnan(pa[f]) && isnan(pb[f]))))
+                fail_msg("final value %g, figure %d: %.17g in one call, %.17g in pieces", yfs[c], f, pa[f], pb[f]);
+    }
+    trike_sim_ws_free(ws);
+    trike_ss_free(&sys);
+    free(w);
+    free(t);
+    free(y1);
+    free(y2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_csv_reader),
         cmocka_unit_test(test_step_info),
+        cmocka_unit_test(test_pieces),
         cmocka_unit_test(test_expm_closed_forms),
         cmocka_unit_test(test_zoh_exact),
         cmocka_unit_test(test_octave_steps),

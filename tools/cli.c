@@ -351,6 +351,13 @@ int cli_close_output(cli_opts *o, int code)
     return code;
 }
 
+int cli_finish_output(cli_opts *o, int rc, const char *cmd)
+{
+    if (rc == TRIKE_OK || (rc == TRIKE_EIO && o->out && ferror(o->out)))
+        return cli_close_output(o, EXIT_OK); /* a failed write: reported there, exit 3 */
+    return cli_close_output(o, cli_fail("%s: %s", cmd, trike_strerror(rc)));
+}
+
 static int find_channel(const char *what, const char *s, const trike_names *names, int *idx)
 {
     if (!s) {

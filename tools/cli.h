@@ -73,5 +73,8 @@ int cli_open_output(cli_opts *o);
  * -o is written to a temporary file in its directory, flushed and checked, then renamed onto
  * it: a failure (or a code other than EXIT_OK) leaves the old file as it was. */
 int cli_close_output(cli_opts *o, int code);
+/* cli_close_output after a writer that returned rc: a write error (the stream's error flag
+ * set) is reported as one (exit 3), another failure as "CMD: message" (exit 2). */
+int cli_finish_output(cli_opts *o, int rc, const char *cmd);
 
 #endif

@@ -87,7 +87,7 @@ int cmd_bode(int argc, char **argv)
     }
     if ((code = cli_open_output(&o)) < 0) {
         rc = trike_bode_write(&bode, &ch, o.fmt, o.out);
-        code = cli_close_output(&o, rc == TRIKE_OK ? EXIT_OK : cli_fail("bode: %s", trike_strerror(rc)));
+        code = cli_finish_output(&o, rc, "bode");
     }
 done:
     free(w);

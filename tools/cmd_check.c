@@ -78,7 +78,7 @@ int cmd_check(int argc, char **argv)
             if (o.model_path)
                 relative_ref(o.model_path, o.out_path, ref, sizeof ref);
             int rc = trike_check_init(model, ref, u, nu, o.out);
-            code = cli_close_output(&o, rc == TRIKE_OK ? EXIT_OK : cli_fail("check --init: %s", trike_strerror(rc)));
+            code = cli_finish_output(&o, rc, "check --init");
         }
         free(u);
         trike_model_free(model);

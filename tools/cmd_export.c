@@ -55,7 +55,7 @@ int cmd_export(int argc, char **argv)
         goto done;
     if ((code = cli_open_output(&o)) < 0) {
         int rc = trike_export_write(sys, u, trike_model_name(model), ef, o.out);
-        code = cli_close_output(&o, rc == TRIKE_OK ? EXIT_OK : cli_fail("export: %s", trike_strerror(rc)));
+        code = cli_finish_output(&o, rc, "export");
     }
 done:
     trike_eval_free(ev);

@@ -75,7 +75,7 @@ int cmd_limits(int argc, char **argv)
     }
     if ((code = cli_open_output(&o)) < 0) {
         rc = trike_limits_write(&lim, o.fmt, o.out);
-        code = cli_close_output(&o, rc == TRIKE_OK ? EXIT_OK : cli_fail("limits: %s", trike_strerror(rc)));
+        code = cli_finish_output(&o, rc, "limits");
     }
 done:
     free(u);

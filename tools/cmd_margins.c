@@ -58,7 +58,7 @@ int cmd_margins(int argc, char **argv)
     }
     if ((code = cli_open_output(&o)) < 0) {
         rc = trike_margins_write(mg, ch, nu, o.fmt, o.out);
-        code = cli_close_output(&o, rc == TRIKE_OK ? EXIT_OK : cli_fail("margins: %s", trike_strerror(rc)));
+        code = cli_finish_output(&o, rc, "margins");
     }
 done:
     for (int i = 0; mg && i < nu; i++)

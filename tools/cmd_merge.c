@@ -67,7 +67,7 @@ int cmd_merge(int argc, char **argv)
     }
     if (rc == TRIKE_OK && (code = cli_open_output(&o)) < 0) {
         rc = trike_sweep_write(&out, o.fmt, o.out);
-        code = cli_close_output(&o, rc == TRIKE_OK ? EXIT_OK : cli_fail("merge: %s", trike_strerror(rc)));
+        code = cli_finish_output(&o, rc, "merge");
     }
     for (int i = 0; i < nread; i++)
         trike_sweep_free(&sh[i]);

@@ -115,7 +115,7 @@ int cmd_ride(int argc, char **argv)
     }
     if ((code = cli_open_output(&o)) < 0) {
         rc = trike_ride_write(&ride, u, o.fmt, o.out);
-        code = cli_close_output(&o, rc == TRIKE_OK ? EXIT_OK : cli_fail("ride: %s", trike_strerror(rc)));
+        code = cli_finish_output(&o, rc, "ride");
     }
 done:
     trike_ride_free(&ride);

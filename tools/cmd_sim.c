@@ -289,7 +289,7 @@ int cmd_sim(int argc, char **argv)
     if ((code = cli_open_output(&o)) < 0) {
         rc = trike_sim_write_stream(sim_fill, &src, nt, sys->p, sel, nsel, &sys->outputs,
                                     kind == 0 && o.fmt != TRIKE_FORMAT_CSV ? si : NULL, o.fmt, o.out);
-        code = cli_close_output(&o, rc == TRIKE_OK ? EXIT_OK : cli_fail("sim: %s", trike_strerror(rc)));
+        code = cli_finish_output(&o, rc, "sim");
     }
 done:
     free(t);

@@ -98,7 +98,7 @@ static int sweep_vary(cli_opts *o, const char *vary, int threads)
         code = cli_fail("--vary writes table, csv or md");
     if (code < 0 && (code = cli_open_output(o)) < 0) {
         int rc = trike_table_write(t, o->fmt, o->out);
-        code = cli_close_output(o, rc == TRIKE_OK ? EXIT_OK : cli_fail("sweep: %s", trike_strerror(rc)));
+        code = cli_finish_output(o, rc, "sweep");
     }
     trike_table_free(t);
     return code;
@@ -257,7 +257,7 @@ int cmd_sweep(int argc, char **argv)
             goto done;
         }
     }
-    code = cli_close_output(&o, rc == TRIKE_OK ? EXIT_OK : cli_fail("sweep: %s", trike_strerror(rc)));
+    code = cli_finish_output(&o, rc, "sweep");
 done:
     trike_modes_free(&modes);
     trike_modal_ws_free(ws);

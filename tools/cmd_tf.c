@@ -54,7 +54,7 @@ int cmd_tf(int argc, char **argv)
     trike_channel_info ch = {u, sys->inputs.name[in], sys->outputs.name[out]};
     if ((code = cli_open_output(&o)) < 0) {
         rc = trike_tf_write(&tf, &ch, o.fmt, o.out);
-        code = cli_close_output(&o, rc == TRIKE_OK ? EXIT_OK : cli_fail("tf: %s", trike_strerror(rc)));
+        code = cli_finish_output(&o, rc, "tf");
     }
 done:
     trike_tf_free(&tf);

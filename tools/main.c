@@ -1,4 +1,5 @@
 /* trike: command-line front end of libtrike (docs/cli.md). */
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
 #include "cli.h"
@@ -51,6 +52,9 @@ static void usage(FILE *fp)
 
 int main(int argc, char **argv)
 {
+    /* a reader that goes away (trike ... | head) is a failed write: EPIPE, reported with
+     * exit 3 by cli_close_output, not a silent death by SIGPIPE */
+    signal(SIGPIPE, SIG_IGN);
     if (argc < 2) {
         usage(stderr);
         return EXIT_USAGE;

@@ -1,0 +1,195 @@
+/* Results that stream (docs/performance.md, "Output"): the CLI's memory does not grow with the
+ * length of a run, JSON taken in several passes holds the same numbers as CSV, and a failed
+ * write (a full disk, a reader that went away) exits 3 with a message. The commands run as
+ * child processes (their peak memory is the child's ru_maxrss). The pieces the streaming is
+ * built from (trike_sim_advance, trike_step_acc) are checked against the one-call functions
+ * in test_sim. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include "support.h"
+
+/* runs trike with stdout on fd_out; stderr into err; returns the exit status (-1 for a
+ * signal) and the child's peak resident memory in KiB */
+static int run_fd(const char *const *args, int fd_out, char *err, size_t errsz, long *maxrss_kb)
+{
+    char errpath[] = "/tmp/trike-test-stream-err-XXXXXX";
+    int fe = mkstemp(errpath);
+    if (fe < 0)
+        return -2;
+    pid_t pid = fork();
+    if (pid == 0) {
+        dup2(fd_out, 1);
+        dup2(fe, 2);
+        int n = 0;
+        while (args[n])
+            n++;
+        char **argv = calloc((size_t)n + 2, sizeof(char *));
+        argv[0] = (char *)TRIKE_CLI_PATH;
+        for (int i = 0; i < n; i++)
+            argv[i + 1] = (char *)args[i];
+        execv(TRIKE_CLI_PATH, argv);
+        _exit(127);
+    }
+    int status = 0;
+    struct rusage ru;
+    wait4(pid, &status, 0, &ru);
+    if (maxrss_kb)
+        *maxrss_kb = ru.ru_maxrss;
+    lseek(fe, 0, SEEK_SET);
+    ssize_t k = read(fe, err, errsz - 1);
+    err[k > 0 ? k : 0] = '\0';
+    close(fe);
+    unlink(errpath);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+static long peak_kb(const char *const *args)
+{
+    char err[512];
+    long kb = 0;
+    int fd = open("/dev/null", O_WRONLY);
+    assert_true(fd >= 0);
+    int rc = run_fd(args, fd, err, sizeof err, &kb);
+    close(fd);
+    if (rc != 0)
+        fail_msg("exit %d: %s", rc, err);
+    return kb;
+}
+
+/* 10^6 steps take the memory of 10^5 (before streaming: 760 MB for 10^6 x 16 columns) */
+static void test_memory_flat(void **state)
+{
+    (void)state;
+    const char *s5[] = {"sim", "--input", "T_steer", "--t", "0:10:100001", "-f", "csv", NULL};
+    const char *s6[] = {"sim", "--input", "T_steer", "--t", "0:100:1000001", "-f", "csv", NULL};
+    const long a = peak_kb(s5), b = peak_kb(s6);
+    if (b > a + 16 * 1024)
+        fail_msg("sim CSV: %ld KiB for 10^5 steps, %ld KiB for 10^6", a, b);
+    const char *t5[] = {"sim", "--input", "T_steer", "--t", "0:10:100001", NULL};
+    const char *t6[] = {"sim", "--input", "T_steer", "--t", "0:40:400001", NULL};
+    const long c = peak_kb(t5), d = peak_kb(t6);
+    if (d > c + 16 * 1024)
+        fail_msg("sim table: %ld KiB for 10^5 steps, %ld KiB for 4 10^5", c, d);
+}
+
+static FILE *run_to_file(const char *const *args, char *path)
+{
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    char err[512];
+    int rc = run_fd(args, fd, err, sizeof err, NULL);
+    if (rc != 0)
+        fail_msg("exit %d: %s", rc, err);
+    lseek(fd, 0, SEEK_SET);
+    return fdopen(fd, "r");
+}
+
+/* 2.5 million samples of t and yaw rate exceed JSON's budget of numbers held at a time
+ * (TRIKE_SIM_STREAM_BUDGET): the writer takes a pass per column. Its numbers are CSV's. */
+static void test_json_passes(void **state)
+{
+    (void)state;
+    const int nt = 2500001;
+    assert_true(2L * nt > TRIKE_SIM_STREAM_BUDGET);
+    char pj[] = "/tmp/trike-test-stream-json-XXXXXX", pc[] = "/tmp/trike-test-stream-csv-XXXXXX";
+    const char *aj[] = {"sim", "--input", "T_steer", "--output", "yaw_rate", "--t", "0:250:2500001", "-f", "json", NULL};
+    const char *ac[] = {"sim", "--input", "T_steer", "--output", "yaw_rate", "--t", "0:250:2500001", "-f", "csv", NULL};
+    FILE *fj = run_to_file(aj, pj), *fc = run_to_file(ac, pc);
+    char lj[128], lc[256];
+    assert_non_null(fgets(lc, sizeof lc, fc));
+    assert_string_equal(lc, "t_s,yaw_rate\r\n");
+    double *yaw = malloc((size_t)nt * sizeof *yaw);
+    assert_non_null(yaw);
+    for (int k = 0; k < nt; k++) {
+        assert_non_null(fgets(lc, sizeof lc, fc));
+        char *comma = strchr(lc, ',');
+        assert_non_null(comma);
+        yaw[k] = strtod(comma + 1, NULL);
+    }
+    assert_non_null(fgets(lj, sizeof lj, fj));
+    assert_string_equal(lj, "{\n");
+    assert_non_null(fgets(lj, sizeof lj, fj));
+    assert_string_equal(lj, "  \"t\": [\n");
+    for (int k = 0; k < nt; k++) {
+        assert_non_null(fgets(lj, sizeof lj, fj));
+        const double t = strtod(lj, NULL), want = k == nt - 1 ? 250.0 : 250.0 * k / (nt - 1);
+        if (t != want)
+            fail_msg("t[%d] = %.17g, expected %.17g", k, t, want);
+    }
+    assert_non_null(fgets(lj, sizeof lj, fj));
+    assert_string_equal(lj, "  ],\n");
+    assert_non_null(fgets(lj, sizeof lj, fj));
+    assert_string_equal(lj, "  \"outputs\": {\n");
+    assert_non_null(fgets(lj, sizeof lj, fj));
+    assert_string_equal(lj, "    \"yaw_rate\": [\n");
+    for (int k = 0; k < nt; k++) {
+        assert_non_null(fgets(lj, sizeof lj, fj));
+        if (strtod(lj, NULL) != yaw[k])
+            fail_msg("yaw_rate[%d]: JSON %s, CSV %.17g", k, lj, yaw[k]);
+    }
+    assert_non_null(fgets(lj, sizeof lj, fj));
+    assert_string_equal(lj, "    ]\n");
+    free(yaw);
+    fclose(fj);
+    fclose(fc);
+    unlink(pj);
+    unlink(pc);
+}
+
+/* a full disk and a closed pipe: exit 3 and the reason, never success with a truncated file */
+static void test_write_errors(void **state)
+{
+    (void)state;
+    const char *cmds[][12] = {
+        {"sim", "--input", "T_steer", "--t", "0:10:100001", "-f", "csv", NULL},
+        {"sim", "--input", "T_steer", "--t", "0:10:100001", "-f", "json", NULL},
+        {"sim", "--input", "T_steer", "--t", "0:10:100001", NULL},
+        {"sweep", "--speeds", "1:20:2000", "-f", "json", NULL},
+        {"modes", "--speeds", "1:20:50", "-f", "csv", NULL},
+        {"bode", "--freq", "0.1:10:20000", "-f", "csv", NULL},
+    };
+    char err[512];
+    for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++) {
+        int fd = open("/dev/full", O_WRONLY);
+        assert_true(fd >= 0);
+        int rc = run_fd(cmds[i], fd, err, sizeof err, NULL);
+        close(fd);
+        if (rc != 3 || !strstr(err, "No space left on device"))
+            fail_msg("%s to /dev/full: exit %d, '%s'", cmds[i][0], rc, err);
+        int p[2];
+        assert_int_equal(pipe(p), 0);
+        close(p[0]); /* the reader has gone */
+        rc = run_fd(cmds[i], p[1], err, sizeof err, NULL);
+        close(p[1]);
+        if (rc != 3 || !strstr(err, "Broken pipe"))
+            fail_msg("%s to a closed pipe: exit %d, '%s'", cmds[i][0], rc, err);
+    }
+    /* -o onto a full disk: the same, through the temporary file */
+    const char *o[] = {"sim", "--input", "T_steer", "--t", "0:10:1000", "-f", "csv", "-o", "/dev/full", NULL};
+    int fd = open("/dev/null", O_WRONLY);
+    int rc = run_fd(o, fd, err, sizeof err, NULL);
+    close(fd);
+    if (rc != 3 || !strstr(err, "/dev/full"))
+        fail_msg("-o /dev/full: exit %d, '%s'", rc, err);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_memory_flat),
+        cmocka_unit_test(test_json_passes),
+        cmocka_unit_test(test_write_errors),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
