@@ -50,8 +50,28 @@ static void usage(FILE *fp)
                 "see docs/cli.md\n");
 }
 
+/* OpenBLAS's own threads: trike's matrices are small (tens of states), and a block product of
+ * the simulation or a sweep's threads handing work to OpenBLAS's pool cost more than they
+ * save (10^6 simulation steps: 1.5 s of CPU with the pool, 0.8 s without). One thread, as
+ * OPENBLAS_NUM_THREADS=1 would give. The static CLI has the function; the shared one finds
+ * it in the process (libtrike.so's OpenBLAS) or, with another BLAS, does nothing. */
+#ifdef TRIKE_CLI_STATIC_BLAS
+void openblas_set_num_threads(int n);
+static void blas_one_thread(void) { openblas_set_num_threads(1); }
+#else
+#include <dlfcn.h>
+static void blas_one_thread(void)
+{
+    void (*set)(int);
+    *(void **)&set = dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
+    if (set)
+        set(1);
+}
+#endif
+
 int main(int argc, char **argv)
 {
+    blas_one_thread();
     /* a reader that goes away (trike ... | head) is a failed write: EPIPE, reported with
      * exit 3 by cli_close_output, not a silent death by SIGPIPE */
     signal(SIGPIPE, SIG_IGN);

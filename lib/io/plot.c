@@ -6,11 +6,12 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
-#include <plplot.h>
+#include "io/plplot_load.h"
 #include "trike/plot.h"
 #include "trike/sweep.h"
 
 static pthread_mutex_t plot_lock = PTHREAD_MUTEX_INITIALIZER;
+static const trike_plplot *P; /* PLplot, loaded by the first plot_open */
 
 /* Okabe & Ito (2008), "Color universal design": black, blue, vermillion, bluish green,
  * orange, sky blue, reddish purple, yellow */
@@ -48,6 +49,11 @@ static int plot_open(const char *path, trike_diag *d)
     else
         return fail(d, path, TRIKE_EINVAL, "a plot file must end in .svg or .png");
     pthread_mutex_lock(&plot_lock);
+    char why[256];
+    if (!(P = trike_plplot_get(why, sizeof why))) {
+        pthread_mutex_unlock(&plot_lock);
+        return fail(d, path, TRIKE_ENOTSUP, why);
+    }
     struct stat st;
     to_device = stat(path, &st) == 0 && !S_ISREG(st.st_mode);
     const char *slash = strrchr(path, '/'), *tmpdir = getenv("TMPDIR");
@@ -67,7 +73,7 @@ static int plot_open(const char *path, trike_diag *d)
     const char *menus[64], *devs[64];
     menu = menus;
     names = devs;
-    plgDevs(&menu, &names, &ndev);
+    P->plgDevs(&menu, &names, &ndev);
     int have = 0;
     for (int i = 0; i < ndev; i++)
         have |= !strcmp(names[i], dev);
@@ -78,16 +84,16 @@ static int plot_open(const char *path, trike_diag *d)
                     !strcmp(dev, "pngcairo") ? "PLplot has no PNG device: install the Debian package plplot-driver-cairo"
                                              : "PLplot has no SVG device");
     }
-    plsabort(quiet_abort);
-    plsdev(dev);
-    plsfnam(tmp_path);
-    plspage(0.0, 0.0, 960, 720, 0, 0);
-    plscolbg(255, 255, 255);
+    P->plsabort(quiet_abort);
+    P->plsdev(dev);
+    P->plsfnam(tmp_path);
+    P->plspage(0.0, 0.0, 960, 720, 0, 0);
+    P->plscolbg(255, 255, 255);
     for (int i = 0; i < 8; i++)
-        plscol0(i + 1, palette[i][0], palette[i][1], palette[i][2]);
-    plscol0(15, 200, 200, 200); /* grid grey */
-    plinit();
-    plfontld(1);
+        P->plscol0(i + 1, palette[i][0], palette[i][1], palette[i][2]);
+    P->plscol0(15, 200, 200, 200); /* grid grey */
+    P->plinit();
+    P->plfontld(1);
     return TRIKE_OK;
 }
 
@@ -115,7 +121,7 @@ static int complete(const char *file, const char *path)
 
 static int plot_close(const char *path, trike_diag *d)
 {
-    plend();
+    P->plend();
     int rc = TRIKE_OK;
     if (!complete(tmp_path, path)) {
         rc = fail(d, path, TRIKE_EIO, "writing the plot failed (a full disk?): the old file is kept");
@@ -219,15 +225,15 @@ static void axes(double vx0, double vx1, double vy0, double vy1, double xmin, do
 {
     static double span; /* under plot_lock: one plot at a time */
     span = ymax - ymin;
-    plvpor(vx0, vx1, vy0, vy1);
-    plwind(xmin, xmax, ymin, ymax);
-    plcol0(15);
-    plbox("g", 0.0, 0, "g", 0.0, 0);
-    plcol0(1);
-    plslabelfunc(tick_label, &span);
-    plbox(xopt, 0.0, 0, "bcnstvo", 0.0, 0);
-    plslabelfunc(NULL, NULL);
-    pllab(xlab, ylab, title);
+    P->plvpor(vx0, vx1, vy0, vy1);
+    P->plwind(xmin, xmax, ymin, ymax);
+    P->plcol0(15);
+    P->plbox("g", 0.0, 0, "g", 0.0, 0);
+    P->plcol0(1);
+    P->plslabelfunc(tick_label, &span);
+    P->plbox(xopt, 0.0, 0, "bcnstvo", 0.0, 0);
+    P->plslabelfunc(NULL, NULL);
+    P->pllab(xlab, ylab, title);
 }
 
 int trike_plot_bode(const trike_bode *b, const trike_channel_info *ch, const char *path,
@@ -257,21 +263,21 @@ int trike_plot_bode(const trike_bode *b, const trike_channel_info *ch, const cha
     double lo, hi;
     char title[256];
     snprintf(title, sizeof title, "%s / %s at u = %g m/s", ch->output_name, ch->input_name, ch->speed);
-    pladv(0);
+    P->pladv(0);
     /* magnitude */
-    plschr(0, 0.9);
+    P->plschr(0, 0.9);
     range(ym, n, &lo, &hi);
     axes(0.11, 0.95, 0.56, 0.92, xlo, xhi, lo, hi, "bclnst", "", "magnitude [dB]", title);
-    plcol0(2);
-    plwidth(2.0);
-    plline(n, x, ym);
-    plwidth(1.0);
+    P->plcol0(2);
+    P->plwidth(2.0);
+    P->plline(n, x, ym);
+    P->plwidth(1.0);
     /* phase */
     range(yp, n, &lo, &hi);
     axes(0.11, 0.95, 0.10, 0.46, xlo, xhi, lo, hi, "bcnlst", "frequency [Hz]", "phase [deg]", "");
-    plcol0(3);
-    plwidth(2.0);
-    plline(n, x, yp);
+    P->plcol0(3);
+    P->plwidth(2.0);
+    P->plline(n, x, yp);
     return plot_end(x, path, diag);
 }
 
@@ -298,8 +304,8 @@ int trike_plot_sweep(const trike_sweep *sw, const char *path, trike_diag *diag)
             rmax = fmax(rmax, creal(l));
             imax = fmax(imax, cimag(l));
         }
-    pladv(0);
-    plschr(0, 0.75);
+    P->pladv(0);
+    P->plschr(0, 0.75);
     /* frequency against speed */
     axes(0.08, 0.48, 0.56, 0.92, umin, umax, 0.0, fmax_ * 1.05 + 1e-9, "bcnst", "speed [m/s]",
          "natural frequency [Hz]", "modes against speed");
@@ -307,40 +313,40 @@ int trike_plot_sweep(const trike_sweep *sw, const char *path, trike_diag *diag)
         int np2 = branch_curve(sw, b, 0, x, y);
         if (np2 < 2)
             continue;
-        plcol0(2 + b % 7);
-        plline(np2, x, y);
-        plptex(x[np2 - 1], y[np2 - 1], 1.0, 0.0, 1.0, sw->label[b]);
+        P->plcol0(2 + b % 7);
+        P->plline(np2, x, y);
+        P->plptex(x[np2 - 1], y[np2 - 1], 1.0, 0.0, 1.0, sw->label[b]);
     }
     /* damping ratio against speed */
     axes(0.58, 0.98, 0.56, 0.92, umin, umax, fmax(zmin, -1.0) - 0.05, fmin(zmax, 1.0) + 0.05, "bcnst",
          "speed [m/s]", "damping ratio [-]", "zeta < 0: unstable");
     PLFLT zx[2] = {umin, umax}, zy[2] = {0.0, 0.0};
-    plwidth(2.0);
-    plline(2, zx, zy);
-    plwidth(1.0);
+    P->plwidth(2.0);
+    P->plline(2, zx, zy);
+    P->plwidth(1.0);
     for (int b = 0; b < n; b++) {
         int np2 = branch_curve(sw, b, 1, x, y);
         if (np2 < 2)
             continue;
-        plcol0(2 + b % 7);
-        plline(np2, x, y);
+        P->plcol0(2 + b % 7);
+        P->plline(np2, x, y);
     }
     /* root locus over speed */
     double pad = 0.05 * (rmax - rmin + 1e-9);
     axes(0.08, 0.98, 0.08, 0.44, rmin - pad, rmax + pad, 0.0, imax * 1.05 + 1e-9, "bcnst",
          "real part [1/s]", "imaginary part [rad/s]", "root locus over speed (blue: low, red: high speed)");
     PLFLT ry[2] = {0.0, imax * 1.05 + 1e-9}, rx[2] = {0.0, 0.0};
-    plline(2, rx, ry);
+    P->plline(2, rx, ry);
     for (int k = 0; k < np; k++) {
         double t = np > 1 ? (sw->speeds[k] - umin) / (umax - umin) : 0.0;
-        plscol0(14, (int)(255 * t), 60, (int)(255 * (1.0 - t)));
-        plcol0(14);
+        P->plscol0(14, (int)(255 * t), 60, (int)(255 * (1.0 - t)));
+        P->plcol0(14);
         for (int b = 0; b < n; b++) {
             double complex l = sw->eig[(size_t)k * n + b];
             if (cimag(l) < 0)
                 continue;
             PLFLT px = creal(l), py = cimag(l);
-            plpoin(1, &px, &py, 1);
+            P->plpoin(1, &px, &py, 1);
         }
     }
     return plot_end(x, path, diag);
@@ -360,8 +366,8 @@ int trike_plot_time(const double *t, int nt, const double *y, int p, const int *
     PLFLT *v = x + nt;
     for (int k = 0; k < nt; k++)
         x[k] = t[k];
-    pladv(0);
-    plschr(0, nsel > 3 ? 0.6 : 0.8);
+    P->pladv(0);
+    P->plschr(0, nsel > 3 ? 0.6 : 0.8);
     const double top = 0.93, bottom = 0.08, gap = 0.06, hgt = (top - bottom - gap * (nsel - 1)) / nsel;
     for (int q = 0; q < nsel; q++) {
         for (int k = 0; k < nt; k++)
@@ -371,10 +377,10 @@ int trike_plot_time(const double *t, int nt, const double *y, int p, const int *
         double y1 = top - q * (hgt + gap);
         axes(0.12, 0.96, y1 - hgt, y1, t[0], t[nt - 1], lo, hi, q == nsel - 1 ? "bcnst" : "bcst",
              q == nsel - 1 ? "time [s]" : "", names->name[sel[q]], q == 0 ? title : "");
-        plcol0(2 + q % 7);
-        plwidth(2.0);
-        plline(nt, x, v);
-        plwidth(1.0);
+        P->plcol0(2 + q % 7);
+        P->plwidth(2.0);
+        P->plline(nt, x, v);
+        P->plwidth(1.0);
     }
     return plot_end(x, path, diag);
 }

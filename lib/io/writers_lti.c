@@ -470,29 +470,52 @@ int trike_limits_write(const trike_limits *lim, trike_format fmt, FILE *fp)
 /* The sweep's JSON is written as it goes, in the layout libfyaml's emitter gives the other
  * writers (two-space indent, one value per line): a 10^5-speed sweep has 3.4 million numbers,
  * and building them into a document first took 24 s where this takes a few. */
+static const char spaces[] = "                                "; /* 16 levels */
+
 static void json_indent(FILE *fp, int level)
 {
-    for (int i = 0; i < level; i++)
-        fputs("  ", fp);
+    fwrite(spaces, 1, (size_t)(2 * level), fp);
+}
+
+/* "<indent>v,\n" at buf; returns its length */
+static size_t num_line(char *buf, int level, double v, int last)
+{
+    memcpy(buf, spaces, (size_t)(2 * level));
+    size_t k = (size_t)(2 * level);
+    char num[40];
+    trike_json_format_num(v, num);
+    const size_t n = strlen(num);
+    memcpy(buf + k, num, n);
+    k += n;
+    if (!last)
+        buf[k++] = ',';
+    buf[k++] = '\n';
+    return k;
 }
 
 static void json_num_line(FILE *fp, int level, double v, int last)
 {
-    char buf[40];
-    trike_json_format_num(v, buf);
-    json_indent(fp, level);
-    fputs(buf, fp);
-    fputs(last ? "\n" : ",\n", fp);
+    char buf[128];
+    fwrite(buf, 1, num_line(buf, level, v, last), fp);
 }
 
+/* [re, im] on four lines, written at once (a 10^5-speed sweep has 1.7 million of them) */
 static void json_complex_lines(FILE *fp, int level, double complex z, int last)
 {
-    json_indent(fp, level);
-    fputs("[\n", fp);
-    json_num_line(fp, level + 1, creal(z), 0);
-    json_num_line(fp, level + 1, cimag(z), 1);
-    json_indent(fp, level);
-    fputs(last ? "]\n" : "],\n", fp);
+    char buf[256];
+    size_t k = (size_t)(2 * level);
+    memcpy(buf, spaces, k);
+    buf[k++] = '[';
+    buf[k++] = '\n';
+    k += num_line(buf + k, level + 1, creal(z), 0);
+    k += num_line(buf + k, level + 1, cimag(z), 1);
+    memcpy(buf + k, spaces, (size_t)(2 * level));
+    k += (size_t)(2 * level);
+    buf[k++] = ']';
+    if (!last)
+        buf[k++] = ',';
+    buf[k++] = '\n';
+    fwrite(buf, 1, k, fp);
 }
 
 static void json_str_field(FILE *fp, int level, const char *key, const char *val)
