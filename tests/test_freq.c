@@ -590,9 +590,60 @@ static void test_bode_phase(void **state)
     trike_ss_free(&sys);
 }
 
+/* Bode phase of H = (s^2 - 2 s + 101) / (s + 1)^3, whose zeros 1 +- 10i lie in the right
+ * half-plane: the zero pair turns the phase continuously from 0 to -180 deg (its value at jw,
+ * 101 - w^2 - 2jw, has a negative imaginary part for every w > 0), so the phase falls from 0
+ * to -450 deg with no jump where w passes 10. Checked on a grid fine enough for the points to
+ * chain and on one coarse enough that each is placed on its own. */
+static void test_phase_rhp_zeros(void **state)
+{
+    (void)state;
+    trike_ss sys;
+    assert_int_equal(trike_ss_alloc(&sys, 3, 1, 1, 0), TRIKE_OK);
+    TRIKE_MAT_AT(sys.A, 0, 1) = TRIKE_MAT_AT(sys.A, 1, 2) = 1.0; /* controllable canonical form */
+    TRIKE_MAT_AT(sys.A, 2, 0) = -1.0;
+    TRIKE_MAT_AT(sys.A, 2, 1) = TRIKE_MAT_AT(sys.A, 2, 2) = -3.0;
+    TRIKE_MAT_AT(sys.B, 2, 0) = 1.0;
+    TRIKE_MAT_AT(sys.C, 0, 0) = 101.0;
+    TRIKE_MAT_AT(sys.C, 0, 1) = -2.0;
+    TRIKE_MAT_AT(sys.C, 0, 2) = 1.0;
+    trike_tf_ws *tw;
+    trike_tf tf;
+    trike_freq_ws *fw;
+    assert_int_equal(trike_tf_ws_alloc(&tw, 3, 1, 1), TRIKE_OK);
+    assert_int_equal(trike_tf_alloc(&tf, 3), TRIKE_OK);
+    assert_int_equal(trike_tf_compute(&sys, 0, 0, &tf, tw), TRIKE_OK);
+    assert_int_equal(trike_freq_ws_alloc(&fw, 3, 1, 1), TRIKE_OK);
+    assert_int_equal(trike_freq_setup(&sys, fw), TRIKE_OK);
+    for (int g = 0; g < 2; g++) {
+        const int nw = g ? 7 : 3001;
+        double *w = malloc(nw * sizeof *w);
+        for (int k = 0; k < nw; k++)
+            w[k] = pow(10.0, -1.0 + 4.0 * k / (nw - 1));
+        trike_bode b;
+        assert_int_equal(trike_bode_alloc(&b, nw, 1, 1), TRIKE_OK);
+        assert_int_equal(trike_bode_compute(&tf, fw, w, nw, &b), TRIKE_OK);
+        for (int k = 0; k < nw; k++) {
+            /* the closed form: -arg of (jw + 1)^3 and the zero pair's continuous turn */
+            const double zp = atan2(-2.0 * w[k], 101.0 - w[k] * w[k]); /* in (-pi, 0) */
+            const double want = (zp - 3.0 * atan(w[k])) * 180.0 / M_PI;
+            if (!(fabs(b.phase_deg[k] - want) <= 1e-9 * 450.0))
+                fail_msg("%d points, w = %g: phase %.12g, expected %.12g", nw, w[k], b.phase_deg[k], want);
+            assert_true(fabs(trike_tf_phase_deg(&tf, w[k], b.h[k]) - b.phase_deg[k]) <= 1e-9 * 450.0);
+        }
+        trike_bode_free(&b);
+        free(w);
+    }
+    trike_freq_ws_free(fw);
+    trike_tf_free(&tf);
+    trike_tf_ws_free(tw);
+    trike_ss_free(&sys);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_phase_rhp_zeros),
         cmocka_unit_test(test_frequency_response),
         cmocka_unit_test(test_frequency_response_strict),
         cmocka_unit_test(test_frequency_response_hessenberg),

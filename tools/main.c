@@ -1,6 +1,7 @@
 /* trike: command-line front end of libtrike (docs/cli.md). */
 #include <signal.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include "cli.h"
 
@@ -50,19 +51,27 @@ static void usage(FILE *fp)
                 "see docs/cli.md\n");
 }
 
-/* OpenBLAS's own threads: trike's matrices are small (tens of states), and a block product of
- * the simulation or a sweep's threads handing work to OpenBLAS's pool cost more than they
- * save (10^6 simulation steps: 1.5 s of CPU with the pool, 0.8 s without). One thread, as
- * OPENBLAS_NUM_THREADS=1 would give. The static CLI has the function; the shared one finds
- * it in the process (libtrike.so's OpenBLAS) or, with another BLAS, does nothing. */
+/* OpenBLAS's own threads: trike's matrices are small (tens of states), and handing a block
+ * product of the simulation, or a product inside a sweep's threads, to OpenBLAS's pool costs
+ * more than it saves (10^6 simulation steps: 1.5 s of CPU with the pool, 0.8 s without), and
+ * an idle worker spins in sched_yield on the other core. So: one thread, unless the user set
+ * OPENBLAS_NUM_THREADS. The static CLI links OpenBLAS into this executable, where this
+ * constructor (priority 101) runs before OpenBLAS's own (no priority) reads the variable and
+ * starts its pool; a shared OpenBLAS is initialized before any of the executable's code, so
+ * there the pool is only told to use one thread. */
 #ifdef TRIKE_CLI_STATIC_BLAS
-void openblas_set_num_threads(int n);
-static void blas_one_thread(void) { openblas_set_num_threads(1); }
+__attribute__((constructor(101))) static void blas_one_thread_early(void)
+{
+    setenv("OPENBLAS_NUM_THREADS", "1", 0);
+}
+static void blas_one_thread(void) {}
 #else
 #include <dlfcn.h>
 static void blas_one_thread(void)
 {
     void (*set)(int);
+    if (getenv("OPENBLAS_NUM_THREADS"))
+        return;
     *(void **)&set = dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
     if (set)
         set(1);

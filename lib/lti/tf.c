@@ -301,36 +301,74 @@ double complex trike_tf_eval_coeffs(const trike_tf *tf, double complex s)
     return nu / de;
 }
 
-/* arg of jw - r on the branch continuous in w; at w -> 0+ a root at the origin gives +pi/2 */
+/* arg of jw - r on the branch continuous in w; at w -> 0+ a root at the origin gives +pi/2.
+ * For a root in the right half-plane jw - r has a negative real part and turns clockwise
+ * through -pi as w passes Im r: there the branch is (-3 pi/2, -pi/2], where atan2's jumps
+ * from -pi to +pi. */
 static double factor_arg(double w, double complex r)
 {
     if (w == 0.0 && r == 0.0)
         return M_PI / 2.0;
-    return atan2(w - cimag(r), -creal(r));
+    const double a = atan2(w - cimag(r), -creal(r));
+    return creal(r) > 0.0 && a > 0.0 ? a - 2.0 * M_PI : a;
 }
 
-static double factor_phase(const trike_tf *tf, double w)
+/* atan2(y, x) to 3e-8 rad, for choosing a branch only: atan on [0, 1] by Abramowitz & Stegun
+ * 4.4.49 (|error| <= 2e-8), the octants by symmetry. 5x cheaper than libm's, and a phase
+ * summed over a hundred roots stays within 1e-5 rad of the exact sum, far inside the half
+ * turn the branch choice allows. */
+static double atan2_branch(double y, double x)
+{
+    const double ax = fabs(x), ay = fabs(y);
+    const double mx = fmax(ax, ay), mn = fmin(ax, ay);
+    if (mx == 0.0)
+        return atan2(y, x); /* the signed zeros' conventions */
+    const double t = mn / mx, t2 = t * t;
+    double a = t * (1.0 + t2 * (-0.3333314528 + t2 * (0.1999355085 + t2 * (-0.1420889944 + t2 * (0.1065626393 +
+                      t2 * (-0.0752896400 + t2 * (0.0429096138 + t2 * (-0.0161657367 + t2 * 0.0028662257))))))));
+    if (ay > ax)
+        a = M_PI / 2.0 - a;
+    if (x < 0.0)
+        a = M_PI - a;
+    a = y < 0.0 || (y == 0.0 && signbit(y)) ? -a : a;
+    return x < 0.0 && a > 0.0 ? a - 2.0 * M_PI : a; /* factor_arg's branch for x = -Re r < 0 */
+}
+
+/* the sum of the factors' phases at w: exactly, or (fast) to pick a branch */
+static double factor_phase(const trike_tf *tf, double w, int fast)
 {
     double ph = tf->gain < 0.0 ? M_PI : 0.0;
     for (int i = 0; i < tf->nzeros; i++)
-        ph += factor_arg(w, tf->zeros[i]);
+        ph += fast && !(w == 0.0 && tf->zeros[i] == 0.0) ? atan2_branch(w - cimag(tf->zeros[i]), -creal(tf->zeros[i]))
+                                                         : factor_arg(w, tf->zeros[i]);
     for (int i = 0; i < tf->npoles; i++)
-        ph -= factor_arg(w, tf->poles[i]);
+        ph -= fast && !(w == 0.0 && tf->poles[i] == 0.0) ? atan2_branch(w - cimag(tf->poles[i]), -creal(tf->poles[i]))
+                                                         : factor_arg(w, tf->poles[i]);
     return ph;
+}
+
+/* the branch whose low-frequency limit (w -> 0+) lies in (-180, 180] deg, as the offset in
+ * degrees to add to the factors' phase: a positive DC gain starts at 0 deg, not 360 */
+static double branch_offset(const trike_tf *tf)
+{
+    return -360.0 * ceil((factor_phase(tf, 0.0, 0) * (180.0 / M_PI) - 180.0) / 360.0);
+}
+
+/* arg h on the branch of the factors' continuous phase; that phase itself where h is 0 or
+ * not finite */
+static double phase_deg(const trike_tf *tf, double w, double complex h, double offset)
+{
+    const double deg = 180.0 / M_PI;
+    if (h != 0.0 && isfinite(creal(h)) && isfinite(cimag(h))) {
+        const double a = carg(h) * deg, phd = factor_phase(tf, w, 1) * deg + offset;
+        return a + 360.0 * nearbyint((phd - a) / 360.0);
+    }
+    return factor_phase(tf, w, 0) * deg + offset;
 }
 
 double trike_tf_phase_deg(const trike_tf *tf, double w, double complex h)
 {
-    const double deg = 180.0 / M_PI;
-    /* the branch whose low-frequency limit (w -> 0+) lies in (-180, 180] deg: a positive DC
-       gain starts at 0 deg, not 360 */
-    const double ph0 = factor_phase(tf, 0.0) * deg;
-    double phd = factor_phase(tf, w) * deg - 360.0 * ceil((ph0 - 180.0) / 360.0);
-    if (h != 0.0 && isfinite(creal(h)) && isfinite(cimag(h))) {
-        double a = carg(h) * deg;
-        phd = a + 360.0 * nearbyint((phd - a) / 360.0);
-    }
-    return phd;
+    return phase_deg(tf, w, h, branch_offset(tf));
 }
 
 void trike_tf_auto_grid(const trike_tf *tf, double *w, int nw)
@@ -385,6 +423,43 @@ void trike_bode_free(trike_bode *b)
     memset(b, 0, sizeof *b);
 }
 
+/* Unwrapping along the grid (theory.md 4.4): the factors' phase fixes the branch at every
+ * point, but one point may instead take the branch nearest its predecessor's phase when no
+ * factor can turn by a quarter turn over the step: |d arg(jw - r)/dw| = |Re r| / |jw - r|^2,
+ * so over a segment [w_a, w_b] of increasing frequencies with largest step dw the turn of a
+ * step is at most dw sum_r |Re r| / min_w |jw - r|^2. Where that bound is below pi/2 (and
+ * the grid rises) the points follow each other, and the factors' phase is evaluated once per
+ * segment instead of at every point: O(n) per segment rather than per point. */
+#define PHASE_SEGMENT 32
+
+static double turn_bound(const double complex *r, int n, double wa, double wb, double dw)
+{
+    double sum = 0.0;
+    for (int i = 0; i < n; i++) {
+        const double d = fabs(creal(r[i])), y = cimag(r[i]);
+        const double gap = y < wa ? wa - y : y > wb ? y - wb : 0.0, m2 = d * d + gap * gap;
+        if (m2 == 0.0)
+            return INFINITY; /* a root on the axis inside the segment */
+        sum += d / m2;
+    }
+    return dw * sum;
+}
+
+/* points w[0..n) may follow each other: increasing, and every step turns the phase less than
+ * a quarter turn */
+static int follows(const trike_tf *tf, const double *w, int n)
+{
+    double dw = 0.0;
+    for (int k = 1; k < n; k++) {
+        if (!(w[k] > w[k - 1]))
+            return 0;
+        dw = fmax(dw, w[k] - w[k - 1]);
+    }
+    const double b = turn_bound(tf->poles, tf->npoles, w[0], w[n - 1], dw) +
+                     turn_bound(tf->zeros, tf->nzeros, w[0], w[n - 1], dw);
+    return b < M_PI / 2.0;
+}
+
 int trike_bode_compute(const trike_tf *tf, trike_freq_ws *fw, const double *w, int nw,
                        trike_bode *b)
 {
@@ -392,6 +467,8 @@ int trike_bode_compute(const trike_tf *tf, trike_freq_ws *fw, const double *w, i
         return TRIKE_EDIM;
     int status = TRIKE_OK;
     b->nw = nw;
+    const double offset = branch_offset(tf), deg = 180.0 / M_PI;
+    int chained = 0; /* this segment's points follow their predecessors */
     for (int k = 0; k < nw; k++) {
         if (!isfinite(w[k]))
             return TRIKE_EDOMAIN;
@@ -408,7 +485,15 @@ int trike_bode_compute(const trike_tf *tf, trike_freq_ws *fw, const double *w, i
         b->h[k] = h;
         b->mag[k] = cabs(h);
         b->mag_db[k] = b->mag[k] > 0.0 ? 20.0 * log10(b->mag[k]) : -INFINITY;
-        b->phase_deg[k] = trike_tf_phase_deg(tf, w[k], h);
+        if (k % PHASE_SEGMENT == 0) /* the segment from this point to the next segment's first */
+            chained = nw - k > 1 && follows(tf, w + k, nw - k < PHASE_SEGMENT + 1 ? nw - k : PHASE_SEGMENT + 1);
+        const int usable = h != 0.0 && isfinite(creal(h)) && isfinite(cimag(h));
+        if (chained && k % PHASE_SEGMENT != 0 && usable && isfinite(b->phase_deg[k - 1])) {
+            const double a = carg(h) * deg;
+            b->phase_deg[k] = a + 360.0 * nearbyint((b->phase_deg[k - 1] - a) / 360.0);
+        } else {
+            b->phase_deg[k] = phase_deg(tf, w[k], h, offset);
+        }
     }
     return status;
 }
