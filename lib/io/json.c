@@ -171,3 +171,63 @@ int trike_json_finish_yaml(trike_json *j, struct fy_node *root, FILE *fp)
     trike_json_abort(j);
     return rc;
 }
+
+/* ---- streamed JSON, in the emitter's layout ------------------------------------------------ */
+
+static const char json_spaces[] = "                                "; /* 16 levels */
+
+void trike_json_write_indent(FILE *fp, int level)
+{
+    fwrite(json_spaces, 1, (size_t)(2 * (level < 16 ? level : 16)), fp);
+}
+
+int trike_json_write_string(FILE *fp, const char *str)
+{
+    const size_t cap = 6 * strlen(str) + 3;
+    char small[256], *buf = cap <= sizeof small ? small : malloc(cap);
+    if (!buf)
+        return TRIKE_ENOMEM;
+    fwrite(buf, 1, trike_json_quote(str, buf, cap), fp);
+    if (buf != small)
+        free(buf);
+    return TRIKE_OK;
+}
+
+int trike_json_write_key(FILE *fp, int level, const char *key)
+{
+    trike_json_write_indent(fp, level);
+    int rc = trike_json_write_string(fp, key);
+    fputs(": ", fp);
+    return rc;
+}
+
+void trike_json_write_array(FILE *fp, int level, size_t n, double (*get)(const void *ctx, size_t k),
+                            const void *ctx, int or_inf, int last)
+{
+    if (n == 0) {
+        fputs(last ? "[]\n" : "[],\n", fp);
+        return;
+    }
+    fputs("[\n", fp);
+    char line[128];
+    const size_t ind = (size_t)(2 * (level + 1 < 16 ? level + 1 : 16));
+    memcpy(line, json_spaces, ind);
+    for (size_t k = 0; k < n; k++) {
+        const double v = get(ctx, k);
+        size_t len = ind;
+        if (or_inf && isinf(v)) {
+            const char *s = v > 0 ? "\"inf\"" : "\"-inf\"";
+            memcpy(line + len, s, strlen(s));
+            len += strlen(s);
+        } else {
+            trike_json_format_num(v, line + len);
+            len += strlen(line + len);
+        }
+        if (k + 1 < n)
+            line[len++] = ',';
+        line[len++] = '\n';
+        fwrite(line, 1, len, fp);
+    }
+    trike_json_write_indent(fp, level);
+    fputs(last ? "]\n" : "],\n", fp);
+}

@@ -36,4 +36,14 @@ void trike_json_abort(trike_json *j);
 /* The same document emitted as block-style YAML. */
 int trike_json_finish_yaml(trike_json *j, struct fy_node *root, FILE *fp);
 
+/* JSON written as it is produced, in the emitter's layout (two spaces an indent level, one
+ * value a line), for results too long to build as a document: an indent; a quoted key and
+ * ": "; a quoted string; an array of n numbers get(ctx, k) from level (null where not finite; with or_inf the
+ * strings "inf"/"-inf" for infinities), followed by "," unless last, and a line end. */
+void trike_json_write_indent(FILE *fp, int level);
+int trike_json_write_key(FILE *fp, int level, const char *key);  /* TRIKE_ENOMEM for a long key */
+int trike_json_write_string(FILE *fp, const char *s);             /* a quoted string; the same */
+void trike_json_write_array(FILE *fp, int level, size_t n, double (*get)(const void *ctx, size_t k),
+                            const void *ctx, int or_inf, int last);
+
 #endif

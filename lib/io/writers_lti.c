@@ -7,6 +7,7 @@
 #include "io/format.h"
 #include "trike/sim.h"
 #include "io/json.h"
+#include "io/table.h"
 #include "trike/io.h"
 
 #define TWO_PI 6.283185307179586476925286766559
@@ -156,64 +157,89 @@ int trike_tf_write(const trike_tf *tf, const trike_channel_info *ch, trike_forma
 
 /* ---- bode ------------------------------------------------------------------------------- */
 
+/* the columns of a Bode result, k-th value of column c */
+typedef struct {
+    const trike_bode *b;
+    int c;
+} bode_col;
+
+static double bode_value(const trike_bode *b, int c, size_t k)
+{
+    switch (c) {
+    case 0: return b->w[k] / TWO_PI;
+    case 1: return b->w[k];
+    case 2: return creal(b->h[k]);
+    case 3: return cimag(b->h[k]);
+    case 4: return b->mag[k];
+    case 5: return b->mag_db[k];
+    default: return b->phase_deg[k];
+    }
+}
+
+static double bode_get(const void *ctx, size_t k)
+{
+    const bode_col *bc = ctx;
+    return bode_value(bc->b, bc->c, k);
+}
+
+/* Written row by row (CSV) or column by column (JSON) from the result, without building a
+ * table or a document: 10^4 frequencies took 30 ms and 50 MB through libfyaml's document. */
 int trike_bode_write(const trike_bode *b, const trike_channel_info *ch, trike_format fmt, FILE *fp)
 {
-    if (fmt == TRIKE_FORMAT_JSON) {
-        trike_json j;
-        if (trike_json_begin(&j) != TRIKE_OK)
-            return TRIKE_ENOMEM;
-        struct fy_node *o = trike_json_map(&j);
-        channel_json(&j, o, ch);
-        struct fy_node *fh = trike_json_seq(&j), *wr = trike_json_seq(&j), *re = trike_json_seq(&j),
-                       *im = trike_json_seq(&j), *mg = trike_json_seq(&j), *db = trike_json_seq(&j),
-                       *ph = trike_json_seq(&j);
-        for (int k = 0; k < b->nw; k++) {
-            trike_json_push(&j, fh, trike_json_num(&j, b->w[k] / TWO_PI));
-            trike_json_push(&j, wr, trike_json_num(&j, b->w[k]));
-            trike_json_push(&j, re, trike_json_num_or_inf(&j, creal(b->h[k])));
-            trike_json_push(&j, im, trike_json_num_or_inf(&j, cimag(b->h[k])));
-            trike_json_push(&j, mg, trike_json_num_or_inf(&j, b->mag[k]));
-            trike_json_push(&j, db, trike_json_num_or_inf(&j, b->mag_db[k]));
-            trike_json_push(&j, ph, trike_json_num(&j, b->phase_deg[k]));
-        }
-        trike_json_put(&j, o, "freq_hz", fh);
-        trike_json_put(&j, o, "w_rad_s", wr);
-        trike_json_put(&j, o, "re", re);
-        trike_json_put(&j, o, "im", im);
-        trike_json_put(&j, o, "mag", mg);
-        trike_json_put(&j, o, "mag_db", db);
-        trike_json_put(&j, o, "phase_deg", ph);
-        return trike_json_finish(&j, o, fp);
-    }
-    const int csv = fmt == TRIKE_FORMAT_CSV, dg = csv ? TRIKE_FMT_EXACT : 6;
+    static const char *const keys[] = {"freq_hz", "w_rad_s", "re", "im", "mag", "mag_db", "phase_deg"};
     static const char *const hdr_t[] = {"f [Hz]", "w [rad/s]", "re", "im", "|H|", "|H| [dB]", "phase [deg]"};
-    static const char *const hdr_c[] = {"freq_hz", "w_rad_s", "re", "im", "mag", "mag_db", "phase_deg"};
-    trike_table *t;
-    int rc = trike_table_alloc(&t, 7, csv ? hdr_c : hdr_t);
-    if (rc != TRIKE_OK)
-        return rc;
-    for (int j = 0; j < 7; j++)
-        trike_table_set_numeric(t, j);
-    for (int k = 0; k < b->nw && rc == TRIKE_OK; k++) {
-        char c[7][48];
-        const char *cells[7];
-        trike_fmt_num(c[0], sizeof c[0], b->w[k] / TWO_PI, dg);
-        trike_fmt_num(c[1], sizeof c[1], b->w[k], dg);
-        trike_fmt_num(c[2], sizeof c[2], creal(b->h[k]), dg);
-        trike_fmt_num(c[3], sizeof c[3], cimag(b->h[k]), dg);
-        trike_fmt_num(c[4], sizeof c[4], b->mag[k], dg);
-        trike_fmt_num(c[5], sizeof c[5], b->mag_db[k], dg);
-        trike_fmt_num(c[6], sizeof c[6], b->phase_deg[k], dg);
-        for (int i = 0; i < 7; i++)
-            cells[i] = c[i];
-        rc = trike_table_add_row(t, cells);
+    static const int numeric[7] = {1, 1, 1, 1, 1, 1, 1};
+    if (fmt == TRIKE_FORMAT_JSON) {
+        char num[40];
+        trike_json_format_num(ch->speed, num);
+        fprintf(fp, "{\n  \"speed\": %s,\n", num);
+        const char *names[2][2] = {{"input", ch->input_name}, {"output", ch->output_name}};
+        for (int i = 0; i < 2; i++) {
+            trike_json_write_key(fp, 1, names[i][0]);
+            if (trike_json_write_string(fp, names[i][1]) != TRIKE_OK)
+                return TRIKE_ENOMEM;
+            fputs(",\n", fp);
+        }
+        for (int c = 0; c < 7; c++) {
+            const bode_col bc = {b, c};
+            trike_json_write_key(fp, 1, keys[c]);
+            /* re, im, mag, mag_db: "inf" strings for infinities (at a pole), as before */
+            trike_json_write_array(fp, 1, (size_t)b->nw, bode_get, &bc, c >= 2 && c <= 5, c == 6);
+        }
+        fputs("}\n", fp);
+        return ferror(fp) ? TRIKE_EIO : TRIKE_OK;
     }
-    if (rc == TRIKE_OK && fmt == TRIKE_FORMAT_TABLE)
-        fprintf(fp, "# %s -> %s at u = %g m/s\n", ch->input_name, ch->output_name, ch->speed);
-    if (rc == TRIKE_OK)
-        rc = trike_table_write(t, fmt, fp);
-    trike_table_free(t);
-    return rc;
+    if (fmt != TRIKE_FORMAT_CSV && fmt != TRIKE_FORMAT_TABLE && fmt != TRIKE_FORMAT_MD)
+        return TRIKE_EINVAL;
+    const int csv = fmt == TRIKE_FORMAT_CSV, dg = csv ? TRIKE_FMT_EXACT : 6;
+    const char *const *hdr = csv ? keys : hdr_t;
+    int w[7] = {0};
+    char c[7][48];
+    const char *cells[7];
+    for (int i = 0; i < 7; i++) {
+        cells[i] = c[i];
+        w[i] = trike_table_width(hdr[i], fmt);
+    }
+    for (int pass = csv; pass < 2; pass++) { /* text and Markdown: the widths first */
+        if (pass == 1) {
+            if (fmt == TRIKE_FORMAT_TABLE)
+                fprintf(fp, "# %s -> %s at u = %g m/s\n", ch->input_name, ch->output_name, ch->speed);
+            trike_table_write_row(fp, fmt, 7, hdr, w, numeric, 1);
+            trike_table_write_rule(fp, fmt, 7, w, numeric);
+        }
+        for (int k = 0; k < b->nw; k++) {
+            for (int i = 0; i < 7; i++)
+                trike_fmt_num(c[i], sizeof c[i], bode_value(b, i, (size_t)k), dg);
+            if (pass == 1) {
+                trike_table_write_row(fp, fmt, 7, cells, w, numeric, 0);
+                continue;
+            }
+            for (int i = 0; i < 7; i++)
+                if ((int)strlen(c[i]) > w[i])
+                    w[i] = (int)strlen(c[i]);
+        }
+    }
+    return ferror(fp) ? TRIKE_EIO : TRIKE_OK;
 }
 
 /* ---- margins ---------------------------------------------------------------------------- */
