@@ -322,10 +322,9 @@ int cli_close_output(cli_opts *o, int code)
         bad = 1;
         err = errno;
     }
-    if (o->out_tmp[0] && !bad && fsync(fileno(o->out)) != 0) {
-        bad = 1;
-        err = errno;
-    }
+    /* No fsync: the rename already leaves readers the old file or the whole new one, and a
+     * failed command the old one; fsync would add the disk's write time (0.3 s per 100 MB
+     * here) to guard only against the machine itself crashing (docs/cli.md, "-o"). */
     if (o->out != stdout && fclose(o->out) != 0 && !bad) {
         bad = 1;
         err = errno;
