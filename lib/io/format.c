@@ -22,3 +22,12 @@ void trike_fmt_num(char *buf, size_t size, double v, int digits)
     } else
         snprintf(buf, size, "%.*g", digits, v == 0.0 ? 0.0 : v);
 }
+
+size_t trike_fmt_exact(char *buf, double v)
+{
+    if (isnan(v)) {
+        memcpy(buf, "-", 2);
+        return 1;
+    }
+    return trike_dtoa(v == 0.0 ? 0.0 : v, buf); /* "inf", "-inf" as trike_fmt_num */
+}

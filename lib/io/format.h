@@ -12,4 +12,8 @@
  * -0 prints as 0. */
 void trike_fmt_num(char *buf, size_t size, double v, int digits);
 
+/* v as trike_fmt_num(buf, ., v, TRIKE_FMT_EXACT) prints it, into buf (TRIKE_DTOA_SIZE bytes)
+ * without a size check, returning the length: for the writers' inner loops */
+size_t trike_fmt_exact(char *buf, double v);
+
 #endif

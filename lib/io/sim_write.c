@@ -30,17 +30,6 @@ static int block(stream *s, int k0, int *nk)
     return s->src(s->ctx, k0, *nk, s->t, s->y);
 }
 
-/* v as CSV prints it: exact (trike_dtoa), "-" for NaN, no "-0" */
-static size_t csv_num(char *buf, double v)
-{
-    if (isnan(v)) {
-        buf[0] = '-';
-        buf[1] = '\0';
-        return 1;
-    }
-    return trike_dtoa(v == 0.0 ? 0.0 : v, buf);
-}
-
 static int write_csv(stream *s, const int *sel, int nsel, const char *const *hdr, FILE *fp)
 {
     static const int none[TRIKE_SIM_MAX_OUTPUTS + 1];
@@ -54,10 +43,10 @@ static int write_csv(stream *s, const int *sel, int nsel, const char *const *hdr
             break;
         for (int k = 0; k < nk; k++) {
             const double *yk = s->y + (size_t)k * s->p;
-            size_t len = csv_num(line, s->t[k]);
+            size_t len = trike_fmt_exact(line, s->t[k]);
             for (int q = 0; q < nsel; q++) {
                 line[len++] = ',';
-                len += csv_num(line + len, yk[sel[q]]);
+                len += trike_fmt_exact(line + len, yk[sel[q]]);
             }
             line[len++] = '\r';
             line[len++] = '\n';

@@ -8,6 +8,7 @@
 #include "trike/sim.h"
 #include "io/json.h"
 #include "io/table.h"
+#include "trike/dtoa.h"
 #include "trike/io.h"
 
 #define TWO_PI 6.283185307179586476925286766559
@@ -220,7 +221,21 @@ int trike_bode_write(const trike_bode *b, const trike_channel_info *ch, trike_fo
         cells[i] = c[i];
         w[i] = trike_table_width(hdr[i], fmt);
     }
-    for (int pass = csv; pass < 2; pass++) { /* text and Markdown: the widths first */
+    if (csv) { /* a line at a time */
+        trike_table_write_row(fp, fmt, 7, hdr, w, numeric, 1);
+        char line[7 * (TRIKE_DTOA_SIZE + 1) + 2];
+        for (int k = 0; k < b->nw; k++) {
+            size_t len = 0;
+            for (int i = 0; i < 7; i++) {
+                len += trike_fmt_exact(line + len, bode_value(b, i, (size_t)k));
+                line[len++] = i < 6 ? ',' : '\r';
+            }
+            line[len++] = '\n';
+            fwrite(line, 1, len, fp);
+        }
+        return ferror(fp) ? TRIKE_EIO : TRIKE_OK;
+    }
+    for (int pass = 0; pass < 2; pass++) { /* text and Markdown: the widths first */
         if (pass == 1) {
             if (fmt == TRIKE_FORMAT_TABLE)
                 fprintf(fp, "# %s -> %s at u = %g m/s\n", ch->input_name, ch->output_name, ch->speed);

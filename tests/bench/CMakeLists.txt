@@ -13,3 +13,13 @@ add_executable(bench_sweep bench_sweep.c)
 target_link_libraries(bench_sweep PRIVATE trike_static)
 add_executable(bench_sim bench_sim.c)
 target_link_libraries(bench_sim PRIVATE trike_static)
+# Yardsticks of tests/bench/output (issue 13): %.17g CSV printing and an empty process. Same
+# compiler and flags as the rest, but not linked with trike_static: its public dependencies
+# (OpenBLAS, LAPACKE, libfyaml) would be loaded at start-up and an "empty" process would no
+# longer be empty.
+add_executable(bench_print17 bench_print17.c)
+target_link_libraries(bench_print17 PRIVATE m)
+add_executable(empty empty.c)
+# trike_dtoa's round trip of 10^8 random bit patterns and its speed (bench_dtoa [N] [SAMPLE] [REPEATS])
+add_executable(bench_dtoa bench_dtoa.c)
+target_link_libraries(bench_dtoa PRIVATE trike_static)
