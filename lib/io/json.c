@@ -38,13 +38,13 @@ struct fy_node *trike_json_bool(trike_json *j, int v)
                       : fy_node_create_scalar(j->doc, "false", 5));
 }
 
-void trike_json_format_num(double v, char buf[40])
+size_t trike_json_format_num(double v, char buf[40])
 {
     if (!isfinite(v)) {
         memcpy(buf, "null", 5);
-        return;
+        return 4;
     }
-    trike_dtoa(v == 0.0 ? 0.0 : v, buf); /* no "-0" */
+    return trike_dtoa(v == 0.0 ? 0.0 : v, buf); /* no "-0" */
 }
 
 struct fy_node *trike_json_num(trike_json *j, double v)
@@ -220,8 +220,7 @@ void trike_json_write_array(FILE *fp, int level, size_t n, double (*get)(const v
             memcpy(line + len, s, strlen(s));
             len += strlen(s);
         } else {
-            trike_json_format_num(v, line + len);
-            len += strlen(line + len);
+            len += trike_json_format_num(v, line + len);
         }
         if (k + 1 < n)
             line[len++] = ',';

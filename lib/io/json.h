@@ -17,8 +17,9 @@ struct fy_node *trike_json_map(trike_json *j);
 struct fy_node *trike_json_seq(trike_json *j);
 /* a number in shortest round-trip form (trike_dtoa), or null when not finite */
 struct fy_node *trike_json_num(trike_json *j, double v);
-/* v as trike_json_num writes it (the shortest form that reads back exactly; null if not finite) */
-void trike_json_format_num(double v, char buf[40]);
+/* v as trike_json_num writes it (the shortest form that reads back exactly; null if not
+ * finite); returns the length */
+size_t trike_json_format_num(double v, char buf[40]);
 /* s as a JSON string with its quotes into buf (cap >= 6 strlen(s) + 3); returns its length */
 size_t trike_json_quote(const char *s, char *buf, size_t cap);
 struct fy_node *trike_json_int(trike_json *j, long v);

@@ -523,11 +523,7 @@ static size_t num_line(char *buf, int level, double v, int last)
 {
     memcpy(buf, spaces, (size_t)(2 * level));
     size_t k = (size_t)(2 * level);
-    char num[40];
-    trike_json_format_num(v, num);
-    const size_t n = strlen(num);
-    memcpy(buf + k, num, n);
-    k += n;
+    k += trike_json_format_num(v, buf + k);
     if (!last)
         buf[k++] = ',';
     buf[k++] = '\n';
