@@ -76,6 +76,13 @@ static void test_memory_flat(void **state)
     const long a = peak_kb(s5), b = peak_kb(s6);
     if (b > a + 16 * 1024)
         fail_msg("sim CSV: %ld KiB for 10^5 steps, %ld KiB for 10^6", a, b);
+    /* modes over many speeds: each speed computed, written and forgotten (before: 4.5 GB for
+     * the JSON of 10^4 speeds) */
+    const char *m3[] = {"modes", "--speeds", "1:20:1000", "-f", "json", NULL};
+    const char *m4[] = {"modes", "--speeds", "1:20:10000", "-f", "json", NULL};
+    const long e = peak_kb(m3), f = peak_kb(m4);
+    if (f > e + 8 * 1024)
+        fail_msg("modes JSON: %ld KiB for 10^3 speeds, %ld KiB for 10^4", e, f);
     const char *t5[] = {"sim", "--input", "T_steer", "--t", "0:10:100001", NULL};
     const char *t6[] = {"sim", "--input", "T_steer", "--t", "0:40:400001", NULL};
     const long c = peak_kb(t5), d = peak_kb(t6);

@@ -46,18 +46,18 @@ int cmd_modes(int argc, char **argv)
     trike_eval *ev = NULL;
     trike_modal_ws *ws = NULL;
     trike_modes *modes = NULL;
-    trike_modes_report *rep = NULL;
+    trike_modes_writer *mw = NULL;
     trike_label *labels = NULL;
     trike_param_deriv *pd[TRIKE_MODES_MAX_SENS] = {0};
     double complex *sens = NULL;
     if ((code = cli_speeds(&o, model, &u, &nu)) >= 0)
         goto done;
     const int n = trike_model_nstates(model), nc = trike_model_ncoords(model);
-    modes = calloc((size_t)nu, sizeof *modes);
-    rep = calloc((size_t)nu, sizeof *rep);
-    labels = calloc((size_t)nu * n, sizeof *labels);
-    sens = nkeys ? calloc((size_t)nu * n * nkeys, sizeof *sens) : NULL;
-    int rc = modes && rep && labels && (sens || !nkeys) ? TRIKE_OK : TRIKE_ENOMEM;
+    /* one speed at a time: computed, written, and its memory used for the next */
+    modes = calloc(1, sizeof *modes);
+    labels = calloc((size_t)n, sizeof *labels);
+    sens = nkeys ? calloc((size_t)n * nkeys, sizeof *sens) : NULL;
+    int rc = modes && labels && (sens || !nkeys) ? TRIKE_OK : TRIKE_ENOMEM;
     for (int q = 0; rc == TRIKE_OK && q < nkeys; q++) {
         trike_diag d = {0};
         rc = trike_param_deriv_alloc(o.model_path, o.ov, o.nov, keys[q], &pd[q], &d);
@@ -66,74 +66,75 @@ int cmd_modes(int argc, char **argv)
             goto done;
         }
     }
-
     if (rc == TRIKE_OK) rc = trike_eval_alloc(model, &ev);
     if (rc == TRIKE_OK) rc = trike_modal_ws_alloc(&ws, n);
-    for (int i = 0; rc == TRIKE_OK && i < nu; i++)
-        rc = trike_modes_alloc(&modes[i], n, nc);
+    if (rc == TRIKE_OK) rc = trike_modes_alloc(modes, n, nc);
     if (rc != TRIKE_OK) {
         code = cli_fail("modes: %s", trike_strerror(rc));
         goto done;
     }
-    for (int i = 0; i < nu; i++) {
+    if ((code = cli_open_output(&o)) >= 0)
+        goto done;
+    rc = trike_modes_writer_begin(&mw, nu, o.fmt, o.out);
+    for (int i = 0; rc == TRIKE_OK && i < nu; i++) {
         const trike_ss *sys;
         trike_diag d = {0};
+        trike_modes_report rep = {0};
         rc = trike_eval_at(ev, u[i], &sys, &d);
         if (rc != TRIKE_OK) {
             code = cli_fail_diag(rc, &d);
-            goto done;
+            break;
         }
-        rc = trike_modal(&sys->A, TRIKE_MODAL_FULL, &modes[i], ws);
+        rc = trike_modal(&sys->A, TRIKE_MODAL_FULL, modes, ws);
         if (rc != TRIKE_OK) {
             code = cli_fail("modes: at u = %g m/s: %s", u[i], trike_strerror(rc));
             if (rc == TRIKE_EDOMAIN)
                 code = EXIT_NUMERIC; /* the model gave a non-finite state matrix */
-            goto done;
+            break;
         }
         /* labels that follow the modes from the model's reference (without --set) */
-        rc = trike_model_label_modes(model, u[i], &modes[i], labels + (size_t)i * n);
+        rc = trike_model_label_modes(model, u[i], modes, labels);
         if (rc != TRIKE_OK) {
             code = cli_fail("modes: %s", trike_strerror(rc));
-            goto done;
+            break;
         }
-        rep[i].mode_labels = labels + (size_t)i * n;
+        rep.mode_labels = labels;
         if (nkeys) {
             const trike_mat *dA[TRIKE_MODES_MAX_SENS];
             for (int q = 0; rc == TRIKE_OK && q < nkeys; q++) {
-                trike_diag d = {0};
                 rc = trike_param_deriv_at(pd[q], u[i], &dA[q], &d);
-                if (rc != TRIKE_OK) {
+                if (rc != TRIKE_OK)
                     code = rc == TRIKE_EDIM ? cli_fail("modes: --sensitivity %s changes the model's states", keys[q])
                                             : cli_fail_diag(rc, &d);
-                    goto done;
-                }
             }
-            double complex *si = sens + (size_t)i * n * nkeys;
-            rc = trike_eig_sensitivity(&modes[i], ws, dA, nkeys, si); /* ws: this speed's modal */
+            if (rc != TRIKE_OK)
+                break;
+            rc = trike_eig_sensitivity(modes, ws, dA, nkeys, sens); /* ws: this speed's modal */
             if (rc != TRIKE_OK) {
                 code = cli_fail("modes: sensitivity at u = %g m/s: %s", u[i], trike_strerror(rc));
-                goto done;
+                break;
             }
-            rep[i].nsens = nkeys;
-            rep[i].sens_key = keys;
-            rep[i].sens = si;
+            rep.nsens = nkeys;
+            rep.sens_key = keys;
+            rep.sens = sens;
         }
-        rep[i].speed = u[i];
-        rep[i].modes = &modes[i];
-        rep[i].coords = trike_model_coords(model);
-        rep[i].labels = trike_model_labels(model);
-        rep[i].model = model;
+        rep.speed = u[i];
+        rep.modes = modes;
+        rep.coords = trike_model_coords(model);
+        rep.labels = trike_model_labels(model);
+        rep.model = model;
+        rc = trike_modes_writer_add(mw, &rep);
     }
-    if ((code = cli_open_output(&o)) < 0) {
-        rc = trike_modes_write(rep, nu, o.fmt, o.out);
-        code = rc == TRIKE_OK ? EXIT_OK : cli_fail("modes: %s", trike_strerror(rc));
-        code = cli_close_output(&o, code);
+    if (code < 0 && rc == TRIKE_OK) {
+        rc = trike_modes_writer_end(mw);
+        mw = NULL;
     }
+    code = code >= 0 ? cli_close_output(&o, code) : cli_finish_output(&o, rc, "modes");
 done:
-    for (int i = 0; modes && i < nu; i++)
-        trike_modes_free(&modes[i]);
+    trike_modes_writer_free(mw);
+    if (modes)
+        trike_modes_free(modes);
     free(modes);
-    free(rep);
     free(labels);
     free(sens);
     for (int q = 0; q < nkeys; q++)

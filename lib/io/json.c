@@ -230,3 +230,93 @@ void trike_json_write_array(FILE *fp, int level, size_t n, double (*get)(const v
     trike_json_write_indent(fp, level);
     fputs(last ? "]\n" : "],\n", fp);
 }
+
+/* ---- trike_jw ------------------------------------------------------------------------------ */
+
+void trike_jw_init(trike_jw *w, FILE *fp)
+{
+    memset(w, 0, sizeof *w);
+    w->fp = fp;
+}
+
+/* before a value or a key: the separator and the indent, unless a key has just been written */
+static void jw_item(trike_jw *w)
+{
+    if (w->keyed) {
+        w->keyed = 0;
+        return;
+    }
+    const int l = w->level < TRIKE_JW_DEPTH ? w->level : TRIKE_JW_DEPTH - 1;
+    if (w->level > 0)
+        fputs(w->count[l] ? ",\n" : "\n", w->fp);
+    w->count[l]++;
+    trike_json_write_indent(w->fp, w->level);
+}
+
+void trike_jw_key(trike_jw *w, const char *key)
+{
+    jw_item(w);
+    trike_json_write_string(w->fp, key);
+    fputs(": ", w->fp);
+    w->keyed = 1;
+}
+
+void trike_jw_open(trike_jw *w, char bracket)
+{
+    jw_item(w);
+    fputc(bracket, w->fp);
+    w->level++;
+    if (w->level < TRIKE_JW_DEPTH)
+        w->count[w->level] = 0;
+}
+
+void trike_jw_close(trike_jw *w, char bracket)
+{
+    const int empty = w->level < TRIKE_JW_DEPTH && w->count[w->level] == 0;
+    w->level--;
+    if (!empty) {
+        fputc('\n', w->fp);
+        trike_json_write_indent(w->fp, w->level);
+    }
+    fputc(bracket, w->fp);
+}
+
+void trike_jw_num(trike_jw *w, double v)
+{
+    char buf[40];
+    jw_item(w);
+    fwrite(buf, 1, trike_json_format_num(v, buf), w->fp);
+}
+
+void trike_jw_num_or_inf(trike_jw *w, double v)
+{
+    if (isinf(v))
+        trike_jw_str(w, v > 0 ? "inf" : "-inf");
+    else
+        trike_jw_num(w, v);
+}
+
+void trike_jw_complex(trike_jw *w, double complex z)
+{
+    trike_jw_open(w, '[');
+    trike_jw_num(w, creal(z));
+    trike_jw_num(w, cimag(z));
+    trike_jw_close(w, ']');
+}
+
+void trike_jw_str(trike_jw *w, const char *s)
+{
+    jw_item(w);
+    trike_json_write_string(w->fp, s);
+}
+
+void trike_jw_bool(trike_jw *w, int v)
+{
+    jw_item(w);
+    fputs(v ? "true" : "false", w->fp);
+}
+
+void trike_jw_end(trike_jw *w)
+{
+    fputc('\n', w->fp);
+}

@@ -47,4 +47,24 @@ int trike_json_write_string(FILE *fp, const char *s);             /* a quoted st
 void trike_json_write_array(FILE *fp, int level, size_t n, double (*get)(const void *ctx, size_t k),
                             const void *ctx, int or_inf, int last);
 
+/* A JSON document written as it goes, in the emitter's layout: values and members are
+ * separated and indented by the writer, so a caller only opens, names and closes. Nesting
+ * to TRIKE_JW_DEPTH levels (deeper is written without indentation). */
+#define TRIKE_JW_DEPTH 32
+typedef struct trike_jw {
+    FILE *fp;
+    int level, keyed; /* keyed: a member's key is written, its value is next */
+    int count[TRIKE_JW_DEPTH];
+} trike_jw;
+void trike_jw_init(trike_jw *w, FILE *fp);
+void trike_jw_key(trike_jw *w, const char *key); /* the next member of an object */
+void trike_jw_open(trike_jw *w, char bracket);   /* '{' or '[' */
+void trike_jw_close(trike_jw *w, char bracket);  /* '}' or ']' */
+void trike_jw_num(trike_jw *w, double v);        /* null where not finite */
+void trike_jw_num_or_inf(trike_jw *w, double v); /* "inf"/"-inf" strings for infinities */
+void trike_jw_complex(trike_jw *w, double complex z); /* [re, im] */
+void trike_jw_str(trike_jw *w, const char *s);
+void trike_jw_bool(trike_jw *w, int v);
+void trike_jw_end(trike_jw *w); /* the document's final line end */
+
 #endif

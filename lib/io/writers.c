@@ -1,11 +1,13 @@
 /* Writers for modal results and model descriptions (trike/io.h). Tables for people print
- * 6 significant digits; CSV and JSON print 17, which round-trips every double. */
+ * 6 significant digits; CSV and JSON print the shortest text that reads back exactly. */
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include "io/format.h"
 #include "io/json.h"
+#include "io/table.h"
 #include "trike/io.h"
 
 void trike_mode_label(const trike_mode *mode, const trike_names *labels, char *buf, size_t size)
@@ -44,159 +46,264 @@ static void dominant_list(const trike_mode *m, const trike_names *coords, const 
         snprintf(buf, size, "-");
 }
 
-static int modes_json(const trike_modes_report *rep, int nrep, FILE *fp)
+/* one mode of a report as JSON (the keys of DESIGN.md) */
+static void mode_json(trike_jw *w, const trike_modes_report *rep, int k)
 {
-    trike_json j;
-    if (trike_json_begin(&j) != TRIKE_OK)
-        return TRIKE_ENOMEM;
-    struct fy_node *top = nrep == 1 ? NULL : trike_json_seq(&j);
-    struct fy_node *one = NULL;
-    for (int r = 0; r < nrep; r++) {
-        const trike_modes *ms = rep[r].modes;
-        struct fy_node *o = trike_json_map(&j), *arr = trike_json_seq(&j);
-        trike_json_put(&j, o, "speed", trike_json_num(&j, rep[r].speed));
-        for (int k = 0; k < ms->count; k++) {
-            const trike_mode *m = &ms->mode[k];
-            struct fy_node *mo = trike_json_map(&j);
-            char label[96];
-            if (rep[r].mode_labels)
-                snprintf(label, sizeof label, "%s", rep[r].mode_labels[k]);
-            else if (rep[r].model)
-                trike_model_mode_label(rep[r].model, m, label, sizeof label);
-            else
-                trike_mode_label(m, rep[r].labels ? rep[r].labels : rep[r].coords, label, sizeof label);
-            trike_json_put(&j, mo, "eigenvalue", trike_json_complex(&j, m->eigenvalue));
-            trike_json_put(&j, mo, "oscillatory", trike_json_bool(&j, m->oscillatory));
-            trike_json_put(&j, mo, "wn_hz", trike_json_num(&j, m->wn_hz));
-            trike_json_put(&j, mo, "wd_hz", trike_json_num(&j, m->wd_hz));
-            trike_json_put(&j, mo, "zeta", trike_json_num(&j, m->zeta));
-            trike_json_put(&j, mo, "time_constant", trike_json_num_or_inf(&j, m->time_constant));
-            trike_json_put(&j, mo, "stability", trike_json_str(&j, trike_stability_name(m->stability)));
-            trike_json_put(&j, mo, "label", trike_json_str(&j, label));
-            if (rep[r].nsens > 0) {
-                struct fy_node *sn = trike_json_map(&j);
-                for (int q = 0; q < rep[r].nsens; q++)
-                    trike_json_put(&j, sn, rep[r].sens_key[q],
-                                   trike_json_complex(&j, rep[r].sens[(size_t)q * ms->count + k]));
-                trike_json_put(&j, mo, "sensitivity", sn);
-            }
-            if (m->shape) {
-                trike_json_put(&j, mo, "cond", trike_json_num_or_inf(&j, m->cond));
-                struct fy_node *sh = trike_json_map(&j), *dom = trike_json_seq(&j);
-                for (int i = 0; i < ms->ncoord; i++)
-                    trike_json_put(&j, sh, rep[r].coords->name[i], trike_json_complex(&j, m->shape[i]));
-                int idx[TRIKE_MODE_MAX_DOMINANT];
-                double amp[TRIKE_MODE_MAX_DOMINANT];
-                int nd = rep[r].model ? trike_model_mode_dominant(rep[r].model, m, idx, amp, TRIKE_MODE_MAX_DOMINANT) : m->ndominant;
-                for (int q = 0; q < nd; q++)
-                    trike_json_push(&j, dom, trike_json_str(&j, rep[r].coords->name[rep[r].model ? idx[q] : m->dominant[q]]));
-                trike_json_put(&j, mo, "shape", sh);
-                trike_json_put(&j, mo, "dominant", dom);
-            }
-            trike_json_push(&j, arr, mo);
+    const trike_modes *ms = rep->modes;
+    const trike_mode *m = &ms->mode[k];
+    char label[96];
+    if (rep->mode_labels)
+        snprintf(label, sizeof label, "%s", rep->mode_labels[k]);
+    else if (rep->model)
+        trike_model_mode_label(rep->model, m, label, sizeof label);
+    else
+        trike_mode_label(m, rep->labels ? rep->labels : rep->coords, label, sizeof label);
+    trike_jw_open(w, '{');
+    trike_jw_key(w, "eigenvalue");
+    trike_jw_complex(w, m->eigenvalue);
+    trike_jw_key(w, "oscillatory");
+    trike_jw_bool(w, m->oscillatory);
+    trike_jw_key(w, "wn_hz");
+    trike_jw_num(w, m->wn_hz);
+    trike_jw_key(w, "wd_hz");
+    trike_jw_num(w, m->wd_hz);
+    trike_jw_key(w, "zeta");
+    trike_jw_num(w, m->zeta);
+    trike_jw_key(w, "time_constant");
+    trike_jw_num_or_inf(w, m->time_constant);
+    trike_jw_key(w, "stability");
+    trike_jw_str(w, trike_stability_name(m->stability));
+    trike_jw_key(w, "label");
+    trike_jw_str(w, label);
+    if (rep->nsens > 0) {
+        trike_jw_key(w, "sensitivity");
+        trike_jw_open(w, '{');
+        for (int q = 0; q < rep->nsens; q++) {
+            trike_jw_key(w, rep->sens_key[q]);
+            trike_jw_complex(w, rep->sens[(size_t)q * ms->count + k]);
         }
-        trike_json_put(&j, o, "modes", arr);
-        if (top)
-            trike_json_push(&j, top, o);
-        else
-            one = o;
+        trike_jw_close(w, '}');
     }
-    return trike_json_finish(&j, top ? top : one, fp);
+    if (m->shape) {
+        trike_jw_key(w, "cond");
+        trike_jw_num_or_inf(w, m->cond);
+        trike_jw_key(w, "shape");
+        trike_jw_open(w, '{');
+        for (int i = 0; i < ms->ncoord; i++) {
+            trike_jw_key(w, rep->coords->name[i]);
+            trike_jw_complex(w, m->shape[i]);
+        }
+        trike_jw_close(w, '}');
+        int idx[TRIKE_MODE_MAX_DOMINANT];
+        double amp[TRIKE_MODE_MAX_DOMINANT];
+        const int nd = rep->model ? trike_model_mode_dominant(rep->model, m, idx, amp, TRIKE_MODE_MAX_DOMINANT)
+                                  : m->ndominant;
+        trike_jw_key(w, "dominant");
+        trike_jw_open(w, '[');
+        for (int q = 0; q < nd; q++)
+            trike_jw_str(w, rep->coords->name[rep->model ? idx[q] : m->dominant[q]]);
+        trike_jw_close(w, ']');
+    }
+    trike_jw_close(w, '}');
 }
 
-int trike_modes_write(const trike_modes_report *rep, int nrep, trike_format fmt, FILE *fp)
+#define MODES_MAX_COLS (12 + 2 * TRIKE_MODES_MAX_SENS)
+
+struct trike_modes_writer {
+    trike_format fmt;
+    FILE *fp;
+    int nrep, added, ns, nc, nbase;
+    trike_table *t; /* text and Markdown: the rows until the widths are known */
+    trike_jw jw;
+};
+
+/* the columns, fixed by the first report's sensitivities */
+static int modes_header(trike_modes_writer *w, const trike_modes_report *rep0)
 {
-    if (fmt == TRIKE_FORMAT_JSON)
-        return modes_json(rep, nrep, fp);
-    const int csv = fmt == TRIKE_FORMAT_CSV, dg = csv ? TRIKE_FMT_EXACT : 6;
     static const char *const hdr_text[] = {"speed [m/s]", "mode", "eigenvalue [1/s]", "wn [Hz]",
                                            "wd [Hz]", "zeta", "tau [s]", "cond", "stability",
                                            "label", "dominant coordinates"};
     static const char *const hdr_csv[] = {"speed_m_s", "mode", "re", "im", "wn_hz", "wd_hz", "zeta",
                                           "time_constant_s", "cond", "stability", "label",
                                           "dominant"};
-    const int nbase = csv ? 12 : 11, ns = nrep > 0 ? rep[0].nsens : 0;
-    if (ns < 0 || ns > TRIKE_MODES_MAX_SENS)
+    const int csv = w->fmt == TRIKE_FORMAT_CSV;
+    w->nbase = csv ? 12 : 11;
+    w->ns = rep0->nsens;
+    if (w->ns < 0 || w->ns > TRIKE_MODES_MAX_SENS)
         return TRIKE_EINVAL;
-    const int nc = nbase + (csv ? 2 : 1) * ns;
-    const char *hdr[12 + 2 * TRIKE_MODES_MAX_SENS];
+    w->nc = w->nbase + (csv ? 2 : 1) * w->ns;
+    const char *hdr[MODES_MAX_COLS];
     char shdr[2 * TRIKE_MODES_MAX_SENS][96];
-    for (int j = 0; j < nbase; j++)
+    int numeric[MODES_MAX_COLS];
+    for (int j = 0; j < w->nbase; j++)
         hdr[j] = csv ? hdr_csv[j] : hdr_text[j];
-    for (int q = 0, j = nbase; q < ns; q++) {
+    for (int q = 0, j = w->nbase; q < w->ns; q++) {
         for (int part = 0; part < (csv ? 2 : 1); part++, j++) {
             if (csv)
-                snprintf(shdr[j - nbase], sizeof shdr[0], "d_%s_%s", rep[0].sens_key[q], part ? "im" : "re");
+                snprintf(shdr[j - w->nbase], sizeof shdr[0], "d_%s_%s", rep0->sens_key[q], part ? "im" : "re");
             else
-                snprintf(shdr[j - nbase], sizeof shdr[0], "d(lambda)/d(%s)", rep[0].sens_key[q]);
-            hdr[j] = shdr[j - nbase];
+                snprintf(shdr[j - w->nbase], sizeof shdr[0], "d(lambda)/d(%s)", rep0->sens_key[q]);
+            hdr[j] = shdr[j - w->nbase];
         }
     }
-    trike_table *t;
-    int rc = trike_table_alloc(&t, nc, hdr);
-    if (rc != TRIKE_OK)
-        return rc;
-    for (int j = 0; j < nc; j++)
-        if (!(j == nbase - 1 || j == nbase - 2 || j == nbase - 3))
-            trike_table_set_numeric(t, j);
-    for (int r = 0; r < nrep && rc == TRIKE_OK; r++) {
-        const trike_modes *ms = rep[r].modes;
-        for (int k = 0; k < ms->count && rc == TRIKE_OK; k++) {
-            const trike_mode *m = &ms->mode[k];
-            char c[12 + 2 * TRIKE_MODES_MAX_SENS][160];
-            const char *cells[12 + 2 * TRIKE_MODES_MAX_SENS];
-            int q = 0;
-            trike_fmt_num(c[q++], sizeof c[0], rep[r].speed, dg);
-            snprintf(c[q++], sizeof c[0], "%d", k + 1);
-            double re = creal(m->eigenvalue), im = cimag(m->eigenvalue);
-            if (csv) {
-                trike_fmt_num(c[q++], sizeof c[0], re, dg);
-                trike_fmt_num(c[q++], sizeof c[0], im, dg);
-            } else if (m->oscillatory) {
-                snprintf(c[q++], sizeof c[0], "%.6g ± %.6gi", re == 0.0 ? 0.0 : re, im);
-            } else {
-                trike_fmt_num(c[q++], sizeof c[0], re, dg);
-            }
-            trike_fmt_num(c[q++], sizeof c[0], m->wn_hz, dg);
-            trike_fmt_num(c[q++], sizeof c[0], m->wd_hz, dg);
-            trike_fmt_num(c[q++], sizeof c[0], m->zeta, dg);
-            trike_fmt_num(c[q++], sizeof c[0], m->time_constant, dg);
-            if (m->shape)
-                trike_fmt_num(c[q++], sizeof c[0], m->cond, csv ? TRIKE_FMT_EXACT : 3);
-            else
-                snprintf(c[q++], sizeof c[0], "-");
-            snprintf(c[q++], sizeof c[0], "%s", trike_stability_name(m->stability));
-            if (rep[r].mode_labels)
-                snprintf(c[q], sizeof c[0], "%s", rep[r].mode_labels[k]);
-            else if (rep[r].model)
-                trike_model_mode_label(rep[r].model, m, c[q], sizeof c[0]);
-            else
-                trike_mode_label(m, rep[r].labels ? rep[r].labels : rep[r].coords, c[q], sizeof c[0]);
-            q++;
-            if (m->shape)
-                dominant_list(m, rep[r].coords, rep[r].model, c[q++], sizeof c[0], csv ? ";" : " ");
-            else
-                snprintf(c[q++], sizeof c[0], "-");
-            for (int e = 0; e < ns && rep[r].nsens == ns; e++) {
-                const double complex v = rep[r].sens[(size_t)e * ms->count + k];
-                if (csv) {
-                    trike_fmt_num(c[q++], sizeof c[0], creal(v), dg);
-                    trike_fmt_num(c[q++], sizeof c[0], cimag(v), dg);
-                } else if (m->oscillatory) {
-                    snprintf(c[q++], sizeof c[0], "%.6g %c %.6gi", creal(v), cimag(v) < 0 ? '-' : '+', fabs(cimag(v)));
-                } else {
-                    trike_fmt_num(c[q++], sizeof c[0], creal(v), dg);
-                }
-            }
-            for (int i = 0; i < nc; i++)
-                cells[i] = c[i];
-            rc = trike_table_add_row(t, cells);
-        }
+    for (int j = 0; j < w->nc; j++)
+        numeric[j] = !(j == w->nbase - 1 || j == w->nbase - 2 || j == w->nbase - 3);
+    if (csv) {
+        trike_table_write_row(w->fp, w->fmt, w->nc, hdr, numeric, numeric, 1);
+        return TRIKE_OK;
     }
-    if (rc == TRIKE_OK)
-        rc = trike_table_write(t, fmt, fp);
-    trike_table_free(t);
+    int rc = trike_table_alloc(&w->t, w->nc, hdr);
+    for (int j = 0; rc == TRIKE_OK && j < w->nc; j++)
+        if (numeric[j])
+            trike_table_set_numeric(w->t, j);
     return rc;
+}
+
+/* the cells of mode k of a report: text (6 digits) or CSV (exact) */
+static void mode_cells(const trike_modes_writer *w, const trike_modes_report *rep, int k, char c[][160])
+{
+    const int csv = w->fmt == TRIKE_FORMAT_CSV, dg = csv ? TRIKE_FMT_EXACT : 6;
+    const trike_modes *ms = rep->modes;
+    const trike_mode *m = &ms->mode[k];
+    int q = 0;
+    trike_fmt_num(c[q++], 160, rep->speed, dg);
+    snprintf(c[q++], 160, "%d", k + 1);
+    double re = creal(m->eigenvalue), im = cimag(m->eigenvalue);
+    if (csv) {
+        trike_fmt_num(c[q++], 160, re, dg);
+        trike_fmt_num(c[q++], 160, im, dg);
+    } else if (m->oscillatory) {
+        snprintf(c[q++], 160, "%.6g ± %.6gi", re == 0.0 ? 0.0 : re, im);
+    } else {
+        trike_fmt_num(c[q++], 160, re, dg);
+    }
+    trike_fmt_num(c[q++], 160, m->wn_hz, dg);
+    trike_fmt_num(c[q++], 160, m->wd_hz, dg);
+    trike_fmt_num(c[q++], 160, m->zeta, dg);
+    trike_fmt_num(c[q++], 160, m->time_constant, dg);
+    if (m->shape)
+        trike_fmt_num(c[q++], 160, m->cond, csv ? TRIKE_FMT_EXACT : 3);
+    else
+        snprintf(c[q++], 160, "-");
+    snprintf(c[q++], 160, "%s", trike_stability_name(m->stability));
+    if (rep->mode_labels)
+        snprintf(c[q], 160, "%s", rep->mode_labels[k]);
+    else if (rep->model)
+        trike_model_mode_label(rep->model, m, c[q], 160);
+    else
+        trike_mode_label(m, rep->labels ? rep->labels : rep->coords, c[q], 160);
+    q++;
+    if (m->shape)
+        dominant_list(m, rep->coords, rep->model, c[q++], 160, csv ? ";" : " ");
+    else
+        snprintf(c[q++], 160, "-");
+    for (int e = 0; e < w->ns && rep->nsens == w->ns; e++) {
+        const double complex v = rep->sens[(size_t)e * ms->count + k];
+        if (csv) {
+            trike_fmt_num(c[q++], 160, creal(v), dg);
+            trike_fmt_num(c[q++], 160, cimag(v), dg);
+        } else if (m->oscillatory) {
+            snprintf(c[q++], 160, "%.6g %c %.6gi", creal(v), cimag(v) < 0 ? '-' : '+', fabs(cimag(v)));
+        } else {
+            trike_fmt_num(c[q++], 160, creal(v), dg);
+        }
+    }
+    for (; q < w->nc; q++) /* a report without the first one's sensitivities */
+        c[q][0] = '\0';
+}
+
+int trike_modes_writer_begin(trike_modes_writer **out, int nrep, trike_format fmt, FILE *fp)
+{
+    *out = NULL;
+    if (nrep < 1 || (fmt != TRIKE_FORMAT_TABLE && fmt != TRIKE_FORMAT_CSV && fmt != TRIKE_FORMAT_MD &&
+                     fmt != TRIKE_FORMAT_JSON))
+        return TRIKE_EINVAL;
+    trike_modes_writer *w = calloc(1, sizeof *w);
+    if (!w)
+        return TRIKE_ENOMEM;
+    w->fmt = fmt;
+    w->fp = fp;
+    w->nrep = nrep;
+    trike_jw_init(&w->jw, fp);
+    if (fmt == TRIKE_FORMAT_JSON && nrep > 1)
+        trike_jw_open(&w->jw, '[');
+    *out = w;
+    return TRIKE_OK;
+}
+
+int trike_modes_writer_add(trike_modes_writer *w, const trike_modes_report *rep)
+{
+    if (w->added == w->nrep)
+        return TRIKE_EINVAL;
+    int rc = TRIKE_OK;
+    if (w->fmt == TRIKE_FORMAT_JSON) {
+        trike_jw_open(&w->jw, '{');
+        trike_jw_key(&w->jw, "speed");
+        trike_jw_num(&w->jw, rep->speed);
+        trike_jw_key(&w->jw, "modes");
+        trike_jw_open(&w->jw, '[');
+        for (int k = 0; k < rep->modes->count; k++)
+            mode_json(&w->jw, rep, k);
+        trike_jw_close(&w->jw, ']');
+        trike_jw_close(&w->jw, '}');
+    } else {
+        if (w->added == 0)
+            rc = modes_header(w, rep);
+        char c[MODES_MAX_COLS][160];
+        const char *cells[MODES_MAX_COLS];
+        for (int i = 0; i < MODES_MAX_COLS; i++)
+            cells[i] = c[i];
+        for (int k = 0; rc == TRIKE_OK && k < rep->modes->count; k++) {
+            mode_cells(w, rep, k, c);
+            if (w->t) {
+                rc = trike_table_add_row(w->t, cells);
+            } else {
+                static const int none[MODES_MAX_COLS];
+                trike_table_write_row(w->fp, w->fmt, w->nc, cells, none, none, 0);
+            }
+        }
+    }
+    w->added++;
+    if (rc == TRIKE_OK && ferror(w->fp))
+        rc = TRIKE_EIO;
+    return rc;
+}
+
+int trike_modes_writer_end(trike_modes_writer *w)
+{
+    int rc = w->added == w->nrep ? TRIKE_OK : TRIKE_EINVAL;
+    if (rc == TRIKE_OK && w->fmt == TRIKE_FORMAT_JSON) {
+        if (w->nrep > 1)
+            trike_jw_close(&w->jw, ']');
+        trike_jw_end(&w->jw);
+    } else if (rc == TRIKE_OK && w->t) {
+        rc = trike_table_write(w->t, w->fmt, w->fp);
+    }
+    if (rc == TRIKE_OK && ferror(w->fp))
+        rc = TRIKE_EIO;
+    trike_modes_writer_free(w);
+    return rc;
+}
+
+void trike_modes_writer_free(trike_modes_writer *w)
+{
+    if (!w)
+        return;
+    trike_table_free(w->t);
+    free(w);
+}
+
+int trike_modes_write(const trike_modes_report *rep, int nrep, trike_format fmt, FILE *fp)
+{
+    trike_modes_writer *w;
+    int rc = trike_modes_writer_begin(&w, nrep, fmt, fp);
+    for (int r = 0; rc == TRIKE_OK && r < nrep; r++)
+        rc = trike_modes_writer_add(w, &rep[r]);
+    if (rc != TRIKE_OK) {
+        trike_modes_writer_free(w);
+        return rc;
+    }
+    return trike_modes_writer_end(w);
 }
 
 /* ---- trike info ------------------------------------------------------------------------- */

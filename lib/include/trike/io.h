@@ -63,6 +63,18 @@ typedef struct trike_modes_report {
  * {"KEY": [re, im]} in each mode. */
 int trike_modes_write(const trike_modes_report *rep, int nrep, trike_format fmt, FILE *fp);
 
+/* The same written as the reports are computed (the modes over 10^5 speeds): begin with the
+ * number of reports to come (JSON: an object for one, an array for more), add each in order
+ * (the first fixes the sensitivity columns), end. CSV and JSON are written by each add and
+ * hold nothing; text and Markdown tables are laid out after the last row and hold the rows
+ * until end. A status from add or end (TRIKE_EIO for a failed write) ends the output; free
+ * the writer with trike_modes_writer_free after a failed add (end frees it always). */
+typedef struct trike_modes_writer trike_modes_writer;
+int trike_modes_writer_begin(trike_modes_writer **w, int nrep, trike_format fmt, FILE *fp);
+int trike_modes_writer_add(trike_modes_writer *w, const trike_modes_report *rep);
+int trike_modes_writer_end(trike_modes_writer *w);
+void trike_modes_writer_free(trike_modes_writer *w);
+
 /* Label of a mode: the label of its dominant coordinate (labels: one per coordinate, e.g.
  * "bounce", "wheel hop"; for generic models the coordinate names). buf, size bytes. */
 void trike_mode_label(const trike_mode *mode, const trike_names *labels, char *buf,
