@@ -700,35 +700,49 @@ int trike_sweep_write_sens(const trike_sweep *sw, int nk, const char *const *key
 /* ---- ride --------------------------------------------------------------------------------- */
 #include "trike/ride.h"
 
+static double ride_at(const void *ctx, size_t k)
+{
+    return ((const double *)ctx)[k];
+}
+
+/* The time histories are written straight from the result, a line (CSV) or a value (JSON)
+ * at a time: a 10^6-step ride took 520 MB through a table of strings. */
 int trike_ride_write(const trike_ride *r, double speed, trike_format fmt, FILE *fp)
 {
+    if (r->ntravel < 0 || r->ntravel > 8)
+        return TRIKE_EINVAL;
     if (fmt == TRIKE_FORMAT_JSON) {
-        trike_json j;
-        if (trike_json_begin(&j) != TRIKE_OK)
-            return TRIKE_ENOMEM;
-        struct fy_node *o = trike_json_map(&j), *mt = trike_json_map(&j), *my = trike_json_map(&j);
-        trike_json_put(&j, o, "speed", trike_json_num(&j, speed));
-        trike_json_put(&j, o, "road_amplitude", trike_json_num(&j, r->road_amplitude));
-        trike_json_put(&j, o, "peak_ratio", trike_json_num(&j, r->peak_ratio));
-        trike_json_put(&j, o, "settling_time", trike_json_num(&j, r->settling_time));
-        trike_json_put(&j, o, "peak_acc", trike_json_num(&j, r->peak_acc));
-        trike_json_put(&j, o, "rms_acc", trike_json_num(&j, r->rms_acc));
-        trike_json_put(&j, o, "aw_rms", trike_json_num(&j, r->aw_rms));
-        trike_json_put(&j, o, "aw_rms_freq", trike_json_num(&j, r->aw_rms_freq));
-        trike_json_put(&j, o, "vdv", trike_json_num(&j, r->vdv));
-        trike_json_put(&j, o, "comfort", trike_json_str(&j, r->comfort));
-        for (int q = 0; q < r->ntravel; q++) {
-            trike_json_put(&j, mt, r->travel_name[q], trike_json_num(&j, r->max_travel[q]));
-            trike_json_put(&j, my, r->travel_name[q], trike_json_num(&j, r->max_tyre[q]));
+        trike_jw w;
+        trike_jw_init(&w, fp);
+        trike_jw_open(&w, '{');
+        const char *const mk[] = {"speed", "road_amplitude", "peak_ratio", "settling_time", "peak_acc",
+                                  "rms_acc", "aw_rms", "aw_rms_freq", "vdv"};
+        const double mv[] = {speed, r->road_amplitude, r->peak_ratio, r->settling_time, r->peak_acc,
+                             r->rms_acc, r->aw_rms, r->aw_rms_freq, r->vdv};
+        for (int i = 0; i < 9; i++) {
+            trike_jw_key(&w, mk[i]);
+            trike_jw_num(&w, mv[i]);
         }
-        trike_json_put(&j, o, "max_travel", mt);
-        trike_json_put(&j, o, "max_tyre_force", my);
-        trike_json_put(&j, o, "t", real_list(&j, r->t, r->nt));
-        trike_json_put(&j, o, "road", real_list(&j, r->road, r->nt));
-        trike_json_put(&j, o, "body", real_list(&j, r->body, r->nt));
-        trike_json_put(&j, o, "body_acc", real_list(&j, r->acc, r->nt));
-        trike_json_put(&j, o, "body_acc_weighted", real_list(&j, r->accw, r->nt));
-        return trike_json_finish(&j, o, fp);
+        trike_jw_key(&w, "comfort");
+        trike_jw_str(&w, r->comfort);
+        for (int part = 0; part < 2; part++) {
+            trike_jw_key(&w, part ? "max_tyre_force" : "max_travel");
+            trike_jw_open(&w, '{');
+            for (int q = 0; q < r->ntravel; q++) {
+                trike_jw_key(&w, r->travel_name[q]);
+                trike_jw_num(&w, part ? r->max_tyre[q] : r->max_travel[q]);
+            }
+            trike_jw_close(&w, '}');
+        }
+        const char *const sk[] = {"t", "road", "body", "body_acc", "body_acc_weighted"};
+        const double *const sv[] = {r->t, r->road, r->body, r->acc, r->accw};
+        fputs(",\n", fp);
+        for (int i = 0; i < 5; i++) {
+            trike_json_write_key(fp, 1, sk[i]);
+            trike_json_write_array(fp, 1, (size_t)r->nt, ride_at, sv[i], 0, i == 4);
+        }
+        fputs("}\n", fp);
+        return ferror(fp) ? TRIKE_EIO : TRIKE_OK;
     }
     trike_table *t;
     int rc;
@@ -742,21 +756,21 @@ int trike_ride_write(const trike_ride *r, double speed, trike_format fmt, FILE *
             hdr[6 + 2 * q] = hn[2 * q + 1];
         }
         const int nc = 5 + 2 * r->ntravel;
-        rc = trike_table_alloc(&t, nc, hdr);
-        char c[21][32];
-        const char *cells[21];
-        for (int i = 0; i < nc; i++)
-            cells[i] = c[i];
-        for (int k = 0; rc == TRIKE_OK && k < r->nt; k++) {
+        static const int none[21];
+        trike_table_write_row(fp, fmt, nc, hdr, none, none, 1);
+        char line[21 * (TRIKE_DTOA_SIZE + 1) + 2];
+        for (int k = 0; k < r->nt; k++) {
             const double v[5] = {r->t[k], r->road[k], r->body[k], r->acc[k], r->accw[k]};
-            for (int i = 0; i < 5; i++)
-                trike_fmt_num(c[i], sizeof c[0], v[i], TRIKE_FMT_EXACT);
-            for (int q = 0; q < r->ntravel; q++) {
-                trike_fmt_num(c[5 + 2 * q], sizeof c[0], r->travel[(size_t)k * r->ntravel + q], TRIKE_FMT_EXACT);
-                trike_fmt_num(c[6 + 2 * q], sizeof c[0], r->tyre[(size_t)k * r->ntravel + q], TRIKE_FMT_EXACT);
+            size_t len = 0;
+            for (int i = 0; i < nc; i++) {
+                const size_t at = (size_t)k * r->ntravel + (size_t)(i - 5) / 2;
+                len += trike_fmt_exact(line + len, i < 5 ? v[i] : (i - 5) % 2 ? r->tyre[at] : r->travel[at]);
+                line[len++] = i + 1 < nc ? ',' : '\r';
             }
-            rc = trike_table_add_row(t, cells);
+            line[len++] = '\n';
+            fwrite(line, 1, len, fp);
         }
+        return ferror(fp) ? TRIKE_EIO : TRIKE_OK;
     } else {
         static const char *const hdr[] = {"metric", "value"};
         rc = trike_table_alloc(&t, 2, hdr);
