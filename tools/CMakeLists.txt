@@ -29,6 +29,11 @@ if(trike_cli_static)
   target_link_libraries(trike_cli PRIVATE ${TRIKE_LAPACKE_A} ${TRIKE_OPENBLAS_A} ${TRIKE_GFORTRAN_A}
                         ${TRIKE_QUADMATH_A} PkgConfig::TRIKE_FYAML ${CMAKE_DL_LIBS} Threads::Threads m)
   target_compile_definitions(trike_cli PRIVATE TRIKE_CLI_STATIC_BLAS)
+  # not position-independent: OpenBLAS's tables of kernels would otherwise take 12,000
+  # relative relocations, each a write to a page of the binary, at every start
+  include(CheckPIESupported)
+  check_pie_supported()
+  set_target_properties(trike_cli PROPERTIES POSITION_INDEPENDENT_CODE OFF)
 else()
   add_executable(trike_cli ${TRIKE_CLI_SOURCES})
   target_link_libraries(trike_cli PRIVATE trike::trike ${CMAKE_DL_LIBS})
