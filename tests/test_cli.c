@@ -546,6 +546,55 @@ static void test_output_extension(void **state)
     assert_non_null(strstr(err, "too many arguments"));
 }
 
+/* trike bode at several speeds: one response per speed on one grid; CSV rows are the
+ * single-speed rows with the speed in front, JSON the list of the single-speed objects */
+static void test_bode_speeds(void **state)
+{
+    (void)state;
+    static char one[2][1 << 12];
+    for (int r = 0; r < 2; r++) {
+        const char *a[] = {"bode", "--speed", r ? "8" : "4", "--freq", "0.5,1", "-f", "csv", NULL};
+        assert_int_equal(run(a), 0);
+        snprintf(one[r], sizeof one[r], "%s", strchr(out, '\n') + 1); /* the rows */
+    }
+    const char *m[] = {"bode", "--speed", "4,8", "--freq", "0.5,1", "-f", "csv", NULL};
+    assert_int_equal(run(m), 0);
+    assert_int_equal(lines(out), 5);
+    assert_true(!strncmp(out, "speed_m_s,freq_hz,w_rad_s,", 26));
+    for (int r = 0; r < 2; r++) /* each single-speed row, prefixed with its speed */
+        for (char *row = one[r], *end; (end = strstr(row, "\r\n")); row = end + 2) {
+            char want[512];
+            snprintf(want, sizeof want, "\n%s,%.*s\r\n", r ? "8" : "4", (int)(end - row), row);
+            if (!strstr(out, want))
+                fail_msg("missing row %s", want);
+        }
+    static char single[1 << 16];
+    const char *j1[] = {"bode", "--speed", "8", "--freq", "0.5,1", "-f", "json", NULL};
+    assert_int_equal(run(j1), 0);
+    snprintf(single, sizeof single, "%s", out);
+    const char *jm[] = {"bode", "--speed", "4,8", "--freq", "0.5,1", "-f", "json", NULL};
+    assert_int_equal(run(jm), 0);
+    assert_true(!strncmp(out, "[\n  {\n    \"speed\": 4,\n", 22));
+    /* the second object is the single-speed document indented by one level */
+    static char ind[1 << 17];
+    size_t k = 0;
+    for (const char *p = single; *p && k + 4 < sizeof ind; p++) {
+        if (p == single || p[-1] == '\n')
+            if (*p) {
+                ind[k++] = ' ';
+                ind[k++] = ' ';
+            }
+        ind[k++] = *p;
+    }
+    ind[k] = '\0';
+    ind[k - 1] = '\0'; /* its final line end: the list goes on with "]" */
+    if (!strstr(out, ind + 2))
+        fail_msg("the 8 m/s object differs from the single-speed output:\n%s\n---\n%s", out, ind);
+    const char *big[] = {"bode", "--speed", "1:20:65", NULL};
+    assert_int_equal(run(big), 2);
+    assert_non_null(strstr(err, "at most 64 speeds"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -556,6 +605,7 @@ int main(void)
         cmocka_unit_test(test_plot_small_stack),
         cmocka_unit_test(test_atomic_output),
         cmocka_unit_test(test_export),
+        cmocka_unit_test(test_bode_speeds),
         cmocka_unit_test(test_suggestions),
         cmocka_unit_test(test_output_extension),
     };

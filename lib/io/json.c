@@ -201,11 +201,12 @@ int trike_json_write_key(FILE *fp, int level, const char *key)
     return rc;
 }
 
-void trike_json_write_array(FILE *fp, int level, size_t n, double (*get)(const void *ctx, size_t k),
-                            const void *ctx, int or_inf, int last)
+/* "[", the values one a line at level + 1, and "]" at level (or "[]") */
+static void write_array_body(FILE *fp, int level, size_t n, double (*get)(const void *ctx, size_t k),
+                             const void *ctx, int or_inf)
 {
     if (n == 0) {
-        fputs(last ? "[]\n" : "[],\n", fp);
+        fputs("[]", fp);
         return;
     }
     fputs("[\n", fp);
@@ -228,7 +229,14 @@ void trike_json_write_array(FILE *fp, int level, size_t n, double (*get)(const v
         fwrite(line, 1, len, fp);
     }
     trike_json_write_indent(fp, level);
-    fputs(last ? "]\n" : "],\n", fp);
+    fputc(']', fp);
+}
+
+void trike_json_write_array(FILE *fp, int level, size_t n, double (*get)(const void *ctx, size_t k),
+                            const void *ctx, int or_inf, int last)
+{
+    write_array_body(fp, level, n, get, ctx, or_inf);
+    fputs(last ? "\n" : ",\n", fp);
 }
 
 /* ---- trike_jw ------------------------------------------------------------------------------ */
@@ -314,6 +322,13 @@ void trike_jw_bool(trike_jw *w, int v)
 {
     jw_item(w);
     fputs(v ? "true" : "false", w->fp);
+}
+
+void trike_jw_num_array(trike_jw *w, size_t n, double (*get)(const void *ctx, size_t k), const void *ctx,
+                        int or_inf)
+{
+    jw_item(w);
+    write_array_body(w->fp, w->level, n, get, ctx, or_inf);
 }
 
 void trike_jw_end(trike_jw *w)

@@ -65,6 +65,9 @@ void trike_jw_num_or_inf(trike_jw *w, double v); /* "inf"/"-inf" strings for inf
 void trike_jw_complex(trike_jw *w, double complex z); /* [re, im] */
 void trike_jw_str(trike_jw *w, const char *s);
 void trike_jw_bool(trike_jw *w, int v);
+/* n numbers get(ctx, k) as an array, one a line (or_inf: as trike_json_write_array) */
+void trike_jw_num_array(trike_jw *w, size_t n, double (*get)(const void *ctx, size_t k), const void *ctx,
+                        int or_inf);
 void trike_jw_end(trike_jw *w); /* the document's final line end */
 
 #endif

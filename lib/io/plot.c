@@ -239,45 +239,70 @@ static void axes(double vx0, double vx1, double vy0, double vy1, double xmin, do
 int trike_plot_bode(const trike_bode *b, const trike_channel_info *ch, const char *path,
                     trike_diag *diag)
 {
-    if (b->nw < 2)
-        return fail(diag, path, TRIKE_EINVAL, "a Bode plot needs at least two frequencies");
-    for (int k = 0; k < b->nw; k++)
-        if (!(b->w[k] > 0.0))
-            return fail(diag, path, TRIKE_EINVAL, "a Bode plot needs frequencies > 0 (log axis)");
-    const int n = b->nw;
+    return trike_plot_bode_many(b, ch, 1, path, diag);
+}
+
+int trike_plot_bode_many(const trike_bode *b, const trike_channel_info *ch, int nb, const char *path,
+                         trike_diag *diag)
+{
+    if (nb < 1 || nb > 8)
+        return fail(diag, path, TRIKE_EINVAL, "a Bode plot overlays 1 to 8 responses");
+    size_t total = 0;
+    for (int r = 0; r < nb; r++) {
+        if (b[r].nw < 2)
+            return fail(diag, path, TRIKE_EINVAL, "a Bode plot needs at least two frequencies");
+        for (int k = 0; k < b[r].nw; k++)
+            if (!(b[r].w[k] > 0.0))
+                return fail(diag, path, TRIKE_EINVAL, "a Bode plot needs frequencies > 0 (log axis)");
+        total += (size_t)b[r].nw;
+    }
     PLFLT *x;
-    int rc = plot_begin(path, 3 * (size_t)n, &x, diag);
+    int rc = plot_begin(path, 3 * total, &x, diag);
     if (rc != TRIKE_OK)
         return rc;
-    PLFLT *ym = x + n, *yp = ym + n;
-    for (int k = 0; k < n; k++) {
-        x[k] = log10(b->w[k] / 6.283185307179586476925286766559);
-        ym[k] = isfinite(b->mag_db[k]) ? b->mag_db[k] : NAN;
-        yp[k] = b->phase_deg[k];
-    }
+    PLFLT *ym = x + total, *yp = ym + total;
+    for (size_t k0 = 0, r = 0; r < (size_t)nb; k0 += (size_t)b[r].nw, r++)
+        for (int k = 0; k < b[r].nw; k++) {
+            x[k0 + k] = log10(b[r].w[k] / 6.283185307179586476925286766559);
+            ym[k0 + k] = isfinite(b[r].mag_db[k]) ? b[r].mag_db[k] : NAN;
+            yp[k0 + k] = b[r].phase_deg[k];
+        }
     double xlo = x[0], xhi = x[0];
-    for (int k = 1; k < n; k++) {
+    for (size_t k = 1; k < total; k++) {
         xlo = fmin(xlo, x[k]);
         xhi = fmax(xhi, x[k]);
     }
     double lo, hi;
     char title[256];
-    snprintf(title, sizeof title, "%s / %s at u = %g m/s", ch->output_name, ch->input_name, ch->speed);
+    if (nb == 1)
+        snprintf(title, sizeof title, "%s / %s at u = %g m/s", ch[0].output_name, ch[0].input_name, ch[0].speed);
+    else
+        snprintf(title, sizeof title, "%s / %s at %d speeds", ch[0].output_name, ch[0].input_name, nb);
     P->pladv(0);
-    /* magnitude */
-    P->plschr(0, 0.9);
-    range(ym, n, &lo, &hi);
-    axes(0.11, 0.95, 0.56, 0.92, xlo, xhi, lo, hi, "bclnst", "", "magnitude [dB]", title);
-    P->plcol0(2);
-    P->plwidth(2.0);
-    P->plline(n, x, ym);
-    P->plwidth(1.0);
-    /* phase */
-    range(yp, n, &lo, &hi);
-    axes(0.11, 0.95, 0.10, 0.46, xlo, xhi, lo, hi, "bcnlst", "frequency [Hz]", "phase [deg]", "");
-    P->plcol0(3);
-    P->plwidth(2.0);
-    P->plline(n, x, yp);
+    for (int pane = 0; pane < 2; pane++) {
+        PLFLT *y = pane ? yp : ym;
+        P->plschr(0, 0.9);
+        range(y, (int)total, &lo, &hi);
+        if (pane == 0)
+            axes(0.11, 0.95, 0.56, 0.92, xlo, xhi, lo, hi, "bclnst", "", "magnitude [dB]", title);
+        else
+            axes(0.11, 0.95, 0.10, 0.46, xlo, xhi, lo, hi, "bcnlst", "frequency [Hz]", "phase [deg]", "");
+        /* one response: magnitude vermillion, phase bluish green, as before; several: a colour
+         * each (Okabe & Ito) in both panes, named in the magnitude pane's legend */
+        for (size_t k0 = 0, r = 0; r < (size_t)nb; k0 += (size_t)b[r].nw, r++) {
+            P->plcol0(nb == 1 ? 2 + pane : 2 + (int)r % 7);
+            P->plwidth(2.0);
+            P->plline(b[r].nw, x + k0, y + k0);
+            P->plwidth(1.0);
+            if (nb > 1 && pane == 0) {
+                char leg[64];
+                snprintf(leg, sizeof leg, "u = %g m/s", ch[r].speed);
+                P->plschr(0, 0.7);
+                P->plptex(xhi - 0.02 * (xhi - xlo), hi - (0.06 + 0.07 * (double)r) * (hi - lo), 1.0, 0.0, 1.0, leg);
+                P->plschr(0, 0.9);
+            }
+        }
+    }
     return plot_end(x, path, diag);
 }
 

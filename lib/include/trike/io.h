@@ -182,6 +182,12 @@ int trike_tf_write(const trike_tf *tf, const trike_channel_info *ch, trike_forma
 
 /* trike bode: one row per frequency: f (Hz), w (rad/s), re, im, |H|, dB, phase (deg). */
 int trike_bode_write(const trike_bode *b, const trike_channel_info *ch, trike_format fmt, FILE *fp);
+/* nb responses of one channel (b[r] at ch[r].speed), as trike bode --speed U1,U2,...: JSON a
+ * list of the single-speed objects in order (one: the object itself); CSV one table with a
+ * first column speed_m_s (one response: none, as trike_bode_write); text and Markdown a table
+ * per speed. */
+int trike_bode_write_many(const trike_bode *b, const trike_channel_info *ch, int nb, trike_format fmt,
+                          FILE *fp);
 
 /* trike margins at one speed (n = 1: summary and every crossing) or a table across speeds
  * (n > 1: one row per speed). JSON: the object of DESIGN.md, or an array of them. */

@@ -23,6 +23,10 @@ extern "C" {
  * missing: install plplot-driver-cairo for PNG); diag says which. */
 int trike_plot_bode(const trike_bode *b, const trike_channel_info *ch, const char *path,
                     trike_diag *diag);
+/* nb (1..8) responses of one channel, b[r] at ch[r] (the speeds), overlaid: a colour each in
+ * both panes and a legend of the speeds. nb = 1 is trike_plot_bode. */
+int trike_plot_bode_many(const trike_bode *b, const trike_channel_info *ch, int nb, const char *path,
+                         trike_diag *diag);
 
 /* Time responses: each selected output against time, one pane per output (at most 6). */
 int trike_plot_time(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
