@@ -282,11 +282,13 @@ int cli_open_output(cli_opts *o)
     }
     if (realpath(o->out_path, real))
         target = real;
-    if (strlen(target) + 16 >= sizeof o->out_tmp)
-        return cli_fail("cannot write '%s': the path is too long", o->out_path);
     const char *slash = strrchr(target, '/');
     int dlen = slash ? (int)(slash - target) + 1 : 0;
-    snprintf(o->out_tmp, sizeof o->out_tmp, "%.*s.%s.XXXXXX", dlen, target, slash ? slash + 1 : target);
+    const int len = snprintf(o->out_tmp, sizeof o->out_tmp, "%.*s.%s.XXXXXX", dlen, target, slash ? slash + 1 : target);
+    if (len < 0 || (size_t)len >= sizeof o->out_tmp) { /* never a truncated name: it could be the target's */
+        o->out_tmp[0] = '\0';
+        return cli_fail("cannot write '%s': the path is too long", o->out_path);
+    }
     int fd = mkstemp(o->out_tmp);
     if (fd < 0) {
         o->out_tmp[0] = '\0';
