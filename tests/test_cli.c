@@ -595,6 +595,45 @@ static void test_bode_speeds(void **state)
     assert_non_null(strstr(err, "at most 64 speeds"));
 }
 
+/* occurrences of needle in the file */
+static int count_in_file(const char *path, const char *needle)
+{
+    FILE *fp = fopen(path, "rb");
+    assert_non_null(fp);
+    static char buf[1 << 22];
+    const size_t n = fread(buf, 1, sizeof buf - 1, fp);
+    fclose(fp);
+    buf[n] = '\0';
+    int c = 0;
+    for (const char *p = buf; (p = strstr(p, needle)); p++)
+        c++;
+    return c;
+}
+
+/* trike modes --plot: the pole map at one and at many speeds, PNG and SVG; its crosses are
+ * line paths, not font glyphs (the SVG's text elements do not grow with the points) */
+static void test_pole_map(void **state)
+{
+    (void)state;
+    char png[] = "/tmp/trike-test-XXXXXX.png", svg[] = "/tmp/trike-test-XXXXXX.svg";
+    close(mkstemps(png, 4));
+    close(mkstemps(svg, 4));
+    const char *a[] = {"modes", "--speeds", "2,5,8", "--plot", png, NULL};
+    assert_int_equal(run(a), 0);
+    assert_true(file_starts(png, "\x89PNG"));
+    const char *b[] = {"modes", "--speeds", "1:20:40", "--plot", svg, "-f", "csv", NULL};
+    assert_int_equal(run(b), 0);
+    assert_true(file_starts(svg, "<?xml"));
+    const int texts40 = count_in_file(svg, "<text");
+    const char *c[] = {"modes", "--speeds", "1:20:4", "--plot", svg, NULL};
+    assert_int_equal(run(c), 0);
+    const int texts4 = count_in_file(svg, "<text");
+    if (texts40 > texts4 + 4) /* 40 x 10 modes as glyphs would be 400 more */
+        fail_msg("the SVG has %d text elements for 40 speeds, %d for 4", texts40, texts4);
+    unlink(png);
+    unlink(svg);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -606,6 +645,7 @@ int main(void)
         cmocka_unit_test(test_atomic_output),
         cmocka_unit_test(test_export),
         cmocka_unit_test(test_bode_speeds),
+        cmocka_unit_test(test_pole_map),
         cmocka_unit_test(test_suggestions),
         cmocka_unit_test(test_output_extension),
     };

@@ -1,17 +1,19 @@
 /* trike modes: eigenvalues, frequencies, damping and mode shapes at one or more speeds
  * (docs/cli.md#modes). */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include "cli.h"
 
 static const char usage[] =
     "usage: trike modes [MODEL.yaml] [--speed U | U1,U2,... | A:B:N] [--format table|csv|md|json]\n"
-    "                   [-o FILE] [--set KEY=VALUE] [--sensitivity KEY[,KEY...]]\n"
+    "                   [-o FILE] [--set KEY=VALUE] [--sensitivity KEY[,KEY...]] [--plot FILE.svg|png]\n"
     "Modal analysis at each speed (m/s; 30km/h and mph accepted): eigenvalue, natural and damped\n"
     "frequency (Hz), damping ratio, time constant, eigenvalue condition number, stability,\n"
     "label and dominant coordinates. Without --speed: the model's nominal speed (else 0).\n"
     "--sensitivity adds d(eigenvalue)/d(parameter) for each --set KEY (at most 8), from the\n"
-    "left and right eigenvectors and dA/dp (theory.md 3.6).\n";
+    "left and right eigenvectors and dA/dp (theory.md 3.6). --plot draws the pole map: every\n"
+    "eigenvalue in the complex plane, a colour per speed.\n";
 
 int cmd_modes(int argc, char **argv)
 {
@@ -35,7 +37,7 @@ int cmd_modes(int argc, char **argv)
     if ((nkeys = cli_split_keys(sens_buf, keys, TRIKE_MODES_MAX_SENS, "modes", "--sensitivity")) < 0)
         return EXIT_USAGE;
     cli_opts o = {0};
-    int code = cli_parse(k, args, &o, CLI_SPEED, usage);
+    int code = cli_parse(k, args, &o, CLI_SPEED | CLI_PLOT, usage);
     if (code >= 0)
         return code;
     trike_model *model = NULL;
@@ -47,6 +49,7 @@ int cmd_modes(int argc, char **argv)
     trike_modal_ws *ws = NULL;
     trike_modes *modes = NULL;
     trike_modes_writer *mw = NULL;
+    double complex *eigs = NULL;
     trike_label *labels = NULL;
     trike_param_deriv *pd[TRIKE_MODES_MAX_SENS] = {0};
     double complex *sens = NULL;
@@ -57,7 +60,9 @@ int cmd_modes(int argc, char **argv)
     modes = calloc(1, sizeof *modes);
     labels = calloc((size_t)n, sizeof *labels);
     sens = nkeys ? calloc((size_t)n * nkeys, sizeof *sens) : NULL;
-    int rc = modes && labels && (sens || !nkeys) ? TRIKE_OK : TRIKE_ENOMEM;
+    /* --plot: the pole map needs every speed's eigenvalues (only they are kept) */
+    eigs = o.plot ? malloc((size_t)nu * n * sizeof *eigs) : NULL;
+    int rc = modes && labels && (sens || !nkeys) && (eigs || !o.plot) ? TRIKE_OK : TRIKE_ENOMEM;
     for (int q = 0; rc == TRIKE_OK && q < nkeys; q++) {
         trike_diag d = {0};
         rc = trike_param_deriv_alloc(o.model_path, o.ov, o.nov, keys[q], &pd[q], &d);
@@ -76,6 +81,10 @@ int cmd_modes(int argc, char **argv)
     if ((code = cli_open_output(&o)) >= 0)
         goto done;
     rc = trike_modes_writer_begin(&mw, nu, o.fmt, o.out);
+    if (rc != TRIKE_OK) {
+        code = cli_close_output(&o, cli_fail("modes: %s", trike_strerror(rc)));
+        goto done;
+    }
     for (int i = 0; rc == TRIKE_OK && i < nu; i++) {
         const trike_ss *sys;
         trike_diag d = {0};
@@ -118,6 +127,8 @@ int cmd_modes(int argc, char **argv)
             rep.sens_key = keys;
             rep.sens = sens;
         }
+        for (int q = 0; eigs && q < n; q++)
+            eigs[(size_t)i * n + q] = q < modes->count ? modes->mode[q].eigenvalue : NAN;
         rep.speed = u[i];
         rep.modes = modes;
         rep.coords = trike_model_coords(model);
@@ -129,6 +140,15 @@ int cmd_modes(int argc, char **argv)
         rc = trike_modes_writer_end(mw);
         mw = NULL;
     }
+    if (code < 0 && rc == TRIKE_OK && o.plot) {
+        char title[160];
+        snprintf(title, sizeof title, nu == 1 ? "eigenvalues at u = %g m/s" : "eigenvalues at %.0f speeds",
+                 nu == 1 ? u[0] : (double)nu);
+        trike_diag pd = {0};
+        int prc = trike_plot_pz(eigs, n, u, nu, title, o.plot, &pd);
+        if (prc != TRIKE_OK)
+            code = cli_close_output(&o, cli_fail_plot(prc, &pd));
+    }
     code = code >= 0 ? cli_close_output(&o, code) : cli_finish_output(&o, rc, "modes");
 done:
     trike_modes_writer_free(mw);
@@ -137,6 +157,7 @@ done:
     free(modes);
     free(labels);
     free(sens);
+    free(eigs);
     for (int q = 0; q < nkeys; q++)
         trike_param_deriv_free(pd[q]);
     trike_modal_ws_free(ws);

@@ -236,6 +236,15 @@ static void axes(double vx0, double vx1, double vy0, double vy1, double xmin, do
     P->pllab(xlab, ylab, title);
 }
 
+/* a point as a small cross of two line segments, half-sizes hx, hy in world units: real paths
+ * in SVG, where PLplot's point symbols are font glyphs that renderers draw differently */
+static void mark(double px, double py, double hx, double hy)
+{
+    PLFLT x1[2] = {px - hx, px + hx}, y1[2] = {py - hy, py + hy}, y2[2] = {py + hy, py - hy};
+    P->plline(2, x1, y1);
+    P->plline(2, x1, y2);
+}
+
 int trike_plot_bode(const trike_bode *b, const trike_channel_info *ch, const char *path,
                     trike_diag *diag)
 {
@@ -370,9 +379,79 @@ int trike_plot_sweep(const trike_sweep *sw, const char *path, trike_diag *diag)
             double complex l = sw->eig[(size_t)k * n + b];
             if (cimag(l) < 0)
                 continue;
-            PLFLT px = creal(l), py = cimag(l);
-            P->plpoin(1, &px, &py, 1);
+            mark(creal(l), cimag(l), 0.004 * (rmax - rmin + 2 * pad), 0.006 * (imax * 1.05 + 1e-9));
         }
+    }
+    return plot_end(x, path, diag);
+}
+
+int trike_plot_pz(const double complex *eig, int n, const double *speeds, int ns, const char *title,
+                  const char *path, trike_diag *diag)
+{
+    if (ns < 1 || n < 1)
+        return fail(diag, path, TRIKE_EINVAL, "a pole map needs a speed and an eigenvalue");
+    double rmin = 0.0, rmax = 0.0, imin = 0.0, imax = 0.0, umin = speeds[0], umax = speeds[0];
+    for (int r = 0; r < ns; r++) {
+        umin = fmin(umin, speeds[r]);
+        umax = fmax(umax, speeds[r]);
+        for (int k = 0; k < n; k++) {
+            const double complex l = eig[(size_t)r * n + k];
+            if (!isfinite(creal(l)) || !isfinite(cimag(l)))
+                continue;
+            rmin = fmin(rmin, creal(l));
+            rmax = fmax(rmax, creal(l));
+            imin = fmin(imin, -fabs(cimag(l)));
+            imax = fmax(imax, fabs(cimag(l)));
+        }
+    }
+    const double pr = 0.05 * (rmax - rmin) + 1e-9, pi = 0.05 * (imax - imin) + 1e-9;
+    rmin -= pr;
+    rmax += pr;
+    imin -= pi;
+    imax += pi;
+    PLFLT *x;
+    int rc = plot_begin(path, 2, &x, diag);
+    if (rc != TRIKE_OK)
+        return rc;
+    P->pladv(0);
+    P->plschr(0, 0.9);
+    axes(0.11, 0.95, 0.12, 0.90, rmin, rmax, imin, imax, "bcnst", "real part [1/s]", "imaginary part [rad/s]",
+         title);
+    /* the imaginary axis: the stability boundary */
+    PLFLT ax[2] = {0.0, 0.0}, ay[2] = {imin, imax};
+    P->plcol0(1);
+    P->plline(2, ax, ay);
+    const double hx = 0.006 * (rmax - rmin), hy = 0.008 * (imax - imin);
+    for (int r = 0; r < ns; r++) {
+        /* a speed's colour: Okabe & Ito's for up to 7 speeds (legend), else blue to red */
+        if (ns <= 7) {
+            P->plcol0(2 + r);
+        } else {
+            const double t = umax > umin ? (speeds[r] - umin) / (umax - umin) : 0.0;
+            P->plscol0(14, (int)(255 * t), 60, (int)(255 * (1.0 - t)));
+            P->plcol0(14);
+        }
+        P->plwidth(1.5);
+        for (int k = 0; k < n; k++) {
+            const double complex l = eig[(size_t)r * n + k];
+            if (!isfinite(creal(l)) || !isfinite(cimag(l)))
+                continue;
+            mark(creal(l), cimag(l), hx, hy);
+            if (cimag(l) != 0.0) /* its conjugate (a pair listed once is drawn whole) */
+                mark(creal(l), -cimag(l), hx, hy);
+        }
+        P->plwidth(1.0);
+        char leg[64];
+        if (ns <= 7)
+            snprintf(leg, sizeof leg, "u = %g m/s", speeds[r]);
+        else if (r == 0 || r == ns - 1)
+            snprintf(leg, sizeof leg, "%s: u = %g m/s", r ? "red" : "blue", speeds[r]);
+        else
+            continue;
+        P->plschr(0, 0.7);
+        const int row = ns <= 7 ? r : r ? 1 : 0;
+        P->plptex(rmin + 0.02 * (rmax - rmin), imax - (0.05 + 0.05 * row) * (imax - imin), 1.0, 0.0, 0.0, leg);
+        P->plschr(0, 0.9);
     }
     return plot_end(x, path, diag);
 }

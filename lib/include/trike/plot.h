@@ -8,6 +8,7 @@
 #ifndef TRIKE_PLOT_H
 #define TRIKE_PLOT_H
 
+#include <complex.h>
 #include "trike/status.h"
 #include "trike/tf.h"
 #include "trike/io.h"
@@ -27,6 +28,13 @@ int trike_plot_bode(const trike_bode *b, const trike_channel_info *ch, const cha
  * both panes and a legend of the speeds. nb = 1 is trike_plot_bode. */
 int trike_plot_bode_many(const trike_bode *b, const trike_channel_info *ch, int nb, const char *path,
                          trike_diag *diag);
+
+/* Pole map: the n eigenvalues eig[r * n + k] at each of ns speeds in the complex plane, a
+ * cross each with its conjugate (a pair given once, as trike_modes lists it, is drawn whole;
+ * NaN entries are skipped), the imaginary axis drawn; a colour per speed (a legend for up to
+ * 7, blue to red beyond). */
+int trike_plot_pz(const double complex *eig, int n, const double *speeds, int ns, const char *title,
+                  const char *path, trike_diag *diag);
 
 /* Time responses: each selected output against time, one pane per output (at most 6). */
 int trike_plot_time(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
