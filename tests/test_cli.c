@@ -611,7 +611,8 @@ static int count_in_file(const char *path, const char *needle)
 }
 
 /* trike modes --plot: the pole map at one and at many speeds, PNG and SVG; its crosses are
- * line paths, not font glyphs (the SVG's text elements do not grow with the points) */
+ * line paths, not font glyphs (the SVG's text elements do not grow with the points); and
+ * trike margins --plot, the Nyquist plot */
 static void test_pole_map(void **state)
 {
     (void)state;
@@ -630,6 +631,16 @@ static void test_pole_map(void **state)
     const int texts4 = count_in_file(svg, "<text");
     if (texts40 > texts4 + 4) /* 40 x 10 modes as glyphs would be 400 more */
         fail_msg("the SVG has %d text elements for 40 speeds, %d for 4", texts40, texts4);
+    /* the Nyquist plot of margins, at one speed and at three; more than 7 is refused */
+    const char *n1[] = {"margins", "--plot", png, NULL};
+    assert_int_equal(run(n1), 0);
+    assert_true(file_starts(png, "\x89PNG"));
+    const char *n3[] = {"margins", "--speeds", "4,8,12", "--plot", svg, NULL};
+    assert_int_equal(run(n3), 0);
+    assert_true(file_starts(svg, "<?xml"));
+    const char *n8[] = {"margins", "--speeds", "1:20:8", "--plot", svg, NULL};
+    assert_int_equal(run(n8), 2);
+    assert_non_null(strstr(err, "at most 7 speeds"));
     unlink(png);
     unlink(svg);
 }

@@ -77,4 +77,11 @@ int cli_close_output(cli_opts *o, int code);
  * set) is reported as one (exit 3), another failure as "CMD: message" (exit 2). */
 int cli_finish_output(cli_opts *o, int rc, const char *cmd);
 
+/* tools/cli_freq.c: the frequency response of channel in -> out at each of nu speeds on one
+ * grid (--freq, or 400 points from a decade below the slowest pole or zero of any speed's
+ * channel to a decade above the fastest), into bode[0..nu) (allocated here; free them) and
+ * ch. -1, or the exit code after the message. */
+int cli_responses(const cli_opts *o, const trike_model *model, int in, int out, const double *us, int nu,
+                  trike_bode *bode, trike_channel_info *ch);
+
 #endif

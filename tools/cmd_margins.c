@@ -6,15 +6,15 @@
 static const char usage[] =
     "usage: trike margins [MODEL.yaml] [--input NAME|K] [--output NAME|K]\n"
     "                     [--speed U | --speeds U1,U2,... | A:B:N]\n"
-    "                     [--format table|csv|md|json] [-o FILE] [--set KEY=VALUE]\n"
+    "                     [--format table|csv|md|json] [-o FILE] [--set KEY=VALUE] [--plot FILE.svg|png]\n"
     "Stability margins of the loop L = output / input in negative feedback: every gain and\n"
     "phase crossover, gain margin, phase margin, delay margin and closed-loop stability; with\n"
-    "several speeds, one row per speed.\n";
+    "several speeds, one row per speed. --plot draws the Nyquist plot of L (up to 7 speeds).\n";
 
 int cmd_margins(int argc, char **argv)
 {
     cli_opts o = {0};
-    int code = cli_parse(argc, argv, &o, CLI_SPEED | CLI_CHANNEL, usage);
+    int code = cli_parse(argc, argv, &o, CLI_SPEED | CLI_CHANNEL | CLI_PLOT, usage);
     if (code >= 0)
         return code;
     trike_model *model = NULL;
@@ -55,6 +55,21 @@ int cmd_margins(int argc, char **argv)
             goto done;
         }
         ch[i] = (trike_channel_info){u[i], sys->inputs.name[in], sys->outputs.name[out]};
+    }
+    if (o.plot) {
+        trike_bode bode[7] = {0};
+        trike_channel_info bch[7];
+        if (nu > 7)
+            code = cli_fail("margins: --plot draws at most 7 speeds, got %d", nu);
+        else if ((code = cli_responses(&o, model, in, out, u, nu, bode, bch)) < 0) {
+            trike_diag pd = {0};
+            if ((rc = trike_plot_nyquist(bode, bch, nu, o.plot, &pd)) != TRIKE_OK)
+                code = cli_fail_plot(rc, &pd);
+        }
+        for (int r = 0; r < 7; r++)
+            trike_bode_free(&bode[r]);
+        if (code >= 0)
+            goto done;
     }
     if ((code = cli_open_output(&o)) < 0) {
         rc = trike_margins_write(mg, ch, nu, o.fmt, o.out);

@@ -315,6 +315,81 @@ int trike_plot_bode_many(const trike_bode *b, const trike_channel_info *ch, int 
     return plot_end(x, path, diag);
 }
 
+int trike_plot_nyquist(const trike_bode *b, const trike_channel_info *ch, int nb, const char *path,
+                       trike_diag *diag)
+{
+    if (nb < 1 || nb > 7)
+        return fail(diag, path, TRIKE_EINVAL, "a Nyquist plot overlays 1 to 7 loops");
+    size_t total = 0;
+    double rmax = 0.0;
+    for (int r = 0; r < nb; r++) {
+        if (b[r].nw < 2)
+            return fail(diag, path, TRIKE_EINVAL, "a Nyquist plot needs at least two frequencies");
+        total += (size_t)b[r].nw;
+        for (int k = 0; k < b[r].nw; k++)
+            if (isfinite(b[r].mag[k]))
+                rmax = fmax(rmax, b[r].mag[k]);
+    }
+    /* the window: the whole curve, within 5 (an integrator's curve runs off to infinity), and
+     * never so small that -1 falls outside */
+    const double R = fmax(1.2, fmin(1.1 * rmax, 5.0));
+    PLFLT *x;
+    int rc = plot_begin(path, 2 * total, &x, diag);
+    if (rc != TRIKE_OK)
+        return rc;
+    PLFLT *y = x + total;
+    char title[256];
+    if (nb == 1)
+        snprintf(title, sizeof title, "Nyquist: L = %s / %s at u = %g m/s", ch[0].output_name, ch[0].input_name,
+                 ch[0].speed);
+    else
+        snprintf(title, sizeof title, "Nyquist: L = %s / %s at %d speeds", ch[0].output_name, ch[0].input_name, nb);
+    P->pladv(0);
+    P->plschr(0, 0.9);
+    /* square on the 960 x 720 page (0.6 of its width is 0.8 of its height): circles are round */
+    axes(0.22, 0.82, 0.10, 0.90, -R, R, -R, R, "bcnst", "Re L", "Im L", title);
+    PLFLT ax[2] = {-R, R}, ay[2] = {0.0, 0.0};
+    P->plcol0(15);
+    P->plline(2, ax, ay);
+    P->plline(2, ay, ax);
+    /* the unit circle, where the gain crossovers lie */
+    PLFLT cx[121], cy[121];
+    for (int k = 0; k <= 120; k++) {
+        cx[k] = cos(2.0 * M_PI * k / 120.0);
+        cy[k] = sin(2.0 * M_PI * k / 120.0);
+    }
+    P->plline(121, cx, cy);
+    for (size_t k0 = 0, r = 0; r < (size_t)nb; k0 += (size_t)b[r].nw, r++) {
+        const int n = b[r].nw;
+        for (int part = 0; part < 2; part++) { /* w > 0, and its mirror w < 0 */
+            for (int k = 0; k < n; k++) {
+                const int ok = isfinite(creal(b[r].h[k])) && isfinite(cimag(b[r].h[k]));
+                x[k0 + k] = ok ? creal(b[r].h[k]) : NAN;
+                y[k0 + k] = ok ? (part ? -cimag(b[r].h[k]) : cimag(b[r].h[k])) : NAN;
+            }
+            P->plcol0(2 + (int)r % 7);
+            P->plwidth(part ? 1.0 : 2.0);
+            P->plline(n, x + k0, y + k0);
+        }
+        P->plwidth(1.0);
+        if (nb > 1) {
+            char leg[64];
+            snprintf(leg, sizeof leg, "u = %g m/s", ch[r].speed);
+            P->plschr(0, 0.7);
+            P->plptex(-0.95 * R, (0.9 - 0.08 * (double)r) * R, 1.0, 0.0, 0.0, leg);
+            P->plschr(0, 0.9);
+        }
+    }
+    /* the critical point */
+    P->plcol0(1);
+    P->plwidth(2.0);
+    mark(-1.0, 0.0, 0.025 * R, 0.025 * R);
+    P->plwidth(1.0);
+    P->plschr(0, 0.7);
+    P->plptex(-1.0, -0.08 * R, 1.0, 0.0, 0.5, "-1");
+    return plot_end(x, path, diag);
+}
+
 int trike_plot_sweep(const trike_sweep *sw, const char *path, trike_diag *diag)
 {
     if (sw->npts < 2)

@@ -36,6 +36,12 @@ int trike_plot_bode_many(const trike_bode *b, const trike_channel_info *ch, int 
 int trike_plot_pz(const double complex *eig, int n, const double *speeds, int ns, const char *title,
                   const char *path, trike_diag *diag);
 
+/* Nyquist plot of nb (1..7) loops L(jw) = b[r].h at the speeds ch[r]: the curve for w > 0
+ * (thick) and its mirror for w < 0 (thin), the critical point -1 and the unit circle, in a
+ * window of radius max(1.2, min(1.1 max |L|, 5)). */
+int trike_plot_nyquist(const trike_bode *b, const trike_channel_info *ch, int nb, const char *path,
+                       trike_diag *diag);
+
 /* Time responses: each selected output against time, one pane per output (at most 6). */
 int trike_plot_time(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
                     const trike_names *names, const char *title, const char *path, trike_diag *diag);
