@@ -248,9 +248,60 @@ static void test_road_spec_errors(void **state)
     }
 }
 
+/* The ride as a stream (trike_ride_stream_*): its metrics are trike_ride_run's, and its
+ * blocks its histories, bit for bit, on the default three-wheeler over a bump (three road
+ * inputs, first-order hold across the block boundaries) */
+static void test_ride_stream(void **state)
+{
+    (void)state;
+    trike_model *m;
+    trike_diag d;
+    assert_int_equal(trike_model_read_default(NULL, 0, &m, &d), TRIKE_OK);
+    trike_road road;
+    char msg[256];
+    const double u = 8.0, h = 1e-3;
+    assert_int_equal(trike_road_parse("haversine:height=0.03,length=0.5,start=2", u, &road, msg, sizeof msg), TRIKE_OK);
+    const int nt = 3 * TRIKE_RIDE_BLOCK + 77;
+    trike_ride a, b;
+    assert_int_equal(trike_ride_run(m, u, &road, h, nt, &a, &d), TRIKE_OK);
+    trike_ride_stream *rs;
+    assert_int_equal(trike_ride_stream_open(m, u, &road, h, nt, &rs, &d), TRIKE_OK);
+    assert_int_equal(trike_ride_stream_metrics(rs, &b), TRIKE_OK);
+    assert_null(b.t);
+    const double pa[8] = {a.road_amplitude, a.peak_ratio, a.settling_time, a.peak_acc, a.rms_acc, a.aw_rms, a.vdv, a.aw_rms_freq};
+    const double pb[8] = {b.road_amplitude, b.peak_ratio, b.settling_time, b.peak_acc, b.rms_acc, b.aw_rms, b.vdv, b.aw_rms_freq};
+    for (int k = 0; k < 8; k++)
+        if (!(pa[k] == pb[k] || (isnan(pa[k]) && isnan(pb[k]))))
+            fail_msg("metric %d: %.17g in one run, %.17g streamed", k, pa[k], pb[k]);
+    assert_true(isfinite(a.settling_time)); /* the bump's settling pass ran */
+    assert_int_equal(a.ntravel, trike_ride_stream_ntravel(rs));
+    for (int q = 0; q < a.ntravel; q++) {
+        assert_true(a.max_travel[q] == b.max_travel[q] && a.max_tyre[q] == b.max_tyre[q]);
+        assert_string_equal(a.travel_name[q], trike_ride_stream_travel_name(rs, q));
+    }
+    assert_string_equal(a.comfort, b.comfort);
+    double body[TRIKE_RIDE_BLOCK], accw[TRIKE_RIDE_BLOCK], tyre[TRIKE_RIDE_BLOCK * 8];
+    for (int pass = 0; pass < 2; pass++) /* and again from sample 0 */
+        for (int k0 = 0; k0 < nt; k0 += TRIKE_RIDE_BLOCK) {
+            const int nk = nt - k0 < TRIKE_RIDE_BLOCK ? nt - k0 : TRIKE_RIDE_BLOCK;
+            assert_int_equal(trike_ride_stream_fill(rs, k0, nk, NULL, NULL, body, NULL, accw, NULL, tyre), TRIKE_OK);
+            assert_memory_equal(body, a.body + k0, nk * sizeof(double));
+            assert_memory_equal(accw, a.accw + k0, nk * sizeof(double));
+            assert_memory_equal(tyre, a.tyre + (size_t)k0 * a.ntravel, (size_t)nk * a.ntravel * sizeof(double));
+        }
+    /* blocks out of order are refused */
+    assert_int_equal(trike_ride_stream_fill(rs, TRIKE_RIDE_BLOCK, 10, NULL, NULL, body, NULL, NULL, NULL, NULL), TRIKE_EINVAL);
+    trike_ride_stream_free(rs);
+    trike_ride_free(&a);
+    trike_ride_free(&b);
+    trike_road_free(&road);
+    trike_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_ride_stream),
         cmocka_unit_test(test_wk),
         cmocka_unit_test(test_road_spec_errors),
         cmocka_unit_test(test_haversine_convolution),

@@ -83,6 +83,12 @@ static void test_memory_flat(void **state)
     const long e = peak_kb(m3), f = peak_kb(m4);
     if (f > e + 8 * 1024)
         fail_msg("modes JSON: %ld KiB for 10^3 speeds, %ld KiB for 10^4", e, f);
+    /* a ride's histories are produced again as they are written (before: 520 MB for 10^6) */
+    const char *r5[] = {"ride", "--road", "sine:amplitude=0.01,wavelength=5", "--t", "0:100:100001", "-f", "csv", NULL};
+    const char *r6[] = {"ride", "--road", "sine:amplitude=0.01,wavelength=5", "--t", "0:1000:1000001", "-f", "csv", NULL};
+    const long g = peak_kb(r5), hh = peak_kb(r6);
+    if (hh > g + 16 * 1024)
+        fail_msg("ride CSV: %ld KiB for 10^5 steps, %ld KiB for 10^6", g, hh);
     const char *t5[] = {"sim", "--input", "T_steer", "--t", "0:10:100001", NULL};
     const char *t6[] = {"sim", "--input", "T_steer", "--t", "0:40:400001", NULL};
     const long c = peak_kb(t5), d = peak_kb(t6);

@@ -43,6 +43,7 @@ int cmd_ride(int argc, char **argv)
     int nu = 0;
     trike_road road = {0};
     trike_ride ride = {0};
+    trike_ride_stream *rs = NULL;
     if ((code = cli_speeds(&o, model, &us, &nu)) >= 0)
         goto done;
     u = us[0];
@@ -81,7 +82,11 @@ int cmd_ride(int argc, char **argv)
     }
     int nt = (int)fmin(ceil(T / h) + 1.0, 2000001.0);
     trike_diag d = {0};
-    rc = trike_ride_run(model, u, &road, h, nt, &ride, &d);
+    /* a plot draws every sample and holds the histories; otherwise they are produced again
+     * as they are written, and the run needs the memory of a block */
+    rc = o.plot ? trike_ride_run(model, u, &road, h, nt, &ride, &d) : trike_ride_stream_open(model, u, &road, h, nt, &rs, &d);
+    if (rc == TRIKE_OK && rs)
+        rc = trike_ride_stream_metrics(rs, &ride);
     if (rc != TRIKE_OK) {
         code = d.message[0] ? cli_fail_diag(rc, &d) : cli_fail("ride: %s", trike_strerror(rc));
         goto done;
@@ -114,10 +119,11 @@ int cmd_ride(int argc, char **argv)
         }
     }
     if ((code = cli_open_output(&o)) < 0) {
-        rc = trike_ride_write(&ride, u, o.fmt, o.out);
+        rc = rs ? trike_ride_write_stream(rs, &ride, u, o.fmt, o.out) : trike_ride_write(&ride, u, o.fmt, o.out);
         code = cli_finish_output(&o, rc, "ride");
     }
 done:
+    trike_ride_stream_free(rs);
     trike_ride_free(&ride);
     trike_road_free(&road);
     free(us);

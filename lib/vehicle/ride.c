@@ -344,47 +344,94 @@ void trike_ride_free(trike_ride *r)
     memset(r, 0, sizeof *r);
 }
 
-int trike_ride_run(const trike_model *md, double u, const trike_road *road, double h, int nt,
-                   trike_ride *out, trike_diag *diag)
+/* The ride as a stream (trike/ride.h): the vehicle with Wk in series, discretized once,
+ * simulated a block at a time from rest whenever sample 0 is asked for. */
+struct trike_ride_stream {
+    const trike_road *road;
+    double u, h, delay[64];
+    int nt, n, m, p, oacc, obody, ntravel, trav[8], tyr[8], k_next;
+    char travel_name[8][48];
+    trike_eval *ev;
+    const trike_ss *sys;
+    trike_ss aug, wk;
+    trike_sim_ws *ws;
+    double *w, *y, wnext[64]; /* a block of inputs and outputs; the input after the block */
+};
+
+void trike_ride_stream_free(trike_ride_stream *rs)
 {
-    memset(out, 0, sizeof *out);
+    if (!rs)
+        return;
+    trike_sim_ws_free(rs->ws);
+    free(rs->w);
+    free(rs->y);
+    trike_ss_free(&rs->aug);
+    trike_ss_free(&rs->wk);
+    trike_eval_free(rs->ev);
+    free(rs);
+}
+
+int trike_ride_stream_ntravel(const trike_ride_stream *rs) { return rs->ntravel; }
+const char *trike_ride_stream_travel_name(const trike_ride_stream *rs, int q) { return rs->travel_name[q]; }
+
+/* the road inputs of sample k into w (m entries) */
+static void road_inputs(const trike_ride_stream *rs, int k, double *w)
+{
+    const double tk = k * rs->h;
+    for (int j = 0; j < rs->m; j++)
+        w[j] = j < 64 && rs->delay[j] >= 0.0 ? trike_road_height(rs->road, rs->u * tk - rs->delay[j]) : 0.0;
+}
+
+int trike_ride_stream_open(const trike_model *md, double u, const trike_road *road, double h, int nt,
+                           trike_ride_stream **out, trike_diag *diag)
+{
+    *out = NULL;
     if (!(u > 0.0) || !(h > 0.0) || nt < 2)
         return TRIKE_EDOMAIN;
-    trike_eval *ev = NULL;
+    trike_ride_stream *rs = calloc(1, sizeof *rs);
+    if (!rs)
+        return TRIKE_ENOMEM;
+    rs->road = road;
+    rs->u = u;
+    rs->h = h;
+    rs->nt = nt;
     const trike_ss *sys;
-    int rc = trike_eval_alloc(md, &ev);
-    if (rc == TRIKE_OK) rc = trike_eval_at(ev, u, &sys, diag);
+    int rc = trike_eval_alloc(md, &rs->ev);
+    if (rc == TRIKE_OK) rc = trike_eval_at(rs->ev, u, &sys, diag);
     if (rc != TRIKE_OK) {
-        trike_eval_free(ev);
+        trike_ride_stream_free(rs);
         return rc;
     }
+    rs->sys = sys;
     const int n = sys->n, m = sys->m, p = sys->p;
-    int oacc = trike_names_find(&sys->outputs, "body_acc");
-    int obody = trike_names_find(&sys->outputs, "body");
-    if (obody < 0)
-        obody = trike_names_find(&sys->outputs, "heave");
+    rs->n = n;
+    rs->m = m;
+    rs->p = p;
+    rs->oacc = trike_names_find(&sys->outputs, "body_acc");
+    rs->obody = trike_names_find(&sys->outputs, "body");
+    if (rs->obody < 0)
+        rs->obody = trike_names_find(&sys->outputs, "heave");
     int nroad = 0;
-    double delay[64];
     const trike_three_wheeler *tw = trike_model_three_wheeler(md);
     double xf = -INFINITY; /* the front-most wheel */
     for (int w = 0; tw && w < TRIKE_TW_WHEELS; w++)
         xf = fmax(xf, tw->wheel[w].x);
     for (int j = 0; j < m && j < 64; j++) {
         const char *nm = sys->inputs.name[j];
-        delay[j] = -1.0;
+        rs->delay[j] = -1.0;
         if (!strcmp(nm, "road"))
-            delay[j] = 0.0;
+            rs->delay[j] = 0.0;
         else if (!strncmp(nm, "road_", 5) && tw) {
             /* each wheel meets the road its distance behind the front-most wheel later */
-            delay[j] = 0.0;
+            rs->delay[j] = 0.0;
             for (int w = 0; w < TRIKE_TW_WHEELS; w++)
                 if (!strcmp(tw->wheel[w].name, nm + 5))
-                    delay[j] = xf - tw->wheel[w].x;
+                    rs->delay[j] = xf - tw->wheel[w].x;
         }
-        nroad += delay[j] >= 0.0;
+        nroad += rs->delay[j] >= 0.0;
     }
-    if (nroad == 0 || oacc < 0 || obody < 0) {
-        trike_eval_free(ev);
+    if (nroad == 0 || rs->oacc < 0 || rs->obody < 0 || m > 64) {
+        trike_ride_stream_free(rs);
         if (diag) {
             snprintf(diag->file, sizeof diag->file, "%s", trike_model_source(md));
             diag->line = diag->column = 0;
@@ -394,95 +441,138 @@ int trike_ride_run(const trike_model *md, double u, const trike_road *road, doub
         return TRIKE_ENOTSUP;
     }
     /* the vehicle with Wk in series on body_acc: one more output, 8 more states */
-    trike_ss wk, aug;
-    rc = trike_wk_ss(&wk);
-    if (rc == TRIKE_OK) rc = trike_ss_alloc(&aug, n + 8, m, p + 1, 0);
+    trike_ss *aug = &rs->aug, *wk = &rs->wk;
+    const int oacc = rs->oacc;
+    rc = trike_wk_ss(wk);
+    if (rc == TRIKE_OK) rc = trike_ss_alloc(aug, n + 8, m, p + 1, 0);
     if (rc != TRIKE_OK) {
-        trike_eval_free(ev);
+        trike_ride_stream_free(rs);
         return rc;
     }
     for (int i = 0; i < n; i++) {
         for (int j = 0; j < n; j++)
-            TRIKE_MAT_AT(aug.A, i, j) = TRIKE_MAT_AT(sys->A, i, j);
+            TRIKE_MAT_AT(aug->A, i, j) = TRIKE_MAT_AT(sys->A, i, j);
         for (int j = 0; j < m; j++)
-            TRIKE_MAT_AT(aug.B, i, j) = TRIKE_MAT_AT(sys->B, i, j);
+            TRIKE_MAT_AT(aug->B, i, j) = TRIKE_MAT_AT(sys->B, i, j);
     }
     for (int i = 0; i < 8; i++) {
         for (int j = 0; j < 8; j++)
-            TRIKE_MAT_AT(aug.A, n + i, n + j) = TRIKE_MAT_AT(wk.A, i, j);
+            TRIKE_MAT_AT(aug->A, n + i, n + j) = TRIKE_MAT_AT(wk->A, i, j);
         for (int j = 0; j < n; j++)
-            TRIKE_MAT_AT(aug.A, n + i, j) = TRIKE_MAT_AT(wk.B, i, 0) * TRIKE_MAT_AT(sys->C, oacc, j);
+            TRIKE_MAT_AT(aug->A, n + i, j) = TRIKE_MAT_AT(wk->B, i, 0) * TRIKE_MAT_AT(sys->C, oacc, j);
         for (int j = 0; j < m; j++)
-            TRIKE_MAT_AT(aug.B, n + i, j) = TRIKE_MAT_AT(wk.B, i, 0) * TRIKE_MAT_AT(sys->D, oacc, j);
+            TRIKE_MAT_AT(aug->B, n + i, j) = TRIKE_MAT_AT(wk->B, i, 0) * TRIKE_MAT_AT(sys->D, oacc, j);
     }
     for (int r = 0; r < p; r++) {
         for (int j = 0; j < n; j++)
-            TRIKE_MAT_AT(aug.C, r, j) = TRIKE_MAT_AT(sys->C, r, j);
+            TRIKE_MAT_AT(aug->C, r, j) = TRIKE_MAT_AT(sys->C, r, j);
         for (int j = 0; j < m; j++)
-            TRIKE_MAT_AT(aug.D, r, j) = TRIKE_MAT_AT(sys->D, r, j);
+            TRIKE_MAT_AT(aug->D, r, j) = TRIKE_MAT_AT(sys->D, r, j);
     }
     for (int j = 0; j < n; j++)
-        TRIKE_MAT_AT(aug.C, p, j) = TRIKE_MAT_AT(wk.D, 0, 0) * TRIKE_MAT_AT(sys->C, oacc, j);
+        TRIKE_MAT_AT(aug->C, p, j) = TRIKE_MAT_AT(wk->D, 0, 0) * TRIKE_MAT_AT(sys->C, oacc, j);
     for (int j = 0; j < 8; j++)
-        TRIKE_MAT_AT(aug.C, p, n + j) = TRIKE_MAT_AT(wk.C, 0, j);
+        TRIKE_MAT_AT(aug->C, p, n + j) = TRIKE_MAT_AT(wk->C, 0, j);
     for (int j = 0; j < m; j++)
-        TRIKE_MAT_AT(aug.D, p, j) = TRIKE_MAT_AT(wk.D, 0, 0) * TRIKE_MAT_AT(sys->D, oacc, j);
-    /* inputs and simulation */
-    trike_sim_ws *ws = NULL;
-    double *w = calloc((size_t)nt * m, sizeof *w), *y = malloc((size_t)nt * (p + 1) * sizeof *y);
-    out->t = malloc((size_t)nt * sizeof(double));
-    out->road = malloc((size_t)nt * sizeof(double));
-    out->body = malloc((size_t)nt * sizeof(double));
-    out->acc = malloc((size_t)nt * sizeof(double));
-    out->accw = malloc((size_t)nt * sizeof(double));
-    int trav[8], tyr[8];
-    out->ntravel = 0;
-    for (int r = 0; r < p && out->ntravel < 8; r++) {
+        TRIKE_MAT_AT(aug->D, p, j) = TRIKE_MAT_AT(wk->D, 0, 0) * TRIKE_MAT_AT(sys->D, oacc, j);
+    for (int r = 0; r < p && rs->ntravel < 8; r++) {
         const char *nm = sys->outputs.name[r];
         if (!strcmp(nm, "travel") || !strncmp(nm, "travel_", 7)) {
-            trav[out->ntravel] = r;
+            rs->trav[rs->ntravel] = r;
             char tf[64];
             snprintf(tf, sizeof tf, "tyre_force%s", nm + 6);
-            tyr[out->ntravel] = trike_names_find(&sys->outputs, tf);
-            snprintf(out->travel_name[out->ntravel], sizeof out->travel_name[0], "%s", nm[6] ? nm + 7 : "wheel");
-            out->ntravel++;
+            rs->tyr[rs->ntravel] = trike_names_find(&sys->outputs, tf);
+            snprintf(rs->travel_name[rs->ntravel], sizeof rs->travel_name[0], "%s", nm[6] ? nm + 7 : "wheel");
+            rs->ntravel++;
         }
     }
-    out->travel = calloc((size_t)nt * (out->ntravel ? out->ntravel : 1), sizeof(double));
-    out->tyre = calloc((size_t)nt * (out->ntravel ? out->ntravel : 1), sizeof(double));
-    if (!w || !y || !out->t || !out->road || !out->body || !out->acc || !out->accw || !out->travel || !out->tyre)
-        rc = TRIKE_ENOMEM;
-    for (int k = 0; rc == TRIKE_OK && k < nt; k++) {
-        double tk = k * h;
-        out->t[k] = tk;
-        out->road[k] = trike_road_height(road, u * tk);
-        for (int j = 0; j < m && j < 64; j++)
-            if (delay[j] >= 0.0)
-                w[(size_t)k * m + j] = trike_road_height(road, u * tk - delay[j]);
+    rs->w = malloc((size_t)TRIKE_RIDE_BLOCK * m * sizeof *rs->w);
+    rs->y = malloc((size_t)TRIKE_RIDE_BLOCK * (p + 1) * sizeof *rs->y);
+    rc = rs->w && rs->y ? TRIKE_OK : TRIKE_ENOMEM;
+    if (rc == TRIKE_OK) rc = trike_sim_ws_alloc(&rs->ws, n + 8, m, p + 1);
+    if (rc == TRIKE_OK) rc = trike_sim_discretize_foh(aug, h, rs->ws); /* roads vary continuously */
+    if (rc != TRIKE_OK) {
+        trike_ride_stream_free(rs);
+        return rc;
     }
-    if (rc == TRIKE_OK) rc = trike_sim_ws_alloc(&ws, n + 8, m, p + 1);
-    if (rc == TRIKE_OK) rc = trike_sim_discretize_foh(&aug, h, ws); /* roads vary continuously */
-    if (rc == TRIKE_OK) rc = trike_sim_run(ws, NULL, w, nt, y);
-    if (rc == TRIKE_OK) {
-        double zmax = 0.0, a4 = 0.0, a2 = 0.0, aw2 = 0.0;
-        for (int k = 0; k < nt; k++) {
-            const double *yk = y + (size_t)k * (p + 1);
-            out->body[k] = yk[obody];
-            out->acc[k] = yk[oacc];
-            out->accw[k] = yk[p];
-            for (int q = 0; q < out->ntravel; q++) {
-                out->travel[(size_t)k * out->ntravel + q] = yk[trav[q]];
-                out->tyre[(size_t)k * out->ntravel + q] = tyr[q] >= 0 ? yk[tyr[q]] : NAN;
-                out->max_travel[q] = fmax(out->max_travel[q], fabs(yk[trav[q]]));
-                if (tyr[q] >= 0)
-                    out->max_tyre[q] = fmax(out->max_tyre[q], fabs(yk[tyr[q]]));
+    rs->k_next = -1;
+    *out = rs;
+    return TRIKE_OK;
+}
+
+int trike_ride_stream_fill(trike_ride_stream *rs, int k0, int nk, double *t, double *road, double *body,
+                           double *acc, double *accw, double *travel, double *tyre)
+{
+    if (nk < 0 || nk > TRIKE_RIDE_BLOCK || k0 < 0 || k0 + nk > rs->nt || (k0 != 0 && k0 != rs->k_next))
+        return TRIKE_EINVAL; /* blocks in order, from 0 */
+    int rc = k0 == 0 ? trike_sim_start(rs->ws, NULL) : TRIKE_OK;
+    const int m = rs->m, p1 = rs->p + 1, nq = rs->ntravel;
+    for (int k = 0; k < nk; k++)
+        road_inputs(rs, k0 + k, rs->w + (size_t)k * m);
+    const int more = k0 + nk < rs->nt;
+    if (more)
+        road_inputs(rs, k0 + nk, rs->wnext);
+    if (rc == TRIKE_OK) rc = trike_sim_advance(rs->ws, rs->w, nk, more ? rs->wnext : NULL, rs->y);
+    if (rc != TRIKE_OK)
+        return rc;
+    rs->k_next = k0 + nk;
+    for (int k = 0; k < nk; k++) {
+        const double *yk = rs->y + (size_t)k * p1, tk = (k0 + k) * rs->h;
+        if (t) t[k] = tk;
+        if (road) road[k] = trike_road_height(rs->road, rs->u * tk);
+        if (body) body[k] = yk[rs->obody];
+        if (acc) acc[k] = yk[rs->oacc];
+        if (accw) accw[k] = yk[rs->p];
+        for (int q = 0; q < nq; q++) {
+            if (travel) travel[(size_t)k * nq + q] = yk[rs->trav[q]];
+            if (tyre) tyre[(size_t)k * nq + q] = rs->tyr[q] >= 0 ? yk[rs->tyr[q]] : NAN;
+        }
+    }
+    return TRIKE_OK;
+}
+
+/* the ride's metrics from a pass over its samples (and a second over the body for the
+ * settling time of a bump, which needs the peak first); with keep, the histories too */
+static int ride_metrics(trike_ride_stream *rs, trike_ride *out, int keep)
+{
+    const trike_road *road = rs->road;
+    const int nt = rs->nt, nq = rs->ntravel, m = rs->m, n = rs->n, p = rs->p;
+    const double u = rs->u, h = rs->h;
+    memset(out, 0, sizeof *out);
+    out->ntravel = nq;
+    for (int q = 0; q < nq; q++)
+        memcpy(out->travel_name[q], rs->travel_name[q], sizeof out->travel_name[q]);
+    const size_t len = keep ? (size_t)nt : TRIKE_RIDE_BLOCK, qlen = len * (nq ? nq : 1);
+    out->t = malloc(len * sizeof(double));
+    out->road = malloc(len * sizeof(double));
+    out->body = malloc(len * sizeof(double));
+    out->acc = malloc(len * sizeof(double));
+    out->accw = malloc(len * sizeof(double));
+    out->travel = calloc(qlen, sizeof(double));
+    out->tyre = calloc(qlen, sizeof(double));
+    int rc = out->t && out->road && out->body && out->acc && out->accw && out->travel && out->tyre ? TRIKE_OK
+                                                                                                     : TRIKE_ENOMEM;
+    double zmax = 0.0, a4 = 0.0, a2 = 0.0, aw2 = 0.0;
+    for (int k0 = 0, nk; rc == TRIKE_OK && k0 < nt; k0 += nk) {
+        nk = nt - k0 < TRIKE_RIDE_BLOCK ? nt - k0 : TRIKE_RIDE_BLOCK;
+        const size_t at = keep ? (size_t)k0 : 0;
+        rc = trike_ride_stream_fill(rs, k0, nk, out->t + at, out->road + at, out->body + at, out->acc + at,
+                                    out->accw + at, out->travel + at * nq, out->tyre + at * nq);
+        for (int k = 0; rc == TRIKE_OK && k < nk; k++) {
+            const size_t i = at + (size_t)k;
+            for (int q = 0; q < nq; q++) {
+                out->max_travel[q] = fmax(out->max_travel[q], fabs(out->travel[i * nq + q]));
+                if (rs->tyr[q] >= 0)
+                    out->max_tyre[q] = fmax(out->max_tyre[q], fabs(out->tyre[i * nq + q]));
             }
-            zmax = fmax(zmax, fabs(out->body[k]));
-            out->peak_acc = fmax(out->peak_acc, fabs(out->acc[k]));
-            a2 += out->acc[k] * out->acc[k];
-            aw2 += out->accw[k] * out->accw[k];
-            a4 += pow(out->accw[k], 4.0);
+            zmax = fmax(zmax, fabs(out->body[i]));
+            out->peak_acc = fmax(out->peak_acc, fabs(out->acc[i]));
+            a2 += out->acc[i] * out->acc[i];
+            aw2 += out->accw[i] * out->accw[i];
+            a4 += pow(out->accw[i], 4.0);
         }
+    }
+    if (rc == TRIKE_OK) {
         out->nt = nt;
         out->h = h;
         out->road_amplitude = trike_road_amplitude(road);
@@ -491,59 +581,78 @@ int trike_ride_run(const trike_model *md, double u, const trike_road *road, doub
         out->aw_rms = sqrt(aw2 / nt);
         out->vdv = pow(a4 * h, 0.25);
         out->comfort = trike_comfort_category(out->aw_rms);
-        /* settling: the last time the body is outside 2 % of its peak, after the road's last input */
-        double tin = 0.0;
-        if (road->kind == TRIKE_ROAD_HAVERSINE) {
-            double dmax = 0.0;
-            for (int j = 0; j < m && j < 64; j++)
-                dmax = fmax(dmax, delay[j]);
-            for (int b = 0; b < road->nbumps; b++)
-                tin = fmax(tin, (road->start[b] + road->length[b] + dmax) / u);
-        }
+        /* settling: the last time the body is outside 2 % of its peak */
         out->settling_time = NAN;
         if (road->kind == TRIKE_ROAD_HAVERSINE) {
             int last = -1;
-            for (int k = 0; k < nt; k++)
-                if (fabs(out->body[k]) > 0.02 * zmax)
-                    last = k;
-            double tb = road->start[0] / u;
-            out->settling_time = last >= 0 && last < nt - 1 ? out->t[last + 1] - tb : NAN;
-            (void)tin;
-        }
-        /* random road: the frequency-domain RMS of the weighted acceleration */
-        out->aw_rms_freq = NAN;
-        if (road->kind == TRIKE_ROAD_ISO8608) {
-            trike_freq_ws *fw = NULL;
-            double complex *G = malloc((size_t)p * m * sizeof *G);
-            rc = G ? trike_freq_ws_alloc(&fw, n, m, p) : TRIKE_ENOMEM;
-            if (rc == TRIKE_OK) rc = trike_freq_setup(sys, fw);
-            const int NF = 4000;
-            double f0 = 0.011 * u, f1 = 2.83 * u, acc = 0.0, prev = 0.0, fprev = f0;
-            for (int i = 0; rc == TRIKE_OK && i < NF; i++) {
-                double f = f0 * pow(f1 / f0, (double)i / (NF - 1));
-                rc = trike_freq_eval(fw, I * TWO_PI * f, G);
-                double complex hsum = 0.0;
-                for (int j = 0; j < m && j < 64; j++)
-                    if (delay[j] >= 0.0)
-                        hsum += G[oacc + (size_t)j * p] * cexp(-I * TWO_PI * f * delay[j] / u);
-                double g = pow(cabs(trike_wk(f) * hsum), 2.0) * trike_iso8608_psd(road->iso_class, f / u) / u;
-                if (i > 0)
-                    acc += 0.5 * (g + prev) * (f - fprev);
-                prev = g;
-                fprev = f;
+            for (int k0 = 0, nk; rc == TRIKE_OK && k0 < nt; k0 += nk) {
+                nk = nt - k0 < TRIKE_RIDE_BLOCK ? nt - k0 : TRIKE_RIDE_BLOCK;
+                const size_t at = keep ? (size_t)k0 : 0;
+                if (!keep)
+                    rc = trike_ride_stream_fill(rs, k0, nk, NULL, NULL, out->body, NULL, NULL, NULL, NULL);
+                for (int k = 0; rc == TRIKE_OK && k < nk; k++)
+                    if (fabs(out->body[at + (size_t)k]) > 0.02 * zmax)
+                        last = k0 + k;
             }
-            out->aw_rms_freq = sqrt(acc);
-            trike_freq_ws_free(fw);
-            free(G);
+            const double tb = road->start[0] / u;
+            out->settling_time = last >= 0 && last < nt - 1 ? (last + 1) * h - tb : NAN;
         }
     }
-    trike_sim_ws_free(ws);
-    free(w);
-    free(y);
-    trike_ss_free(&aug);
-    trike_ss_free(&wk);
-    trike_eval_free(ev);
+    /* random road: the frequency-domain RMS of the weighted acceleration */
+    out->aw_rms_freq = NAN;
+    if (rc == TRIKE_OK && road->kind == TRIKE_ROAD_ISO8608) {
+        const trike_ss *sys = rs->sys;
+        trike_freq_ws *fw = NULL;
+        double complex *G = malloc((size_t)p * m * sizeof *G);
+        rc = G ? trike_freq_ws_alloc(&fw, n, m, p) : TRIKE_ENOMEM;
+        if (rc == TRIKE_OK) rc = trike_freq_setup(sys, fw);
+        const int NF = 4000;
+        double f0 = 0.011 * u, f1 = 2.83 * u, sum = 0.0, prev = 0.0, fprev = f0;
+        for (int i = 0; rc == TRIKE_OK && i < NF; i++) {
+            double f = f0 * pow(f1 / f0, (double)i / (NF - 1));
+            rc = trike_freq_eval(fw, I * TWO_PI * f, G);
+            double complex hsum = 0.0;
+            for (int j = 0; j < m && j < 64; j++)
+                if (rs->delay[j] >= 0.0)
+                    hsum += G[rs->oacc + (size_t)j * p] * cexp(-I * TWO_PI * f * rs->delay[j] / u);
+            double g = pow(cabs(trike_wk(f) * hsum), 2.0) * trike_iso8608_psd(road->iso_class, f / u) / u;
+            if (i > 0)
+                sum += 0.5 * (g + prev) * (f - fprev);
+            prev = g;
+            fprev = f;
+        }
+        out->aw_rms_freq = sqrt(sum);
+        trike_freq_ws_free(fw);
+        free(G);
+    }
+    if (!keep) { /* the metrics only: the block buffers go */
+        free(out->t);
+        free(out->road);
+        free(out->body);
+        free(out->acc);
+        free(out->accw);
+        free(out->travel);
+        free(out->tyre);
+        out->t = out->road = out->body = out->acc = out->accw = out->travel = out->tyre = NULL;
+    }
     if (rc != TRIKE_OK)
         trike_ride_free(out);
+    return rc;
+}
+
+int trike_ride_stream_metrics(trike_ride_stream *rs, trike_ride *out)
+{
+    return ride_metrics(rs, out, 0);
+}
+
+int trike_ride_run(const trike_model *md, double u, const trike_road *road, double h, int nt,
+                   trike_ride *out, trike_diag *diag)
+{
+    memset(out, 0, sizeof *out);
+    trike_ride_stream *rs;
+    int rc = trike_ride_stream_open(md, u, road, h, nt, &rs, diag);
+    if (rc == TRIKE_OK)
+        rc = ride_metrics(rs, out, 1);
+    trike_ride_stream_free(rs);
     return rc;
 }

@@ -144,6 +144,12 @@ struct trike_ride;
 /* trike ride: the metrics (text/Markdown: a table; CSV: one row per time with road, body,
  * body_acc, body_acc_weighted, travel and tyre force; JSON: metrics and series, docs/cli.md). */
 int trike_ride_write(const struct trike_ride *r, double speed, trike_format fmt, FILE *fp);
+/* The same from a stream (trike_ride_stream_open) and its metrics (trike_ride_stream_metrics):
+ * the histories are produced again as they are written, in blocks (JSON: a pass per group of
+ * its columns that fits TRIKE_SIM_STREAM_BUDGET numbers). */
+struct trike_ride_stream;
+int trike_ride_write_stream(struct trike_ride_stream *rs, const struct trike_ride *metrics, double speed,
+                            trike_format fmt, FILE *fp);
 
 struct trike_sweep;
 /* trike sweep: text/Markdown: the critical-speed table; CSV: one row per speed and branch

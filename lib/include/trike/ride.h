@@ -92,6 +92,23 @@ int trike_ride_run(const struct trike_model *model, double u, const trike_road *
                    int nt, trike_ride *out, trike_diag *diag);
 void trike_ride_free(trike_ride *r);
 
+/* The same ride as a stream, for runs longer than memory: open sets it up (the result of
+ * trike_ride_run without the run); fill gives samples k0 .. k0 + nk - 1 (nk <= TRIKE_RIDE_BLOCK,
+ * blocks in order, starting again from rest at k0 = 0) into the arrays that are not NULL:
+ * t, road, body, acc, accw (nk each), travel and tyre (nk x ntravel); metrics makes its own
+ * passes and fills a trike_ride's metrics with its histories NULL (trike_ride_free it).
+ * Blocks give the bits of trike_ride_run's histories. */
+#define TRIKE_RIDE_BLOCK 4096
+typedef struct trike_ride_stream trike_ride_stream;
+int trike_ride_stream_open(const struct trike_model *model, double u, const trike_road *road, double h, int nt,
+                           trike_ride_stream **rs, trike_diag *diag);
+int trike_ride_stream_fill(trike_ride_stream *rs, int k0, int nk, double *t, double *road, double *body,
+                           double *acc, double *accw, double *travel, double *tyre);
+int trike_ride_stream_metrics(trike_ride_stream *rs, trike_ride *out);
+int trike_ride_stream_ntravel(const trike_ride_stream *rs);
+const char *trike_ride_stream_travel_name(const trike_ride_stream *rs, int q);
+void trike_ride_stream_free(trike_ride_stream *rs);
+
 /* ISO 2631-1 Annex C comfort category of a weighted RMS acceleration (m/s^2). */
 const char *trike_comfort_category(double aw_rms);
 
