@@ -645,6 +645,30 @@ static void test_pole_map(void **state)
     unlink(svg);
 }
 
+/* JSON strings as libfyaml's emitter writes them, from the streamed writers (bode) as from
+ * the document ones (tf): raw unless a quote, backslash or control character forces escapes,
+ * then also DEL, U+0085, U+00A0, U+2028, U+2029, U+FEFF and surrogate pairs, hex upper case */
+static void test_json_escapes(void **state)
+{
+    (void)state;
+    static const char *const want[] = {"\"a\\u0001b\"", "\"c\\u001Fd\"", "\"e\x7fz\"", "\"f\xc2\xa0g\"",
+                                       "\"h\xf0\x9f\x98\x80\"", "\"plain\xc3\xa9\"", "\"q\\\"x\\u00A0\"",
+                                       "\"r\\u0001\\b\\u2028\\u0085\\uFEFF\""};
+    for (int k = 0; k < 8; k++) {
+        char idx[8], line[256];
+        snprintf(idx, sizeof idx, "%d", k + 1);
+        snprintf(line, sizeof line, "\"output\": %s,", want[k]);
+        const char *b[] = {"bode", TRIKE_TEST_DATA "/escaped-names.yaml", "--output", idx, "--freq", "1", "-f", "json", NULL};
+        assert_int_equal(run(b), 0);
+        if (!strstr(out, line))
+            fail_msg("bode, output %d: no %s in\n%s", k + 1, line, out);
+        const char *t[] = {"tf", TRIKE_TEST_DATA "/escaped-names.yaml", "--output", idx, "-f", "json", NULL};
+        assert_int_equal(run(t), 0);
+        if (!strstr(out, line))
+            fail_msg("tf, output %d: no %s", k + 1, line);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -657,6 +681,7 @@ int main(void)
         cmocka_unit_test(test_export),
         cmocka_unit_test(test_bode_speeds),
         cmocka_unit_test(test_pole_map),
+        cmocka_unit_test(test_json_escapes),
         cmocka_unit_test(test_suggestions),
         cmocka_unit_test(test_output_extension),
     };

@@ -168,7 +168,7 @@ int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *u
             break;
         case 'h':
             fputs(usage, stdout);
-            return EXIT_OK;
+            return cli_stdout_done();
         case ':':
             return cli_fail("%s: option '%s' needs a value (see trike %s --help)", o->cmd,
                             argv[optind - 1], o->cmd);
@@ -350,6 +350,16 @@ int cli_close_output(cli_opts *o, int code)
         return EXIT_NUMERIC;
     }
     return code;
+}
+
+int cli_stdout_done(void)
+{
+    errno = 0;
+    if (fflush(stdout) == 0 && !ferror(stdout))
+        return EXIT_OK;
+    const int err = errno;
+    cli_fail("writing 'stdout' failed%s%s", err ? ": " : "", err ? strerror(err) : "");
+    return EXIT_NUMERIC;
 }
 
 int cli_finish_output(cli_opts *o, int rc, const char *cmd)

@@ -76,6 +76,9 @@ int cli_close_output(cli_opts *o, int code);
 /* cli_close_output after a writer that returned rc: a write error (the stream's error flag
  * set) is reported as one (exit 3), another failure as "CMD: message" (exit 2). */
 int cli_finish_output(cli_opts *o, int rc, const char *cmd);
+/* After text written to stdout outside an output (help, version): EXIT_OK, or exit 3 with the
+ * reason when the write failed. */
+int cli_stdout_done(void);
 
 /* tools/cli_freq.c: the frequency response of channel in -> out at each of nu speeds on one
  * grid (--freq, or 400 points from a decade below the slowest pole or zero of any speed's

@@ -1,5 +1,6 @@
 /* trike check: compare modes, critical speeds and margins against a baseline (docs/ci.md). */
 #include <limits.h>
+#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
 #include "cli.h"
@@ -110,13 +111,25 @@ int cmd_check(int argc, char **argv)
         return cli_fail_diag(rc, &d);
     if ((code = cli_open_output(&o)) < 0) {
         rc = trike_check_write(&res, o.fmt, o.out);
-        code = cli_close_output(&o, rc == TRIKE_OK ? (res.nfail && !update ? EXIT_CHECK : EXIT_OK)
-                                                   : cli_fail("check: %s", trike_strerror(rc)));
+        if (rc == TRIKE_EIO && ferror(o.out)) /* a failed write: reported by the close, exit 3 */
+            code = cli_close_output(&o, EXIT_OK);
+        else
+            code = cli_close_output(&o, rc == TRIKE_OK ? (res.nfail && !update ? EXIT_CHECK : EXIT_OK)
+                                                       : cli_fail("check: %s", trike_strerror(rc)));
     }
     if (junit) {
         FILE *fp = fopen(junit, "w");
-        if (!fp || trike_check_write_junit(&res, o.model_path, fp) != TRIKE_OK || fclose(fp) != 0)
-            code = cli_fail("check: cannot write %s", junit);
+        if (!fp) {
+            code = cli_fail("check: cannot write %s: %s", junit, strerror(errno));
+        } else {
+            const int wrc = trike_check_write_junit(&res, o.model_path, fp);
+            errno = 0;
+            const int cerr = fclose(fp) != 0 ? errno : 0;
+            if (wrc != TRIKE_OK || cerr) { /* the file exists but its writing failed: exit 3 */
+                cli_fail("check: writing %s failed%s%s", junit, cerr ? ": " : "", cerr ? strerror(cerr) : "");
+                code = EXIT_NUMERIC;
+            }
+        }
     }
     trike_check_free(&res);
     return code;

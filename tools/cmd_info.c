@@ -17,8 +17,7 @@ int cmd_info(int argc, char **argv)
         return code;
     if ((code = cli_open_output(&o)) < 0) {
         int rc = trike_info_write(model, o.fmt, o.out);
-        code = rc == TRIKE_OK ? EXIT_OK : cli_fail("info: %s", trike_strerror(rc));
-        code = cli_close_output(&o, code);
+        code = cli_finish_output(&o, rc, "info");
     }
     trike_model_free(model);
     return code;

@@ -161,7 +161,11 @@ int cmd_sim(int argc, char **argv)
     if ((code = cli_channel(&oi, model, &in, &sel[0])) >= 0 || (code = cli_system_at(&o, model, &ev, &sys, &u)) >= 0)
         goto done;
     if (o.output) {
-        char buf[1024];
+        char buf[1 << 15];
+        if (strlen(o.output) >= sizeof buf) { /* never a cut list whose last name means another */
+            code = cli_fail("sim: --output: the list is longer than %zu characters", sizeof buf - 1);
+            goto done;
+        }
         snprintf(buf, sizeof buf, "%s", o.output);
         for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
             if (nsel == TRIKE_SIM_MAX_OUTPUTS) {

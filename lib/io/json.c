@@ -68,19 +68,59 @@ struct fy_node *trike_json_num_or_inf(trike_json *j, double v)
     return trike_json_num(j, v);
 }
 
+/* the code point of the UTF-8 sequence at p (its length in *len; a stray byte is itself) */
+static unsigned long utf8_at(const unsigned char *p, int *len)
+{
+    if (p[0] >= 0xF0 && (p[1] & 0xC0) == 0x80 && (p[2] & 0xC0) == 0x80 && (p[3] & 0xC0) == 0x80) {
+        *len = 4;
+        return ((unsigned long)(p[0] & 7) << 18) | ((unsigned long)(p[1] & 63) << 12) | ((p[2] & 63u) << 6) | (p[3] & 63u);
+    }
+    if (p[0] >= 0xE0 && (p[1] & 0xC0) == 0x80 && (p[2] & 0xC0) == 0x80) {
+        *len = 3;
+        return ((p[0] & 15u) << 12) | ((p[1] & 63u) << 6) | (p[2] & 63u);
+    }
+    if (p[0] >= 0xC0 && (p[1] & 0xC0) == 0x80) {
+        *len = 2;
+        return ((p[0] & 31u) << 6) | (p[1] & 63u);
+    }
+    *len = 1;
+    return p[0];
+}
+
+/* As libfyaml's emitter quotes in JSON mode, so that the streamed writers and the document
+ * writers give the same bytes: a string without '"', '\' or a control character is written
+ * as it is; one with any of them has those escaped (\b \t \n \f \r short, other controls
+ * \u00XX) and with them DEL, U+0085, U+00A0, U+2028, U+2029 and U+FEFF as \uXXXX and code
+ * points beyond U+FFFF as surrogate pairs, hex in upper case. */
 size_t trike_json_quote(const char *s, char *buf, size_t cap)
 {
+    int plain = 1;
+    for (const unsigned char *p = (const unsigned char *)s; *p && plain; p++)
+        plain = !(*p == '"' || *p == '\\' || *p < 0x20);
     size_t k = 0;
     buf[k++] = '"';
-    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
-        if (*p == '"' || *p == '\\') {
+    for (const unsigned char *p = (const unsigned char *)s; *p;) {
+        int len;
+        const unsigned long c = plain ? (unsigned long)(len = 1, *p) : utf8_at(p, &len);
+        static const char shorts[] = "btnvfr"; /* 0x08 .. 0x0d; \v is not JSON's */
+        if (plain) {
+            buf[k++] = (char)*p;
+        } else if (c == '"' || c == '\\') {
             buf[k++] = '\\';
-            buf[k++] = (char)*p;
-        } else if (*p < 0x20) {
-            k += (size_t)snprintf(buf + k, cap - k, "\\u%04x", *p);
+            buf[k++] = (char)c;
+        } else if (c >= 0x08 && c <= 0x0d && c != 0x0b) {
+            buf[k++] = '\\';
+            buf[k++] = shorts[c - 0x08];
+        } else if (c < 0x20 || c == 0x7f || c == 0x85 || c == 0xa0 || c == 0x2028 || c == 0x2029 || c == 0xfeff) {
+            k += (size_t)snprintf(buf + k, cap - k, "\\u%04lX", c);
+        } else if (c > 0xffff) {
+            const unsigned long v = c - 0x10000;
+            k += (size_t)snprintf(buf + k, cap - k, "\\u%04lX\\u%04lX", 0xD800 + (v >> 10), 0xDC00 + (v & 0x3ff));
         } else {
-            buf[k++] = (char)*p;
+            memcpy(buf + k, p, (size_t)len);
+            k += (size_t)len;
         }
+        p += len;
     }
     buf[k++] = '"';
     buf[k] = '\0';

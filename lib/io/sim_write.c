@@ -214,12 +214,16 @@ static int write_figures(const trike_step_info *si, const int *sel, int nsel, co
         const char *cells[8];
         const double v[7] = {si[q].final_value, si[q].peak, si[q].peak_time, si[q].overshoot_pct,
                              si[q].undershoot_pct, si[q].rise_time, si[q].settling_time};
-        snprintf(c[0], sizeof c[0], "%s", names->name[sel[q]]);
-        for (int k = 0; k < 7; k++)
-            trike_fmt_num(c[k + 1], sizeof c[0], v[k], 6); /* NaN (undefined) prints "-" */
-        for (int k = 0; k < 8; k++)
+        cells[0] = names->name[sel[q]];
+        for (int k = 0; k < 7; k++) { /* "-" where a figure is undefined or not finite */
+            if (isfinite(v[k]))
+                trike_fmt_num(c[k + 1], sizeof c[0], v[k], 6);
+            else
+                snprintf(c[k + 1], sizeof c[0], "-");
+        }
+        for (int k = 1; k < 8; k++)
             cells[k] = c[k];
-        rc = trike_table_add_row(st, cells);
+        rc = trike_table_add_row(st, cells); /* the name whole: no cut inside a UTF-8 character */
     }
     if (rc == TRIKE_OK)
         rc = trike_table_write(st, fmt, fp);

@@ -428,9 +428,13 @@ void trike_bode_free(trike_bode *b)
  * factor can turn by a quarter turn over the step: |d arg(jw - r)/dw| = |Re r| / |jw - r|^2,
  * so over a segment [w_a, w_b] of increasing frequencies with largest step dw the turn of a
  * step is at most dw sum_r |Re r| / min_w |jw - r|^2. Where that bound is below pi/2 (and
- * the grid rises) the points follow each other, and the factors' phase is evaluated once per
- * segment instead of at every point: O(n) per segment rather than per point. */
+ * the grid rises) the points follow each other, and the factors' phase is evaluated at the
+ * segment's ends instead of at every point: O(n) per segment rather than per point. The
+ * segment's last point is checked against the factors, and a segment that disagrees (the
+ * computed roots do not match H: a channel of rounding noise, spurious roots) is placed point
+ * by point. Channels with fewer than 8 roots are always placed point by point. */
 #define PHASE_SEGMENT 32
+#define PHASE_MIN_ROOTS 8 /* fewer roots: the factors are cheap at every point */
 
 static double turn_bound(const double complex *r, int n, double wa, double wb, double dw)
 {
@@ -468,7 +472,7 @@ int trike_bode_compute(const trike_tf *tf, trike_freq_ws *fw, const double *w, i
     int status = TRIKE_OK;
     b->nw = nw;
     const double offset = branch_offset(tf), deg = 180.0 / M_PI;
-    int chained = 0; /* this segment's points follow their predecessors */
+    int chained = 0, seg0 = 0; /* this segment's points follow their predecessors; its first */
     for (int k = 0; k < nw; k++) {
         if (!isfinite(w[k]))
             return TRIKE_EDOMAIN;
@@ -485,8 +489,11 @@ int trike_bode_compute(const trike_tf *tf, trike_freq_ws *fw, const double *w, i
         b->h[k] = h;
         b->mag[k] = cabs(h);
         b->mag_db[k] = b->mag[k] > 0.0 ? 20.0 * log10(b->mag[k]) : -INFINITY;
-        if (k % PHASE_SEGMENT == 0) /* the segment from this point to the next segment's first */
-            chained = nw - k > 1 && follows(tf, w + k, nw - k < PHASE_SEGMENT + 1 ? nw - k : PHASE_SEGMENT + 1);
+        if (k % PHASE_SEGMENT == 0) { /* the segment from this point to the next segment's first */
+            seg0 = k;
+            chained = tf->npoles + tf->nzeros >= PHASE_MIN_ROOTS && nw - k > 1 &&
+                      follows(tf, w + k, nw - k < PHASE_SEGMENT + 1 ? nw - k : PHASE_SEGMENT + 1);
+        }
         const int usable = h != 0.0 && isfinite(creal(h)) && isfinite(cimag(h));
         if (chained && k % PHASE_SEGMENT != 0 && usable && isfinite(b->phase_deg[k - 1])) {
             const double a = carg(h) * deg;
@@ -494,6 +501,13 @@ int trike_bode_compute(const trike_tf *tf, trike_freq_ws *fw, const double *w, i
         } else {
             b->phase_deg[k] = phase_deg(tf, w[k], h, offset);
         }
+        /* a chained segment's last point must be where the factors place it; where they do
+         * not (a channel whose computed roots do not match H), every point of the segment is
+         * placed by the factors, as without chaining */
+        if (chained && k > seg0 && (k % PHASE_SEGMENT == PHASE_SEGMENT - 1 || k == nw - 1) &&
+            phase_deg(tf, w[k], h, offset) != b->phase_deg[k])
+            for (int i = seg0 + 1; i <= k; i++)
+                b->phase_deg[i] = phase_deg(tf, w[i], b->h[i], offset);
     }
     return status;
 }
