@@ -171,6 +171,10 @@ static void test_write_errors(void **state)
         {"sweep", "--speeds", "1:20:2000", "-f", "json", NULL},
         {"modes", "--speeds", "1:20:50", "-f", "csv", NULL},
         {"bode", "--freq", "0.1:10:20000", "-f", "csv", NULL},
+        {"info", "-f", "md", NULL},
+        {"ride", "--road", "sine:amplitude=0.01,wavelength=5", "--t", "0:100:100001", "-f", "json", NULL},
+        {"--help", NULL},
+        {"sim", "--help", NULL},
     };
     char err[512];
     for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++) {
