@@ -215,10 +215,14 @@ static int branch_curve(const trike_sweep *sw, int b, int zeta, PLFLT *x, PLFLT 
    of 0-6e-3); a tick within 1e-9 of the range of zero is 0 */
 static void tick_label(PLINT axis, PLFLT value, char *label, PLINT length, PLPointer data)
 {
-    (void)axis;
     const double span = *(const double *)data;
-    snprintf(label, (size_t)length, "%.6g", fabs(value) < 1e-9 * span ? 0.0 : value);
+    if (axis == PL_X_AXIS) /* a log axis: its decades as 0.01, 0.1, 1, 10, not 10^-2 */
+        snprintf(label, (size_t)length, "%.6g", pow(10.0, value));
+    else
+        snprintf(label, (size_t)length, "%.6g", fabs(value) < 1e-9 * span ? 0.0 : value);
 }
+
+static double axes_ytick; /* under plot_lock: the next panel's y tick interval (0: PLplot's) */
 
 static void axes(double vx0, double vx1, double vy0, double vy1, double xmin, double xmax, double ymin,
                  double ymax, const char *xopt, const char *xlab, const char *ylab, const char *title)
@@ -231,7 +235,11 @@ static void axes(double vx0, double vx1, double vy0, double vy1, double xmin, do
     P->plbox("g", 0.0, 0, "g", 0.0, 0);
     P->plcol0(1);
     P->plslabelfunc(tick_label, &span);
-    P->plbox(xopt, 0.0, 0, "bcnstvo", 0.0, 0);
+    char xo[32];
+    /* custom labels ("o") for a log x axis; a linear one keeps PLplot's */
+    snprintf(xo, sizeof xo, "%s%s", xopt, strchr(xopt, 'l') ? "o" : "");
+    P->plbox(xo, 0.0, 0, "bcnstvo", axes_ytick, 0);
+    axes_ytick = 0.0;
     P->plslabelfunc(NULL, NULL);
     P->pllab(xlab, ylab, title);
 }
@@ -294,8 +302,10 @@ int trike_plot_bode_many(const trike_bode *b, const trike_channel_info *ch, int 
         range(y, (int)total, &lo, &hi);
         if (pane == 0)
             axes(0.11, 0.95, 0.56, 0.92, xlo, xhi, lo, hi, "bclnst", "", "magnitude [dB]", title);
-        else
+        else {
+            axes_ytick = hi - lo <= 1440.0 ? 90.0 : 0.0; /* a tick every quarter turn */
             axes(0.11, 0.95, 0.10, 0.46, xlo, xhi, lo, hi, "bcnlst", "frequency [Hz]", "phase [deg]", "");
+        }
         /* one response: magnitude vermillion, phase bluish green, as before; several: a colour
          * each (Okabe & Ito) in both panes, named in the magnitude pane's legend */
         for (size_t k0 = 0, r = 0; r < (size_t)nb; k0 += (size_t)b[r].nw, r++) {
