@@ -640,10 +640,83 @@ static void test_phase_rhp_zeros(void **state)
     trike_ss_free(&sys);
 }
 
+/* The transfer function's factored form against the channel's frequency response on every
+ * channel of the default vehicle (7 x 15), at j|lambda| for each eigenvalue of A and a decade
+ * either side: a minimal realization that drops a mode the channel does see (the
+ * steer-displaced load lets tyre_force_front see the wobble; road_rear_left -> tyre_force_front
+ * was off by a factor of 3 at 32 rad/s) must not be used. */
+static void test_tf_matches_response(void **state)
+{
+    (void)state;
+    trike_model *m;
+    trike_diag d;
+    assert_int_equal(trike_model_read_default(NULL, 0, &m, &d), TRIKE_OK);
+    trike_eval *ev;
+    const trike_ss *sys;
+    assert_int_equal(trike_eval_alloc(m, &ev), TRIKE_OK);
+    assert_int_equal(trike_eval_at(ev, 8.33, &sys, &d), TRIKE_OK);
+    const int n = sys->n;
+    trike_tf_ws *tw;
+    trike_tf tf;
+    trike_freq_ws *fw;
+    assert_int_equal(trike_tf_ws_alloc(&tw, n, sys->m, sys->p), TRIKE_OK);
+    assert_int_equal(trike_tf_alloc(&tf, n), TRIKE_OK);
+    assert_int_equal(trike_freq_ws_alloc(&fw, n, sys->m, sys->p), TRIKE_OK);
+    assert_int_equal(trike_freq_setup(sys, fw), TRIKE_OK);
+    trike_modes modes;
+    trike_modal_ws *mw;
+    assert_int_equal(trike_modes_alloc(&modes, n, n), TRIKE_OK);
+    assert_int_equal(trike_modal_ws_alloc(&mw, n), TRIKE_OK);
+    assert_int_equal(trike_modal(&sys->A, TRIKE_MODAL_VALUES_ONLY, &modes, mw), TRIKE_OK);
+    double complex *G = malloc((size_t)sys->m * sys->p * sizeof *G);
+    for (int in = 0; in < sys->m; in++)
+        for (int out = 0; out < sys->p; out++) {
+            assert_int_equal(trike_tf_compute(sys, in, out, &tf, tw), TRIKE_OK);
+            if (tf.identically_zero)
+                continue;
+            double gap = 0.0, scale = 0.0;
+            for (int pass = 0; pass < 2; pass++)
+                for (int k = 0; k < modes.count; k++)
+                    for (int dec = -1; dec <= 1; dec++) {
+                        const double complex s = I * cabs(modes.mode[k].eigenvalue) * pow(10.0, dec);
+                        assert_int_equal(trike_freq_eval(fw, s, G), TRIKE_OK);
+                        const double complex h = G[out + (size_t)in * sys->p];
+                        if (pass == 0) {
+                            scale = fmax(scale, cabs(h));
+                            continue;
+                        }
+                        double complex f = tf.gain;
+                        for (int q = 0; q < tf.nzeros; q++)
+                            f *= s - tf.zeros[q];
+                        for (int q = 0; q < tf.npoles; q++)
+                            f /= s - tf.poles[q];
+                        gap = fmax(gap, cabs(f - h));
+                    }
+            /* either the form reproduces H, or the result says it does not (tf.fit measures
+               the same gap); the channel whose reduction lost the wobble must reproduce it */
+            if (!(gap <= 1e-6 * scale) && !(tf.fit > 1e-6))
+                fail_msg("%s -> %s: the factored form misses H by %.3g of its size (%d poles), fit %.3g",
+                         sys->inputs.name[in], sys->outputs.name[out], gap / scale, tf.npoles, tf.fit);
+            assert_true(fabs(tf.fit - gap / scale) <= 1e-3 * gap / scale + 1e-15);
+            if (in == trike_names_find(&sys->inputs, "road_rear_left") &&
+                out == trike_names_find(&sys->outputs, "tyre_force_front"))
+                assert_true(gap <= 1e-6 * scale && !tf.minimal);
+        }
+    free(G);
+    trike_modal_ws_free(mw);
+    trike_modes_free(&modes);
+    trike_freq_ws_free(fw);
+    trike_tf_free(&tf);
+    trike_tf_ws_free(tw);
+    trike_eval_free(ev);
+    trike_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_phase_rhp_zeros),
+        cmocka_unit_test(test_tf_matches_response),
         cmocka_unit_test(test_frequency_response),
         cmocka_unit_test(test_frequency_response_strict),
         cmocka_unit_test(test_frequency_response_hessenberg),

@@ -72,6 +72,7 @@ int trike_tf_write(const trike_tf *tf, const trike_channel_info *ch, trike_forma
         trike_json_put(&j, o, "identically_zero", trike_json_bool(&j, tf->identically_zero));
         trike_json_put(&j, o, "coefficients_reliable", trike_json_bool(&j, !tf->coeff_warning));
         trike_json_put(&j, o, "minimal", trike_json_bool(&j, tf->minimal));
+        trike_json_put(&j, o, "fit", trike_json_num(&j, tf->fit));
         trike_json_put(&j, o, "removed_modes", complex_list(&j, tf->removed, tf->nremoved));
         return trike_json_finish(&j, o, fp);
     }
@@ -150,6 +151,9 @@ int trike_tf_write(const trike_tf *tf, const trike_channel_info *ch, trike_forma
             ROW("warning", "order %d > %d: the coefficients cannot reproduce H accurately; use "
                 "poles, zeros and gain", tf->npoles, TRIKE_TF_COEFF_MAX_ORDER);
     }
+    if (fmt != TRIKE_FORMAT_CSV && tf->fit > 1e-6)
+        ROW("warning", "the poles, zeros and gain reproduce H only to %.2g of its size (ill-conditioned "
+            "zeros); trike bode evaluates H itself", tf->fit);
 #undef ROW
     if (rc == TRIKE_OK)
         rc = trike_table_write(t, fmt, fp);

@@ -28,6 +28,7 @@
 #include <lapacke.h>
 #include "linalg/eig.h"
 #include "lti/minreal.h"
+#include "trike/tf.h"
 #include "lti/zeros.h"
 #include "trike/freq.h"
 #include "trike/margin.h"
@@ -44,6 +45,8 @@ struct trike_margins_ws {
     double complex *lam;     /* 2n */
     lapack_int *ipiv;        /* n: L(0) on the minimal realization */
     trike_minreal_ws minreal;
+    trike_tf_ws *tfws;       /* the check of the reduction (trike_tf_compute's) */
+    trike_tf tf;
 };
 
 void trike_margins_ws_free(trike_margins_ws *ws)
@@ -53,6 +56,8 @@ void trike_margins_ws_free(trike_margins_ws *ws)
     trike_ss_free(&ws->siso);
     trike_freq_ws_free(ws->freq);
     trike_minreal_ws_free(&ws->minreal);
+    trike_tf_ws_free(ws->tfws);
+    trike_tf_free(&ws->tf);
     trike_eigv_free(&ws->eig2);
     trike_zeros_ws_free(&ws->zeros2);
     free(ws->h);
@@ -80,6 +85,8 @@ int trike_margins_ws_alloc(trike_margins_ws **out, int n, int m, int p)
     if (rc == TRIKE_OK) rc = trike_eigv_alloc(&ws->eig2, 2 * n);
     if (rc == TRIKE_OK) rc = trike_zeros_ws_alloc(&ws->zeros2, 2 * n);
     if (rc == TRIKE_OK) rc = trike_minreal_ws_alloc(&ws->minreal, n);
+    if (rc == TRIKE_OK) rc = trike_tf_ws_alloc(&ws->tfws, n, m, p);
+    if (rc == TRIKE_OK) rc = trike_tf_alloc(&ws->tf, n);
     if (rc == TRIKE_OK) {
         ws->h = malloc(N2 * N2 * sizeof(double));
         ws->b2 = malloc(N2 * sizeof(double));
@@ -388,6 +395,15 @@ int trike_margins_compute(const trike_ss *sys, int input, int output, trike_marg
     rc = trike_siso_minreal(&ws->minreal, nf, af, nf, bf, cf, 1, &nr);
     if (rc != TRIKE_OK)
         return rc;
+    /* a reduction that does not reproduce L is not used (trike_tf_compute's check: a mode the
+       channel does see was taken for hidden) */
+    if (nr < nf) {
+        rc = trike_tf_compute(sys, input, output, &ws->tf, ws->tfws);
+        if (rc != TRIKE_OK)
+            return rc;
+        if (!ws->tf.minimal)
+            nr = nf;
+    }
     const int n = nr, n2 = 2 * nr, lda = nr < nf ? ws->minreal.n : nf;
     const double *a = nr < nf ? ws->minreal.a : af, *b = nr < nf ? ws->minreal.b : bf,
                  *c = nr < nf ? ws->minreal.c : cf;

@@ -146,7 +146,8 @@ void trike_tf_ws_set_full(trike_tf_ws *ws, int full)
     ws->full = full != 0;
 }
 
-int trike_tf_compute(const trike_ss *sys, int input, int output, trike_tf *tf, trike_tf_ws *ws)
+/* the transfer function, from the channel's minimal realization when reduce is set */
+static int tf_compute_once(const trike_ss *sys, int input, int output, trike_tf *tf, trike_tf_ws *ws, int reduce)
 {
     const int n = sys->n;
     if (n != ws->n || n != tf->n || sys->m != ws->m || sys->p != ws->p)
@@ -171,7 +172,7 @@ int trike_tf_compute(const trike_ss *sys, int input, int output, trike_tf *tf, t
     /* the channel's minimal realization (theory.md 5.1), unless every mode is wanted */
     const double *ar = ws->siso.A.data, *br = ws->siso.B.data, *cr = ws->siso.C.data;
     int nr = n, lda = ws->siso.A.ld;
-    if (!ws->full) {
+    if (reduce) {
         rc = trike_siso_minreal(&ws->minreal, n, ws->siso.A.data, ws->siso.A.ld, ws->siso.B.data,
                                 ws->siso.C.data, 1, &nr);
         if (rc != TRIKE_OK)
@@ -183,7 +184,7 @@ int trike_tf_compute(const trike_ss *sys, int input, int output, trike_tf *tf, t
             lda = ws->minreal.n;
         }
     }
-    tf->minimal = !ws->full;
+    tf->minimal = reduce;
     /* poles: the reduced system's; the removed ones are the rest of A's eigenvalues */
     rc = nr > 0 ? trike_eigv_run(&ws->eig, nr, ar, lda, tf->poles) : TRIKE_OK;
     if (rc != TRIKE_OK)
@@ -289,6 +290,57 @@ int trike_tf_compute(const trike_ss *sys, int input, int output, trike_tf *tf, t
         tf->dcgain = rc == TRIKE_OK ? creal(h) : creal(lim);
     }
     return TRIKE_OK;
+}
+
+/* The largest gap, relative to the largest |H|, between the factored form k prod(s - z) /
+ * prod(s - p) and the channel's own H(s) (the refined Hessenberg solve on the whole A) at
+ * s = j|lambda| and a decade either side for every eigenvalue of A: where a mode the
+ * reduction removed was in fact seen by the channel, or a zero is spurious, H is wrong near
+ * that mode's frequency. */
+static double factored_gap(const trike_tf *tf, const trike_ss *sys, trike_tf_ws *ws)
+{
+    if (trike_eigv_run(&ws->eig, sys->n, sys->A.data, sys->A.ld, ws->all) != TRIKE_OK)
+        return INFINITY;
+    double gap = 0.0, scale = 0.0;
+    for (int pass = 0; pass < 2; pass++)
+        for (int i = 0; i < 3 * sys->n; i++) {
+            const double complex s = I * fmax(cabs(ws->all[i / 3]), 1e-3) * (i % 3 == 0 ? 0.1 : i % 3 == 1 ? 1.0 : 10.0);
+            double complex h;
+            if (trike_freq_eval(ws->freq, s, &h) != TRIKE_OK || !isfinite(cabs(h)))
+                continue; /* a pole on the axis: no value to compare */
+            if (pass == 0) {
+                scale = fmax(scale, cabs(h));
+                continue;
+            }
+            double complex f = tf->gain;
+            for (int k = 0; k < tf->nzeros; k++)
+                f *= s - tf->zeros[k];
+            for (int k = 0; k < tf->npoles; k++)
+                f /= s - tf->poles[k];
+            gap = fmax(gap, cabs(f - h));
+        }
+    return scale > 0.0 ? gap / scale : 0.0;
+}
+
+/* A check of the result against H itself: a reduction whose factored form misses H by more
+ * than 1e-6 of its size (theory.md 5.1: the default vehicle's road_rear_left ->
+ * tyre_force_front lost the wobble its steer-displaced load lets the output see, and was off
+ * by a factor of 3 at 32 rad/s) is not used, and the channel's whole realization is. */
+#define TF_GAP_MAX 1e-6
+
+int trike_tf_compute(const trike_ss *sys, int input, int output, trike_tf *tf, trike_tf_ws *ws)
+{
+    int rc = tf_compute_once(sys, input, output, tf, ws, !ws->full);
+    tf->fit = 0.0;
+    if (rc != TRIKE_OK || tf->identically_zero)
+        return rc;
+    tf->fit = factored_gap(tf, sys, ws);
+    if (tf->fit > TF_GAP_MAX && !ws->full && tf->nremoved > 0) {
+        rc = tf_compute_once(sys, input, output, tf, ws, 0);
+        if (rc == TRIKE_OK)
+            tf->fit = factored_gap(tf, sys, ws);
+    }
+    return rc;
 }
 
 double complex trike_tf_eval_coeffs(const trike_tf *tf, double complex s)

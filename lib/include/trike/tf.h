@@ -49,6 +49,11 @@ typedef struct trike_tf {
     int nremoved;           /* eigenvalues of A the channel cannot see (uncontrollable from the
                                input or unobservable at the output), removed from poles */
     double complex *removed;
+    double fit;             /* how well k prod(s - z) / prod(s - p) reproduces H: the largest
+                               gap at j|lambda| and a decade either side for every eigenvalue
+                               of A, relative to the largest |H| there. Above 1e-6 a minimal
+                               realization is not used (the whole one is); above 1e-6 still,
+                               the zeros are not to be trusted (ill-conditioned) */
 } trike_tf;
 
 int trike_tf_alloc(trike_tf *tf, int n);
