@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include "support.h"
@@ -123,15 +124,15 @@ static void drain(int fd, char *buf, size_t size)
     buf[k] = '\0';
 }
 
-int ts_run_cli(const char *const *args, char *out, size_t outsz, char *err, size_t errsz)
+int ts_run_cli_fd(const char *const *args, int fd_out, char *err, size_t errsz, long *maxrss_kb)
 {
-    char outpath[] = "/tmp/trike-test-out-XXXXXX", errpath[] = "/tmp/trike-test-err-XXXXXX";
-    int fo = mkstemp(outpath), fe = mkstemp(errpath);
-    if (fo < 0 || fe < 0)
-        return -1;
+    char errpath[] = "/tmp/trike-test-err-XXXXXX";
+    int fe = mkstemp(errpath);
+    if (fe < 0)
+        return -2;
     pid_t pid = fork();
     if (pid == 0) {
-        dup2(fo, 1);
+        dup2(fd_out, 1);
         dup2(fe, 2);
         int n = 0;
         while (args[n])
@@ -144,16 +145,29 @@ int ts_run_cli(const char *const *args, char *out, size_t outsz, char *err, size
         _exit(127);
     }
     int status = 0;
-    waitpid(pid, &status, 0);
-    lseek(fo, 0, SEEK_SET);
+    struct rusage ru;
+    wait4(pid, &status, 0, &ru);
+    if (maxrss_kb)
+        *maxrss_kb = ru.ru_maxrss;
     lseek(fe, 0, SEEK_SET);
-    drain(fo, out, outsz);
     drain(fe, err, errsz);
-    close(fo);
     close(fe);
-    unlink(outpath);
     unlink(errpath);
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+int ts_run_cli(const char *const *args, char *out, size_t outsz, char *err, size_t errsz)
+{
+    char outpath[] = "/tmp/trike-test-out-XXXXXX";
+    int fo = mkstemp(outpath);
+    if (fo < 0)
+        return -1;
+    const int rc = ts_run_cli_fd(args, fo, err, errsz, NULL);
+    lseek(fo, 0, SEEK_SET);
+    drain(fo, out, outsz);
+    close(fo);
+    unlink(outpath);
+    return rc;
 }
 
 /* a random orthogonal Q (Householder products of a fixed LCG's vectors) */

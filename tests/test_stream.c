@@ -14,45 +14,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 #include "support.h"
-
-/* runs trike with stdout on fd_out; stderr into err; returns the exit status (-1 for a
- * signal) and the child's peak resident memory in KiB */
-static int run_fd(const char *const *args, int fd_out, char *err, size_t errsz, long *maxrss_kb)
-{
-    char errpath[] = "/tmp/trike-test-stream-err-XXXXXX";
-    int fe = mkstemp(errpath);
-    if (fe < 0)
-        return -2;
-    pid_t pid = fork();
-    if (pid == 0) {
-        dup2(fd_out, 1);
-        dup2(fe, 2);
-        int n = 0;
-        while (args[n])
-            n++;
-        char **argv = calloc((size_t)n + 2, sizeof(char *));
-        argv[0] = (char *)TRIKE_CLI_PATH;
-        for (int i = 0; i < n; i++)
-            argv[i + 1] = (char *)args[i];
-        execv(TRIKE_CLI_PATH, argv);
-        _exit(127);
-    }
-    int status = 0;
-    struct rusage ru;
-    wait4(pid, &status, 0, &ru);
-    if (maxrss_kb)
-        *maxrss_kb = ru.ru_maxrss;
-    lseek(fe, 0, SEEK_SET);
-    ssize_t k = read(fe, err, errsz - 1);
-    err[k > 0 ? k : 0] = '\0';
-    close(fe);
-    unlink(errpath);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
 static long peak_kb(const char *const *args)
 {
@@ -60,11 +23,19 @@ static long peak_kb(const char *const *args)
     long kb = 0;
     int fd = open("/dev/null", O_WRONLY);
     assert_true(fd >= 0);
-    int rc = run_fd(args, fd, err, sizeof err, &kb);
+    int rc = ts_run_cli_fd(args, fd, err, sizeof err, &kb);
     close(fd);
     if (rc != 0)
         fail_msg("exit %d: %s", rc, err);
     return kb;
+}
+
+/* the peak memory of the long run exceeds the short one's by at most slack MiB */
+static void flat(const char *what, const char *const *small, const char *const *big, long slack_mib)
+{
+    const long a = peak_kb(small), b = peak_kb(big);
+    if (b > a + slack_mib * 1024)
+        fail_msg("%s: %ld KiB for the short run, %ld KiB for the long one", what, a, b);
 }
 
 /* 10^6 steps take the memory of 10^5 (before streaming: 760 MB for 10^6 x 16 columns) */
@@ -73,27 +44,19 @@ static void test_memory_flat(void **state)
     (void)state;
     const char *s5[] = {"sim", "--input", "T_steer", "--t", "0:10:100001", "-f", "csv", NULL};
     const char *s6[] = {"sim", "--input", "T_steer", "--t", "0:100:1000001", "-f", "csv", NULL};
-    const long a = peak_kb(s5), b = peak_kb(s6);
-    if (b > a + 16 * 1024)
-        fail_msg("sim CSV: %ld KiB for 10^5 steps, %ld KiB for 10^6", a, b);
+    flat("sim CSV, 10^5 and 10^6 steps", s5, s6, 16);
     /* modes over many speeds: each speed computed, written and forgotten (before: 4.5 GB for
      * the JSON of 10^4 speeds) */
     const char *m3[] = {"modes", "--speeds", "1:20:1000", "-f", "json", NULL};
     const char *m4[] = {"modes", "--speeds", "1:20:10000", "-f", "json", NULL};
-    const long e = peak_kb(m3), f = peak_kb(m4);
-    if (f > e + 8 * 1024)
-        fail_msg("modes JSON: %ld KiB for 10^3 speeds, %ld KiB for 10^4", e, f);
+    flat("modes JSON, 10^3 and 10^4 speeds", m3, m4, 8);
     /* a ride's histories are produced again as they are written (before: 520 MB for 10^6) */
     const char *r5[] = {"ride", "--road", "sine:amplitude=0.01,wavelength=5", "--t", "0:100:100001", "-f", "csv", NULL};
     const char *r6[] = {"ride", "--road", "sine:amplitude=0.01,wavelength=5", "--t", "0:1000:1000001", "-f", "csv", NULL};
-    const long g = peak_kb(r5), hh = peak_kb(r6);
-    if (hh > g + 16 * 1024)
-        fail_msg("ride CSV: %ld KiB for 10^5 steps, %ld KiB for 10^6", g, hh);
+    flat("ride CSV, 10^5 and 10^6 steps", r5, r6, 16);
     const char *t5[] = {"sim", "--input", "T_steer", "--t", "0:10:100001", NULL};
     const char *t6[] = {"sim", "--input", "T_steer", "--t", "0:40:400001", NULL};
-    const long c = peak_kb(t5), d = peak_kb(t6);
-    if (d > c + 16 * 1024)
-        fail_msg("sim table: %ld KiB for 10^5 steps, %ld KiB for 4 10^5", c, d);
+    flat("sim table, 10^5 and 4 10^5 steps", t5, t6, 16);
 }
 
 static FILE *run_to_file(const char *const *args, char *path)
@@ -101,7 +64,7 @@ static FILE *run_to_file(const char *const *args, char *path)
     int fd = mkstemp(path);
     assert_true(fd >= 0);
     char err[512];
-    int rc = run_fd(args, fd, err, sizeof err, NULL);
+    int rc = ts_run_cli_fd(args, fd, err, sizeof err, NULL);
     if (rc != 0)
         fail_msg("exit %d: %s", rc, err);
     lseek(fd, 0, SEEK_SET);
@@ -180,14 +143,14 @@ static void test_write_errors(void **state)
     for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++) {
         int fd = open("/dev/full", O_WRONLY);
         assert_true(fd >= 0);
-        int rc = run_fd(cmds[i], fd, err, sizeof err, NULL);
+        int rc = ts_run_cli_fd(cmds[i], fd, err, sizeof err, NULL);
         close(fd);
         if (rc != 3 || !strstr(err, "No space left on device"))
             fail_msg("%s to /dev/full: exit %d, '%s'", cmds[i][0], rc, err);
         int p[2];
         assert_int_equal(pipe(p), 0);
         close(p[0]); /* the reader has gone */
-        rc = run_fd(cmds[i], p[1], err, sizeof err, NULL);
+        rc = ts_run_cli_fd(cmds[i], p[1], err, sizeof err, NULL);
         close(p[1]);
         if (rc != 3 || !strstr(err, "Broken pipe"))
             fail_msg("%s to a closed pipe: exit %d, '%s'", cmds[i][0], rc, err);
@@ -195,7 +158,7 @@ static void test_write_errors(void **state)
     /* -o onto a full disk: the same, through the temporary file */
     const char *o[] = {"sim", "--input", "T_steer", "--t", "0:10:1000", "-f", "csv", "-o", "/dev/full", NULL};
     int fd = open("/dev/null", O_WRONLY);
-    int rc = run_fd(o, fd, err, sizeof err, NULL);
+    int rc = ts_run_cli_fd(o, fd, err, sizeof err, NULL);
     close(fd);
     if (rc != 3 || !strstr(err, "/dev/full"))
         fail_msg("-o /dev/full: exit %d, '%s'", rc, err);
