@@ -663,20 +663,21 @@ int trike_sweep_write_sens(const trike_sweep *sw, int nk, const char *const *key
         return sweep_json(sw, nk, keys, dudp, fp);
     trike_table *t;
     int rc;
-    if (fmt == TRIKE_FORMAT_CSV) {
+    if (fmt == TRIKE_FORMAT_CSV) { /* a row at a time (a table of strings took 380 MB for 10^5 speeds) */
         static const char *const hdr[] = {"speed_m_s", "branch", "label", "re", "im"};
-        rc = trike_table_alloc(&t, 5, hdr);
-        for (int k = 0; rc == TRIKE_OK && k < sw->npts; k++)
-            for (int b = 0; rc == TRIKE_OK && b < n; b++) {
+        static const int none[5];
+        trike_table_write_row(fp, fmt, 5, hdr, none, none, 1);
+        for (int k = 0; k < sw->npts; k++)
+            for (int b = 0; b < n; b++) {
                 char c[5][64];
-                const char *cells[5] = {c[0], c[1], c[2], c[3], c[4]};
-                trike_fmt_num(c[0], sizeof c[0], sw->speeds[k], TRIKE_FMT_EXACT);
+                const char *cells[5] = {c[0], c[1], sw->label[b], c[3], c[4]};
+                trike_fmt_exact(c[0], sw->speeds[k]);
                 snprintf(c[1], sizeof c[1], "%d", b);
-                snprintf(c[2], sizeof c[2], "%s", sw->label[b]);
-                trike_fmt_num(c[3], sizeof c[3], creal(sw->eig[(size_t)k * n + b]), TRIKE_FMT_EXACT);
-                trike_fmt_num(c[4], sizeof c[4], cimag(sw->eig[(size_t)k * n + b]), TRIKE_FMT_EXACT);
-                rc = trike_table_add_row(t, cells);
+                trike_fmt_exact(c[3], creal(sw->eig[(size_t)k * n + b]));
+                trike_fmt_exact(c[4], cimag(sw->eig[(size_t)k * n + b]));
+                trike_table_write_row(fp, fmt, 5, cells, none, none, 0);
             }
+        return ferror(fp) ? TRIKE_EIO : TRIKE_OK;
     } else {
         const char *hdr[5 + TRIKE_MODES_MAX_SENS] = {"critical speed [m/s]", "[km/h]", "mode", "what happens",
                                                      "eigenvalue there [1/s]"};
