@@ -124,6 +124,16 @@ static void drain(int fd, char *buf, size_t size)
     buf[k] = '\0';
 }
 
+const trike_ss *ts_default_at(double u, trike_model **m, trike_eval **ev)
+{
+    trike_diag d;
+    const trike_ss *sys;
+    assert_int_equal(trike_model_read_default(NULL, 0, m, &d), TRIKE_OK);
+    assert_int_equal(trike_eval_alloc(*m, ev), TRIKE_OK);
+    assert_int_equal(trike_eval_at(*ev, u, &sys, &d), TRIKE_OK);
+    return sys;
+}
+
 int ts_run_cli_fd(const char *const *args, int fd_out, char *err, size_t errsz, long *maxrss_kb)
 {
     char errpath[] = "/tmp/trike-test-err-XXXXXX";

@@ -41,6 +41,9 @@ void ts_mixed_ss(int n, unsigned seed, const double *D, const double *bd, const 
 
 /* Runs the trike CLI (TRIKE_CLI_PATH) with args; captures stdout and stderr into buffers.
  * Returns the exit status (or -1). */
+/* The default vehicle and its system at speed u (fails the test otherwise); free *ev, then *m. */
+const trike_ss *ts_default_at(double u, trike_model **m, trike_eval **ev);
+
 int ts_run_cli(const char *const *args, char *out, size_t outsz, char *err, size_t errsz);
 /* The same with the child's stdout on fd_out; its peak resident memory (KiB) in *maxrss_kb
  * when not NULL. Exit status, -1 for a signal, -2 when no temporary file can be made. */

@@ -463,12 +463,8 @@ static void test_export(void **state)
     trike_mat Am;
     ts_matrix(A, &Am);
     trike_model *m;
-    trike_diag d;
-    assert_int_equal(trike_model_read_default(NULL, 0, &m, &d), TRIKE_OK);
     trike_eval *ev;
-    const trike_ss *sys;
-    assert_int_equal(trike_eval_alloc(m, &ev), TRIKE_OK);
-    assert_int_equal(trike_eval_at(ev, 8.33, &sys, NULL), TRIKE_OK);
+    const trike_ss *sys = ts_default_at(8.33, &m, &ev);
     assert_int_equal(n, sys->n);
     for (int i = 0; i < n; i++)
         for (int j = 0; j < n; j++)

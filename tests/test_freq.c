@@ -649,12 +649,8 @@ static void test_tf_matches_response(void **state)
 {
     (void)state;
     trike_model *m;
-    trike_diag d;
-    assert_int_equal(trike_model_read_default(NULL, 0, &m, &d), TRIKE_OK);
     trike_eval *ev;
-    const trike_ss *sys;
-    assert_int_equal(trike_eval_alloc(m, &ev), TRIKE_OK);
-    assert_int_equal(trike_eval_at(ev, 8.33, &sys, &d), TRIKE_OK);
+    const trike_ss *sys = ts_default_at(8.33, &m, &ev);
     const int n = sys->n;
     trike_tf_ws *tw;
     trike_tf tf;
