@@ -57,6 +57,7 @@ set(TRIKE_SOURCES
   vehicle/three_wheeler.c
   vehicle/limits.c
   vehicle/labels.c
+  vehicle/road.c
   vehicle/ride.c
   ${PROJECT_BINARY_DIR}/default_model.c)
 
@@ -68,7 +69,7 @@ target_include_directories(trike_obj
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(trike_obj PRIVATE TRIKE_BUILDING)
 target_link_libraries(trike_obj PUBLIC PkgConfig::TRIKE_LAPACKE PkgConfig::TRIKE_OPENBLAS
-                                       PkgConfig::TRIKE_FYAML Threads::Threads m)
+                                       PkgConfig::TRIKE_FYAML PkgConfig::TRIKE_FFTW Threads::Threads m)
 # PLplot's headers only: the library is opened with dlopen by the first plot
 # (io/plplot_load.c), so that the commands that draw nothing do not load it
 target_include_directories(trike_obj PRIVATE ${TRIKE_PLPLOT_INCLUDE_DIRS})
@@ -84,10 +85,10 @@ foreach(kind shared static)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 endforeach()
 target_link_libraries(trike_shared PRIVATE PkgConfig::TRIKE_LAPACKE PkgConfig::TRIKE_OPENBLAS
-                                           PkgConfig::TRIKE_FYAML ${CMAKE_DL_LIBS}
+                                           PkgConfig::TRIKE_FYAML PkgConfig::TRIKE_FFTW ${CMAKE_DL_LIBS}
                                            Threads::Threads PUBLIC m)
 target_link_libraries(trike_static PUBLIC PkgConfig::TRIKE_LAPACKE PkgConfig::TRIKE_OPENBLAS
-                                          PkgConfig::TRIKE_FYAML ${CMAKE_DL_LIBS}
+                                          PkgConfig::TRIKE_FYAML PkgConfig::TRIKE_FFTW ${CMAKE_DL_LIBS}
                                           Threads::Threads m)
 set_target_properties(trike_shared PROPERTIES VERSION ${PROJECT_VERSION}
                       SOVERSION ${PROJECT_VERSION_MAJOR} EXPORT_NAME trike)

@@ -134,40 +134,74 @@ static void test_haversine_convolution(void **state)
     trike_model_free(m);
 }
 
+/* the DFT of one period of samples at bin i: (2 / N) sum_k z_k e^(-2 pi j i k / N), the
+ * complex amplitude of the line at n = i / L */
+static double complex line_of(const double *z, long N, long i)
+{
+    double complex acc = 0.0;
+    for (long k = 0; k < N; k++)
+        acc += z[k] * cexp(-I * TWO_PI * (double)((i * k) % N) / (double)N);
+    return 2.0 * acc / (double)N;
+}
+
+/* The ISO 8608 road's lines, exactly: over one period the samples hold lines at n_i = i / L
+ * whose amplitudes are sqrt(2 Gd(n_i) / L) / sinc^2(n_i dx) (Gd of class C from ISO 8608's
+ * formula, the sinc^2 the gain of the linear interpolation between samples), to rounding of
+ * the DFT (N eps); nothing outside the band 0.011 .. 2.83 cycles/m; Parseval; and the
+ * estimated PSD of a long road within the estimator's statistical error. */
 static void test_iso8608(void **state)
 {
     (void)state;
     trike_road road;
     char msg[256];
     assert_int_equal(trike_road_parse("iso8608:C,seed=7", 10.0, &road, msg, sizeof msg), TRIKE_OK);
-    /* the harmonics carry the class's variance over the band: Gd(n0) n0^2 (1/na - 1/nb) */
-    double var = 0.0;
-    for (int i = 0; i < TRIKE_ROAD_HARMONICS; i++)
-        var += 0.5 * road.amp[i] * road.amp[i];
-    double exact = 256e-6 * 0.01 * (1.0 / 0.011 - 1.0 / 2.83); /* class C: 16e-6 x 4^2 */
-    assert_true(fabs(var - exact) <= 1e-4 * exact);
-    /* the profile's sample variance over 50 km matches it within the estimator's error: the
-       variance is dominated by wavelengths up to 1/0.011 = 91 m, ~550 independent of them in
-       50 km, so the relative standard error is ~ sqrt(2/550) = 6 %: 3 sigma = 18 % */
-    double s2 = 0.0;
-    int N = 0;
-    for (double x = 0.0; x < 50000.0; x += 0.5, N++) {
-        double z = trike_road_height(&road, x);
-        s2 += z * z;
+    const long N = road.nsamp;
+    const double L = road.period, dx = 1.0 / TRIKE_ROAD_SAMPLES_PER_M;
+    assert_true(N == 32768 && L == 1024.0);
+    double *z = malloc((size_t)N * sizeof *z);
+    assert_non_null(z);
+    for (long k = 0; k < N; k++)
+        z[k] = trike_road_height(&road, k * dx);
+    const long bins[] = {5, 11, 12, 13, 102, 512, 2048, 2897, 2898, 4000};
+    double worst = 0.0, var_lines = 0.0, var_samples = 0.0;
+    for (size_t q = 0; q < sizeof bins / sizeof bins[0]; q++) {
+        const double n = bins[q] / L;
+        double want = 0.0;
+        if (n >= 0.011 && n <= 2.83) {
+            double s = sin(M_PI * n * dx) / (M_PI * n * dx);
+            want = sqrt(2.0 * trike_iso8608_psd(2, n) / L) / (s * s);
+        }
+        double got = cabs(line_of(z, N, bins[q]));
+        worst = fmax(worst, fabs(got - want) / sqrt(2.0 * trike_iso8608_psd(2, 0.1) / L));
     }
-    s2 /= N;
-    assert_true(fabs(s2 - exact) <= 0.18 * exact);
-    /* the estimated PSD: periodograms of 50 segments of 1024 m (dx = 0.25 m) averaged over the
-       bins of a +-10 % band around n = 0.1 and n = 0.5 cycles/m, against Gd averaged over the
-       same bins; with K segments and b bins the estimator's relative standard deviation is
-       1/sqrt(K b) (chi-square with 2 K b degrees of freedom): 4 sigma */
-    const int K = 50, L = 4096;
-    const double dx = 0.25, len = L * dx;
+    print_message("ISO 8608 lines: worst amplitude error %.2g of the n0 line's\n", worst);
+    assert_true(worst <= 64.0 * 32768 * 2.2e-16);
+    for (long i = (long)ceil(0.011 * L); i <= (long)floor(2.83 * L); i++) {
+        double n = i / L, s = sin(M_PI * n * dx) / (M_PI * n * dx);
+        var_lines += trike_iso8608_psd(2, n) / L / pow(s, 4.0);
+    }
+    for (long k = 0; k < N; k++)
+        var_samples += z[k] * z[k] / (double)N;
+    assert_true(fabs(var_samples - var_lines) <= 1e-12 * var_lines);
+    /* periodic, and linear between samples */
+    assert_true(fabs(trike_road_height(&road, L + 3.0) - trike_road_height(&road, 3.0)) <= 1e-15);
+    assert_true(fabs(trike_road_height(&road, 0.5 * dx) - 0.5 * (z[0] + z[1])) <= 1e-18);
+    free(z);
+    trike_road_free(&road);
+
+    /* the estimated PSD over 50 km: periodograms of 50 segments of 1024 m (dx = 0.25 m)
+       averaged over the bins of a +-10 % band around n = 0.1 and n = 0.5 cycles/m, against
+       Gd over the same bins; with K segments and b bins the estimator's relative standard
+       deviation is 1/sqrt(K b) (chi-square with 2 K b degrees of freedom): 4 sigma */
+    assert_int_equal(trike_road_parse("iso8608:C,seed=7,length=51200", 10.0, &road, msg, sizeof msg), TRIKE_OK);
+    assert_true(road.period >= 51200.0);
+    const int K = 50, M = 4096;
+    const double dxs = 0.25, len = M * dxs;
     const double bands[2] = {0.1, 0.5};
-    double *prof = malloc((size_t)K * L * sizeof *prof);
+    double *prof = malloc((size_t)K * M * sizeof *prof);
     assert_non_null(prof);
-    for (int i = 0; i < K * L; i++)
-        prof[i] = trike_road_height(&road, i * dx);
+    for (int i = 0; i < K * M; i++)
+        prof[i] = trike_road_height(&road, i * dxs);
     for (int q = 0; q < 2; q++) {
         int j0 = (int)ceil(0.9 * bands[q] * len), j1 = (int)floor(1.1 * bands[q] * len), b = j1 - j0 + 1;
         double est = 0.0, ref = 0.0;
@@ -175,14 +209,14 @@ static void test_iso8608(void **state)
             ref += trike_iso8608_psd(2, j / len) / b;
         for (int seg = 0; seg < K; seg++)
             for (int j = j0; j <= j1; j++) {
-                double complex acc = 0.0, rot = cexp(-I * TWO_PI * j / (double)L), ph = 1.0;
-                const double *z = prof + (size_t)seg * L;
-                for (int i = 0; i < L; i++) {
-                    acc += z[i] * ph;
+                double complex acc = 0.0, rot = cexp(-I * TWO_PI * j / (double)M), ph = 1.0;
+                const double *zz = prof + (size_t)seg * M;
+                for (int i = 0; i < M; i++) {
+                    acc += zz[i] * ph;
                     ph *= rot;
                 }
                 /* one-sided PSD of a profile sampled at dx over length len */
-                est += 2.0 * dx * dx / len * creal(acc * conj(acc)) / (K * b);
+                est += 2.0 * dxs * dxs / len * creal(acc * conj(acc)) / (K * b);
             }
         double sd = 1.0 / sqrt((double)K * b);
         if (!(fabs(est / ref - 1.0) <= 4.0 * sd))
@@ -190,9 +224,118 @@ static void test_iso8608(void **state)
                      fabs(est / ref - 1.0) / sd);
     }
     free(prof);
+    trike_road_free(&road);
     /* class steps: each class 4x the previous */
     assert_true(fabs(trike_iso8608_psd(1, 0.1) / trike_iso8608_psd(0, 0.1) - 4.0) <= 1e-15);
     assert_true(fabs(trike_iso8608_psd(0, 0.1) - 16e-6) <= 1e-20);
+}
+
+/* x K1(x): against scipy.special.k1 (tests/data/README.md) to 4 eps, and against the
+ * isotropic road's defining integral, gamma(x) = int_0^inf cos(x t) (1 + t^2)^-3/2 dt
+ * (Abramowitz and Stegun 9.6.25 with nu = 1; theory.md 12.1), by Simpson's rule to t = 4000:
+ * the truncated tail is below 1 / (x T^3) and the rule's error below 1e-9 */
+static void test_coherence_closed_form(void **state)
+{
+    (void)state;
+    static const double ref[][2] = {{1e-6, 0.9999999999927843}, {0.01, 0.9997389411829624},
+                                    {0.1, 0.9853844780870606},  {0.5, 0.8282205600016503},
+                                    {1.0, 0.6019072301972346},  {2.0, 0.2797317636330449},
+                                    {5.0, 0.020223067227260815}, {20.0, 1.1766115939114077e-08}};
+    for (size_t i = 0; i < sizeof ref / sizeof ref[0]; i++) {
+        double got = trike_xk1(ref[i][0]);
+        if (!(fabs(got - ref[i][1]) <= 4.0 * 2.2e-16 * ref[i][1]))
+            fail_msg("x K1(x) at %g: %.17g, scipy %.17g", ref[i][0], got, ref[i][1]);
+    }
+    assert_true(trike_xk1(0.0) == 1.0 && trike_xk1(800.0) == 0.0 && isnan(trike_xk1(-1.0)));
+    const double xs[] = {0.3, 1.0, 2.5};
+    for (size_t q = 0; q < 3; q++) {
+        const double x = xs[q], T = 4000.0, h = 0.005;
+        double s = 0.0;
+        const long n = (long)(T / h);
+        for (long k = 0; k <= n; k++) {
+            double t = k * h, f = cos(x * t) / pow(1.0 + t * t, 1.5);
+            s += (k == 0 || k == n ? 1.0 : (k % 2 ? 4.0 : 2.0)) * f;
+        }
+        s *= h / 3.0;
+        if (!(fabs(s - trike_xk1(x)) <= 1e-9))
+            fail_msg("isotropic coherence at x = %g: integral %.12g, x K1(x) %.12g", x, s, trike_xk1(x));
+    }
+    /* the road's coherence: the isotropic model, or 1 on one profile */
+    trike_road road;
+    char msg[256];
+    assert_int_equal(trike_road_parse("iso8608:B,single=1", 10.0, &road, msg, sizeof msg), TRIKE_OK);
+    assert_true(trike_road_coherence(&road, 0.5, 1.15) == 1.0);
+    trike_road_free(&road);
+    assert_int_equal(trike_road_parse("iso8608:B", 10.0, &road, msg, sizeof msg), TRIKE_OK);
+    assert_true(trike_road_coherence(&road, 0.5, 1.15) == trike_xk1(TWO_PI * 0.5 * 1.15));
+    trike_road_free(&road);
+}
+
+/* Two wheel paths 1.15 m apart: over one period each line's cross-spectrum over its
+ * amplitude squared (ISO 8608's), averaged over the lines of a +-10 % band, is the band's mean
+ * coherence within the estimator's error (Z0 = A e0, Z1 = A (g e0 + sqrt(1 - g^2) e1) with
+ * uniform phases: the ratio's noise over b lines has standard deviation
+ * sqrt((1 - g^2) / (2 b))), 4 sigma; the centre line's profile
+ * does not depend on the other paths; single=1 puts both paths on it. */
+static void test_two_paths(void **state)
+{
+    (void)state;
+    trike_road road, two, one;
+    char msg[256];
+    assert_int_equal(trike_road_parse("iso8608:C,seed=11,length=8192", 10.0, &road, msg, sizeof msg), TRIKE_OK);
+    const double ys[] = {0.575, -0.575, 0.0, 0.575};
+    assert_int_equal(trike_road_realize(&road, 4, ys, 100.0, &two, msg, sizeof msg), TRIKE_OK);
+    assert_int_equal(two.npath, 3);
+    assert_int_equal(trike_road_path(&two, 0.0), 0);
+    assert_int_equal(trike_road_path(&two, 0.575), 1);
+    assert_int_equal(trike_road_path(&two, -0.575), 2);
+    assert_int_equal(trike_road_path(&two, 0.3), -1);
+    const long N = two.nsamp;
+    const double L = two.period, dx = 1.0 / TRIKE_ROAD_SAMPLES_PER_M;
+    for (long k = 0; k < N; k += 997)
+        assert_true(trike_road_height_on(&two, 0, k * dx) == trike_road_height(&road, k * dx));
+    double *zl = malloc((size_t)N * sizeof *zl), *zr = malloc((size_t)N * sizeof *zr);
+    assert_true(zl && zr);
+    for (long k = 0; k < N; k++) {
+        zl[k] = trike_road_height_on(&two, 1, k * dx);
+        zr[k] = trike_road_height_on(&two, 2, k * dx);
+    }
+    const double bands[] = {0.05, 0.2};
+    for (int q = 0; q < 2; q++) {
+        long i0 = (long)ceil(0.9 * bands[q] * L), i1 = (long)floor(1.1 * bands[q] * L), b = i1 - i0 + 1;
+        double ratio = 0.0, g = 0.0;
+        for (long i = i0; i <= i1; i++) {
+            /* the line's DFT by a rotating phasor (its rounding, N eps, is far below the noise) */
+            double complex a = 0.0, c = 0.0, rot = cexp(-I * TWO_PI * (double)i / (double)N), ph = 1.0;
+            for (long k = 0; k < N; k++) {
+                a += zl[k] * ph;
+                c += zr[k] * ph;
+                ph *= rot;
+            }
+            a *= 2.0 / (double)N;
+            c *= 2.0 / (double)N;
+            const double n = i / L, s = sin(M_PI * n * dx) / (M_PI * n * dx);
+            const double amp2 = 2.0 * trike_iso8608_psd(2, n) / L / pow(s, 4.0);
+            ratio += creal(a * conj(c)) / amp2 / b;
+            g += trike_xk1(TWO_PI * n * 1.15) / b;
+        }
+        double sd = sqrt((1.0 - g * g) / (2.0 * b));
+        print_message("paths 1.15 m apart at n = %g: coherence %.4f, isotropic %.4f (%.1f sigma)\n", bands[q],
+                      ratio, g, fabs(ratio - g) / sd);
+        assert_true(fabs(ratio - g) <= 4.0 * sd);
+    }
+    free(zl);
+    free(zr);
+    trike_road_free(&two);
+    /* a ride longer than an explicit length is refused; without length= the period grows */
+    assert_int_equal(trike_road_realize(&road, 4, ys, 9000.0, &two, msg, sizeof msg), TRIKE_EINVAL);
+    assert_non_null(strstr(msg, "length"));
+    trike_road_free(&road);
+    assert_int_equal(trike_road_parse("iso8608:C,single=1", 10.0, &road, msg, sizeof msg), TRIKE_OK);
+    assert_int_equal(trike_road_realize(&road, 4, ys, 3000.0, &one, msg, sizeof msg), TRIKE_OK);
+    assert_true(one.npath == 1 && one.period == 4096.0);
+    assert_true(trike_road_path(&one, 0.575) == 0 && trike_road_path(&one, 0.3) == 0);
+    trike_road_free(&one);
     trike_road_free(&road);
 }
 
@@ -209,14 +352,36 @@ static void test_random_road_rms(void **state)
     trike_road road;
     char msg[256];
     const double u = 40.0 / 3.6;
-    assert_int_equal(trike_road_parse("iso8608:C,seed=3", u, &road, msg, sizeof msg), TRIKE_OK);
-    trike_ride ride;
-    assert_int_equal(trike_ride_run(m, u, &road, 2e-3, 150001, &ride, &d), TRIKE_OK);
-    double rel = fabs(ride.aw_rms - ride.aw_rms_freq) / ride.aw_rms_freq;
-    print_message("class C at 40 km/h: a_w %.4g (time) vs %.4g (PSD) m/s^2\n", ride.aw_rms, ride.aw_rms_freq);
-    assert_true(rel <= 0.06);
-    trike_ride_free(&ride);
-    trike_road_free(&road);
+    /* on two partly coherent paths (the rear wheels' tracks) and on one profile */
+    const char *const specs[2] = {"iso8608:C,seed=3", "iso8608:C,seed=3,single=1"};
+    double asym[2];
+    for (int c = 0; c < 2; c++) {
+        assert_int_equal(trike_road_parse(specs[c], u, &road, msg, sizeof msg), TRIKE_OK);
+        trike_ride ride;
+        assert_int_equal(trike_ride_run(m, u, &road, 2e-3, 150001, &ride, &d), TRIKE_OK);
+        double rel = fabs(ride.aw_rms - ride.aw_rms_freq) / ride.aw_rms_freq;
+        print_message("%s at 40 km/h: a_w %.4g (time) vs %.4g (PSD) m/s^2\n", specs[c], ride.aw_rms,
+                      ride.aw_rms_freq);
+        assert_true(rel <= 0.06);
+        /* the rear wheels' travels: equal on one profile (the vehicle is symmetric), apart on two */
+        int rl = -1, rr = -1;
+        for (int q = 0; q < ride.ntravel; q++) {
+            if (!strcmp(ride.travel_name[q], "rear_left")) rl = q;
+            if (!strcmp(ride.travel_name[q], "rear_right")) rr = q;
+        }
+        assert_true(rl >= 0 && rr >= 0);
+        double dd = 0.0, tt = 0.0;
+        for (int k = 0; k < ride.nt; k++) {
+            double a = ride.travel[(size_t)k * ride.ntravel + rl], b = ride.travel[(size_t)k * ride.ntravel + rr];
+            dd = fmax(dd, fabs(a - b));
+            tt = fmax(tt, fabs(a));
+        }
+        asym[c] = dd / tt;
+        trike_ride_free(&ride);
+        trike_road_free(&road);
+    }
+    print_message("rear travel left - right over its peak: %.3g on two paths, %.3g on one\n", asym[0], asym[1]);
+    assert_true(asym[0] >= 0.1 && asym[1] <= 1e-9);
     trike_model_free(m);
 }
 
@@ -237,6 +402,10 @@ static void test_road_spec_errors(void **state)
         {"iso8608:C,seed=abc", "seed: 'abc'"},
         {"iso8608:C,seed=-1", "seed must be a whole number"},
         {"iso8608:C,seed=1.5", "seed must be a whole number"},
+        {"iso8608:C,single=2", "single must be 0 or 1"},
+        {"iso8608:C,length=50", "length must be at least 100 m"},
+        {"iso8608:C,length=1e9", "length: at most"},
+        {"iso8608:C,lenght=500", "unknown key 'lenght' (seed, length, single)"},
         {"haversine:0.05", "'0.05' is not KEY=VALUE"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
@@ -306,6 +475,8 @@ int main(void)
         cmocka_unit_test(test_road_spec_errors),
         cmocka_unit_test(test_haversine_convolution),
         cmocka_unit_test(test_iso8608),
+        cmocka_unit_test(test_coherence_closed_form),
+        cmocka_unit_test(test_two_paths),
         cmocka_unit_test(test_random_road_rms),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -8,7 +8,8 @@ static const char usage[] =
     "usage: trike ride [MODEL.yaml] --road SPEC [--speed U] [--t T | 0:T:N] [--plot FILE.svg|png]\n"
     "                  [--format table|csv|md|json] [-o FILE] [--set KEY=VALUE]\n"
     "SPEC: haversine:height=H,length=L|duration=D,start=X|start_time=T  double-haversine:...,gap=G\n"
-    "      sine:amplitude=A,wavelength=L   iso8608:C[,seed=N]   file:PATH (distance,height)\n"
+    "      sine:amplitude=A,wavelength=L   iso8608:C[,seed=N][,length=L][,single=1]\n"
+    "      file:PATH (distance,height)\n"
     "Peak body displacement over road amplitude, settling time, peak and RMS body acceleration,\n"
     "ISO 2631-1 Wk-weighted RMS and VDV with the comfort category, suspension travel and tyre\n"
     "load. Default time: the bump plus 5 s (20 s on other roads), 1 ms steps.\n";

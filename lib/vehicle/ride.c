@@ -1,4 +1,4 @@
-/* Road profiles, the ISO 2631-1 Wk weighting and comfort categories (trike/ride.h). */
+/* The ISO 2631-1 Wk weighting, comfort categories and the ride over a road (trike/ride.h). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -8,248 +8,6 @@
 #include "trike/status.h"
 
 #define TWO_PI 6.283185307179586476925286766559
-
-double trike_iso8608_psd(int k, double n)
-{
-    return 16e-6 * pow(4.0, k) * pow(n / 0.1, -2.0);
-}
-
-void trike_road_free(trike_road *road)
-{
-    if (!road)
-        return;
-    free(road->px);
-    free(road->ph);
-    road->px = road->ph = NULL;
-}
-
-static int bad(char *msg, size_t size, const char *spec, const char *why)
-{
-    snprintf(msg, size, "--road '%s': %s", spec, why);
-    return TRIKE_EINVAL;
-}
-
-/* The KEY=NUMBER pairs of a spec's tail, strictly: every key one of keys[0..nk-1], given at
- * most once, every value a whole finite number ("0.1m" and "abc" are errors, not defaults).
- * have[i] = 1 and val[i] for the keys given. */
-static int parse_kv(const char *spec, const char *tail, const char *const *keys, int nk, double *val, int *have,
-                    char *msg, size_t size)
-{
-    for (int i = 0; i < nk; i++)
-        have[i] = 0;
-    for (const char *p = tail; *p;) {
-        const char *eq = strchr(p, '='), *comma = strchr(p, ',');
-        if (!comma)
-            comma = p + strlen(p);
-        if (!eq || eq > comma) {
-            char why[96];
-            snprintf(why, sizeof why, "'%.*s' is not KEY=VALUE", (int)(comma - p), p);
-            return bad(msg, size, spec, why);
-        }
-        int k = -1;
-        for (int i = 0; i < nk; i++)
-            if ((size_t)(eq - p) == strlen(keys[i]) && !strncmp(p, keys[i], (size_t)(eq - p)))
-                k = i;
-        if (k < 0) {
-            char why[256] = "";
-            snprintf(why, sizeof why, "unknown key '%.*s' (", (int)(eq - p), p);
-            for (int i = 0; i < nk; i++) {
-                strncat(why, keys[i], sizeof why - strlen(why) - 1);
-                strncat(why, i + 1 < nk ? ", " : ")", sizeof why - strlen(why) - 1);
-            }
-            return bad(msg, size, spec, why);
-        }
-        if (have[k]) {
-            char why[96];
-            snprintf(why, sizeof why, "'%s' is given twice", keys[k]);
-            return bad(msg, size, spec, why);
-        }
-        char *end;
-        val[k] = strtod(eq + 1, &end);
-        if (end == eq + 1 || end != comma || !isfinite(val[k])) {
-            char why[128];
-            snprintf(why, sizeof why, "%s: '%.*s' is not a finite number (SI units, no unit suffix)", keys[k],
-                     (int)(comma - eq - 1), eq + 1);
-            return bad(msg, size, spec, why);
-        }
-        have[k] = 1;
-        p = *comma ? comma + 1 : comma;
-    }
-    return TRIKE_OK;
-}
-
-int trike_road_parse(const char *spec, double u, trike_road *r, char *msg, size_t size)
-{
-    memset(r, 0, sizeof *r);
-    const char *colon = strchr(spec, ':');
-    const char *tail = colon ? colon + 1 : "";
-    size_t kl = colon ? (size_t)(colon - spec) : strlen(spec);
-    double h = 0.05, len = 0.0, dur = 0.25, st = 0.0, stt = 0.5, gap = 0.0;
-    if ((kl == 9 && !strncmp(spec, "haversine", 9)) || (kl == 16 && !strncmp(spec, "double-haversine", 16))) {
-        r->kind = TRIKE_ROAD_HAVERSINE;
-        static const char *const keys[] = {"height", "length", "duration", "start", "start_time", "gap"};
-        double kv[6];
-        int have[6];
-        int rc = parse_kv(spec, tail, keys, 6, kv, have, msg, size);
-        if (rc != TRIKE_OK)
-            return rc;
-        if (have[0]) h = kv[0];
-        if (have[1]) len = kv[1];
-        if (have[2]) dur = kv[2];
-        if (have[3]) st = kv[3];
-        if (have[4]) stt = kv[4];
-        if (have[5]) gap = kv[5];
-        if (!have[1])
-            len = dur * u;
-        if (!have[3])
-            st = stt * u;
-        if (!(len > 0.0) || !(u > 0.0 || have[1]))
-            return bad(msg, size, spec, "the bump needs length > 0 (or duration > 0 and a speed > 0)");
-        r->nbumps = 1;
-        r->height[0] = h;
-        r->length[0] = len;
-        r->start[0] = st;
-        if (kl == 16) {
-            if (!(gap > 0.0))
-                gap = 2.0 * len; /* default: the second bump starts a bump length after the first ends */
-            r->nbumps = 2;
-            r->height[1] = h;
-            r->length[1] = len;
-            r->start[1] = st + gap;
-        }
-        return TRIKE_OK;
-    }
-    if (kl == 4 && !strncmp(spec, "sine", 4)) {
-        r->kind = TRIKE_ROAD_SINE;
-        r->amplitude = 0.01;
-        r->wavelength = 5.0;
-        static const char *const keys[] = {"amplitude", "wavelength"};
-        double kv[2];
-        int have[2];
-        int rc = parse_kv(spec, tail, keys, 2, kv, have, msg, size);
-        if (rc != TRIKE_OK)
-            return rc;
-        if (have[0]) r->amplitude = kv[0];
-        if (have[1]) r->wavelength = kv[1];
-        if (!(r->wavelength > 0.0))
-            return bad(msg, size, spec, "wavelength must be > 0 m");
-        return TRIKE_OK;
-    }
-    if (kl == 7 && !strncmp(spec, "iso8608", 7)) {
-        r->kind = TRIKE_ROAD_ISO8608;
-        char c = tail[0];
-        if (c >= 'a' && c <= 'h')
-            c = (char)(c - 'a' + 'A');
-        if (c < 'A' || c > 'H' || (tail[1] && tail[1] != ','))
-            return bad(msg, size, spec, "give a class A..H, e.g. iso8608:C");
-        r->iso_class = c - 'A';
-        r->seed = 1;
-        static const char *const keys[] = {"seed"};
-        double kv[1];
-        int have[1];
-        int rc = parse_kv(spec, tail[1] == ',' ? tail + 2 : "", keys, 1, kv, have, msg, size);
-        if (rc != TRIKE_OK)
-            return rc;
-        if (have[0] && !(kv[0] >= 0.0 && kv[0] <= 4294967295.0 && kv[0] == floor(kv[0])))
-            return bad(msg, size, spec, "seed must be a whole number from 0 to 4294967295");
-        if (have[0])
-            r->seed = (unsigned long)kv[0];
-        /* harmonic superposition, log-spaced bands over the ISO range 0.011 .. 2.83 cycles/m */
-        unsigned long long s = 0x9E3779B97F4A7C15ULL ^ (unsigned long long)r->seed;
-        const double n0 = 0.011, n1 = 2.83;
-        for (int i = 0; i < TRIKE_ROAD_HARMONICS; i++) {
-            double a = n0 * pow(n1 / n0, (double)i / TRIKE_ROAD_HARMONICS);
-            double b = n0 * pow(n1 / n0, (double)(i + 1) / TRIKE_ROAD_HARMONICS);
-            double nc = sqrt(a * b);
-            r->n[i] = nc;
-            r->amp[i] = sqrt(2.0 * trike_iso8608_psd(r->iso_class, nc) * (b - a));
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            r->phase[i] = TWO_PI * (double)(s >> 11) / 9007199254740992.0;
-        }
-        return TRIKE_OK;
-    }
-    if (kl == 4 && !strncmp(spec, "file", 4)) {
-        r->kind = TRIKE_ROAD_PROFILE;
-        int rc = trike_csv_read_pairs(tail, &r->px, &r->ph, &r->nprof, msg, size);
-        for (int i = 1; rc == TRIKE_OK && i < r->nprof; i++)
-            if (!(r->px[i] > r->px[i - 1])) {
-                snprintf(msg, size, "%s: row %d: the distances must increase", tail, i + 1);
-                rc = TRIKE_EINVAL;
-            }
-        if (rc == TRIKE_OK && r->nprof < 2) {
-            snprintf(msg, size, "%s: a profile needs two points", tail);
-            rc = TRIKE_EINVAL;
-        }
-        if (rc != TRIKE_OK)
-            trike_road_free(r);
-        return rc;
-    }
-    return bad(msg, size, spec, "expected haversine:..., double-haversine:..., sine:..., iso8608:C or file:PATH");
-}
-
-double trike_road_height(const trike_road *r, double x)
-{
-    switch (r->kind) {
-    case TRIKE_ROAD_HAVERSINE: {
-        double z = 0.0;
-        for (int i = 0; i < r->nbumps; i++) {
-            double s = (x - r->start[i]) / r->length[i];
-            if (s >= 0.0 && s <= 1.0)
-                z += r->height[i] * 0.5 * (1.0 - cos(TWO_PI * s));
-        }
-        return z;
-    }
-    case TRIKE_ROAD_SINE:
-        return x >= 0.0 ? r->amplitude * sin(TWO_PI * x / r->wavelength) : 0.0;
-    case TRIKE_ROAD_ISO8608: {
-        double z = 0.0;
-        for (int i = 0; i < TRIKE_ROAD_HARMONICS; i++)
-            z += r->amp[i] * cos(TWO_PI * r->n[i] * x + r->phase[i]);
-        return z;
-    }
-    case TRIKE_ROAD_PROFILE: {
-        if (x <= r->px[0])
-            return r->ph[0];
-        if (x >= r->px[r->nprof - 1])
-            return r->ph[r->nprof - 1];
-        int lo = 0, hi = r->nprof - 1;
-        while (hi - lo > 1) {
-            int mid = (lo + hi) / 2;
-            if (r->px[mid] <= x)
-                lo = mid;
-            else
-                hi = mid;
-        }
-        double t = (x - r->px[lo]) / (r->px[hi] - r->px[lo]);
-        return r->ph[lo] + t * (r->ph[hi] - r->ph[lo]);
-    }
-    }
-    return 0.0;
-}
-
-double trike_road_amplitude(const trike_road *r)
-{
-    double a = 0.0;
-    switch (r->kind) {
-    case TRIKE_ROAD_HAVERSINE:
-        for (int i = 0; i < r->nbumps; i++)
-            a = fmax(a, fabs(r->height[i]));
-        return a;
-    case TRIKE_ROAD_SINE:
-        return fabs(r->amplitude);
-    case TRIKE_ROAD_ISO8608:
-        for (int i = 0; i < TRIKE_ROAD_HARMONICS; i++)
-            a += 0.5 * r->amp[i] * r->amp[i];
-        return sqrt(a);
-    case TRIKE_ROAD_PROFILE:
-        for (int i = 0; i < r->nprof; i++)
-            a = fmax(a, fabs(r->ph[i]));
-        return a;
-    }
-    return a;
-}
 
 /* ---- ISO 2631-1 Wk ------------------------------------------------------------------------- */
 
@@ -347,8 +105,9 @@ void trike_ride_free(trike_ride *r)
 /* The ride as a stream (trike/ride.h): the vehicle with Wk in series, discretized once,
  * simulated a block at a time from rest whenever sample 0 is asked for. */
 struct trike_ride_stream {
-    const trike_road *road;
-    double u, h, delay[64];
+    trike_road road;          /* the caller's, realized with the wheels' paths and distance */
+    double u, h, delay[64], ylat[64];
+    int path[64];
     int nt, n, m, p, oacc, obody, ntravel, trav[8], tyr[8], k_next;
     char travel_name[8][48];
     trike_eval *ev;
@@ -368,6 +127,7 @@ void trike_ride_stream_free(trike_ride_stream *rs)
     trike_ss_free(&rs->aug);
     trike_ss_free(&rs->wk);
     trike_eval_free(rs->ev);
+    trike_road_free(&rs->road);
     free(rs);
 }
 
@@ -379,7 +139,8 @@ static void road_inputs(const trike_ride_stream *rs, int k, double *w)
 {
     const double tk = k * rs->h;
     for (int j = 0; j < rs->m; j++)
-        w[j] = j < 64 && rs->delay[j] >= 0.0 ? trike_road_height(rs->road, rs->u * tk - rs->delay[j]) : 0.0;
+        w[j] = j < 64 && rs->delay[j] >= 0.0 ? trike_road_height_on(&rs->road, rs->path[j], rs->u * tk - rs->delay[j])
+                                              : 0.0;
 }
 
 int trike_ride_stream_open(const trike_model *md, double u, const trike_road *road, double h, int nt,
@@ -391,7 +152,6 @@ int trike_ride_stream_open(const trike_model *md, double u, const trike_road *ro
     trike_ride_stream *rs = calloc(1, sizeof *rs);
     if (!rs)
         return TRIKE_ENOMEM;
-    rs->road = road;
     rs->u = u;
     rs->h = h;
     rs->nt = nt;
@@ -419,14 +179,18 @@ int trike_ride_stream_open(const trike_model *md, double u, const trike_road *ro
     for (int j = 0; j < m && j < 64; j++) {
         const char *nm = sys->inputs.name[j];
         rs->delay[j] = -1.0;
+        rs->ylat[j] = 0.0;
         if (!strcmp(nm, "road"))
             rs->delay[j] = 0.0;
         else if (!strncmp(nm, "road_", 5) && tw) {
-            /* each wheel meets the road its distance behind the front-most wheel later */
+            /* each wheel meets the road its distance behind the front-most wheel later, on
+               its own path */
             rs->delay[j] = 0.0;
             for (int w = 0; w < TRIKE_TW_WHEELS; w++)
-                if (!strcmp(tw->wheel[w].name, nm + 5))
+                if (!strcmp(tw->wheel[w].name, nm + 5)) {
                     rs->delay[j] = xf - tw->wheel[w].x;
+                    rs->ylat[j] = tw->wheel[w].y;
+                }
         }
         nroad += rs->delay[j] >= 0.0;
     }
@@ -440,6 +204,27 @@ int trike_ride_stream_open(const trike_model *md, double u, const trike_road *ro
         }
         return TRIKE_ENOTSUP;
     }
+    /* the road over the ride's distance, with a path for each wheel */
+    double ys[64], dmax = 0.0;
+    int ny = 0;
+    for (int j = 0; j < m && j < 64; j++)
+        if (rs->delay[j] >= 0.0) {
+            ys[ny++] = rs->ylat[j];
+            dmax = fmax(dmax, rs->delay[j]);
+        }
+    char why[256];
+    rc = trike_road_realize(road, ny, ys, u * h * (nt - 1) + dmax, &rs->road, why, sizeof why);
+    if (rc != TRIKE_OK) {
+        trike_ride_stream_free(rs);
+        if (rc == TRIKE_EINVAL && diag) {
+            diag->file[0] = '\0';
+            diag->line = diag->column = 0;
+            snprintf(diag->message, sizeof diag->message, "%s", why);
+        }
+        return rc;
+    }
+    for (int j = 0; j < m && j < 64; j++)
+        rs->path[j] = rs->delay[j] >= 0.0 ? trike_road_path(&rs->road, rs->ylat[j]) : 0;
     /* the vehicle with Wk in series on body_acc: one more output, 8 more states */
     trike_ss *aug = &rs->aug, *wk = &rs->wk;
     const int oacc = rs->oacc;
@@ -519,7 +304,7 @@ int trike_ride_stream_fill(trike_ride_stream *rs, int k0, int nk, double *t, dou
     for (int k = 0; k < nk; k++) {
         const double *yk = rs->y + (size_t)k * p1, tk = (k0 + k) * rs->h;
         if (t) t[k] = tk;
-        if (road) road[k] = trike_road_height(rs->road, rs->u * tk);
+        if (road) road[k] = trike_road_height(&rs->road, rs->u * tk);
         if (body) body[k] = yk[rs->obody];
         if (acc) acc[k] = yk[rs->oacc];
         if (accw) accw[k] = yk[rs->p];
@@ -535,7 +320,7 @@ int trike_ride_stream_fill(trike_ride_stream *rs, int k0, int nk, double *t, dou
  * settling time of a bump, which needs the peak first); with keep, the histories too */
 static int ride_metrics(trike_ride_stream *rs, trike_ride *out, int keep)
 {
-    const trike_road *road = rs->road;
+    const trike_road *road = &rs->road;
     const int nt = rs->nt, nq = rs->ntravel, m = rs->m, n = rs->n, p = rs->p;
     const double u = rs->u, h = rs->h;
     memset(out, 0, sizeof *out);
@@ -611,11 +396,16 @@ static int ride_metrics(trike_ride_stream *rs, trike_ride *out, int keep)
         for (int i = 0; rc == TRIKE_OK && i < NF; i++) {
             double f = f0 * pow(f1 / f0, (double)i / (NF - 1));
             rc = trike_freq_eval(fw, I * TWO_PI * f, G);
-            double complex hsum = 0.0;
+            /* sum_jk H_j conj(H_k) gamma(n, |y_j - y_k|), H_j with its wheel's delay */
+            double complex hj[64];
+            double hh = 0.0;
             for (int j = 0; j < m && j < 64; j++)
-                if (rs->delay[j] >= 0.0)
-                    hsum += G[rs->oacc + (size_t)j * p] * cexp(-I * TWO_PI * f * rs->delay[j] / u);
-            double g = pow(cabs(trike_wk(f) * hsum), 2.0) * trike_iso8608_psd(road->iso_class, f / u) / u;
+                hj[j] = rs->delay[j] >= 0.0 ? G[rs->oacc + (size_t)j * p] * cexp(-I * TWO_PI * f * rs->delay[j] / u) : 0.0;
+            for (int j = 0; j < m && j < 64; j++)
+                for (int k = 0; k < m && k < 64; k++)
+                    if (rs->delay[j] >= 0.0 && rs->delay[k] >= 0.0)
+                        hh += creal(hj[j] * conj(hj[k])) * trike_road_coherence(road, f / u, rs->ylat[j] - rs->ylat[k]);
+            double g = pow(cabs(trike_wk(f)), 2.0) * hh * trike_iso8608_psd(road->iso_class, f / u) / u;
             if (i > 0)
                 sum += 0.5 * (g + prev) * (f - fprev);
             prev = g;

@@ -1,15 +1,6 @@
-/* trike/ride.h - road profiles, ISO 2631-1 weighting and ride metrics (theory.md section 12)
+/* trike/ride.h - ISO 2631-1 weighting and ride metrics over a road (theory.md section 12)
  *
- * Roads (heights in m at distance x along the road, the front wheel at x = u t; a wheel a
- * distance d behind it sees the height at u t - d, seed eq. 24):
- *   haversine   r = a (1 - cos(2 pi (x - x0) / L)) / 2 on [x0, x0 + L]   (seed eq. 25)
- *   sequence    several haversine bumps (seed eq. 26)
- *   sine        r = a sin(2 pi x / lambda)                                 (seed eq. 23)
- *   iso8608     a random road of class A..H: displacement PSD Gd(n) = Gd(n0) (n / n0)^-2,
- *               n0 = 0.1 cycles/m, Gd(n0) = 16e-6 * 4^k m^3 for class k = 0 (A) .. 7 (H)
- *               (ISO 8608:2016), by harmonic superposition with seeded random phases over
- *               0.011 <= n <= 2.83 cycles/m
- *   file        heights at given distances, linear interpolation
+ * Roads: trike/road.h.
  * Weighting: ISO 2631-1:1997 Annex A Wk (band limits f1 0.4, f2 100 Hz; a-v transition
  * f3 = f4 12.5 Hz, Q4 0.63; upward step f5 2.37, Q5 0.91, f6 3.35, Q6 0.91 Hz) as four
  * second-order sections in series.
@@ -18,47 +9,13 @@
 #define TRIKE_RIDE_H
 
 #include <complex.h>
+#include "trike/road.h"
 #include "trike/ss.h"
 #include "trike/status.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-typedef enum trike_road_kind {
-    TRIKE_ROAD_HAVERSINE = 0,
-    TRIKE_ROAD_SINE = 1,
-    TRIKE_ROAD_ISO8608 = 2,
-    TRIKE_ROAD_PROFILE = 3
-} trike_road_kind;
-
-#define TRIKE_ROAD_MAX_BUMPS 16
-#define TRIKE_ROAD_HARMONICS 1024
-
-typedef struct trike_road {
-    trike_road_kind kind;
-    int nbumps;
-    double height[TRIKE_ROAD_MAX_BUMPS], length[TRIKE_ROAD_MAX_BUMPS], start[TRIKE_ROAD_MAX_BUMPS]; /* m */
-    double amplitude, wavelength;   /* sine, m */
-    int iso_class;                  /* 0 (A) .. 7 (H) */
-    unsigned long seed;
-    double n[TRIKE_ROAD_HARMONICS], amp[TRIKE_ROAD_HARMONICS], phase[TRIKE_ROAD_HARMONICS];
-    int nprof;
-    double *px, *ph;                /* profile: owned */
-} trike_road;
-
-/* Parses a road: "haversine:height=0.05,length=2.1,start=4.2" (or duration=0.25 s instead of
- * length, start_time= instead of start, given the speed u), "double-haversine:...,gap=G" (two
- * equal bumps G m apart), "sine:amplitude=A,wavelength=L", "iso8608:C[,seed=N]",
- * "file:PATH" (CSV rows distance,height). TRIKE_EINVAL (msg filled), TRIKE_EIO, TRIKE_ENOMEM. */
-int trike_road_parse(const char *spec, double u, trike_road *road, char *msg, size_t msgsize);
-void trike_road_free(trike_road *road);
-/* Height at distance x (m). */
-double trike_road_height(const trike_road *road, double x);
-/* The largest height of the road's bumps or amplitude (m; for random roads the RMS). */
-double trike_road_amplitude(const trike_road *road);
-/* ISO 8608 displacement PSD Gd(n) of class k (m^3 per cycle/m). */
-double trike_iso8608_psd(int iso_class, double n);
 
 /* |Wk| and Wk(j 2 pi f) of ISO 2631-1 at f Hz. */
 double complex trike_wk(double f);
