@@ -28,6 +28,7 @@ set(TRIKE_SOURCES
   lti/zeros.c
   lti/minreal.c
   lti/margin.c
+  lti/loop.c
   lti/sweep.c
   lti/sim.c
   lti/stepinfo.c
@@ -58,6 +59,7 @@ set(TRIKE_SOURCES
   vehicle/limits.c
   vehicle/labels.c
   vehicle/road.c
+  vehicle/camber_loop.c
   vehicle/ride.c
   ${PROJECT_BINARY_DIR}/default_model.c)
 

@@ -68,7 +68,7 @@ int cli_fail_plot(int status, const trike_diag *d)
 int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *usage)
 {
     enum { OPT_SPEED = 256, OPT_SPEEDS, OPT_OUTFILE, OPT_INPUT, OPT_FREQ, OPT_RAD, OPT_PLOT,
-           OPT_OUTPUT, OPT_RTOL, OPT_STRICT };
+           OPT_OUTPUT, OPT_RTOL, OPT_STRICT, OPT_LOOP };
     static const struct option longopts[] = {
         {"format", required_argument, NULL, 'f'},
         {"output", required_argument, NULL, OPT_OUTPUT},
@@ -81,6 +81,7 @@ int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *u
         {"rad", no_argument, NULL, OPT_RAD},
         {"rtol", required_argument, NULL, OPT_RTOL},
         {"plot", required_argument, NULL, OPT_PLOT},
+        {"loop", required_argument, NULL, OPT_LOOP},
         {"quiet", no_argument, NULL, 'q'},
         {"strict", no_argument, NULL, OPT_STRICT},
         {"help", no_argument, NULL, 'h'},
@@ -137,6 +138,11 @@ int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *u
             o->rtol = r;
             break;
         }
+        case OPT_LOOP:
+            if (!(accept & CLI_LOOP))
+                return cli_fail("%s: '--loop' does not apply to this command (bode, margins and sim take it)", o->cmd);
+            o->loop = optarg;
+            break;
         case OPT_PLOT:
             if (!(accept & CLI_PLOT))
                 return cli_fail("%s: '--plot' does not apply to this command", o->cmd);
@@ -213,12 +219,12 @@ int cli_load_model(const cli_opts *o, trike_model **model)
         if (!o->quiet || o->strict)
             fprintf(stderr, "trike: %s%s\n", o->strict ? "" : "warning: ", buf);
     }
-    if (nw > 0 && o->strict) {
+    int code = nw > 0 && o->strict ? EXIT_USAGE : cli_loop_setup(o, *model);
+    if (code >= 0) {
         trike_model_free(*model);
         *model = NULL;
-        return EXIT_USAGE;
     }
-    return -1;
+    return code;
 }
 
 int cli_speeds(const cli_opts *o, const trike_model *model, double **u, int *n)
@@ -369,7 +375,7 @@ int cli_finish_output(cli_opts *o, int rc, const char *cmd)
     return cli_close_output(o, cli_fail("%s: %s", cmd, trike_strerror(rc)));
 }
 
-static int find_channel(const char *what, const char *s, const trike_names *names, int *idx)
+int cli_find_channel(const char *what, const char *s, const trike_names *names, int *idx)
 {
     if (!s) {
         *idx = 0;
@@ -401,10 +407,14 @@ static int find_channel(const char *what, const char *s, const trike_names *name
 
 int cli_channel(const cli_opts *o, const trike_model *model, int *input, int *output)
 {
-    int code = find_channel("input", o->input, trike_model_inputs(model), input);
+    if (o->loop) { /* the loop's one channel (cli_loop_setup refused --input/--output) */
+        *input = *output = 0;
+        return -1;
+    }
+    int code = cli_find_channel("input", o->input, trike_model_inputs(model), input);
     if (code >= 0)
         return code;
-    return find_channel("output", o->output, trike_model_outputs(model), output);
+    return cli_find_channel("output", o->output, trike_model_outputs(model), output);
 }
 
 int cli_system_at(const cli_opts *o, const trike_model *model, trike_eval **ev,
@@ -423,6 +433,6 @@ int cli_system_at(const cli_opts *o, const trike_model *model, trike_eval **ev,
     if (rc != TRIKE_OK)
         return cli_fail("%s", trike_strerror(rc));
     trike_diag d = {0};
-    rc = trike_eval_at(*ev, *u, sys, &d);
+    rc = cli_eval(*ev, *u, sys, &d);
     return rc == TRIKE_OK ? -1 : cli_fail_diag(rc, &d);
 }

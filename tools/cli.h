@@ -23,6 +23,7 @@ typedef struct cli_opts {
     int rad;                /* --rad */
     double rtol;            /* --rtol: the frequency response's modal-path tolerance */
     const char *plot;       /* --plot FILE or NULL */
+    const char *loop;       /* --loop camber | INPUT:OUTPUT:GAIN[,...] or NULL */
     int quiet;
     int strict; /* --strict: plausibility warnings are errors (exit 2) */
     FILE *out;
@@ -32,7 +33,7 @@ typedef struct cli_opts {
 } cli_opts;
 
 /* Option flags a subcommand accepts beyond --format/-o/--set/-q/--help. */
-enum { CLI_SPEED = 1, CLI_CHANNEL = 2, CLI_FREQ = 4, CLI_PLOT = 8 };
+enum { CLI_SPEED = 1, CLI_CHANNEL = 2, CLI_FREQ = 4, CLI_PLOT = 8, CLI_LOOP = 16 };
 
 /* Parses argv[1..] (argv[0] is the subcommand). Returns -1 to go on, else an exit code
  * (0 after --help). */
@@ -61,6 +62,19 @@ int cli_speeds(const cli_opts *o, const trike_model *model, double **u, int *n);
 /* The channel selected by --input/--output (default 1, 1) as 0-based indices. Returns -1 or
  * an exit code. */
 int cli_channel(const cli_opts *o, const trike_model *model, int *input, int *output);
+
+/* The channel named s (a name or a 1-based index) among names; -1 or the exit code after a
+ * message with the nearest name. what: "input" or "output". */
+int cli_find_channel(const char *what, const char *s, const trike_names *names, int *idx);
+
+/* tools/cli_loop.c. --loop: sets the loop up on the model (called by cli_load_model); -1 or
+ * the exit code after the message. */
+int cli_loop_setup(const cli_opts *o, const trike_model *model);
+/* The system at speed u: the model's, or with --loop the loop's (one channel, 0 -> 0). */
+int cli_eval(trike_eval *ev, double u, const trike_ss **sys, trike_diag *d);
+/* The channel's names: the model's, or the loop's. */
+const char *cli_input_name(const trike_model *model, int in);
+const char *cli_output_name(const trike_model *model, int out);
 
 /* The state-space system at one speed (the first of --speed, or the nominal one), with ev
  * allocated here. Returns -1 or an exit code; *u gets the speed. */

@@ -12,7 +12,7 @@ static int bode_at(trike_eval *ev, double u, int in, int out, const cli_opts *o,
                    int *hits_pole, trike_diag *d)
 {
     const trike_ss *sys;
-    int rc = trike_eval_at(ev, u, &sys, d);
+    int rc = cli_eval(ev, u, &sys, d);
     if (rc != TRIKE_OK)
         return rc;
     *sysp = sys;
@@ -45,7 +45,7 @@ int cli_responses(const cli_opts *o, const trike_model *model, int in, int out, 
     const trike_ss *sys;
     trike_diag d = {0};
     int rc = trike_eval_alloc(model, &ev);
-    if (rc == TRIKE_OK) rc = trike_eval_at(ev, us[0], &sys, &d);
+    if (rc == TRIKE_OK) rc = cli_eval(ev, us[0], &sys, &d);
     if (rc != TRIKE_OK) {
         code = d.message[0] ? cli_fail_diag(rc, &d) : cli_fail("%s: %s", o->cmd, trike_strerror(rc));
         goto done;
@@ -85,7 +85,7 @@ int cli_responses(const cli_opts *o, const trike_model *model, int in, int out, 
     for (int r = 0; rc == TRIKE_OK && r < nu; r++) {
         rc = bode_at(ev, us[r], in, out, o, ws, &tf, &siso, fw, w, nw, &bode[r], &sys, &singular, &d);
         /* the model's names: the evaluated system goes with this function's workspace */
-        ch[r] = (trike_channel_info){us[r], trike_model_inputs(model)->name[in], trike_model_outputs(model)->name[out]};
+        ch[r] = (trike_channel_info){us[r], cli_input_name(model, in), cli_output_name(model, out)};
     }
     if (singular && !o->quiet)
         fprintf(stderr, "trike: %s: the grid hits a pole on the imaginary axis (|H| = inf there)\n", o->cmd);

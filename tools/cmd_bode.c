@@ -5,14 +5,15 @@
 static const char usage[] =
     "usage: trike bode [MODEL.yaml] [--input NAME|K] [--output NAME|K] [--speed U]\n"
     "                  [--freq A:B:N | F1,F2,...] [--rad] [--rtol R] [--plot FILE.svg|FILE.png]\n"
-    "                  [--format table|csv|md|json] [-o FILE] [--set KEY=VALUE]\n"
+    "                  [--format table|csv|md|json] [-o FILE] [--set KEY=VALUE] [--loop camber|IN:OUT:GAIN,...]\n"
     "Frequency response H(jw) = output / input: magnitude (absolute and dB) and phase, continuous\n"
     "over the grid. --freq in Hz (log-spaced A..B, N points) or rad/s with --rad; default: 400\n"
     "points from a decade below the slowest pole or zero to a decade above the fastest.\n"
     "--rtol R: a point is taken from the modal evaluation when its error bound is at most R\n"
     "relative (default 1e-13), else solved (Hessenberg, refined); 0 solves every point.\n"
     "--speed U1,U2,... (or A:B:N, at most 64; 8 with --plot): one response per speed on one grid,\n"
-    "overlaid in the plot; JSON a list of the single-speed objects, CSV a first column speed_m_s.\n";
+    "overlaid in the plot; JSON a list of the single-speed objects, CSV a first column speed_m_s.\n"
+    "--loop: the loop transfer function L of a loop broken at one point (see trike margins --help).\n";
 
 #define BODE_MAX_SPEEDS 64
 
@@ -20,7 +21,7 @@ static const char usage[] =
 int cmd_bode(int argc, char **argv)
 {
     cli_opts o = {0};
-    int code = cli_parse(argc, argv, &o, CLI_SPEED | CLI_CHANNEL | CLI_FREQ | CLI_PLOT, usage);
+    int code = cli_parse(argc, argv, &o, CLI_SPEED | CLI_CHANNEL | CLI_FREQ | CLI_PLOT | CLI_LOOP, usage);
     if (code >= 0)
         return code;
     trike_model *model = NULL;

@@ -4,17 +4,19 @@
 #include "cli.h"
 
 static const char usage[] =
-    "usage: trike margins [MODEL.yaml] [--input NAME|K] [--output NAME|K]\n"
+    "usage: trike margins [MODEL.yaml] [--input NAME|K] [--output NAME|K] [--loop camber|IN:OUT:GAIN,...]\n"
     "                     [--speed U | --speeds U1,U2,... | A:B:N]\n"
     "                     [--format table|csv|md|json] [-o FILE] [--set KEY=VALUE] [--plot FILE.svg|png]\n"
     "Stability margins of the loop L = output / input in negative feedback: every gain and\n"
     "phase crossover, gain margin, phase margin, delay margin and closed-loop stability; with\n"
-    "several speeds, one row per speed. --plot draws the Nyquist plot of L (up to 7 speeds).\n";
+    "several speeds, one row per speed. --plot draws the Nyquist plot of L (up to 7 speeds).\n"
+    "--loop camber: the model's active camber loop, broken at the actuator's command;\n"
+    "--loop IN:OUT:GAIN,...: the law IN = -GAIN OUT (gains of rank one), broken at its signal.\n";
 
 int cmd_margins(int argc, char **argv)
 {
     cli_opts o = {0};
-    int code = cli_parse(argc, argv, &o, CLI_SPEED | CLI_CHANNEL | CLI_PLOT, usage);
+    int code = cli_parse(argc, argv, &o, CLI_SPEED | CLI_CHANNEL | CLI_PLOT | CLI_LOOP, usage);
     if (code >= 0)
         return code;
     trike_model *model = NULL;
@@ -33,7 +35,8 @@ int cmd_margins(int argc, char **argv)
     ch = calloc((size_t)nu, sizeof *ch);
     int rc = mg && ch ? TRIKE_OK : TRIKE_ENOMEM;
     if (rc == TRIKE_OK) rc = trike_eval_alloc(model, &ev);
-    if (rc == TRIKE_OK) rc = trike_margins_ws_alloc(&ws, n, trike_model_ninputs(model), trike_model_noutputs(model));
+    if (rc == TRIKE_OK) rc = trike_margins_ws_alloc(&ws, n, o.loop ? 1 : trike_model_ninputs(model),
+                                                    o.loop ? 1 : trike_model_noutputs(model));
     for (int i = 0; rc == TRIKE_OK && i < nu; i++)
         rc = trike_margins_alloc(&mg[i], n);
     if (rc != TRIKE_OK) {
@@ -43,7 +46,7 @@ int cmd_margins(int argc, char **argv)
     for (int i = 0; i < nu; i++) {
         const trike_ss *sys;
         trike_diag d = {0};
-        rc = trike_eval_at(ev, u[i], &sys, &d);
+        rc = cli_eval(ev, u[i], &sys, &d);
         if (rc != TRIKE_OK) {
             code = cli_fail_diag(rc, &d);
             goto done;

@@ -8,13 +8,14 @@
 static const char usage[] =
     "usage: trike sim [MODEL.yaml] [--input NAME|K] [--output NAME|K[,NAME...]] [--speed U]\n"
     "                 [--signal step|impulse|initial|sine:freq=F,amp=A|FILE.csv] [--x0 X1,X2,...]\n"
-    "                 [--t 0:T:N]\n"
+    "                 [--t 0:T:N] [--loop camber|IN:OUT:GAIN,...]\n"
     "                 [--plot FILE.svg|png] [--format table|csv|md|json] [-o FILE] [--set KEY=VALUE]\n"
     "Time response from rest to an input on one channel, by exact (zero-order-hold)\n"
     "discretization: a unit step, a unit impulse, a sine (F in Hz) or samples t,value from a CSV\n"
     "file (uniform t from 0); initial: the free response from the state --x0. Without --t: to\n"
     "5 time constants of the slowest mode with 20\n"
-    "samples per period of the fastest. Without --output: every output.\n";
+    "samples per period of the fastest. Without --output: every output. --loop: the response of\n"
+    "the loop L broken at one point, from its command to its return (see trike margins --help).\n";
 
 static int read_signal(const char *path, double **t, double **w, int *n)
 {
@@ -144,7 +145,7 @@ int cmd_sim(int argc, char **argv)
     }
     args[k] = NULL;
     cli_opts o = {0};
-    int code = cli_parse(k, args, &o, CLI_SPEED | CLI_CHANNEL | CLI_PLOT, usage);
+    int code = cli_parse(k, args, &o, CLI_SPEED | CLI_CHANNEL | CLI_PLOT | CLI_LOOP, usage);
     if (code >= 0)
         return code;
     trike_model *model = NULL;

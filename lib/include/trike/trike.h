@@ -10,6 +10,7 @@
 #include "trike/freq.h"
 #include "trike/tf.h"
 #include "trike/margin.h"
+#include "trike/loop.h"
 #include "trike/sweep.h"
 #include "trike/sim.h"
 #include "trike/road.h"

@@ -15,6 +15,8 @@
 #include "trike/modal.h"
 #include "trike/model.h"
 
+struct trike_loop;
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -152,6 +154,12 @@ int trike_model_label_modes(const trike_model *model, double u, const trike_mode
 const trike_three_wheeler *trike_model_three_wheeler(const trike_model *model);
 const trike_tw_geometry *trike_model_tw_geometry(const trike_model *model);
 const trike_quarter_car *trike_model_quarter_car(const trike_model *model);
+
+/* The three-wheeler's active camber loop (theory.md 8.4), broken at the actuator's command:
+ * the loop's state is camber_actuator and its time constant camber_control.time_constant
+ * (trike/loop.h, kind TRIKE_LOOP_STATE, named "camber_loop"). TRIKE_ENOTSUP with msg filled
+ * when the model has no camber_control. */
+int trike_loop_camber(const trike_model *model, struct trike_loop *lp, char *msg, size_t msgsize);
 
 #ifdef __cplusplus
 }
