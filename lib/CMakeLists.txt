@@ -53,6 +53,7 @@ set(TRIKE_SOURCES
   io/param_deriv.c
   io/csv.c
   io/export.c
+  io/vary.c
   io/suggest.c
   vehicle/quarter_car.c
   vehicle/three_wheeler.c

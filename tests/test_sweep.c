@@ -353,6 +353,99 @@ static void test_shard_too_large(void **state)
     unlink(path);
 }
 
+/* A map over two parameters: every grid point's critical speeds are those of a single sweep
+ * of the model read with both --set overrides (the same computation: equal bit for bit), and
+ * its onset of instability is the lowest speed where the single sweep has an eigenvalue with
+ * Re > 0, found here from the eigenvalues themselves (between the last stable grid speed and
+ * the first unstable one); the CLI writes it, plots it and refuses what it cannot do. */
+static void test_vary_map(void **state)
+{
+    (void)state;
+    trike_vary_axis ax[2] = {{"steering.damping", 0.0, 3.0, 3}, {"steering.column_stiffness", 500.0, 4000.0, 3}};
+    const int ns = 30;
+    double us[30];
+    for (int i = 0; i < ns; i++)
+        us[i] = 1.0 + 19.0 * i / (ns - 1);
+    trike_sweep_opts so = {2, 10, 1e-12};
+    trike_vary v;
+    trike_diag d;
+    assert_int_equal(trike_vary_run(NULL, NULL, 0, ax, 2, us, ns, &so, &v, &d), TRIKE_OK);
+    assert_int_equal(v.npts, 9);
+    int unstable = 0;
+    for (int i = 0; i < 9; i++) {
+        const trike_vary_point *pt = &v.pt[i];
+        assert_true(pt->value[0] == trike_vary_value(&ax[0], i / 3) && pt->value[1] == trike_vary_value(&ax[1], i % 3));
+        char v0[32], v1[32];
+        trike_dtoa(pt->value[0], v0);
+        trike_dtoa(pt->value[1], v1);
+        trike_override ov[2] = {{ax[0].key, v0}, {ax[1].key, v1}};
+        trike_model *m;
+        assert_int_equal(trike_model_read_default(ov, 2, &m, &d), TRIKE_OK);
+        trike_sweep sw;
+        assert_int_equal(trike_sweep_run(m, us, ns, &so, &sw, &d), TRIKE_OK);
+        assert_int_equal(pt->ncrit, sw.ncrit);
+        for (int c = 0; c < sw.ncrit; c++) {
+            assert_true(pt->crit[c].speed == sw.crit[c].speed && pt->crit[c].kind == sw.crit[c].kind);
+            assert_string_equal(pt->crit[c].label, sw.crit[c].label);
+        }
+        /* the onset from the eigenvalues: the first speed of the sweep's grid with Re > 0 */
+        int k1 = -1;
+        for (int k = 0; k < sw.npts && k1 < 0; k++)
+            for (int b = 0; b < sw.n; b++)
+                if (creal(sw.eig[(size_t)k * sw.n + b]) > 0.0)
+                    k1 = k;
+        if (k1 < 0) {
+            assert_true(isnan(pt->onset));
+        } else {
+            unstable++;
+            const double lo = k1 > 0 ? sw.speeds[k1 - 1] : sw.speeds[0];
+            assert_true(pt->onset >= lo && pt->onset <= sw.speeds[k1]);
+        }
+        trike_sweep_free(&sw);
+        trike_model_free(m);
+    }
+    print_message("map: %d of 9 points become unstable below 20 m/s\n", unstable);
+    assert_true(unstable >= 2 && unstable <= 7);
+    trike_vary_free(&v);
+    /* errors: the same key twice, no axis */
+    trike_vary_axis same[2] = {ax[0], ax[0]};
+    assert_int_equal(trike_vary_run(NULL, NULL, 0, same, 2, us, ns, &so, &v, &d), TRIKE_EINVAL);
+    assert_int_equal(trike_vary_run(NULL, NULL, 0, ax, 0, us, ns, &so, &v, &d), TRIKE_EINVAL);
+    /* the CLI */
+    static char out[1 << 17], err[2048];
+    const char *j[] = {"sweep", "--vary", "steering.damping=0:3:3", "--vary", "steering.column_stiffness=500:4000:3",
+                       "--speeds", "1:20:30", "-f", "json", NULL};
+    assert_int_equal(ts_run_cli(j, out, sizeof out, err, sizeof err), 0);
+    assert_non_null(strstr(out, "\"axes\": ["));
+    assert_non_null(strstr(out, "\"key\": \"steering.column_stiffness\""));
+    assert_non_null(strstr(out, "\"onset\": "));
+    char png[] = "/tmp/trike-test-XXXXXX.png";
+    close(mkstemps(png, 4));
+    const char *p[] = {"sweep", "--vary", "steering.damping=0:3:3", "--vary", "steering.column_stiffness=500:4000:3",
+                       "--speeds", "1:20:30", "--plot", png, "-o", "/dev/null", NULL};
+    assert_int_equal(ts_run_cli(p, out, sizeof out, err, sizeof err), 0);
+    FILE *f = fopen(png, "rb");
+    assert_non_null(f);
+    unsigned char sig[8] = {0};
+    assert_int_equal(fread(sig, 1, 8, f), 8);
+    fclose(f);
+    assert_true(sig[1] == 'P' && sig[2] == 'N' && sig[3] == 'G');
+    unlink(png);
+    static const struct {
+        const char *args[10], *needle;
+    } bad[] = {
+        {{"sweep", "--vary", "a=1:2:2", "--vary", "b=1:2:2", "--vary", "c=1:2:2", NULL}, "at most 2 --vary"},
+        {{"sweep", "--vary", "steering.trail=0.06:0.08:2", "--shard", "1/2", NULL}, "not with --vary"},
+        {{"sweep", "--vary", "steering.trail=1:2:2", "--vary", "steering.trail=1:2:2", NULL}, "the same key"},
+        {{"sweep", "--vary", "steering.trail=0.06:0.08", NULL}, "expected KEY=A:B:N"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        int rc = ts_run_cli(bad[i].args, out, sizeof out, err, sizeof err);
+        if (rc != 2 || !strstr(err, bad[i].needle))
+            fail_msg("case %zu: exit %d, '%s' (wanted '%s')", i, rc, err, bad[i].needle);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -363,6 +456,7 @@ int main(void)
         cmocka_unit_test(test_continuation_accuracy),
         cmocka_unit_test(test_json_round_trip),
         cmocka_unit_test(test_shard_too_large),
+        cmocka_unit_test(test_vary_map),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -13,101 +13,74 @@ static const char usage[] =
     "unstable or stable, and where a real pair turns oscillatory. The table shows the modes at\n"
     "the nominal speed and the critical speeds; CSV and JSON give every branch.\n"
     "Default speeds: 0.5 .. 2 x nominal (or 1..20 m/s), 40 points.\n"
-    "  --vary KEY=A:B:N  repeat for N values of a model parameter: critical speeds against it\n"
+    "  --vary KEY=A:B:N  repeat for N values of a model parameter: critical speeds against it;\n"
+    "                    twice: a map over the grid of both (--plot: the onset of instability)\n"
     "  --shard K/N       compute part K of N of the speeds (JSON) for trike merge\n"
-    "  --plot FILE.svg   frequency, damping ratio and root locus against speed\n"
+    "  --plot FILE.svg   frequency, damping ratio and root locus against speed (with --vary: the\n"
+    "                    critical speeds against the parameter, or the map)\n"
     "  --sensitivity KEY[,KEY...]  d(critical speed)/d(parameter) of each critical speed where a\n"
     "                    mode changes stability (implicit function theorem; theory.md 3.6)\n";
 
-/* --vary KEY=A:B:N: the sweep for each value, critical speeds against the parameter */
-static int sweep_vary(cli_opts *o, const char *vary, int threads)
+/* --vary KEY=A:B:N into an axis */
+static int parse_vary(const char *vary, trike_vary_axis *ax)
 {
-    char key[128], *eq = strchr(vary, '=');
-    if (!eq || eq == vary || (size_t)(eq - vary) >= sizeof key)
+    const char *eq = strchr(vary, '=');
+    if (!eq || eq == vary || (size_t)(eq - vary) >= sizeof ax->key)
         return cli_fail("--vary '%s': expected KEY=A:B:N", vary);
-    memcpy(key, vary, (size_t)(eq - vary));
-    key[eq - vary] = '\0';
-    double a, b;
-    int nv;
+    memcpy(ax->key, vary, (size_t)(eq - vary));
+    ax->key[eq - vary] = '\0';
     char *end;
-    a = strtod(eq + 1, &end);
-    if (*end != ':')
+    ax->a = strtod(eq + 1, &end);
+    if (*end != ':' || !isfinite(ax->a))
         return cli_fail("--vary '%s': expected KEY=A:B:N", vary);
-    b = strtod(end + 1, &end);
-    if (*end != ':' || (nv = (int)strtol(end + 1, &end, 10)) < 1 || *end || nv > 100000)
-        return cli_fail("--vary '%s': expected KEY=A:B:N", vary);
-    if (o->nov == CLI_MAX_SET)
-        return cli_fail("too many --set options");
-    static const char *const hdr[] = {"parameter", "value", "critical speed [m/s]", "mode", "what happens"};
-    static const char *const hdr_c[] = {"parameter", "value", "speed_m_s", "label", "kind"};
-    trike_table *t;
-    if (trike_table_alloc(&t, 5, o->fmt == TRIKE_FORMAT_CSV ? hdr_c : hdr) != TRIKE_OK)
-        return cli_fail("out of memory");
-    trike_table_set_numeric(t, 1);
-    trike_table_set_numeric(t, 2);
-    int code = -1;
-    char val[64];
-    size_t base = o->nov;
-    o->nov++;
-    for (int i = 0; i < nv && code < 0; i++) {
-        double v = nv > 1 ? a + (b - a) * i / (nv - 1) : a;
-        trike_dtoa(v, val);
-        o->ov[base].key = key;
-        o->ov[base].value = val;
-        trike_model *model = NULL;
-        double *u = NULL;
-        int nu = 0;
-        trike_sweep sw = {0};
-        if ((code = cli_load_model(o, &model)) >= 0)
-            break;
-        if (!o->speed) {
-            double unom = 0.0;
-            int has = trike_model_speed(model, &unom);
-            double lo = has && unom > 0 ? 0.5 * unom : 1.0, hi = has && unom > 0 ? 2.0 * unom : 20.0;
-            nu = 40;
-            u = malloc((size_t)nu * sizeof *u);
-            for (int q = 0; u && q < nu; q++)
-                u[q] = lo + (hi - lo) * q / (nu - 1);
-        } else if ((code = cli_speeds(o, model, &u, &nu)) >= 0) {
-            trike_model_free(model);
-            break;
-        }
-        trike_sweep_opts so = {threads, 10, 1e-12};
-        trike_diag d = {0};
-        int rc = u ? trike_sweep_run(model, u, nu, &so, &sw, &d) : TRIKE_ENOMEM;
+    ax->b = strtod(end + 1, &end);
+    if (*end != ':' || !isfinite(ax->b) || (ax->n = (int)strtol(end + 1, &end, 10)) < 1 || *end || ax->n > 100000)
+        return cli_fail("--vary '%s': expected KEY=A:B:N (N from 1 to 100000)", vary);
+    return -1;
+}
+
+/* --vary once or twice: the sweep at each value (each grid point), critical speeds against
+   the parameters (trike/vary.h) */
+static int sweep_vary(cli_opts *o, const trike_vary_axis *axes, int naxes, int threads)
+{
+    if (naxes == 2 && !strcmp(axes[0].key, axes[1].key))
+        return cli_fail("--vary: the two parameters are the same key '%s'", axes[0].key);
+    if ((long)axes[0].n * (naxes > 1 ? axes[1].n : 1) > TRIKE_VARY_MAX_POINTS)
+        return cli_fail("--vary: at most %d points", TRIKE_VARY_MAX_POINTS);
+    double *u = NULL;
+    int nu = 0;
+    if (o->speed) {
+        int rc = trike_parse_speeds(o->speed, &u, &nu);
         if (rc != TRIKE_OK)
-            code = d.message[0] ? cli_fail_diag(rc, &d) : cli_fail("sweep: %s", trike_strerror(rc));
-        for (int c = 0; code < 0 && c < sw.ncrit; c++) {
-            char sp[32], vv[32];
-            if (o->fmt == TRIKE_FORMAT_CSV) {
-                trike_dtoa(sw.crit[c].speed, sp);
-                trike_dtoa(v, vv);
-            } else {
-                snprintf(sp, sizeof sp, "%.10g", sw.crit[c].speed);
-                snprintf(vv, sizeof vv, "%g", v);
-            }
-            const char *cells[5] = {key, vv, sp, sw.crit[c].label, trike_critical_kind_name(sw.crit[c].kind)};
-            if (trike_table_add_row(t, cells) != TRIKE_OK)
-                code = cli_fail("out of memory");
-        }
-        trike_sweep_free(&sw);
-        free(u);
-        trike_model_free(model);
+            return cli_fail("--speed '%s': expected a speed (8.33, 30km/h), a list (1,2,5) or a range A:B:N", o->speed);
     }
-    if (code < 0 && o->fmt == TRIKE_FORMAT_JSON)
-        code = cli_fail("--vary writes table, csv or md");
+    trike_sweep_opts so = {threads, 10, 1e-12};
+    trike_vary v;
+    trike_diag d = {0};
+    int rc = trike_vary_run(o->model_path, o->ov, o->nov, axes, naxes, u, nu, &so, &v, &d), code = -1;
+    free(u);
+    if (rc != TRIKE_OK)
+        return d.message[0] ? cli_fail_diag(rc, &d)
+                            : cli_fail("sweep: %s%s", trike_strerror(rc), rc == TRIKE_EINVAL ? " (speeds must increase)" : "");
+    if (o->plot) {
+        trike_diag pd = {0};
+        if ((rc = trike_plot_vary(&v, o->plot, &pd)) != TRIKE_OK)
+            code = cli_fail_plot(rc, &pd);
+    }
     if (code < 0 && (code = cli_open_output(o)) < 0) {
-        int rc = trike_table_write(t, o->fmt, o->out);
+        rc = trike_vary_write(&v, o->fmt, o->out);
         code = cli_finish_output(o, rc, "sweep");
     }
-    trike_table_free(t);
+    trike_vary_free(&v);
     return code;
 }
 
 int cmd_sweep(int argc, char **argv)
 {
     int threads = (int)sysconf(_SC_NPROCESSORS_ONLN);
-    const char *vary = NULL, *shard = NULL;
+    const char *shard = NULL;
+    trike_vary_axis axes[TRIKE_VARY_MAX_AXES];
+    int naxes = 0;
     char sens_buf[512] = "";
     char *args[256];
     int k = 1;
@@ -123,7 +96,11 @@ int cmd_sweep(int argc, char **argv)
             continue;
         }
         if (!strcmp(argv[i], "--vary") && i + 1 < argc) {
-            vary = argv[++i];
+            if (naxes == TRIKE_VARY_MAX_AXES)
+                return cli_fail("sweep: at most %d --vary (a map over two parameters)", TRIKE_VARY_MAX_AXES);
+            int code = parse_vary(argv[++i], &axes[naxes++]);
+            if (code >= 0)
+                return code;
             continue;
         }
         if (!strcmp(argv[i], "--shard") && i + 1 < argc) {
@@ -147,10 +124,12 @@ int cmd_sweep(int argc, char **argv)
     const int nkeys = cli_split_keys(sens_buf, keys, TRIKE_MODES_MAX_SENS, "sweep", "--sensitivity");
     if (nkeys < 0)
         return EXIT_USAGE;
-    if (nkeys && (vary || shard || o.fmt == TRIKE_FORMAT_CSV))
+    if (nkeys && (naxes || shard || o.fmt == TRIKE_FORMAT_CSV))
         return cli_fail("sweep: --sensitivity goes with a plain sweep written as a table, md or json");
-    if (vary)
-        return sweep_vary(&o, vary, threads);
+    if (naxes && shard)
+        return cli_fail("sweep: --shard goes with a plain sweep, not with --vary");
+    if (naxes)
+        return sweep_vary(&o, axes, naxes, threads);
     int shard_k = 0, shard_n = 0;
     if (shard) {
         char *end;

@@ -9,6 +9,7 @@
 #include "io/plplot_load.h"
 #include "trike/plot.h"
 #include "trike/sweep.h"
+#include "trike/vary.h"
 
 static pthread_mutex_t plot_lock = PTHREAD_MUTEX_INITIALIZER;
 static const trike_plplot *P; /* PLplot, loaded by the first plot_open */
@@ -571,5 +572,134 @@ int trike_plot_time(const double *t, int nt, const double *y, int p, const int *
         P->plline(nt, x, v);
         P->plwidth(1.0);
     }
+    return plot_end(x, path, diag);
+}
+
+/* a colour on a perceptual ramp (viridis' anchors, van der Walt and Smith 2015) at t in [0, 1],
+   into colour 14 */
+static void ramp(double t)
+{
+    static const int a[5][3] = {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
+    t = fmin(fmax(t, 0.0), 1.0) * 4.0;
+    const int k = t >= 4.0 ? 3 : (int)t;
+    const double f = t - k;
+    P->plscol0(14, (int)lround(a[k][0] + f * (a[k + 1][0] - a[k][0])), (int)lround(a[k][1] + f * (a[k + 1][1] - a[k][1])),
+               (int)lround(a[k][2] + f * (a[k + 1][2] - a[k][2])));
+    P->plcol0(14);
+}
+
+static void rect(double x0, double x1, double y0, double y1)
+{
+    PLFLT x[4] = {x0, x1, x1, x0}, y[4] = {y0, y0, y1, y1};
+    P->plfill(4, x, y);
+}
+
+/* one parameter: critical speeds against it, over the shaded region where a mode is unstable */
+static void vary_1d(const trike_vary *v)
+{
+    const trike_vary_axis *ax = &v->axis[0];
+    double x0 = fmin(ax->a, ax->b), x1 = fmax(ax->a, ax->b);
+    if (x1 == x0) {
+        x0 -= 0.5 * (fabs(x0) + 1.0);
+        x1 += 0.5 * (fabs(x1) + 1.0);
+    }
+    const double u0 = v->umin, u1 = v->umax > v->umin ? v->umax : v->umin + 1.0;
+    char xl[160], title[200];
+    snprintf(xl, sizeof xl, "%s", ax->key);
+    snprintf(title, sizeof title, "critical speeds against %s (shaded: a mode is unstable)", ax->key);
+    axes(0.10, 0.95, 0.12, 0.84, x0, x1, u0, u1, "bcnst", xl, "speed [m/s]", title);
+    /* the unstable region: each point's speeds with a mode unstable (from the modes unstable
+       at the first speed, counted through its stability changes), over a cell half-way to its
+       neighbours */
+    P->plscol0(13, 250, 215, 200);
+    P->plcol0(13);
+    for (int i = 0; i < v->npts; i++) {
+        const trike_vary_point *pt = &v->pt[i];
+        const double xa = v->npts == 1 ? x0 : i > 0 ? 0.5 * (v->pt[i - 1].value[0] + pt->value[0]) : pt->value[0];
+        const double xb = v->npts == 1 ? x1 : i + 1 < v->npts ? 0.5 * (pt->value[0] + v->pt[i + 1].value[0]) : pt->value[0];
+        int count = pt->unstable_modes;
+        double from = u0;
+        for (int c = 0; c <= pt->ncrit; c++) {
+            const int last = c == pt->ncrit;
+            const trike_critical_kind k = last ? TRIKE_CRIT_REAL_TO_COMPLEX : pt->crit[c].kind;
+            const int next = count + (k == TRIKE_CRIT_DESTABILISING) - (k == TRIKE_CRIT_STABILISING);
+            if (last || (count > 0) != (next > 0)) {
+                const double at = last ? u1 : pt->crit[c].speed;
+                if (count > 0 && at > from && xb != xa)
+                    rect(fmin(xa, xb), fmax(xa, xb), from, at);
+                from = at;
+            }
+            count = next;
+        }
+    }
+    axes(0.10, 0.95, 0.12, 0.84, x0, x1, u0, u1, "bcnst", xl, "speed [m/s]", title); /* the grid over it */
+    const double hx = 0.006 * (x1 - x0), hy = 0.008 * (u1 - u0);
+    P->plwidth(1.5);
+    for (int i = 0; i < v->npts; i++)
+        for (int c = 0; c < v->pt[i].ncrit; c++) {
+            const trike_critical *cr = &v->pt[i].crit[c];
+            P->plcol0(cr->kind == TRIKE_CRIT_DESTABILISING ? 3 : cr->kind == TRIKE_CRIT_STABILISING ? 2 : 15);
+            mark(v->pt[i].value[0], cr->speed, hx, hy);
+        }
+    P->plwidth(1.0);
+    /* the legend, one line above the frame */
+    P->plschr(0, 0.7);
+    P->plcol0(3);
+    P->plmtex("t", 0.6, 0.0, 0.0, "x: a mode becomes unstable");
+    P->plcol0(2);
+    P->plmtex("t", 0.6, 0.36, 0.0, "x: a mode becomes stable");
+    P->plcol0(1);
+    P->plmtex("t", 0.6, 0.68, 0.0, "grey x: real <-> oscillatory");
+}
+
+/* two parameters: each grid cell coloured by its onset speed, and a colour bar */
+static void vary_2d(const trike_vary *v)
+{
+    const trike_vary_axis *ax = &v->axis[0], *ay = &v->axis[1];
+    const double dx = ax->n > 1 ? fabs(ax->b - ax->a) / (ax->n - 1) : fabs(ax->a) * 0.1 + 1.0;
+    const double dy = ay->n > 1 ? fabs(ay->b - ay->a) / (ay->n - 1) : fabs(ay->a) * 0.1 + 1.0;
+    const double x0 = fmin(ax->a, ax->b) - 0.5 * dx, x1 = fmax(ax->a, ax->b) + 0.5 * dx;
+    const double y0 = fmin(ay->a, ay->b) - 0.5 * dy, y1 = fmax(ay->a, ay->b) + 0.5 * dy;
+    const double u0 = v->umin, u1 = v->umax > v->umin ? v->umax : v->umin + 1.0;
+    char title[120];
+    snprintf(title, sizeof title, "the lowest speed with a mode unstable (white: stable to %g m/s)", v->umax);
+    P->plvpor(0.10, 0.82, 0.12, 0.88);
+    P->plwind(x0, x1, y0, y1);
+    for (int i = 0; i < v->npts; i++) {
+        const double on = v->pt[i].onset;
+        if (isnan(on))
+            continue;
+        ramp((on - u0) / (u1 - u0));
+        rect(v->pt[i].value[0] - 0.5 * dx, v->pt[i].value[0] + 0.5 * dx, v->pt[i].value[1] - 0.5 * dy,
+             v->pt[i].value[1] + 0.5 * dy);
+    }
+    axes(0.10, 0.82, 0.12, 0.88, x0, x1, y0, y1, "bcnst", ax->key, ay->key, title);
+    /* the colour bar: the onset speed from u0 (bottom) to u1 */
+    P->plvpor(0.87, 0.90, 0.12, 0.88);
+    P->plwind(0.0, 1.0, u0, u1);
+    for (int k = 0; k < 64; k++) {
+        ramp((k + 0.5) / 64.0);
+        rect(0.0, 1.0, u0 + (u1 - u0) * k / 64.0, u0 + (u1 - u0) * (k + 1) / 64.0);
+    }
+    P->plcol0(1);
+    P->plbox("bc", 0.0, 0, "bcmstv", 0.0, 0);
+    P->plschr(0, 0.7);
+    P->plmtex("t", 0.8, 0.5, 0.5, "[m/s]");
+}
+
+int trike_plot_vary(const trike_vary *v, const char *path, trike_diag *diag)
+{
+    if (v->naxes < 1 || v->naxes > 2 || v->npts < 1)
+        return fail(diag, path, TRIKE_EINVAL, "a map needs one or two parameters and a point");
+    PLFLT *x;
+    int rc = plot_begin(path, 2, &x, diag);
+    if (rc != TRIKE_OK)
+        return rc;
+    P->pladv(0);
+    P->plschr(0, 0.85);
+    if (v->naxes == 1)
+        vary_1d(v);
+    else
+        vary_2d(v);
     return plot_end(x, path, diag);
 }

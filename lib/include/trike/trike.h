@@ -22,6 +22,7 @@
 #include "trike/plot.h"
 #include "trike/limits.h"
 #include "trike/check.h"
+#include "trike/vary.h"
 #include "trike/version.h"
 
 #endif

@@ -1,0 +1,75 @@
+/* trike/vary.h - critical speeds against one or two model parameters: a stability map
+ * (docs/cli.md#sweep, --vary)
+ *
+ * For each value of the parameter (or each point of the grid of two), the model is read with
+ * the value as a --set override and swept over speed (trike/sweep.h); the critical speeds,
+ * where a mode changes stability or a real pair turns oscillatory, are kept per point. Axis
+ * values: a + (b - a) i / (n - 1), i = 0 .. n-1 (a for n = 1), each written as its shortest
+ * round-trip decimal for the override, so the point is exactly `--set KEY=VALUE`.
+ */
+#ifndef TRIKE_VARY_H
+#define TRIKE_VARY_H
+
+#include <stdio.h>
+#include "trike/io.h"
+#include "trike/model.h"
+#include "trike/sweep.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define TRIKE_VARY_MAX_AXES 2
+#define TRIKE_VARY_MAX_POINTS 1000000
+
+typedef struct trike_vary_axis {
+    char key[128]; /* a --set key */
+    double a, b;   /* first and last value */
+    int n;         /* values, >= 1 */
+} trike_vary_axis;
+
+typedef struct trike_vary_point {
+    double value[TRIKE_VARY_MAX_AXES];
+    int ncrit;
+    trike_critical *crit; /* ncrit, by speed; owned */
+    int unstable_modes;   /* modes (a pair counts once) with Re > 0 at the lowest speed */
+    double onset;         /* m/s: the lowest speed swept at which a mode is unstable (the lowest
+                             speed itself when one is there); NAN when none is */
+} trike_vary_point;
+
+typedef struct trike_vary {
+    int naxes;
+    trike_vary_axis axis[TRIKE_VARY_MAX_AXES];
+    int npts;              /* the product of the axes' n; the first axis varies slowest */
+    trike_vary_point *pt;  /* npts; owned */
+    double umin, umax;     /* the speeds swept (m/s; the widest over the points) */
+} trike_vary;
+
+/* The value i of an axis. */
+double trike_vary_value(const trike_vary_axis *ax, int i);
+/* Sweeps the model (the file path, or the embedded default when NULL, with the overrides
+ * ov[0..nov)) at every point of the axes' grid over the speeds (ns > 0), or, with ns = 0, over
+ * 40 speeds from half to twice each point's nominal speed (1..20 m/s without one).
+ * TRIKE_EINVAL (no axis or more than two, an axis with n < 1 or a key given twice, more than
+ * TRIKE_VARY_MAX_POINTS points), a model or sweep error at a point (diag names the point's
+ * value in its message), TRIKE_ENOMEM. Allocates out (trike_vary_free it). */
+int trike_vary_run(const char *path, const trike_override *ov, size_t nov, const trike_vary_axis *axes,
+                   int naxes, const double *speeds, int ns, const trike_sweep_opts *opts, trike_vary *out,
+                   trike_diag *diag);
+void trike_vary_free(trike_vary *v);
+/* Writes the map. Table/Markdown/CSV: one row per point and critical speed (parameter and
+ * value columns per axis, then speed, mode and what happens); JSON: {"axes": [{"key",
+ * "values"}], "speeds": [min, max], "points": [{"values": [...], "onset" (null: stable over the
+ * speeds), "critical_speeds": [{"branch", "label", "kind", "speed", "eigenvalue"}]}]}.
+ * TRIKE_EIO on a write error. */
+int trike_vary_write(const trike_vary *v, trike_format fmt, FILE *fp);
+/* Plots the map (trike/plot.h conventions; .svg or .png): one parameter, the critical speeds
+ * against it (destabilising, stabilising and real/complex marked apart) over the region where
+ * a mode is unstable, shaded; two, the parameter plane with each grid cell coloured by its
+ * onset speed of instability (white: stable over the speeds) and a colour bar. */
+int trike_plot_vary(const trike_vary *v, const char *path, trike_diag *diag);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,262 @@
+/* Critical speeds against one or two model parameters (trike/vary.h): the sweep at each
+ * point of a grid of --set values, and its writers. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "io/json.h"
+#include "io/yaml.h"
+#include "trike/dtoa.h"
+#include "trike/vary.h"
+
+double trike_vary_value(const trike_vary_axis *ax, int i)
+{
+    return ax->n > 1 ? ax->a + (ax->b - ax->a) * i / (ax->n - 1) : ax->a;
+}
+
+void trike_vary_free(trike_vary *v)
+{
+    if (!v)
+        return;
+    for (int i = 0; v->pt && i < v->npts; i++)
+        free(v->pt[i].crit);
+    free(v->pt);
+    v->pt = NULL;
+    v->npts = 0;
+}
+
+/* the sweep at one point: the model with the overrides, over the speeds or its default range */
+static int point(const char *text, size_t len, const char *name, const trike_override *ov, size_t nov,
+                 const double *speeds, int ns, const trike_sweep_opts *opts, trike_vary_point *pt, double *umin,
+                 double *umax, trike_diag *diag)
+{
+    trike_model *model = NULL;
+    int rc = trike_model_read_string(text, len, name, ov, nov, &model, diag);
+    if (rc != TRIKE_OK)
+        return rc;
+    double *own = NULL;
+    if (ns == 0) {
+        double unom = 0.0;
+        const int has = trike_model_speed(model, &unom);
+        const double lo = has && unom > 0 ? 0.5 * unom : 1.0, hi = has && unom > 0 ? 2.0 * unom : 20.0;
+        ns = 40;
+        own = malloc((size_t)ns * sizeof *own);
+        for (int q = 0; own && q < ns; q++)
+            own[q] = lo + (hi - lo) * q / (ns - 1);
+        speeds = own;
+    }
+    trike_sweep sw = {0};
+    rc = speeds ? trike_sweep_run(model, speeds, ns, opts, &sw, diag) : TRIKE_ENOMEM;
+    if (rc == TRIKE_OK) {
+        /* the onset of instability: the modes unstable at the first speed, then the count
+           moved by each stability change in speed order */
+        int count = 0;
+        for (int b = 0; b < sw.n; b++) {
+            const double complex l = sw.eig[b];
+            count += creal(l) > 0.0 && cimag(l) >= 0.0;
+        }
+        pt->unstable_modes = count;
+        pt->onset = count > 0 ? speeds[0] : NAN;
+        for (int c = 0; c < sw.ncrit && isnan(pt->onset); c++) {
+            count += sw.crit[c].kind == TRIKE_CRIT_DESTABILISING ? 1 : sw.crit[c].kind == TRIKE_CRIT_STABILISING ? -1 : 0;
+            if (count > 0)
+                pt->onset = sw.crit[c].speed;
+        }
+        *umin = fmin(*umin, speeds[0]);
+        *umax = fmax(*umax, speeds[ns - 1]);
+        pt->ncrit = sw.ncrit;
+        pt->crit = malloc(((size_t)sw.ncrit + 1) * sizeof *pt->crit);
+        if (pt->crit)
+            memcpy(pt->crit, sw.crit, (size_t)sw.ncrit * sizeof *pt->crit);
+        else
+            rc = TRIKE_ENOMEM;
+    }
+    trike_sweep_free(&sw);
+    free(own);
+    trike_model_free(model);
+    return rc;
+}
+
+int trike_vary_run(const char *path, const trike_override *ov, size_t nov, const trike_vary_axis *axes, int naxes,
+                   const double *speeds, int ns, const trike_sweep_opts *opts, trike_vary *out, trike_diag *diag)
+{
+    memset(out, 0, sizeof *out);
+    if (naxes < 1 || naxes > TRIKE_VARY_MAX_AXES || ns < 0)
+        return TRIKE_EINVAL;
+    long npts = 1;
+    for (int k = 0; k < naxes; k++) {
+        if (axes[k].n < 1 || !isfinite(axes[k].a) || !isfinite(axes[k].b) || !axes[k].key[0])
+            return TRIKE_EINVAL;
+        npts *= axes[k].n;
+        if (npts > TRIKE_VARY_MAX_POINTS)
+            return TRIKE_EINVAL;
+        out->axis[k] = axes[k];
+    }
+    if (naxes == 2 && !strcmp(axes[0].key, axes[1].key))
+        return TRIKE_EINVAL;
+    out->naxes = naxes;
+    out->umin = INFINITY;
+    out->umax = -INFINITY;
+    trike_override *all = malloc((nov + TRIKE_VARY_MAX_AXES) * sizeof *all);
+    out->pt = calloc((size_t)npts, sizeof *out->pt);
+    if (!all || !out->pt) {
+        free(all);
+        trike_vary_free(out);
+        return TRIKE_ENOMEM;
+    }
+    out->npts = (int)npts;
+    memcpy(all, ov, nov * sizeof *all);
+    /* the model's text, read once (a pipe or standard input can be read only once) */
+    char *own = NULL;
+    const char *text = trike_model_default_text(), *name = "<default>";
+    size_t len = strlen(text);
+    if (path) {
+        char msg[sizeof diag->message];
+        int rrc = trike_yaml_read_all(path, &own, &len, msg, sizeof msg);
+        if (rrc != TRIKE_OK) {
+            if (diag) {
+                snprintf(diag->file, sizeof diag->file, "%s", path);
+                diag->line = diag->column = 0;
+                snprintf(diag->message, sizeof diag->message, "%s", msg);
+            }
+            free(all);
+            trike_vary_free(out);
+            return rrc;
+        }
+        text = own;
+        name = path;
+    }
+    char val[TRIKE_VARY_MAX_AXES][32];
+    int rc = TRIKE_OK;
+    for (int i = 0; rc == TRIKE_OK && i < out->npts; i++) {
+        trike_vary_point *pt = &out->pt[i];
+        for (int k = 0, rest = i; k < naxes; k++) {
+            /* the first axis slowest: i = i0 n1 + i1 */
+            const int stride = k + 1 < naxes ? axes[k + 1].n : 1, ik = rest / stride;
+            rest -= ik * stride;
+            pt->value[k] = trike_vary_value(&axes[k], ik);
+            trike_dtoa(pt->value[k], val[k]);
+            all[nov + k] = (trike_override){axes[k].key, val[k]};
+        }
+        rc = point(text, len, name, all, nov + (size_t)naxes, speeds, ns, opts, pt, &out->umin, &out->umax, diag);
+        if (rc != TRIKE_OK && diag) { /* which point */
+            char where[360];
+            if (naxes == 1)
+                snprintf(where, sizeof where, " (at %s=%s)", axes[0].key, val[0]);
+            else
+                snprintf(where, sizeof where, " (at %s=%s, %s=%s)", axes[0].key, val[0], axes[1].key, val[1]);
+            size_t len = strlen(diag->message);
+            snprintf(diag->message + len, sizeof diag->message - len, "%s", where);
+        }
+    }
+    free(all);
+    free(own);
+    if (rc != TRIKE_OK)
+        trike_vary_free(out);
+    return rc;
+}
+
+static int write_json(const trike_vary *v, FILE *fp)
+{
+    trike_jw w;
+    trike_jw_init(&w, fp);
+    trike_jw_open(&w, '{');
+    trike_jw_key(&w, "axes");
+    trike_jw_open(&w, '[');
+    for (int k = 0; k < v->naxes; k++) {
+        trike_jw_open(&w, '{');
+        trike_jw_key(&w, "key");
+        trike_jw_str(&w, v->axis[k].key);
+        trike_jw_key(&w, "values");
+        trike_jw_open(&w, '[');
+        for (int i = 0; i < v->axis[k].n; i++)
+            trike_jw_num(&w, trike_vary_value(&v->axis[k], i));
+        trike_jw_close(&w, ']');
+        trike_jw_close(&w, '}');
+    }
+    trike_jw_close(&w, ']');
+    trike_jw_key(&w, "speeds");
+    trike_jw_open(&w, '[');
+    trike_jw_num(&w, v->umin);
+    trike_jw_num(&w, v->umax);
+    trike_jw_close(&w, ']');
+    trike_jw_key(&w, "points");
+    trike_jw_open(&w, '[');
+    for (int i = 0; i < v->npts; i++) {
+        const trike_vary_point *pt = &v->pt[i];
+        trike_jw_open(&w, '{');
+        trike_jw_key(&w, "values");
+        trike_jw_open(&w, '[');
+        for (int k = 0; k < v->naxes; k++)
+            trike_jw_num(&w, pt->value[k]);
+        trike_jw_close(&w, ']');
+        trike_jw_key(&w, "onset");
+        trike_jw_num(&w, pt->onset);
+        trike_jw_key(&w, "critical_speeds");
+        trike_jw_open(&w, '[');
+        for (int c = 0; c < pt->ncrit; c++) {
+            const trike_critical *cr = &pt->crit[c];
+            trike_jw_open(&w, '{');
+            trike_jw_key(&w, "branch");
+            trike_jw_num(&w, cr->branch);
+            trike_jw_key(&w, "label");
+            trike_jw_str(&w, cr->label);
+            trike_jw_key(&w, "kind");
+            trike_jw_str(&w, trike_critical_kind_name(cr->kind));
+            trike_jw_key(&w, "speed");
+            trike_jw_num(&w, cr->speed);
+            trike_jw_key(&w, "eigenvalue");
+            trike_jw_complex(&w, cr->eigenvalue);
+            trike_jw_close(&w, '}');
+        }
+        trike_jw_close(&w, ']');
+        trike_jw_close(&w, '}');
+    }
+    trike_jw_close(&w, ']');
+    trike_jw_close(&w, '}');
+    trike_jw_end(&w);
+    return ferror(fp) ? TRIKE_EIO : TRIKE_OK;
+}
+
+int trike_vary_write(const trike_vary *v, trike_format fmt, FILE *fp)
+{
+    if (fmt == TRIKE_FORMAT_JSON)
+        return write_json(v, fp);
+    const int two = v->naxes == 2, csv = fmt == TRIKE_FORMAT_CSV, nc = two ? 7 : 5;
+    static const char *const hdr1[] = {"parameter", "value", "critical speed [m/s]", "mode", "what happens"};
+    static const char *const hdr1c[] = {"parameter", "value", "speed_m_s", "label", "kind"};
+    static const char *const hdr2[] = {"parameter", "value", "parameter 2", "value 2", "critical speed [m/s]",
+                                       "mode", "what happens"};
+    static const char *const hdr2c[] = {"parameter", "value", "parameter2", "value2", "speed_m_s", "label", "kind"};
+    trike_table *t;
+    if (trike_table_alloc(&t, nc, two ? (csv ? hdr2c : hdr2) : (csv ? hdr1c : hdr1)) != TRIKE_OK)
+        return TRIKE_ENOMEM;
+    for (int j = 0; j < nc; j++)
+        if (j == 1 || j == nc - 3 || (two && j == 3))
+            trike_table_set_numeric(t, j);
+    int rc = TRIKE_OK;
+    for (int i = 0; rc == TRIKE_OK && i < v->npts; i++) {
+        const trike_vary_point *pt = &v->pt[i];
+        for (int c = 0; rc == TRIKE_OK && c < pt->ncrit; c++) {
+            char sp[32], vv[TRIKE_VARY_MAX_AXES][32];
+            if (csv) {
+                trike_dtoa(pt->crit[c].speed, sp);
+                for (int k = 0; k < v->naxes; k++)
+                    trike_dtoa(pt->value[k], vv[k]);
+            } else {
+                snprintf(sp, sizeof sp, "%.10g", pt->crit[c].speed);
+                for (int k = 0; k < v->naxes; k++)
+                    snprintf(vv[k], sizeof vv[k], "%g", pt->value[k]);
+            }
+            const char *kind = trike_critical_kind_name(pt->crit[c].kind);
+            const char *c1[5] = {v->axis[0].key, vv[0], sp, pt->crit[c].label, kind};
+            const char *c2[7] = {v->axis[0].key, vv[0], two ? v->axis[1].key : "", two ? vv[1] : "", sp,
+                                 pt->crit[c].label, kind};
+            rc = trike_table_add_row(t, two ? c2 : c1);
+        }
+    }
+    if (rc == TRIKE_OK)
+        rc = trike_table_write(t, fmt, fp);
+    trike_table_free(t);
+    return rc;
+}
