@@ -665,6 +665,74 @@ static void test_json_escapes(void **state)
     }
 }
 
+/* the texts of an SVG as PLplot writes them (characters as &#xNN; inside <tspan>), decoded
+ * and joined with '\n'; the count of <text> elements whose anchor lies outside the page */
+static int svg_texts(const char *path, char *out, size_t cap, int *outside, long *bytes)
+{
+    FILE *fp = fopen(path, "rb");
+    assert_non_null(fp);
+    static char buf[1 << 22];
+    const size_t n = fread(buf, 1, sizeof buf - 1, fp);
+    fclose(fp);
+    buf[n] = '\0';
+    *bytes = (long)n;
+    size_t o = 0;
+    int count = 0;
+    *outside = 0;
+    for (const char *p = buf; (p = strstr(p, "<text")); p++) {
+        const char *m = strstr(p, "transform=\"matrix(");
+        double a, b, c, d, e, f;
+        if (m && sscanf(m + 18, "%lf %lf %lf %lf %lf %lf", &a, &b, &c, &d, &e, &f) == 6 &&
+            !(e >= 0.0 && e <= 960.0 && f >= 0.0 && f <= 720.0))
+            (*outside)++;
+        const char *t = strstr(p, "<tspan");
+        t = t ? strchr(t, '>') : NULL;
+        if (!t)
+            continue;
+        for (t++; *t && *t != '<' && o + 2 < cap; ) {
+            unsigned v;
+            int used;
+            if (sscanf(t, "&#x%x;%n", &v, &used) == 1) {
+                out[o++] = (char)v;
+                t += used;
+            } else {
+                out[o++] = *t++;
+            }
+        }
+        out[o++] = '\n';
+        count++;
+    }
+    out[o] = '\0';
+    return count;
+}
+
+/* the sweep plot's SVG: every axis label, pane title and branch label is written whole (the
+ * first character of each too: renderers were reported to show "atural frequency"), every
+ * text's anchor is on the page, and a 234-speed sweep stays small (the root locus marks at
+ * most 64 speeds) */
+static void test_sweep_svg(void **state)
+{
+    (void)state;
+    char svg[] = "/tmp/trike-test-XXXXXX.svg";
+    close(mkstemps(svg, 4));
+    const char *a[] = {"sweep", "--speeds", "1:20:234", "--plot", svg, "-o", "/dev/null", NULL};
+    assert_int_equal(run(a), 0);
+    static char texts[1 << 16];
+    int outside;
+    long bytes;
+    const int nt = svg_texts(svg, texts, sizeof texts, &outside, &bytes);
+    print_message("sweep SVG: %d texts, %ld bytes\n", nt, bytes);
+    static const char *const want[] = {"\nnatural frequency [Hz]\n", "\ndamping ratio [-]\n", "\nspeed [m/s]\n",
+                                       "\nreal part [1/s]\n", "\nimaginary part [rad/s]\n", "\nwobble\n", "\nweave\n",
+                                       "\nbounce\n", "\noscillatory modes against speed\n"};
+    for (size_t i = 0; i < sizeof want / sizeof want[0]; i++)
+        if (!strstr(texts, want[i]))
+            fail_msg("the sweep SVG lacks the text '%s'", want[i] + 1);
+    assert_int_equal(outside, 0);
+    assert_true(bytes < 500000);
+    unlink(svg);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -680,6 +748,7 @@ int main(void)
         cmocka_unit_test(test_json_escapes),
         cmocka_unit_test(test_suggestions),
         cmocka_unit_test(test_output_extension),
+        cmocka_unit_test(test_sweep_svg),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -195,22 +195,6 @@ static void range(const double *y, int n, double *lo, double *hi)
 
 /* One panel: viewport (fractions of the page), world window, light grid, framed axes with
  * ticks and numeric labels (xopt: PLplot's x-axis options, "l" for log), axis labels. */
-/* branch b of a sweep against speed, the member with Im >= 0: natural frequency in Hz
- * (zeta = 0) or damping ratio (zeta = 1); returns the number of points */
-static int branch_curve(const trike_sweep *sw, int b, int zeta, PLFLT *x, PLFLT *y)
-{
-    int np2 = 0;
-    for (int k = 0; k < sw->npts; k++) {
-        double complex l = sw->eig[(size_t)k * sw->n + b];
-        if (cimag(l) < 0)
-            continue;
-        double m = cabs(l);
-        x[np2] = sw->speeds[k];
-        y[np2++] = zeta ? (m > 0 ? -creal(l) / m : 0.0) : m / 6.283185307179586;
-    }
-    return np2;
-}
-
 /* y tick labels written out in full (0.002, not 2 with a "(x10^-3)" that PLplot puts above
    the panel, where a title or the panel above hides it: a single-pane plot read 0-6 for data
    of 0-6e-3); a tick within 1e-9 of the range of zero is 0 */
@@ -401,22 +385,96 @@ int trike_plot_nyquist(const trike_bode *b, const trike_channel_info *ch, int nb
     return plot_end(x, path, diag);
 }
 
+static void rect(double x0, double x1, double y0, double y1);
+
+/* a label in at most three lines of at most 22 characters, broken after a space or a '+'
+   (a word longer than a line is cut); the number of lines */
+static int wrap_label(const char *s, char out[3][32])
+{
+    int nl = 0;
+    while (*s && nl < 3) {
+        size_t len = strlen(s), take = len;
+        if (len > 22) {
+            take = 22;
+            while (take > 6 && s[take - 1] != ' ' && s[take - 1] != '+')
+                take--;
+            if (take <= 6)
+                take = 22;
+        }
+        if (nl == 2 && len > take) /* the last line: as much as fits */
+            take = len < 31 ? len : 31;
+        snprintf(out[nl], 32, "%.*s", (int)take, s);
+        for (size_t e = strlen(out[nl]); e > 0 && out[nl][e - 1] == ' '; e--)
+            out[nl][e - 1] = '\0';
+        nl++;
+        s += take;
+    }
+    return nl ? nl : (snprintf(out[0], 32, "%s", ""), 1);
+}
+
+/* branch b's colour among nb shown, into colour 13: Okabe & Ito's seven for up to seven, else
+   hues evenly spaced around the colour wheel at a fixed lightness */
+static void branch_colour(int b, int nb)
+{
+    if (nb <= 7) {
+        P->plscol0(13, palette[1 + b][0], palette[1 + b][1], palette[1 + b][2]);
+    } else {
+        const double h = 6.0 * b / nb, c = 0.75, x = c * (1.0 - fabs(fmod(h, 2.0) - 1.0)), m = 0.1;
+        double r = 0, g = 0, bl = 0;
+        switch ((int)h) {
+        case 0: r = c; g = x; break;
+        case 1: r = x; g = c; break;
+        case 2: g = c; bl = x; break;
+        case 3: g = x; bl = c; break;
+        case 4: r = x; bl = c; break;
+        default: r = c; bl = x; break;
+        }
+        P->plscol0(13, (int)lround(255 * (r + m)), (int)lround(255 * (g + m)), (int)lround(255 * (bl + m)));
+    }
+    P->plcol0(13);
+}
+
+/* the runs of branch b where it is oscillatory (the member with Im > 0), as frequency (Hz) or
+   damping ratio against speed, each run drawn as a line */
+static void branch_runs(const trike_sweep *sw, int b, int zeta, PLFLT *x, PLFLT *y)
+{
+    int np2 = 0;
+    for (int k = 0; k <= sw->npts; k++) {
+        const double complex l = k < sw->npts ? sw->eig[(size_t)k * sw->n + b] : 0.0;
+        if (k < sw->npts && cimag(l) > 0.0) {
+            const double m = cabs(l);
+            x[np2] = sw->speeds[k];
+            y[np2++] = zeta ? -creal(l) / m : m / 6.283185307179586;
+            continue;
+        }
+        if (np2 > 1)
+            P->plline(np2, x, y);
+        np2 = 0;
+    }
+}
+
 int trike_plot_sweep(const trike_sweep *sw, const char *path, trike_diag *diag)
 {
     if (sw->npts < 2)
         return fail(diag, path, TRIKE_EINVAL, "a sweep plot needs at least two speeds");
     const int n = sw->n, np = sw->npts;
     PLFLT *x;
-    int rc = plot_begin(path, 2 * (size_t)np, &x, diag);
+    int rc = plot_begin(path, 2 * (size_t)np + 2 * (size_t)n, &x, diag);
     if (rc != TRIKE_OK)
         return rc;
     PLFLT *y = x + np;
+    int *shown = (int *)(void *)(y + np), nshow = 0; /* the oscillatory branches, in drawing order */
     double umin = sw->speeds[0], umax = sw->speeds[np - 1], fmax_ = 0.0, zmin = 0.0, zmax = 0.0;
-    double rmin = 0.0, rmax = 0.0, imax = 0.0;
-    for (int k = 0; k < np; k++)
-        for (int b = 0; b < n; b++) {
-            double complex l = sw->eig[(size_t)k * n + b];
-            double m = cabs(l), z = m > 0 ? -creal(l) / m : 0.0;
+    double rmin = 0.0, rmax = 0.0, imax = 0.0, rall = 0.0;
+    for (int b = 0; b < n; b++) {
+        int osc = 0;
+        for (int k = 0; k < np; k++) {
+            const double complex l = sw->eig[(size_t)k * n + b];
+            rall = fmin(rall, creal(l));
+            if (!(cimag(l) > 0.0))
+                continue;
+            osc = 1;
+            const double m = cabs(l), z = -creal(l) / m;
             fmax_ = fmax(fmax_, m / 6.283185307179586);
             zmin = fmin(zmin, z);
             zmax = fmax(zmax, z);
@@ -424,50 +482,94 @@ int trike_plot_sweep(const trike_sweep *sw, const char *path, trike_diag *diag)
             rmax = fmax(rmax, creal(l));
             imax = fmax(imax, cimag(l));
         }
+        if (osc)
+            shown[nshow++] = b;
+    }
+    if (nshow == 0) { /* no oscillatory mode: the panes still show their axes */
+        fmax_ = 1.0;
+        imax = 1.0;
+        rmin = rall < 0.0 ? rall : -1.0;
+    }
     P->pladv(0);
     P->plschr(0, 0.75);
-    /* frequency against speed */
-    axes(0.08, 0.48, 0.56, 0.92, umin, umax, 0.0, fmax_ * 1.05 + 1e-9, "bcnst", "speed [m/s]",
-         "natural frequency [Hz]", "modes against speed");
-    for (int b = 0; b < n; b++) {
-        int np2 = branch_curve(sw, b, 0, x, y);
-        if (np2 < 2)
-            continue;
-        P->plcol0(2 + b % 7);
-        P->plline(np2, x, y);
-        P->plptex(x[np2 - 1], y[np2 - 1], 1.0, 0.0, 1.0, sw->label[b]);
+    /* natural frequency of the oscillatory modes against speed */
+    axes(0.09, 0.38, 0.56, 0.92, umin, umax, 0.0, fmax_ * 1.05 + 1e-9, "bcnst", "speed [m/s]",
+         "natural frequency [Hz]", "oscillatory modes against speed");
+    for (int q = 0; q < nshow; q++) {
+        branch_colour(q, nshow);
+        branch_runs(sw, shown[q], 0, x, y);
     }
-    /* damping ratio against speed */
-    axes(0.58, 0.98, 0.56, 0.92, umin, umax, fmax(zmin, -1.0) - 0.05, fmin(zmax, 1.0) + 0.05, "bcnst",
-         "speed [m/s]", "damping ratio [-]", "zeta < 0: unstable");
+    /* their damping ratio */
+    axes(0.46, 0.75, 0.56, 0.92, umin, umax, fmax(zmin, -1.0) - 0.05, fmin(zmax, 1.0) + 0.05, "bcnst",
+         "speed [m/s]", "damping ratio [-]", "damping (zeta < 0: unstable)");
     PLFLT zx[2] = {umin, umax}, zy[2] = {0.0, 0.0};
     P->plwidth(2.0);
     P->plline(2, zx, zy);
     P->plwidth(1.0);
-    for (int b = 0; b < n; b++) {
-        int np2 = branch_curve(sw, b, 1, x, y);
-        if (np2 < 2)
-            continue;
-        P->plcol0(2 + b % 7);
-        P->plline(np2, x, y);
+    for (int q = 0; q < nshow; q++) {
+        branch_colour(q, nshow);
+        branch_runs(sw, shown[q], 1, x, y);
     }
-    /* root locus over speed */
+    /* the legend: one entry per branch, in its colour, beside the panes; long labels wrapped */
+    P->plvpor(0.77, 1.0, 0.56, 0.92);
+    P->plwind(0.0, 1.0, 0.0, 1.0);
+    int lines = 0;
+    char wrapped[48][3][32];
+    int nlines[48] = {0};
+    for (int q = 0; q < nshow && q < 48; q++)
+        lines += nlines[q] = wrap_label(sw->label[shown[q]], wrapped[q]);
+    const double step = lines > 0 ? fmin(0.07, 1.0 / lines) : 0.07;
+    P->plschr(0, lines > 14 ? 0.5 : 0.6);
+    for (int q = 0, at = 0; q < nshow && q < 48; q++) {
+        branch_colour(q, nshow);
+        PLFLT lx[2] = {0.0, 0.09}, ly[2] = {1.0 - (at + 0.5) * step, 1.0 - (at + 0.5) * step};
+        P->plwidth(2.0);
+        P->plline(2, lx, ly);
+        P->plwidth(1.0);
+        for (int r = 0; r < nlines[q]; r++, at++)
+            P->plptex(0.12, 1.0 - (at + 0.5) * step, 1.0, 0.0, 0.0, wrapped[q][r]);
+    }
+    P->plschr(0, 0.75);
+    /* root locus over speed, over the oscillatory modes' range (faster real poles lie beyond
+       its left edge and are said so); at most 64 speeds marked */
     double pad = 0.05 * (rmax - rmin + 1e-9);
-    axes(0.08, 0.98, 0.08, 0.44, rmin - pad, rmax + pad, 0.0, imax * 1.05 + 1e-9, "bcnst",
-         "real part [1/s]", "imaginary part [rad/s]", "root locus over speed (blue: low, red: high speed)");
-    PLFLT ry[2] = {0.0, imax * 1.05 + 1e-9}, rx[2] = {0.0, 0.0};
+    const double x0 = rmin - pad, x1 = rmax + pad, y1 = imax * 1.05 + 1e-9;
+    int beyond = 0;
+    for (int b = 0; b < n; b++)
+        beyond += creal(sw->eig[(size_t)(np - 1) * n + b]) < x0 && cimag(sw->eig[(size_t)(np - 1) * n + b]) == 0.0;
+    char rt[160];
+    if (beyond)
+        snprintf(rt, sizeof rt, "root locus over speed (%d faster real pole%s to the left)", beyond, beyond > 1 ? "s" : "");
+    else
+        snprintf(rt, sizeof rt, "root locus over speed");
+    axes(0.09, 0.81, 0.08, 0.44, x0, x1, 0.0, y1, "bcnst", "real part [1/s]", "imaginary part [rad/s]", rt);
+    PLFLT ry[2] = {0.0, y1}, rx[2] = {0.0, 0.0};
     P->plline(2, rx, ry);
-    for (int k = 0; k < np; k++) {
-        double t = np > 1 ? (sw->speeds[k] - umin) / (umax - umin) : 0.0;
+    const int every = np > 64 ? (np + 63) / 64 : 1;
+    for (int k = 0; k < np; k += every) {
+        const double t = (sw->speeds[k] - umin) / (umax - umin);
         P->plscol0(14, (int)(255 * t), 60, (int)(255 * (1.0 - t)));
         P->plcol0(14);
         for (int b = 0; b < n; b++) {
-            double complex l = sw->eig[(size_t)k * n + b];
-            if (cimag(l) < 0)
+            const double complex l = sw->eig[(size_t)k * n + b];
+            if (cimag(l) < 0 || creal(l) < x0)
                 continue;
-            mark(creal(l), cimag(l), 0.004 * (rmax - rmin + 2 * pad), 0.006 * (imax * 1.05 + 1e-9));
+            mark(creal(l), cimag(l), 0.004 * (x1 - x0), 0.006 * y1);
         }
     }
+    /* the speed's colour bar */
+    P->plvpor(0.84, 0.86, 0.08, 0.44);
+    P->plwind(0.0, 1.0, umin, umax);
+    for (int k = 0; k < 64; k++) {
+        const double t = (k + 0.5) / 64.0;
+        P->plscol0(14, (int)(255 * t), 60, (int)(255 * (1.0 - t)));
+        P->plcol0(14);
+        rect(0.0, 1.0, umin + (umax - umin) * k / 64.0, umin + (umax - umin) * (k + 1) / 64.0);
+    }
+    P->plcol0(1);
+    P->plbox("bc", 0.0, 0, "bcmstv", 0.0, 0);
+    P->plschr(0, 0.65);
+    P->plmtex("t", 0.8, 0.5, 0.5, "speed [m/s]");
     return plot_end(x, path, diag);
 }
 
