@@ -1,4 +1,5 @@
 /* trike bode: frequency response of one channel (docs/cli.md#bode). */
+#include <stdio.h>
 #include <stdlib.h>
 #include "cli.h"
 
@@ -13,9 +14,47 @@ static const char usage[] =
     "relative (default 1e-13), else solved (Hessenberg, refined); 0 solves every point.\n"
     "--speed U1,U2,... (or A:B:N, at most 64; 8 with --plot): one response per speed on one grid,\n"
     "overlaid in the plot; JSON a list of the single-speed objects, CSV a first column speed_m_s.\n"
-    "--loop: the loop transfer function L of a loop broken at one point (see trike margins --help).\n";
+    "--loop: the loop transfer function L of a loop broken at one point (see trike margins --help).\n"
+    "The plot marks the gain and phase margins of the response taken as a loop (trike margins).\n";
 
 #define BODE_MAX_SPEEDS 64
+
+/* the plot, with each speed's margins of the response taken as a loop marked */
+static int plot(const cli_opts *o, const trike_model *model, int in, int out, const double *us, int nu,
+                const trike_bode *bode, const trike_channel_info *ch)
+{
+    trike_margins mg[8] = {{0}};
+    trike_margins_ws *ws = NULL;
+    trike_eval *ev = NULL;
+    const int n = trike_model_nstates(model);
+    int rc = trike_eval_alloc(model, &ev);
+    if (rc == TRIKE_OK) rc = trike_margins_ws_alloc(&ws, n, o->loop ? 1 : trike_model_ninputs(model),
+                                                    o->loop ? 1 : trike_model_noutputs(model));
+    for (int r = 0; rc == TRIKE_OK && r < nu; r++)
+        rc = trike_margins_alloc(&mg[r], n);
+    for (int r = 0; rc == TRIKE_OK && r < nu; r++) {
+        const trike_ss *sys;
+        trike_diag d = {0};
+        if (cli_eval(ev, us[r], &sys, &d) != TRIKE_OK || trike_margins_compute(sys, in, out, &mg[r], ws) != TRIKE_OK) {
+            mg[r].has_gm = mg[r].has_pm = 0; /* the response is drawn without its margins */
+            if (!o->quiet)
+                fprintf(stderr, "trike: bode: no margins at u = %g m/s\n", us[r]);
+        }
+    }
+    int code = -1;
+    if (rc != TRIKE_OK) {
+        code = cli_fail("bode: %s", trike_strerror(rc));
+    } else {
+        trike_diag pd = {0};
+        if ((rc = trike_plot_bode_margins(bode, ch, nu, mg, o->plot, &pd)) != TRIKE_OK)
+            code = cli_fail_plot(rc, &pd);
+    }
+    for (int r = 0; r < 8; r++)
+        trike_margins_free(&mg[r]);
+    trike_margins_ws_free(ws);
+    trike_eval_free(ev);
+    return code;
+}
 
 
 int cmd_bode(int argc, char **argv)
@@ -40,14 +79,8 @@ int cmd_bode(int argc, char **argv)
     if ((code = cli_responses(&o, model, in, out, us, nu, bode, ch)) >= 0)
         goto done;
     int rc;
-    if (o.plot) {
-        trike_diag pd = {0};
-        rc = trike_plot_bode_many(bode, ch, nu, o.plot, &pd);
-        if (rc != TRIKE_OK) {
-            code = cli_fail_plot(rc, &pd);
-            goto done;
-        }
-    }
+    if (o.plot && (code = plot(&o, model, in, out, us, nu, bode, ch)) >= 0)
+        goto done;
     if ((code = cli_open_output(&o)) < 0) {
         rc = trike_bode_write_many(bode, ch, nu, o.fmt, o.out);
         code = cli_finish_output(&o, rc, "bode");

@@ -57,7 +57,7 @@ int cmd_margins(int argc, char **argv)
             code = rc == TRIKE_ENOCONV ? EXIT_NUMERIC : code;
             goto done;
         }
-        ch[i] = (trike_channel_info){u[i], sys->inputs.name[in], sys->outputs.name[out]};
+        ch[i] = (trike_channel_info){u[i], sys->inputs.name[in], sys->outputs.name[out], trike_model_name(model)};
     }
     if (o.plot) {
         trike_bode bode[7] = {0};

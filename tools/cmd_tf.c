@@ -51,7 +51,7 @@ int cmd_tf(int argc, char **argv)
         code = rc == TRIKE_ENOCONV ? EXIT_NUMERIC : code;
         goto done;
     }
-    trike_channel_info ch = {u, sys->inputs.name[in], sys->outputs.name[out]};
+    trike_channel_info ch = {u, sys->inputs.name[in], sys->outputs.name[out], trike_model_name(model)};
     if ((code = cli_open_output(&o)) < 0) {
         rc = trike_tf_write(&tf, &ch, o.fmt, o.out);
         code = cli_finish_output(&o, rc, "tf");

@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include "io/plplot_load.h"
+#include "trike/margin.h"
 #include "trike/plot.h"
 #include "trike/sweep.h"
 #include "trike/vary.h"
@@ -247,6 +248,56 @@ int trike_plot_bode(const trike_bode *b, const trike_channel_info *ch, const cha
 int trike_plot_bode_many(const trike_bode *b, const trike_channel_info *ch, int nb, const char *path,
                          trike_diag *diag)
 {
+    return trike_plot_bode_margins(b, ch, nb, NULL, path, diag);
+}
+
+/* x (log10 Hz) of w (rad/s) on response b's grid, and its phase there by interpolation */
+static double phase_at(const trike_bode *b, double w)
+{
+    if (w <= b->w[0])
+        return b->phase_deg[0];
+    for (int k = 1; k < b->nw; k++)
+        if (w <= b->w[k]) {
+            const double t = (log(w) - log(b->w[k - 1])) / (log(b->w[k]) - log(b->w[k - 1]));
+            return b->phase_deg[k - 1] + t * (b->phase_deg[k] - b->phase_deg[k - 1]);
+        }
+    return b->phase_deg[b->nw - 1];
+}
+
+/* the margins of response r in pane 0 (magnitude) or 1 (phase), in its colour */
+static void mark_margins(const trike_bode *b, const trike_margins *mg, int r, int nb, int pane, double xlo,
+                         double xhi, double lo, double hi)
+{
+    char lab[64];
+    P->plcol0(nb == 1 ? 1 : 2 + r % 7);
+    P->plschr(0, 0.65);
+    P->plwidth(1.5);
+    if (pane == 0 && mg->has_gm && mg->w_pc > 0.0 && isfinite(mg->w_pc)) {
+        const double xv = log10(mg->w_pc / 6.283185307179586476925286766559);
+        if (xv >= xlo && xv <= xhi) {
+            PLFLT sx[2] = {xv, xv}, sy[2] = {fmax(fmin(-mg->gm_db, hi), lo), fmax(fmin(0.0, hi), lo)};
+            P->plline(2, sx, sy);
+            snprintf(lab, sizeof lab, "GM %.3g dB", mg->gm_db);
+            P->plptex(xv, 0.5 * (sy[0] + sy[1]), 1.0, 0.0, -0.1, lab);
+        }
+    }
+    if (pane == 1 && mg->has_pm && mg->w_gc > 0.0 && isfinite(mg->w_gc)) {
+        const double xv = log10(mg->w_gc / 6.283185307179586476925286766559);
+        if (xv >= xlo && xv <= xhi) {
+            const double ph = phase_at(&b[r], mg->w_gc), ref = -180.0 + 360.0 * round((ph + 180.0) / 360.0);
+            PLFLT sx[2] = {xv, xv}, sy[2] = {fmax(fmin(ref, hi), lo), fmax(fmin(ph, hi), lo)};
+            P->plline(2, sx, sy);
+            snprintf(lab, sizeof lab, "PM %.3g deg", mg->pm_deg);
+            P->plptex(xv, 0.5 * (sy[0] + sy[1]), 1.0, 0.0, -0.1, lab);
+        }
+    }
+    P->plwidth(1.0);
+    P->plschr(0, 0.9);
+}
+
+int trike_plot_bode_margins(const trike_bode *b, const trike_channel_info *ch, int nb, const trike_margins *mg,
+                            const char *path, trike_diag *diag)
+{
     if (nb < 1 || nb > 8)
         return fail(diag, path, TRIKE_EINVAL, "a Bode plot overlays 1 to 8 responses");
     size_t total = 0;
@@ -276,10 +327,13 @@ int trike_plot_bode_many(const trike_bode *b, const trike_channel_info *ch, int 
     }
     double lo, hi;
     char title[256];
+    const char *mname = ch[0].model_name && ch[0].model_name[0] ? ch[0].model_name : NULL;
     if (nb == 1)
-        snprintf(title, sizeof title, "%s / %s at u = %g m/s", ch[0].output_name, ch[0].input_name, ch[0].speed);
+        snprintf(title, sizeof title, "%s%s%s / %s at u = %g m/s", mname ? mname : "", mname ? ": " : "",
+                 ch[0].output_name, ch[0].input_name, ch[0].speed);
     else
-        snprintf(title, sizeof title, "%s / %s at %d speeds", ch[0].output_name, ch[0].input_name, nb);
+        snprintf(title, sizeof title, "%s%s%s / %s at %d speeds", mname ? mname : "", mname ? ": " : "",
+                 ch[0].output_name, ch[0].input_name, nb);
     P->pladv(0);
     for (int pane = 0; pane < 2; pane++) {
         PLFLT *y = pane ? yp : ym;
@@ -290,6 +344,17 @@ int trike_plot_bode_many(const trike_bode *b, const trike_channel_info *ch, int 
         else {
             axes_ytick = hi - lo <= 1440.0 ? 90.0 : 0.0; /* a tick every quarter turn */
             axes(0.11, 0.95, 0.10, 0.46, xlo, xhi, lo, hi, "bcnlst", "frequency [Hz]", "phase [deg]", "");
+        }
+        if (mg) { /* the references: 0 dB; -180 deg and its turns within the pane */
+            P->plcol0(1);
+            if (pane == 0 && lo < 0.0 && hi > 0.0) {
+                PLFLT rx[2] = {xlo, xhi}, ry[2] = {0.0, 0.0};
+                P->plline(2, rx, ry);
+            }
+            for (double ref = -180.0 + 360.0 * ceil((lo + 180.0) / 360.0); pane == 1 && ref < hi; ref += 360.0) {
+                PLFLT rx[2] = {xlo, xhi}, ry[2] = {ref, ref};
+                P->plline(2, rx, ry);
+            }
         }
         /* one response: magnitude vermillion, phase bluish green, as before; several: a colour
          * each (Okabe & Ito) in both panes, named in the magnitude pane's legend */
@@ -305,6 +370,8 @@ int trike_plot_bode_many(const trike_bode *b, const trike_channel_info *ch, int 
                 P->plptex(xhi - 0.02 * (xhi - xlo), hi - (0.06 + 0.07 * (double)r) * (hi - lo), 1.0, 0.0, 1.0, leg);
                 P->plschr(0, 0.9);
             }
+            if (mg)
+                mark_margins(b, &mg[r], (int)r, nb, pane, xlo, xhi, lo, hi);
         }
     }
     return plot_end(x, path, diag);

@@ -179,6 +179,7 @@ typedef struct trike_channel_info {
     double speed;             /* m/s */
     const char *input_name;
     const char *output_name;
+    const char *model_name;   /* for plot titles; NULL or "": none */
 } trike_channel_info;
 
 /* trike tf: gain, poles, zeros (with wn/zeta), relative degree, minimum phase, integrators,

@@ -28,6 +28,13 @@ int trike_plot_bode(const trike_bode *b, const trike_channel_info *ch, const cha
  * both panes and a legend of the speeds. nb = 1 is trike_plot_bode. */
 int trike_plot_bode_many(const trike_bode *b, const trike_channel_info *ch, int nb, const char *path,
                          trike_diag *diag);
+/* The same with the margins of each response taken as a loop in negative feedback
+ * (trike_margins_compute, nb of them, or NULL) marked: the gain margin as a line from the
+ * magnitude at the phase crossover up to 0 dB, the phase margin from -180 deg to the phase at
+ * the gain crossover, each labelled, with the 0 dB and -180 deg lines. */
+struct trike_margins;
+int trike_plot_bode_margins(const trike_bode *b, const trike_channel_info *ch, int nb,
+                            const struct trike_margins *mg, const char *path, trike_diag *diag);
 
 /* Pole map: the n eigenvalues eig[r * n + k] at each of ns speeds in the complex plane, a
  * cross each with its conjugate (a pair given once, as trike_modes lists it, is drawn whole;
