@@ -733,6 +733,26 @@ static void test_sweep_svg(void **state)
     unlink(svg);
 }
 
+/* bode --plot marks the margins of the golden loop (gm 3.6 = 11.1 dB, pm 29.1 deg: MATLAB's
+ * margin documentation, tests/data/margins-golden.json) and names the model in its title */
+static void test_bode_margins_svg(void **state)
+{
+    (void)state;
+    char svg[] = "/tmp/trike-test-XXXXXX.svg";
+    close(mkstemps(svg, 4));
+    const char *a[] = {"bode", TRIKE_TEST_DATA "/loop-golden.yaml", "--plot", svg, "-o", "/dev/null", NULL};
+    assert_int_equal(run(a), 0);
+    static char texts[1 << 16];
+    int outside;
+    long bytes;
+    svg_texts(svg, texts, sizeof texts, &outside, &bytes);
+    assert_non_null(strstr(texts, "\nGM 11.1 dB\n"));
+    assert_non_null(strstr(texts, "\nPM 29.1 deg\n"));
+    assert_non_null(strstr(texts, "golden loop 1: y / e at u = 0 m/s"));
+    assert_int_equal(outside, 0);
+    unlink(svg);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -749,6 +769,7 @@ int main(void)
         cmocka_unit_test(test_suggestions),
         cmocka_unit_test(test_output_extension),
         cmocka_unit_test(test_sweep_svg),
+        cmocka_unit_test(test_bode_margins_svg),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
