@@ -61,6 +61,7 @@ set(TRIKE_SOURCES
   vehicle/labels.c
   vehicle/road.c
   vehicle/camber_loop.c
+  vehicle/units.c
   vehicle/ride.c
   ${PROJECT_BINARY_DIR}/default_model.c)
 

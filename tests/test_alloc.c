@@ -84,7 +84,7 @@ static int pipeline(const char *src, FILE *sink)
     if (rc == TRIKE_OK) rc = trike_margins_ws_alloc(&mws, sys->n, sys->m, sys->p);
     if (rc == TRIKE_OK) rc = trike_margins_alloc(&mg, sys->n);
     if (rc == TRIKE_OK) rc = trike_margins_compute(sys, 0, 0, &mg, mws);
-    trike_channel_info ch = {3.0, "in", "out", NULL};
+    trike_channel_info ch = {3.0, "in", "out", NULL, NULL, NULL};
     for (int f = 0; rc == TRIKE_OK && f < 4; f++) {
         rc = trike_tf_write(&tf, &ch, (trike_format)f, sink);
         if (rc == TRIKE_OK) rc = trike_bode_write(&bode, &ch, (trike_format)f, sink);

@@ -371,7 +371,7 @@ static void *plot_big(void *path)
         big_db[k] = -10.0 * log10(1.0 + big_w[k] * big_w[k]);
         big_ph[k] = -atan(big_w[k]) * 57.29577951308232;
     }
-    trike_channel_info ch = {1.0, "u", "y", NULL};
+    trike_channel_info ch = {1.0, "u", "y", NULL, NULL, NULL};
     static int rc;
     rc = trike_plot_bode(&b, &ch, path, NULL);
     return &rc;

@@ -86,7 +86,8 @@ int cli_responses(const cli_opts *o, const trike_model *model, int in, int out, 
         rc = bode_at(ev, us[r], in, out, o, ws, &tf, &siso, fw, w, nw, &bode[r], &sys, &singular, &d);
         /* the model's names: the evaluated system goes with this function's workspace */
         ch[r] = (trike_channel_info){us[r], cli_input_name(model, in), cli_output_name(model, out),
-                                     trike_model_name(model)};
+                                     trike_model_name(model), trike_model_unit(model, cli_input_name(model, in)),
+                                     trike_model_unit(model, cli_output_name(model, out))};
     }
     if (singular && !o->quiet)
         fprintf(stderr, "trike: %s: the grid hits a pole on the imaginary axis (|H| = inf there)\n", o->cmd);

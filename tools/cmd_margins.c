@@ -57,7 +57,9 @@ int cmd_margins(int argc, char **argv)
             code = rc == TRIKE_ENOCONV ? EXIT_NUMERIC : code;
             goto done;
         }
-        ch[i] = (trike_channel_info){u[i], sys->inputs.name[in], sys->outputs.name[out], trike_model_name(model)};
+        ch[i] = (trike_channel_info){u[i], sys->inputs.name[in], sys->outputs.name[out], trike_model_name(model),
+                                     trike_model_unit(model, sys->inputs.name[in]),
+                                     trike_model_unit(model, sys->outputs.name[out])};
     }
     if (o.plot) {
         trike_bode bode[7] = {0};

@@ -273,7 +273,18 @@ int cmd_sim(int argc, char **argv)
             char title[160];
             snprintf(title, sizeof title, "%s response to %s at u = %g m/s", signal, sys->inputs.name[in], u);
             trike_diag d = {0};
-            rc = trike_plot_time(ta, nt, ya, sys->p, sel, nsel, &sys->outputs, title, o.plot, &d);
+            /* the outputs with their units, as the panes' labels */
+            trike_names lab = {0};
+            rc = trike_names_alloc(&lab, sys->p, "y");
+            for (int q = 0; rc == TRIKE_OK && q < sys->p; q++) {
+                const char *unit = trike_model_unit(model, sys->outputs.name[q]);
+                char buf[160];
+                snprintf(buf, sizeof buf, unit[0] ? "%s [%s]" : "%s", sys->outputs.name[q], unit);
+                rc = trike_names_set(&lab, q, buf);
+            }
+            if (rc == TRIKE_OK)
+                rc = trike_plot_time(ta, nt, ya, sys->p, sel, nsel, &lab, title, o.plot, &d);
+            trike_names_free(&lab);
             if (rc != TRIKE_OK)
                 code = cli_fail_plot(rc, &d);
         }

@@ -51,7 +51,8 @@ int cmd_tf(int argc, char **argv)
         code = rc == TRIKE_ENOCONV ? EXIT_NUMERIC : code;
         goto done;
     }
-    trike_channel_info ch = {u, sys->inputs.name[in], sys->outputs.name[out], trike_model_name(model)};
+    trike_channel_info ch = {u, sys->inputs.name[in], sys->outputs.name[out], trike_model_name(model),
+                             trike_model_unit(model, sys->inputs.name[in]), trike_model_unit(model, sys->outputs.name[out])};
     if ((code = cli_open_output(&o)) < 0) {
         rc = trike_tf_write(&tf, &ch, o.fmt, o.out);
         code = cli_finish_output(&o, rc, "tf");

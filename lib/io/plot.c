@@ -225,9 +225,24 @@ static void axes(double vx0, double vx1, double vy0, double vy1, double xmin, do
     /* custom labels ("o") for a log x axis; a linear one keeps PLplot's */
     snprintf(xo, sizeof xo, "%s%s", xopt, strchr(xopt, 'l') ? "o" : "");
     P->plbox(xo, 0.0, 0, "bcnstvo", axes_ytick, 0);
+    /* the y label clear of the tick labels: their longest text on a 1-2-5 grid of about five
+       ticks (PLplot's choice) or the interval given, at about 0.85 of a character height per
+       character */
+    double step = axes_ytick;
+    if (!(step > 0.0)) {
+        const double raw = (ymax - ymin) / 5.0, dec = pow(10.0, floor(log10(raw))), f = raw / dec;
+        step = dec * (f < 1.5 ? 1.0 : f < 3.5 ? 2.0 : f < 7.5 ? 5.0 : 10.0);
+    }
+    size_t longest = 1;
+    for (double v = ceil(ymin / step) * step, k = 0; v <= ymax && k < 64; v += step, k++) {
+        char lab[32];
+        tick_label(PL_Y_AXIS, v, lab, sizeof lab, &span);
+        longest = strlen(lab) > longest ? strlen(lab) : longest;
+    }
     axes_ytick = 0.0;
     P->plslabelfunc(NULL, NULL);
-    P->pllab(xlab, ylab, title);
+    P->pllab(xlab, "", title);
+    P->plmtex("l", 1.2 + 0.85 * (double)longest, 0.5, 0.5, ylab);
 }
 
 /* a point as a small cross of two line segments, half-sizes hx, hy in world units: real paths
@@ -278,7 +293,7 @@ static void mark_margins(const trike_bode *b, const trike_margins *mg, int r, in
             PLFLT sx[2] = {xv, xv}, sy[2] = {fmax(fmin(-mg->gm_db, hi), lo), fmax(fmin(0.0, hi), lo)};
             P->plline(2, sx, sy);
             snprintf(lab, sizeof lab, "GM %.3g dB", mg->gm_db);
-            P->plptex(xv, 0.5 * (sy[0] + sy[1]), 1.0, 0.0, -0.1, lab);
+            P->plptex(xv, 0.5 * (sy[0] + sy[1]) - 0.08 * r * (hi - lo), 1.0, 0.0, -0.1, lab); /* one under another */
         }
     }
     if (pane == 1 && mg->has_pm && mg->w_gc > 0.0 && isfinite(mg->w_gc)) {
@@ -288,7 +303,7 @@ static void mark_margins(const trike_bode *b, const trike_margins *mg, int r, in
             PLFLT sx[2] = {xv, xv}, sy[2] = {fmax(fmin(ref, hi), lo), fmax(fmin(ph, hi), lo)};
             P->plline(2, sx, sy);
             snprintf(lab, sizeof lab, "PM %.3g deg", mg->pm_deg);
-            P->plptex(xv, 0.5 * (sy[0] + sy[1]), 1.0, 0.0, -0.1, lab);
+            P->plptex(xv, 0.5 * (sy[0] + sy[1]) - 0.08 * r * (hi - lo), 1.0, 0.0, -0.1, lab);
         }
     }
     P->plwidth(1.0);
@@ -339,8 +354,17 @@ int trike_plot_bode_margins(const trike_bode *b, const trike_channel_info *ch, i
         PLFLT *y = pane ? yp : ym;
         P->plschr(0, 0.9);
         range(y, (int)total, &lo, &hi);
-        if (pane == 0)
-            axes(0.11, 0.95, 0.56, 0.92, xlo, xhi, lo, hi, "bclnst", "", "magnitude [dB]", title);
+        if (pane == 0) {
+            /* dB of |H| in the channel's units, where they are known */
+            const char *iu = ch[0].input_unit, *ou = ch[0].output_unit;
+            char ml[128] = "magnitude [dB]";
+            if (iu && ou && (iu[0] || ou[0])) {
+                const int pi = strchr(iu, ' ') || strchr(iu, '/'), po = strchr(ou, ' ') || strchr(ou, '/');
+                snprintf(ml, sizeof ml, "magnitude [dB re 1 %s%s%s/%s%s%s]", po ? "(" : "", ou[0] ? ou : "1",
+                         po ? ")" : "", pi ? "(" : "", iu[0] ? iu : "1", pi ? ")" : "");
+            }
+            axes(0.11, 0.95, 0.56, 0.92, xlo, xhi, lo, hi, "bclnst", "", ml, title);
+        }
         else {
             axes_ytick = hi - lo <= 1440.0 ? 90.0 : 0.0; /* a tick every quarter turn */
             axes(0.11, 0.95, 0.10, 0.46, xlo, xhi, lo, hi, "bcnlst", "frequency [Hz]", "phase [deg]", "");

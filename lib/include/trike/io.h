@@ -180,6 +180,7 @@ typedef struct trike_channel_info {
     const char *input_name;
     const char *output_name;
     const char *model_name;   /* for plot titles; NULL or "": none */
+    const char *input_unit, *output_unit; /* for plot labels (trike_model_unit); NULL or "": none */
 } trike_channel_info;
 
 /* trike tf: gain, poles, zeros (with wn/zeta), relative degree, minimum phase, integrators,

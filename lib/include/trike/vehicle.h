@@ -155,6 +155,10 @@ const trike_three_wheeler *trike_model_three_wheeler(const trike_model *model);
 const trike_tw_geometry *trike_model_tw_geometry(const trike_model *model);
 const trike_quarter_car *trike_model_quarter_car(const trike_model *model);
 
+/* The SI unit of a channel or state of a vehicle model ("rad/s" for yaw_rate, "N" for
+ * tyre_force_front, "N m" for T_steer, ...); "" for generic models and unknown names. */
+const char *trike_model_unit(const trike_model *model, const char *name);
+
 /* The three-wheeler's active camber loop (theory.md 8.4), broken at the actuator's command:
  * the loop's state is camber_actuator and its time constant camber_control.time_constant
  * (trike/loop.h, kind TRIKE_LOOP_STATE, named "camber_loop"). TRIKE_ENOTSUP with msg filled
