@@ -753,6 +753,35 @@ static void test_bode_margins_svg(void **state)
     unlink(svg);
 }
 
+/* text tables fit 120 columns: the modes' labels wrap and their dominant coordinates go under
+ * each row, info's long lists wrap; nothing is lost (the coordinates are those of the CSV) */
+static void test_table_width(void **state)
+{
+    (void)state;
+    static const char *const cmds[][4] = {{"modes", NULL}, {"sweep", "--speeds", "1:20:5", NULL}, {"info", NULL},
+                                         {"modes", "--speed", "3", NULL}};
+    for (size_t c = 0; c < sizeof cmds / sizeof cmds[0]; c++) {
+        assert_int_equal(run(cmds[c]), 0);
+        int w = 0, worst = 0;
+        for (const char *p = out; *p; p++) {
+            if (*p == '\n') {
+                worst = w > worst ? w : worst;
+                w = 0;
+            } else if (((unsigned char)*p & 0xC0) != 0x80) {
+                w++;
+            }
+        }
+        if (worst > 120)
+            fail_msg("trike %s: a line of %d columns", cmds[c][0], worst);
+    }
+    const char *m[] = {"modes", NULL};
+    assert_int_equal(run(m), 0);
+    assert_non_null(strstr(out, "dominant coordinates: steer(1.00) roll(0.87) yaw_rate(0.57) lateral_velocity(0.52)\n"));
+    const char *mc[] = {"modes", "-f", "csv", NULL};
+    assert_int_equal(run(mc), 0);
+    assert_non_null(strstr(out, "weave,steer(1.00);roll(0.87);yaw_rate(0.57);lateral_velocity(0.52)"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -770,6 +799,7 @@ int main(void)
         cmocka_unit_test(test_output_extension),
         cmocka_unit_test(test_sweep_svg),
         cmocka_unit_test(test_bode_margins_svg),
+        cmocka_unit_test(test_table_width),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

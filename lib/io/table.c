@@ -8,6 +8,7 @@ struct trike_table {
     int ncols, nrows, cap;
     char **cells; /* (nrows + 1) x ncols, row-major, row 0 = headers */
     int *numeric;
+    int *wrap;    /* 1: may wrap; 2: a trailer (trike_table_set_wrap, _set_trailer) */
 };
 
 static char *dup_s(const char *s)
@@ -27,6 +28,7 @@ void trike_table_free(trike_table *t)
         free(t->cells[i]);
     free(t->cells);
     free(t->numeric);
+    free(t->wrap);
     free(t);
 }
 
@@ -42,7 +44,8 @@ int trike_table_alloc(trike_table **out, int ncols, const char *const *headers)
     t->cap = 16;
     t->cells = calloc((size_t)(t->cap + 1) * (size_t)ncols, sizeof(char *));
     t->numeric = calloc((size_t)ncols, sizeof(int));
-    if (!t->cells || !t->numeric) {
+    t->wrap = calloc((size_t)ncols, sizeof(int));
+    if (!t->cells || !t->numeric || !t->wrap) {
         trike_table_free(t);
         return TRIKE_ENOMEM;
     }
@@ -59,6 +62,18 @@ void trike_table_set_numeric(trike_table *t, int j)
 {
     if (j >= 0 && j < t->ncols)
         t->numeric[j] = 1;
+}
+
+void trike_table_set_wrap(trike_table *t, int j)
+{
+    if (j >= 0 && j < t->ncols)
+        t->wrap[j] = 1;
+}
+
+void trike_table_set_trailer(trike_table *t, int j)
+{
+    if (j >= 0 && j < t->ncols)
+        t->wrap[j] = 2;
 }
 
 int trike_table_add_row(trike_table *t, const char *const *cells)
@@ -167,6 +182,120 @@ void trike_table_write_rule(FILE *fp, trike_format fmt, int nc, const int *w, co
     }
 }
 
+/* the bytes of s's first line of at most width display columns, broken after a space, '+' or
+   ',' where one is (else cut at width); *next: where the following line starts (spaces
+   skipped) */
+static size_t line_of(const char *s, int width, const char **next)
+{
+    size_t brk = 0, end = 0;
+    int w = 0;
+    for (size_t i = 0; s[i]; i++) {
+        if (((unsigned char)s[i] & 0xC0) != 0x80) {
+            if (w == width)
+                break;
+            w++;
+        }
+        end = i + 1;
+        if (s[i] == ' ' || s[i] == '+' || s[i] == ',')
+            brk = i + 1;
+    }
+    size_t len = !s[end] || brk == 0 ? end : brk;
+    const char *n = s + len;
+    while (*n == ' ')
+        n++;
+    *next = n;
+    while (len > 0 && s[len - 1] == ' ')
+        len--;
+    return len;
+}
+
+/* a text table too wide for TRIKE_TABLE_WIDTH: trailers under their rows, wrap columns over
+   continuation lines */
+static int write_narrow(const trike_table *t, FILE *fp, int *w)
+{
+    const int nc = t->ncols, nr = t->nrows + 1;
+    int total = 0, fixed = 0, nwrap = 0, natural = 0;
+    for (int j = 0; j < nc; j++) {
+        if (t->wrap[j] == 2)
+            continue;
+        total += w[j] + (total ? 2 : 0);
+        if (t->wrap[j] == 1) {
+            nwrap++;
+            natural += w[j];
+        } else {
+            fixed += w[j] + 2;
+        }
+    }
+    if (total > TRIKE_TABLE_WIDTH && nwrap) { /* share what is left among the wrap columns */
+        const int avail = TRIKE_TABLE_WIDTH - fixed - 2 * (nwrap - 1);
+        for (int j = 0; j < nc; j++)
+            if (t->wrap[j] == 1) {
+                int share = natural > 0 ? avail * w[j] / natural : avail / nwrap;
+                share = share < 12 ? 12 : share;
+                const int hw = trike_table_width(t->cells[j], TRIKE_FORMAT_TABLE);
+                w[j] = share < w[j] ? (share > hw ? share : hw) : w[j];
+            }
+    }
+    const int indent = (nc > 2 ? w[0] + w[1] + 4 : 4);
+    const char *cur[64];
+    char seg[64][512];
+    const char *cells[64];
+    int kw[64], knum[64];
+    if (nc > 64)
+        return TRIKE_EINVAL;
+    int n = 0;
+    for (int j = 0; j < nc; j++)
+        if (t->wrap[j] != 2) {
+            kw[n] = w[j];
+            knum[n++] = t->numeric[j];
+        }
+    for (int i = 0; i < nr; i++) {
+        const char *const *row = (const char *const *)t->cells + (size_t)i * nc;
+        for (int j = 0; j < nc; j++)
+            cur[j] = row[j];
+        for (int line = 0;; line++) {
+            int more = 0, k = 0;
+            for (int j = 0; j < nc; j++) {
+                if (t->wrap[j] == 2)
+                    continue;
+                if (t->wrap[j] == 1 && i > 0) {
+                    const char *next;
+                    size_t len = line_of(cur[j], w[j], &next);
+                    snprintf(seg[k], sizeof seg[k], "%.*s", (int)len, cur[j]);
+                    cur[j] = next;
+                    more |= *next != '\0';
+                } else {
+                    snprintf(seg[k], sizeof seg[k], "%s", line ? "" : cur[j]);
+                }
+                cells[k] = seg[k];
+                k++;
+            }
+            trike_table_write_row(fp, TRIKE_FORMAT_TABLE, n, cells, kw, knum, i == 0);
+            if (!more)
+                break;
+        }
+        if (i == 0) {
+            trike_table_write_rule(fp, TRIKE_FORMAT_TABLE, n, kw, knum);
+            continue;
+        }
+        for (int j = 0; j < nc; j++) { /* the trailers: "header: text", wrapped */
+            if (t->wrap[j] != 2 || !row[j][0])
+                continue;
+            char buf[1024];
+            snprintf(buf, sizeof buf, "%s: %s", t->cells[j], row[j]);
+            const char *p = buf;
+            for (int line = 0; *p; line++) {
+                const char *next;
+                const int width = TRIKE_TABLE_WIDTH - indent - (line ? 2 : 0);
+                size_t len = line_of(p, width > 20 ? width : 20, &next);
+                fprintf(fp, "%*s%.*s\n", indent + (line ? 2 : 0), "", (int)len, p);
+                p = next;
+            }
+        }
+    }
+    return ferror(fp) ? TRIKE_EIO : TRIKE_OK;
+}
+
 int trike_table_write(const trike_table *t, trike_format fmt, FILE *fp)
 {
     const int nc = t->ncols, nr = t->nrows + 1;
@@ -181,6 +310,16 @@ int trike_table_write(const trike_table *t, trike_format fmt, FILE *fp)
             if (cw > w[j])
                 w[j] = cw;
         }
+    int total = 0, special = 0;
+    for (int j = 0; j < nc; j++) {
+        total += w[j] + (j ? 2 : 0);
+        special |= t->wrap[j];
+    }
+    if (fmt == TRIKE_FORMAT_TABLE && special && total > TRIKE_TABLE_WIDTH) {
+        int rc = write_narrow(t, fp, w);
+        free(w);
+        return rc;
+    }
     for (int i = 0; i < nr; i++) {
         trike_table_write_row(fp, fmt, nc, (const char *const *)t->cells + (size_t)i * nc, w, t->numeric, i == 0);
         if (i == 0)

@@ -156,6 +156,10 @@ static int modes_header(trike_modes_writer *w, const trike_modes_report *rep0)
     for (int j = 0; rc == TRIKE_OK && j < w->nc; j++)
         if (numeric[j])
             trike_table_set_numeric(w->t, j);
+    if (rc == TRIKE_OK) { /* within 120 columns: the label wraps, the coordinates go under the row */
+        trike_table_set_wrap(w->t, w->nbase - 2);
+        trike_table_set_trailer(w->t, w->nbase - 1);
+    }
     return rc;
 }
 
@@ -385,6 +389,7 @@ int trike_info_write(const trike_model *md, trike_format fmt, FILE *fp)
     int rc = trike_table_alloc(&t, 2, hdr);
     if (rc != TRIKE_OK)
         return rc;
+    trike_table_set_wrap(t, 1); /* long lists over lines, within 120 columns */
     char buf[4096];
     const char *row[2] = {"", buf};
 #define ROW(key, ...)                                       \

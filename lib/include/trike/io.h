@@ -38,6 +38,13 @@ void trike_table_free(trike_table *t);
 int trike_table_add_row(trike_table *t, const char *const *cells);
 /* Marks column j as numeric (right-aligned in text tables). */
 void trike_table_set_numeric(trike_table *t, int j);
+/* Text tables wider than TRIKE_TABLE_WIDTH columns: a trailer column leaves the row and is
+ * written under it as "header: text" (indented under the third column), and wrap columns are
+ * broken at spaces, '+' and ',' over continuation lines, so that the lines fit; CSV and
+ * Markdown are unchanged. */
+#define TRIKE_TABLE_WIDTH 120
+void trike_table_set_wrap(trike_table *t, int j);
+void trike_table_set_trailer(trike_table *t, int j);
 /* Writes the table as text, CSV or Markdown (TRIKE_EINVAL for JSON). TRIKE_EIO. */
 int trike_table_write(const trike_table *t, trike_format fmt, FILE *fp);
 
