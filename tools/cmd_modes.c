@@ -141,9 +141,11 @@ int cmd_modes(int argc, char **argv)
         mw = NULL;
     }
     if (code < 0 && rc == TRIKE_OK && o.plot) {
-        char title[160];
-        snprintf(title, sizeof title, nu == 1 ? "eigenvalues at u = %g m/s" : "eigenvalues at %.0f speeds",
+        char title[320], what[64];
+        snprintf(what, sizeof what, nu == 1 ? "eigenvalues at u = %g m/s" : "eigenvalues at %.0f speeds",
                  nu == 1 ? u[0] : (double)nu);
+        const char *mn = trike_model_name(model);
+        snprintf(title, sizeof title, "%s%s%s", mn, mn[0] ? ": " : "", what);
         trike_diag pd = {0};
         int prc = trike_plot_pz(eigs, n, u, nu, title, o.plot, &pd);
         if (prc != TRIKE_OK)

@@ -110,7 +110,8 @@ int cmd_ride(int argc, char **argv)
         }
         int sel[3] = {0, 1, 2};
         char title[200];
-        snprintf(title, sizeof title, "%s at %g km/h", spec, u * 3.6);
+        const char *mn = trike_model_name(model);
+        snprintf(title, sizeof title, "%s%s%s at %g km/h", mn, mn[0] ? ": " : "", spec, u * 3.6);
         rc = trike_plot_time(ride.t, nt, y, 3, sel, 3, &nm, title, o.plot, &d);
         free(y);
         trike_names_free(&nm);

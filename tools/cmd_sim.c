@@ -270,8 +270,10 @@ int cmd_sim(int argc, char **argv)
         double *ta = malloc((size_t)nt * sizeof *ta), *ya = malloc((size_t)nt * sys->p * sizeof *ya);
         rc = ta && ya ? sim_all(&src, ta, ya) : TRIKE_ENOMEM;
         if (rc == TRIKE_OK) {
-            char title[160];
-            snprintf(title, sizeof title, "%s response to %s at u = %g m/s", signal, sys->inputs.name[in], u);
+            char title[320];
+            const char *mn = trike_model_name(model);
+            snprintf(title, sizeof title, "%s%s%s response to %s at u = %g m/s", mn, mn[0] ? ": " : "", signal,
+                     sys->inputs.name[in], u);
             trike_diag d = {0};
             /* the outputs with their units, as the panes' labels */
             trike_names lab = {0};

@@ -425,11 +425,13 @@ int trike_plot_nyquist(const trike_bode *b, const trike_channel_info *ch, int nb
         return rc;
     PLFLT *y = x + total;
     char title[256];
+    const char *mname = ch[0].model_name && ch[0].model_name[0] ? ch[0].model_name : NULL;
     if (nb == 1)
-        snprintf(title, sizeof title, "Nyquist: L = %s / %s at u = %g m/s", ch[0].output_name, ch[0].input_name,
-                 ch[0].speed);
+        snprintf(title, sizeof title, "%s%sNyquist: L = %s / %s at u = %g m/s", mname ? mname : "", mname ? ": " : "",
+                 ch[0].output_name, ch[0].input_name, ch[0].speed);
     else
-        snprintf(title, sizeof title, "Nyquist: L = %s / %s at %d speeds", ch[0].output_name, ch[0].input_name, nb);
+        snprintf(title, sizeof title, "%s%sNyquist: L = %s / %s at %d speeds", mname ? mname : "", mname ? ": " : "",
+                 ch[0].output_name, ch[0].input_name, nb);
     P->pladv(0);
     P->plschr(0, 0.9);
     /* square on the 960 x 720 page (0.6 of its width is 0.8 of its height): circles are round */
