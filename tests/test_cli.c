@@ -490,6 +490,55 @@ static void test_export(void **state)
     const char *fm[] = {"export", "--format=m", NULL};
     assert_int_equal(run(fm), 0);
     assert_non_null(strstr(out, "sys = ss(A, B, C, D"));
+    /* the script in Octave's control package, where it is installed (the suite does not need
+       it): sys is an ss object whose A has trike's eigenvalues, to the rounding of two
+       eigensolvers on this A (the modes' condition numbers reach 1.4e4 and ||A|| 7e5: 1e-6
+       absolute, each Octave eigenvalue against the nearest of trike's) */
+    if (access("/usr/bin/octave-cli", X_OK) == 0) {
+        char mfile[] = "/tmp/trike-test-XXXXXX.m", ofile[] = "/tmp/trike-test-XXXXXX.txt";
+        close(mkstemps(mfile, 2));
+        close(mkstemps(ofile, 4));
+        const char *mo[] = {"export", "--speed", "8.33", "-o", mfile, NULL};
+        assert_int_equal(run(mo), 0);
+        char cmd[1024];
+        snprintf(cmd, sizeof cmd,
+                 "/usr/bin/octave-cli --no-gui --eval \"pkg load control; run('%s'); assert(isa(sys, 'ss')); "
+                 "e = eig(sys.A); printf('%%.17g %%.17g\\n', [real(e) imag(e)]');\" > %s 2>/dev/null",
+                 mfile, ofile);
+        assert_int_equal(system(cmd), 0);
+        trike_modal_ws *mw;
+        trike_modes md;
+        assert_int_equal(trike_modal_ws_alloc(&mw, n), TRIKE_OK);
+        assert_int_equal(trike_modes_alloc(&md, n, n), TRIKE_OK);
+        assert_int_equal(trike_modal(&sys->A, 0, &md, mw), TRIKE_OK);
+        double complex lam[64];
+        int nl = 0;
+        for (int k = 0; k < md.count; k++) {
+            lam[nl++] = md.mode[k].eigenvalue;
+            if (cimag(md.mode[k].eigenvalue) != 0.0)
+                lam[nl++] = conj(md.mode[k].eigenvalue);
+        }
+        assert_int_equal(nl, n);
+        FILE *f = fopen(ofile, "r");
+        assert_non_null(f);
+        double re, im, worst = 0.0;
+        int got = 0;
+        while (fscanf(f, "%lf %lf", &re, &im) == 2) {
+            const double complex z = re + I * im;
+            worst = fmax(worst, cabs(ts_nearest(lam, nl, z) - z));
+            got++;
+        }
+        fclose(f);
+        assert_int_equal(got, n);
+        print_message("export in Octave: eig(sys.A) within %.2g of trike's\n", worst);
+        assert_true(worst <= 1e-6);
+        trike_modes_free(&md);
+        trike_modal_ws_free(mw);
+        unlink(mfile);
+        unlink(ofile);
+    } else {
+        print_message("export in Octave: skipped (no /usr/bin/octave-cli)\n");
+    }
     trike_eval_free(ev);
     trike_model_free(m);
     unlink(path);
