@@ -336,6 +336,18 @@ static void test_lti_commands(void **state)
     assert_int_equal(run(m4), 2);
     const char *m5[] = {"sim", TRIKE_TEST_DATA "/loop-golden.yaml", "--signal", "sine:freq=-1", NULL};
     assert_int_equal(run(m5), 2);
+    /* a sine above the grid's Nyquist frequency, a step too long for exp(A h): refused */
+    const char *m5b[] = {"sim", "--signal", "sine:freq=1e308", "--t", "0:1:3", "--output", "yaw_rate", NULL};
+    assert_int_equal(run(m5b), 2);
+    assert_non_null(strstr(err, "Nyquist"));
+    char sigf[] = "/tmp/trike-test-XXXXXX.csv";
+    int sfd = mkstemps(sigf, 4);
+    assert_true(sfd >= 0 && write(sfd, "t,w\n0,0\n1e300,1\n", 16) == 16);
+    close(sfd);
+    const char *m5c[] = {"sim", "--signal", sigf, "--output", "yaw_rate", NULL};
+    assert_int_equal(run(m5c), 2);
+    assert_non_null(strstr(err, "too long for this system"));
+    unlink(sigf);
     /* the free response of x' = A x from x0 = e3: y = 25 x3, x3(0) = 1 */
     const char *m6[] = {"sim", TRIKE_TEST_DATA "/loop-golden.yaml", "--signal", "initial", "--x0", "0,0,1", "--t", "0:1:3", "-f", "csv", NULL};
     assert_int_equal(run(m6), 0);

@@ -73,6 +73,85 @@ static void test_expm_closed_forms(void **state)
     expm_case(2, A3, ex3, 1e-13, "badly scaled");
 }
 
+/* Stiff: exp(h [[-v, 1], [0, -1]]) = [[e^-vh, (e^-h - e^-vh) / (v - 1)], [0, e^-h]] for v =
+ * 1e6 .. 1e150 (40 .. 500 squarings, where the plain squarings lost up to every digit of
+ * e^-h: issue 14), entrywise to 8 eps; a 3 x 3 one behind an exact similarity; and the ZOH
+ * step response of the stiff system through trike_sim against its closed form. (Behind an
+ * orthogonal similarity the slow eigenvalues of the rounded matrix move by eps ||A|| = 1e-4,
+ * so no method can do better than that there: conditioning, not the algorithm.) */
+static void test_expm_stiff(void **state)
+{
+    (void)state;
+    const double vs[] = {1e6, 1e12, 1e20, 1e150}, h = 0.5;
+    trike_mat A, E;
+    trike_expm_ws *ws;
+    assert_int_equal(trike_mat_alloc(&A, 2, 2), TRIKE_OK);
+    assert_int_equal(trike_mat_alloc(&E, 2, 2), TRIKE_OK);
+    assert_int_equal(trike_expm_ws_alloc(&ws, 2), TRIKE_OK);
+    for (int k = 0; k < 4; k++) {
+        const double v = vs[k];
+        TRIKE_MAT_AT(A, 0, 0) = -v * h;
+        TRIKE_MAT_AT(A, 0, 1) = h;
+        TRIKE_MAT_AT(A, 1, 0) = 0.0;
+        TRIKE_MAT_AT(A, 1, 1) = -h;
+        assert_int_equal(trike_expm(&A, &E, ws), TRIKE_OK);
+        const double ex[4] = {exp(-v * h), (exp(-h) - exp(-v * h)) / (v - 1.0), 0.0, exp(-h)};
+        for (int i = 0; i < 2; i++)
+            for (int j = 0; j < 2; j++) {
+                const double got = TRIKE_MAT_AT(E, i, j), want = ex[2 * i + j];
+                if (!(fabs(got - want) <= 8.0 * DBL_EPSILON * fabs(want)))
+                    fail_msg("v = %g: exp entry (%d, %d) = %.17g, exact %.17g", v, i, j, got, want);
+            }
+    }
+    trike_expm_ws_free(ws);
+    trike_mat_free(&A);
+    trike_mat_free(&E);
+    /* hidden: P D T D^-1 P^T with T = h [[-1e12, 1, 0], [0, -1, 2], [0, 0, -3]], D = diag(4, 1/8,
+       2) and P the cycle (3 1 2): exact in floating point, so its exponential is exactly P D
+       exp(T) D^-1 P^T, and the matrix is full below the diagonal (the Schur path reorders it).
+       exp(T): diagonal e^{t_ii}, the superdiagonal by the 2 x 2 formula, the corner by the
+       divided difference t12 t23 f[t11, t22, t33] (Higham, Functions of Matrices, 4.16).
+       Normwise to 1e-14: the large entry's decay e^-5e11 = 0 and the slow block's few ulps */
+    const double T[9] = {-1e12 * h, h, 0, 0, -h, 2 * h, 0, 0, -3 * h}, d[3] = {4.0, 0.125, 2.0};
+    const int perm[3] = {2, 0, 1};
+    const double l1 = T[0], l2 = T[4], l3 = T[8];
+    const double f12 = (exp(l1) - exp(l2)) / (l1 - l2), f23 = (exp(l2) - exp(l3)) / (l2 - l3);
+    const double et[9] = {exp(l1), T[1] * f12, T[1] * T[5] * (f12 - f23) / (l1 - l3), 0, exp(l2), T[5] * f23, 0, 0,
+                          exp(l3)};
+    double a[9], ex[9];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            a[3 * perm[i] + perm[j]] = d[i] * T[3 * i + j] / d[j];
+            ex[3 * perm[i] + perm[j]] = d[i] * et[3 * i + j] / d[j];
+        }
+    expm_case(3, a, ex, 1e-14, "stiff, permuted and scaled");
+    /* trike_sim of x1' = -v x1 + x2 + w, x2' = -x2 + w from rest, w = 1: x2 = 1 - e^-t and
+       x1 = (1 + x2 - ...)/v to first order: checked as v x1 - 1 - x2 -> 0 within 1/v */
+    trike_ss sys;
+    assert_int_equal(trike_ss_alloc(&sys, 2, 1, 2, 0), TRIKE_OK);
+    const double v = 1e12;
+    TRIKE_MAT_AT(sys.A, 0, 0) = -v;
+    TRIKE_MAT_AT(sys.A, 0, 1) = 1.0;
+    TRIKE_MAT_AT(sys.A, 1, 1) = -1.0;
+    TRIKE_MAT_AT(sys.B, 0, 0) = TRIKE_MAT_AT(sys.B, 1, 0) = 1.0;
+    TRIKE_MAT_AT(sys.C, 0, 0) = TRIKE_MAT_AT(sys.C, 1, 1) = 1.0;
+    trike_sim_ws *sw;
+    assert_int_equal(trike_sim_ws_alloc(&sw, 2, 1, 2), TRIKE_OK);
+    assert_int_equal(trike_sim_discretize(&sys, h, sw), TRIKE_OK);
+    assert_int_equal(trike_sim_start(sw, NULL), TRIKE_OK);
+    double y[2 * 5];
+    assert_int_equal(trike_sim_advance_step(sw, 0, 5, y), TRIKE_OK);
+    for (int k = 0; k < 5; k++) {
+        const double t = k * h, x2 = 1.0 - exp(-t);
+        if (!(fabs(y[2 * k + 1] - x2) <= 8.0 * DBL_EPSILON))
+            fail_msg("stiff step: x2(%g) = %.17g, exact %.17g", t, y[2 * k + 1], x2);
+        if (k > 0 && !(fabs(v * y[2 * k] - (1.0 + x2)) <= 1e-9))
+            fail_msg("stiff step: v x1(%g) = %.17g, 1 + x2 = %.17g", t, v * y[2 * k], 1.0 + x2);
+    }
+    trike_sim_ws_free(sw);
+    trike_ss_free(&sys);
+}
+
 /* m q'' + c q' + k q = w with w = 1 on [0, T1), 3 on [T1, ...): the superposition of two
  * closed-form step responses, sampled exactly by the ZOH recursion */
 static void test_zoh_exact(void **state)
@@ -378,6 +457,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_csv_reader),
+        cmocka_unit_test(test_expm_stiff),
         cmocka_unit_test(test_step_info),
         cmocka_unit_test(test_pieces),
         cmocka_unit_test(test_expm_closed_forms),

@@ -261,6 +261,11 @@ int cmd_sim(int argc, char **argv)
             x0[i] = TRIKE_MAT_AT(sys->B, i, in); /* x(0+) = B e_j */
     /* the step between samples: the file's, or T / (N - 1) as the grid's first step */
     const double h = kind == 3 ? t[1] - t[0] : src.tend * 1 / (nt - 1);
+    if (kind == 2 && !(freq * h <= 0.5)) { /* sampled above Nyquist the sine is another (aliased) one */
+        code = cli_fail("--signal sine: freq = %g Hz is above the grid's Nyquist frequency %g Hz (step %g s); give "
+                        "more samples (--t 0:T:N)", freq, 0.5 / h, h);
+        goto done;
+    }
     src.wbuf = malloc((size_t)TRIKE_SIM_STREAM_BLOCK * (sys->m ? sys->m : 1) * sizeof *src.wbuf);
     int rc = src.wbuf ? trike_sim_ws_alloc(&ws, sys->n, sys->m, sys->p) : TRIKE_ENOMEM;
     if (rc == TRIKE_OK) rc = trike_sim_discretize(sys, h, ws);
@@ -294,6 +299,11 @@ int cmd_sim(int argc, char **argv)
         free(ya);
         if (code >= 0)
             goto done;
+    }
+    if (rc == TRIKE_EDOMAIN) { /* from the discretization: exp(A h) cannot be formed */
+        code = cli_fail("sim: the step h = %g s is too long for this system: ||A h|| is beyond 2^1000 (or A is not "
+                        "finite), so exp(A h) cannot be formed; give a grid with more samples (--t 0:T:N)", h);
+        goto done;
     }
     if (rc != TRIKE_OK) {
         code = cli_fail("sim: %s", trike_strerror(rc));

@@ -24,7 +24,9 @@ int trike_expm_ws_alloc(trike_expm_ws **ws, int n);
 void trike_expm_ws_free(trike_expm_ws *ws);
 /* E := exp(A), both n x n (E may not alias A). TRIKE_EDIM, TRIKE_EDOMAIN (non-finite A or a
  * norm too large to scale), TRIKE_ESINGULAR (Pade denominator singular: cannot happen for a
- * scaled A in exact arithmetic), TRIKE_ELAPACK. Allocates nothing. */
+ * scaled A in exact arithmetic), TRIKE_ELAPACK, TRIKE_ENOCONV. Allocates nothing, except for a
+ * stiff A (more than 16 squarings), whose Schur path (lib/linalg/expm.c) allocates its complex
+ * workspace for the call (TRIKE_ENOMEM). */
 int trike_expm(const trike_mat *A, trike_mat *E, trike_expm_ws *ws);
 
 typedef struct trike_sim_ws trike_sim_ws;
