@@ -105,7 +105,8 @@ int trike_vary_run(const char *path, const trike_override *ov, size_t nov, const
         return TRIKE_ENOMEM;
     }
     out->npts = (int)npts;
-    memcpy(all, ov, nov * sizeof *all);
+    if (nov)
+        memcpy(all, ov, nov * sizeof *all);
     /* the model's text, read once (a pipe or standard input can be read only once) */
     char *own = NULL;
     const char *text = trike_model_default_text(), *name = "<default>";
