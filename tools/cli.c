@@ -1,5 +1,6 @@
 /* Shared option handling of the trike subcommands (docs/cli.md). */
 #include <getopt.h>
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <limits.h>
@@ -179,8 +180,13 @@ int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *u
             return cli_fail("%s: option '%s' needs a value (see trike %s --help)", o->cmd,
                             argv[optind - 1], o->cmd);
         default: {
-            /* the closest long option ("--speeed" -> "--speed") */
+            /* a command's own option given last, without its value: it reaches here unparsed */
+            static const char *const valued[] = {"--threads", "--vary", "--shard", "--sensitivity", "--signal",
+                                                 "--t", "--x0", "--road", "--junit", "--radius", "--mu"};
             const char *arg = argv[optind - 1], *cand[32];
+            for (size_t i = 0; i < sizeof valued / sizeof valued[0]; i++)
+                if (!strcmp(arg, valued[i]) && optind == argc)
+                    return cli_fail("%s: option '%s' needs a value (see trike %s --help)", o->cmd, arg, o->cmd);
             int nc = 0;
             for (int i = 0; longopts[i].name && nc < 32; i++)
                 cand[nc++] = longopts[i].name;
@@ -435,4 +441,21 @@ int cli_system_at(const cli_opts *o, const trike_model *model, trike_eval **ev,
     trike_diag d = {0};
     rc = cli_eval(*ev, *u, sys, &d);
     return rc == TRIKE_OK ? -1 : cli_fail_diag(rc, &d);
+}
+
+int cli_parse_time_grid(const char *s, double *tend, int *nt)
+{
+    char *end;
+    errno = 0;
+    if (strtod(s, &end) != 0.0 || *end != ':')
+        return -1;
+    const double T = strtod(end + 1, &end);
+    if (*end != ':' || !(T > 0.0) || !isfinite(T))
+        return -1;
+    const long n = strtol(end + 1, &end, 10);
+    if (*end || errno || n < 2 || n > CLI_MAX_SAMPLES)
+        return -1;
+    *tend = T;
+    *nt = (int)n;
+    return 0;
 }

@@ -76,6 +76,11 @@ int cli_eval(trike_eval *ev, double u, const trike_ss **sys, trike_diag *d);
 const char *cli_input_name(const trike_model *model, int in);
 const char *cli_output_name(const trike_model *model, int out);
 
+/* --t 0:T:N: N uniform samples from 0 to T seconds (time: no speed units), 2 <= N <=
+ * CLI_MAX_SAMPLES. 0, or -1 when s is not such a grid. */
+#define CLI_MAX_SAMPLES 100000000
+int cli_parse_time_grid(const char *s, double *tend, int *nt);
+
 /* The state-space system at one speed (the first of --speed, or the nominal one), with ev
  * allocated here. Returns -1 or an exit code; *u gets the speed. */
 int cli_system_at(const cli_opts *o, const trike_model *model, trike_eval **ev,

@@ -3,10 +3,10 @@
 #include "cli.h"
 
 static const char usage[] =
-    "usage: trike export [MODEL.yaml] [--speed U] [--format json|m|csv] [-o FILE] [--set KEY=VALUE]\n"
+    "usage: trike export [MODEL.yaml] [--speed U] [--format json|m|matlab|octave|csv] [-o FILE] [--set KEY=VALUE]\n"
     "The state-space system at the speed (the model's nominal one by default): A, B, C, D (and E\n"
     "for a descriptor model) with the names of states, inputs and outputs, every number exact.\n"
-    "json (default): {speed, states, inputs, outputs, A, B, C, D}; m: a MATLAB/Octave script\n"
+    "json (default): {model, speed, states, inputs, outputs, A, B, C, D}; m: a MATLAB/Octave script\n"
     "that builds sys = ss(A, B, C, D, ...) with the names; csv: matrix,row,column,... rows.\n";
 
 int cmd_export(int argc, char **argv)

@@ -59,6 +59,10 @@ int cmd_limits(int argc, char **argv)
     /* without --speed on a model without a nominal speed: the limits that need none */
     if ((o.speed || trike_model_speed(model, &u0)) && (code = cli_speeds(&o, model, &u, &nu)) >= 0)
         goto done;
+    if (nu > 1) {
+        code = cli_fail("limits: give one speed (--speed U), got %d", nu);
+        goto done;
+    }
     if (u)
         u0 = u[0];
     trike_limits lim;

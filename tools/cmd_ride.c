@@ -47,6 +47,10 @@ int cmd_ride(int argc, char **argv)
     trike_ride_stream *rs = NULL;
     if ((code = cli_speeds(&o, model, &us, &nu)) >= 0)
         goto done;
+    if (nu > 1) {
+        code = cli_fail("ride: give one speed (--speed U), got %d", nu);
+        goto done;
+    }
     u = us[0];
     if (!(u > 0.0)) {
         code = cli_fail("ride: the speed must be > 0 (--speed)");
@@ -61,27 +65,29 @@ int cmd_ride(int argc, char **argv)
     double T = 20.0, h = 1e-3;
     if (road.kind == TRIKE_ROAD_HAVERSINE)
         T = (road.start[road.nbumps - 1] + road.length[road.nbumps - 1] + 3.0) / u + 5.0;
-    if (tgrid) {
-        char *c1 = strchr(tgrid, ':'), *end;
-        if (!c1) {
-            T = strtod(tgrid, &end);
-            if (*end || !(T > 0))
-                code = cli_fail("--t '%s': expected T (s) or 0:T:N", tgrid);
-        } else {
-            double *tt;
-            int n2;
-            if (strtod(tgrid, NULL) != 0.0 || trike_parse_speeds(tgrid, &tt, &n2) != TRIKE_OK || n2 < 2)
-                code = cli_fail("--t '%s': expected T (s) or 0:T:N", tgrid);
-            else {
-                T = tt[n2 - 1];
-                h = tt[1] - tt[0];
-                free(tt);
-            }
-        }
-        if (code >= 0)
+    int nt = 0;
+    if (tgrid && strchr(tgrid, ':')) {
+        if (cli_parse_time_grid(tgrid, &T, &nt) < 0) {
+            code = cli_fail("--t '%s': expected T (s) or 0:T:N (N from 2 to %d samples)", tgrid, CLI_MAX_SAMPLES);
             goto done;
+        }
+        h = T / (nt - 1);
+    } else {
+        char *end;
+        if (tgrid && (T = strtod(tgrid, &end), *end || !(T > 0) || !isfinite(T))) {
+            code = cli_fail("--t '%s': expected T (s) or 0:T:N", tgrid);
+            goto done;
+        }
+        if (!(ceil(T / h) + 1.0 <= CLI_MAX_SAMPLES)) {
+            code = cli_fail("ride: %g s in 1 ms steps is more than %d samples; give --t 0:T:N", T, CLI_MAX_SAMPLES);
+            goto done;
+        }
+        nt = (int)(ceil(T / h) + 1.0);
     }
-    int nt = (int)fmin(ceil(T / h) + 1.0, 2000001.0);
+    if (o.plot && nt > 2000001) { /* a plot holds every sample */
+        code = cli_fail("ride: --plot draws at most 2000001 samples, got %d", nt);
+        goto done;
+    }
     trike_diag d = {0};
     /* a plot draws every sample and holds the histories; otherwise they are produced again
      * as they are written, and the run needs the memory of a block */

@@ -36,24 +36,6 @@ static int read_signal(const char *path, double **t, double **w, int *n)
     return code;
 }
 
-/* --t 0:T:N: N uniform samples from 0 to T seconds (no speed units: this is time) */
-static int parse_grid(const char *s, double *tend, int *nt)
-{
-    char *end;
-    errno = 0;
-    if (strtod(s, &end) != 0.0 || *end != ':')
-        return -1;
-    const double T = strtod(end + 1, &end);
-    if (*end != ':' || !(T > 0.0) || !isfinite(T))
-        return -1;
-    const long n = strtol(end + 1, &end, 10);
-    if (*end || errno || n < 2 || n > 100000000)
-        return -1;
-    *tend = T;
-    *nt = (int)n;
-    return 0;
-}
-
 /* The response as trike_sim_write_stream asks for it, a block at a time: the simulation
  * starts again from rest when the writer asks for sample 0 again. */
 typedef struct {
@@ -191,6 +173,14 @@ int cmd_sim(int argc, char **argv)
     }
     int kind = !strcmp(signal, "step") ? 0 : !strcmp(signal, "impulse") ? 1 : !strncmp(signal, "sine", 4) ? 2
              : !strcmp(signal, "initial") ? 4 : 3;
+    if (x0s && kind != 4) {
+        code = cli_fail("sim: --x0 goes with --signal initial");
+        goto done;
+    }
+    if (tgrid && kind == 3) {
+        code = cli_fail("sim: a signal file gives its own times; drop --t");
+        goto done;
+    }
     double x0[256] = {0};
     if (kind == 4) {
         int nx = 0;
@@ -244,7 +234,7 @@ int cmd_sim(int argc, char **argv)
         src.wfile = w;
         src.tend = t[nt - 1];
     } else if (tgrid) {
-        if (parse_grid(tgrid, &src.tend, &nt) < 0) {
+        if (cli_parse_time_grid(tgrid, &src.tend, &nt) < 0) {
             code = cli_fail("--t '%s': expected 0:T:N (N uniform samples from 0 to T s)", tgrid);
             goto done;
         }

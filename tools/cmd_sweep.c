@@ -6,7 +6,7 @@
 #include "cli.h"
 
 static const char usage[] =
-    "usage: trike sweep [MODEL.yaml] [--speeds A:B:N | U1,U2,...] [--threads T]\n"
+    "usage: trike sweep [MODEL.yaml] [--speeds A:B:N | U1,U2,...] [--threads T (1..64; default: the cores)]\n"
     "                   [--format table|csv|md|json] [-o FILE] [--set KEY=VALUE]\n"
     "Eigenvalues over speed tracked into branches (optimal assignment with an eigenvector\n"
     "tie-break and adaptive refinement), and the critical speeds: where a mode becomes\n"
@@ -16,10 +16,11 @@ static const char usage[] =
     "  --vary KEY=A:B:N  repeat for N values of a model parameter: critical speeds against it;\n"
     "                    twice: a map over the grid of both (--plot: the onset of instability)\n"
     "  --shard K/N       compute part K of N of the speeds (JSON) for trike merge\n"
-    "  --plot FILE.svg   frequency, damping ratio and root locus against speed (with --vary: the\n"
+    "  --plot FILE.svg|png  frequency, damping ratio and root locus against speed (with --vary: the\n"
     "                    critical speeds against the parameter, or the map)\n"
     "  --sensitivity KEY[,KEY...]  d(critical speed)/d(parameter) of each critical speed where a\n"
-    "                    mode changes stability (implicit function theorem; theory.md 3.6)\n";
+    "                    mode changes stability (implicit function theorem; theory.md 3.6); at most\n"
+    "                    8 keys, with a plain sweep written as a table, md or json\n";
 
 /* --vary KEY=A:B:N into an axis */
 static int parse_vary(const char *vary, trike_vary_axis *ax)

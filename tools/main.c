@@ -39,14 +39,15 @@ static const struct {
 
 static void usage(FILE *fp)
 {
-    fprintf(fp, "usage: trike COMMAND [MODEL.yaml] [options]\n"
-                "       trike --version | --help\n\n"
+    fprintf(fp, "usage: trike COMMAND [MODEL.yaml|-] [options]\n"
+                "       trike --version | -V | --help | help\n\n"
                 "MODEL omitted: the model compiled into trike (trike info shows it).\n\n"
                 "commands:\n");
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         fprintf(fp, "  %-8s %s\n", commands[i].name, commands[i].summary);
-    fprintf(fp, "\ncommon options: --format table|csv|md|json  -o, --output FILE  "
-                "--set KEY=VALUE  -q  --help\n"
+    fprintf(fp, "\ncommon options: -f, --format table|csv|md|json  -o, --output-file FILE (also --output FILE,\n"
+                "  except in tf, bode, margins and sim, where --output is the channel)  -s, --set KEY=VALUE\n"
+                "  -q, --quiet  --strict (plausibility warnings are errors)  --help\n"
                 "exit status: 0 ok, 1 check failed, 2 bad usage or input, 3 numerical failure\n"
                 "see docs/cli.md\n");
 }
