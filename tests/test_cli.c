@@ -843,6 +843,25 @@ static void test_table_width(void **state)
     assert_non_null(strstr(out, "weave,steer(1.00);roll(0.87);yaw_rate(0.57);lateral_velocity(0.52)"));
 }
 
+/* UTF-8 names in plots: legends wrapped and titles cut at character boundaries, never inside
+ * a character (PLplot then drops the text with "UTF-8 string is malformed") */
+static void test_utf8_plot_labels(void **state)
+{
+    (void)state;
+    char svg[] = "/tmp/trike-test-XXXXXX.svg";
+    close(mkstemps(svg, 4));
+    const char *a[] = {"sweep", TRIKE_TEST_DATA "/utf8-names.yaml", "--speeds", "1:2:3", "--plot", svg, "-o", "/dev/null",
+                       NULL};
+    assert_int_equal(run(a), 0);
+    assert_null(strstr(err, "malformed"));
+    assert_true(count_in_file(svg, "&#x3a9;") > 0); /* the legend's Omega */
+    const char *b[] = {"bode", TRIKE_TEST_DATA "/utf8-names.yaml", "--plot", svg, "-o", "/dev/null", NULL};
+    assert_int_equal(run(b), 0);
+    assert_null(strstr(err, "malformed"));
+    assert_true(count_in_file(svg, "&#x3a9;") > 0); /* the title's */
+    unlink(svg);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -861,6 +880,7 @@ int main(void)
         cmocka_unit_test(test_sweep_svg),
         cmocka_unit_test(test_bode_margins_svg),
         cmocka_unit_test(test_table_width),
+        cmocka_unit_test(test_utf8_plot_labels),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

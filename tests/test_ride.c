@@ -155,6 +155,9 @@ static void test_iso8608(void **state)
     trike_road road;
     char msg[256];
     assert_int_equal(trike_road_parse("iso8608:C,seed=7", 10.0, &road, msg, sizeof msg), TRIKE_OK);
+    assert_true(road.period == TRIKE_ROAD_DEFAULT_LENGTH && road.nsamp == 16384L * 32);
+    trike_road_free(&road);
+    assert_int_equal(trike_road_parse("iso8608:C,seed=7,length=1000", 10.0, &road, msg, sizeof msg), TRIKE_OK);
     const long N = road.nsamp;
     const double L = road.period, dx = 1.0 / TRIKE_ROAD_SAMPLES_PER_M;
     assert_true(N == 32768 && L == 1024.0);
@@ -327,14 +330,18 @@ static void test_two_paths(void **state)
     free(zl);
     free(zr);
     trike_road_free(&two);
-    /* a ride longer than an explicit length is refused; without length= the period grows */
+    /* a ride longer than the period is refused (no silent repeats), with the default one too */
     assert_int_equal(trike_road_realize(&road, 4, ys, 9000.0, &two, msg, sizeof msg), TRIKE_EINVAL);
     assert_non_null(strstr(msg, "length"));
     trike_road_free(&road);
     assert_int_equal(trike_road_parse("iso8608:C,single=1", 10.0, &road, msg, sizeof msg), TRIKE_OK);
+    assert_int_equal(trike_road_realize(&road, 4, ys, 20000.0, &one, msg, sizeof msg), TRIKE_EINVAL);
     assert_int_equal(trike_road_realize(&road, 4, ys, 3000.0, &one, msg, sizeof msg), TRIKE_OK);
-    assert_true(one.npath == 1 && one.period == 4096.0);
+    assert_true(one.npath == 1 && one.period == TRIKE_ROAD_DEFAULT_LENGTH);
     assert_true(trike_road_path(&one, 0.575) == 0 && trike_road_path(&one, 0.3) == 0);
+    /* one seed, one road: the same heights whatever the ride's length */
+    for (long k = 0; k < one.nsamp; k += 4099)
+        assert_true(trike_road_height_on(&one, 0, k / 32.0) == trike_road_height(&road, k / 32.0));
     trike_road_free(&one);
     trike_road_free(&road);
 }

@@ -446,6 +446,37 @@ static void test_vary_map(void **state)
     }
 }
 
+/* The benchmark bicycle's self-stable window through --vary's unstable intervals: at its own
+ * M11 (an override equal to the file's value) the speeds 0.1..10 m/s are unstable below the
+ * weave speed 4.29238253634111 m/s and above the capsize speed 6.02426201538837 m/s (Meijaard
+ * et al. 2007, tests/data/meijaard-2007.json), each end refined to 1e-12 by the sweep: 1e-9
+ * relative; and a real pair merging into the weave pair does not leave a mode counted twice
+ * (the interval ends at the weave speed) */
+static void test_vary_bicycle_window(void **state)
+{
+    (void)state;
+    trike_vary_axis ax = {"M.1.1", 80.81722, 80.81722, 1};
+    double us[100];
+    for (int i = 0; i < 100; i++)
+        us[i] = 0.1 + 9.9 * i / 99.0;
+    trike_sweep_opts so = {2, 10, 1e-12};
+    trike_vary v;
+    trike_diag d;
+    assert_int_equal(trike_vary_run(TRIKE_TEST_DATA "/bicycle-benchmark.yaml", NULL, 0, &ax, 1, us, 100, &so, &v, &d),
+                     TRIKE_OK);
+    assert_int_equal(v.npts, 1);
+    const trike_vary_point *pt = &v.pt[0];
+    assert_int_equal(pt->nunstable, 2);
+    const double weave = 4.29238253634111, capsize = 6.02426201538837;
+    print_message("bicycle window: unstable [%.15g, %.15g] and [%.15g, %.15g]\n", pt->unstable[0][0],
+                  pt->unstable[0][1], pt->unstable[1][0], pt->unstable[1][1]);
+    assert_true(pt->unstable[0][0] == 0.1 && pt->onset == 0.1);
+    assert_true(fabs(pt->unstable[0][1] - weave) <= 1e-9 * weave);
+    assert_true(fabs(pt->unstable[1][0] - capsize) <= 1e-9 * capsize);
+    assert_true(pt->unstable[1][1] == 10.0);
+    trike_vary_free(&v);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -457,6 +488,7 @@ int main(void)
         cmocka_unit_test(test_json_round_trip),
         cmocka_unit_test(test_shard_too_large),
         cmocka_unit_test(test_vary_map),
+        cmocka_unit_test(test_vary_bicycle_window),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

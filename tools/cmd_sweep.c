@@ -35,8 +35,10 @@ static int parse_vary(const char *vary, trike_vary_axis *ax)
     if (*end != ':' || !isfinite(ax->a))
         return cli_fail("--vary '%s': expected KEY=A:B:N", vary);
     ax->b = strtod(end + 1, &end);
-    if (*end != ':' || !isfinite(ax->b) || (ax->n = (int)strtol(end + 1, &end, 10)) < 1 || *end || ax->n > 100000)
+    long n = 0;
+    if (*end != ':' || !isfinite(ax->b) || (n = strtol(end + 1, &end, 10)) < 1 || *end || n > 100000)
         return cli_fail("--vary '%s': expected KEY=A:B:N (N from 1 to 100000)", vary);
+    ax->n = (int)n;
     return -1;
 }
 
@@ -63,6 +65,19 @@ static int sweep_vary(cli_opts *o, const trike_vary_axis *axes, int naxes, int t
     if (rc != TRIKE_OK)
         return d.message[0] ? cli_fail_diag(rc, &d)
                             : cli_fail("sweep: %s%s", trike_strerror(rc), rc == TRIKE_EINVAL ? " (speeds must increase)" : "");
+    /* the models' plausibility warnings: the first (with its point), as cli_load_model does */
+    if (v.nwarn > 0 && (!o->quiet || o->strict)) {
+        char buf[1024];
+        trike_diag_format(&v.warning, buf, sizeof buf);
+        fprintf(stderr, "trike: %s%s", o->strict ? "" : "warning: ", buf);
+        if (v.nwarn > 1)
+            fprintf(stderr, " (and %d more over the points)", v.nwarn - 1);
+        fputc('\n', stderr);
+    }
+    if (v.nwarn > 0 && o->strict) {
+        trike_vary_free(&v);
+        return EXIT_USAGE;
+    }
     if (o->plot) {
         trike_diag pd = {0};
         if ((rc = trike_plot_vary(&v, o->plot, &pd)) != TRIKE_OK)

@@ -208,6 +208,8 @@ static void tick_label(PLINT axis, PLFLT value, char *label, PLINT length, PLPoi
         snprintf(label, (size_t)length, "%.6g", fabs(value) < 1e-9 * span ? 0.0 : value);
 }
 
+static void utf8_trim(char *s);
+
 static double axes_ytick; /* under plot_lock: the next panel's y tick interval (0: PLplot's) */
 
 static void axes(double vx0, double vx1, double vy0, double vy1, double xmin, double xmax, double ymin,
@@ -241,8 +243,15 @@ static void axes(double vx0, double vx1, double vy0, double vy1, double xmin, do
     }
     axes_ytick = 0.0;
     P->plslabelfunc(NULL, NULL);
-    P->pllab(xlab, "", title);
-    P->plmtex("l", 1.2 + 0.85 * (double)longest, 0.5, 0.5, ylab);
+    char t[512], xl[256], yl[256];
+    snprintf(t, sizeof t, "%s", title);
+    snprintf(xl, sizeof xl, "%s", xlab);
+    snprintf(yl, sizeof yl, "%s", ylab);
+    utf8_trim(t);
+    utf8_trim(xl);
+    utf8_trim(yl);
+    P->pllab(xl, "", t);
+    P->plmtex("l", 1.2 + 0.85 * (double)longest, 0.5, 0.5, yl);
 }
 
 /* a point as a small cross of two line segments, half-sizes hx, hy in world units: real paths
@@ -480,29 +489,55 @@ int trike_plot_nyquist(const trike_bode *b, const trike_channel_info *ch, int nb
 
 static void rect(double x0, double x1, double y0, double y1);
 
+/* the bytes of the first `chars` characters of UTF-8 s (all of s if shorter) */
+static size_t utf8_prefix(const char *s, size_t chars)
+{
+    size_t i = 0, c = 0;
+    for (; s[i]; i++)
+        if (((unsigned char)s[i] & 0xC0) != 0x80 && c++ == chars)
+            break;
+    return i;
+}
+
+/* s without a UTF-8 sequence cut short at its end (a title truncated by snprintf) */
+static void utf8_trim(char *s)
+{
+    size_t n = strlen(s), k = n;
+    while (k > 0 && ((unsigned char)s[k - 1] & 0xC0) == 0x80)
+        k--;
+    if (k > 0) {
+        const unsigned char lead = (unsigned char)s[k - 1];
+        const size_t need = lead >= 0xF0 ? 4 : lead >= 0xE0 ? 3 : lead >= 0xC0 ? 2 : 1;
+        if (n - (k - 1) < need)
+            s[k - 1] = '\0';
+    }
+}
+
 /* a label in at most three lines of at most 22 characters, broken after a space or a '+'
-   (a word longer than a line is cut); the number of lines */
-static int wrap_label(const char *s, char out[3][32])
+   (a word longer than a line is cut); UTF-8 kept whole; the number of lines */
+static int wrap_label(const char *s, char out[3][100])
 {
     int nl = 0;
     while (*s && nl < 3) {
-        size_t len = strlen(s), take = len;
-        if (len > 22) {
-            take = 22;
-            while (take > 6 && s[take - 1] != ' ' && s[take - 1] != '+')
-                take--;
-            if (take <= 6)
-                take = 22;
+        size_t take = utf8_prefix(s, 22);
+        if (s[take]) {
+            size_t brk = take;
+            while (brk > 0 && s[brk - 1] != ' ' && s[brk - 1] != '+')
+                brk--;
+            if (brk > utf8_prefix(s, 6))
+                take = brk;
         }
-        if (nl == 2 && len > take) /* the last line: as much as fits */
-            take = len < 31 ? len : 31;
-        snprintf(out[nl], 32, "%.*s", (int)take, s);
+        if (nl == 2 && s[take]) /* the last line: as much as fits */
+            take = utf8_prefix(s, 31);
+        snprintf(out[nl], 100, "%.*s", (int)take, s);
         for (size_t e = strlen(out[nl]); e > 0 && out[nl][e - 1] == ' '; e--)
             out[nl][e - 1] = '\0';
         nl++;
         s += take;
+        while (*s == ' ')
+            s++;
     }
-    return nl ? nl : (snprintf(out[0], 32, "%s", ""), 1);
+    return nl ? nl : (snprintf(out[0], 100, "%s", ""), 1);
 }
 
 /* branch b's colour among nb shown, into colour 13: Okabe & Ito's seven for up to seven, else
@@ -606,14 +641,17 @@ int trike_plot_sweep(const trike_sweep *sw, const char *path, trike_diag *diag)
     /* the legend: one entry per branch, in its colour, beside the panes; long labels wrapped */
     P->plvpor(0.77, 1.0, 0.56, 0.92);
     P->plwind(0.0, 1.0, 0.0, 1.0);
-    int lines = 0;
-    char wrapped[48][3][32];
-    int nlines[48] = {0};
-    for (int q = 0; q < nshow && q < 48; q++)
+    enum { LEGEND_MAX = 40 };
+    const int nleg = nshow > LEGEND_MAX ? LEGEND_MAX - 1 : nshow; /* the last line counts the rest */
+    int lines = nshow > nleg;
+    static char wrapped[LEGEND_MAX][3][100]; /* under plot_lock */
+    int nlines[LEGEND_MAX] = {0};
+    for (int q = 0; q < nleg; q++)
         lines += nlines[q] = wrap_label(sw->label[shown[q]], wrapped[q]);
     const double step = lines > 0 ? fmin(0.07, 1.0 / lines) : 0.07;
     P->plschr(0, lines > 14 ? 0.5 : 0.6);
-    for (int q = 0, at = 0; q < nshow && q < 48; q++) {
+    int at = 0;
+    for (int q = 0; q < nleg; q++) {
         branch_colour(q, nshow);
         PLFLT lx[2] = {0.0, 0.09}, ly[2] = {1.0 - (at + 0.5) * step, 1.0 - (at + 0.5) * step};
         P->plwidth(2.0);
@@ -621,6 +659,12 @@ int trike_plot_sweep(const trike_sweep *sw, const char *path, trike_diag *diag)
         P->plwidth(1.0);
         for (int r = 0; r < nlines[q]; r++, at++)
             P->plptex(0.12, 1.0 - (at + 0.5) * step, 1.0, 0.0, 0.0, wrapped[q][r]);
+    }
+    if (nshow > nleg) {
+        char more[64];
+        snprintf(more, sizeof more, "and %d more branches", nshow - nleg);
+        P->plcol0(1);
+        P->plptex(0.12, 1.0 - (at + 0.5) * step, 1.0, 0.0, 0.0, more);
     }
     P->plschr(0, 0.75);
     /* root locus over speed, over the oscillatory modes' range (faster real poles lie beyond
@@ -803,29 +847,17 @@ static void vary_1d(const trike_vary *v)
     snprintf(xl, sizeof xl, "%s", ax->key);
     snprintf(title, sizeof title, "critical speeds against %s (shaded: a mode is unstable)", ax->key);
     axes(0.10, 0.95, 0.12, 0.84, x0, x1, u0, u1, "bcnst", xl, "speed [m/s]", title);
-    /* the unstable region: each point's speeds with a mode unstable (from the modes unstable
-       at the first speed, counted through its stability changes), over a cell half-way to its
-       neighbours */
+    /* the unstable region: each point's speeds with a mode unstable, over a cell half-way to
+       its neighbours */
     P->plscol0(13, 250, 215, 200);
     P->plcol0(13);
     for (int i = 0; i < v->npts; i++) {
         const trike_vary_point *pt = &v->pt[i];
         const double xa = v->npts == 1 ? x0 : i > 0 ? 0.5 * (v->pt[i - 1].value[0] + pt->value[0]) : pt->value[0];
         const double xb = v->npts == 1 ? x1 : i + 1 < v->npts ? 0.5 * (pt->value[0] + v->pt[i + 1].value[0]) : pt->value[0];
-        int count = pt->unstable_modes;
-        double from = u0;
-        for (int c = 0; c <= pt->ncrit; c++) {
-            const int last = c == pt->ncrit;
-            const trike_critical_kind k = last ? TRIKE_CRIT_REAL_TO_COMPLEX : pt->crit[c].kind;
-            const int next = count + (k == TRIKE_CRIT_DESTABILISING) - (k == TRIKE_CRIT_STABILISING);
-            if (last || (count > 0) != (next > 0)) {
-                const double at = last ? u1 : pt->crit[c].speed;
-                if (count > 0 && at > from && xb != xa)
-                    rect(fmin(xa, xb), fmax(xa, xb), from, at);
-                from = at;
-            }
-            count = next;
-        }
+        for (int q = 0; q < pt->nunstable; q++)
+            if (xb != xa && pt->unstable[q][1] > pt->unstable[q][0])
+                rect(fmin(xa, xb), fmax(xa, xb), pt->unstable[q][0], pt->unstable[q][1]);
     }
     axes(0.10, 0.95, 0.12, 0.84, x0, x1, u0, u1, "bcnst", xl, "speed [m/s]", title); /* the grid over it */
     const double hx = 0.006 * (x1 - x0), hy = 0.008 * (u1 - u0);
@@ -851,8 +883,9 @@ static void vary_1d(const trike_vary *v)
 static void vary_2d(const trike_vary *v)
 {
     const trike_vary_axis *ax = &v->axis[0], *ay = &v->axis[1];
-    const double dx = ax->n > 1 ? fabs(ax->b - ax->a) / (ax->n - 1) : fabs(ax->a) * 0.1 + 1.0;
-    const double dy = ay->n > 1 ? fabs(ay->b - ay->a) / (ay->n - 1) : fabs(ay->a) * 0.1 + 1.0;
+    /* a cell per grid point; an axis of one value (or of equal ends) gets a cell of 10 % */
+    const double dx = ax->n > 1 && ax->b != ax->a ? fabs(ax->b - ax->a) / (ax->n - 1) : fabs(ax->a) * 0.1 + 1.0;
+    const double dy = ay->n > 1 && ay->b != ay->a ? fabs(ay->b - ay->a) / (ay->n - 1) : fabs(ay->a) * 0.1 + 1.0;
     const double x0 = fmin(ax->a, ax->b) - 0.5 * dx, x1 = fmax(ax->a, ax->b) + 0.5 * dx;
     const double y0 = fmin(ay->a, ay->b) - 0.5 * dy, y1 = fmax(ay->a, ay->b) + 0.5 * dy;
     const double u0 = v->umin, u1 = v->umax > v->umin ? v->umax : v->umin + 1.0;

@@ -191,8 +191,11 @@ static size_t line_of(const char *s, int width, const char **next)
     int w = 0;
     for (size_t i = 0; s[i]; i++) {
         if (((unsigned char)s[i] & 0xC0) != 0x80) {
-            if (w == width)
+            if (w == width) {
+                if (s[i] == ' ') /* the line ends exactly at a word's end */
+                    brk = i;
                 break;
+            }
             w++;
         }
         end = i + 1;

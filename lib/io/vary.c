@@ -18,8 +18,10 @@ void trike_vary_free(trike_vary *v)
 {
     if (!v)
         return;
-    for (int i = 0; v->pt && i < v->npts; i++)
+    for (int i = 0; v->pt && i < v->npts; i++) {
         free(v->pt[i].crit);
+        free(v->pt[i].unstable);
+    }
     free(v->pt);
     v->pt = NULL;
     v->npts = 0;
@@ -28,12 +30,16 @@ void trike_vary_free(trike_vary *v)
 /* the sweep at one point: the model with the overrides, over the speeds or its default range */
 static int point(const char *text, size_t len, const char *name, const trike_override *ov, size_t nov,
                  const double *speeds, int ns, const trike_sweep_opts *opts, trike_vary_point *pt, double *umin,
-                 double *umax, trike_diag *diag)
+                 double *umax, int *nwarn, trike_diag *warning, trike_diag *diag)
 {
     trike_model *model = NULL;
     int rc = trike_model_read_string(text, len, name, ov, nov, &model, diag);
     if (rc != TRIKE_OK)
         return rc;
+    const trike_diag *w;
+    for (int i = 0; trike_model_warning(model, i, &w); i++)
+        if ((*nwarn)++ == 0)
+            *warning = *w;
     double *own = NULL;
     if (ns == 0) {
         double unom = 0.0;
@@ -48,20 +54,42 @@ static int point(const char *text, size_t len, const char *name, const trike_ove
     trike_sweep sw = {0};
     rc = speeds ? trike_sweep_run(model, speeds, ns, opts, &sw, diag) : TRIKE_ENOMEM;
     if (rc == TRIKE_OK) {
-        /* the onset of instability: the modes unstable at the first speed, then the count
-           moved by each stability change in speed order */
-        int count = 0;
-        for (int b = 0; b < sw.n; b++) {
-            const double complex l = sw.eig[b];
-            count += creal(l) > 0.0 && cimag(l) >= 0.0;
+        /* the speeds with a mode unstable, from the eigenvalues on the sweep's grid; each
+           change of stability between grid speeds k - 1 and k placed at the critical speed
+           of that kind between them (the first one going unstable, the last going stable) */
+        pt->unstable = malloc(((size_t)sw.npts / 2 + 2) * sizeof *pt->unstable);
+        rc = pt->unstable ? TRIKE_OK : TRIKE_ENOMEM;
+        int state = 0;
+        double from = sw.speeds[0];
+        for (int k = 0; rc == TRIKE_OK && k < sw.npts; k++) {
+            int u = 0;
+            for (int b = 0; b < sw.n; b++)
+                u |= creal(sw.eig[(size_t)k * sw.n + b]) > 0.0;
+            if (k > 0 && u != state) {
+                double at = sw.speeds[k];
+                for (int c = 0; c < sw.ncrit; c++) {
+                    const trike_critical *cr = &sw.crit[c];
+                    if (cr->speed > sw.speeds[k - 1] && cr->speed <= sw.speeds[k] &&
+                        cr->kind == (u ? TRIKE_CRIT_DESTABILISING : TRIKE_CRIT_STABILISING)) {
+                        at = cr->speed;
+                        if (u)
+                            break; /* the first going unstable; the last going stable */
+                    }
+                }
+                if (u)
+                    from = at;
+                else {
+                    pt->unstable[pt->nunstable][0] = from;
+                    pt->unstable[pt->nunstable++][1] = at;
+                }
+            }
+            state = u;
         }
-        pt->unstable_modes = count;
-        pt->onset = count > 0 ? speeds[0] : NAN;
-        for (int c = 0; c < sw.ncrit && isnan(pt->onset); c++) {
-            count += sw.crit[c].kind == TRIKE_CRIT_DESTABILISING ? 1 : sw.crit[c].kind == TRIKE_CRIT_STABILISING ? -1 : 0;
-            if (count > 0)
-                pt->onset = sw.crit[c].speed;
+        if (rc == TRIKE_OK && state) {
+            pt->unstable[pt->nunstable][0] = from;
+            pt->unstable[pt->nunstable++][1] = sw.speeds[sw.npts - 1];
         }
+        pt->onset = pt->nunstable ? pt->unstable[0][0] : NAN;
         *umin = fmin(*umin, speeds[0]);
         *umax = fmax(*umax, speeds[ns - 1]);
         pt->ncrit = sw.ncrit;
@@ -139,15 +167,18 @@ int trike_vary_run(const char *path, const trike_override *ov, size_t nov, const
             trike_dtoa(pt->value[k], val[k]);
             all[nov + k] = (trike_override){axes[k].key, val[k]};
         }
-        rc = point(text, len, name, all, nov + (size_t)naxes, speeds, ns, opts, pt, &out->umin, &out->umax, diag);
-        if (rc != TRIKE_OK && diag) { /* which point */
+        const int had = out->nwarn;
+        rc = point(text, len, name, all, nov + (size_t)naxes, speeds, ns, opts, pt, &out->umin, &out->umax,
+                   &out->nwarn, &out->warning, diag);
+        trike_diag *named = rc != TRIKE_OK ? diag : had == 0 && out->nwarn > 0 ? &out->warning : NULL;
+        if (named) { /* which point */
             char where[360];
             if (naxes == 1)
                 snprintf(where, sizeof where, " (at %s=%s)", axes[0].key, val[0]);
             else
                 snprintf(where, sizeof where, " (at %s=%s, %s=%s)", axes[0].key, val[0], axes[1].key, val[1]);
-            size_t len = strlen(diag->message);
-            snprintf(diag->message + len, sizeof diag->message - len, "%s", where);
+            size_t ml = strlen(named->message);
+            snprintf(named->message + ml, sizeof named->message - ml, "%s", where);
         }
     }
     free(all);
@@ -193,6 +224,15 @@ static int write_json(const trike_vary *v, FILE *fp)
         trike_jw_close(&w, ']');
         trike_jw_key(&w, "onset");
         trike_jw_num(&w, pt->onset);
+        trike_jw_key(&w, "unstable");
+        trike_jw_open(&w, '[');
+        for (int q = 0; q < pt->nunstable; q++) {
+            trike_jw_open(&w, '[');
+            trike_jw_num(&w, pt->unstable[q][0]);
+            trike_jw_num(&w, pt->unstable[q][1]);
+            trike_jw_close(&w, ']');
+        }
+        trike_jw_close(&w, ']');
         trike_jw_key(&w, "critical_speeds");
         trike_jw_open(&w, '[');
         for (int c = 0; c < pt->ncrit; c++) {
@@ -238,6 +278,19 @@ int trike_vary_write(const trike_vary *v, trike_format fmt, FILE *fp)
     int rc = TRIKE_OK;
     for (int i = 0; rc == TRIKE_OK && i < v->npts; i++) {
         const trike_vary_point *pt = &v->pt[i];
+        if (pt->ncrit == 0) { /* a row still: stable or unstable over the speeds */
+            char vv[TRIKE_VARY_MAX_AXES][32];
+            for (int k = 0; k < v->naxes; k++) {
+                if (csv)
+                    trike_dtoa(pt->value[k], vv[k]);
+                else
+                    snprintf(vv[k], sizeof vv[k], "%g", pt->value[k]);
+            }
+            const char *what = pt->nunstable ? "unstable over the speeds" : "stable over the speeds";
+            const char *c1[5] = {v->axis[0].key, vv[0], "-", "-", what};
+            const char *c2[7] = {v->axis[0].key, vv[0], two ? v->axis[1].key : "", two ? vv[1] : "", "-", "-", what};
+            rc = trike_table_add_row(t, two ? c2 : c1);
+        }
         for (int c = 0; rc == TRIKE_OK && c < pt->ncrit; c++) {
             char sp[32], vv[TRIKE_VARY_MAX_AXES][32];
             if (csv) {

@@ -485,14 +485,17 @@ int trike_road_realize(const trike_road *road, int ny, const double *y, double d
         }
         out->path_y[out->npath++] = y[i];
     }
-    if (distance > out->period && out->period < TRIKE_ROAD_AUTO_LENGTH) {
-        if (road->fixed_length) {
-            snprintf(msg, size, "the random road's length (%.15g m) is shorter than the ride's %.15g m: give a "
-                     "longer length= or none", road->period, distance);
-            return TRIKE_EINVAL;
-        }
-        out->nsamp = samples_for(fmin(distance, TRIKE_ROAD_AUTO_LENGTH));
-        out->period = (double)out->nsamp / TRIKE_ROAD_SAMPLES_PER_M;
+    if (distance > out->period) { /* no silent repeats: the period covers the ride */
+        snprintf(msg, size, "the random road's period (%.15g m) is shorter than the ride's %.15g m: give a longer "
+                 "length= (at most 524288 m)", road->period, distance);
+        return TRIKE_EINVAL;
+    }
+    if (out->npath == 1 && road->prof) { /* the centre line alone: the parsed profile */
+        const size_t len = (size_t)(road->nsamp + 1);
+        if (!(out->prof = malloc(len * sizeof *out->prof)))
+            return TRIKE_ENOMEM;
+        memcpy(out->prof, road->prof, len * sizeof *out->prof);
+        return TRIKE_OK;
     }
     return generate(out);
 }

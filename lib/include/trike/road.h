@@ -12,13 +12,16 @@
  *               FFT (FFTW) as a periodic profile of period L with lines at n = i / L, seeded
  *               random phases, sampled every 1/32 m and interpolated linearly (the lines'
  *               amplitudes are divided by the interpolation's gain sinc^2(n dx), so each line
- *               has the PSD's amplitude exactly). Paths at different y are partly coherent:
+ *               of the centre line has the PSD's amplitude exactly; the other paths' lines
+ *               have it in mean square). Paths at different y are partly coherent:
  *               the cross-spectrum of two paths B apart is Gd(n) gamma(n, B) with the
  *               isotropic surface's gamma = x K1(x), x = 2 pi n B (Robson 1979; derived in
  *               theory.md 12.1); single=1 puts every path on the centre line's profile.
  *   file        heights at given distances, linear interpolation (the same on every path)
  * Only trike_road_parse and trike_road_realize allocate; the rest read a road and are
- * thread-safe on a shared road.
+ * thread-safe on a shared road. trike makes and destroys its FFTW plans under its own lock;
+ * an application that plans FFTW itself in other threads at the same time should call
+ * fftw_make_planner_thread_safe() (libfftw3_threads) first.
  */
 #ifndef TRIKE_ROAD_H
 #define TRIKE_ROAD_H
@@ -38,11 +41,10 @@ typedef enum trike_road_kind {
 
 #define TRIKE_ROAD_MAX_BUMPS 16
 #define TRIKE_ROAD_MAX_PATHS 8
-/* random roads: samples per m; the default period (m); the longest period a ride grows it
- * to (m; longer rides see the profile again); the largest number of samples (length=) */
+/* random roads: samples per m; the default period (m: a seed is one road for every ride up to
+ * it); the largest number of samples (length= up to 524288 m) */
 #define TRIKE_ROAD_SAMPLES_PER_M 32
-#define TRIKE_ROAD_DEFAULT_LENGTH 1024.0
-#define TRIKE_ROAD_AUTO_LENGTH 16384.0
+#define TRIKE_ROAD_DEFAULT_LENGTH 16384.0
 #define TRIKE_ROAD_MAX_SAMPLES (1L << 24)
 
 typedef struct trike_road {
@@ -70,16 +72,16 @@ typedef struct trike_road {
  * length, start_time= instead of start, given the speed u), "double-haversine:...,gap=G" (two
  * equal bumps G m apart), "sine:amplitude=A,wavelength=L",
  * "iso8608:C[,seed=N][,length=L][,single=1]" (a random road generated with the centre line's
- * path; its period is L, default 1024 m, rounded up to 2^k / 32 m), "file:PATH" (CSV rows
+ * path; its period is L, default 16384 m, rounded up to 2^k / 32 m), "file:PATH" (CSV rows
  * distance,height). TRIKE_EINVAL (msg filled), TRIKE_EIO, TRIKE_ENOMEM. */
 int trike_road_parse(const char *spec, double u, trike_road *road, char *msg, size_t msgsize);
 /* A copy of road (out: trike_road_free it) with a path at each lateral position y[0..ny-1]
- * (m; equal positions share a path, the centre line is always path 0) and, for a random road
- * without length=, a period that covers distance (m) without repeating, up to
- * TRIKE_ROAD_AUTO_LENGTH (a longer ride sees the profile again; memory is 8 bytes x 32 per m
- * x (paths + 2)). The centre line's
- * profile is the same whatever the other paths are. TRIKE_EINVAL (more than
- * TRIKE_ROAD_MAX_PATHS paths, or a length= shorter than distance: msg filled), TRIKE_ENOMEM. */
+ * (m; equal positions share a path, the centre line is always path 0), for a ride over
+ * distance (m) within the road's period. The centre line's profile is the same whatever the
+ * other paths are. Memory: 8 bytes x 32 per m of period per path, and while generating two
+ * more such profiles and 24 n_p^2 bytes per line (2.83 lines per m of period).
+ * TRIKE_EINVAL (more than TRIKE_ROAD_MAX_PATHS paths, or a period shorter than distance: msg
+ * filled), TRIKE_ENOMEM. */
 int trike_road_realize(const trike_road *road, int ny, const double *y, double distance, trike_road *out,
                        char *msg, size_t msgsize);
 void trike_road_free(trike_road *road);

@@ -32,7 +32,10 @@ typedef struct trike_vary_point {
     double value[TRIKE_VARY_MAX_AXES];
     int ncrit;
     trike_critical *crit; /* ncrit, by speed; owned */
-    int unstable_modes;   /* modes (a pair counts once) with Re > 0 at the lowest speed */
+    int nunstable;
+    double (*unstable)[2]; /* nunstable speed intervals [from, to] (m/s) with a mode unstable:
+                              where an eigenvalue of the sweep has Re > 0, the ends at the
+                              critical speeds that bound them; owned */
     double onset;         /* m/s: the lowest speed swept at which a mode is unstable (the lowest
                              speed itself when one is there); NAN when none is */
 } trike_vary_point;
@@ -43,6 +46,8 @@ typedef struct trike_vary {
     int npts;              /* the product of the axes' n; the first axis varies slowest */
     trike_vary_point *pt;  /* npts; owned */
     double umin, umax;     /* the speeds swept (m/s; the widest over the points) */
+    int nwarn;             /* the models' plausibility warnings over the points */
+    trike_diag warning;    /* the first of them, its point named in the message */
 } trike_vary;
 
 /* The value i of an axis. */
@@ -60,7 +65,9 @@ void trike_vary_free(trike_vary *v);
 /* Writes the map. Table/Markdown/CSV: one row per point and critical speed (parameter and
  * value columns per axis, then speed, mode and what happens); JSON: {"axes": [{"key",
  * "values"}], "speeds": [min, max], "points": [{"values": [...], "onset" (null: stable over the
- * speeds), "critical_speeds": [{"branch", "label", "kind", "speed", "eigenvalue"}]}]}.
+ * speeds), "unstable": [[from, to], ...], "critical_speeds": [{"branch", "label", "kind",
+ * "speed", "eigenvalue"}]}]}; a point without critical speeds has one table row saying
+ * whether it is stable or unstable over the speeds.
  * TRIKE_EIO on a write error. */
 int trike_vary_write(const trike_vary *v, trike_format fmt, FILE *fp);
 /* Plots the map (trike/plot.h conventions; .svg or .png): one parameter, the critical speeds
