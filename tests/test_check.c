@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+#include <sys/stat.h>
 #include "support.h"
 
 #define CHK TRIKE_TEST_DATA "/check/"
@@ -122,12 +123,66 @@ static void test_malformed_and_init(void **state)
     assert_non_null(strstr(out, "label: \"wheel hop\""));
 }
 
+/* Round trips (issue 14): --init --set records the override, and check passes; --update keeps
+ * an exact tolerance (abs: 0), a row's own tolerance and a margin with no crossing (none),
+ * records --set, keeps the file's mode and its link, and then check passes; --update exits 1
+ * while rows are NEW (it cannot carry them over); options that do not go together are refused */
+static void test_round_trips(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/trike-check-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char base[256], link[256];
+    snprintf(base, sizeof base, "%s/base.yaml", dir);
+    snprintf(link, sizeof link, "%s/link.yaml", dir);
+    const char *init[] = {"check", "--init", "--set", "steering.damping=3.5", "-o", base, NULL};
+    assert_int_equal(run(init), 0);
+    assert_non_null(strstr(read_all(base), "set:\n  steering.damping: \"3.5\"\n"));
+    const char *chk[] = {"check", base, NULL};
+    assert_int_equal(run(chk), 0);
+    write_file(base, "format: trike-check/1\nmodel: default\nreport_new_modes: false\n"
+                     "tolerances:\n  frequency: {rel: 0.01}\n  damping: {abs: 0}\n  speed: {rel: 0.01}\n"
+                     "  gm_db: {abs: 0.5}\n  pm_deg: {abs: 2}\n"
+                     "modes:\n  - {speed: 8.33, label: weave, frequency_hz: 1.08, damping: 0.24,"
+                     " tolerance: {damping: {abs: 0.001}}}\n"
+                     "margins:\n  - {input: T_steer, output: yaw_rate, speed: 8.33, gm_db: 40, pm_deg: none}\n");
+    assert_int_equal(chmod(base, 0600), 0);
+    assert_int_equal(symlink("base.yaml", link), 0);
+    const char *upd[] = {"check", link, "--update", "--set", "steering.trail=0.07", NULL};
+    assert_int_equal(run(upd), 0);
+    struct stat st;
+    assert_int_equal(lstat(link, &st), 0);
+    assert_true(S_ISLNK(st.st_mode));
+    assert_int_equal(stat(base, &st), 0);
+    assert_int_equal(st.st_mode & 0777, 0600);
+    const char *text = read_all(base);
+    assert_non_null(strstr(text, "  damping:\n    abs: 0\n"));
+    assert_non_null(strstr(text, "  tolerance:\n    damping:\n      abs: 0.001\n"));
+    assert_non_null(strstr(text, "  pm_deg: \"none\"\n"));
+    assert_non_null(strstr(text, "set:\n  steering.trail: \"0.07\"\n"));
+    const char *chk2[] = {"check", base, NULL};
+    assert_int_equal(run(chk2), 0);
+    /* a baseline that does not list every mode: --update leaves NEW rows, exit 1 */
+    write_file(base, "format: trike-check/1\nmodel: default\nmodes:\n"
+                     "  - {speed: 8.33, label: weave, frequency_hz: 1.08, damping: 0.24}\n");
+    const char *upd2[] = {"check", base, "--update", NULL};
+    assert_int_equal(run(upd2), 1);
+    const char *bad1[] = {"check", "--init", "--junit", "/dev/null", NULL};
+    assert_int_equal(run(bad1), 2);
+    const char *bad2[] = {"check", base, "--speeds", "1,2", NULL};
+    assert_int_equal(run(bad2), 2);
+    unlink(link);
+    unlink(base);
+    rmdir(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_pass_and_drift),
         cmocka_unit_test(test_missing_and_new),
         cmocka_unit_test(test_malformed_and_init),
+        cmocka_unit_test(test_round_trips),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -45,6 +45,16 @@ static void relative_ref(const char *model, const char *baseline, char *out, siz
     strncat(out, m + common + 1, size - strlen(out) - 1);
 }
 
+/* rows --update cannot carry over: a baseline mode not found (MISSING), a mode not in the
+   baseline (NEW); the baseline needs --init again */
+static int unmatched(const trike_check_result *res)
+{
+    for (int i = 0; i < res->nrows; i++)
+        if (res->rows[i].status == TRIKE_CHECK_MISSING || res->rows[i].status == TRIKE_CHECK_NEW)
+            return 1;
+    return 0;
+}
+
 int cmd_check(int argc, char **argv)
 {
     const char *junit = NULL;
@@ -68,6 +78,10 @@ int cmd_check(int argc, char **argv)
     int code = cli_parse(k, args, &o, CLI_SPEED, usage);
     if (code >= 0)
         return code;
+    if (init && (junit || update))
+        return cli_fail("check: --init writes a baseline; --junit and --update go with a check of one");
+    if (!init && o.speed)
+        return cli_fail("check: --speeds goes with --init (a baseline has its own speeds)");
     if (init) {
         trike_model *model = NULL;
         double *u = NULL;
@@ -78,7 +92,7 @@ int cmd_check(int argc, char **argv)
             char ref[4096] = "default";
             if (o.model_path)
                 relative_ref(o.model_path, o.out_path, ref, sizeof ref);
-            int rc = trike_check_init(model, ref, u, nu, o.out);
+            int rc = trike_check_init_set(model, ref, o.ov, o.nov, u, nu, o.out);
             code = cli_finish_output(&o, rc, "check --init");
         }
         free(u);
@@ -90,22 +104,24 @@ int cmd_check(int argc, char **argv)
     trike_check_result res;
     trike_diag d = {0};
     FILE *up = NULL;
-    char tmp[1100];
+    /* --update writes the baseline as -o writes a file: a temporary file beside it (beside
+       the file a link points at), checked, then renamed, keeping the file's mode */
+    cli_opts uo = o;
     if (update) {
-        snprintf(tmp, sizeof tmp, "%s.update", o.model_path);
-        up = fopen(tmp, "w");
-        if (!up)
-            return cli_fail("check --update: cannot write %s", tmp);
+        uo.out_path = o.model_path;
+        uo.out = NULL;
+        uo.fmt = TRIKE_FORMAT_TABLE;
+        if ((code = cli_open_output(&uo)) >= 0)
+            return code;
+        up = uo.out;
     }
     int rc = trike_check_run(o.model_path, o.ov, o.nov, &res, up, &d);
     if (up) {
-        int bad = fclose(up) != 0;
-        if (rc == TRIKE_OK && !bad && rename(tmp, o.model_path) != 0)
-            bad = 1;
-        if (rc != TRIKE_OK || bad)
-            remove(tmp);
-        if (bad && rc == TRIKE_OK)
-            return cli_fail("check --update: cannot rewrite %s", o.model_path);
+        const int ucode = cli_close_output(&uo, rc == TRIKE_OK ? EXIT_OK : EXIT_USAGE);
+        if (rc == TRIKE_OK && ucode != EXIT_OK) {
+            trike_check_free(&res);
+            return ucode;
+        }
     }
     if (rc != TRIKE_OK)
         return cli_fail_diag(rc, &d);
@@ -114,7 +130,7 @@ int cmd_check(int argc, char **argv)
         if (rc == TRIKE_EIO && ferror(o.out)) /* a failed write: reported by the close, exit 3 */
             code = cli_close_output(&o, EXIT_OK);
         else
-            code = cli_close_output(&o, rc == TRIKE_OK ? (res.nfail && !update ? EXIT_CHECK : EXIT_OK)
+            code = cli_close_output(&o, rc == TRIKE_OK ? (res.nfail && (!update || unmatched(&res)) ? EXIT_CHECK : EXIT_OK)
                                                        : cli_fail("check: %s", trike_strerror(rc)));
     }
     if (junit) {

@@ -84,6 +84,18 @@ static int req_num(trike_yaml *y, struct fy_node *map, const char *key, const ch
     return trike_yaml_number(y, n, key, v);
 }
 
+/* a margin's expected value: a number, or none (no crossing) */
+static int req_margin(trike_yaml *y, struct fy_node *map, const char *key, const char *what, double *v)
+{
+    struct fy_node *n = trike_yaml_get(map, key, NULL);
+    char buf[8];
+    if (n && fy_node_is_scalar(n) && trike_yaml_string(y, n, key, buf, sizeof buf) == TRIKE_OK && !strcmp(buf, "none")) {
+        *v = INFINITY;
+        return TRIKE_OK;
+    }
+    return req_num(y, map, key, what, v);
+}
+
 static int req_str(trike_yaml *y, struct fy_node *map, const char *key, const char *what, char *buf, size_t size)
 {
     struct fy_node *n = trike_yaml_get(map, key, NULL);
@@ -236,8 +248,8 @@ static int read_baseline(const char *path, baseline *b, trike_diag *diag)
         if (rc == TRIKE_OK) rc = req_num(&y, e, "speed", w, &g->speed);
         g->has_gm = trike_yaml_get(e, "gm_db", NULL) != NULL;
         g->has_pm = trike_yaml_get(e, "pm_deg", NULL) != NULL;
-        if (rc == TRIKE_OK && g->has_gm) rc = req_num(&y, e, "gm_db", w, &g->gm);
-        if (rc == TRIKE_OK && g->has_pm) rc = req_num(&y, e, "pm_deg", w, &g->pm);
+        if (rc == TRIKE_OK && g->has_gm) rc = req_margin(&y, e, "gm_db", w, &g->gm);
+        if (rc == TRIKE_OK && g->has_pm) rc = req_margin(&y, e, "pm_deg", w, &g->pm);
         g->tg = b->def[Q_GM];
         g->tp = b->def[Q_PM];
         g->tg.given = g->tp.given = 0;
@@ -276,13 +288,15 @@ static int add_row(trike_check_result *r, const char *name, double e, double a, 
 
 static double tolval(const tol *t, double expected)
 {
-    return fmax(t->abs, t->rel * fabs(expected));
+    return isfinite(expected) ? fmax(t->abs, t->rel * fabs(expected)) : t->abs;
 }
 
+/* within the tolerance; "none" (no crossing: inf) holds only against none */
 static int compare(trike_check_result *r, const char *name, double e, double a, const tol *t)
 {
     double tv = tolval(t, e);
-    return add_row(r, name, e, a, tv, fabs(a - e) <= tv ? TRIKE_CHECK_PASS : TRIKE_CHECK_FAIL);
+    const int pass = isinf(e) || isinf(a) ? isinf(e) && isinf(a) && (e > 0) == (a > 0) : fabs(a - e) <= tv;
+    return add_row(r, name, e, a, tv, pass ? TRIKE_CHECK_PASS : TRIKE_CHECK_FAIL);
 }
 
 void trike_check_free(trike_check_result *res)
@@ -296,9 +310,16 @@ void trike_check_free(trike_check_result *res)
 static void put_tol(trike_json *j, struct fy_node *map, const char *key, const tol *t)
 {
     struct fy_node *m = trike_json_map(j);
-    if (t->abs > 0) trike_json_put(j, m, "abs", trike_json_num(j, t->abs));
+    /* a zero tolerance (exact) is written as abs: 0, never as an unreadable {} */
+    if (t->abs > 0 || !(t->rel > 0)) trike_json_put(j, m, "abs", trike_json_num(j, t->abs));
     if (t->rel > 0) trike_json_put(j, m, "rel", trike_json_num(j, t->rel));
     trike_json_put(j, map, key, m);
+}
+
+/* a margin: a number, or none where the loop has no crossing (written so by --update) */
+static struct fy_node *margin_node(trike_json *j, double v)
+{
+    return isfinite(v) ? trike_json_num(j, v) : trike_json_str(j, "none");
 }
 
 int trike_check_run(const char *path, const trike_override *ov, size_t nov, trike_check_result *out,
@@ -464,10 +485,22 @@ int trike_check_run(const char *path, const trike_override *ov, size_t nov, trik
             struct fy_node *o = trike_json_map(&j);
             trike_json_put(&j, o, "format", trike_json_str(&j, "trike-check/1"));
             trike_json_put(&j, o, "model", trike_json_str(&j, b.model_ref));
-            if (b.nset) {
+            if (b.nset || nov) { /* the baseline's overrides, then --set's (which win), recorded */
                 struct fy_node *s = trike_json_map(&j);
-                for (int i = 0; i < b.nset; i++)
-                    trike_json_put(&j, s, b.setk[i], trike_json_str(&j, b.setv[i]));
+                for (int i = 0; i < b.nset; i++) {
+                    int later = 0;
+                    for (size_t q = 0; q < nov; q++)
+                        later |= !strcmp(ov[q].key, b.setk[i]);
+                    if (!later)
+                        trike_json_put(&j, s, b.setk[i], trike_json_str(&j, b.setv[i]));
+                }
+                for (size_t q = 0; q < nov; q++) {
+                    int again = 0;
+                    for (size_t r2 = q + 1; r2 < nov; r2++)
+                        again |= !strcmp(ov[q].key, ov[r2].key);
+                    if (!again)
+                        trike_json_put(&j, s, ov[q].key, trike_json_str(&j, ov[q].value));
+                }
                 trike_json_put(&j, o, "set", s);
             }
             if (b.has_sweep) {
@@ -518,8 +551,8 @@ int trike_check_run(const char *path, const trike_override *ov, size_t nov, trik
                     trike_json_put(&j, g, "input", trike_json_str(&j, b.g[i].input));
                     trike_json_put(&j, g, "output", trike_json_str(&j, b.g[i].output));
                     trike_json_put(&j, g, "speed", trike_json_num(&j, b.g[i].speed));
-                    if (b.g[i].has_gm) trike_json_put(&j, g, "gm_db", trike_json_num(&j, actual_g[i]));
-                    if (b.g[i].has_pm) trike_json_put(&j, g, "pm_deg", trike_json_num(&j, actual_p[i]));
+                    if (b.g[i].has_gm) trike_json_put(&j, g, "gm_db", margin_node(&j, actual_g[i]));
+                    if (b.g[i].has_pm) trike_json_put(&j, g, "pm_deg", margin_node(&j, actual_p[i]));
                     trike_json_push(&j, gl, g);
                 }
                 trike_json_put(&j, o, "margins", gl);
@@ -546,6 +579,12 @@ int trike_check_run(const char *path, const trike_override *ov, size_t nov, trik
 
 int trike_check_init(const trike_model *model, const char *model_ref, const double *speeds, int ns, FILE *fp)
 {
+    return trike_check_init_set(model, model_ref, NULL, 0, speeds, ns, fp);
+}
+
+int trike_check_init_set(const trike_model *model, const char *model_ref, const trike_override *ov, size_t nov,
+                         const double *speeds, int ns, FILE *fp)
+{
     const int n = trike_model_nstates(model);
     trike_eval *ev = NULL;
     trike_modal_ws *ws = NULL;
@@ -566,6 +605,17 @@ int trike_check_init(const trike_model *model, const char *model_ref, const doub
     struct fy_node *o = trike_json_map(&j), *ml = trike_json_seq(&j);
     trike_json_put(&j, o, "format", trike_json_str(&j, "trike-check/1"));
     trike_json_put(&j, o, "model", trike_json_str(&j, model_ref));
+    if (nov) { /* the model was read with these overrides: the baseline is of that model */
+        struct fy_node *sm = trike_json_map(&j);
+        for (size_t q = 0; q < nov; q++) {
+            int again = 0;
+            for (size_t r2 = q + 1; r2 < nov; r2++)
+                again |= !strcmp(ov[q].key, ov[r2].key);
+            if (!again)
+                trike_json_put(&j, sm, ov[q].key, trike_json_str(&j, ov[q].value));
+        }
+        trike_json_put(&j, o, "set", sm);
+    }
     if (ns >= 2) {
         struct fy_node *s = trike_json_map(&j);
         trike_json_put(&j, s, "from", trike_json_num(&j, speeds[0]));
