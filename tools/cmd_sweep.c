@@ -246,7 +246,7 @@ int cmd_sweep(int argc, char **argv)
     free(dudp);
     if (rc == TRIKE_OK && o.plot) {
         trike_diag pd = {0};
-        rc = trike_plot_sweep(&sw, o.plot, &pd);
+        rc = trike_plot_sweep_named(&sw, trike_model_name(model), o.plot, &pd);
         if (rc != TRIKE_OK) {
             code = cli_close_output(&o, cli_fail_plot(rc, &pd));
             goto done;

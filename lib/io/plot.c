@@ -583,6 +583,11 @@ static void branch_runs(const trike_sweep *sw, int b, int zeta, PLFLT *x, PLFLT 
 
 int trike_plot_sweep(const trike_sweep *sw, const char *path, trike_diag *diag)
 {
+    return trike_plot_sweep_named(sw, NULL, path, diag);
+}
+
+int trike_plot_sweep_named(const trike_sweep *sw, const char *model_name, const char *path, trike_diag *diag)
+{
     if (sw->npts < 2)
         return fail(diag, path, TRIKE_EINVAL, "a sweep plot needs at least two speeds");
     const int n = sw->n, np = sw->npts;
@@ -621,14 +626,21 @@ int trike_plot_sweep(const trike_sweep *sw, const char *path, trike_diag *diag)
     P->pladv(0);
     P->plschr(0, 0.75);
     /* natural frequency of the oscillatory modes against speed */
-    axes(0.09, 0.38, 0.56, 0.92, umin, umax, 0.0, fmax_ * 1.05 + 1e-9, "bcnst", "speed [m/s]",
+    if (model_name && model_name[0]) { /* the model's name over both panes */
+        char t1[200];
+        snprintf(t1, sizeof t1, "%s", model_name);
+        utf8_trim(t1);
+        P->plvpor(0.09, 0.75, 0.55, 0.86);
+        P->plmtex("t", 3.4, 0.5, 0.5, t1);
+    }
+    axes(0.09, 0.38, 0.55, 0.86, umin, umax, 0.0, fmax_ * 1.05 + 1e-9, "bcnst", "speed [m/s]",
          "natural frequency [Hz]", "oscillatory modes against speed");
     for (int q = 0; q < nshow; q++) {
         branch_colour(q, nshow);
         branch_runs(sw, shown[q], 0, x, y);
     }
     /* their damping ratio */
-    axes(0.46, 0.75, 0.56, 0.92, umin, umax, fmax(zmin, -1.0) - 0.05, fmin(zmax, 1.0) + 0.05, "bcnst",
+    axes(0.46, 0.75, 0.55, 0.86, umin, umax, fmax(zmin, -1.0) - 0.05, fmin(zmax, 1.0) + 0.05, "bcnst",
          "speed [m/s]", "damping ratio [-]", "damping (zeta < 0: unstable)");
     PLFLT zx[2] = {umin, umax}, zy[2] = {0.0, 0.0};
     P->plwidth(2.0);
@@ -639,7 +651,7 @@ int trike_plot_sweep(const trike_sweep *sw, const char *path, trike_diag *diag)
         branch_runs(sw, shown[q], 1, x, y);
     }
     /* the legend: one entry per branch, in its colour, beside the panes; long labels wrapped */
-    P->plvpor(0.77, 1.0, 0.56, 0.92);
+    P->plvpor(0.77, 1.0, 0.55, 0.86);
     P->plwind(0.0, 1.0, 0.0, 1.0);
     enum { LEGEND_MAX = 40 };
     const int nleg = nshow > LEGEND_MAX ? LEGEND_MAX - 1 : nshow; /* the last line counts the rest */
@@ -679,7 +691,7 @@ int trike_plot_sweep(const trike_sweep *sw, const char *path, trike_diag *diag)
         snprintf(rt, sizeof rt, "root locus over speed (%d faster real pole%s to the left)", beyond, beyond > 1 ? "s" : "");
     else
         snprintf(rt, sizeof rt, "root locus over speed");
-    axes(0.09, 0.81, 0.08, 0.44, x0, x1, 0.0, y1, "bcnst", "real part [1/s]", "imaginary part [rad/s]", rt);
+    axes(0.09, 0.81, 0.08, 0.40, x0, x1, 0.0, y1, "bcnst", "real part [1/s]", "imaginary part [rad/s]", rt);
     PLFLT ry[2] = {0.0, y1}, rx[2] = {0.0, 0.0};
     P->plline(2, rx, ry);
     const int every = np > 64 ? (np + 63) / 64 : 1;
@@ -695,7 +707,7 @@ int trike_plot_sweep(const trike_sweep *sw, const char *path, trike_diag *diag)
         }
     }
     /* the speed's colour bar */
-    P->plvpor(0.84, 0.86, 0.08, 0.44);
+    P->plvpor(0.84, 0.86, 0.08, 0.40);
     P->plwind(0.0, 1.0, umin, umax);
     for (int k = 0; k < 64; k++) {
         const double t = (k + 0.5) / 64.0;
@@ -843,9 +855,10 @@ static void vary_1d(const trike_vary *v)
         x1 += 0.5 * (fabs(x1) + 1.0);
     }
     const double u0 = v->umin, u1 = v->umax > v->umin ? v->umax : v->umin + 1.0;
-    char xl[160], title[200];
+    char xl[160], title[400];
     snprintf(xl, sizeof xl, "%s", ax->key);
-    snprintf(title, sizeof title, "critical speeds against %s (shaded: a mode is unstable)", ax->key);
+    snprintf(title, sizeof title, "%s%scritical speeds against %s (shaded: a mode is unstable)", v->model_name,
+             v->model_name[0] ? ": " : "", ax->key);
     axes(0.10, 0.95, 0.12, 0.84, x0, x1, u0, u1, "bcnst", xl, "speed [m/s]", title);
     /* the unstable region: each point's speeds with a mode unstable, over a cell half-way to
        its neighbours */
@@ -889,8 +902,9 @@ static void vary_2d(const trike_vary *v)
     const double x0 = fmin(ax->a, ax->b) - 0.5 * dx, x1 = fmax(ax->a, ax->b) + 0.5 * dx;
     const double y0 = fmin(ay->a, ay->b) - 0.5 * dy, y1 = fmax(ay->a, ay->b) + 0.5 * dy;
     const double u0 = v->umin, u1 = v->umax > v->umin ? v->umax : v->umin + 1.0;
-    char title[120];
-    snprintf(title, sizeof title, "the lowest speed with a mode unstable (white: stable to %g m/s)", v->umax);
+    char title[260];
+    snprintf(title, sizeof title, "%s%sthe lowest speed with a mode unstable (white: stable to %g m/s)", v->model_name,
+             v->model_name[0] ? ": " : "", v->umax);
     P->plvpor(0.10, 0.82, 0.12, 0.88);
     P->plwind(x0, x1, y0, y1);
     for (int i = 0; i < v->npts; i++) {

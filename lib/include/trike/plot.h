@@ -54,10 +54,13 @@ int trike_plot_time(const double *t, int nt, const double *y, int p, const int *
                     const trike_names *names, const char *title, const char *path, trike_diag *diag);
 
 struct trike_sweep;
-/* Sweep plot: natural frequency (Hz) and damping ratio (with the zero line) against speed for
- * every branch with Im >= 0, labelled at its right end, and the root locus over speed (Re
- * against Im, points coloured from blue at the lowest speed to red at the highest). */
+/* Sweep plot: natural frequency (Hz) and damping ratio (with the zero line) against speed of
+ * the oscillatory branches, a legend naming them, and the root locus over speed over the
+ * oscillatory modes' range (Re against Im, points coloured from blue at the lowest speed to
+ * red at the highest, with a colour bar; at most 64 speeds marked). */
 int trike_plot_sweep(const struct trike_sweep *sw, const char *path, trike_diag *diag);
+/* The same with the model's name (NULL or "": none) leading the panes' titles. */
+int trike_plot_sweep_named(const struct trike_sweep *sw, const char *model_name, const char *path, trike_diag *diag);
 
 #ifdef __cplusplus
 }

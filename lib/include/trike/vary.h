@@ -46,6 +46,7 @@ typedef struct trike_vary {
     int npts;              /* the product of the axes' n; the first axis varies slowest */
     trike_vary_point *pt;  /* npts; owned */
     double umin, umax;     /* the speeds swept (m/s; the widest over the points) */
+    char model_name[128];  /* the model's name (its first point's), for titles */
     int nwarn;             /* the models' plausibility warnings over the points */
     trike_diag warning;    /* the first of them, its point named in the message */
 } trike_vary;
