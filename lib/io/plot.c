@@ -250,7 +250,23 @@ static void axes(double vx0, double vx1, double vy0, double vy1, double xmin, do
     utf8_trim(t);
     utf8_trim(xl);
     utf8_trim(yl);
-    P->pllab(xl, "", t);
+    /* a title too long for the page around the panel's centre is drawn smaller: about 78
+       characters span the page at PLplot's default height */
+    PLFLT def, ht;
+    P->plgchr(&def, &ht);
+    size_t nch = 0;
+    for (const char *p = t; *p; p++)
+        nch += ((unsigned char)*p & 0xC0) != 0x80;
+    const double c = 0.5 * (vx0 + vx1), room = 2.0 * fmin(c, 1.0 - c), scale = def > 0 ? ht / def : 1.0;
+    const double fit = nch > 0 ? 0.97 * room * 78.0 / (double)nch : scale;
+    if (fit < scale) {
+        P->plschr(0, fit);
+        P->pllab("", "", t);
+        P->plschr(0, scale);
+        P->pllab(xl, "", "");
+    } else {
+        P->pllab(xl, "", t);
+    }
     P->plmtex("l", 1.2 + 0.85 * (double)longest, 0.5, 0.5, yl);
 }
 
