@@ -316,6 +316,22 @@ static void put_tol(trike_json *j, struct fy_node *map, const char *key, const t
     trike_json_put(j, map, key, m);
 }
 
+/* "set": the overrides first[0..nf) and then later[0..nl), the last of a repeated key winning */
+static void put_set(trike_json *j, struct fy_node *o, const trike_override *first, size_t nf,
+                    const trike_override *later, size_t nl)
+{
+    struct fy_node *s = trike_json_map(j);
+    for (size_t i = 0; i < nf + nl; i++) {
+        const trike_override *v = i < nf ? &first[i] : &later[i - nf];
+        int again = 0;
+        for (size_t k = i + 1; k < nf + nl; k++)
+            again |= !strcmp(v->key, (k < nf ? &first[k] : &later[k - nf])->key);
+        if (!again)
+            trike_json_put(j, s, v->key, trike_json_str(j, v->value));
+    }
+    trike_json_put(j, o, "set", s);
+}
+
 /* a margin: a number, or none where the loop has no crossing (written so by --update) */
 static struct fy_node *margin_node(trike_json *j, double v)
 {
@@ -486,22 +502,10 @@ int trike_check_run(const char *path, const trike_override *ov, size_t nov, trik
             trike_json_put(&j, o, "format", trike_json_str(&j, "trike-check/1"));
             trike_json_put(&j, o, "model", trike_json_str(&j, b.model_ref));
             if (b.nset || nov) { /* the baseline's overrides, then --set's (which win), recorded */
-                struct fy_node *s = trike_json_map(&j);
-                for (int i = 0; i < b.nset; i++) {
-                    int later = 0;
-                    for (size_t q = 0; q < nov; q++)
-                        later |= !strcmp(ov[q].key, b.setk[i]);
-                    if (!later)
-                        trike_json_put(&j, s, b.setk[i], trike_json_str(&j, b.setv[i]));
-                }
-                for (size_t q = 0; q < nov; q++) {
-                    int again = 0;
-                    for (size_t r2 = q + 1; r2 < nov; r2++)
-                        again |= !strcmp(ov[q].key, ov[r2].key);
-                    if (!again)
-                        trike_json_put(&j, s, ov[q].key, trike_json_str(&j, ov[q].value));
-                }
-                trike_json_put(&j, o, "set", s);
+                trike_override bo[32];
+                for (int i = 0; i < b.nset; i++)
+                    bo[i] = (trike_override){b.setk[i], b.setv[i]};
+                put_set(&j, o, bo, (size_t)b.nset, ov, nov);
             }
             if (b.has_sweep) {
                 struct fy_node *s = trike_json_map(&j);
@@ -605,17 +609,8 @@ int trike_check_init_set(const trike_model *model, const char *model_ref, const 
     struct fy_node *o = trike_json_map(&j), *ml = trike_json_seq(&j);
     trike_json_put(&j, o, "format", trike_json_str(&j, "trike-check/1"));
     trike_json_put(&j, o, "model", trike_json_str(&j, model_ref));
-    if (nov) { /* the model was read with these overrides: the baseline is of that model */
-        struct fy_node *sm = trike_json_map(&j);
-        for (size_t q = 0; q < nov; q++) {
-            int again = 0;
-            for (size_t r2 = q + 1; r2 < nov; r2++)
-                again |= !strcmp(ov[q].key, ov[r2].key);
-            if (!again)
-                trike_json_put(&j, sm, ov[q].key, trike_json_str(&j, ov[q].value));
-        }
-        trike_json_put(&j, o, "set", sm);
-    }
+    if (nov) /* the model was read with these overrides: the baseline is of that model */
+        put_set(&j, o, NULL, 0, ov, nov);
     if (ns >= 2) {
         struct fy_node *s = trike_json_map(&j);
         trike_json_put(&j, s, "from", trike_json_num(&j, speeds[0]));
