@@ -346,15 +346,21 @@ int trike_check_run(const char *path, const trike_override *ov, size_t nov, trik
     int rc = read_baseline(path, &b, diag);
     if (rc != TRIKE_OK)
         return rc;
-    trike_override all[96];
+    /* the baseline's overrides, then the caller's (no cap: as many as given) */
+    trike_override *all = malloc(((size_t)b.nset + nov + 1) * sizeof *all);
+    if (!all) {
+        bl_free(&b);
+        return TRIKE_ENOMEM;
+    }
     size_t nall = 0;
     for (int i = 0; i < b.nset; i++)
         all[nall++] = (trike_override){b.setk[i], b.setv[i]};
-    for (size_t i = 0; i < nov && nall < 96; i++)
+    for (size_t i = 0; i < nov; i++)
         all[nall++] = ov[i];
     trike_model *model = NULL;
     rc = !strcmp(b.model, "default") ? trike_model_read_default(all, nall, &model, diag)
                                      : trike_model_read_file(b.model, all, nall, &model, diag);
+    free(all);
     if (rc != TRIKE_OK) {
         bl_free(&b);
         return rc;
@@ -387,14 +393,14 @@ int trike_check_run(const char *path, const trike_override *ov, size_t nov, trik
         if (rc != TRIKE_OK)
             break;
         rc = trike_model_label_modes(model, u, &modes, labels);
-        for (int k = 0; k < modes.count && k < 64; k++)
+        for (int k = 0; k < modes.count; k++)
             used[k] = 0;
         for (int q = i; rc == TRIKE_OK && q < b.nm; q++) {
             const bmode *m = &b.m[q];
             if (m->speed != u)
                 continue;
             int best = -1;
-            for (int k = 0; k < modes.count && k < 64; k++)
+            for (int k = 0; k < modes.count; k++)
                 if (!used[k] && !strcmp(labels[k], m->label) &&
                     (best < 0 || fabs(modes.mode[k].wn_hz - m->f) < fabs(modes.mode[best].wn_hz - m->f)))
                     best = k;
@@ -414,7 +420,7 @@ int trike_check_run(const char *path, const trike_override *ov, size_t nov, trik
             snprintf(name, sizeof name, "%s at %g m/s: damping ratio", m->label, u);
             if (rc == TRIKE_OK) rc = compare(out, name, m->z, actual_z[q], &m->tz);
         }
-        for (int k = 0; rc == TRIKE_OK && b.report_new && k < modes.count && k < 64; k++)
+        for (int k = 0; rc == TRIKE_OK && b.report_new && k < modes.count; k++)
             if (!used[k]) {
                 char name[128];
                 snprintf(name, sizeof name, "%.47s at %g m/s: new mode (%.4g Hz)", labels[k], u, modes.mode[k].wn_hz);
