@@ -43,7 +43,8 @@ static double complex *response(const trike_ss *sys, double w)
  * wheels of the open-loop channel camber_<wheel> -> y: tau gamma' + gamma = k . (a_y, phi, r)
  * cut at the command. The two realizations differ (the closed-loop model solves its
  * accelerations with the actuator state in), so they agree to rounding times the channels'
- * conditioning (a few hundred eps here): 1e-12 relative to the terms' size. */
+ * conditioning: measured 9e-15 (40 eps), asserted 1e-13 (450 eps: condition numbers of the
+ * channels' modes reach 10 and each side rounds through n = 5 states). */
 static void test_camber_loop(void **state)
 {
     (void)state;
@@ -99,7 +100,7 @@ static void test_camber_loop(void **state)
         }
     }
     print_message("camber loop: |L - L_ref| <= %.2g of the terms' size over 3 speeds x 5 frequencies\n", worst);
-    assert_true(worst <= 1e-12);
+    assert_true(worst <= 1e-13);
     trike_eval_free(evc);
     trike_eval_free(evo);
     trike_ss_free(&L);

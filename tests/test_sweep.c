@@ -449,8 +449,8 @@ static void test_vary_map(void **state)
 /* The benchmark bicycle's self-stable window through --vary's unstable intervals: at its own
  * M11 (an override equal to the file's value) the speeds 0.1..10 m/s are unstable below the
  * weave speed 4.29238253634111 m/s and above the capsize speed 6.02426201538837 m/s (Meijaard
- * et al. 2007, tests/data/meijaard-2007.json), each end refined to 1e-12 by the sweep: 1e-9
- * relative; and a real pair merging into the weave pair does not leave a mode counted twice
+ * et al. 2007, tests/data/meijaard-2007.json), each end refined to 1e-12 by the sweep: 2e-12
+ * relative (the refinement's tolerance, twice); and a real pair merging into the weave pair does not leave a mode counted twice
  * (the interval ends at the weave speed) */
 static void test_vary_bicycle_window(void **state)
 {
@@ -471,8 +471,8 @@ static void test_vary_bicycle_window(void **state)
     print_message("bicycle window: unstable [%.15g, %.15g] and [%.15g, %.15g]\n", pt->unstable[0][0],
                   pt->unstable[0][1], pt->unstable[1][0], pt->unstable[1][1]);
     assert_true(pt->unstable[0][0] == 0.1 && pt->onset == 0.1);
-    assert_true(fabs(pt->unstable[0][1] - weave) <= 1e-9 * weave);
-    assert_true(fabs(pt->unstable[1][0] - capsize) <= 1e-9 * capsize);
+    assert_true(fabs(pt->unstable[0][1] - weave) <= 2e-12 * weave);
+    assert_true(fabs(pt->unstable[1][0] - capsize) <= 2e-12 * capsize);
     assert_true(pt->unstable[1][1] == 10.0);
     trike_vary_free(&v);
 }
