@@ -39,15 +39,16 @@ int cli_loop_setup(const cli_opts *o, const trike_model *model)
             return cli_fail("--loop: the list is longer than %zu characters", sizeof buf - 1);
         snprintf(buf, sizeof buf, "%s", o->loop);
         trike_loop_term t[LOOP_MAX_TERMS];
+        const char *terms[LOOP_MAX_TERMS];
+        const int nterms = cli_split_keys(buf, terms, LOOP_MAX_TERMS, o->cmd, "--loop");
+        if (nterms < 0)
+            return EXIT_USAGE;
         int nt = 0;
-        char *save = NULL;
-        for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-            char *c1 = strchr(tok, ':'), *c2 = c1 ? strchr(c1 + 1, ':') : NULL, *end;
+        for (int q = 0; q < nterms; q++) {
+            char *tok = (char *)terms[q], *c1 = strchr(tok, ':'), *c2 = c1 ? strchr(c1 + 1, ':') : NULL, *end;
             if (!c1 || !c2)
                 return cli_fail("--loop '%s': expected camber or INPUT:OUTPUT:GAIN[,...] (a law INPUT = -GAIN OUTPUT)",
                                 o->loop);
-            if (nt == LOOP_MAX_TERMS)
-                return cli_fail("--loop: at most %d terms", LOOP_MAX_TERMS);
             *c1 = *c2 = '\0';
             int code = cli_find_channel("loop input", tok, trike_model_inputs(model), &t[nt].input);
             if (code < 0) code = cli_find_channel("loop output", c1 + 1, trike_model_outputs(model), &t[nt].output);
