@@ -279,6 +279,18 @@ static void mark(double px, double py, double hx, double hy)
     P->plline(2, x1, y2);
 }
 
+/* "MODEL: WHATout / in at u = U m/s" (or "at N speeds"), the model's name where it has one */
+static void channel_title(char *buf, size_t size, const trike_channel_info *ch, int nb, const char *what)
+{
+    const char *m = ch[0].model_name && ch[0].model_name[0] ? ch[0].model_name : NULL;
+    if (nb == 1)
+        snprintf(buf, size, "%s%s%s%s / %s at u = %g m/s", m ? m : "", m ? ": " : "", what, ch[0].output_name,
+                 ch[0].input_name, ch[0].speed);
+    else
+        snprintf(buf, size, "%s%s%s%s / %s at %d speeds", m ? m : "", m ? ": " : "", what, ch[0].output_name,
+                 ch[0].input_name, nb);
+}
+
 int trike_plot_bode(const trike_bode *b, const trike_channel_info *ch, const char *path,
                     trike_diag *diag)
 {
@@ -367,13 +379,7 @@ int trike_plot_bode_margins(const trike_bode *b, const trike_channel_info *ch, i
     }
     double lo, hi;
     char title[256];
-    const char *mname = ch[0].model_name && ch[0].model_name[0] ? ch[0].model_name : NULL;
-    if (nb == 1)
-        snprintf(title, sizeof title, "%s%s%s / %s at u = %g m/s", mname ? mname : "", mname ? ": " : "",
-                 ch[0].output_name, ch[0].input_name, ch[0].speed);
-    else
-        snprintf(title, sizeof title, "%s%s%s / %s at %d speeds", mname ? mname : "", mname ? ": " : "",
-                 ch[0].output_name, ch[0].input_name, nb);
+    channel_title(title, sizeof title, ch, nb, "");
     P->pladv(0);
     for (int pane = 0; pane < 2; pane++) {
         PLFLT *y = pane ? yp : ym;
@@ -450,13 +456,7 @@ int trike_plot_nyquist(const trike_bode *b, const trike_channel_info *ch, int nb
         return rc;
     PLFLT *y = x + total;
     char title[256];
-    const char *mname = ch[0].model_name && ch[0].model_name[0] ? ch[0].model_name : NULL;
-    if (nb == 1)
-        snprintf(title, sizeof title, "%s%sNyquist: L = %s / %s at u = %g m/s", mname ? mname : "", mname ? ": " : "",
-                 ch[0].output_name, ch[0].input_name, ch[0].speed);
-    else
-        snprintf(title, sizeof title, "%s%sNyquist: L = %s / %s at %d speeds", mname ? mname : "", mname ? ": " : "",
-                 ch[0].output_name, ch[0].input_name, nb);
+    channel_title(title, sizeof title, ch, nb, "Nyquist: L = ");
     P->pladv(0);
     P->plschr(0, 0.9);
     /* square on the 960 x 720 page (0.6 of its width is 0.8 of its height): circles are round */
