@@ -653,14 +653,22 @@ static void test_bode_speeds(void **state)
 }
 
 /* occurrences of needle in the file */
-static int count_in_file(const char *path, const char *needle)
+/* the whole file (at most 4 MiB) NUL-terminated, in a buffer of its own; its size in *n */
+static const char *file_text(const char *path, size_t *n)
 {
     FILE *fp = fopen(path, "rb");
     assert_non_null(fp);
     static char buf[1 << 22];
-    const size_t n = fread(buf, 1, sizeof buf - 1, fp);
+    *n = fread(buf, 1, sizeof buf - 1, fp);
     fclose(fp);
-    buf[n] = '\0';
+    buf[*n] = '\0';
+    return buf;
+}
+
+static int count_in_file(const char *path, const char *needle)
+{
+    size_t n;
+    const char *buf = file_text(path, &n);
     int c = 0;
     for (const char *p = buf; (p = strstr(p, needle)); p++)
         c++;
@@ -730,12 +738,8 @@ static void test_json_escapes(void **state)
  * and joined with '\n'; the count of <text> elements whose anchor lies outside the page */
 static int svg_texts(const char *path, char *out, size_t cap, int *outside, long *bytes)
 {
-    FILE *fp = fopen(path, "rb");
-    assert_non_null(fp);
-    static char buf[1 << 22];
-    const size_t n = fread(buf, 1, sizeof buf - 1, fp);
-    fclose(fp);
-    buf[n] = '\0';
+    size_t n;
+    const char *buf = file_text(path, &n);
     *bytes = (long)n;
     size_t o = 0;
     int count = 0;
