@@ -30,6 +30,8 @@ set(TRIKE_SOURCES
   lti/margin.c
   lti/loop.c
   lti/sweep.c
+  lti/sweep_store.c
+  lti/tmpfile.c
   lti/sim.c
   lti/stepinfo.c
   linalg/expm.c
