@@ -54,7 +54,11 @@ static int point(const char *text, size_t len, const char *name, const trike_ove
         speeds = own;
     }
     trike_sweep sw = {0};
-    rc = speeds ? trike_sweep_run(model, speeds, ns, opts, &sw, diag) : TRIKE_ENOMEM;
+    trike_sweep_opts so = {1, 10, 1e-12, 0};
+    if (opts)
+        so = *opts;
+    so.spool = 0; /* the eigenvalues are read below from sw.eig */
+    rc = speeds ? trike_sweep_run(model, speeds, ns, &so, &sw, diag) : TRIKE_ENOMEM;
     if (rc == TRIKE_OK) {
         /* the speeds with a mode unstable, from the eigenvalues on the sweep's grid; each
            change of stability between grid speeds k - 1 and k placed at the critical speed

@@ -4,11 +4,15 @@
 #include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
+#include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <cblas.h>
 #include <lapacke.h>
 #include "linalg/assign.h"
+#include "lti/sweep_store.h"
+#include "lti/tmpfile.h"
 #include "trike/io.h"
 #include "trike/modal.h"
 #include "trike/sweep.h"
@@ -678,38 +682,114 @@ static void *run_job(void *arg)
 typedef struct track {
     ctx *c;
     int n, max_refine;
-    int npts, cap;
-    double *u;
-    double complex *eig;         /* branch-ordered */
+    long npts, cap;              /* points tracked; room in u, eig (memory mode) */
+    double *u;                   /* memory mode: every tracked point, branch-ordered */
+    double complex *eig;
+    trike_sweep_store *store;    /* or (spooled) the store */
+    double last_u;               /* the last tracked point, branch-ordered */
+    double complex *last, *next; /* n each: the last point and the one being pushed */
     double complex *lastvec;     /* the last point's eigenvectors, branch-ordered */
     double *cost, *wd;
     int *perm, *wi;
     double complex *tmp_eig, *tmp_vec; /* scratch for midpoints: (max_refine + 1) levels */
+    double complex *buf;         /* n: the critical speeds' root finding */
+    double rtol;
+    int ncrit, critcap;
+    trike_critical *crit;        /* found as the points are tracked, labelled at the end */
     trike_diag *diag;
 } track;
+
+static int track_init(track *t, ctx *c, int n, int max_refine, double rtol, long cap, int spool, trike_diag *diag)
+{
+    memset(t, 0, sizeof *t);
+    t->c = c;
+    t->n = n;
+    t->max_refine = max_refine;
+    t->rtol = rtol;
+    t->diag = diag;
+    int rc = TRIKE_OK;
+    if (spool)
+        rc = trike_sweep_store_open(&t->store, n);
+    else {
+        t->cap = cap;
+        t->u = malloc((size_t)cap * sizeof *t->u);
+        t->eig = malloc((size_t)cap * n * sizeof *t->eig);
+        if (!t->u || !t->eig)
+            rc = TRIKE_ENOMEM;
+    }
+    t->last = malloc((size_t)n * sizeof *t->last);
+    t->next = malloc((size_t)n * sizeof *t->next);
+    t->lastvec = malloc((size_t)n * n * sizeof *t->lastvec);
+    t->cost = malloc((size_t)n * n * sizeof *t->cost);
+    t->wd = malloc(4 * ((size_t)n + 1) * sizeof *t->wd);
+    t->perm = malloc((size_t)n * sizeof *t->perm);
+    t->wi = malloc(3 * ((size_t)n + 1) * sizeof *t->wi);
+    t->tmp_eig = malloc(((size_t)max_refine + 1) * n * sizeof *t->tmp_eig);
+    t->tmp_vec = malloc(((size_t)max_refine + 1) * n * n * sizeof *t->tmp_vec);
+    t->buf = malloc((size_t)n * sizeof *t->buf);
+    if (rc == TRIKE_OK && (!t->last || !t->next || !t->lastvec || !t->cost || !t->wd || !t->perm || !t->wi ||
+                           !t->tmp_eig || !t->tmp_vec || !t->buf))
+        rc = TRIKE_ENOMEM;
+    return rc;
+}
+
+static void track_free(track *t)
+{
+    free(t->u);
+    free(t->eig);
+    trike_sweep_store_close(t->store);
+    free(t->last);
+    free(t->next);
+    free(t->lastvec);
+    free(t->cost);
+    free(t->wd);
+    free(t->perm);
+    free(t->wi);
+    free(t->tmp_eig);
+    free(t->tmp_vec);
+    free(t->buf);
+    free(t->crit);
+    memset(t, 0, sizeof *t);
+}
+
+static int criticals(track *t, double u0, const double complex *e0, double u1, const double complex *e1);
 
 static int push(track *t, double u, const double complex *eig, const double complex *vec, const int *perm)
 {
     const int n = t->n;
-    if (t->npts == t->cap) {
-        int cap = 2 * t->cap;
-        double *u2 = realloc(t->u, (size_t)cap * sizeof *u2);
-        if (!u2)
-            return TRIKE_ENOMEM;
-        t->u = u2;
-        double complex *e2 = realloc(t->eig, (size_t)cap * n * sizeof *e2);
-        if (!e2)
-            return TRIKE_ENOMEM;
-        t->eig = e2;
-        t->cap = cap;
-    }
-    t->u[t->npts] = u;
     for (int b = 0; b < n; b++) {
         int j = perm ? perm[b] : b;
-        t->eig[(size_t)t->npts * n + b] = eig[j];
+        t->next[b] = eig[j];
         if (vec)
             memcpy(t->lastvec + (size_t)b * n, vec + (size_t)j * n, (size_t)n * sizeof *vec);
     }
+    int rc = t->npts > 0 ? criticals(t, t->last_u, t->last, u, t->next) : TRIKE_OK;
+    if (rc != TRIKE_OK)
+        return rc;
+    if (t->store) {
+        rc = trike_sweep_store_push(t->store, u, t->next);
+        if (rc != TRIKE_OK)
+            return rc;
+    } else {
+        if (t->npts == t->cap) {
+            long cap = 2 * t->cap;
+            double *u2 = realloc(t->u, (size_t)cap * sizeof *u2);
+            if (!u2)
+                return TRIKE_ENOMEM;
+            t->u = u2;
+            double complex *e2 = realloc(t->eig, (size_t)cap * n * sizeof *e2);
+            if (!e2)
+                return TRIKE_ENOMEM;
+            t->eig = e2;
+            t->cap = cap;
+        }
+        t->u[t->npts] = u;
+        memcpy(t->eig + (size_t)t->npts * n, t->next, (size_t)n * sizeof *t->next);
+    }
+    double complex *sw = t->last;
+    t->last = t->next;
+    t->next = sw;
+    t->last_u = u;
     t->npts++;
     return TRIKE_OK;
 }
@@ -717,8 +797,8 @@ static int push(track *t, double u, const double complex *eig, const double comp
 /* matches the last tracked point with the raw point (u, eig, vec), refining as needed */
 static int match(track *t, double u, const double complex *eig, const double complex *vec, int depth)
 {
-    const int n = t->n, last = t->npts - 1;
-    const double complex *pe = t->eig + (size_t)last * n, *pv = t->lastvec;
+    const int n = t->n;
+    const double complex *pe = t->last, *pv = t->lastvec;
     double scale = 0.0;
     for (int i = 0; i < n; i++)
         scale = fmax(scale, fmax(cabs(pe[i]), cabs(eig[i])));
@@ -764,7 +844,7 @@ static int match(track *t, double u, const double complex *eig, const double com
         if (c2 - c1 < 0.25 * c1 || move > 0.5 * gap)
             refine = 1;
     }
-    double ulast = t->u[last];
+    double ulast = t->last_u;
     if (refine && depth < t->max_refine && (u - ulast) > 1e-9 * fmax(fabs(u), 1.0)) {
         double um = 0.5 * (ulast + u);
         double complex *me = t->tmp_eig + (size_t)depth * n, *mv = t->tmp_vec + (size_t)depth * n * n;
@@ -792,110 +872,123 @@ static int nearest(ctx *c, double u, double complex g, double complex *out, doub
     return TRIKE_OK;
 }
 
-static int add_crit(trike_sweep *sw, int cap, int b, trike_critical_kind kind, double u, double complex lam)
+static int add_crit(track *t, int b, trike_critical_kind kind, double u, double complex lam)
 {
-    if (sw->ncrit == cap)
-        return TRIKE_OK;
-    trike_critical *c = &sw->crit[sw->ncrit++];
+    if (t->ncrit == t->critcap) { /* as many as there are: no cap */
+        int cap = t->critcap ? 2 * t->critcap : 16;
+        trike_critical *c = realloc(t->crit, (size_t)cap * sizeof *c);
+        if (!c)
+            return TRIKE_ENOMEM;
+        t->crit = c;
+        t->critcap = cap;
+    }
+    trike_critical *c = &t->crit[t->ncrit++];
+    memset(c, 0, sizeof *c);
     c->branch = b;
     c->kind = kind;
     c->speed = u;
     c->eigenvalue = lam;
-    snprintf(c->label, sizeof c->label, "%s", sw->label[b]);
     return TRIKE_OK;
 }
 
-static int criticals(ctx *c, trike_sweep *sw, double rtol, double complex *buf)
+/* the critical speeds between two consecutive tracked points (branch-ordered eigenvalues e0
+   at u0, e1 at u1) */
+static int criticals(track *t, double u0, const double complex *e0, double u1, const double complex *e1)
 {
-    const int n = sw->n, cap = 4 * n + 8;
-    sw->crit = calloc((size_t)cap, sizeof *sw->crit);
-    if (!sw->crit)
-        return TRIKE_ENOMEM;
-    for (int k = 0; k + 1 < sw->npts; k++) {
-        for (int b = 0; b < n; b++) {
-            double complex l0 = sw->eig[(size_t)k * n + b], l1 = sw->eig[(size_t)(k + 1) * n + b];
-            double u0 = sw->speeds[k], u1 = sw->speeds[k + 1];
-            int rc = TRIKE_OK;
-            /* real part through zero (one member of a pair reports) */
-            if (creal(l0) * creal(l1) < 0.0 && !(cimag(l0) < 0.0 && cimag(l1) < 0.0)) {
-                double a = u0, fa = creal(l0), bb = u1, fb = creal(l1);
-                double complex la = l0, lb = l1, lm = l0;
-                int side = 0;
-                double um = a;
-                for (int it = 0; it < 200; it++) { /* Illinois (regula falsi, Dowell & Jarratt 1971) */
-                    um = (a * fb - bb * fa) / (fb - fa);
-                    double t = (um - u0) / (u1 - u0);
-                    rc = nearest(c, um, la + (lb - la) * (um - a) / (bb - a + 1e-300), &lm, buf);
-                    (void)t;
-                    if (rc != TRIKE_OK)
-                        return rc;
-                    double fm = creal(lm);
-                    if (fm == 0.0 || fabs(bb - a) <= rtol * fabs(um))
-                        break;
-                    if ((fm < 0.0) == (fa < 0.0)) {
-                        a = um;
-                        fa = fm;
-                        la = lm;
-                        if (side == -1)
-                            fb *= 0.5;
-                        side = -1;
-                    } else {
-                        bb = um;
-                        fb = fm;
-                        lb = lm;
-                        if (side == 1)
-                            fa *= 0.5;
-                        side = 1;
-                    }
-                    if (fabs(bb - a) <= rtol * fabs(um))
-                        break;
+    ctx *c = t->c;
+    const double rtol = t->rtol;
+    double complex *buf = t->buf;
+    for (int b = 0; b < t->n; b++) {
+        double complex l0 = e0[b], l1 = e1[b];
+        int rc = TRIKE_OK;
+        /* real part through zero (one member of a pair reports) */
+        if (creal(l0) * creal(l1) < 0.0 && !(cimag(l0) < 0.0 && cimag(l1) < 0.0)) {
+            double a = u0, fa = creal(l0), bb = u1, fb = creal(l1);
+            double complex la = l0, lb = l1, lm = l0;
+            int side = 0;
+            double um = a;
+            for (int it = 0; it < 200; it++) { /* Illinois (regula falsi, Dowell & Jarratt 1971) */
+                um = (a * fb - bb * fa) / (fb - fa);
+                rc = nearest(c, um, la + (lb - la) * (um - a) / (bb - a + 1e-300), &lm, buf);
+                if (rc != TRIKE_OK)
+                    return rc;
+                double fm = creal(lm);
+                if (fm == 0.0 || fabs(bb - a) <= rtol * fabs(um))
+                    break;
+                if ((fm < 0.0) == (fa < 0.0)) {
+                    a = um;
+                    fa = fm;
+                    la = lm;
+                    if (side == -1)
+                        fb *= 0.5;
+                    side = -1;
+                } else {
+                    bb = um;
+                    fb = fm;
+                    lb = lm;
+                    if (side == 1)
+                        fa *= 0.5;
+                    side = 1;
                 }
-                rc = add_crit(sw, cap, b, creal(l0) < 0.0 ? TRIKE_CRIT_DESTABILISING : TRIKE_CRIT_STABILISING,
-                              um, lm);
+                if (fabs(bb - a) <= rtol * fabs(um))
+                    break;
             }
-            /* real <-> complex: reported by the member with Im > 0 */
-            int r0 = cimag(l0) == 0.0, r1 = cimag(l1) == 0.0;
-            if (rc == TRIKE_OK && r0 != r1 && (r0 ? cimag(l1) > 0.0 : cimag(l0) > 0.0)) {
-                double a = u0, bb = u1;
-                double complex lr = r0 ? l0 : l1, lc = r0 ? l1 : l0, lm = lc;
-                while (fabs(bb - a) > rtol * fmax(fabs(a), fabs(bb))) {
-                    double um = 0.5 * (a + bb);
-                    rc = nearest(c, um, 0.5 * (lr + lc), &lm, buf);
-                    if (rc != TRIKE_OK)
-                        return rc;
-                    int real = cimag(lm) == 0.0;
-                    if (real == r0)
-                        a = um;
-                    else
-                        bb = um;
-                }
-                rc = add_crit(sw, cap, b, r0 ? TRIKE_CRIT_REAL_TO_COMPLEX : TRIKE_CRIT_COMPLEX_TO_REAL,
-                              0.5 * (a + bb), lm);
-            }
-            if (rc != TRIKE_OK)
-                return rc;
+            rc = add_crit(t, b, creal(l0) < 0.0 ? TRIKE_CRIT_DESTABILISING : TRIKE_CRIT_STABILISING, um, lm);
         }
+        /* real <-> complex: reported by the member with Im > 0 */
+        int r0 = cimag(l0) == 0.0, r1 = cimag(l1) == 0.0;
+        if (rc == TRIKE_OK && r0 != r1 && (r0 ? cimag(l1) > 0.0 : cimag(l0) > 0.0)) {
+            double a = u0, bb = u1;
+            double complex lr = r0 ? l0 : l1, lc = r0 ? l1 : l0, lm = lc;
+            while (fabs(bb - a) > rtol * fmax(fabs(a), fabs(bb))) {
+                double um = 0.5 * (a + bb);
+                rc = nearest(c, um, 0.5 * (lr + lc), &lm, buf);
+                if (rc != TRIKE_OK)
+                    return rc;
+                int real = cimag(lm) == 0.0;
+                if (real == r0)
+                    a = um;
+                else
+                    bb = um;
+            }
+            rc = add_crit(t, b, r0 ? TRIKE_CRIT_REAL_TO_COMPLEX : TRIKE_CRIT_COMPLEX_TO_REAL, 0.5 * (a + bb), lm);
+        }
+        if (rc != TRIKE_OK)
+            return rc;
     }
     return TRIKE_OK;
 }
 
-/* labels: each branch named as its mode at the tracked point nearest the nominal speed */
+/* labels: each branch named as its mode at the tracked point nearest the nominal speed (the
+   middle point without one); the speeds are read in blocks, so a spooled sweep is not loaded */
 static int label_branches(ctx *c, const trike_model *model, trike_sweep *out, trike_diag *diag)
 {
     const int n = out->n;
-    double unom;
+    double unom, ub = 0.0, blk[512];
     int has = trike_model_speed(model, &unom);
-    int kb = 0;
-    for (int k = 0; k < out->npts; k++)
-        if (has ? fabs(out->speeds[k] - unom) < fabs(out->speeds[kb] - unom) : k == out->npts / 2)
-            kb = k;
+    int kb = 0, rc = TRIKE_OK;
+    for (int k0 = 0; has && rc == TRIKE_OK && k0 < out->npts; k0 += 512) {
+        const int m = out->npts - k0 < 512 ? out->npts - k0 : 512;
+        rc = trike_sweep_points(out, k0, m, blk, NULL);
+        if (k0 == 0 && rc == TRIKE_OK)
+            ub = blk[0];
+        for (int k = 0; rc == TRIKE_OK && k < m; k++)
+            if (fabs(blk[k] - unom) < fabs(ub - unom)) {
+                kb = k0 + k;
+                ub = blk[k];
+            }
+    }
+    if (!has)
+        kb = out->npts / 2;
+    double complex *at = malloc((size_t)n * sizeof *at);
+    if (rc == TRIKE_OK) rc = at ? trike_sweep_points(out, kb, 1, &ub, at) : TRIKE_ENOMEM;
     const trike_ss *sys;
-    int rc = trike_eval_at(c->ev, out->speeds[kb], &sys, diag);
+    if (rc == TRIKE_OK) rc = trike_eval_at(c->ev, ub, &sys, diag);
     if (rc == TRIKE_OK) rc = trike_modal(&sys->A, TRIKE_MODAL_FULL, &c->modes, c->ws);
     trike_label *labels = rc == TRIKE_OK ? calloc((size_t)c->modes.count + 1, sizeof *labels) : NULL;
-    if (rc == TRIKE_OK) rc = labels ? trike_model_label_modes(model, out->speeds[kb], &c->modes, labels) : TRIKE_ENOMEM;
+    if (rc == TRIKE_OK) rc = labels ? trike_model_label_modes(model, ub, &c->modes, labels) : TRIKE_ENOMEM;
     for (int b = 0; rc == TRIKE_OK && b < n; b++) {
-        double complex lam = out->eig[(size_t)kb * n + b];
+        double complex lam = at[b];
         double complex key = cimag(lam) < 0 ? conj(lam) : lam;
         int best = 0;
         for (int m = 1; m < c->modes.count; m++)
@@ -904,6 +997,7 @@ static int label_branches(ctx *c, const trike_model *model, trike_sweep *out, tr
         snprintf(out->label[b], sizeof out->label[b], "%s", labels[best]);
     }
     free(labels);
+    free(at);
     for (int i = 0; i < out->ncrit; i++)
         snprintf(out->crit[i].label, sizeof out->crit[i].label, "%s", out->label[out->crit[i].branch]);
     return rc;
@@ -932,7 +1026,46 @@ void trike_sweep_free(trike_sweep *sw)
     free(sw->eig);
     free(sw->label);
     free(sw->crit);
+    trike_sweep_store_close(sw->store);
     memset(sw, 0, sizeof *sw);
+}
+
+/* Segments per window: the grid is computed a window at a time (its segments in parallel),
+   tracked, and let go, so that memory does not grow with the number of speeds. */
+enum { WINDOW_PER_THREAD = 4 };
+
+/* runs the window's segments [w0, w1) (of the grid from c0) on the T jobs */
+static int run_window(job *jobs, int T, int wbase, int last, int nseg, trike_diag *diag)
+{
+    atomic_int next;
+    atomic_init(&next, 0);
+    for (int t = 0; t < T; t++) {
+        jobs[t].c0 = wbase;
+        jobs[t].last = last;
+        jobs[t].nseg = nseg;
+        jobs[t].next = &next;
+        jobs[t].npool = 0;
+        jobs[t].rc = TRIKE_OK;
+    }
+    pthread_t th[64];
+    int made = 0;
+    for (int t = 1; t < T; t++)
+        if (pthread_create(&th[t], NULL, run_job, &jobs[t]) == 0)
+            made = t;
+        else
+            break;
+    run_job(&jobs[0]);
+    for (int t = 1; t <= made; t++)
+        pthread_join(th[t], NULL);
+    for (int t = made + 1; t < T; t++) /* threads that could not start: run here */
+        run_job(&jobs[t]);
+    for (int t = 0; t < T; t++)
+        if (jobs[t].rc != TRIKE_OK) {
+            if (diag)
+                *diag = jobs[t].diag;
+            return jobs[t].rc;
+        }
+    return TRIKE_OK;
 }
 
 int trike_sweep_run_range(const trike_model *model, const double *speeds, int ns, int first,
@@ -940,7 +1073,7 @@ int trike_sweep_run_range(const trike_model *model, const double *speeds, int ns
                           trike_diag *diag)
 {
     memset(out, 0, sizeof *out);
-    trike_sweep_opts o = {1, 10, 1e-12};
+    trike_sweep_opts o = {1, 10, 1e-12, 0};
     if (opts) {
         o = *opts;
         if (o.threads < 1)
@@ -961,16 +1094,14 @@ int trike_sweep_run_range(const trike_model *model, const double *speeds, int ns
     int T = o.threads > nseg ? nseg : o.threads;
     if (T > 64)
         T = 64;
+    const int wseg = nseg < WINDOW_PER_THREAD * T ? nseg : WINDOW_PER_THREAD * T, wpts = wseg * SEG;
+    const size_t NN = (size_t)n * (size_t)n;
     job *jobs = calloc((size_t)T, sizeof *jobs);
-    double complex *geig = malloc((size_t)np * n * sizeof *geig);
-    char *start = calloc((size_t)np, 1);
-    long *vs = malloc((size_t)np * sizeof *vs), *ve = malloc((size_t)np * sizeof *ve);
-    int *owner = malloc((size_t)nseg * sizeof *owner);
-    atomic_int next;
-    atomic_init(&next, 0);
-    int rc = jobs && geig && start && vs && ve && owner ? TRIKE_OK : TRIKE_ENOMEM;
-    for (int k = 0; rc == TRIKE_OK && k < np; k++)
-        vs[k] = ve[k] = -1;
+    double complex *geig = malloc((size_t)wpts * n * sizeof *geig), *carry = malloc(NN * sizeof *carry);
+    char *start = calloc((size_t)wpts, 1);
+    long *vs = malloc((size_t)wpts * sizeof *vs), *ve = malloc((size_t)wpts * sizeof *ve);
+    int *owner = malloc((size_t)wseg * sizeof *owner), *cur = malloc((size_t)n * sizeof *cur);
+    int rc = jobs && geig && carry && start && vs && ve && owner && cur ? TRIKE_OK : TRIKE_ENOMEM;
     int started = 0;
     for (int t = 0; rc == TRIKE_OK && t < T; t++) {
         rc = ctx_init(&jobs[t].c, model);
@@ -982,112 +1113,71 @@ int trike_sweep_run_range(const trike_model *model, const double *speeds, int ns
         if (rc == TRIKE_OK)
             started++;
         jobs[t].u = speeds;
-        jobs[t].c0 = c0;
-        jobs[t].last = last;
-        jobs[t].nseg = nseg;
         jobs[t].id = t;
-        jobs[t].next = &next;
         jobs[t].owner = owner;
         jobs[t].eig = geig;
         jobs[t].start = start;
         jobs[t].vs = vs;
         jobs[t].ve = ve;
-        jobs[t].rc = TRIKE_OK;
-    }
-    if (rc == TRIKE_OK) {
-        pthread_t th[64];
-        int made = 0;
-        for (int t = 1; t < T; t++)
-            if (pthread_create(&th[t], NULL, run_job, &jobs[t]) == 0)
-                made = t;
-            else
-                break;
-        run_job(&jobs[0]);
-        for (int t = 1; t <= made; t++)
-            pthread_join(th[t], NULL);
-        for (int t = made + 1; t < T; t++) /* threads that could not start: run here */
-            run_job(&jobs[t]);
-        for (int t = 0; t < T && rc == TRIKE_OK; t++)
-            if (jobs[t].rc != TRIKE_OK) {
-                rc = jobs[t].rc;
-                if (diag)
-                    *diag = jobs[t].diag;
-            }
     }
     /* tracking (serial, deterministic): within a chain the continuation keeps the order; chains
      * are joined by assignment */
-    track tr = {0};
-    int *cur = NULL;
+    track tr;
+    memset(&tr, 0, sizeof tr);
     if (rc == TRIKE_OK) {
-        tr.c = &jobs[0].c;
-        tr.n = n;
-        tr.max_refine = o.max_refine;
-        tr.cap = last - first + 1 + (last - first + 1) / 64 + 64; /* room for refinement: no regrowth in the common case */
-        tr.u = malloc((size_t)tr.cap * sizeof *tr.u);
-        tr.eig = malloc((size_t)tr.cap * n * sizeof *tr.eig);
-        tr.lastvec = malloc((size_t)n * n * sizeof *tr.lastvec);
-        tr.cost = malloc((size_t)n * n * sizeof *tr.cost);
-        tr.wd = malloc(4 * ((size_t)n + 1) * sizeof *tr.wd);
-        tr.perm = malloc((size_t)n * sizeof *tr.perm);
-        tr.wi = malloc(3 * ((size_t)n + 1) * sizeof *tr.wi);
-        tr.tmp_eig = malloc(((size_t)o.max_refine + 1) * n * sizeof *tr.tmp_eig);
-        tr.tmp_vec = malloc(((size_t)o.max_refine + 1) * n * n * sizeof *tr.tmp_vec);
-        cur = malloc((size_t)n * sizeof *cur);
-        tr.diag = diag;
-        if (!tr.u || !tr.eig || !tr.lastvec || !tr.cost || !tr.wd || !tr.perm || !tr.wi ||
-            !tr.tmp_eig || !tr.tmp_vec || !cur)
-            rc = TRIKE_ENOMEM;
-        for (int b = 0; rc == TRIKE_OK && b < n; b++)
-            cur[b] = b;
-        if (rc == TRIKE_OK) rc = push(&tr, speeds[first], geig + (size_t)(first - c0) * n, NULL, cur);
-        const size_t NN = (size_t)n * (size_t)n;
-        for (int k = first + 1; rc == TRIKE_OK && k <= last; k++) {
-            const int i = k - c0;
+        const long cap = last - first + 1 + (last - first + 1) / 64 + 64; /* room for refinement */
+        rc = track_init(&tr, &jobs[0].c, n, o.max_refine, o.rtol, cap, o.spool, diag);
+    }
+    for (int b = 0; rc == TRIKE_OK && b < n; b++)
+        cur[b] = b;
+    for (int wbase = c0; rc == TRIKE_OK && wbase <= last; wbase += wpts) {
+        const int wlast = wbase + wpts - 1 < last ? wbase + wpts - 1 : last;
+        memset(start, 0, (size_t)wpts);
+        for (int k = 0; k < wpts; k++)
+            vs[k] = ve[k] = -1;
+        rc = run_window(jobs, T, wbase, last, (wlast - wbase) / SEG + 1, diag);
+        for (int k = wbase > first ? wbase : first; rc == TRIKE_OK && k <= wlast; k++) {
+            const int i = k - wbase;
             const double complex *e = geig + (size_t)i * n;
-            if (!start[i]) {
+            if (k == first || !start[i]) {
                 rc = push(&tr, speeds[k], e, NULL, cur);
                 continue;
             }
             /* a new chain: the previous one's end vectors, in branch order, then assignment */
-            const job *jp = &jobs[owner[(i - 1) / SEG]], *jk = &jobs[owner[i / SEG]];
-            const double complex *pv = jp->pool + (size_t)ve[i - 1] * NN;
+            const double complex *pv = i == 0 ? carry : jobs[owner[(i - 1) / SEG]].pool + (size_t)ve[i - 1] * NN;
             for (int b = 0; b < n; b++)
                 memcpy(tr.lastvec + (size_t)b * n, pv + (size_t)cur[b] * n, (size_t)n * sizeof *pv);
-            rc = match(&tr, speeds[k], e, jk->pool + (size_t)vs[i] * NN, 0);
+            rc = match(&tr, speeds[k], e, jobs[owner[i / SEG]].pool + (size_t)vs[i] * NN, 0);
             if (rc == TRIKE_OK)
                 memcpy(cur, tr.perm, (size_t)n * sizeof *cur);
         }
+        if (rc == TRIKE_OK) /* the window's last chain end, for the next window's first point */
+            memcpy(carry, jobs[owner[(wlast - wbase) / SEG]].pool + (size_t)ve[wlast - wbase] * NN, NN * sizeof *carry);
     }
     if (rc == TRIKE_OK) {
         out->n = n;
-        out->npts = tr.npts;
+        out->npts = (int)tr.npts;
         out->speeds = tr.u;
         out->eig = tr.eig;
+        out->store = tr.store;
+        out->crit = tr.crit ? tr.crit : calloc(1, sizeof *out->crit);
+        out->ncrit = tr.ncrit;
         tr.u = NULL;
         tr.eig = NULL;
+        tr.store = NULL;
+        tr.crit = NULL;
         out->label = calloc((size_t)n, sizeof *out->label);
-        if (!out->label)
+        if (!out->label || !out->crit)
             rc = TRIKE_ENOMEM;
     }
     if (rc == TRIKE_OK)
         rc = label_branches(&jobs[0].c, model, out, diag);
-    if (rc == TRIKE_OK) {
-        double complex *buf = malloc((size_t)n * sizeof *buf);
-        rc = buf ? criticals(&jobs[0].c, out, o.rtol, buf) : TRIKE_ENOMEM;
-        free(buf);
-        if (rc == TRIKE_OK)
-            trike_sweep_sort_criticals(out);
-    }
-    free(tr.u);
-    free(tr.eig);
-    free(tr.lastvec);
-    free(tr.cost);
-    free(tr.wd);
-    free(tr.perm);
-    free(tr.wi);
-    free(tr.tmp_eig);
-    free(tr.tmp_vec);
-    free(cur);
+    if (rc == TRIKE_OK)
+        trike_sweep_sort_criticals(out);
+    if (rc == TRIKE_EIO && diag && !diag->message[0])
+        snprintf(diag->message, sizeof diag->message, "cannot write the sweep's points to a temporary file in %s",
+                 trike_tmpdir());
+    track_free(&tr);
     for (int t = 0; t < started; t++) {
         ctx_free(&jobs[t].c);
         cont_free(&jobs[t].k);
@@ -1095,10 +1185,12 @@ int trike_sweep_run_range(const trike_model *model, const double *speeds, int ns
     }
     free(jobs);
     free(geig);
+    free(carry);
     free(start);
     free(vs);
     free(ve);
     free(owner);
+    free(cur);
     if (rc != TRIKE_OK)
         trike_sweep_free(out);
     return rc;
@@ -1123,6 +1215,8 @@ void trike_sweep_shard_range(int ns, int k, int nshard, int *first, int *last)
     *last = (int)b;
 }
 
+enum { MERGE_BLOCK = 4096 };
+
 int trike_sweep_merge(const trike_model *model, const trike_sweep *sh, int nshard, trike_sweep *out,
                       trike_diag *diag)
 {
@@ -1130,61 +1224,105 @@ int trike_sweep_merge(const trike_model *model, const trike_sweep *sh, int nshar
     if (nshard < 1)
         return TRIKE_EINVAL;
     const int n = sh[0].n;
-    int total = 0, ncrit = 0;
-    for (int s = 0; s < nshard; s++) {
-        if (sh[s].n != n || sh[s].npts < 1)
-            return TRIKE_EINVAL;
-        total += sh[s].npts - (s > 0);
-        ncrit += sh[s].ncrit;
-        if (s > 0 && sh[s].speeds[0] != sh[s - 1].speeds[sh[s - 1].npts - 1])
-            return TRIKE_EINVAL; /* shards must share their boundary speed */
-    }
-    out->n = n;
-    out->speeds = malloc((size_t)total * sizeof *out->speeds);
-    out->eig = malloc((size_t)total * n * sizeof *out->eig);
-    out->label = calloc((size_t)n, sizeof *out->label);
-    out->crit = calloc((size_t)ncrit + 1, sizeof *out->crit);
-    int *perm = malloc((size_t)n * sizeof *perm), *used = calloc((size_t)n, sizeof *used);
-    int rc = out->speeds && out->eig && out->label && out->crit && perm && used ? TRIKE_OK : TRIKE_ENOMEM;
-    for (int b = 0; b < n; b++)
-        perm[b] = b;
-    int k = 0;
+    long total = 0;
+    int ncrit = 0, spool = 0;
+    double *ub = malloc(MERGE_BLOCK * sizeof *ub);
+    double complex *eb = malloc((size_t)MERGE_BLOCK * (size_t)(n > 0 ? n : 1) * sizeof *eb),
+                   *prev = malloc((size_t)(n > 0 ? n : 1) * sizeof *prev);
+    int *perm = malloc((size_t)nshard * (size_t)(n > 0 ? n : 1) * sizeof *perm), *used = calloc((size_t)(n > 0 ? n : 1), sizeof *used);
+    int rc = ub && eb && prev && perm && used ? TRIKE_OK : TRIKE_ENOMEM;
+    /* perm[s * n + b]: the merged branch that shard s's branch b continues (equal eigenvalues at
+       the speed it shares with shard s - 1) */
+    double ulast = 0.0;
     for (int s = 0; rc == TRIKE_OK && s < nshard; s++) {
         const trike_sweep *w = &sh[s];
-        if (s > 0) {
-            /* perm[b]: the merged branch that shard branch b continues (equal eigenvalues) */
-            const double complex *prev = out->eig + (size_t)(k - 1) * n;
-            for (int b = 0; b < n; b++)
-                used[b] = 0;
-            for (int b = 0; b < n && rc == TRIKE_OK; b++) {
-                int found = -1;
-                for (int q = 0; q < n; q++)
-                    if (!used[q] && prev[q] == w->eig[b]) {
-                        found = q;
-                        break;
-                    }
-                if (found < 0)
-                    rc = TRIKE_EINVAL; /* not the same computation at the shared speed */
-                else {
-                    used[found] = 1;
-                    perm[b] = found;
+        if (w->n != n || n < 1 || w->npts < 1) {
+            rc = TRIKE_EINVAL;
+            break;
+        }
+        total += w->npts - (s > 0);
+        ncrit += w->ncrit;
+        spool |= w->store != NULL;
+        double u0;
+        rc = trike_sweep_points(w, 0, 1, &u0, eb);
+        if (rc == TRIKE_OK && s > 0 && u0 != ulast)
+            rc = TRIKE_EINVAL; /* shards must share their boundary speed */
+        for (int b = 0; b < n; b++)
+            used[b] = 0;
+        for (int b = 0; rc == TRIKE_OK && b < n; b++) {
+            int found = s == 0 ? b : -1;
+            for (int q = 0; s > 0 && q < n; q++)
+                if (!used[q] && prev[q] == eb[b]) {
+                    found = q;
+                    break;
                 }
+            if (found < 0)
+                rc = TRIKE_EINVAL; /* not the same computation at the shared speed */
+            else {
+                used[found] = 1;
+                perm[(size_t)s * n + b] = found;
             }
         }
-        for (int p = s > 0; rc == TRIKE_OK && p < w->npts; p++, k++) {
-            out->speeds[k] = w->speeds[p];
-            for (int b = 0; b < n; b++)
-                out->eig[(size_t)k * n + perm[b]] = w->eig[(size_t)p * n + b];
-        }
-        for (int i = 0; rc == TRIKE_OK && i < w->ncrit; i++) {
-            out->crit[out->ncrit] = w->crit[i];
-            out->crit[out->ncrit].branch = perm[w->crit[i].branch];
-            out->ncrit++;
+        if (rc == TRIKE_OK) rc = trike_sweep_points(w, w->npts - 1, 1, &ulast, eb);
+        for (int b = 0; rc == TRIKE_OK && b < n; b++)
+            prev[perm[(size_t)s * n + b]] = eb[b];
+    }
+    if (rc == TRIKE_OK && total > INT32_MAX)
+        rc = TRIKE_EINVAL;
+    if (rc == TRIKE_OK) {
+        out->n = n;
+        out->npts = (int)total;
+        out->label = calloc((size_t)n, sizeof *out->label);
+        out->crit = calloc((size_t)ncrit + 1, sizeof *out->crit);
+        if (!out->label || !out->crit)
+            rc = TRIKE_ENOMEM;
+    }
+    if (rc == TRIKE_OK && !spool) { /* in memory, as the shards are */
+        out->speeds = malloc((size_t)total * sizeof *out->speeds);
+        out->eig = malloc((size_t)total * n * sizeof *out->eig);
+        rc = out->speeds && out->eig ? TRIKE_OK : TRIKE_ENOMEM;
+        long k = 0;
+        for (int s = 0; rc == TRIKE_OK && s < nshard; s++)
+            for (int p = s > 0; p < sh[s].npts; p++, k++) {
+                out->speeds[k] = sh[s].speeds[p];
+                for (int b = 0; b < n; b++)
+                    out->eig[(size_t)k * n + perm[(size_t)s * n + b]] = sh[s].eig[(size_t)p * n + b];
+            }
+    } else if (rc == TRIKE_OK) { /* spooled: column by column, a block at a time */
+        rc = trike_sweep_store_open(&out->store, n);
+        for (int c = 0; rc == TRIKE_OK && c <= n; c++) {
+            rc = trike_sweep_store_column_begin(out->store, c);
+            for (int s = 0; rc == TRIKE_OK && s < nshard; s++) {
+                int b = -1;
+                for (int q = 0; c > 0 && q < n; q++)
+                    if (perm[(size_t)s * n + q] == c - 1)
+                        b = q;
+                for (int p = s > 0; rc == TRIKE_OK && p < sh[s].npts; p += MERGE_BLOCK) {
+                    const int m = sh[s].npts - p < MERGE_BLOCK ? sh[s].npts - p : MERGE_BLOCK;
+                    if (c == 0) {
+                        rc = trike_sweep_points(&sh[s], p, m, ub, NULL);
+                        if (rc == TRIKE_OK) rc = trike_sweep_store_column_add_real(out->store, ub, m);
+                    } else {
+                        rc = trike_sweep_branch(&sh[s], b, p, m, eb);
+                        if (rc == TRIKE_OK) rc = trike_sweep_store_column_add(out->store, eb, m);
+                    }
+                }
+            }
+            if (rc == TRIKE_OK)
+                rc = trike_sweep_store_column_end(out->store);
         }
     }
+    for (int s = 0; rc == TRIKE_OK && s < nshard; s++)
+        for (int i = 0; i < sh[s].ncrit; i++) {
+            out->crit[out->ncrit] = sh[s].crit[i];
+            out->crit[out->ncrit].branch = perm[(size_t)s * n + sh[s].crit[i].branch];
+            out->ncrit++;
+        }
+    free(ub);
+    free(eb);
+    free(prev);
     free(perm);
     free(used);
-    out->npts = k;
     ctx c;
     if (rc == TRIKE_OK && (rc = ctx_init(&c, model)) == TRIKE_OK) {
         rc = label_branches(&c, model, out, diag);
@@ -1195,4 +1333,30 @@ int trike_sweep_merge(const trike_model *model, const trike_sweep *sh, int nshar
     else
         trike_sweep_free(out);
     return rc;
+}
+
+/* ---- a sweep's points, in memory or spooled ----------------------------------------------- */
+
+int trike_sweep_points(const trike_sweep *sw, int k0, int count, double *u, double complex *eig)
+{
+    if (k0 < 0 || count < 0 || k0 > sw->npts - count)
+        return TRIKE_EINVAL;
+    if (sw->store)
+        return trike_sweep_store_points(sw->store, k0, count, u, eig);
+    if (u)
+        memcpy(u, sw->speeds + k0, (size_t)count * sizeof *u);
+    if (eig)
+        memcpy(eig, sw->eig + (size_t)k0 * sw->n, (size_t)count * sw->n * sizeof *eig);
+    return TRIKE_OK;
+}
+
+int trike_sweep_branch(const trike_sweep *sw, int b, int k0, int count, double complex *eig)
+{
+    if (b < 0 || b >= sw->n || k0 < 0 || count < 0 || k0 > sw->npts - count)
+        return TRIKE_EINVAL;
+    if (sw->store)
+        return trike_sweep_store_branch(sw->store, b, k0, count, eig);
+    for (int k = 0; k < count; k++)
+        eig[k] = sw->eig[(size_t)(k0 + k) * sw->n + b];
+    return TRIKE_OK;
 }

@@ -46,21 +46,39 @@ typedef struct trike_sweep_opts {
     int threads;     /* >= 1 */
     int max_refine;  /* halvings of one interval, default 10 */
     double rtol;     /* critical speeds, relative; default 1e-12 */
+    int spool;       /* nonzero: the tracked points go to an unlinked temporary file in $TMPDIR
+                        (or /tmp), a block of about 1 MB at a time, so that the sweep's memory
+                        does not grow with the number of speeds; speeds and eig are then NULL
+                        and the points are read with trike_sweep_points / trike_sweep_branch.
+                        0 (default): they are kept in speeds and eig. */
 } trike_sweep_opts;
+
+struct trike_sweep_store;
 
 typedef struct trike_sweep {
     int n;                 /* branches (= eigenvalues per speed) */
     int npts;              /* speeds after refinement */
-    double *speeds;        /* npts, increasing */
-    double complex *eig;   /* npts x n: eig[k * n + b] is branch b at speeds[k] */
+    double *speeds;        /* npts, increasing (NULL when spooled) */
+    double complex *eig;   /* npts x n: eig[k * n + b] is branch b at speeds[k] (NULL when spooled) */
     char (*label)[48];     /* n labels */
     int ncrit;
     trike_critical *crit;
+    struct trike_sweep_store *store; /* the points of a spooled sweep (private) */
 } trike_sweep;
 
+/* Points k0 .. k0 + count - 1 of a sweep, in memory or spooled: their speeds into u (may be
+ * NULL) and eigenvalues into eig[(k - k0) * n + b] (may be NULL). Allocates nothing; safe to
+ * call from several threads at once. TRIKE_EINVAL (out of range), TRIKE_EIO (the temporary
+ * file could not be read). */
+int trike_sweep_points(const trike_sweep *sw, int k0, int count, double *u, double complex *eig);
+/* Branch b's eigenvalues at points k0 .. k0 + count - 1 into eig[k - k0]. */
+int trike_sweep_branch(const trike_sweep *sw, int b, int k0, int count, double complex *eig);
+
 /* Sweeps model over ns increasing speeds (> 0 where the model needs it). opts may be NULL.
- * Allocates the result (trike_sweep_free). TRIKE_EINVAL (speeds not increasing), TRIKE_EDOMAIN,
- * TRIKE_ESINGULAR (diag says where), TRIKE_ENOCONV, TRIKE_ENOMEM. */
+ * Allocates the result (trike_sweep_free). The speeds are computed a window of 4 x 256 speeds
+ * per thread at a time, so that, spooled (opts->spool), memory is independent of ns.
+ * TRIKE_EINVAL (speeds not increasing), TRIKE_EDOMAIN, TRIKE_ESINGULAR (diag says where),
+ * TRIKE_ENOCONV, TRIKE_ENOMEM, TRIKE_EIO (spooled: the temporary file). */
 int trike_sweep_run(const trike_model *model, const double *speeds, int ns,
                     const trike_sweep_opts *opts, trike_sweep *out, trike_diag *diag);
 void trike_sweep_free(trike_sweep *sw);
@@ -82,14 +100,18 @@ void trike_sweep_shard_range(int ns, int k, int nshard, int *first, int *last);
 /* Joins the sweeps of shards 0..nshard-1 (in order, each run on its range of the same grid
  * and model) into exactly the single-run result: each shard's branches are permuted to
  * continue the previous shard's at their shared speed, the shared point is kept once, and
- * the branches are labelled again on model. TRIKE_EINVAL (shards that do not join),
- * TRIKE_ENOMEM. */
+ * the branches are labelled again on model. The result is spooled when a shard is.
+ * TRIKE_EINVAL (shards that do not join), TRIKE_ENOMEM, TRIKE_EIO. */
 int trike_sweep_merge(const trike_model *model, const trike_sweep *shards, int nshard,
                       trike_sweep *out, trike_diag *diag);
 
 /* Reads a sweep written by trike_sweep_write as JSON (a shard's output). TRIKE_EIO,
  * TRIKE_EPARSE, TRIKE_EMODEL with diag naming file:line:column. */
 int trike_sweep_read_json(const char *path, trike_sweep *out, trike_diag *diag);
+/* The same, spooled (trike_sweep_opts.spool): trike's own layout is read in one pass with a
+ * buffer of 1 MB, so that memory does not grow with the file (other layouts are read whole
+ * and then spooled). */
+int trike_sweep_read_json_spooled(const char *path, trike_sweep *out, trike_diag *diag);
 
 #ifdef __cplusplus
 }
