@@ -50,7 +50,7 @@ int cmd_merge(int argc, char **argv)
     int rc = sh ? TRIKE_OK : TRIKE_ENOMEM, nread = 0;
     for (int i = 0; rc == TRIKE_OK && i < nf; i++) {
         trike_diag d = {0};
-        rc = trike_sweep_read_json(files[i], &sh[i], &d);
+        rc = trike_sweep_read_json_spooled(files[i], &sh[i], &d);
         if (rc != TRIKE_OK)
             code = cli_fail_diag(rc, &d);
         else
@@ -62,7 +62,11 @@ int cmd_merge(int argc, char **argv)
         if (rc == TRIKE_EINVAL)
             code = cli_fail("merge: the shards do not join (give them in order 1/N .. N/N, from the same "
                             "model, speeds and --set)");
-        else if (rc != TRIKE_OK)
+        else if (rc == TRIKE_EIO) {
+            cli_fail("merge: cannot write the merged points to a temporary file in %s",
+                     getenv("TMPDIR") && getenv("TMPDIR")[0] ? getenv("TMPDIR") : "/tmp");
+            code = EXIT_NUMERIC;
+        } else if (rc != TRIKE_OK)
             code = d.message[0] ? cli_fail_diag(rc, &d) : cli_fail("merge: %s", trike_strerror(rc));
     }
     if (rc == TRIKE_OK && (code = cli_open_output(&o)) < 0) {

@@ -57,7 +57,7 @@ static int sweep_vary(cli_opts *o, const trike_vary_axis *axes, int naxes, int t
         if (rc != TRIKE_OK)
             return cli_fail("--speed '%s': expected a speed (8.33, 30km/h), a list (1,2,5) or a range A:B:N", o->speed);
     }
-    trike_sweep_opts so = {threads, 10, 1e-12};
+    trike_sweep_opts so = {threads, 10, 1e-12, 0};
     trike_vary v;
     trike_diag d = {0};
     int rc = trike_vary_run(o->model_path, o->ov, o->nov, axes, naxes, u, nu, &so, &v, &d), code = -1;
@@ -180,7 +180,7 @@ int cmd_sweep(int argc, char **argv)
         for (int i = 0; i < nu; i++)
             u[i] = a + (b - a) * i / (nu - 1);
     }
-    trike_sweep_opts so = {threads, 10, 1e-12};
+    trike_sweep_opts so = {threads, 10, 1e-12, 1};
     trike_diag d = {0};
     int first = 0, last = nu - 1;
     if (shard_n) {
@@ -195,6 +195,8 @@ int cmd_sweep(int argc, char **argv)
         code = d.message[0] ? cli_fail_diag(rc, &d)
                             : cli_fail("sweep: %s%s", trike_strerror(rc),
                                        rc == TRIKE_EINVAL ? " (speeds must increase)" : "");
+        if (rc == TRIKE_EIO) /* the model was read: this is the points' temporary file */
+            code = EXIT_NUMERIC;
         goto done;
     }
     if ((code = cli_open_output(&o)) >= 0)

@@ -579,15 +579,20 @@ static void branch_colour(int b, int nb)
 }
 
 /* the runs of branch b where it is oscillatory (the member with Im > 0), as frequency (Hz) or
-   damping ratio against speed, each run drawn as a line */
-static void branch_runs(const trike_sweep *sw, int b, int zeta, PLFLT *x, PLFLT *y)
+   damping ratio against speed, each run drawn as a line; us: the speeds, col: scratch for the
+   branch (read from the sweep, which may be spooled) */
+static int branch_runs(const trike_sweep *sw, int b, int zeta, const double *us, double complex *col, PLFLT *x,
+                       PLFLT *y)
 {
+    int rc = trike_sweep_branch(sw, b, 0, sw->npts, col);
+    if (rc != TRIKE_OK)
+        return rc;
     int np2 = 0;
     for (int k = 0; k <= sw->npts; k++) {
-        const double complex l = k < sw->npts ? sw->eig[(size_t)k * sw->n + b] : 0.0;
+        const double complex l = k < sw->npts ? col[k] : 0.0;
         if (k < sw->npts && cimag(l) > 0.0) {
             const double m = cabs(l);
-            x[np2] = sw->speeds[k];
+            x[np2] = us[k];
             y[np2++] = zeta ? -creal(l) / m : m / 6.283185307179586;
             continue;
         }
@@ -595,6 +600,7 @@ static void branch_runs(const trike_sweep *sw, int b, int zeta, PLFLT *x, PLFLT 
             P->plline(np2, x, y);
         np2 = 0;
     }
+    return TRIKE_OK;
 }
 
 int trike_plot_sweep(const trike_sweep *sw, const char *path, trike_diag *diag)
@@ -607,18 +613,19 @@ int trike_plot_sweep_named(const trike_sweep *sw, const char *model_name, const 
     if (sw->npts < 2)
         return fail(diag, path, TRIKE_EINVAL, "a sweep plot needs at least two speeds");
     const int n = sw->n, np = sw->npts;
-    PLFLT *x;
-    int rc = plot_begin(path, 2 * (size_t)np + 2 * (size_t)n, &x, diag);
-    if (rc != TRIKE_OK)
-        return rc;
-    PLFLT *y = x + np;
-    int *shown = (int *)(void *)(y + np), nshow = 0; /* the oscillatory branches, in drawing order */
-    double umin = sw->speeds[0], umax = sw->speeds[np - 1], fmax_ = 0.0, zmin = 0.0, zmax = 0.0;
+    /* the speeds, a branch and a point at a time: the sweep may be spooled */
+    double *us = malloc((size_t)np * sizeof *us);
+    double complex *col = malloc((size_t)np * sizeof *col), *pt = malloc((size_t)n * sizeof *pt);
+    int *shown = malloc((size_t)n * sizeof *shown), nshow = 0; /* the oscillatory branches, in drawing order */
+    int rd = us && col && pt && shown ? trike_sweep_points(sw, 0, np, us, NULL) : TRIKE_ENOMEM;
+    double umin = rd == TRIKE_OK ? us[0] : 0.0, umax = rd == TRIKE_OK ? us[np - 1] : 1.0, fmax_ = 0.0, zmin = 0.0,
+           zmax = 0.0;
     double rmin = 0.0, rmax = 0.0, imax = 0.0, rall = 0.0;
-    for (int b = 0; b < n; b++) {
+    for (int b = 0; rd == TRIKE_OK && b < n; b++) {
         int osc = 0;
-        for (int k = 0; k < np; k++) {
-            const double complex l = sw->eig[(size_t)k * n + b];
+        rd = trike_sweep_branch(sw, b, 0, np, col);
+        for (int k = 0; rd == TRIKE_OK && k < np; k++) {
+            const double complex l = col[k];
             rall = fmin(rall, creal(l));
             if (!(cimag(l) > 0.0))
                 continue;
@@ -634,6 +641,18 @@ int trike_plot_sweep_named(const trike_sweep *sw, const char *model_name, const 
         if (osc)
             shown[nshow++] = b;
     }
+    PLFLT *x = NULL;
+    int rc = rd == TRIKE_OK ? plot_begin(path, 2 * (size_t)np, &x, diag) : TRIKE_OK;
+    if (rd != TRIKE_OK || rc != TRIKE_OK) {
+        free(us);
+        free(col);
+        free(pt);
+        free(shown);
+        return rd == TRIKE_ENOMEM ? fail(diag, path, TRIKE_ENOMEM, "out of memory")
+               : rd != TRIKE_OK   ? fail(diag, path, rd, "cannot read the sweep's points (its temporary file)")
+                                  : rc;
+    }
+    PLFLT *y = x + np;
     if (nshow == 0) { /* no oscillatory mode: the panes still show their axes */
         fmax_ = 1.0;
         imax = 1.0;
@@ -653,7 +672,8 @@ int trike_plot_sweep_named(const trike_sweep *sw, const char *model_name, const 
          "natural frequency [Hz]", "oscillatory modes against speed");
     for (int q = 0; q < nshow; q++) {
         branch_colour(q, nshow);
-        branch_runs(sw, shown[q], 0, x, y);
+        if (rd == TRIKE_OK)
+            rd = branch_runs(sw, shown[q], 0, us, col, x, y);
     }
     /* their damping ratio */
     axes(0.46, 0.75, 0.55, 0.86, umin, umax, fmax(zmin, -1.0) - 0.05, fmin(zmax, 1.0) + 0.05, "bcnst",
@@ -664,7 +684,8 @@ int trike_plot_sweep_named(const trike_sweep *sw, const char *model_name, const 
     P->plwidth(1.0);
     for (int q = 0; q < nshow; q++) {
         branch_colour(q, nshow);
-        branch_runs(sw, shown[q], 1, x, y);
+        if (rd == TRIKE_OK)
+            rd = branch_runs(sw, shown[q], 1, us, col, x, y);
     }
     /* the legend: one entry per branch, in its colour, beside the panes; long labels wrapped */
     P->plvpor(0.77, 1.0, 0.55, 0.86);
@@ -700,8 +721,10 @@ int trike_plot_sweep_named(const trike_sweep *sw, const char *model_name, const 
     double pad = 0.05 * (rmax - rmin + 1e-9);
     const double x0 = rmin - pad, x1 = rmax + pad, y1 = imax * 1.05 + 1e-9;
     int beyond = 0;
-    for (int b = 0; b < n; b++)
-        beyond += creal(sw->eig[(size_t)(np - 1) * n + b]) < x0 && cimag(sw->eig[(size_t)(np - 1) * n + b]) == 0.0;
+    if (rd == TRIKE_OK)
+        rd = trike_sweep_points(sw, np - 1, 1, NULL, pt);
+    for (int b = 0; rd == TRIKE_OK && b < n; b++)
+        beyond += creal(pt[b]) < x0 && cimag(pt[b]) == 0.0;
     char rt[160];
     if (beyond)
         snprintf(rt, sizeof rt, "root locus over speed (%d faster real pole%s to the left)", beyond, beyond > 1 ? "s" : "");
@@ -711,12 +734,13 @@ int trike_plot_sweep_named(const trike_sweep *sw, const char *model_name, const 
     PLFLT ry[2] = {0.0, y1}, rx[2] = {0.0, 0.0};
     P->plline(2, rx, ry);
     const int every = np > 64 ? (np + 63) / 64 : 1;
-    for (int k = 0; k < np; k += every) {
-        const double t = (sw->speeds[k] - umin) / (umax - umin);
+    for (int k = 0; rd == TRIKE_OK && k < np; k += every) {
+        const double t = (us[k] - umin) / (umax - umin);
         P->plscol0(14, (int)(255 * t), 60, (int)(255 * (1.0 - t)));
         P->plcol0(14);
-        for (int b = 0; b < n; b++) {
-            const double complex l = sw->eig[(size_t)k * n + b];
+        rd = trike_sweep_points(sw, k, 1, NULL, pt);
+        for (int b = 0; rd == TRIKE_OK && b < n; b++) {
+            const double complex l = pt[b];
             if (cimag(l) < 0 || creal(l) < x0)
                 continue;
             mark(creal(l), cimag(l), 0.004 * (x1 - x0), 0.006 * y1);
@@ -735,7 +759,14 @@ int trike_plot_sweep_named(const trike_sweep *sw, const char *model_name, const 
     P->plbox("bc", 0.0, 0, "bcmstv", 0.0, 0);
     P->plschr(0, 0.65);
     P->plmtex("t", 0.8, 0.5, 0.5, "speed [m/s]");
-    return plot_end(x, path, diag);
+    free(us);
+    free(col);
+    free(pt);
+    free(shown);
+    rc = plot_end(x, path, diag);
+    if (rc == TRIKE_OK && rd != TRIKE_OK)
+        rc = fail(diag, path, rd, "cannot read the sweep's points (its temporary file)");
+    return rc;
 }
 
 int trike_plot_pz(const double complex *eig, int n, const double *speeds, int ns, const char *title,

@@ -2,7 +2,8 @@
  *
  * A shard of 10^5 speeds is 135 MB of JSON. The general reader (libfyaml's document, then
  * the checks below) takes about 20 s for that, so the exact layout trike_sweep_write emits is
- * first read by a one-pass parser of just that structure (a few s, mostly strtod). Anything
+ * first read by a one-pass parser of just that structure (a few s, mostly strtod), through a
+ * 1 MB buffer into a store on disk (lti/sweep_store.h), column by column. Anything
  * else (keys in another order, an escape in a label, a null, a syntax error, a short list)
  * makes the fast path give up, and the general reader takes over with its file:line:column
  * messages: the fast path never reports an error itself. */
@@ -11,17 +12,46 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include "lti/sweep_store.h"
 #include "io/yaml.h"
 #include "trike/sweep.h"
 
+/* The text, whole in memory (fp == NULL) or read through a 1 MB buffer with at least LOOK
+   bytes ahead of p (or the end of the file): every token of trike's layout is shorter. */
+enum { LOOK = 128, BUFSZ = 1 << 20 };
+
 typedef struct cursor {
     const char *p, *end;
+    FILE *fp;
+    char *buf;
+    int eof;
 } cursor;
+
+static void fill(cursor *c)
+{
+    if (!c->fp || c->eof || c->end - c->p >= LOOK)
+        return;
+    const size_t rest = (size_t)(c->end - c->p);
+    memmove(c->buf, c->p, rest);
+    const size_t r = fread(c->buf + rest, 1, BUFSZ - 1 - rest, c->fp);
+    if (r == 0)
+        c->eof = 1;
+    c->p = c->buf;
+    c->end = c->buf + rest + r;
+    c->buf[rest + r] = '\0';
+}
 
 static void skip_ws(cursor *c)
 {
-    while (c->p < c->end && (*c->p == ' ' || *c->p == '\n' || *c->p == '\r' || *c->p == '\t'))
-        c->p++;
+    for (;;) {
+        fill(c);
+        while (c->p < c->end && (*c->p == ' ' || *c->p == '\n' || *c->p == '\r' || *c->p == '\t'))
+            c->p++;
+        if (c->p < c->end || !c->fp || c->eof)
+            break;
+    }
+    fill(c);
 }
 
 static int lit(cursor *c, const char *s)
@@ -42,7 +72,7 @@ static int number(cursor *c, double *v)
         return 0;
     char *e;
     *v = strtod(c->p, &e);
-    if (e == c->p || e > c->end || !isfinite(*v))
+    if (e == c->p || e > c->end || (e == c->end && c->fp && !c->eof) || !isfinite(*v))
         return 0;
     c->p = e;
     return 1;
@@ -91,50 +121,56 @@ static int grow(void **p, size_t *cap, size_t need, size_t size)
     return 1;
 }
 
-/* 1 with out filled, or 0 (out empty) when the text is not exactly trike_sweep_write's layout */
-static int read_fast(const char *text, size_t len, trike_sweep *out)
+/* 1 with out filled (spooled: its points in a store, column by column), or 0 (out empty) when
+   the text is not exactly trike_sweep_write's layout */
+static int read_fast(cursor *c, trike_sweep *out)
 {
-    cursor c = {text, text + len};
-    double *speeds = NULL;
-    double complex *bm = NULL; /* branch-major eigenvalues while the branch count is unknown */
+    trike_sweep_store *st = NULL;
     char(*label)[48] = NULL;
     trike_critical *crit = NULL;
-    size_t cs = 0, cb = 0, cl = 0, cc = 0;
-    int npts = 0, n = 0, ncrit = 0, ok = lit(&c, "{") && lit(&c, "\"speeds\"") && lit(&c, ":") && lit(&c, "[");
-    if (ok && !lit(&c, "]")) {
+    size_t cl = 0, cc = 0;
+    long npts = 0;
+    int n = 0, ncrit = 0, ok = trike_sweep_store_open(&st, 1) == TRIKE_OK;
+    ok = ok && lit(c, "{") && lit(c, "\"speeds\"") && lit(c, ":") && lit(c, "[") &&
+         trike_sweep_store_column_begin(st, 0) == TRIKE_OK;
+    if (ok && !lit(c, "]")) {
         do {
-            ok = grow((void **)&speeds, &cs, (size_t)npts + 1, sizeof *speeds) && number(&c, &speeds[npts]);
+            double u;
+            ok = number(c, &u) && trike_sweep_store_column_add_real(st, &u, 1) == TRIKE_OK;
             npts += ok;
-        } while (ok && lit(&c, ","));
-        ok = ok && lit(&c, "]");
+        } while (ok && lit(c, ","));
+        ok = ok && lit(c, "]");
     }
-    ok = ok && npts > 0 && lit(&c, ",") && lit(&c, "\"branches\"") && lit(&c, ":") && lit(&c, "[");
-    if (ok && !lit(&c, "]")) {
+    ok = ok && trike_sweep_store_column_end(st) == TRIKE_OK;
+    ok = ok && npts > 0 && npts <= INT32_MAX && lit(c, ",") && lit(c, "\"branches\"") && lit(c, ":") && lit(c, "[");
+    if (ok && !lit(c, "]")) {
         do {
-            ok = grow((void **)&label, &cl, (size_t)n + 1, sizeof *label) &&
-                 grow((void **)&bm, &cb, (size_t)(n + 1) * (size_t)npts, sizeof *bm) && lit(&c, "{") &&
-                 lit(&c, "\"label\"") && lit(&c, ":") && string(&c, label[n], sizeof label[n]) &&
-                 lit(&c, ",") && lit(&c, "\"eigenvalues\"") && lit(&c, ":") && lit(&c, "[");
-            for (int k = 0; ok && k < npts; k++)
-                ok = (k == 0 || lit(&c, ",")) && pair(&c, &bm[(size_t)n * npts + k]);
-            ok = ok && lit(&c, "]") && lit(&c, "}");
+            ok = grow((void **)&label, &cl, (size_t)n + 1, sizeof *label) && lit(c, "{") &&
+                 lit(c, "\"label\"") && lit(c, ":") && string(c, label[n], sizeof label[n]) &&
+                 lit(c, ",") && lit(c, "\"eigenvalues\"") && lit(c, ":") && lit(c, "[") &&
+                 trike_sweep_store_column_begin(st, n + 1) == TRIKE_OK;
+            for (long k = 0; ok && k < npts; k++) {
+                double complex z;
+                ok = (k == 0 || lit(c, ",")) && pair(c, &z) && trike_sweep_store_column_add(st, &z, 1) == TRIKE_OK;
+            }
+            ok = ok && lit(c, "]") && lit(c, "}") && trike_sweep_store_column_end(st) == TRIKE_OK;
             n += ok;
-        } while (ok && lit(&c, ","));
-        ok = ok && lit(&c, "]");
+        } while (ok && lit(c, ","));
+        ok = ok && lit(c, "]");
     }
-    ok = ok && n > 0 && lit(&c, ",") && lit(&c, "\"critical_speeds\"") && lit(&c, ":") && lit(&c, "[");
-    if (ok && !lit(&c, "]")) {
+    ok = ok && n > 0 && lit(c, ",") && lit(c, "\"critical_speeds\"") && lit(c, ":") && lit(c, "[");
+    if (ok && !lit(c, "]")) {
         do {
             ok = grow((void **)&crit, &cc, (size_t)ncrit + 1, sizeof *crit);
             trike_critical *t = ok ? &crit[ncrit] : NULL;
             double bb = -1;
             char kind[32];
-            ok = ok && lit(&c, "{") && lit(&c, "\"branch\"") && lit(&c, ":") && number(&c, &bb) &&
-                 lit(&c, ",") && lit(&c, "\"label\"") && lit(&c, ":") && string(&c, t->label, sizeof t->label) &&
-                 lit(&c, ",") && lit(&c, "\"kind\"") && lit(&c, ":") && string(&c, kind, sizeof kind) &&
-                 lit(&c, ",") && lit(&c, "\"speed\"") && lit(&c, ":") && number(&c, &t->speed) &&
-                 lit(&c, ",") && lit(&c, "\"eigenvalue\"") && lit(&c, ":") && pair(&c, &t->eigenvalue) &&
-                 lit(&c, "}") && bb >= 0 && bb < n && bb == (int)bb;
+            ok = ok && lit(c, "{") && lit(c, "\"branch\"") && lit(c, ":") && number(c, &bb) &&
+                 lit(c, ",") && lit(c, "\"label\"") && lit(c, ":") && string(c, t->label, sizeof t->label) &&
+                 lit(c, ",") && lit(c, "\"kind\"") && lit(c, ":") && string(c, kind, sizeof kind) &&
+                 lit(c, ",") && lit(c, "\"speed\"") && lit(c, ":") && number(c, &t->speed) &&
+                 lit(c, ",") && lit(c, "\"eigenvalue\"") && lit(c, ":") && pair(c, &t->eigenvalue) &&
+                 lit(c, "}") && bb >= 0 && bb < n && bb == (int)bb;
             int kk = -1;
             for (int q = 0; ok && q < 4; q++)
                 if (!strcmp(kind, trike_critical_kind_name((trike_critical_kind)q)))
@@ -145,36 +181,47 @@ static int read_fast(const char *text, size_t len, trike_sweep *out)
                 t->kind = (trike_critical_kind)kk;
             }
             ncrit += ok;
-        } while (ok && lit(&c, ","));
-        ok = ok && lit(&c, "]");
+        } while (ok && lit(c, ","));
+        ok = ok && lit(c, "]");
     }
-    ok = ok && lit(&c, "}");
-    skip_ws(&c);
-    ok = ok && c.p == c.end;
+    ok = ok && lit(c, "}");
+    skip_ws(c);
+    ok = ok && c->p == c->end && (!c->fp || (c->eof && !ferror(c->fp)));
     if (ok) {
         out->n = n;
-        out->npts = npts;
-        out->speeds = speeds;
+        out->npts = (int)npts;
+        out->store = st;
         out->label = label;
         out->ncrit = ncrit;
         out->crit = crit ? crit : calloc(1, sizeof *crit);
-        out->eig = malloc((size_t)npts * (size_t)n * sizeof *out->eig);
-        ok = out->crit && out->eig;
-        for (int b = 0; ok && b < n; b++)
-            for (int k = 0; k < npts; k++)
-                out->eig[(size_t)k * n + b] = bm[(size_t)b * npts + k];
-        free(bm);
-        if (!ok) {
+        if (!out->crit) {
             trike_sweep_free(out);
-            memset(out, 0, sizeof *out);
+            return 0;
         }
-        return ok;
+        return 1;
     }
-    free(speeds);
-    free(bm);
+    trike_sweep_store_close(st);
     free(label);
     free(crit);
     return 0;
+}
+
+/* a spooled sweep into memory (speeds, eig), the store let go */
+static int unspool(trike_sweep *sw)
+{
+    double *u = malloc((size_t)sw->npts * sizeof *u);
+    double complex *e = malloc((size_t)sw->npts * (size_t)sw->n * sizeof *e);
+    int rc = u && e ? trike_sweep_points(sw, 0, sw->npts, u, e) : TRIKE_ENOMEM;
+    if (rc != TRIKE_OK) {
+        free(u);
+        free(e);
+        return rc;
+    }
+    sw->speeds = u;
+    sw->eig = e;
+    trike_sweep_store_close(sw->store);
+    sw->store = NULL;
+    return TRIKE_OK;
 }
 
 static int cplx(trike_yaml *y, struct fy_node *n, const char *what, double complex *z)
@@ -188,16 +235,32 @@ static int cplx(trike_yaml *y, struct fy_node *n, const char *what, double compl
     return rc;
 }
 
-int trike_sweep_read_json(const char *path, trike_sweep *out, trike_diag *diag)
+static int read_json(const char *path, int spool, trike_sweep *out, trike_diag *diag)
 {
     memset(out, 0, sizeof *out);
     size_t len = 0;
     char *text = NULL, msg[300];
-    if (trike_yaml_read_all(path, &text, &len, msg, sizeof msg) != TRIKE_OK)
-        text = NULL; /* the general reader below reads it again and reports */
-    if (text && memchr(text, '\0', len) == NULL && read_fast(text, len, out)) {
-        free(text);
-        return TRIKE_OK;
+    struct stat sb;
+    FILE *fp = stat(path, &sb) == 0 && S_ISREG(sb.st_mode) ? fopen(path, "rb") : NULL;
+    if (fp) { /* a regular file: read once through a buffer, and again by the general reader */
+        cursor c = {NULL, NULL, fp, malloc(BUFSZ), 0};
+        int ok = 0;
+        if (c.buf) {
+            c.p = c.end = c.buf;
+            ok = read_fast(&c, out);
+        }
+        free(c.buf);
+        fclose(fp);
+        if (ok)
+            return spool ? TRIKE_OK : unspool(out);
+    } else {
+        if (trike_yaml_read_all(path, &text, &len, msg, sizeof msg) != TRIKE_OK)
+            text = NULL; /* the general reader below reads it again and reports */
+        cursor c = {text, text + len, NULL, NULL, 1};
+        if (text && memchr(text, '\0', len) == NULL && read_fast(&c, out)) {
+            free(text);
+            return spool ? TRIKE_OK : unspool(out);
+        }
     }
     /* the general reader, on the same bytes (the fast one takes only trike's own layout) */
     trike_yaml y;
@@ -278,4 +341,14 @@ done:
     if (rc != TRIKE_OK)
         trike_sweep_free(out);
     return rc;
+}
+
+int trike_sweep_read_json(const char *path, trike_sweep *out, trike_diag *diag)
+{
+    return read_json(path, 0, out, diag);
+}
+
+int trike_sweep_read_json_spooled(const char *path, trike_sweep *out, trike_diag *diag)
+{
+    return read_json(path, 1, out, diag);
 }

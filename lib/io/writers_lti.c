@@ -593,27 +593,45 @@ static void json_str_field(FILE *fp, int level, const char *key, const char *val
     fprintf(fp, "\"%s\": %s,\n", key, buf);
 }
 
+/* a spooled sweep is read a block at a time */
+enum { SWEEP_BLOCK = 4096 };
+
 static int sweep_json(const trike_sweep *sw, int nk, const char *const *keys, const double *dudp, FILE *fp)
 {
     const int n = sw->n;
+    double *ub = malloc(SWEEP_BLOCK * sizeof *ub);
+    double complex *eb = malloc(SWEEP_BLOCK * sizeof *eb);
+    int rc = ub && eb ? TRIKE_OK : TRIKE_ENOMEM;
     fputs("{\n  \"speeds\": [", fp);
     fputs(sw->npts ? "\n" : "]", fp);
-    for (int k = 0; k < sw->npts; k++)
-        json_num_line(fp, 2, sw->speeds[k], k + 1 == sw->npts);
+    for (int k0 = 0; rc == TRIKE_OK && k0 < sw->npts; k0 += SWEEP_BLOCK) {
+        const int m = sw->npts - k0 < SWEEP_BLOCK ? sw->npts - k0 : SWEEP_BLOCK;
+        rc = trike_sweep_points(sw, k0, m, ub, NULL);
+        for (int k = 0; rc == TRIKE_OK && k < m; k++)
+            json_num_line(fp, 2, ub[k], k0 + k + 1 == sw->npts);
+    }
     if (sw->npts)
         fputs("  ]", fp);
     fputs(",\n  \"branches\": [", fp);
     fputs(n ? "\n" : "]", fp);
-    for (int b = 0; b < n; b++) {
+    for (int b = 0; rc == TRIKE_OK && b < n; b++) {
         fputs("    {\n", fp);
         json_str_field(fp, 3, "label", sw->label[b]);
         fputs("      \"eigenvalues\": [", fp);
         fputs(sw->npts ? "\n" : "]", fp);
-        for (int k = 0; k < sw->npts; k++)
-            json_complex_lines(fp, 4, sw->eig[(size_t)k * n + b], k + 1 == sw->npts);
+        for (int k0 = 0; rc == TRIKE_OK && k0 < sw->npts; k0 += SWEEP_BLOCK) {
+            const int m = sw->npts - k0 < SWEEP_BLOCK ? sw->npts - k0 : SWEEP_BLOCK;
+            rc = trike_sweep_branch(sw, b, k0, m, eb);
+            for (int k = 0; rc == TRIKE_OK && k < m; k++)
+                json_complex_lines(fp, 4, eb[k], k0 + k + 1 == sw->npts);
+        }
         fputs(sw->npts ? "      ]\n" : "\n", fp);
         fputs(b + 1 < n ? "    },\n" : "    }\n", fp);
     }
+    free(ub);
+    free(eb);
+    if (rc != TRIKE_OK)
+        return rc;
     if (n)
         fputs("  ]", fp);
     fputs(",\n  \"critical_speeds\": [", fp);
@@ -667,16 +685,27 @@ int trike_sweep_write_sens(const trike_sweep *sw, int nk, const char *const *key
         static const char *const hdr[] = {"speed_m_s", "branch", "label", "re", "im"};
         static const int none[5];
         trike_table_write_row(fp, fmt, 5, hdr, none, none, 1);
-        for (int k = 0; k < sw->npts; k++)
-            for (int b = 0; b < n; b++) {
-                char c[5][64];
-                const char *cells[5] = {c[0], c[1], sw->label[b], c[3], c[4]};
-                trike_fmt_exact(c[0], sw->speeds[k]);
-                snprintf(c[1], sizeof c[1], "%d", b);
-                trike_fmt_exact(c[3], creal(sw->eig[(size_t)k * n + b]));
-                trike_fmt_exact(c[4], cimag(sw->eig[(size_t)k * n + b]));
-                trike_table_write_row(fp, fmt, 5, cells, none, none, 0);
-            }
+        double *ub = malloc(SWEEP_BLOCK * sizeof *ub);
+        double complex *eb = malloc((size_t)SWEEP_BLOCK * (size_t)(n > 0 ? n : 1) * sizeof *eb);
+        rc = ub && eb ? TRIKE_OK : TRIKE_ENOMEM;
+        for (int k0 = 0; rc == TRIKE_OK && k0 < sw->npts; k0 += SWEEP_BLOCK) {
+            const int m = sw->npts - k0 < SWEEP_BLOCK ? sw->npts - k0 : SWEEP_BLOCK;
+            rc = trike_sweep_points(sw, k0, m, ub, eb);
+            for (int k = 0; rc == TRIKE_OK && k < m; k++)
+                for (int b = 0; b < n; b++) {
+                    char c[5][64];
+                    const char *cells[5] = {c[0], c[1], sw->label[b], c[3], c[4]};
+                    trike_fmt_exact(c[0], ub[k]);
+                    snprintf(c[1], sizeof c[1], "%d", b);
+                    trike_fmt_exact(c[3], creal(eb[(size_t)k * n + b]));
+                    trike_fmt_exact(c[4], cimag(eb[(size_t)k * n + b]));
+                    trike_table_write_row(fp, fmt, 5, cells, none, none, 0);
+                }
+        }
+        free(ub);
+        free(eb);
+        if (rc != TRIKE_OK)
+            return rc;
         return ferror(fp) ? TRIKE_EIO : TRIKE_OK;
     } else {
         const char *hdr[5 + TRIKE_MODES_MAX_SENS] = {"critical speed [m/s]", "[km/h]", "mode", "what happens",
@@ -718,9 +747,12 @@ int trike_sweep_write_sens(const trike_sweep *sw, int nk, const char *const *key
                      fabs(cimag(c->eigenvalue)));
             rc = trike_table_add_row(t, cells);
         }
+        double ua = 0.0, ub = 0.0;
+        if (rc == TRIKE_OK && sw->npts > 0) rc = trike_sweep_points(sw, 0, 1, &ua, NULL);
+        if (rc == TRIKE_OK && sw->npts > 0) rc = trike_sweep_points(sw, sw->npts - 1, 1, &ub, NULL);
         if (rc == TRIKE_OK)
             fprintf(fp, "critical speeds over %.6g..%.6g m/s (%d speeds after refinement)%s\n",
-                    sw->speeds[0], sw->speeds[sw->npts - 1], sw->npts, sw->ncrit ? "" : ": none");
+                    ua, ub, sw->npts, sw->ncrit ? "" : ": none");
     }
     if (rc == TRIKE_OK && (fmt == TRIKE_FORMAT_CSV || sw->ncrit > 0))
         rc = trike_table_write(t, fmt, fp);
