@@ -38,6 +38,20 @@ static void flat(const char *what, const char *const *small, const char *const *
         fail_msg("%s: %ld KiB for the short run, %ld KiB for the long one", what, a, b);
 }
 
+/* runs a command into a new file made from the template path (XXXXXX, or XXXXXX.json) */
+static FILE *run_to_file(const char *const *args, char *path)
+{
+    const size_t len = strlen(path);
+    int fd = mkstemps(path, len > 5 && !strcmp(path + len - 5, ".json") ? 5 : 0);
+    assert_true(fd >= 0);
+    char err[512];
+    int rc = ts_run_cli_fd(args, fd, err, sizeof err, NULL);
+    if (rc != 0)
+        fail_msg("exit %d: %s", rc, err);
+    lseek(fd, 0, SEEK_SET);
+    return fdopen(fd, "r");
+}
+
 /* 10^6 steps take the memory of 10^5 (before streaming: 760 MB for 10^6 x 16 columns) */
 static void test_memory_flat(void **state)
 {
@@ -50,6 +64,11 @@ static void test_memory_flat(void **state)
     const char *m3[] = {"modes", "--speeds", "1:20:1000", "-f", "json", NULL};
     const char *m4[] = {"modes", "--speeds", "1:20:10000", "-f", "json", NULL};
     flat("modes JSON, 10^3 and 10^4 speeds", m3, m4, 8);
+    /* a text table's rows past 4096 wait in a temporary file for the widths (before: 47 MB
+     * for 10^4 speeds) */
+    const char *x3[] = {"modes", "--speeds", "1:20:400", NULL};
+    const char *x4[] = {"modes", "--speeds", "1:20:4000", "-f", "md", NULL};
+    flat("modes text and Markdown, 400 and 4000 speeds", x3, x4, 8);
     /* a ride's histories are produced again as they are written (before: 520 MB for 10^6) */
     const char *r5[] = {"ride", "--road", "sine:amplitude=0.01,wavelength=5", "--t", "0:100:100001", "-f", "csv", NULL};
     const char *r6[] = {"ride", "--road", "sine:amplitude=0.01,wavelength=5", "--t", "0:1000:1000001", "-f", "csv", NULL};
@@ -57,19 +76,25 @@ static void test_memory_flat(void **state)
     const char *t5[] = {"sim", "--input", "T_steer", "--t", "0:10:100001", NULL};
     const char *t6[] = {"sim", "--input", "T_steer", "--t", "0:40:400001", NULL};
     flat("sim table, 10^5 and 4 10^5 steps", t5, t6, 16);
+    /* a sweep's points go to a temporary file a block at a time (before: 67 MB for 10^5) */
+    const char *w4[] = {"sweep", "--speeds", "1:20:10000", "-f", "json", NULL};
+    const char *w5[] = {"sweep", "--speeds", "1:20:100000", "-f", "json", NULL};
+    flat("sweep JSON, 10^4 and 10^5 speeds", w4, w5, 8);
+    const char *c5[] = {"sweep", "--speeds", "1:20:100000", "-f", "csv", NULL};
+    flat("sweep CSV, 10^4 and 10^5 speeds", w4, c5, 8);
+    /* and a merge reads its shards through a buffer into the same kind of file */
+    char sh[4][48];
+    for (int q = 0; q < 4; q++) {
+        snprintf(sh[q], sizeof sh[q], "/tmp/trike-test-shard-%d-XXXXXX.json", q);
+        const char *a[] = {"sweep", "--speeds", q < 2 ? "1:20:10000" : "1:20:100000", "--shard", q % 2 ? "2/2" : "1/2", NULL};
+        fclose(run_to_file(a, sh[q]));
+    }
+    const char *g4[] = {"merge", sh[0], sh[1], "-f", "json", NULL}, *g5[] = {"merge", sh[2], sh[3], "-f", "json", NULL};
+    flat("merge JSON, 10^4 and 10^5 speeds", g4, g5, 8);
+    for (int q = 0; q < 4; q++)
+        unlink(sh[q]);
 }
 
-static FILE *run_to_file(const char *const *args, char *path)
-{
-    int fd = mkstemp(path);
-    assert_true(fd >= 0);
-    char err[512];
-    int rc = ts_run_cli_fd(args, fd, err, sizeof err, NULL);
-    if (rc != 0)
-        fail_msg("exit %d: %s", rc, err);
-    lseek(fd, 0, SEEK_SET);
-    return fdopen(fd, "r");
-}
 
 /* 2.5 million samples of t and yaw rate exceed JSON's budget of numbers held at a time
  * (TRIKE_SIM_STREAM_BUDGET): the writer takes a pass per column. Its numbers are CSV's. */

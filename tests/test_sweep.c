@@ -43,7 +43,7 @@ static void check_bicycle(int ns)
     for (int k = 0; k < ns; k++)
         u[k] = 10.0 * k / (ns - 1);
     trike_sweep sw;
-    trike_sweep_opts o = {2, 10, 1e-12};
+    trike_sweep_opts o = {2, 10, 1e-12, 0};
     assert_int_equal(trike_sweep_run(m, u, ns, &o, &sw, NULL), TRIKE_OK);
     free(u);
     const double ref[3] = {0.68428307889246, 4.29238253634111, 6.02426201538837};
@@ -129,7 +129,7 @@ static void test_threads(void **state)
     for (int k = 0; k < NS; k++)
         u[k] = 1.0 + 14.5 * k / (NS - 1);
     trike_sweep a, b;
-    trike_sweep_opts o1 = {1, 10, 1e-12}, o2 = {2, 10, 1e-12};
+    trike_sweep_opts o1 = {1, 10, 1e-12, 0}, o2 = {2, 10, 1e-12, 0};
     assert_int_equal(trike_sweep_run(m, u, NS, &o1, &a, NULL), TRIKE_OK);
     assert_int_equal(trike_sweep_run(m, u, NS, &o2, &b, NULL), TRIKE_OK);
     assert_int_equal(a.npts, b.npts);
@@ -328,6 +328,144 @@ static void test_json_round_trip(void **state)
     trike_model_free(m);
 }
 
+/* a spooled sweep (points on disk, issue 13) as an in-memory one: its points, read through
+   trike_sweep_points and trike_sweep_branch, compared bit for bit with the in-memory arrays */
+static void assert_spooled_equals(const trike_sweep *sp, const trike_sweep *mem)
+{
+    assert_null(sp->eig);
+    assert_null(sp->speeds);
+    assert_non_null(sp->store);
+    assert_int_equal(sp->n, mem->n);
+    assert_int_equal(sp->npts, mem->npts);
+    const int n = mem->n, np = mem->npts;
+    double *u = malloc((size_t)np * sizeof *u);
+    double complex *e = malloc((size_t)np * n * sizeof *e), *col = malloc((size_t)np * sizeof *col);
+    assert_non_null(u);
+    assert_non_null(e);
+    assert_non_null(col);
+    /* the whole, then in odd pieces that straddle the blocks */
+    assert_int_equal(trike_sweep_points(sp, 0, np, u, e), TRIKE_OK);
+    assert_memory_equal(u, mem->speeds, (size_t)np * sizeof *u);
+    assert_memory_equal(e, mem->eig, (size_t)np * n * sizeof *e);
+    memset(e, 0, (size_t)np * n * sizeof *e);
+    for (int k0 = 0; k0 < np; k0 += 777) {
+        const int m = np - k0 < 777 ? np - k0 : 777;
+        assert_int_equal(trike_sweep_points(sp, k0, m, NULL, e + (size_t)k0 * n), TRIKE_OK);
+    }
+    assert_memory_equal(e, mem->eig, (size_t)np * n * sizeof *e);
+    for (int b = 0; b < n; b++) {
+        assert_int_equal(trike_sweep_branch(sp, b, 1, np - 1, col), TRIKE_OK);
+        for (int k = 1; k < np; k++)
+            assert_true(memcmp(&col[k - 1], &mem->eig[(size_t)k * n + b], sizeof *col) == 0);
+    }
+    assert_int_equal(trike_sweep_points(sp, np - 1, 2, u, NULL), TRIKE_EINVAL);
+    for (int b = 0; b < n; b++)
+        assert_string_equal(sp->label[b], mem->label[b]);
+    assert_int_equal(sp->ncrit, mem->ncrit);
+    for (int i = 0; i < mem->ncrit; i++) {
+        assert_int_equal(sp->crit[i].branch, mem->crit[i].branch);
+        assert_int_equal(sp->crit[i].kind, mem->crit[i].kind);
+        assert_true(sp->crit[i].speed == mem->crit[i].speed);
+        assert_true(sp->crit[i].eigenvalue == mem->crit[i].eigenvalue);
+        assert_string_equal(sp->crit[i].label, mem->crit[i].label);
+    }
+    free(u);
+    free(e);
+    free(col);
+}
+
+/* the bytes a sweep writes in a format */
+static char *written(const trike_sweep *sw, trike_format fmt, size_t *len)
+{
+    char *buf = NULL;
+    FILE *fp = open_memstream(&buf, len);
+    assert_non_null(fp);
+    assert_int_equal(trike_sweep_write(sw, fmt, fp), TRIKE_OK);
+    fclose(fp);
+    return buf;
+}
+
+/* Spooled sweeps (issue 13): 5000 speeds are three blocks of the store and several windows of
+ * the parallel grid. Spooled and in memory, with one thread and two, the points, branches,
+ * labels, critical speeds and every output format are the same; so are spooled shards, their
+ * JSON read back spooled, and their merge. A temporary directory that cannot be written is an
+ * error, except for a sweep of at most one block, which never needs the file. */
+static void test_spooled(void **state)
+{
+    (void)state;
+    trike_model *m = load_file(TRIKE_TEST_DATA "/auto-rickshaw.yaml");
+    enum { NS = 5000 };
+    double *u = malloc(NS * sizeof *u);
+    assert_non_null(u);
+    for (int k = 0; k < NS; k++)
+        u[k] = 1.0 + 19.0 * k / (NS - 1);
+    trike_sweep mem, sp1, sp2;
+    trike_sweep_opts om = {2, 10, 1e-12, 0}, o1 = {1, 10, 1e-12, 1}, o2 = {2, 10, 1e-12, 1};
+    assert_int_equal(trike_sweep_run(m, u, NS, &om, &mem, NULL), TRIKE_OK);
+    assert_true(mem.ncrit > 0);
+    assert_int_equal(trike_sweep_run(m, u, NS, &o1, &sp1, NULL), TRIKE_OK);
+    assert_int_equal(trike_sweep_run(m, u, NS, &o2, &sp2, NULL), TRIKE_OK);
+    assert_spooled_equals(&sp1, &mem);
+    assert_spooled_equals(&sp2, &mem);
+    static const trike_format fmts[] = {TRIKE_FORMAT_JSON, TRIKE_FORMAT_CSV, TRIKE_FORMAT_TABLE, TRIKE_FORMAT_MD};
+    for (size_t f = 0; f < sizeof fmts / sizeof fmts[0]; f++) {
+        size_t la, lb;
+        char *a = written(&mem, fmts[f], &la), *b = written(&sp2, fmts[f], &lb);
+        assert_int_equal(la, lb);
+        assert_memory_equal(a, b, la);
+        free(a);
+        free(b);
+    }
+    /* shards, spooled, through their JSON read back spooled, merged */
+    trike_sweep sh[3], back[3], merged;
+    char path[3][64];
+    for (int s = 0; s < 3; s++) {
+        int a, b;
+        trike_sweep_shard_range(NS, s, 3, &a, &b);
+        assert_int_equal(trike_sweep_run_range(m, u, NS, a, b, &o2, &sh[s], NULL), TRIKE_OK);
+        snprintf(path[s], sizeof path[s], "/tmp/trike-test-%d-shard%d.json", (int)getpid(), s);
+        FILE *fp = fopen(path[s], "w");
+        assert_non_null(fp);
+        assert_int_equal(trike_sweep_write(&sh[s], TRIKE_FORMAT_JSON, fp), TRIKE_OK);
+        fclose(fp);
+        assert_int_equal(trike_sweep_read_json_spooled(path[s], &back[s], NULL), TRIKE_OK);
+        assert_non_null(back[s].store);
+        unlink(path[s]);
+    }
+    assert_int_equal(trike_sweep_merge(m, back, 3, &merged, NULL), TRIKE_OK);
+    assert_spooled_equals(&merged, &mem);
+    trike_sweep_free(&merged);
+    assert_int_equal(trike_sweep_merge(m, sh, 3, &merged, NULL), TRIKE_OK);
+    assert_spooled_equals(&merged, &mem);
+    trike_sweep_free(&merged);
+    for (int s = 0; s < 3; s++) {
+        trike_sweep_free(&sh[s]);
+        trike_sweep_free(&back[s]);
+    }
+    /* no temporary directory */
+    const char *old = getenv("TMPDIR");
+    char keep[4096] = "";
+    if (old)
+        snprintf(keep, sizeof keep, "%s", old);
+    setenv("TMPDIR", "/nonexistent/trike", 1);
+    trike_sweep bad, small;
+    trike_diag d = {0};
+    assert_int_equal(trike_sweep_run(m, u, NS, &o2, &bad, &d), TRIKE_EIO);
+    assert_non_null(strstr(d.message, "/nonexistent/trike"));
+    assert_null(bad.store);
+    assert_int_equal(trike_sweep_run(m, u, 40, &o2, &small, NULL), TRIKE_OK);
+    trike_sweep_free(&small);
+    if (old)
+        setenv("TMPDIR", keep, 1);
+    else
+        unsetenv("TMPDIR");
+    trike_sweep_free(&sp1);
+    trike_sweep_free(&sp2);
+    trike_sweep_free(&mem);
+    free(u);
+    trike_model_free(m);
+}
+
 /* a shard that claims more eigenvalues than it can hold (65536 speeds x 65537 branches in
    330 kB: the product overflowed an int and the reader wrote past its block) is refused before
    anything is allocated for it */
@@ -366,7 +504,7 @@ static void test_vary_map(void **state)
     double us[30];
     for (int i = 0; i < ns; i++)
         us[i] = 1.0 + 19.0 * i / (ns - 1);
-    trike_sweep_opts so = {2, 10, 1e-12};
+    trike_sweep_opts so = {2, 10, 1e-12, 0};
     trike_vary v;
     trike_diag d;
     assert_int_equal(trike_vary_run(NULL, NULL, 0, ax, 2, us, ns, &so, &v, &d), TRIKE_OK);
@@ -459,7 +597,7 @@ static void test_vary_bicycle_window(void **state)
     double us[100];
     for (int i = 0; i < 100; i++)
         us[i] = 0.1 + 9.9 * i / 99.0;
-    trike_sweep_opts so = {2, 10, 1e-12};
+    trike_sweep_opts so = {2, 10, 1e-12, 0};
     trike_vary v;
     trike_diag d;
     assert_int_equal(trike_vary_run(TRIKE_TEST_DATA "/bicycle-benchmark.yaml", NULL, 0, &ax, 1, us, 100, &so, &v, &d),
@@ -486,6 +624,7 @@ int main(void)
         cmocka_unit_test(test_shard_merge),
         cmocka_unit_test(test_continuation_accuracy),
         cmocka_unit_test(test_json_round_trip),
+        cmocka_unit_test(test_spooled),
         cmocka_unit_test(test_shard_too_large),
         cmocka_unit_test(test_vary_map),
         cmocka_unit_test(test_vary_bicycle_window),
