@@ -173,10 +173,78 @@ static void test_table_formats(void **state)
     assert_int_equal(trike_format_parse("xml", &g), TRIKE_EINVAL);
 }
 
+/* A table of 10^4 rows keeps 4096 in memory and the rest in a temporary file: the rows come
+ * back in order, every cell whole, and the widths count the rows in the file (the widest
+ * name is row 9000's). */
+static void write_long_table(FILE *fp, void *arg)
+{
+    const char *hdr[] = {"name", "value"};
+    trike_table *t;
+    assert_int_equal(trike_table_alloc(&t, 2, hdr), TRIKE_OK);
+    trike_table_set_numeric(t, 1);
+    for (int i = 0; i < 10000; i++) {
+        char a[64], b[32];
+        snprintf(a, sizeof a, i == 9000 ? "the widest name, row %d" : "r%d", i);
+        snprintf(b, sizeof b, "%.6g", i * (double)i / 7.0);
+        const char *row[] = {a, b};
+        assert_int_equal(trike_table_add_row(t, row), TRIKE_OK);
+    }
+    assert_int_equal(trike_table_write(t, *(trike_format *)arg, fp), TRIKE_OK);
+    trike_table_free(t);
+}
+
+/* what fn writes, whole (malloc'ed) */
+static char *capture_all(void (*fn)(FILE *, void *), void *arg)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *fp = open_memstream(&buf, &len);
+    assert_non_null(fp);
+    fn(fp, arg);
+    fclose(fp);
+    return buf;
+}
+
+static void test_table_spill(void **state)
+{
+    (void)state;
+    trike_format f = TRIKE_FORMAT_CSV;
+    char *csv = capture_all(write_long_table, &f), *want = malloc(400000), *p = want;
+    assert_non_null(want);
+    p += sprintf(p, "name,value\r\n");
+    for (int i = 0; i < 10000; i++) {
+        char a[64];
+        snprintf(a, sizeof a, i == 9000 ? "\"the widest name, row %d\"" : "r%d", i);
+        p += sprintf(p, "%s,%.6g\r\n", a, i * (double)i / 7.0);
+    }
+    assert_string_equal(csv, want);
+    f = TRIKE_FORMAT_TABLE;
+    char *txt = capture_all(write_long_table, &f);
+    const int wname = (int)strlen("the widest name, row 9000"), wval = (int)strlen("1.42843e+07");
+    char *line = txt, *nl;
+    for (int i = -2; i < 10000; i++, line = nl + 1) {
+        nl = strchr(line, '\n');
+        assert_non_null(nl);
+        if (i < 0)
+            continue;
+        char a[64], b[32], got[128];
+        snprintf(a, sizeof a, i == 9000 ? "the widest name, row %d" : "r%d", i);
+        snprintf(b, sizeof b, "%.6g", i * (double)i / 7.0);
+        snprintf(got, sizeof got, "%.*s", (int)(nl - line), line);
+        char exp[128];
+        snprintf(exp, sizeof exp, "%-*s  %*s", wname, a, wval, b);
+        assert_string_equal(got, exp);
+    }
+    assert_string_equal(line, "");
+    free(csv);
+    free(want);
+    free(txt);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_strerror),   cmocka_unit_test(test_mat),
+        cmocka_unit_test(test_strerror),   cmocka_unit_test(test_table_spill),   cmocka_unit_test(test_mat),
         cmocka_unit_test(test_names),      cmocka_unit_test(test_parse_speed),
         cmocka_unit_test(test_table_formats),
     };

@@ -1,15 +1,83 @@
-/* Text tables, CSV (RFC 4180) and Markdown tables of string cells (trike/io.h). */
+/* Text tables, CSV (RFC 4180) and Markdown tables of string cells (trike/io.h).
+ *
+ * A text table is laid out after its last row (the columns' widths), so its rows are kept:
+ * the first TABLE_MEM_ROWS in memory, the rest in an unlinked temporary file (lti/tmpfile.h),
+ * each row its cells with their NULs, read back once to measure and once to write. A table of
+ * 10^5 rows (modes at 10^4 speeds) takes the memory of 4096. */
+#define _GNU_SOURCE /* getdelim, fdopen */
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include "io/table.h"
+#include "lti/tmpfile.h"
 #include "trike/io.h"
+
+enum { TABLE_MEM_ROWS = 4096 };
 
 struct trike_table {
     int ncols, nrows, cap;
-    char **cells; /* (nrows + 1) x ncols, row-major, row 0 = headers */
+    char **cells; /* (min(nrows, TABLE_MEM_ROWS) + 1) x ncols, row-major, row 0 = headers */
     int *numeric;
     int *wrap;    /* 1: may wrap; 2: a trailer (trike_table_set_wrap, _set_trailer) */
+    FILE *spill;  /* the rows past TABLE_MEM_ROWS */
 };
+
+/* the rows 0 (the headers) .. nrows in order, from memory and then from the spill */
+typedef struct rows {
+    const trike_table *t;
+    int i;
+    char **buf;
+    size_t *cap;
+    const char **cell;
+} rows;
+
+static int rows_begin(rows *r, const trike_table *t)
+{
+    memset(r, 0, sizeof *r);
+    r->t = t;
+    if (!t->spill)
+        return TRIKE_OK;
+    r->buf = calloc((size_t)t->ncols, sizeof *r->buf);
+    r->cap = calloc((size_t)t->ncols, sizeof *r->cap);
+    r->cell = calloc((size_t)t->ncols, sizeof *r->cell);
+    if (!r->buf || !r->cap || !r->cell)
+        return TRIKE_ENOMEM;
+    return fflush(t->spill) == 0 && fseek(t->spill, 0, SEEK_SET) == 0 ? TRIKE_OK : TRIKE_EIO;
+}
+
+static void rows_end(rows *r)
+{
+    for (int j = 0; r->buf && j < r->t->ncols; j++)
+        free(r->buf[j]);
+    free(r->buf);
+    free(r->cap);
+    free(r->cell);
+    r->buf = NULL;
+    r->cap = NULL;
+    r->cell = NULL;
+    if (r->t->spill) /* appending goes on at the end */
+        fseek(r->t->spill, 0, SEEK_END);
+}
+
+/* the next row's cells, or NULL at the end or on a read error (*rc = TRIKE_EIO) */
+static const char *const *rows_next(rows *r, int *rc)
+{
+    const trike_table *t = r->t;
+    if (r->i > t->nrows)
+        return NULL;
+    const int i = r->i++;
+    if (i <= TABLE_MEM_ROWS)
+        return (const char *const *)t->cells + (size_t)i * t->ncols;
+    for (int j = 0; j < t->ncols; j++) {
+        if (getdelim(&r->buf[j], &r->cap[j], '\0', t->spill) < 0) {
+            *rc = TRIKE_EIO;
+            return NULL;
+        }
+        r->cell[j] = r->buf[j];
+    }
+    return r->cell;
+}
 
 static char *dup_s(const char *s)
 {
@@ -24,8 +92,11 @@ void trike_table_free(trike_table *t)
 {
     if (!t)
         return;
-    for (int i = 0; t->cells && i < (t->nrows + 1) * t->ncols; i++)
+    const int inmem = t->nrows < TABLE_MEM_ROWS ? t->nrows : TABLE_MEM_ROWS;
+    for (int i = 0; t->cells && i < (inmem + 1) * t->ncols; i++)
         free(t->cells[i]);
+    if (t->spill)
+        fclose(t->spill);
     free(t->cells);
     free(t->numeric);
     free(t->wrap);
@@ -78,6 +149,22 @@ void trike_table_set_trailer(trike_table *t, int j)
 
 int trike_table_add_row(trike_table *t, const char *const *cells)
 {
+    if (t->nrows >= TABLE_MEM_ROWS) { /* to the spill */
+        if (!t->spill) {
+            int fd = trike_tmpfile_fd();
+            if (fd < 0 || !(t->spill = fdopen(fd, "w+b"))) {
+                if (fd >= 0)
+                    close(fd);
+                return TRIKE_EIO;
+            }
+        }
+        for (int j = 0; j < t->ncols; j++)
+            fwrite(cells[j] ? cells[j] : "", 1, strlen(cells[j] ? cells[j] : "") + 1, t->spill);
+        if (ferror(t->spill))
+            return TRIKE_EIO;
+        t->nrows++;
+        return TRIKE_OK;
+    }
     if (t->nrows == t->cap) {
         int cap = 2 * t->cap;
         char **c = realloc(t->cells, (size_t)(cap + 1) * (size_t)t->ncols * sizeof(char *));
@@ -252,8 +339,12 @@ static int write_narrow(const trike_table *t, FILE *fp, int *w)
             kw[n] = w[j];
             knum[n++] = t->numeric[j];
         }
-    for (int i = 0; i < nr; i++) {
-        const char *const *row = (const char *const *)t->cells + (size_t)i * nc;
+    rows it;
+    int rc = rows_begin(&it, t);
+    for (int i = 0; rc == TRIKE_OK && i < nr; i++) {
+        const char *const *row = rows_next(&it, &rc);
+        if (!row)
+            break;
         for (int j = 0; j < nc; j++)
             cur[j] = row[j];
         for (int line = 0;; line++) {
@@ -296,6 +387,9 @@ static int write_narrow(const trike_table *t, FILE *fp, int *w)
             }
         }
     }
+    rows_end(&it);
+    if (rc != TRIKE_OK)
+        return rc;
     return ferror(fp) ? TRIKE_EIO : TRIKE_OK;
 }
 
@@ -307,28 +401,42 @@ int trike_table_write(const trike_table *t, trike_format fmt, FILE *fp)
     int *w = calloc((size_t)nc, sizeof(int));
     if (!w)
         return TRIKE_ENOMEM;
-    for (int i = 0; fmt != TRIKE_FORMAT_CSV && i < nr; i++)
-        for (int j = 0; j < nc; j++) {
-            int cw = trike_table_width(t->cells[(size_t)i * nc + j], fmt);
+    rows it;
+    int rc = fmt != TRIKE_FORMAT_CSV ? rows_begin(&it, t) : TRIKE_OK; /* the widths: a first pass */
+    for (int i = 0; fmt != TRIKE_FORMAT_CSV && rc == TRIKE_OK && i < nr; i++) {
+        const char *const *row = rows_next(&it, &rc);
+        for (int j = 0; row && j < nc; j++) {
+            int cw = trike_table_width(row[j], fmt);
             if (cw > w[j])
                 w[j] = cw;
         }
+    }
+    if (fmt != TRIKE_FORMAT_CSV)
+        rows_end(&it);
     int total = 0, special = 0;
     for (int j = 0; j < nc; j++) {
         total += w[j] + (j ? 2 : 0);
         special |= t->wrap[j];
     }
-    if (fmt == TRIKE_FORMAT_TABLE && special && total > TRIKE_TABLE_WIDTH) {
-        int rc = write_narrow(t, fp, w);
+    if (rc == TRIKE_OK && fmt == TRIKE_FORMAT_TABLE && special && total > TRIKE_TABLE_WIDTH) {
+        rc = write_narrow(t, fp, w);
         free(w);
         return rc;
     }
-    for (int i = 0; i < nr; i++) {
-        trike_table_write_row(fp, fmt, nc, (const char *const *)t->cells + (size_t)i * nc, w, t->numeric, i == 0);
+    if (rc == TRIKE_OK)
+        rc = rows_begin(&it, t);
+    for (int i = 0; rc == TRIKE_OK && i < nr; i++) {
+        const char *const *row = rows_next(&it, &rc);
+        if (!row)
+            break;
+        trike_table_write_row(fp, fmt, nc, row, w, t->numeric, i == 0);
         if (i == 0)
             trike_table_write_rule(fp, fmt, nc, w, t->numeric);
     }
+    rows_end(&it);
     free(w);
+    if (rc != TRIKE_OK)
+        return rc;
     return ferror(fp) ? TRIKE_EIO : TRIKE_OK;
 }
 
