@@ -1031,8 +1031,18 @@ void trike_sweep_free(trike_sweep *sw)
 }
 
 /* Segments per window: the grid is computed a window at a time (its segments in parallel),
-   tracked, and let go, so that memory does not grow with the number of speeds. */
-enum { WINDOW_PER_THREAD = 4 };
+   tracked, and let go, so that memory does not grow with the number of speeds. A window holds
+   about 4 MB of eigenvalues, and from 2 to 16 segments per thread: the threads wait for each
+   other at a window's end, for up to a segment each. */
+static int window_segments(int n, int T, int nseg)
+{
+    long w = (4L << 20) / ((long)SEG * n * (long)sizeof(double complex));
+    if (w > 16L * T)
+        w = 16L * T;
+    if (w < 2L * T)
+        w = 2L * T;
+    return w < nseg ? (int)w : nseg;
+}
 
 /* runs the window's segments [w0, w1) (of the grid from c0) on the T jobs */
 static int run_window(job *jobs, int T, int wbase, int last, int nseg, trike_diag *diag)
@@ -1094,7 +1104,7 @@ int trike_sweep_run_range(const trike_model *model, const double *speeds, int ns
     int T = o.threads > nseg ? nseg : o.threads;
     if (T > 64)
         T = 64;
-    const int wseg = nseg < WINDOW_PER_THREAD * T ? nseg : WINDOW_PER_THREAD * T, wpts = wseg * SEG;
+    const int wseg = window_segments(n, T, nseg), wpts = wseg * SEG;
     const size_t NN = (size_t)n * (size_t)n;
     job *jobs = calloc((size_t)T, sizeof *jobs);
     double complex *geig = malloc((size_t)wpts * n * sizeof *geig), *carry = malloc(NN * sizeof *carry);
