@@ -2,9 +2,11 @@
  * people print 6 significant digits, CSV and JSON 17. Infinite values print as "inf" in
  * tables and as the documented JSON null / "inf" strings, never as NaN. */
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include "io/format.h"
 #include "trike/sim.h"
 #include "io/json.h"
@@ -566,10 +568,9 @@ static void json_num_line(FILE *fp, int level, double v, int last)
     fwrite(buf, 1, num_line(buf, level, v, last), fp);
 }
 
-/* [re, im] on four lines, written at once (a 10^5-speed sweep has 1.7 million of them) */
-static void json_complex_lines(FILE *fp, int level, double complex z, int last)
+/* [re, im] on four lines at buf; returns the length (at most 4 * level + 2 * 40 + 12) */
+static size_t complex_lines(char *buf, int level, double complex z, int last)
 {
-    char buf[256];
     size_t k = (size_t)(2 * level);
     memcpy(buf, spaces, k);
     buf[k++] = '[';
@@ -582,7 +583,7 @@ static void json_complex_lines(FILE *fp, int level, double complex z, int last)
     if (!last)
         buf[k++] = ',';
     buf[k++] = '\n';
-    fwrite(buf, 1, k, fp);
+    return k;
 }
 
 static void json_str_field(FILE *fp, int level, const char *key, const char *val)
@@ -594,14 +595,81 @@ static void json_str_field(FILE *fp, int level, const char *key, const char *val
 }
 
 /* a spooled sweep is read a block at a time */
-enum { SWEEP_BLOCK = 4096 };
+enum { SWEEP_BLOCK = 4096, POINT_TEXT = 256 };
+
+/* A block of a branch's eigenvalues as JSON lines. Formatting is most of the JSON's cost
+   beyond the sweep, and the machine's other cores are idle by then: two blocks are formatted
+   at once (one by a helper thread) while a third thread writes the two before them; the bytes
+   are written in order, the same for any number of cores. */
+typedef struct eig_text {
+    const double complex *z;
+    int m, last; /* values; whether the block ends the branch */
+    char *text;
+    size_t len;
+    FILE *fp;
+} eig_text;
+
+static void *format_eigs(void *arg)
+{
+    eig_text *t = arg;
+    t->len = 0;
+    for (int k = 0; k < t->m; k++)
+        t->len += complex_lines(t->text + t->len, 4, t->z[k], t->last && k + 1 == t->m);
+    return NULL;
+}
+
+static void *write_eigs(void *arg)
+{
+    eig_text *t = arg;
+    fwrite(t[0].text, 1, t[0].len, t[0].fp);
+    fwrite(t[1].text, 1, t[1].len, t[1].fp);
+    return NULL;
+}
+
+/* branch b's "eigenvalues" lines; eb: 4 x SWEEP_BLOCK values, text: 4 x SWEEP_BLOCK x
+   POINT_TEXT bytes (two pairs of blocks: one being formatted, one being written) */
+static int branch_lines(const trike_sweep *sw, int b, double complex *eb, char *text, int threads, FILE *fp)
+{
+    int rc = TRIKE_OK, writing = 0, par = 0;
+    eig_text t[2][2];
+    pthread_t wr;
+    for (int k0 = 0; rc == TRIKE_OK && k0 < sw->npts; k0 += 2 * SWEEP_BLOCK, par ^= 1) {
+        eig_text *p = t[par];
+        for (int h = 0; h < 2; h++) {
+            const size_t slot = (size_t)(2 * par + h);
+            const int a = k0 + h * SWEEP_BLOCK, m = a >= sw->npts ? 0 : sw->npts - a < SWEEP_BLOCK ? sw->npts - a : SWEEP_BLOCK;
+            p[h] = (eig_text){eb + slot * SWEEP_BLOCK, m, a + m == sw->npts, text + slot * SWEEP_BLOCK * POINT_TEXT, 0, fp};
+            if (m > 0 && rc == TRIKE_OK)
+                rc = trike_sweep_branch(sw, b, a, m, eb + slot * SWEEP_BLOCK);
+        }
+        if (rc != TRIKE_OK)
+            break;
+        pthread_t th;
+        const int two = threads > 1 && p[1].m > 0 && pthread_create(&th, NULL, format_eigs, &p[1]) == 0;
+        format_eigs(&p[0]);
+        if (two)
+            pthread_join(th, NULL);
+        else
+            format_eigs(&p[1]);
+        if (writing)
+            pthread_join(wr, NULL);
+        writing = threads > 1 && pthread_create(&wr, NULL, write_eigs, p) == 0;
+        if (!writing)
+            write_eigs(p);
+    }
+    if (writing)
+        pthread_join(wr, NULL);
+    return rc;
+}
 
 static int sweep_json(const trike_sweep *sw, int nk, const char *const *keys, const double *dudp, FILE *fp)
 {
     const int n = sw->n;
     double *ub = malloc(SWEEP_BLOCK * sizeof *ub);
-    double complex *eb = malloc(SWEEP_BLOCK * sizeof *eb);
-    int rc = ub && eb ? TRIKE_OK : TRIKE_ENOMEM;
+    double complex *eb = malloc(4 * SWEEP_BLOCK * sizeof *eb);
+    char *text = malloc((size_t)4 * SWEEP_BLOCK * POINT_TEXT);
+    const long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    int rc = ub && eb && text ? TRIKE_OK : TRIKE_ENOMEM;
     fputs("{\n  \"speeds\": [", fp);
     fputs(sw->npts ? "\n" : "]", fp);
     for (int k0 = 0; rc == TRIKE_OK && k0 < sw->npts; k0 += SWEEP_BLOCK) {
@@ -619,17 +687,13 @@ static int sweep_json(const trike_sweep *sw, int nk, const char *const *keys, co
         json_str_field(fp, 3, "label", sw->label[b]);
         fputs("      \"eigenvalues\": [", fp);
         fputs(sw->npts ? "\n" : "]", fp);
-        for (int k0 = 0; rc == TRIKE_OK && k0 < sw->npts; k0 += SWEEP_BLOCK) {
-            const int m = sw->npts - k0 < SWEEP_BLOCK ? sw->npts - k0 : SWEEP_BLOCK;
-            rc = trike_sweep_branch(sw, b, k0, m, eb);
-            for (int k = 0; rc == TRIKE_OK && k < m; k++)
-                json_complex_lines(fp, 4, eb[k], k0 + k + 1 == sw->npts);
-        }
+        rc = branch_lines(sw, b, eb, text, cores > 1 ? 2 : 1, fp);
         fputs(sw->npts ? "      ]\n" : "\n", fp);
         fputs(b + 1 < n ? "    },\n" : "    }\n", fp);
     }
     free(ub);
     free(eb);
+    free(text);
     if (rc != TRIKE_OK)
         return rc;
     if (n)
