@@ -133,19 +133,18 @@ static const char pairs[] = "000102030405060708091011121314151617181920212223242
                             "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
                             "8081828384858687888990919293949596979899";
 
-/* the number of decimal digits of f (0 < f < 10^19) */
+/* the number of decimal digits of f (0 < f < 10^19): t = floor(log10 2^bits) by 1233 / 4096
+   ~ log10 2 is the count or one short of it */
 static int ndigits(unsigned long long f)
 {
-    static const unsigned long long p10[] = {10ULL, 100ULL, 1000ULL, 10000ULL, 100000ULL, 1000000ULL,
+    static const unsigned long long p10[] = {1ULL, 10ULL, 100ULL, 1000ULL, 10000ULL, 100000ULL, 1000000ULL,
                                              10000000ULL, 100000000ULL, 1000000000ULL, 10000000000ULL,
                                              100000000000ULL, 1000000000000ULL, 10000000000000ULL,
                                              100000000000000ULL, 1000000000000000ULL,
                                              10000000000000000ULL, 100000000000000000ULL,
                                              1000000000000000000ULL};
-    int n = 1;
-    while (n < 19 && f >= p10[n - 1])
-        n++;
-    return n;
+    const int t = ((64 - __builtin_clzll(f)) * 1233) >> 12;
+    return t + (f >= p10[t]);
 }
 
 /* the nd decimal digits of f into dst[0..nd), two at a time from the end */
@@ -216,7 +215,8 @@ size_t trike_dtoa(double v, char *buf)
             *p++ = '0';
     } else { /* ddd.ddd: the digits after the point moved one place on */
         put_digits(f, p, nd);
-        memmove(p + x + 2, p + x + 1, (size_t)(nd - x - 1));
+        for (int i = nd; i > x + 1; i--) /* at most 16 bytes: a loop, not a call */
+            p[i] = p[i - 1];
         p[x + 1] = '.';
         p += nd + 1;
     }
