@@ -187,6 +187,28 @@ static void test_write_errors(void **state)
     close(fd);
     if (rc != 3 || !strstr(err, "/dev/full"))
         fail_msg("-o /dev/full: exit %d, '%s'", rc, err);
+    /* a temporary directory that cannot be written: the commands that spill exit 3 and say
+       where */
+    const char *old = getenv("TMPDIR");
+    char keep[4096] = "";
+    if (old)
+        snprintf(keep, sizeof keep, "%s", old);
+    setenv("TMPDIR", "/nonexistent/trike-tmp", 1);
+    const char *spill[][8] = {
+        {"sweep", "--speeds", "1:20:5000", "-f", "json", NULL},
+        {"modes", "--speeds", "1:20:500", NULL},
+    };
+    for (size_t i = 0; i < sizeof spill / sizeof spill[0]; i++) {
+        fd = open("/dev/null", O_WRONLY);
+        rc = ts_run_cli_fd(spill[i], fd, err, sizeof err, NULL);
+        close(fd);
+        if (rc != 3 || !strstr(err, "/nonexistent/trike-tmp"))
+            fail_msg("%s without a temporary directory: exit %d, '%s'", spill[i][0], rc, err);
+    }
+    if (old)
+        setenv("TMPDIR", keep, 1);
+    else
+        unsetenv("TMPDIR");
 }
 
 int main(void)

@@ -378,6 +378,11 @@ int cli_finish_output(cli_opts *o, int rc, const char *cmd)
 {
     if (rc == TRIKE_OK || (rc == TRIKE_EIO && o->out && ferror(o->out)))
         return cli_close_output(o, EXIT_OK); /* a failed write: reported there, exit 3 */
+    if (rc == TRIKE_EIO) { /* the output is fine: what failed is a writer's temporary file */
+        const char *dir = getenv("TMPDIR");
+        cli_fail("%s: cannot write or read a temporary file in %s (TMPDIR)", cmd, dir && dir[0] ? dir : "/tmp");
+        return cli_close_output(o, EXIT_NUMERIC);
+    }
     return cli_close_output(o, cli_fail("%s: %s", cmd, trike_strerror(rc)));
 }
 
