@@ -175,7 +175,8 @@ int trike_yaml_open(trike_yaml *y, const char *file, const char *text, size_t le
         char msg[300];
         int rc = trike_yaml_read_all(file, &y->buf, &len, msg, sizeof msg);
         if (rc != TRIKE_OK) {
-            diag_set(diag, file, 0, 0, msg);
+            const int at = strstr(msg, "it is a directory") != NULL; /* a directory is there: its 1:1 */
+            diag_set(diag, file, at, at, msg);
             return rc;
         }
         text = y->buf;
@@ -185,7 +186,7 @@ int trike_yaml_open(trike_yaml *y, const char *file, const char *text, size_t le
         int line = 0, col = 0;
         const char *why = NULL;
         if (len == 0 || check_text(text, len, &line, &col, &why)) {
-            diag_set(diag, file, len ? line : 0, len ? col : 0, len ? why : "the file is empty");
+            diag_set(diag, file, len ? line : 1, len ? col : 1, len ? why : "the file is empty");
             free(y->buf);
             y->buf = NULL;
             return len ? TRIKE_EPARSE : TRIKE_EMODEL;
@@ -620,6 +621,31 @@ static int ov_fail(trike_yaml *y, const trike_override *o, const char *msg, cons
     return TRIKE_EMODEL;
 }
 
+/* VALUE as a node of doc. libfyaml 0.7.12's fy_node_build_from_string reads freed memory
+ * when its text does not parse ("," or "]": a crash under AddressSanitizer, found by
+ * tests/fuzz/fuzz_set), so the value is parsed as a document of its own and copied. */
+static struct fy_node *build_value(struct fy_document *doc, const char *text)
+{
+    struct fy_parse_cfg pc;
+    memset(&pc, 0, sizeof pc);
+    pc.flags = FYPCF_QUIET | FYPCF_DEFAULT_VERSION_1_2;
+    struct diag_capture cap = {0}; /* libfyaml's words are not used: the caller says what failed */
+    struct fy_diag_cfg dc;
+    fy_diag_cfg_default(&dc);
+    dc.fp = NULL;
+    dc.output_fn = capture_diag;
+    dc.user = &cap;
+    struct fy_diag *fyd = fy_diag_create(&dc);
+    if (!fyd)
+        return NULL;
+    pc.diag = fyd;
+    struct fy_document *vd = fy_document_build_from_string(&pc, text, strlen(text));
+    struct fy_node *root = vd ? fy_document_root(vd) : NULL, *copy = root ? fy_node_copy(doc, root) : NULL;
+    fy_document_destroy(vd);
+    fy_diag_unref(fyd);
+    return copy;
+}
+
 int trike_yaml_apply_overrides(trike_yaml *y, const trike_override *ov, size_t nov)
 {
     if (nov > TRIKE_YAML_MAX_OVERRIDES) {
@@ -643,7 +669,7 @@ int trike_yaml_apply_overrides(trike_yaml *y, const trike_override *ov, size_t n
         if (check_text(o->value, strlen(o->value), &line, &col, &why) ||
             check_text(o->key, strlen(o->key), &line, &col, &why))
             return ov_fail(y, o, "%s", why);
-        struct fy_node *val = fy_node_build_from_string(y->doc, o->value, FY_NT);
+        struct fy_node *val = build_value(y->doc, o->value);
         if (!val || !o->value[0]) {
             if (val)
                 fy_node_free(val);
