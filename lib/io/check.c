@@ -23,7 +23,7 @@ static const tol qdefault[NQ] = {{0.0, 0.01, 0}, {0.01, 0.0, 0}, {0.0, 0.01, 0},
 
 typedef struct bmode {
     double speed, f, z;
-    char label[48];
+    char label[TRIKE_LABEL_SIZE]; /* a mode's label as trike_model_label_modes gives it */
     tol tf, tz;
 } bmode;
 typedef struct bcrit {
