@@ -11,11 +11,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "linalg/text.h"
 #include "trike/io.h"
 
 static int fail(char *msg, size_t size, const char *path, int line, int col, const char *what)
 {
-    snprintf(msg, size, "%s:%d:%d: %s", path, line, col, what);
+    char q[512];
+    snprintf(msg, size, "%s:%d:%d: %s", trike_text_oneline(path, q, sizeof q), line, col, what); /* one line */
     return TRIKE_EINVAL;
 }
 
@@ -43,7 +45,7 @@ static int next_line(FILE *fp, char *buf, size_t cap, size_t *len, int *nul_at)
     return 1;
 }
 
-int trike_csv_read_pairs(const char *path, double **x, double **y, int *n, char *msg, size_t size)
+static int read_pairs(const char *path, double **x, double **y, int *n, char *msg, size_t size)
 {
     *x = *y = NULL;
     *n = 0;
@@ -141,4 +143,16 @@ int trike_csv_read_pairs(const char *path, double **x, double **y, int *n, char 
     *y = b;
     *n = k;
     return TRIKE_OK;
+}
+
+/* the messages are one line, whatever the text they quote holds (docs/reliability.md) */
+int trike_csv_read_pairs(const char *path, double **x, double **y, int *n, char *msg, size_t size)
+{
+    int rc = read_pairs(path, x, y, n, msg, size);
+    if (rc != TRIKE_OK && msg && size > 0) {
+        char raw[1024];
+        snprintf(raw, sizeof raw, "%s", msg);
+        trike_text_oneline(raw, msg, size);
+    }
+    return rc;
 }

@@ -25,6 +25,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "linalg/text.h"
 #include "trike/io.h"
 #include "trike/road.h"
 #include "trike/status.h"
@@ -84,7 +85,8 @@ void trike_road_free(trike_road *road)
 
 static int bad(char *msg, size_t size, const char *spec, const char *why)
 {
-    snprintf(msg, size, "--road '%s': %s", spec, why);
+    char q[512];
+    snprintf(msg, size, "--road '%s': %s", trike_text_oneline(spec, q, sizeof q), why); /* one line */
     return TRIKE_EINVAL;
 }
 
@@ -254,7 +256,7 @@ static long samples_for(double len)
     return n;
 }
 
-int trike_road_parse(const char *spec, double u, trike_road *r, char *msg, size_t size)
+static int road_parse(const char *spec, double u, trike_road *r, char *msg, size_t size)
 {
     memset(r, 0, sizeof *r);
     const char *colon = strchr(spec, ':');
@@ -349,15 +351,16 @@ int trike_road_parse(const char *spec, double u, trike_road *r, char *msg, size_
         return generate(r);
     }
     if (kl == 4 && !strncmp(spec, "file", 4)) {
+        char q[512];
         r->kind = TRIKE_ROAD_PROFILE;
         int rc = trike_csv_read_pairs(tail, &r->px, &r->ph, &r->nprof, msg, size);
         for (int i = 1; rc == TRIKE_OK && i < r->nprof; i++)
             if (!(r->px[i] > r->px[i - 1])) {
-                snprintf(msg, size, "%s: row %d: the distances must increase", tail, i + 1);
+                snprintf(msg, size, "%s: row %d: the distances must increase", trike_text_oneline(tail, q, sizeof q), i + 1);
                 rc = TRIKE_EINVAL;
             }
         if (rc == TRIKE_OK && r->nprof < 2) {
-            snprintf(msg, size, "%s: a profile needs two points", tail);
+            snprintf(msg, size, "%s: a profile needs two points", trike_text_oneline(tail, q, sizeof q));
             rc = TRIKE_EINVAL;
         }
         if (rc != TRIKE_OK)
@@ -498,4 +501,16 @@ int trike_road_realize(const trike_road *road, int ny, const double *y, double d
         return TRIKE_OK;
     }
     return generate(out);
+}
+
+/* the messages are one line, whatever the text they quote holds (docs/reliability.md) */
+int trike_road_parse(const char *spec, double u, trike_road *r, char *msg, size_t size)
+{
+    int rc = road_parse(spec, u, r, msg, size);
+    if (rc != TRIKE_OK && msg && size > 0) {
+        char raw[1024];
+        snprintf(raw, sizeof raw, "%s", msg);
+        trike_text_oneline(raw, msg, size);
+    }
+    return rc;
 }
