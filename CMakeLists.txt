@@ -29,6 +29,17 @@ if(TRIKE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# libFuzzer harnesses (tests/fuzz, docs/reliability.md): clang only; everything instrumented
+# for coverage and built with ASan and UBSan
+option(TRIKE_FUZZ "Build the libFuzzer harnesses (clang)" OFF)
+if(TRIKE_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "TRIKE_FUZZ needs clang (CC=clang): libFuzzer is part of clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 add_subdirectory(lib)
 add_subdirectory(tools)

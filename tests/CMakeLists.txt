@@ -29,6 +29,8 @@ add_test(NAME example_bicycle_modes COMMAND example_bicycle_modes)
 set_tests_properties(example_bicycle_modes PROPERTIES
   PASS_REGULAR_EXPRESSION "weave  -0\\.7753418821958[0-9]* \\+- 4\\.464867713788")
 
+add_subdirectory(fuzz)
+
 if(TRIKE_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

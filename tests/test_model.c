@@ -387,7 +387,7 @@ static void test_input_paths(void **state)
         {"%\x97", 2, TRIKE_EPARSE, 1, 1, "YAML directives"},
         {"format: trike/1\nname: \xff\n", 24, TRIKE_EPARSE, 2, 7, "not valid UTF-8"},
         {"format: trike/1\nkind\0: x\n", 24, TRIKE_EPARSE, 2, 5, "a NUL byte"},
-        {"", 0, TRIKE_EMODEL, 0, 0, "the file is empty"},
+        {"", 0, TRIKE_EMODEL, 1, 1, "the file is empty"}, /* file:1:1, as every input error */
     };
     char path[96];
     snprintf(path, sizeof path, "%s/bad.yaml", dir);
