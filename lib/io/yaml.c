@@ -305,13 +305,30 @@ int trike_yaml_fail(trike_yaml *y, struct fy_node *at, int status, const char *f
     return status;
 }
 
+/* The pair of map whose key is the plain text key. libfyaml's lookup_pair_by_string parses
+ * its argument as YAML (so "a: b" is a mapping that matches nothing) and leaks memory when it
+ * does (found by tests/fuzz/fuzz_set): the keys are compared as text here. */
+static struct fy_node_pair *pair_of(struct fy_node *map, const char *key)
+{
+    const size_t klen = strlen(key);
+    void *it = NULL;
+    for (struct fy_node_pair *p; (p = fy_node_mapping_iterate(map, &it));) {
+        struct fy_node *k = fy_node_pair_key(p);
+        size_t len = 0;
+        const char *s = k && fy_node_get_type(k) == FYNT_SCALAR ? fy_node_get_scalar(k, &len) : NULL;
+        if (s && len == klen && memcmp(s, key, len) == 0)
+            return p;
+    }
+    return NULL;
+}
+
 struct fy_node *trike_yaml_get(struct fy_node *map, const char *key, struct fy_node **key_node)
 {
     if (key_node)
         *key_node = NULL;
     if (!map || fy_node_get_type(map) != FYNT_MAPPING)
         return NULL;
-    struct fy_node_pair *p = fy_node_mapping_lookup_pair_by_string(map, key, FY_NT);
+    struct fy_node_pair *p = pair_of(map, key);
     if (!p)
         return NULL;
     if (key_node)
@@ -524,6 +541,8 @@ int trike_yaml_spmat(trike_yaml *y, struct fy_node *n, const char *what, int row
     while ((p = fy_node_mapping_iterate(n, &it))) {
         int pw = 0;
         rc = power_of(y, fy_node_pair_key(p), what, &pw);
+        if (rc == TRIKE_OK && out->term[pw - TRIKE_SPMAT_PMIN].data) /* 0 and 0.0, say: the first leaked */
+            rc = trike_yaml_fail(y, fy_node_pair_key(p), TRIKE_EMODEL, "%s: the u^%d term is given twice", what, pw);
         if (rc == TRIKE_OK) {
             char w[96];
             snprintf(w, sizeof w, "%s (u^%d term)", what, pw);
@@ -682,7 +701,7 @@ int trike_yaml_apply_overrides(trike_yaml *y, const trike_override *ov, size_t n
             char *next = strtok_r(NULL, ".", &save);
             enum fy_node_type t = fy_node_get_type(cur);
             if (t == FYNT_MAPPING) {
-                struct fy_node_pair *p = fy_node_mapping_lookup_pair_by_string(cur, comp, FY_NT);
+                struct fy_node_pair *p = pair_of(cur, comp);
                 if (!next) {
                     if (p)
                         fy_node_pair_set_value(p, val);
