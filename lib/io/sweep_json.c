@@ -121,6 +121,43 @@ static int grow(void **p, size_t *cap, size_t need, size_t size)
     return 1;
 }
 
+/* a "0123456789abcdef" hash */
+static int hex_hash(const char *s, unsigned long long *h)
+{
+    char *end;
+    if (strlen(s) != 16)
+        return 0;
+    *h = strtoull(s, &end, 16);
+    return *end == '\0';
+}
+
+/* "provenance": {...} in trike_sweep_write's layout (the "shard" pair only for shards) */
+static int read_provenance_fast(cursor *c, trike_sweep_provenance *pv)
+{
+    char mh[32], gh[32];
+    double count, k = 0, n = 0;
+    int ok = lit(c, "\"provenance\"") && lit(c, ":") && lit(c, "{") && lit(c, "\"trike\"") && lit(c, ":") &&
+             string(c, pv->version, sizeof pv->version) && lit(c, ",") && lit(c, "\"model\"") && lit(c, ":") &&
+             string(c, pv->model, sizeof pv->model) && lit(c, ",") && lit(c, "\"model_hash\"") && lit(c, ":") &&
+             string(c, mh, sizeof mh) && hex_hash(mh, &pv->model_hash) && lit(c, ",") && lit(c, "\"set\"") &&
+             lit(c, ":") && string(c, pv->set, sizeof pv->set) && lit(c, ",") && lit(c, "\"grid\"") && lit(c, ":") &&
+             lit(c, "{") && lit(c, "\"count\"") && lit(c, ":") && number(c, &count) && lit(c, ",") &&
+             lit(c, "\"first\"") && lit(c, ":") && number(c, &pv->grid_first) && lit(c, ",") && lit(c, "\"last\"") &&
+             lit(c, ":") && number(c, &pv->grid_last) && lit(c, ",") && lit(c, "\"hash\"") && lit(c, ":") &&
+             string(c, gh, sizeof gh) && hex_hash(gh, &pv->grid_hash) && lit(c, "}");
+    if (ok && lit(c, ","))
+        ok = lit(c, "\"shard\"") && lit(c, ":") && lit(c, "[") && number(c, &k) && lit(c, ",") && number(c, &n) &&
+             lit(c, "]") && k >= 1 && k <= n && n <= 1e6 && k == floor(k) && n == floor(n);
+    ok = ok && lit(c, "}") && count >= 1 && count <= INT32_MAX && count == floor(count);
+    if (ok) {
+        pv->present = 1;
+        pv->grid_count = (int)count;
+        pv->shard = (int)k;
+        pv->nshard = (int)n;
+    }
+    return ok;
+}
+
 /* 1 with out filled (spooled: its points in a store, column by column), or 0 (out empty) when
    the text is not exactly trike_sweep_write's layout */
 static int read_fast(cursor *c, trike_sweep *out)
@@ -184,6 +221,10 @@ static int read_fast(cursor *c, trike_sweep *out)
         } while (ok && lit(c, ","));
         ok = ok && lit(c, "]");
     }
+    trike_sweep_provenance pv;
+    memset(&pv, 0, sizeof pv);
+    if (ok && lit(c, ","))
+        ok = read_provenance_fast(c, &pv);
     ok = ok && lit(c, "}");
     skip_ws(c);
     ok = ok && c->p == c->end && (!c->fp || (c->eof && !ferror(c->fp)));
@@ -193,6 +234,7 @@ static int read_fast(cursor *c, trike_sweep *out)
         out->store = st;
         out->label = label;
         out->ncrit = ncrit;
+        out->prov = pv;
         out->crit = crit ? crit : calloc(1, sizeof *crit);
         if (!out->crit) {
             trike_sweep_free(out);
@@ -232,6 +274,52 @@ static int cplx(trike_yaml *y, struct fy_node *n, const char *what, double compl
     int rc = trike_yaml_number(y, fy_node_sequence_get_by_index(n, 0), what, &re);
     if (rc == TRIKE_OK) rc = trike_yaml_number(y, fy_node_sequence_get_by_index(n, 1), what, &im);
     *z = re + I * im;
+    return rc;
+}
+
+static int hash_field(trike_yaml *y, struct fy_node *map, const char *key, unsigned long long *h)
+{
+    char buf[32];
+    struct fy_node *n = trike_yaml_get(map, key, NULL);
+    int rc = trike_yaml_string(y, n, key, buf, sizeof buf);
+    if (rc == TRIKE_OK && !hex_hash(buf, h))
+        rc = trike_yaml_fail(y, n, TRIKE_EMODEL, "%s must be 16 hexadecimal digits", key);
+    return rc;
+}
+
+/* the general reader's "provenance" */
+static int read_provenance(trike_yaml *y, struct fy_node *pn, trike_sweep_provenance *pv)
+{
+    static const char *const keys[] = {"trike", "model", "model_hash", "set", "grid", "shard", NULL};
+    static const char *const gkeys[] = {"count", "first", "last", "hash", NULL};
+    struct fy_node *g = trike_yaml_get(pn, "grid", NULL), *sh = trike_yaml_get(pn, "shard", NULL);
+    double count = 0, k = 0, n = 0;
+    int rc = trike_yaml_check_keys(y, pn, keys, "provenance");
+    if (rc == TRIKE_OK) rc = trike_yaml_string(y, trike_yaml_get(pn, "trike", NULL), "trike", pv->version, sizeof pv->version);
+    if (rc == TRIKE_OK) rc = trike_yaml_string(y, trike_yaml_get(pn, "model", NULL), "model", pv->model, sizeof pv->model);
+    if (rc == TRIKE_OK) rc = hash_field(y, pn, "model_hash", &pv->model_hash);
+    if (rc == TRIKE_OK) rc = trike_yaml_string(y, trike_yaml_get(pn, "set", NULL), "set", pv->set, sizeof pv->set);
+    if (rc == TRIKE_OK) rc = trike_yaml_check_keys(y, g, gkeys, "provenance grid");
+    if (rc == TRIKE_OK) rc = trike_yaml_number(y, trike_yaml_get(g, "count", NULL), "grid count", &count);
+    if (rc == TRIKE_OK) rc = trike_yaml_number(y, trike_yaml_get(g, "first", NULL), "grid first", &pv->grid_first);
+    if (rc == TRIKE_OK) rc = trike_yaml_number(y, trike_yaml_get(g, "last", NULL), "grid last", &pv->grid_last);
+    if (rc == TRIKE_OK) rc = hash_field(y, g, "hash", &pv->grid_hash);
+    if (rc == TRIKE_OK && !(count >= 1 && count <= INT32_MAX && count == floor(count)))
+        rc = trike_yaml_fail(y, g, TRIKE_EMODEL, "the grid's count must be a whole number from 1");
+    if (rc == TRIKE_OK && sh) {
+        if (fy_node_get_type(sh) != FYNT_SEQUENCE || fy_node_sequence_item_count(sh) != 2)
+            rc = trike_yaml_fail(y, sh, TRIKE_EMODEL, "shard must be [K, N]");
+        if (rc == TRIKE_OK) rc = trike_yaml_number(y, fy_node_sequence_get_by_index(sh, 0), "shard K", &k);
+        if (rc == TRIKE_OK) rc = trike_yaml_number(y, fy_node_sequence_get_by_index(sh, 1), "shard N", &n);
+        if (rc == TRIKE_OK && !(k >= 1 && k <= n && n <= 1e6 && k == floor(k) && n == floor(n)))
+            rc = trike_yaml_fail(y, sh, TRIKE_EMODEL, "shard must be [K, N] with 1 <= K <= N");
+    }
+    if (rc == TRIKE_OK) {
+        pv->present = 1;
+        pv->grid_count = (int)count;
+        pv->shard = (int)k;
+        pv->nshard = (int)n;
+    }
     return rc;
 }
 
@@ -323,9 +411,11 @@ static int read_json(const char *path, int spool, trike_sweep *out, trike_diag *
         if (rc == TRIKE_OK) rc = trike_yaml_number(&y, trike_yaml_get(c, "speed", NULL), "speed", &t->speed);
         if (rc == TRIKE_OK) rc = cplx(&y, trike_yaml_get(c, "eigenvalue", NULL), "eigenvalue", &t->eigenvalue);
         if (rc == TRIKE_OK) rc = trike_yaml_string(&y, trike_yaml_get(c, "kind", NULL), "kind", kind, sizeof kind);
-        if (rc == TRIKE_OK && !(bb >= 0 && bb < out->n))
-            rc = trike_yaml_fail(&y, c, TRIKE_EMODEL, "branch index %g out of range", bb);
-        t->branch = (int)bb;
+        struct fy_node *cl = trike_yaml_get(c, "label", NULL); /* the branch's label, as the fast path reads it */
+        if (rc == TRIKE_OK && cl) rc = trike_yaml_string(&y, cl, "label", t->label, sizeof t->label);
+        if (rc == TRIKE_OK && !(bb >= 0 && bb < out->n && bb == floor(bb)))
+            rc = trike_yaml_fail(&y, c, TRIKE_EMODEL, "branch index %g is not one of the %d branches", bb, out->n);
+        t->branch = rc == TRIKE_OK ? (int)bb : 0; /* converted only when in range (UBSan, fuzz_shard) */
         int kk = -1;
         for (int q = 0; q < 4; q++)
             if (!strcmp(kind, trike_critical_kind_name((trike_critical_kind)q)))
@@ -335,6 +425,9 @@ static int read_json(const char *path, int spool, trike_sweep *out, trike_diag *
         t->kind = (trike_critical_kind)kk;
         out->ncrit++;
     }
+    struct fy_node *pn = trike_yaml_get(y.root, "provenance", NULL);
+    if (rc == TRIKE_OK && pn)
+        rc = read_provenance(&y, pn, &out->prov);
 done:
     trike_yaml_close(&y);
     free(text);
