@@ -265,8 +265,28 @@ static void test_lti_commands(void **state)
     const char *s5[] = {"merge", sf1, sf2, "-f", "json", NULL};
     assert_int_equal(run(s5), 0);
     assert_string_equal(out, full);
-    const char *s6[] = {"merge", sf2, sf1, NULL};
-    assert_int_equal(run(s6), 2);
+    /* in any order (sorted by the K each records); provenance checked (docs/cli.md#merge) */
+    const char *s6[] = {"merge", sf2, sf1, "-f", "json", NULL};
+    assert_int_equal(run(s6), 0);
+    assert_string_equal(out, full);
+    const char *pm1[] = {"merge", sf1, NULL};
+    assert_int_equal(run(pm1), 2);
+    assert_non_null(strstr(err, "shard 2/2 is missing"));
+    const char *pm2[] = {"merge", sf1, sf1, sf2, NULL};
+    assert_int_equal(run(pm2), 2);
+    assert_non_null(strstr(err, "shard 1/2 is given twice"));
+    const char *pm3[] = {"merge", sf1, sf2, "--set", "steering.damping=3", NULL};
+    assert_int_equal(run(pm3), 2);
+    assert_non_null(strstr(err, "another model or --set"));
+    const char *ps7[] = {"sweep", "--speeds", "1:20:21", "--shard", "2/2", "-o", sf2, NULL};
+    assert_int_equal(run(ps7), 0);
+    const char *pm4[] = {"merge", sf1, sf2, NULL};
+    assert_int_equal(run(pm4), 2);
+    assert_non_null(strstr(err, "different speed grids"));
+    const char *ps8[] = {"sweep", "--speeds", "1:20:20", "-f", "json", "-o", sf2, NULL};
+    assert_int_equal(run(ps8), 0);
+    assert_int_equal(run(pm4), 2);
+    assert_non_null(strstr(err, "is not a shard"));
     unlink(sf1);
     unlink(sf2);
     /* a grid longer than a continuation segment (256 speeds), three shards cutting segments,

@@ -302,7 +302,30 @@ static void test_json_round_trip(void **state)
     fclose(fp);
     assert_int_equal(trike_sweep_read_json(path, &back, NULL), TRIKE_OK);
     assert_same_sweep(&sw, &back);
+    assert_false(back.prov.present);
     trike_sweep_free(&back);
+    /* a shard's provenance reads back, by the fast path and by the general reader */
+    sw.prov = (trike_sweep_provenance){1, "0.1.0", "bicycle", 0x0123456789abcdefULL, "a=1; b=[2, 3]", 41, 0.0, 10.0,
+                                       trike_sweep_grid_hash(u, 41), 2, 3};
+    for (int general = 0; general < 2; general++) {
+        fp = fopen(path, "w");
+        assert_non_null(fp);
+        assert_int_equal(trike_sweep_write(&sw, TRIKE_FORMAT_JSON, fp), TRIKE_OK);
+        if (general)
+            fputs("# not JSON: the fast path gives up, the general (YAML) reader takes it\n", fp);
+        fclose(fp);
+        assert_int_equal(trike_sweep_read_json(path, &back, NULL), TRIKE_OK);
+        assert_same_sweep(&sw, &back);
+        assert_true(back.prov.present);
+        assert_string_equal(back.prov.version, "0.1.0");
+        assert_string_equal(back.prov.model, "bicycle");
+        assert_string_equal(back.prov.set, "a=1; b=[2, 3]");
+        assert_true(back.prov.model_hash == 0x0123456789abcdefULL && back.prov.grid_hash == sw.prov.grid_hash);
+        assert_true(back.prov.grid_count == 41 && back.prov.grid_first == 0.0 && back.prov.grid_last == 10.0);
+        assert_true(back.prov.shard == 2 && back.prov.nshard == 3);
+        trike_sweep_free(&back);
+    }
+    memset(&sw.prov, 0, sizeof sw.prov);
     /* the general reader: a hand-written two-speed sweep, keys in another order */
     write_text(path, "{\"critical_speeds\": [{\"kind\": \"stabilising\", \"branch\": 1, \"speed\": 1.5,\n"
                      "  \"label\": \"we\\\"ave\", \"eigenvalue\": [0, 2]}],\n"

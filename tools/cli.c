@@ -464,3 +464,23 @@ int cli_parse_time_grid(const char *s, double *tend, int *nt)
     *nt = (int)n;
     return 0;
 }
+
+void cli_provenance(const cli_opts *o, const trike_model *model, const double *u, int nu, int shard, int nshard,
+                    trike_sweep_provenance *pv)
+{
+    memset(pv, 0, sizeof *pv);
+    pv->present = 1;
+    snprintf(pv->version, sizeof pv->version, "%s", TRIKE_VERSION_STRING);
+    snprintf(pv->model, sizeof pv->model, "%s", trike_model_name(model));
+    pv->model_hash = trike_model_hash(model);
+    for (size_t k = 0; k < o->nov; k++) {
+        const size_t at = strlen(pv->set);
+        snprintf(pv->set + at, sizeof pv->set - at, "%s%s=%s", k ? "; " : "", o->ov[k].key, o->ov[k].value);
+    }
+    pv->grid_count = nu;
+    pv->grid_first = u[0];
+    pv->grid_last = u[nu - 1];
+    pv->grid_hash = trike_sweep_grid_hash(u, nu);
+    pv->shard = shard;
+    pv->nshard = nshard;
+}

@@ -106,4 +106,8 @@ int cli_stdout_done(void);
 int cli_responses(const cli_opts *o, const trike_model *model, int in, int out, const double *us, int nu,
                   trike_bode *bode, trike_channel_info *ch);
 
+/* A sweep's provenance (trike/sweep.h) from the command's model, --set and speed grid. */
+void cli_provenance(const cli_opts *o, const trike_model *model, const double *u, int nu, int shard, int nshard,
+                    trike_sweep_provenance *pv);
+
 #endif

@@ -7,8 +7,70 @@
 static const char usage[] =
     "usage: trike merge [MODEL.yaml] SHARD1.json SHARD2.json ... [--format table|csv|md|json]\n"
     "                   [-o FILE] [--set KEY=VALUE]\n"
-    "Joins the outputs of trike sweep --shard 1/N .. N/N (same model, speeds and --set) into\n"
-    "exactly what one trike sweep over all the speeds gives.\n";
+    "Joins the outputs of trike sweep --shard 1/N .. N/N (same model, speeds and --set; in any\n"
+    "order) into exactly what one trike sweep over all the speeds gives. The shards' provenance\n"
+    "is checked: shards of another model, --set, grid or trike version, and missing or repeated\n"
+    "shards, are refused.\n";
+
+/* The shards' provenance (trike/sweep.h): all of one run of this model and --set, each K of
+   N exactly once; sorts sh and files by K. -1 when they may be merged, else the exit code. */
+static int check_provenance(const cli_opts *o, const trike_model *model, trike_sweep *sh, const char **files, int nf)
+{
+    for (int i = 0; i < nf; i++) {
+        const trike_sweep_provenance *p = &sh[i].prov, *p0 = &sh[0].prov;
+        if (!p->present || p->nshard < 1)
+            return cli_fail("merge: %s is not a shard (it records no K/N: give the outputs of trike sweep "
+                            "--shard K/N)", files[i]);
+        if (strcmp(p->version, p0->version))
+            return cli_fail("merge: %s was made by trike %s, %s by trike %s: run every shard with one version",
+                            files[i], p->version, files[0], p0->version);
+        if (p->model_hash != p0->model_hash)
+            return cli_fail("merge: %s and %s are of different models or --set ('%s' with '%s'; '%s' with '%s')",
+                            files[0], files[i], p0->model, p0->set, p->model, p->set);
+        if (p->grid_count != p0->grid_count || p->grid_hash != p0->grid_hash)
+            return cli_fail("merge: %s and %s are parts of different speed grids (%d speeds %.15g..%.15g; %d "
+                            "speeds %.15g..%.15g)", files[0], files[i], p0->grid_count, p0->grid_first,
+                            p0->grid_last, p->grid_count, p->grid_first, p->grid_last);
+        if (p->nshard != p0->nshard)
+            return cli_fail("merge: %s is a shard of %d, %s of %d", files[0], p0->nshard, files[i], p->nshard);
+    }
+    const int N = sh[0].prov.nshard;
+    for (int i = 0; i < nf; i++)
+        for (int j = i + 1; j < nf; j++)
+            if (sh[i].prov.shard == sh[j].prov.shard)
+                return cli_fail("merge: shard %d/%d is given twice (%s and %s)", sh[i].prov.shard, N, files[i], files[j]);
+    if (nf != N) {
+        for (int k = 1; k <= N; k++) {
+            int have = 0;
+            for (int i = 0; i < nf; i++)
+                have |= sh[i].prov.shard == k;
+            if (!have)
+                return cli_fail("merge: shard %d/%d is missing (%d of %d given)", k, N, nf, N);
+        }
+    }
+    if (trike_model_hash(model) != sh[0].prov.model_hash) {
+        char set[1024] = "";
+        for (size_t k = 0; k < o->nov; k++) {
+            const size_t at = strlen(set);
+            snprintf(set + at, sizeof set - at, "%s%s=%s", k ? "; " : "", o->ov[k].key, o->ov[k].value);
+        }
+        return cli_fail("merge: the shards were computed for another model or --set (theirs: '%s' with %s%s%s; "
+                        "here: '%s' with %s%s%s)", sh[0].prov.model, sh[0].prov.set[0] ? "'" : "",
+                        sh[0].prov.set[0] ? sh[0].prov.set : "no --set", sh[0].prov.set[0] ? "'" : "",
+                        trike_model_name(model), set[0] ? "'" : "", set[0] ? set : "no --set", set[0] ? "'" : "");
+    }
+    /* in the order of K, whatever the order given (part10.json sorts before part2.json) */
+    for (int i = 1; i < nf; i++)
+        for (int j = i; j > 0 && sh[j].prov.shard < sh[j - 1].prov.shard; j--) {
+            trike_sweep t = sh[j];
+            sh[j] = sh[j - 1];
+            sh[j - 1] = t;
+            const char *f = files[j];
+            files[j] = files[j - 1];
+            files[j - 1] = f;
+        }
+    return -1;
+}
 
 int cmd_merge(int argc, char **argv)
 {
@@ -56,12 +118,13 @@ int cmd_merge(int argc, char **argv)
         else
             nread++;
     }
+    if (rc == TRIKE_OK && (code = check_provenance(&o, model, sh, files, nf)) >= 0)
+        rc = TRIKE_EINVAL;
     if (rc == TRIKE_OK) {
         trike_diag d = {0};
         rc = trike_sweep_merge(model, sh, nf, &out, &d);
         if (rc == TRIKE_EINVAL)
-            code = cli_fail("merge: the shards do not join (give them in order 1/N .. N/N, from the same "
-                            "model, speeds and --set)");
+            code = cli_fail("merge: the shards do not join (their eigenvalues differ at the speeds they share)");
         else if (rc == TRIKE_EIO) {
             cli_fail("merge: cannot write the merged points to a temporary file in %s",
                      getenv("TMPDIR") && getenv("TMPDIR")[0] ? getenv("TMPDIR") : "/tmp");

@@ -199,6 +199,7 @@ int cmd_sweep(int argc, char **argv)
             code = EXIT_NUMERIC;
         goto done;
     }
+    cli_provenance(&o, model, u, nu, shard_n ? shard_k : 0, shard_n, &sw.prov);
     if ((code = cli_open_output(&o)) >= 0)
         goto done;
     if (o.fmt == TRIKE_FORMAT_TABLE || o.fmt == TRIKE_FORMAT_MD) {

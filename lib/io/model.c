@@ -296,6 +296,29 @@ static void reference_of(const char *file, const char *text, size_t len, trike_m
     trike_yaml_close(&y);
 }
 
+/* FNV-1a, 64 bits, over the file's bytes and then each override as KEY=VALUE and a NUL: what
+   makes two models the same for trike merge (a shard's provenance) */
+static unsigned long long fnv(unsigned long long h, const void *p, size_t n)
+{
+    const unsigned char *b = p;
+    for (size_t i = 0; i < n; i++) {
+        h ^= b[i];
+        h *= 1099511628211ULL;
+    }
+    return h;
+}
+
+static unsigned long long content_hash(const char *text, size_t len, const trike_override *ov, size_t nov)
+{
+    unsigned long long h = fnv(14695981039346656037ULL, text, text ? len : 0);
+    for (size_t k = 0; k < nov; k++) {
+        h = fnv(h, ov[k].key ? ov[k].key : "", strlen(ov[k].key ? ov[k].key : ""));
+        h = fnv(h, "=", 1);
+        h = fnv(h, ov[k].value ? ov[k].value : "", strlen(ov[k].value ? ov[k].value : "") + 1);
+    }
+    return h;
+}
+
 static int read_model(const char *file, const char *text, size_t len, const trike_override *ov,
                       size_t nov, trike_model **out, trike_diag *diag)
 {
@@ -312,6 +335,7 @@ static int read_model(const char *file, const char *text, size_t len, const trik
         return TRIKE_ENOMEM;
     }
     snprintf(md->source, sizeof md->source, "%s", file);
+    md->hash = content_hash(text ? text : y.buf, y.len, ov, nov);
     rc = trike_yaml_apply_overrides(&y, ov, nov);
     if (rc == TRIKE_OK) rc = read_common(&y, md);
     if (rc == TRIKE_OK)
@@ -358,6 +382,7 @@ int trike_model_read_default(const trike_override *ov, size_t nov, trike_model *
 trike_kind trike_model_kind(const trike_model *model) { return model->kind; }
 const char *trike_model_name(const trike_model *model) { return model->name; }
 const char *trike_model_source(const trike_model *model) { return model->source; }
+unsigned long long trike_model_hash(const trike_model *model) { return model->hash; }
 int trike_model_nstates(const trike_model *model) { return model->n; }
 int trike_model_ninputs(const trike_model *model) { return model->m; }
 int trike_model_noutputs(const trike_model *model) { return model->p; }

@@ -15,6 +15,7 @@ struct trike_model {
     trike_kind kind;
     char name[128];
     char source[256];
+    unsigned long long hash; /* trike_model_hash */
     double speed;
     int has_speed;
     int n, m, p, nq, nw;

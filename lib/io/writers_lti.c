@@ -588,7 +588,7 @@ static size_t complex_lines(char *buf, int level, double complex z, int last)
 
 static void json_str_field(FILE *fp, int level, const char *key, const char *val)
 {
-    char buf[6 * sizeof(((trike_critical *)0)->label) + 64];
+    char buf[6 * sizeof(((trike_sweep_provenance *)0)->model) + 64]; /* labels, kinds, the model's name */
     trike_json_quote(val, buf, sizeof buf);
     json_indent(fp, level);
     fprintf(fp, "\"%s\": %s,\n", key, buf);
@@ -726,6 +726,24 @@ static int sweep_json(const trike_sweep *sw, int nk, const char *const *keys, co
     }
     if (sw->ncrit)
         fputs("  ]", fp);
+    if (sw->prov.present) { /* where the sweep came from (trike merge checks it) */
+        const trike_sweep_provenance *p = &sw->prov;
+        char buf[40];
+        fputs(",\n  \"provenance\": {\n", fp);
+        json_str_field(fp, 2, "trike", p->version);
+        json_str_field(fp, 2, "model", p->model);
+        fprintf(fp, "    \"model_hash\": \"%016llx\",\n", p->model_hash);
+        char set[6 * sizeof p->set + 8];
+        trike_json_quote(p->set, set, sizeof set);
+        fprintf(fp, "    \"set\": %s,\n    \"grid\": {\n      \"count\": %d,\n", set, p->grid_count);
+        trike_json_format_num(p->grid_first, buf);
+        fprintf(fp, "      \"first\": %s,\n", buf);
+        trike_json_format_num(p->grid_last, buf);
+        fprintf(fp, "      \"last\": %s,\n      \"hash\": \"%016llx\"\n    }", buf, p->grid_hash);
+        if (p->nshard > 0)
+            fprintf(fp, ",\n    \"shard\": [\n      %d,\n      %d\n    ]", p->shard, p->nshard);
+        fputs("\n  }", fp);
+    }
     fputs("\n}\n", fp);
     return ferror(fp) ? TRIKE_EIO : TRIKE_OK;
 }

@@ -1322,6 +1322,10 @@ int trike_sweep_merge(const trike_model *model, const trike_sweep *sh, int nshar
                 rc = trike_sweep_store_column_end(out->store);
         }
     }
+    if (rc == TRIKE_OK && sh[0].prov.present) { /* the single run's provenance */
+        out->prov = sh[0].prov;
+        out->prov.shard = out->prov.nshard = 0;
+    }
     for (int s = 0; rc == TRIKE_OK && s < nshard; s++)
         for (int i = 0; i < sh[s].ncrit; i++) {
             out->crit[out->ncrit] = sh[s].crit[i];
@@ -1343,6 +1347,20 @@ int trike_sweep_merge(const trike_model *model, const trike_sweep *sh, int nshar
     else
         trike_sweep_free(out);
     return rc;
+}
+
+unsigned long long trike_sweep_grid_hash(const double *speeds, int ns)
+{
+    unsigned long long h = 14695981039346656037ULL;
+    for (int k = 0; k < ns; k++) {
+        unsigned char b[sizeof(double)];
+        memcpy(b, &speeds[k], sizeof b);
+        for (size_t i = 0; i < sizeof b; i++) {
+            h ^= b[i];
+            h *= 1099511628211ULL;
+        }
+    }
+    return h;
 }
 
 /* ---- a sweep's points, in memory or spooled ----------------------------------------------- */

@@ -57,6 +57,9 @@ void trike_model_free(trike_model *model);
 trike_kind trike_model_kind(const trike_model *model);
 const char *trike_model_name(const trike_model *model);   /* "" when the file has none */
 const char *trike_model_source(const trike_model *model); /* file name */
+/* A 64-bit content hash (FNV-1a) of the file's bytes and the overrides applied: models read
+ * from the same bytes with the same --set have the same hash (a shard's provenance). */
+unsigned long long trike_model_hash(const trike_model *model);
 /* Nominal speed, m/s; returns 0 and sets *u = 0 when the file gives none, 1 otherwise. */
 int trike_model_speed(const trike_model *model, double *u);
 /* 1 when some matrix has a negative power of u (the model is undefined at u = 0). */

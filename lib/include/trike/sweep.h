@@ -55,6 +55,24 @@ typedef struct trike_sweep_opts {
 
 struct trike_sweep_store;
 
+/* Where a sweep came from (docs/cli.md#merge): written to its JSON when present, so that
+ * trike merge can refuse shards of another model, grid or version, and missing or repeated
+ * shards. A merge's result has the single run's provenance. */
+typedef struct trike_sweep_provenance {
+    int present;                   /* 0: none recorded */
+    char version[32];              /* trike's, e.g. "0.1.0" */
+    char model[128];               /* the model's name */
+    unsigned long long model_hash; /* trike_model_hash: the file's bytes and the --set overrides */
+    char set[1024];                /* the overrides, "KEY=VALUE; KEY=VALUE" (for messages; cut at 1023) */
+    int grid_count;                /* the whole speed grid */
+    double grid_first, grid_last;
+    unsigned long long grid_hash;  /* trike_sweep_grid_hash */
+    int shard, nshard;             /* shard K (1-based) of N; 0 and 0 for a whole sweep */
+} trike_sweep_provenance;
+
+/* FNV-1a (64 bits) of the speeds' bit patterns: equal grids, equal hashes. */
+unsigned long long trike_sweep_grid_hash(const double *speeds, int ns);
+
 typedef struct trike_sweep {
     int n;                 /* branches (= eigenvalues per speed) */
     int npts;              /* speeds after refinement */
@@ -63,6 +81,7 @@ typedef struct trike_sweep {
     char (*label)[48];     /* n labels */
     int ncrit;
     trike_critical *crit;
+    trike_sweep_provenance prov;     /* filled by the caller (the CLI) or read from JSON */
     struct trike_sweep_store *store; /* the points of a spooled sweep (private) */
 } trike_sweep;
 
