@@ -703,10 +703,19 @@ int trike_yaml_apply_overrides(trike_yaml *y, const trike_override *ov, size_t n
             if (t == FYNT_MAPPING) {
                 struct fy_node_pair *p = pair_of(cur, comp);
                 if (!next) {
-                    if (p)
-                        fy_node_pair_set_value(p, val);
-                    else
-                        fy_node_mapping_append(cur, fy_node_create_scalar_copy(y->doc, comp, FY_NT), val);
+                    int bad = 0;
+                    if (p) {
+                        bad = fy_node_pair_set_value(p, val) != 0;
+                    } else { /* a key the file does not give (checked against the allowed ones later) */
+                        struct fy_node *kn = fy_node_create_scalar_copy(y->doc, comp, FY_NT);
+                        bad = !kn || fy_node_mapping_append(cur, kn, val) != 0;
+                        if (bad && kn) /* libfyaml refused it (found by fuzz_set: the node leaked) */
+                            fy_node_free(kn);
+                    }
+                    if (bad) {
+                        fy_node_free(val);
+                        return ov_fail(y, o, "the key '%s' cannot be set here", comp);
+                    }
                     break;
                 }
                 if (!p) {
@@ -721,7 +730,10 @@ int trike_yaml_apply_overrides(trike_yaml *y, const trike_override *ov, size_t n
                     return ov_fail(y, o, "no list element '%s' (use a 1-based index or a name)", comp);
                 }
                 if (!next) {
-                    fy_node_sequence_insert_before(cur, e, val);
+                    if (fy_node_sequence_insert_before(cur, e, val) != 0) {
+                        fy_node_free(val);
+                        return ov_fail(y, o, "list element '%s' cannot be set", comp);
+                    }
                     fy_node_free(fy_node_sequence_remove(cur, e));
                     break;
                 }
