@@ -489,6 +489,46 @@ static void test_spooled(void **state)
     trike_model_free(m);
 }
 
+/* numbers longer than the reader's lookahead (150 zeros written out), in a file larger than
+   its 1 MB buffer, so that some straddle the buffer's end: read by the fast path all the same */
+static void test_long_numbers(void **state)
+{
+    (void)state;
+    char path[64];
+    snprintf(path, sizeof path, "/tmp/trike-test-%d-long.json", (int)getpid());
+    FILE *fp = fopen(path, "w");
+    assert_non_null(fp);
+    enum { NP = 8000 };
+    char zeros[151];
+    memset(zeros, '0', 150);
+    zeros[150] = '\0';
+    fputs("{\n  \"speeds\": [\n", fp);
+    for (int k = 0; k < NP; k++)
+        fprintf(fp, "    %d.%s%s\n", k + 1, zeros, k + 1 < NP ? "," : "");
+    fputs("  ],\n  \"branches\": [\n    {\n      \"label\": \"a\",\n      \"eigenvalues\": [\n", fp);
+    for (int k = 0; k < NP; k++)
+        fprintf(fp, "        [\n          -%d.5%s,\n          0\n        ]%s\n", k + 1, zeros, k + 1 < NP ? "," : "");
+    fputs("      ]\n    }\n  ],\n  \"critical_speeds\": []\n}\n", fp);
+    fclose(fp);
+    for (int spool = 0; spool < 2; spool++) {
+        trike_sweep sw;
+        trike_diag d = {0};
+        int rc = spool ? trike_sweep_read_json_spooled(path, &sw, &d) : trike_sweep_read_json(path, &sw, &d);
+        if (rc != TRIKE_OK)
+            fail_msg("%s", d.message);
+        assert_int_equal(sw.npts, NP);
+        for (int k = 0; k < NP; k += 97) {
+            double u;
+            double complex e;
+            assert_int_equal(trike_sweep_points(&sw, k, 1, &u, &e), TRIKE_OK);
+            assert_true(u == k + 1.0 && e == -(k + 1.5));
+        }
+        assert_true(spool ? sw.store != NULL : sw.eig != NULL);
+        trike_sweep_free(&sw);
+    }
+    unlink(path);
+}
+
 /* a shard that claims more eigenvalues than it can hold (65536 speeds x 65537 branches in
    330 kB: the product overflowed an int and the reader wrote past its block) is refused before
    anything is allocated for it */
@@ -648,6 +688,7 @@ int main(void)
         cmocka_unit_test(test_continuation_accuracy),
         cmocka_unit_test(test_json_round_trip),
         cmocka_unit_test(test_spooled),
+        cmocka_unit_test(test_long_numbers),
         cmocka_unit_test(test_shard_too_large),
         cmocka_unit_test(test_vary_map),
         cmocka_unit_test(test_vary_bicycle_window),

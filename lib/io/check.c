@@ -423,7 +423,7 @@ int trike_check_run(const char *path, const trike_override *ov, size_t nov, trik
         for (int k = 0; rc == TRIKE_OK && b.report_new && k < modes.count; k++)
             if (!used[k]) {
                 char name[128];
-                snprintf(name, sizeof name, "%.47s at %g m/s: new mode (%.4g Hz)", labels[k], u, modes.mode[k].wn_hz);
+                snprintf(name, sizeof name, "%.63s at %g m/s: new mode (%.4g Hz)", labels[k], u, modes.mode[k].wn_hz);
                 rc = add_row(out, name, NAN, modes.mode[k].wn_hz, NAN, TRIKE_CHECK_NEW);
             }
     }

@@ -142,8 +142,8 @@ static int ndigits(unsigned long long f)
                                              100000000000ULL, 1000000000000ULL, 10000000000000ULL,
                                              100000000000000ULL, 1000000000000000ULL,
                                              10000000000000000ULL, 100000000000000000ULL,
-                                             1000000000000000000ULL};
-    const int t = ((64 - __builtin_clzll(f)) * 1233) >> 12;
+                                             1000000000000000000ULL, 10000000000000000000ULL};
+    const int t = ((64 - __builtin_clzll(f)) * 1233) >> 12; /* 19 for f >= 2^63 */
     return t + (f >= p10[t]);
 }
 

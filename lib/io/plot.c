@@ -121,6 +121,14 @@ static int complete(const char *file, const char *path)
     return n >= 12 && !memcmp(tail + n - 8, "IEND", 4);
 }
 
+/* ends the plot without writing it: the temporary file goes, path is left as it was */
+static void plot_abandon(void)
+{
+    P->plend();
+    unlink(tmp_path);
+    pthread_mutex_unlock(&plot_lock);
+}
+
 static int plot_close(const char *path, trike_diag *d)
 {
     P->plend();
@@ -763,10 +771,12 @@ int trike_plot_sweep_named(const trike_sweep *sw, const char *model_name, const 
     free(col);
     free(pt);
     free(shown);
-    rc = plot_end(x, path, diag);
-    if (rc == TRIKE_OK && rd != TRIKE_OK)
-        rc = fail(diag, path, rd, "cannot read the sweep's points (its temporary file)");
-    return rc;
+    if (rd != TRIKE_OK) { /* a plot missing points is not written: the old file stays */
+        free(x);
+        plot_abandon();
+        return fail(diag, path, rd, "cannot read the sweep's points (its temporary file): the old file is kept");
+    }
+    return plot_end(x, path, diag);
 }
 
 int trike_plot_pz(const double complex *eig, int n, const double *speeds, int ns, const char *title,

@@ -64,12 +64,37 @@ static int lit(cursor *c, const char *s)
     return 1;
 }
 
-/* a JSON number (the text is NUL-terminated, so strtod cannot run past it) */
+/* reads more of the file behind the unread text, whatever is left of the buffer; 0 at the end
+   or when the buffer is full */
+static int refill(cursor *c)
+{
+    const size_t rest = (size_t)(c->end - c->p);
+    if (!c->fp || c->eof || rest >= BUFSZ - 1)
+        return 0;
+    memmove(c->buf, c->p, rest);
+    const size_t r = fread(c->buf + rest, 1, BUFSZ - 1 - rest, c->fp);
+    if (r == 0)
+        c->eof = 1;
+    c->p = c->buf;
+    c->end = c->buf + rest + r;
+    c->buf[rest + r] = '\0';
+    return r > 0;
+}
+
+/* a JSON number (the text is NUL-terminated, so strtod cannot run past it); one longer than
+   the lookahead (zeros written out) is read whole first */
 static int number(cursor *c, double *v)
 {
     skip_ws(c);
     if (c->p >= c->end || !(*c->p == '-' || (*c->p >= '0' && *c->p <= '9')))
         return 0;
+    for (;;) {
+        const char *q = c->p;
+        while (q < c->end && (*q == '-' || *q == '+' || *q == '.' || *q == 'e' || *q == 'E' || (*q >= '0' && *q <= '9')))
+            q++;
+        if (q < c->end || !refill(c))
+            break;
+    }
     char *e;
     *v = strtod(c->p, &e);
     if (e == c->p || e > c->end || (e == c->end && c->fp && !c->eof) || !isfinite(*v))
@@ -339,15 +364,22 @@ static int read_json(const char *path, int spool, trike_sweep *out, trike_diag *
         }
         free(c.buf);
         fclose(fp);
-        if (ok)
-            return spool ? TRIKE_OK : unspool(out);
+        if (ok) {
+            const int rc = spool ? TRIKE_OK : unspool(out);
+            if (rc != TRIKE_OK)
+                trike_sweep_free(out);
+            return rc;
+        }
     } else {
         if (trike_yaml_read_all(path, &text, &len, msg, sizeof msg) != TRIKE_OK)
             text = NULL; /* the general reader below reads it again and reports */
         cursor c = {text, text + len, NULL, NULL, 1};
         if (text && memchr(text, '\0', len) == NULL && read_fast(&c, out)) {
             free(text);
-            return spool ? TRIKE_OK : unspool(out);
+            const int rc = spool ? TRIKE_OK : unspool(out);
+            if (rc != TRIKE_OK)
+                trike_sweep_free(out);
+            return rc;
         }
     }
     /* the general reader, on the same bytes (the fast one takes only trike's own layout) */

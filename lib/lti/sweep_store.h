@@ -6,8 +6,9 @@
  * the speeds (the JSON's columns) and all branches at some speeds (CSV rows, the labels, the
  * merge's joins) both read in large contiguous pieces. The blocks live in an unlinked
  * temporary file in $TMPDIR (or /tmp); only the block being filled, and the index of the
- * blocks' offsets (8 bytes per column and block), are in memory. A store of at most one block
- * never creates the file.
+ * blocks' offsets (8 bytes per column and block), are in memory. Filled a point at a time, a
+ * store of at most one block never creates the file; filled a column at a time, it always
+ * does.
  *
  * Two ways to fill a store: a point at a time (the sweep's tracking), or a column at a time
  * over all the points (the shard reader and the merge, whose input is column by column). */

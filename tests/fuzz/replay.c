@@ -48,7 +48,8 @@ static int cmp(const void *a, const void *b)
 int main(int argc, char **argv)
 {
     int bad = 0, count = 0;
-    freopen("/dev/null", "r", stdin); /* an input that names standard input reads nothing */
+    if (!freopen("/dev/null", "r", stdin)) /* an input that names standard input reads nothing */
+        return 2;
     for (int i = 1; i < argc; i++) {
         struct stat sb;
         if (stat(argv[i], &sb) != 0) {

@@ -94,8 +94,9 @@ int trike_sweep_points(const trike_sweep *sw, int k0, int count, double *u, doub
 int trike_sweep_branch(const trike_sweep *sw, int b, int k0, int count, double complex *eig);
 
 /* Sweeps model over ns increasing speeds (> 0 where the model needs it). opts may be NULL.
- * Allocates the result (trike_sweep_free). The speeds are computed a window of 4 x 256 speeds
- * per thread at a time, so that, spooled (opts->spool), memory is independent of ns.
+ * Allocates the result (trike_sweep_free). The speeds are computed a window at a time (about
+ * 4 MB of eigenvalues: 2 to 16 segments of 256 speeds per thread), so that, spooled
+ * (opts->spool), memory is independent of ns.
  * TRIKE_EINVAL (speeds not increasing), TRIKE_EDOMAIN, TRIKE_ESINGULAR (diag says where),
  * TRIKE_ENOCONV, TRIKE_ENOMEM, TRIKE_EIO (spooled: the temporary file). */
 int trike_sweep_run(const trike_model *model, const double *speeds, int ns,
@@ -128,8 +129,8 @@ int trike_sweep_merge(const trike_model *model, const trike_sweep *shards, int n
  * TRIKE_EPARSE, TRIKE_EMODEL with diag naming file:line:column. */
 int trike_sweep_read_json(const char *path, trike_sweep *out, trike_diag *diag);
 /* The same, spooled (trike_sweep_opts.spool): trike's own layout is read in one pass with a
- * buffer of 1 MB, so that memory does not grow with the file (other layouts are read whole
- * and then spooled). */
+ * buffer of 1 MB, so that memory does not grow with the file (other layouts are read whole,
+ * into memory, by the general reader). */
 int trike_sweep_read_json_spooled(const char *path, trike_sweep *out, trike_diag *diag);
 
 #ifdef __cplusplus
