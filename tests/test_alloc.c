@@ -93,6 +93,46 @@ static int pipeline(const char *src, FILE *sink)
     if (rc == TRIKE_OK) rc = trike_parse_freqs("0.1:10:5", 0, &u, &nu);
     if (rc == TRIKE_OK)
         free(u);
+    /* the sweep (in memory on two threads, and spooled), its writers; a step response; for
+       the vehicle kinds a ride over a bump and the limits; a fresh baseline */
+    const double us[5] = {1.0, 2.0, 3.0, 4.0, 5.0};
+    for (int spool = 0; rc == TRIKE_OK && spool < 2; spool++) {
+        trike_sweep sw = {0};
+        trike_sweep_opts so = {2, 10, 1e-12, spool};
+        rc = trike_sweep_run(m, us, 5, &so, &sw, NULL);
+        for (int f = 0; rc == TRIKE_OK && f < 4; f++)
+            rc = trike_sweep_write(&sw, (trike_format)f, sink);
+        trike_sweep_free(&sw);
+    }
+    trike_sim_ws *sim = NULL;
+    double *y = NULL;
+    if (rc == TRIKE_OK) rc = trike_sim_ws_alloc(&sim, sys->n, sys->m, sys->p);
+    if (rc == TRIKE_OK) rc = trike_sim_discretize(sys, 0.01, sim);
+    if (rc == TRIKE_OK) rc = (y = malloc((size_t)50 * sys->p * sizeof *y)) ? TRIKE_OK : TRIKE_ENOMEM;
+    if (rc == TRIKE_OK) rc = trike_sim_step(sim, 0, 50, y);
+    free(y);
+    trike_sim_ws_free(sim);
+    const trike_kind kind = m ? trike_model_kind(m) : TRIKE_KIND_STATE_SPACE;
+    if (rc == TRIKE_OK && (kind == TRIKE_KIND_THREE_WHEELER || kind == TRIKE_KIND_QUARTER_CAR)) {
+        trike_road road;
+        char msg[256];
+        trike_ride ride = {0};
+        rc = trike_road_parse("haversine:height=0.05,length=2", 3.0, &road, msg, sizeof msg);
+        if (rc == TRIKE_EINVAL && strstr(msg, "memory"))
+            rc = TRIKE_ENOMEM;
+        if (rc == TRIKE_OK) {
+            rc = trike_ride_run(m, 3.0, &road, 0.005, 200, &ride, NULL);
+            if (rc == TRIKE_OK) rc = trike_ride_write(&ride, 3.0, TRIKE_FORMAT_JSON, sink);
+            trike_ride_free(&ride);
+            trike_road_free(&road);
+        }
+    }
+    if (rc == TRIKE_OK && kind == TRIKE_KIND_THREE_WHEELER) {
+        trike_limits lim;
+        rc = trike_limits_compute(m, 3.0, 20.0, NULL, 0, &lim);
+        if (rc == TRIKE_OK) rc = trike_limits_write(&lim, TRIKE_FORMAT_JSON, sink);
+    }
+    if (rc == TRIKE_OK) rc = trike_check_init(m, "default", us, 2, sink);
     trike_margins_free(&mg);
     trike_margins_ws_free(mws);
     trike_bode_free(&bode);
@@ -106,26 +146,32 @@ static int pipeline(const char *src, FILE *sink)
     return rc;
 }
 
+/* Every allocation failed in turn; a pipeline with more than 3000 (a vehicle's, with its
+   sweep, ride and limits: 16000) has its first 300 and then 300 spread evenly over the rest
+   failed, which keeps the run to seconds and still reaches every phase. */
 static void run_all(const char *src)
 {
     FILE *sink = fopen("/dev/null", "w");
     assert_non_null(sink);
-    long k;
-    for (k = 1; k < 100000; k++) {
+    counter = 0;
+    failed = 0;
+    fail_at = -1;
+    assert_int_equal(pipeline(src, sink), TRIKE_OK);
+    const long total = counter, stride = total > 3000 ? (total - 300) / 300 + 1 : 1;
+    long runs = 0;
+    for (long k = 1; k <= total; k += k < 300 || stride == 1 ? 1 : stride, runs++) {
         counter = 0;
         failed = 0;
         fail_at = k;
         int rc = pipeline(src, sink);
-        if (!failed) {
-            assert_int_equal(rc, TRIKE_OK);
-            break;
-        }
+        if (!failed)
+            fail_msg("allocation %ld of %ld was not made the second time", k, total);
         if (rc != TRIKE_ENOMEM && rc != TRIKE_OK)
             fail_msg("allocation %ld failed: got %s, expected TRIKE_ENOMEM", k, trike_status_name(rc));
     }
     fail_at = -1;
-    print_message("%ld allocation sites exercised\n", k - 1);
-    assert_true(k > 10);
+    print_message("%ld allocations, %ld of them failed in turn\n", total, runs);
+    assert_true(total > 10);
     fclose(sink);
 }
 
@@ -141,9 +187,26 @@ static void test_descriptor(void **state)
     run_all(ss_text);
 }
 
+/* the vehicle kinds: the default three-wheeler (its builder left trike_mat_alloc unchecked)
+   and a quarter car */
+static void test_three_wheeler(void **state)
+{
+    (void)state;
+    run_all(trike_model_default_text());
+}
+
+static const char qc_text[] = "format: trike/1\nkind: quarter_car\nspeed: 8.33\nsprung_mass: 180\n"
+                              "unsprung_mass: 22\nspring_stiffness: 12000\ndamping: 900\ntyre_stiffness: 150000\n";
+
+static void test_quarter_car(void **state)
+{
+    (void)state;
+    run_all(qc_text);
+}
+
 int main(void)
 {
-    const struct CMUnitTest tests[] = {cmocka_unit_test(test_second_order),
-                                       cmocka_unit_test(test_descriptor)};
+    const struct CMUnitTest tests[] = {cmocka_unit_test(test_second_order), cmocka_unit_test(test_descriptor),
+                                       cmocka_unit_test(test_three_wheeler), cmocka_unit_test(test_quarter_car)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
