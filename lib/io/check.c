@@ -666,7 +666,7 @@ int trike_check_init_set(const trike_model *model, const char *model_ref, const 
     if (rc == TRIKE_OK)
         rc = trike_json_finish_yaml(&j, o, fp);
     else
-        trike_json_abort(&j);
+        trike_json_discard(&j, o); /* o and all under it leaked (found by test_alloc) */
 done:
     free(labels);
     trike_modes_free(&modes);

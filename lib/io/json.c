@@ -186,6 +186,12 @@ void trike_json_abort(trike_json *j)
     j->doc = NULL;
 }
 
+void trike_json_discard(trike_json *j, struct fy_node *root)
+{
+    drop(root); /* not in the document's tree yet: the document would not free it */
+    trike_json_abort(j);
+}
+
 int trike_json_finish(trike_json *j, struct fy_node *root, FILE *fp)
 {
     int rc = TRIKE_OK;

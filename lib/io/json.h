@@ -34,6 +34,8 @@ void trike_json_push(trike_json *j, struct fy_node *seq, struct fy_node *v);
 /* Emits root as the document and releases it. TRIKE_ENOMEM if a helper failed, TRIKE_EIO. */
 int trike_json_finish(trike_json *j, struct fy_node *root, FILE *fp);
 void trike_json_abort(trike_json *j);
+/* Abandons a document and the root built for it (not yet its root, so not freed with it). */
+void trike_json_discard(trike_json *j, struct fy_node *root);
 /* The same document emitted as block-style YAML. */
 int trike_json_finish_yaml(trike_json *j, struct fy_node *root, FILE *fp);
 
