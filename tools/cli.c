@@ -241,7 +241,7 @@ int cli_speeds(const cli_opts *o, const trike_model *model, double **u, int *n)
             return cli_fail("out of memory");
         if (rc != TRIKE_OK)
             return cli_fail("--speed '%s': expected a speed (8.33, 30km/h), a list (1,2,5) or a "
-                            "range A:B:N", o->speed);
+                            "range A:B:N (N from 1 to 10^7)", o->speed);
     } else {
         *u = malloc(sizeof(double));
         if (!*u)

@@ -55,7 +55,7 @@ static int sweep_vary(cli_opts *o, const trike_vary_axis *axes, int naxes, int t
     if (o->speed) {
         int rc = trike_parse_speeds(o->speed, &u, &nu);
         if (rc != TRIKE_OK)
-            return cli_fail("--speed '%s': expected a speed (8.33, 30km/h), a list (1,2,5) or a range A:B:N", o->speed);
+            return cli_fail("--speed '%s': expected a speed (8.33, 30km/h), a list (1,2,5) or a range A:B:N (N from 1 to 10^7)", o->speed);
     }
     trike_sweep_opts so = {threads, 10, 1e-12, 0};
     trike_vary v;

@@ -118,7 +118,7 @@ int trike_parse_speeds(const char *s, double **out, int *n)
     double a, b;
     long k;
     if (trike_parse_speed(buf, &a) || trike_parse_speed(mid, &b) ||
-        parse_count(last, 100000000, a, b, &k))
+        parse_count(last, TRIKE_MAX_SPEEDS, a, b, &k))
         return TRIKE_EINVAL;
     double *u = malloc((size_t)k * sizeof(double));
     if (!u)
@@ -145,7 +145,7 @@ int trike_parse_freqs(const char *s, int rad, double **out, int *n)
     double a, b;
     long k;
     if (parse_freq(buf, &a) || parse_freq(mid, &b) || !(a > 0.0) || !(b > 0.0) ||
-        parse_count(last, 10000000, a, b, &k))
+        parse_count(last, TRIKE_MAX_FREQS, a, b, &k))
         return TRIKE_EINVAL;
     double *w = malloc((size_t)k * sizeof(double));
     if (!w)

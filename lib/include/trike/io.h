@@ -117,6 +117,11 @@ int trike_parse_speed(const char *s, double *u);
  * spaced points from A to B inclusive, units on A and B allowed) into a newly allocated
  * array *u of *n speeds (free with free()). TRIKE_EINVAL, TRIKE_ENOMEM. */
 int trike_parse_speeds(const char *s, double **u, int *n);
+/* The most points a range A:B:N gives (trike_parse_speeds, trike_parse_freqs): 10^7, 80 MB of
+ * values (a sweep of them spools 3.4 GB for the default vehicle); more is refused before
+ * anything is allocated (the fuzzer found 10^8, 800 MB a call, accepted). */
+#define TRIKE_MAX_SPEEDS 10000000
+#define TRIKE_MAX_FREQS 10000000
 
 /* trike sim: one row per time with the selected outputs (text/CSV/Markdown); JSON
  * {"t": [...], "outputs": {"name": [...]}}. y is nt rows of p; sel/nsel pick the outputs. */
