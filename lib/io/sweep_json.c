@@ -28,11 +28,13 @@ typedef struct cursor {
     int eof;
 } cursor;
 
-static void fill(cursor *c)
+/* reads more of the file behind the unread text, whatever is left of the buffer; 0 at the end
+   or when the buffer is full */
+static int refill(cursor *c)
 {
-    if (!c->fp || c->eof || c->end - c->p >= LOOK)
-        return;
     const size_t rest = (size_t)(c->end - c->p);
+    if (!c->fp || c->eof || rest >= BUFSZ - 1)
+        return 0;
     memmove(c->buf, c->p, rest);
     const size_t r = fread(c->buf + rest, 1, BUFSZ - 1 - rest, c->fp);
     if (r == 0)
@@ -40,6 +42,14 @@ static void fill(cursor *c)
     c->p = c->buf;
     c->end = c->buf + rest + r;
     c->buf[rest + r] = '\0';
+    return r > 0;
+}
+
+/* at least LOOK bytes ahead of p, or the end of the file */
+static void fill(cursor *c)
+{
+    if (c->end - c->p < LOOK)
+        refill(c);
 }
 
 static void skip_ws(cursor *c)
@@ -62,23 +72,6 @@ static int lit(cursor *c, const char *s)
         return 0;
     c->p += n;
     return 1;
-}
-
-/* reads more of the file behind the unread text, whatever is left of the buffer; 0 at the end
-   or when the buffer is full */
-static int refill(cursor *c)
-{
-    const size_t rest = (size_t)(c->end - c->p);
-    if (!c->fp || c->eof || rest >= BUFSZ - 1)
-        return 0;
-    memmove(c->buf, c->p, rest);
-    const size_t r = fread(c->buf + rest, 1, BUFSZ - 1 - rest, c->fp);
-    if (r == 0)
-        c->eof = 1;
-    c->p = c->buf;
-    c->end = c->buf + rest + r;
-    c->buf[rest + r] = '\0';
-    return r > 0;
 }
 
 /* a JSON number (the text is NUL-terminated, so strtod cannot run past it); one longer than

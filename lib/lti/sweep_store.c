@@ -190,12 +190,15 @@ int trike_sweep_store_column_begin(trike_sweep_store *st, int c)
     return TRIKE_OK;
 }
 
-int trike_sweep_store_column_add(trike_sweep_store *st, const double complex *v, long count)
+/* count values of size bytes each (a double or a double complex) onto the column */
+static int column_add(trike_sweep_store *st, const void *v, size_t size, long count)
 {
     if (st->err != TRIKE_OK)
         return st->err;
+    const char *src = v;
+    char *dst = (char *)(void *)st->col;
     for (long i = 0; i < count; i++) {
-        st->col[st->cfill++] = v[i];
+        memcpy(dst + (size_t)st->cfill++ * size, src + (size_t)i * size, size);
         st->clen++;
         if (st->cfill == st->P) {
             int rc = column_chunk(st);
@@ -206,21 +209,14 @@ int trike_sweep_store_column_add(trike_sweep_store *st, const double complex *v,
     return TRIKE_OK;
 }
 
+int trike_sweep_store_column_add(trike_sweep_store *st, const double complex *v, long count)
+{
+    return column_add(st, v, sizeof *v, count);
+}
+
 int trike_sweep_store_column_add_real(trike_sweep_store *st, const double *v, long count)
 {
-    if (st->err != TRIKE_OK)
-        return st->err;
-    double *d = (double *)(void *)st->col;
-    for (long i = 0; i < count; i++) {
-        d[st->cfill++] = v[i];
-        st->clen++;
-        if (st->cfill == st->P) {
-            int rc = column_chunk(st);
-            if (rc != TRIKE_OK)
-                return rc;
-        }
-    }
-    return TRIKE_OK;
+    return column_add(st, v, sizeof *v, count); /* the speeds, packed as doubles */
 }
 
 int trike_sweep_store_column_end(trike_sweep_store *st)
