@@ -243,6 +243,18 @@ static long on_disk(const trike_sweep_store *st)
     return st->colmode ? st->npts : st->nflushed;
 }
 
+/* the points from k on that one read takes: to the end of k's block, of the request (end) and
+   of what is on disk */
+static long piece(const trike_sweep_store *st, long k, long end, long disk)
+{
+    long m = (k / st->P + 1) * st->P - k;
+    if (m > end - k)
+        m = end - k;
+    if (m > disk - k)
+        m = disk - k;
+    return m;
+}
+
 int trike_sweep_store_points(const trike_sweep_store *st, long k0, long count, double *u, double complex *eig)
 {
     if (k0 < 0 || count < 0 || k0 + count > st->npts)
@@ -260,11 +272,7 @@ int trike_sweep_store_points(const trike_sweep_store *st, long k0, long count, d
             break;
         }
         const long j = k / st->P, a = k - j * st->P;
-        long m = (j + 1) * st->P - k;
-        if (m > k0 + count - k)
-            m = k0 + count - k;
-        if (m > disk - k)
-            m = disk - k;
+        long m = piece(st, k, k0 + count, disk);
         if (m > CH)
             m = CH;
         int rc = TRIKE_OK;
@@ -295,11 +303,7 @@ int trike_sweep_store_branch(const trike_sweep_store *st, int b, long k0, long c
             break;
         }
         const long j = k / st->P, a = k - j * st->P;
-        long m = (j + 1) * st->P - k;
-        if (m > k0 + count - k)
-            m = k0 + count - k;
-        if (m > disk - k)
-            m = disk - k;
+        const long m = piece(st, k, k0 + count, disk);
         int rc = read_at(st, eig + (k - k0), (size_t)m * sizeof *eig,
                          st->off[(size_t)(1 + b) * st->blkcap + j] + a * (off_t)sizeof *eig);
         if (rc != TRIKE_OK)
