@@ -50,7 +50,7 @@ set(TRIKE_SOURCES
   io/plot.c
   io/plplot_load.c
   io/sweep_json.c
-  io/check.c
+  io/baseline.c
   io/vehicle_yaml.c
   io/param_deriv.c
   io/csv.c
@@ -65,6 +65,10 @@ set(TRIKE_SOURCES
   vehicle/camber_loop.c
   vehicle/units.c
   vehicle/ride.c
+  check/match.c
+  check/run.c
+  check/init.c
+  check/report.c
   ${PROJECT_BINARY_DIR}/default_model.c)
 
 add_library(trike_obj OBJECT ${TRIKE_SOURCES})

@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include "support.h"
 
 void *__real_malloc(size_t n);
@@ -43,8 +44,31 @@ static const char text[] = "format: trike/1\nkind: second_order\nspeed: 2\n"
 static const char ss_text[] = "format: trike/1\nkind: state_space\n"
                               "A: [[0, 1], [-4, -0.4]]\nB: [[0], [1]]\nE: [[1, 0], [0, 2]]\n";
 
+/* a baseline of the default model that test_three_wheeler checks and updates in place (one
+   mode with a shape, one without, a margin, a comment, a --set recorded) */
+static char baseline_path[64];
+static const char baseline_text[] =
+    "format: trike-check/1\nmodel: default  # the embedded vehicle\nreport_new_modes: false\nmodes:\n"
+    "  - {speed: 5, label: weave, frequency_hz: 1.1, damping: 0.3, shape: {steer: [1, 0], roll: [0.6, -110]}}\n"
+    "  - speed: 5\n    label: wobble\n    frequency_hz: 5.8\n    damping: 0.1\n"
+    "margins:\n  - {input: T_steer, output: yaw_rate, speed: 5, gm_db: 40}\n";
+
+/* the baseline checked with an override and updated in place */
+static int check_baseline(FILE *sink)
+{
+    trike_check_result res;
+    const trike_override set = {"steering.trail", "0.06"};
+    int rc = trike_check_run(baseline_path, &set, 1, &res, sink, NULL);
+    if (rc == TRIKE_OK)
+        trike_check_free(&res);
+    return rc;
+}
+
+/* src NULL: the baseline check alone */
 static int pipeline(const char *src, FILE *sink)
 {
+    if (!src)
+        return check_baseline(sink);
     trike_model *m = NULL;
     trike_eval *ev = NULL;
     trike_modal_ws *ws = NULL;
@@ -133,6 +157,8 @@ static int pipeline(const char *src, FILE *sink)
         if (rc == TRIKE_OK) rc = trike_limits_write(&lim, TRIKE_FORMAT_JSON, sink);
     }
     if (rc == TRIKE_OK) rc = trike_check_init(m, "default", us, 2, sink);
+    if (rc == TRIKE_OK && baseline_path[0])
+        rc = check_baseline(sink);
     trike_margins_free(&mg);
     trike_margins_ws_free(mws);
     trike_bode_free(&bode);
@@ -192,7 +218,15 @@ static void test_descriptor(void **state)
 static void test_three_wheeler(void **state)
 {
     (void)state;
+    snprintf(baseline_path, sizeof baseline_path, "/tmp/trike-alloc-%ld.yaml", (long)getpid());
+    FILE *fp = fopen(baseline_path, "w");
+    assert_non_null(fp);
+    fputs(baseline_text, fp);
+    fclose(fp);
     run_all(trike_model_default_text());
+    run_all(NULL); /* the check and its in-place update, every allocation failed in turn */
+    remove(baseline_path);
+    baseline_path[0] = '\0';
 }
 
 static const char qc_text[] = "format: trike/1\nkind: quarter_car\nspeed: 8.33\nsprung_mass: 180\n"

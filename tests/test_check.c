@@ -156,10 +156,11 @@ static void test_round_trips(void **state)
     assert_int_equal(stat(base, &st), 0);
     assert_int_equal(st.st_mode & 0777, 0600);
     const char *text = read_all(base);
-    assert_non_null(strstr(text, "  damping:\n    abs: 0\n"));
-    assert_non_null(strstr(text, "  tolerance:\n    damping:\n      abs: 0.001\n"));
-    assert_non_null(strstr(text, "  pm_deg: \"none\"\n"));
-    assert_non_null(strstr(text, "set:\n  steering.trail: \"0.07\"\n"));
+    /* edited in place: the file's own layout stays */
+    assert_non_null(strstr(text, "  damping: {abs: 0}\n"));
+    assert_non_null(strstr(text, " tolerance: {damping: {abs: 0.001}}, shape: {"));
+    assert_non_null(strstr(text, " pm_deg: none}\n"));
+    assert_non_null(strstr(text, "set: {steering.trail: \"0.07\"}\n"));
     const char *chk2[] = {"check", base, NULL};
     assert_int_equal(run(chk2), 0);
     /* a baseline that does not list every mode: --update leaves NEW rows, exit 1 */
@@ -176,6 +177,127 @@ static void test_round_trips(void **state)
     rmdir(dir);
 }
 
+/* the file with the first occurrence of `from` replaced by `to` */
+static void replace_in(const char *path, const char *from, const char *to)
+{
+    static char buf[1 << 16], t[1 << 16];
+    snprintf(buf, sizeof buf, "%s", read_all(path));
+    char *at = strstr(buf, from);
+    assert_non_null(at);
+    snprintf(t, sizeof t, "%.*s%s%s", (int)(at - buf), buf, to, at + strlen(from));
+    write_file(path, t);
+}
+
+/* Modes follow their shapes (issue 14 item 6): a baseline whose labels no longer name its
+ * modes (here weave and weave 2 swapped, as a relabelling would) is still compared mode for
+ * mode, by shape (MAC) and eigenvalue, and each row says the label changed; --update writes
+ * the labels back and nothing else. Without shapes (a baseline of an older trike) the labels
+ * decide and the same swap fails, which is what the shapes are for. */
+static void test_modes_follow_shapes(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/trike-mac-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char base[256], orig[256];
+    snprintf(base, sizeof base, "%s/base.yaml", dir);
+    snprintf(orig, sizeof orig, "%s/orig.yaml", dir);
+    const char *init[] = {"check", "--init", "--speed", "5", "-o", orig, NULL};
+    assert_int_equal(run(init), 0);
+    write_file(base, read_all(orig));
+    replace_in(base, "label: \"weave\"", "label: \"TMP\"");
+    replace_in(base, "label: \"weave 2\"", "label: \"weave\"");
+    replace_in(base, "label: \"TMP\"", "label: \"weave 2\"");
+    const char *chk[] = {"check", base, NULL};
+    assert_int_equal(run(chk), 0);
+    assert_non_null(strstr(out, "ok  weave 2 (now weave) at 5 m/s: frequency [Hz]"));
+    assert_non_null(strstr(out, "ok  weave (now weave 2) at 5 m/s: damping ratio"));
+    assert_null(strstr(out, "MISSING"));
+    const char *upd[] = {"check", base, "--update", NULL};
+    assert_int_equal(run(upd), 0);
+    assert_string_equal(read_all(base), read_all(orig));
+    /* the same swap without shapes: matched by label, the frequencies fail */
+    static char noshape[1 << 16];
+    size_t k = 0;
+    for (const char *line = read_all(orig); *line;) {
+        const char *end = strchr(line, '\n');
+        size_t n = end ? (size_t)(end - line) + 1 : strlen(line);
+        if (!strstr(line, "  shape: ") || (end && strstr(line, "  shape: ") > end)) {
+            memcpy(noshape + k, line, n);
+            k += n;
+        }
+        line += n;
+    }
+    noshape[k] = '\0';
+    write_file(base, noshape);
+    replace_in(base, "label: \"weave\"", "label: \"TMP\"");
+    replace_in(base, "label: \"weave 2\"", "label: \"weave\"");
+    replace_in(base, "label: \"TMP\"", "label: \"weave 2\"");
+    assert_int_equal(run(chk), 1);
+    assert_non_null(strstr(out, "FAIL  weave at 5 m/s: frequency [Hz]"));
+    unlink(base);
+    unlink(orig);
+    rmdir(dir);
+}
+
+/* --update edits the values where they stand (issue 14 item 5): comments, blank lines, flow
+ * and block layout, quoting and key order stay byte for byte; only the numbers that changed
+ * and the added shape differ, and the result checks clean. A layout the editor does not know
+ * (an empty shape) is written new, and also checks clean. */
+static void test_update_keeps_comments(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/trike-upd-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char base[256];
+    snprintf(base, sizeof base, "%s/base.yaml", dir);
+    static const char text[] =
+        "# the design's modes: reviewed 2026-12\n"
+        "format: trike-check/1\n"
+        "model: default   # the embedded auto-rickshaw\n"
+        "\n"
+        "tolerances:\n"
+        "  frequency: {rel: 0.01}   # 1 %\n"
+        "report_new_modes: false\n"
+        "modes:\n"
+        "  # the steering's two modes\n"
+        "  - speed: 5\n"
+        "    label: 'weave'\n"
+        "    frequency_hz: 1.1    # was 1.0 before the damper\n"
+        "    damping: 0.3\n"
+        "    tolerance:\n"
+        "      frequency: {rel: 0.05}\n"
+        "\n"
+        "  - {speed: 5, label: wobble, frequency_hz: 5.8,\n"
+        "     damping: 0.12}   # the one to watch\n"
+        "# end\n";
+    write_file(base, text);
+    const char *upd[] = {"check", base, "--update", NULL};
+    assert_int_equal(run(upd), 0);
+    const char *t = read_all(base);
+    /* every line without a changed value is the same line */
+    static const char *const kept[] = {
+        "# the design's modes: reviewed 2026-12\n", "model: default   # the embedded auto-rickshaw\n\ntolerances:\n",
+        "  frequency: {rel: 0.01}   # 1 %\n", "  # the steering's two modes\n  - speed: 5\n    label: 'weave'\n",
+        "    tolerance:\n      frequency: {rel: 0.05}\n    shape: {steer: [1, 0], ", "\n\n  - {speed: 5, label: wobble, ",
+        "}}   # the one to watch\n# end\n"};
+    for (size_t i = 0; i < sizeof kept / sizeof kept[0]; i++)
+        assert_non_null(strstr(t, kept[i]));
+    assert_non_null(strstr(t, "    # was 1.0 before the damper\n"));
+    assert_null(strstr(t, "frequency_hz: 1.1 "));
+    const char *chk[] = {"check", base, NULL};
+    assert_int_equal(run(chk), 0);
+    /* an empty shape: the editor gives up, the file is written new, and reads back */
+    write_file(base, "format: trike-check/1\nmodel: default\nreport_new_modes: false\n"
+                     "modes:\n  - {speed: 5, label: weave, frequency_hz: 1.1, damping: 0.3, shape: {}}  # gone\n");
+    assert_int_equal(run(upd), 0);
+    t = read_all(base);
+    assert_null(strstr(t, "# gone"));
+    assert_non_null(strstr(t, "- speed: 5\n  label: \"weave\"\n"));
+    assert_int_equal(run(chk), 0);
+    unlink(base);
+    rmdir(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -183,6 +305,8 @@ int main(void)
         cmocka_unit_test(test_missing_and_new),
         cmocka_unit_test(test_malformed_and_init),
         cmocka_unit_test(test_round_trips),
+        cmocka_unit_test(test_modes_follow_shapes),
+        cmocka_unit_test(test_update_keeps_comments),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

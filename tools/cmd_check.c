@@ -8,11 +8,12 @@
 static const char usage[] =
     "usage: trike check BASELINE.yaml [--junit FILE] [--update] [--format ...] [-o FILE] [--set KEY=VALUE]\n"
     "       trike check --init [MODEL.yaml] [--speeds U1,U2,...] [-o BASELINE.yaml]\n"
-    "Recomputes the baseline's modes (matched by label and nearest frequency), critical speeds\n"
-    "and margins and compares them with their tolerances. Exit 0 when all hold, 1 when any\n"
-    "does not (or a mode disappeared or appeared), 2 for a malformed baseline or model.\n"
-    "--update rewrites the baseline's expected values (tolerances kept); --init writes a new\n"
-    "baseline for a model with default tolerances.\n";
+    "Recomputes the baseline's modes (matched by shape and eigenvalue, or by label where the\n"
+    "baseline records no shapes), critical speeds and margins and compares them with their\n"
+    "tolerances. Exit 0 when all hold, 1 when any does not (or a mode disappeared or\n"
+    "appeared), 2 for a malformed baseline or model. --update edits the expected values where\n"
+    "they stand (comments, layout and tolerances kept); --init writes a new baseline for a\n"
+    "model with default tolerances.\n";
 
 /* the model's path relative to the directory of the baseline being written (baselines refer
  * to their model relative to themselves) */

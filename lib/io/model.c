@@ -758,6 +758,27 @@ static double label_amp(const trike_model *md, const trike_mode *mode, int i)
     }
 }
 
+void trike_model_mode_shape(const trike_model *md, const trike_mode *mode, double complex *out)
+{
+    const int n = md->nq;
+    double big = 0.0;
+    int k = 0;
+    for (int i = 0; i < n; i++) {
+        const double a = mode->shape ? (md->has_label_weights ? (i < 64 ? label_amp(md, mode, i) : 0.0)
+                                                              : cabs(mode->shape[i]))
+                                     : 0.0;
+        out[i] = mode->shape && a > 0.0 ? mode->shape[i] * (a / cabs(mode->shape[i])) : 0.0;
+        if (a > big) {
+            big = a;
+            k = i;
+        }
+    }
+    /* the largest 1, the others relative to it in magnitude and phase */
+    const double complex piv = big > 0.0 ? out[k] : 1.0;
+    for (int i = 0; i < n; i++)
+        out[i] = i == k && big > 0.0 ? 1.0 : out[i] / piv;
+}
+
 void trike_model_mode_label(const trike_model *md, const trike_mode *mode, char *buf, size_t size)
 {
     if (!md->has_label_weights || !mode->shape) {

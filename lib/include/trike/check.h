@@ -4,8 +4,9 @@
  * A baseline names a model (a file relative to the baseline, or "default") with overrides,
  * and lists expected modes (label, frequency in Hz, damping ratio at a speed), critical speeds
  * (label, kind, speed) and stability margins of named channels, each with tolerances. Checking
- * recomputes everything and compares: modes are matched by label, then nearest frequency; a
- * mode that disappears or a new one is a failure of its own row.
+ * recomputes everything and compares: modes are paired by shape (MAC) and eigenvalue where the
+ * baseline records shapes, by label otherwise (docs/ci.md "Matching modes"); a mode that
+ * disappears or a new one is a failure of its own row.
  */
 #ifndef TRIKE_CHECK_H
 #define TRIKE_CHECK_H
@@ -39,8 +40,9 @@ typedef struct trike_check_result {
 /* Runs the baseline file with extra overrides ov (applied after the baseline's own set:).
  * Returns TRIKE_OK (the rows say what passed), TRIKE_EIO, TRIKE_EPARSE, TRIKE_EMODEL (diag
  * names file:line:column of the baseline or model), other model/numerical errors. With
- * update != NULL, also writes the baseline with every expected value replaced by the actual
- * one (tolerances kept) to that stream. */
+ * update != NULL, also writes the baseline to that stream with every expected value replaced
+ * by the actual one where it stands in the file (comments, layout and tolerances kept), the
+ * labels of renamed modes, each mode's shape, and ov recorded under set. */
 int trike_check_run(const char *baseline, const trike_override *ov, size_t nov,
                     trike_check_result *out, FILE *update, trike_diag *diag);
 void trike_check_free(trike_check_result *res);

@@ -87,6 +87,11 @@ struct trike_mode;
 void trike_model_mode_label(const trike_model *model, const struct trike_mode *mode, char *buf,
                             size_t size);
 
+/* A mode's shape over the ncoords coordinates with the amplitudes measured as in
+ * trike_model_mode_label (vehicle kinds: comparable angles, rates 0; generic kinds: as
+ * trike_modal gives them), relative to the largest, which is 1. out: ncoords entries. */
+void trike_model_mode_shape(const trike_model *model, const struct trike_mode *mode, double _Complex *out);
+
 /* The coordinates that dominate a mode, largest first, at most max, with their relative
  * amplitudes (1 for the largest): for vehicle kinds measured as in trike_model_mode_label
  * (comparable angles), for generic kinds mode->dominant. Returns how many. */
