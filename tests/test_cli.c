@@ -94,6 +94,38 @@ static void test_bad_usage(void **state)
     const char *a9[] = {"modes", TRIKE_TEST_DATA "/bicycle-benchmark.yaml", "--speed", "-1", NULL};
     assert_int_equal(run(a9), 2);
     assert_int_equal(lines(err), 1);
+    /* a mass matrix singular at one speed (M(u) = M0 + u M1): found by the evaluation, named
+       at the matrix's file:line:column by modes, sweep, check --init (which writes nothing)
+       and check (issue 14 item 12) */
+    const char *sing = "mass-singular-at-2.yaml:7:1: mass matrix M is singular at u = 2 m/s";
+    const char *s1[] = {"modes", BAD "mass-singular-at-2.yaml", "--speed", "2", NULL};
+    const char *s2[] = {"sweep", BAD "mass-singular-at-2.yaml", "--speeds", "0:4:9", NULL};
+    const char *s3[] = {"check", "--init", BAD "mass-singular-at-2.yaml", "--speeds", "1,2", "-o", "/tmp/trike-sing.yaml", NULL};
+    const char *const *sv[] = {s1, s2, s3};
+    for (int i = 0; i < 3; i++) {
+        assert_int_equal(run(sv[i]), 2);
+        assert_int_equal(lines(err), 1);
+        assert_non_null(strstr(err, sing));
+    }
+    assert_int_equal(access("/tmp/trike-sing.yaml", F_OK), -1);
+    FILE *fp = fopen("/tmp/trike-sing-base.yaml", "w");
+    assert_non_null(fp);
+    fprintf(fp, "format: trike-check/1\nmodel: %s\nmodes:\n  - {speed: 2, label: a, frequency_hz: 1, damping: 0.1}\n",
+            BAD "mass-singular-at-2.yaml");
+    fclose(fp);
+    const char *s4[] = {"check", "/tmp/trike-sing-base.yaml", NULL};
+    assert_int_equal(run(s4), 2);
+    assert_int_equal(lines(err), 1);
+    assert_non_null(strstr(err, sing));
+    remove("/tmp/trike-sing-base.yaml");
+    /* a subnormal speed is a number; the model's 1/u then overflows, which is said */
+    const char *d1[] = {"modes", "--speed", "4.9e-324", NULL};
+    assert_int_equal(run(d1), 2);
+    assert_int_equal(lines(err), 1);
+    assert_non_null(strstr(err, "the model's matrices are not finite at u = 4.94066e-324 m/s"));
+    const char *d2[] = {"sweep", "--speeds", "1e-310:1:5", NULL};
+    assert_int_equal(run(d2), 2);
+    assert_non_null(strstr(err, "not finite at u = 1e-310 m/s"));
 }
 
 static void test_modes_output(void **state)

@@ -93,8 +93,10 @@ int cmd_check(int argc, char **argv)
             char ref[4096] = "default";
             if (o.model_path)
                 relative_ref(o.model_path, o.out_path, ref, sizeof ref);
-            int rc = trike_check_init_set(model, ref, o.ov, o.nov, u, nu, o.out);
-            code = cli_finish_output(&o, rc, "check --init");
+            trike_diag d = {0};
+            int rc = trike_check_init_set(model, ref, o.ov, o.nov, u, nu, o.out, &d);
+            code = rc != TRIKE_OK && rc != TRIKE_EIO && d.message[0] ? cli_close_output(&o, cli_fail_diag(rc, &d))
+                                                                   : cli_finish_output(&o, rc, "check --init");
         }
         free(u);
         trike_model_free(model);

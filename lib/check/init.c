@@ -8,11 +8,11 @@
 
 int trike_check_init(const trike_model *model, const char *model_ref, const double *speeds, int ns, FILE *fp)
 {
-    return trike_check_init_set(model, model_ref, NULL, 0, speeds, ns, fp);
+    return trike_check_init_set(model, model_ref, NULL, 0, speeds, ns, fp, NULL);
 }
 
 /* every mode at the speeds, each with its label and shape */
-static int init_modes(const trike_model *model, const double *speeds, int ns, trike_baseline *b)
+static int init_modes(const trike_model *model, const double *speeds, int ns, trike_baseline *b, trike_diag *diag)
 {
     const int n = trike_model_nstates(model);
     trike_eval *ev = NULL;
@@ -27,7 +27,7 @@ static int init_modes(const trike_model *model, const double *speeds, int ns, tr
     if (rc == TRIKE_OK) rc = trike_modes_alloc(&modes, n, trike_model_ncoords(model));
     for (int i = 0; rc == TRIKE_OK && i < ns; i++) {
         const trike_ss *sys;
-        rc = trike_eval_at(ev, speeds[i], &sys, NULL);
+        rc = trike_eval_at(ev, speeds[i], &sys, diag);
         if (rc == TRIKE_OK) rc = trike_modal(&sys->A, TRIKE_MODAL_FULL, &modes, ws);
         if (rc == TRIKE_OK) rc = trike_model_label_modes(model, speeds[i], &modes, labels);
         for (int k = 0; rc == TRIKE_OK && k < modes.count; k++) {
@@ -49,7 +49,7 @@ static int init_modes(const trike_model *model, const double *speeds, int ns, tr
 }
 
 /* the critical speeds of a 40-point sweep from the first speed to the last */
-static int init_crits(const trike_model *model, const double *speeds, int ns, trike_baseline *b)
+static int init_crits(const trike_model *model, const double *speeds, int ns, trike_baseline *b, trike_diag *diag)
 {
     if (ns < 2)
         return TRIKE_OK;
@@ -61,7 +61,7 @@ static int init_crits(const trike_model *model, const double *speeds, int ns, tr
     for (int k = 0; k < 40; k++)
         u[k] = b->from + (b->to - b->from) * k / 39.0;
     trike_sweep sw = {0};
-    int rc = trike_sweep_run(model, u, 40, NULL, &sw, NULL);
+    int rc = trike_sweep_run(model, u, 40, NULL, &sw, diag);
     b->c = rc == TRIKE_OK ? calloc((size_t)sw.ncrit + 1, sizeof *b->c) : NULL;
     if (rc == TRIKE_OK && !b->c)
         rc = TRIKE_ENOMEM;
@@ -76,7 +76,7 @@ static int init_crits(const trike_model *model, const double *speeds, int ns, tr
 }
 
 int trike_check_init_set(const trike_model *model, const char *model_ref, const trike_override *ov, size_t nov,
-                         const double *speeds, int ns, FILE *fp)
+                         const double *speeds, int ns, FILE *fp, trike_diag *diag)
 {
     trike_baseline b;
     memset(&b, 0, sizeof b);
@@ -88,8 +88,8 @@ int trike_check_init_set(const trike_model *model, const char *model_ref, const 
     /* the model was read with these overrides: the baseline is of that model */
     for (size_t i = 0; rc == TRIKE_OK && i < nov; i++)
         rc = trike_baseline_add_set(&b, ov[i].key, ov[i].value);
-    if (rc == TRIKE_OK) rc = init_modes(model, speeds, ns, &b);
-    if (rc == TRIKE_OK) rc = init_crits(model, speeds, ns, &b);
+    if (rc == TRIKE_OK) rc = init_modes(model, speeds, ns, &b, diag);
+    if (rc == TRIKE_OK) rc = init_crits(model, speeds, ns, &b, diag);
     if (rc == TRIKE_OK) rc = trike_baseline_write(&b, fp);
     trike_baseline_free(&b);
     return rc;

@@ -640,7 +640,7 @@ static int pre_second_order_a(trike_eval *ev, double u)
     return TRIKE_OK;
 }
 
-int trike_eval_at(trike_eval *ev, double u, const trike_ss **sys, trike_diag *diag)
+static int eval_at(trike_eval *ev, double u, const trike_ss **sys, trike_diag *diag)
 {
     const trike_model *md = ev->model;
     *sys = NULL;
@@ -712,6 +712,24 @@ int trike_eval_at(trike_eval *ev, double u, const trike_ss **sys, trike_diag *di
     return TRIKE_OK;
 }
 
+/* a speed-term that overflows (u^-1 of a subnormal speed, u^2 of 1e200) gives a non-finite
+   entry: named, so that the message says what happened rather than "outside its domain" */
+static int not_finite(const trike_eval *ev, double u, int rc, trike_diag *diag)
+{
+    if (rc == TRIKE_EDOMAIN && diag && !diag->message[0]) {
+        snprintf(diag->file, sizeof diag->file, "%s", ev->model->source);
+        diag->line = diag->column = 0;
+        snprintf(diag->message, sizeof diag->message,
+                 "the model's matrices are not finite at u = %g m/s (a term in a power of the speed overflows)", u);
+    }
+    return rc;
+}
+
+int trike_eval_at(trike_eval *ev, double u, const trike_ss **sys, trike_diag *diag)
+{
+    return not_finite(ev, u, eval_at(ev, u, sys, diag), diag);
+}
+
 int trike_eval_state_matrix(trike_eval *ev, double u, const trike_mat **A, trike_diag *diag)
 {
     const trike_model *md = ev->model;
@@ -729,11 +747,11 @@ int trike_eval_state_matrix(trike_eval *ev, double u, const trike_mat **A, trike
     if (md->kind == TRIKE_KIND_SECOND_ORDER) {
         rc = pre_second_order_a(ev, u);
         if (rc != TRIKE_OK)
-            return rc;
+            return not_finite(ev, u, rc, diag);
     } else {
         rc = trike_spmat_eval(ev->pre ? &ev->pre_mat[0] : &md->mat[SS_A], u, &ev->ss.A);
         if (rc != TRIKE_OK)
-            return rc;
+            return not_finite(ev, u, rc, diag);
     }
     *A = &ev->ss.A;
     return TRIKE_OK;

@@ -12,7 +12,7 @@ int trike_parse_speed(const char *s, double *u)
     char *end;
     errno = 0;
     double v = strtod(s, &end);
-    if (end == s || errno == ERANGE || !isfinite(v))
+    if (end == s || !isfinite(v)) /* an overflow is inf; a subnormal (ERANGE too) is a number */
         return TRIKE_EINVAL;
     while (isspace((unsigned char)*end))
         end++;

@@ -64,6 +64,11 @@ int trike_spmat_eval(const trike_spmat *x, double u, trike_mat *out)
             for (int i = 0; i < x->rows; i++)
                 TRIKE_MAT_AT(*out, i, j) += f * TRIKE_MAT_AT(*t, i, j);
     }
+    /* a power of u that overflows (1/u of a subnormal u, u^2 of 1e200) makes no matrix */
+    for (int j = 0; j < x->cols; j++)
+        for (int i = 0; i < x->rows; i++)
+            if (!isfinite(TRIKE_MAT_AT(*out, i, j)))
+                return TRIKE_EDOMAIN;
     return TRIKE_OK;
 }
 

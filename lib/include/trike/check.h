@@ -53,9 +53,11 @@ void trike_check_free(trike_check_result *res);
 int trike_check_init(const trike_model *model, const char *model_ref, const double *speeds, int ns,
                      FILE *fp);
 /* The same for a model read with the overrides ov[0..nov) (--set), which the baseline records
- * under "set" (the last of a repeated key), so that a later check reads the same model. */
+ * under "set" (the last of a repeated key), so that a later check reads the same model; an
+ * evaluation that fails (a mass matrix singular at one of the speeds) fills diag (may be NULL)
+ * with the model file's line and column. */
 int trike_check_init_set(const trike_model *model, const char *model_ref, const trike_override *ov, size_t nov,
-                         const double *speeds, int ns, FILE *fp);
+                         const double *speeds, int ns, FILE *fp, trike_diag *diag);
 
 /* Table of expected, actual, difference and tolerance, failing rows marked. */
 int trike_check_write(const trike_check_result *res, trike_format fmt, FILE *fp);
