@@ -38,6 +38,9 @@ if(TRIKE_FUZZ)
   endif()
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
+  # small buffers and thresholds, so that inputs of a few KB reach what large files reach
+  # (the shard reader's refill, the model reader's matrix scanner)
+  add_compile_definitions(TRIKE_FUZZ_BUILD)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

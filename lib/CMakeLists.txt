@@ -37,6 +37,7 @@ set(TRIKE_SOURCES
   linalg/expm.c
   linalg/eig.c
   io/yaml.c
+  io/yaml_lift.c
   io/model.c
   io/table.c
   io/format.c

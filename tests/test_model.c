@@ -288,6 +288,8 @@ static void test_errors(void **state)
         {"format: trike/1\nkind: state_space\nA: [[1]]\nB: [[1]]\nD: [[0]]\n", TRIKE_EMODEL, 5, 6, "without C"},
         {"format: trike/1\nkind: state_space\nA: 5\nB: [[1]]\n", TRIKE_EMODEL, 3, 4, "list of rows"},
         {"format: trike/1\nkind: state_space\nA: [[1]]\nB: [[1]]\nA: [[2]]\n", TRIKE_EPARSE, 5, 1, "duplicate key"},
+        /* libfyaml 0.7.12 leaks on adjacent escaped quotes: refused before it parses */
+        {"format: trike/1\nname: 'it''''s'\n", TRIKE_EPARSE, 2, 10, "four single quotes"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         trike_diag d;
@@ -415,6 +417,130 @@ static void test_input_paths(void **state)
     assert_non_null(strstr(d.message, "YAML directives"));
 }
 
+
+/* ---- large matrices (read from the text, io/yaml_lift.h) ---------------------------------- */
+
+/* the token of entry (i, j): exact binary fractions in the spellings strtod and YAML accept */
+static void token(int i, int j, char *buf, size_t size)
+{
+    static const char *const forms[] = {"%.17g", "%+.17g", "%.6e", "%.3E"};
+    const double v = i == j ? -(double)(i + 1) : (double)((i * 7 + j * 3) % 11 - 5) / 8.0;
+    snprintf(buf, size, forms[(i + j) % 4], v);
+    if (v > -1 && v < 1 && v != 0 && (i + j) % 4 == 0) { /* "-.5", ".125": no leading zero */
+        char t[64];
+        snprintf(t, sizeof t, "%s", buf);
+        snprintf(buf, size, "%s%s", v < 0 ? "-" : "", t + (v < 0 ? 2 : 1));
+    }
+}
+
+/* A (n x n) written with rows separated by sep, B all ones, C the first state */
+static char *big_text(int n, const char *prefix, const char *sep, const char *suffix)
+{
+    size_t cap = (size_t)n * n * 32 + 4096, k = 0;
+    char *t = malloc(cap);
+    assert_non_null(t);
+    k += (size_t)snprintf(t + k, cap - k, "format: trike/1\nkind: state_space\n%s[", prefix);
+    for (int i = 0; i < n; i++) {
+        k += (size_t)snprintf(t + k, cap - k, "%s[", i ? sep : "");
+        for (int j = 0; j < n; j++) {
+            char tok[64];
+            token(i, j, tok, sizeof tok);
+            k += (size_t)snprintf(t + k, cap - k, "%s%s", j ? ", " : "", tok);
+        }
+        k += (size_t)snprintf(t + k, cap - k, "]");
+    }
+    k += (size_t)snprintf(t + k, cap - k, "]\nB: [");
+    for (int i = 0; i < n; i++)
+        k += (size_t)snprintf(t + k, cap - k, "%s[1]", i ? ", " : "");
+    k += (size_t)snprintf(t + k, cap - k, "]\nC: [[1");
+    for (int j = 1; j < n; j++)
+        k += (size_t)snprintf(t + k, cap - k, ", 0");
+    k += (size_t)snprintf(t + k, cap - k, "]]\n%s", suffix);
+    return t;
+}
+
+/* the 1-based line and column of the first occurrence of what in text */
+static void line_col(const char *text, const char *what, int *line, int *col)
+{
+    const char *at = strstr(text, what);
+    assert_non_null(at);
+    *line = 1;
+    *col = 1;
+    for (const char *p = text; p < at; p++) {
+        if (*p == '\n') {
+            ++*line;
+            *col = 1;
+        } else {
+            ++*col;
+        }
+    }
+}
+
+/* A 60-state model's matrices, in three layouts (one line; a row a line; the value on the
+ * next line), read entry for entry as strtod reads their text; an override into one; errors
+ * in and after them at the file:line:column of the node, as for small matrices; a file with a
+ * block scalar (read without the text scanner) gives the same matrix. */
+static void test_large_matrices(void **state)
+{
+    (void)state;
+    const int n = 60;
+    const char *layouts[][2] = {{"A: ", ", "}, {"A: ", ",\n   "}, {"A:\n  ", ",\n  "},
+                                {"description: |\n  a model\nA: ", ", "}};
+    for (size_t l = 0; l < sizeof layouts / sizeof layouts[0]; l++) {
+        char *text = big_text(n, layouts[l][0], layouts[l][1], "");
+        trike_override ov = {"A.2.3", "7"};
+        for (int with_ov = 0; with_ov < 2; with_ov++) {
+            trike_model *m = read_ok(text, &ov, (size_t)with_ov);
+            trike_eval *ev = NULL;
+            const trike_ss *sys;
+            assert_int_equal(trike_eval_alloc(m, &ev), TRIKE_OK);
+            assert_int_equal(trike_eval_at(ev, 1.0, &sys, NULL), TRIKE_OK);
+            assert_int_equal(sys->n, n);
+            for (int i = 0; i < n; i++)
+                for (int j = 0; j < n; j++) {
+                    char tok[64];
+                    token(i, j, tok, sizeof tok);
+                    const double want = with_ov && i == 1 && j == 2 ? 7.0 : strtod(tok, NULL);
+                    if (TRIKE_MAT_AT(sys->A, i, j) != want)
+                        fail_msg("layout %zu: A[%d][%d] = %.17g, the text says %s", l, i + 1, j + 1,
+                                 TRIKE_MAT_AT(sys->A, i, j), tok);
+                }
+            assert_true(TRIKE_MAT_AT(sys->B, n - 1, 0) == 1.0);
+            trike_eval_free(ev);
+            trike_model_free(m);
+        }
+        free(text);
+    }
+    /* errors: an unknown key after the matrix, at its own line; A that is not square, at A's
+       first number */
+    trike_diag d;
+    char *text = big_text(n, "A: ", ",\n   ", "bogus: 1\n");
+    int line, col;
+    read_bad(text, NULL, 0, &d);
+    line_col(text, "bogus", &line, &col);
+    assert_int_equal(d.line, line);
+    assert_int_equal(d.column, 1);
+    assert_non_null(strstr(d.message, "unknown key 'bogus'"));
+    free(text);
+    /* E of 60 x 59 (read from the text too): the message points at its first number */
+    char e[60 * 59 * 8 + 64];
+    size_t k = (size_t)snprintf(e, sizeof e, "E: [");
+    for (int i = 0; i < n; i++) {
+        k += (size_t)snprintf(e + k, sizeof e - k, "%s[", i ? ", " : "");
+        for (int j = 0; j < n - 1; j++)
+            k += (size_t)snprintf(e + k, sizeof e - k, "%s%d", j ? ", " : "", i == j ? 1 : 0);
+        k += (size_t)snprintf(e + k, sizeof e - k, "]");
+    }
+    snprintf(e + k, sizeof e - k, "]\n");
+    text = big_text(n, "A: ", ", ", e);
+    read_bad(text, NULL, 0, &d);
+    line_col(text, "E: ", &line, &col);
+    assert_int_equal(d.line, line);
+    assert_int_equal(d.column, 6); /* "E: [[" then the first number */
+    assert_non_null(strstr(d.message, "E must be 60x60, it is 60x59"));
+    free(text);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -426,6 +552,7 @@ int main(void)
         cmocka_unit_test(test_errors),
         cmocka_unit_test(test_singular_mass),
         cmocka_unit_test(test_input_paths),
+        cmocka_unit_test(test_large_matrices),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

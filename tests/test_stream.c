@@ -211,12 +211,54 @@ static void test_write_errors(void **state)
         unsetenv("TMPDIR");
 }
 
+
+/* a state_space model of n states: A with short entries, B ones */
+static void write_model(const char *path, int n)
+{
+    FILE *fp = fopen(path, "w");
+    assert_non_null(fp);
+    fputs("format: trike/1\nkind: state_space\nA: [", fp);
+    for (int i = 0; i < n; i++) {
+        fputs(i ? ", [" : "[", fp);
+        for (int j = 0; j < n; j++)
+            fprintf(fp, "%s%g", j ? ", " : "", i == j ? -(double)(i + 1) : ((i * 7 + j * 3) % 11 - 5) / 8.0);
+        fputs("]", fp);
+    }
+    fputs("]\nB: [", fp);
+    for (int i = 0; i < n; i++)
+        fputs(i ? ", [1]" : "[1]", fp);
+    fputs("]\n", fp);
+    assert_int_equal(fclose(fp), 0);
+}
+
+/* The model reader (issue 14 item 11): a 600-state model, 3.6 x 10^5 entries, costs at most
+ * 64 bytes an entry more than a 60-state one (the text twice, the entries as read and as the
+ * model keeps them); libfyaml's node per number made it 350. */
+static void test_model_memory(void **state)
+{
+    (void)state;
+    char small[64], big[64];
+    snprintf(small, sizeof small, "/tmp/trike-mem-%ld-60.yaml", (long)getpid());
+    snprintf(big, sizeof big, "/tmp/trike-mem-%ld-600.yaml", (long)getpid());
+    write_model(small, 60);
+    write_model(big, 600);
+    const char *a[] = {"info", small, NULL}, *b[] = {"info", big, NULL};
+    const long ka = peak_kb(a), kb = peak_kb(b), entries = 600L * 600 - 60L * 60;
+    if ((kb - ka) * 1024 > 64 * entries)
+        fail_msg("the 600-state model took %ld KiB, the 60-state one %ld KiB: %.0f bytes an entry", kb, ka,
+                 (kb - ka) * 1024.0 / entries);
+    print_message("model reader: %.1f bytes an entry\n", (kb - ka) * 1024.0 / entries);
+    remove(small);
+    remove(big);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_memory_flat),
         cmocka_unit_test(test_json_passes),
         cmocka_unit_test(test_write_errors),
+        cmocka_unit_test(test_model_memory),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

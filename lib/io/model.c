@@ -326,7 +326,7 @@ static int read_model(const char *file, const char *text, size_t len, const trik
     if (diag)
         memset(diag, 0, sizeof *diag);
     trike_yaml y;
-    int rc = trike_yaml_open(&y, file, text, len, diag);
+    int rc = trike_yaml_open_model(&y, file, text, len, diag);
     if (rc != TRIKE_OK)
         return rc;
     trike_model *md = calloc(1, sizeof *md);

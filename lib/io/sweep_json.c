@@ -18,8 +18,13 @@
 #include "trike/sweep.h"
 
 /* The text, whole in memory (fp == NULL) or read through a 1 MB buffer with at least LOOK
-   bytes ahead of p (or the end of the file): every token of trike's layout is shorter. */
+   bytes ahead of p (or the end of the file): every token of trike's layout is shorter. Fuzz
+   builds use 512 bytes, so that inputs of a few KB cross refills. */
+#ifdef TRIKE_FUZZ_BUILD
+enum { LOOK = 128, BUFSZ = 512 };
+#else
 enum { LOOK = 128, BUFSZ = 1 << 20 };
+#endif
 
 typedef struct cursor {
     const char *p, *end;

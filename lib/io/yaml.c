@@ -14,6 +14,7 @@
 #include <string.h>
 #include <strings.h>
 #include "io/yaml.h"
+#include "io/yaml_lift.h"
 #include "trike/io.h"
 
 static void diag_set(trike_diag *d, const char *file, int line, int col, const char *msg)
@@ -144,6 +145,12 @@ static int check_text(const char *t, size_t len, int *line, int *col, const char
             *why = "YAML directives (lines starting with '%') are not supported in trike files";
             return 1;
         }
+        /* libfyaml 0.7.12 loses memory formatting a single-quoted scalar with adjacent escaped
+           quotes ('a''''b', found by tests/fuzz/fuzz_model): no trike text needs four in a row */
+        if (c == '\'' && i + 3 < len && t[i + 1] == '\'' && t[i + 2] == '\'' && t[i + 3] == '\'') {
+            *why = "four single quotes in a row (libfyaml 0.7.12 mishandles them): write the text another way";
+            return 1;
+        }
         if (extra < 0 || (extra == 1 && c < 0xC2) || i + (size_t)extra >= len + (extra ? 0 : 1)) {
             *why = "not valid UTF-8 text";
             return 1;
@@ -165,8 +172,31 @@ static int check_text(const char *t, size_t len, int *line, int *col, const char
     return 0;
 }
 
+static int open_text(trike_yaml *y, const char *file, const char *text, size_t len, int lift, trike_diag *diag);
+static int parse(trike_yaml *y, const char *text, size_t len);
+
 int trike_yaml_open(trike_yaml *y, const char *file, const char *text, size_t len,
                     trike_diag *diag)
+{
+    return open_text(y, file, text, len, 0, diag);
+}
+
+int trike_yaml_open_model(trike_yaml *y, const char *file, const char *text, size_t len,
+                          trike_diag *diag)
+{
+    return open_text(y, file, text, len, 1, diag);
+}
+
+static void unlift(trike_yaml *y)
+{
+    trike_yaml_lift_free(y->lift, y->nlift);
+    free(y->mod);
+    y->lift = NULL;
+    y->mod = NULL;
+    y->nlift = 0;
+}
+
+static int open_text(trike_yaml *y, const char *file, const char *text, size_t len, int lift, trike_diag *diag)
 {
     memset(y, 0, sizeof *y);
     y->file = file;
@@ -192,6 +222,33 @@ int trike_yaml_open(trike_yaml *y, const char *file, const char *text, size_t le
             return len ? TRIKE_EPARSE : TRIKE_EMODEL;
         }
     }
+    y->text = text;
+    if (lift && trike_yaml_lift_scan(text, len, &y->mod, &y->lift, &y->nlift) != TRIKE_OK) {
+        diag_set(diag, file, 0, 0, "out of memory");
+        trike_yaml_close(y);
+        return TRIKE_ENOMEM;
+    }
+    int rc = TRIKE_OK;
+    if (y->mod) { /* lifted: should the text not parse so, it is parsed as it is (and fails there) */
+        rc = parse(y, y->mod, len);
+        if (rc != TRIKE_OK && rc != TRIKE_ENOMEM) {
+            unlift(y);
+            if (diag)
+                memset(diag, 0, sizeof *diag);
+        }
+    }
+    if (!y->mod)
+        rc = parse(y, text, len);
+    if (rc != TRIKE_OK)
+        trike_yaml_close(y);
+    return rc;
+}
+
+/* text into y->doc and y->root, failures into y->diag */
+static int parse(trike_yaml *y, const char *text, size_t len)
+{
+    const char *file = y->file;
+    trike_diag *diag = y->diag;
     struct diag_capture cap = {0};
     struct fy_diag_cfg dc;
     fy_diag_cfg_default(&dc);
@@ -229,8 +286,11 @@ int trike_yaml_open(trike_yaml *y, const char *file, const char *text, size_t le
         }
     }
     fy_diag_unref(fyd);
-    if (rc != TRIKE_OK)
-        trike_yaml_close(y);
+    if (rc != TRIKE_OK && y->doc) {
+        fy_document_destroy(y->doc);
+        y->doc = NULL;
+        y->root = NULL;
+    }
     return rc;
 }
 
@@ -239,6 +299,7 @@ void trike_yaml_close(trike_yaml *y)
     if (y->doc)
         fy_document_destroy(y->doc);
     y->doc = NULL;
+    unlift(y);
     free(y->buf);
     y->buf = NULL;
     y->root = NULL;
@@ -254,10 +315,51 @@ static int override_of(const trike_yaml *y, struct fy_node *n)
     return -1;
 }
 
+/* the lifted matrix that node n stands for, or NULL: the double-quoted string at its bytes */
+static const trike_yaml_lift *lifted(const trike_yaml *y, struct fy_node *n)
+{
+    if (!y->nlift || !n || fy_node_get_type(n) != FYNT_SCALAR || fy_node_get_style(n) != FYNS_DOUBLE_QUOTED)
+        return NULL;
+    struct fy_token *tok = fy_node_get_scalar_token(n);
+    const struct fy_mark *m = tok ? fy_token_start_mark(tok) : NULL;
+    if (!m || m->input_pos == 0)
+        return NULL;
+    const size_t at = m->input_pos - 1; /* the opening quote */
+    size_t lo = 0, hi = y->nlift;
+    while (lo < hi) {
+        const size_t mid = lo + (hi - lo) / 2;
+        if (y->lift[mid].at < at)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo < y->nlift && y->lift[lo].at == at ? &y->lift[lo] : NULL;
+}
+
+/* the 1-based line and column of byte pos of the text */
+static void where_pos(const trike_yaml *y, size_t pos, int *line, int *column)
+{
+    int l = 1, c = 1;
+    for (size_t i = 0; i < pos && i < y->len; i++) {
+        if (y->text[i] == '\n') {
+            l++;
+            c = 1;
+        } else {
+            c++;
+        }
+    }
+    *line = l;
+    *column = c;
+}
+
 void trike_yaml_where(const trike_yaml *y, struct fy_node *n, int *line, int *column)
 {
-    (void)y;
     *line = *column = 0;
+    const trike_yaml_lift *lf = lifted(y, n);
+    if (lf) { /* where its first number is, as for a matrix of nodes */
+        where_pos(y, lf->first, line, column);
+        return;
+    }
     for (struct fy_node *start = n; start; start = fy_node_get_parent(start)) {
         struct fy_node *c = start;
         while (c) {
@@ -423,6 +525,12 @@ int trike_yaml_string(trike_yaml *y, struct fy_node *n, const char *what, char *
 /* rows x cols of a list of rows, checking that it is one */
 static int matrix_shape(trike_yaml *y, struct fy_node *n, const char *what, int *rows, int *cols)
 {
+    const trike_yaml_lift *lf = lifted(y, n);
+    if (lf) {
+        *rows = lf->rows;
+        *cols = lf->cols;
+        return TRIKE_OK;
+    }
     if (!n || fy_node_get_type(n) != FYNT_SEQUENCE || fy_node_sequence_item_count(n) == 0)
         return trike_yaml_fail(y, n, TRIKE_EMODEL,
                                "%s must be a matrix written as a list of rows, e.g. [[1, 0], [0, 1]]",
@@ -459,6 +567,14 @@ int trike_yaml_matrix(trike_yaml *y, struct fy_node *n, const char *what, int ro
     rc = trike_mat_alloc(&m, r, c);
     if (rc != TRIKE_OK)
         return trike_yaml_fail(y, n, rc, "out of memory reading %s", what);
+    const trike_yaml_lift *lf = lifted(y, n);
+    if (lf) { /* read from the text already: row-major into the column-major matrix */
+        for (int i = 0; i < r; i++)
+            for (int j = 0; j < c; j++)
+                TRIKE_MAT_AT(m, i, j) = lf->v[(size_t)i * (size_t)c + (size_t)j];
+        *out = m;
+        return TRIKE_OK;
+    }
     /* sequences walked with their iterators: one pass over the entries (get_by_index walks
        from the head, which made a 2000-state matrix O(n^3): 30 s) */
     void *rit = NULL;
@@ -534,7 +650,7 @@ int trike_yaml_spmat(trike_yaml *y, struct fy_node *n, const char *what, int row
     memset(out, 0, sizeof *out);
     out->rows = r;
     out->cols = c;
-    if (fy_node_get_type(n) == FYNT_SEQUENCE)
+    if (fy_node_get_type(n) == FYNT_SEQUENCE || lifted(y, n))
         return trike_yaml_matrix(y, n, what, r, c, &out->term[0 - TRIKE_SPMAT_PMIN]);
     void *it = NULL;
     struct fy_node_pair *p;
@@ -674,6 +790,29 @@ int trike_yaml_apply_overrides(trike_yaml *y, const trike_override *ov, size_t n
     }
     y->ov = ov;
     y->nov = 0;
+    /* an override into a lifted matrix (M.1.2) needs its nodes: the text is parsed again as it is */
+    for (size_t k = 0; y->nlift && k < nov; k++) {
+        char path[256];
+        if (!ov[k].key || strlen(ov[k].key) >= sizeof path)
+            continue;
+        snprintf(path, sizeof path, "%s", ov[k].key);
+        struct fy_node *cur = y->root;
+        char *save = NULL;
+        for (char *comp = strtok_r(path, ".", &save); comp && cur; comp = strtok_r(NULL, ".", &save)) {
+            if (lifted(y, cur)) {
+                fy_document_destroy(y->doc);
+                y->doc = NULL;
+                y->root = NULL;
+                unlift(y);
+                int rc = parse(y, y->text, y->len);
+                if (rc != TRIKE_OK)
+                    return rc;
+                break;
+            }
+            enum fy_node_type t = fy_node_get_type(cur);
+            cur = t == FYNT_MAPPING ? trike_yaml_get(cur, comp, NULL) : t == FYNT_SEQUENCE ? seq_element(cur, comp) : NULL;
+        }
+    }
     for (size_t k = 0; k < nov; k++) {
         const trike_override *o = &ov[k];
         char path[256];

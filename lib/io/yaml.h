@@ -21,6 +21,11 @@ typedef struct trike_yaml {
     const trike_override *ov;
     char *buf; /* the file's bytes (the document refers to them) */
     size_t len; /* the text's length in bytes */
+    const char *text; /* the text (buf, or the caller's) */
+    /* large matrices read from the text (io/yaml_lift.h): the document is of mod */
+    size_t nlift;
+    struct trike_yaml_lift *lift;
+    char *mod;
 } trike_yaml;
 
 /* The largest model, baseline or shard file read: larger ones are refused before reading. */
@@ -37,6 +42,11 @@ int trike_yaml_read_all(const char *file, char **out, size_t *len, char *msg, si
  * TRIKE_EPARSE, TRIKE_ENOMEM. */
 int trike_yaml_open(trike_yaml *y, const char *file, const char *text, size_t len,
                     trike_diag *diag);
+/* The same for a model file: its large numeric matrices are read from the text rather than
+ * as libfyaml nodes (io/yaml_lift.h; 8 bytes a number instead of about 340), which the
+ * matrix readers below and the overrides handle as the nodes they replace. */
+int trike_yaml_open_model(trike_yaml *y, const char *file, const char *text, size_t len,
+                          trike_diag *diag);
 void trike_yaml_close(trike_yaml *y);
 
 /* The node at a dotted KEY path of the document (as --set names it), or NULL. */
