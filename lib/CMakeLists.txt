@@ -78,7 +78,8 @@ target_include_directories(trike_obj
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
          $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(trike_obj PRIVATE TRIKE_BUILDING)
+# only what lib/include/trike/ declares is exported (trike/export.h)
+set_target_properties(trike_obj PROPERTIES C_VISIBILITY_PRESET hidden)
 target_link_libraries(trike_obj PUBLIC PkgConfig::TRIKE_LAPACKE PkgConfig::TRIKE_OPENBLAS
                                        PkgConfig::TRIKE_FYAML PkgConfig::TRIKE_FFTW Threads::Threads m)
 # PLplot's headers only: the library is opened with dlopen by the first plot

@@ -526,7 +526,19 @@ typedef long long v4i __attribute__((vector_size(32)));
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__)
 __attribute__((target_clones("avx2", "default")))
 #endif
+static int eval_clone(freq_modal *fm, double complex s, double rtol, double complex *G);
+
+/* a static clone behind a plain function: GCC 12 gives a non-static target_clones function's
+   ifunc default visibility whatever -fvisibility says, which exported it from libtrike.so */
 int freq_modal_eval(freq_modal *fm, double complex s, double rtol, double complex *G)
+{
+    return eval_clone(fm, s, rtol, G);
+}
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+static int eval_clone(freq_modal *fm, double complex s, double rtol, double complex *G)
 {
     if (!fm->usable || !(rtol > 0.0))
         return 0;

@@ -15,9 +15,12 @@
 #include "trike/io.h"
 #include "trike/model.h"
 
+#include "trike/export.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
+TRIKE_API_BEGIN
 
 typedef enum trike_check_status {
     TRIKE_CHECK_PASS = 0,
@@ -64,6 +67,7 @@ int trike_check_write(const trike_check_result *res, trike_format fmt, FILE *fp)
 /* JUnit XML: one testcase per row, failures with a message. */
 int trike_check_write_junit(const trike_check_result *res, const char *suite, FILE *fp);
 
+TRIKE_API_END
 #ifdef __cplusplus
 }
 #endif

@@ -18,9 +18,12 @@
 
 #include <stddef.h>
 
+#include "trike/export.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
+TRIKE_API_BEGIN
 
 #define TRIKE_DTOA_SIZE 32 /* bytes buf needs: "-2.2250738585072014e-308" and its NUL fit */
 
@@ -31,6 +34,7 @@ size_t trike_dtoa(double v, char *buf);
  * Returns 0 for a finite v, -1 for inf/nan (digits and exp10 then 0). *neg: the sign bit. */
 int trike_dtoa_decimal(double v, unsigned long long *digits, int *exp10, int *neg);
 
+TRIKE_API_END
 #ifdef __cplusplus
 }
 #endif

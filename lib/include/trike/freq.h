@@ -16,9 +16,12 @@
 #include <complex.h>
 #include "trike/ss.h"
 
+#include "trike/export.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
+TRIKE_API_BEGIN
 
 typedef struct trike_freq_ws trike_freq_ws;
 
@@ -63,6 +66,7 @@ int trike_freq_outputs(const trike_freq_ws *ws);
 /* Flop count of one trike_freq_eval (the 8 n^2-per-column model of docs/performance.md). */
 double trike_freq_flops(int n, int m, int p);
 
+TRIKE_API_END
 #ifdef __cplusplus
 }
 #endif

@@ -16,9 +16,12 @@
 #include "trike/tf.h"
 #include "trike/margin.h"
 
+#include "trike/export.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
+TRIKE_API_BEGIN
 
 typedef enum trike_format {
     TRIKE_FORMAT_TABLE = 0, /* aligned columns for people */
@@ -214,6 +217,7 @@ int trike_bode_write_many(const trike_bode *b, const trike_channel_info *ch, int
 int trike_margins_write(const trike_margins *mg, const trike_channel_info *ch, int n,
                         trike_format fmt, FILE *fp);
 
+TRIKE_API_END
 #ifdef __cplusplus
 }
 #endif

@@ -20,9 +20,12 @@
 
 #include "trike/model.h"
 
+#include "trike/export.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
+TRIKE_API_BEGIN
 
 #define TRIKE_LIMITS_MAX_SURFACES 8
 #define TRIKE_LIMITS_MAX_INPUTS 16
@@ -61,6 +64,7 @@ typedef struct trike_limits {
 int trike_limits_compute(const trike_model *model, double u, double radius, const double *mu,
                          int nmu, trike_limits *out);
 
+TRIKE_API_END
 #ifdef __cplusplus
 }
 #endif

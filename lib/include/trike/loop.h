@@ -24,9 +24,12 @@
 
 #include "trike/ss.h"
 
+#include "trike/export.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
+TRIKE_API_BEGIN
 
 typedef enum trike_loop_kind { TRIKE_LOOP_TERMS = 0, TRIKE_LOOP_STATE = 1 } trike_loop_kind;
 
@@ -58,6 +61,7 @@ int trike_loop_ss_alloc(const trike_loop *lp, int n, const trike_names *states, 
  * outputs as the loop was set up for). TRIKE_EINVAL on mismatched dimensions. */
 int trike_loop_apply(const trike_loop *lp, const trike_ss *sys, trike_ss *out);
 
+TRIKE_API_END
 #ifdef __cplusplus
 }
 #endif

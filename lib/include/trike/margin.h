@@ -33,9 +33,12 @@
 
 #include "trike/ss.h"
 
+#include "trike/export.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
+TRIKE_API_BEGIN
 
 typedef enum trike_crossing_kind {
     TRIKE_CROSS_GAIN = 0,  /* |L| = 1: a phase margin */
@@ -78,6 +81,7 @@ void trike_margins_ws_free(trike_margins_ws *ws);
 int trike_margins_compute(const trike_ss *sys, int input, int output, trike_margins *mg,
                           trike_margins_ws *ws);
 
+TRIKE_API_END
 #ifdef __cplusplus
 }
 #endif

@@ -9,9 +9,12 @@
 
 #include <stddef.h>
 
+#include "trike/export.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
+TRIKE_API_BEGIN
 
 typedef struct trike_mat {
     int rows;
@@ -45,6 +48,7 @@ double trike_mat_max_abs(const trike_mat *m);
 /* 1 when every entry is finite, 0 otherwise. */
 int trike_mat_all_finite(const trike_mat *m);
 
+TRIKE_API_END
 #ifdef __cplusplus
 }
 #endif

@@ -21,9 +21,12 @@
 #include <complex.h>
 #include "trike/mat.h"
 
+#include "trike/export.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
+TRIKE_API_BEGIN
 
 #define TRIKE_MODE_MAX_DOMINANT 4
 #define TRIKE_MODE_DOMINANT_RATIO 0.3
@@ -90,6 +93,7 @@ int trike_modal(const trike_mat *A, int flags, trike_modes *out, trike_modal_ws 
 int trike_eig_sensitivity(const trike_modes *modes, const trike_modal_ws *ws, const trike_mat *const *dA, int nd,
                           double complex *out);
 
+TRIKE_API_END
 #ifdef __cplusplus
 }
 #endif

@@ -14,9 +14,12 @@
 #include "trike/ss.h"
 #include "trike/sos.h"
 
+#include "trike/export.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
+TRIKE_API_BEGIN
 
 typedef enum trike_kind {
     TRIKE_KIND_STATE_SPACE = 0,
@@ -165,6 +168,7 @@ int trike_param_deriv_at(trike_param_deriv *d, double u, const trike_mat **dA, t
 int trike_param_deriv_critical(trike_param_deriv *d, const trike_model *model, double u_crit,
                                double complex lam, double *dudp, trike_diag *diag);
 
+TRIKE_API_END
 #ifdef __cplusplus
 }
 #endif

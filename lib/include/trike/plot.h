@@ -13,9 +13,12 @@
 #include "trike/tf.h"
 #include "trike/io.h"
 
+#include "trike/export.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
+TRIKE_API_BEGIN
 
 /* Bode plot: magnitude (dB) and phase (deg) panes on a log frequency axis in Hz.
  * The plot is drawn beside path and renamed onto it once complete (a device is copied to),
@@ -62,6 +65,7 @@ int trike_plot_sweep(const struct trike_sweep *sw, const char *path, trike_diag 
 /* The same with the model's name (NULL or "": none) leading the panes' titles. */
 int trike_plot_sweep_named(const struct trike_sweep *sw, const char *model_name, const char *path, trike_diag *diag);
 
+TRIKE_API_END
 #ifdef __cplusplus
 }
 #endif

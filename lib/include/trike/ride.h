@@ -13,9 +13,12 @@
 #include "trike/ss.h"
 #include "trike/status.h"
 
+#include "trike/export.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
+TRIKE_API_BEGIN
 
 /* |Wk| and Wk(j 2 pi f) of ISO 2631-1 at f Hz. */
 double complex trike_wk(double f);
@@ -69,6 +72,7 @@ void trike_ride_stream_free(trike_ride_stream *rs);
 /* ISO 2631-1 Annex C comfort category of a weighted RMS acceleration (m/s^2). */
 const char *trike_comfort_category(double aw_rms);
 
+TRIKE_API_END
 #ifdef __cplusplus
 }
 #endif

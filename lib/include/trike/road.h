@@ -28,9 +28,12 @@
 
 #include <stddef.h>
 
+#include "trike/export.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
+TRIKE_API_BEGIN
 
 typedef enum trike_road_kind {
     TRIKE_ROAD_HAVERSINE = 0,
@@ -102,6 +105,7 @@ double trike_road_coherence(const trike_road *road, double n, double separation)
 /* x K1(x) for x >= 0 (K1 the modified Bessel function of the second kind; 1 at x = 0). */
 double trike_xk1(double x);
 
+TRIKE_API_END
 #ifdef __cplusplus
 }
 #endif

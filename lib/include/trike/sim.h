@@ -15,9 +15,12 @@
 #include <stddef.h>
 #include "trike/ss.h"
 
+#include "trike/export.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
+TRIKE_API_BEGIN
 
 typedef struct trike_expm_ws trike_expm_ws;
 int trike_expm_ws_alloc(trike_expm_ws **ws, int n);
@@ -98,6 +101,7 @@ void trike_step_acc_init(trike_step_acc *a, double yf);
 void trike_step_acc_add(trike_step_acc *a, const double *t, const double *y, int n, size_t stride);
 int trike_step_acc_finish(const trike_step_acc *a, trike_step_info *out); /* TRIKE_EINVAL: n < 2 */
 
+TRIKE_API_END
 #ifdef __cplusplus
 }
 #endif

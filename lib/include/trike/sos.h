@@ -20,9 +20,12 @@
 
 #include "trike/ss.h"
 
+#include "trike/export.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
+TRIKE_API_BEGIN
 
 /* Below this reciprocal condition number of the (equilibrated) mass matrix, fewer than about
  * four significant digits of M^-1 K survive in double precision: the model is rejected. */
@@ -75,6 +78,7 @@ int trike_sos_ss_alloc(const trike_sos *sos, trike_ss *ss);
  * Allocates nothing. */
 int trike_sos_to_ss(const trike_sos *sos, trike_ss *ss, trike_sos_ws *ws, double *rcond);
 
+TRIKE_API_END
 #ifdef __cplusplus
 }
 #endif

@@ -10,9 +10,12 @@
 
 #include "trike/mat.h"
 
+#include "trike/export.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
+TRIKE_API_BEGIN
 
 /* An owned list of names; name[i] are NUL-terminated strings owned by the list. */
 typedef struct trike_names {
@@ -46,6 +49,7 @@ typedef struct trike_ss {
 int trike_ss_alloc(trike_ss *sys, int n, int m, int p, int descriptor);
 void trike_ss_free(trike_ss *sys);
 
+TRIKE_API_END
 #ifdef __cplusplus
 }
 #endif

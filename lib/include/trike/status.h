@@ -7,9 +7,12 @@
 #ifndef TRIKE_STATUS_H
 #define TRIKE_STATUS_H
 
+#include "trike/export.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
+TRIKE_API_BEGIN
 
 /* ENTRY(name, value, message) */
 #define TRIKE_STATUS_LIST(ENTRY)                                                         \
@@ -51,6 +54,7 @@ typedef struct trike_diag {
 /* Formats "file:line:column: message" (parts that are unknown are left out) into buf. */
 void trike_diag_format(const trike_diag *diag, char *buf, unsigned long size);
 
+TRIKE_API_END
 #ifdef __cplusplus
 }
 #endif

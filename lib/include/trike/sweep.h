@@ -21,9 +21,12 @@
 #include <complex.h>
 #include "trike/model.h"
 
+#include "trike/export.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
+TRIKE_API_BEGIN
 
 typedef enum trike_critical_kind {
     TRIKE_CRIT_DESTABILISING = 0, /* Re lambda goes from < 0 to > 0 as the speed rises */
@@ -133,6 +136,7 @@ int trike_sweep_read_json(const char *path, trike_sweep *out, trike_diag *diag);
  * into memory, by the general reader). */
 int trike_sweep_read_json_spooled(const char *path, trike_sweep *out, trike_diag *diag);
 
+TRIKE_API_END
 #ifdef __cplusplus
 }
 #endif

@@ -18,9 +18,12 @@
 #include "trike/ss.h"
 #include "trike/freq.h"
 
+#include "trike/export.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
+TRIKE_API_BEGIN
 
 /* Above this order the coefficients of num/den are too ill-conditioned to rebuild H: the
  * result says so (coeff_warning). */
@@ -109,6 +112,7 @@ void trike_bode_free(trike_bode *b);
 int trike_bode_compute(const trike_tf *tf, trike_freq_ws *fw, const double *w, int nw,
                        trike_bode *b);
 
+TRIKE_API_END
 #ifdef __cplusplus
 }
 #endif

@@ -15,9 +15,12 @@
 #include "trike/model.h"
 #include "trike/sweep.h"
 
+#include "trike/export.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
+TRIKE_API_BEGIN
 
 #define TRIKE_VARY_MAX_AXES 2
 #define TRIKE_VARY_MAX_POINTS 1000000
@@ -77,6 +80,7 @@ int trike_vary_write(const trike_vary *v, trike_format fmt, FILE *fp);
  * onset speed of instability (white: stable over the speeds) and a colour bar. */
 int trike_plot_vary(const trike_vary *v, const char *path, trike_diag *diag);
 
+TRIKE_API_END
 #ifdef __cplusplus
 }
 #endif

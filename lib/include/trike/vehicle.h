@@ -17,9 +17,12 @@
 
 struct trike_loop;
 
+#include "trike/export.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
+TRIKE_API_BEGIN
 
 /* ---- quarter car (theory.md 7) ------------------------------------------------------------ */
 
@@ -165,6 +168,7 @@ const char *trike_model_unit(const trike_model *model, const char *name);
  * when the model has no camber_control. */
 int trike_loop_camber(const trike_model *model, struct trike_loop *lp, char *msg, size_t msgsize);
 
+TRIKE_API_END
 #ifdef __cplusplus
 }
 #endif

@@ -1,0 +1,36 @@
+# libtrike.so exports exactly the functions the public headers declare (trike/export.h):
+#   cmake -DLIB=libtrike.so -DHEADERS="h1;h2;..." -DNM=nm -P exports.cmake
+# A private function that leaks out (declared only under lib/<layer>/) and a public one that
+# is not exported (its definition not seeing its header) both fail, by name.
+execute_process(COMMAND ${NM} -D --defined-only ${LIB} OUTPUT_VARIABLE out RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "${NM} failed on ${LIB}")
+endif()
+string(REGEX MATCHALL "[0-9a-f]+ [TiW] [A-Za-z_][A-Za-z0-9_.]*" lines "${out}")
+set(exported "")
+foreach(l ${lines})
+  string(REGEX REPLACE "^[0-9a-f]+ [TiW] " "" name "${l}")
+  list(APPEND exported ${name})
+endforeach()
+set(declared "")
+foreach(h ${HEADERS})
+  file(READ ${h} text)
+  string(REGEX REPLACE "/\\*([^*]|\\*+[^*/])*\\*+/" "" text "${text}") # comments
+  string(REGEX MATCHALL "trike_[a-z0-9_]+[ \t\n]*\\(" calls "${text}")
+  foreach(c ${calls})
+    string(REGEX REPLACE "[ \t\n]*\\($" "" name "${c}")
+    list(APPEND declared ${name})
+  endforeach()
+endforeach()
+list(REMOVE_DUPLICATES exported)
+list(REMOVE_DUPLICATES declared)
+set(extra ${exported})
+list(REMOVE_ITEM extra ${declared})
+set(missing ${declared})
+list(REMOVE_ITEM missing ${exported})
+list(LENGTH exported ne)
+if(extra OR missing)
+  message(FATAL_ERROR "libtrike.so exports what no public header declares: [${extra}]\n"
+                      "public functions it does not export: [${missing}]")
+endif()
+message(STATUS "libtrike.so exports ${ne} functions, each declared in lib/include/trike/")
