@@ -6,6 +6,7 @@
 #include <string.h>
 #include <strings.h>
 #include "trike/io.h"
+#include "linalg/consts.h"
 
 int trike_parse_speed(const char *s, double *u)
 {
@@ -135,7 +136,7 @@ int trike_parse_freqs(const char *s, int rad, double **out, int *n)
 {
     *out = NULL;
     *n = 0;
-    const double f = rad ? 1.0 : 6.283185307179586476925286766559;
+    const double f = rad ? 1.0 : TRIKE_TWO_PI;
     char buf[4097], *mid, *last;
     int r = split_range(s, buf, &mid, &last);
     if (r < 0)

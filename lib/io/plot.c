@@ -11,6 +11,7 @@
 #include "trike/plot.h"
 #include "trike/sweep.h"
 #include "trike/vary.h"
+#include "linalg/consts.h"
 
 static pthread_mutex_t plot_lock = PTHREAD_MUTEX_INITIALIZER;
 static const trike_plplot *P; /* PLplot, loaded by the first plot_open */
@@ -333,7 +334,7 @@ static void mark_margins(const trike_bode *b, const trike_margins *mg, int r, in
     P->plschr(0, 0.65);
     P->plwidth(1.5);
     if (pane == 0 && mg->has_gm && mg->w_pc > 0.0 && isfinite(mg->w_pc)) {
-        const double xv = log10(mg->w_pc / 6.283185307179586476925286766559);
+        const double xv = log10(mg->w_pc / TRIKE_TWO_PI);
         if (xv >= xlo && xv <= xhi) {
             PLFLT sx[2] = {xv, xv}, sy[2] = {fmax(fmin(-mg->gm_db, hi), lo), fmax(fmin(0.0, hi), lo)};
             P->plline(2, sx, sy);
@@ -342,7 +343,7 @@ static void mark_margins(const trike_bode *b, const trike_margins *mg, int r, in
         }
     }
     if (pane == 1 && mg->has_pm && mg->w_gc > 0.0 && isfinite(mg->w_gc)) {
-        const double xv = log10(mg->w_gc / 6.283185307179586476925286766559);
+        const double xv = log10(mg->w_gc / TRIKE_TWO_PI);
         if (xv >= xlo && xv <= xhi) {
             const double ph = phase_at(&b[r], mg->w_gc), ref = -180.0 + 360.0 * round((ph + 180.0) / 360.0);
             PLFLT sx[2] = {xv, xv}, sy[2] = {fmax(fmin(ref, hi), lo), fmax(fmin(ph, hi), lo)};
@@ -376,7 +377,7 @@ int trike_plot_bode_margins(const trike_bode *b, const trike_channel_info *ch, i
     PLFLT *ym = x + total, *yp = ym + total;
     for (size_t k0 = 0, r = 0; r < (size_t)nb; k0 += (size_t)b[r].nw, r++)
         for (int k = 0; k < b[r].nw; k++) {
-            x[k0 + k] = log10(b[r].w[k] / 6.283185307179586476925286766559);
+            x[k0 + k] = log10(b[r].w[k] / TRIKE_TWO_PI);
             ym[k0 + k] = isfinite(b[r].mag_db[k]) ? b[r].mag_db[k] : NAN;
             yp[k0 + k] = b[r].phase_deg[k];
         }
@@ -601,7 +602,7 @@ static int branch_runs(const trike_sweep *sw, int b, int zeta, const double *us,
         if (k < sw->npts && cimag(l) > 0.0) {
             const double m = cabs(l);
             x[np2] = us[k];
-            y[np2++] = zeta ? -creal(l) / m : m / 6.283185307179586;
+            y[np2++] = zeta ? -creal(l) / m : m / TRIKE_TWO_PI;
             continue;
         }
         if (np2 > 1)
@@ -639,7 +640,7 @@ int trike_plot_sweep_named(const trike_sweep *sw, const char *model_name, const 
                 continue;
             osc = 1;
             const double m = cabs(l), z = -creal(l) / m;
-            fmax_ = fmax(fmax_, m / 6.283185307179586);
+            fmax_ = fmax(fmax_, m / TRIKE_TWO_PI);
             zmin = fmin(zmin, z);
             zmax = fmax(zmax, z);
             rmin = fmin(rmin, creal(l));

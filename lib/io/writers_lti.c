@@ -13,8 +13,8 @@
 #include "io/table.h"
 #include "trike/dtoa.h"
 #include "trike/io.h"
+#include "linalg/consts.h"
 
-#define TWO_PI 6.283185307179586476925286766559
 
 static void root_text(char *buf, size_t size, double complex r)
 {
@@ -23,7 +23,7 @@ static void root_text(char *buf, size_t size, double complex r)
         snprintf(buf, size, "%.6g", re == 0.0 ? 0.0 : re);
     else
         snprintf(buf, size, "%.6g %c %.6gi  (wn %.6g Hz, zeta %.4g)", re == 0.0 ? 0.0 : re,
-                 im < 0 ? '-' : '+', fabs(im), mag / TWO_PI, mag > 0 ? -re / mag : 0.0);
+                 im < 0 ? '-' : '+', fabs(im), mag / TRIKE_TWO_PI, mag > 0 ? -re / mag : 0.0);
 }
 
 static struct fy_node *complex_list(trike_json *j, const double complex *z, int n)
@@ -174,7 +174,7 @@ typedef struct {
 static double bode_value(const trike_bode *b, int c, size_t k)
 {
     switch (c) {
-    case 0: return b->w[k] / TWO_PI;
+    case 0: return b->w[k] / TRIKE_TWO_PI;
     case 1: return b->w[k];
     case 2: return creal(b->h[k]);
     case 3: return cimag(b->h[k]);
@@ -385,7 +385,7 @@ int trike_margins_write(const trike_margins *mg, const trike_channel_info *ch, i
             if (fmt == TRIKE_FORMAT_CSV)
                 snprintf(c[0], sizeof c[0], "%s", x->kind == TRIKE_CROSS_GAIN ? "gain" : "phase");
             trike_fmt_num(c[1], sizeof c[1], x->w, dg);
-            trike_fmt_num(c[2], sizeof c[2], x->w / TWO_PI, dg);
+            trike_fmt_num(c[2], sizeof c[2], x->w / TRIKE_TWO_PI, dg);
             trike_fmt_num(c[3], sizeof c[3], x->mag, dg);
             trike_fmt_num(c[4], sizeof c[4], x->phase_deg, dg);
             if (fmt == TRIKE_FORMAT_CSV)
@@ -443,7 +443,7 @@ int trike_limits_write(const trike_limits *lim, trike_format fmt, FILE *fp)
         trike_json_put(&j, o, "speed", lim->speed > 0 ? trike_json_num(&j, lim->speed) : trike_json_null(&j));
         trike_json_put(&j, o, "radius", has_r ? trike_json_num(&j, lim->radius) : trike_json_null(&j));
         trike_json_put(&j, o, "tip_ay", trike_json_num(&j, lim->tip_ay));
-        trike_json_put(&j, o, "tip_ay_g", trike_json_num(&j, lim->tip_ay / 9.80665));
+        trike_json_put(&j, o, "tip_ay_g", trike_json_num(&j, lim->tip_ay / TRIKE_G_ACC));
         trike_json_put(&j, o, "tip_speed", has_r ? trike_json_num(&j, lim->tip_speed) : trike_json_null(&j));
         trike_json_put(&j, o, "roll_gradient", trike_json_num(&j, lim->roll_gradient));
         trike_json_put(&j, o, "tip_ay_roll", trike_json_num(&j, lim->tip_ay_roll));
@@ -499,7 +499,7 @@ int trike_limits_write(const trike_limits *lim, trike_format fmt, FILE *fp)
         rc = trike_table_add_row(t, cells);
     }
     if (rc == TRIKE_OK && fmt != TRIKE_FORMAT_CSV) {
-        const double g = 9.80665;
+        const double g = TRIKE_G_ACC;
         fprintf(fp, "tip-over, rigid  a_y = %.4g m/s^2 (%.3g g): T l_s / (2 L h) with T = %.4g m, l_s = %.4g m, "
                     "L = %.4g m, h = %.4g m",
                 lim->tip_ay, lim->tip_ay / g, lim->track, lim->cg_to_single_axle, lim->wheelbase, lim->cg_height);

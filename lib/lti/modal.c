@@ -16,8 +16,8 @@
 #include "lti/modal_ws.h"
 #include "trike/modal.h"
 #include "trike/status.h"
+#include "linalg/consts.h"
 
-#define TWO_PI 6.283185307179586476925286766559
 
 
 void trike_modal_ws_free(trike_modal_ws *ws)
@@ -214,8 +214,8 @@ int trike_modal(const trike_mat *A, int flags, trike_modes *out, trike_modal_ws 
         double mag = hypot(re, im);
         m->eigenvalue = re + I * im;
         m->oscillatory = pair;
-        m->wn_hz = mag / TWO_PI;
-        m->wd_hz = im / TWO_PI;
+        m->wn_hz = mag / TRIKE_TWO_PI;
+        m->wd_hz = im / TRIKE_TWO_PI;
         m->shape = out->shape_store + (size_t)count * (size_t)out->ncoord;
         m->ndominant = 0;
         if (vectors) {

@@ -14,8 +14,8 @@
 #include "linalg/solve.h"
 #include "trike/limits.h"
 #include "trike/vehicle.h"
+#include "linalg/consts.h"
 
-#define G_ACC 9.80665
 #define TRIKE_LIMITS_REF_SPEED 10.0 /* m/s */
 
 typedef struct steady {
@@ -137,7 +137,7 @@ int trike_limits_compute(const trike_model *md, double u, double radius, const d
     out->mass = tw->mass;
     const trike_tw_wheel *w = tw->wheel;
     out->sprung_mass = g->sprung_mass;
-    out->tip_ay = G_ACC * out->track * out->cg_to_single_axle / (2.0 * out->wheelbase * out->cg_height);
+    out->tip_ay = TRIKE_G_ACC * out->track * out->cg_to_single_axle / (2.0 * out->wheelbase * out->cg_height);
     for (int i = 0; i < 4 + nmu; i++) {
         double m = i < 4 ? table1[i] : mu[i - 4];
         if (!(m > 0.0) || !isfinite(m))
@@ -147,7 +147,7 @@ int trike_limits_compute(const trike_model *md, double u, double radius, const d
         else
             snprintf(out->surface[i], sizeof out->surface[i], "mu = %g", m);
         out->mu[i] = m;
-        out->skid_ay[i] = m * G_ACC;
+        out->skid_ay[i] = m * TRIKE_G_ACC;
         out->nsurf++;
     }
     /* the steady state: roll gradient, load changes, yaw gains */
@@ -171,9 +171,9 @@ int trike_limits_compute(const trike_model *md, double u, double radius, const d
             return TRIKE_EMODEL;
         }
         out->roll_gradient = st.y[o_phi + (size_t)jr * st.p] / ay;
-        out->tip_ay_roll = G_ACC * out->track * out->cg_to_single_axle /
+        out->tip_ay_roll = TRIKE_G_ACC * out->track * out->cg_to_single_axle /
                            (2.0 * out->wheelbase *
-                            (out->cg_height + out->sprung_mass / out->mass * G_ACC * out->roll_arm * out->roll_gradient));
+                            (out->cg_height + out->sprung_mass / out->mass * TRIKE_G_ACC * out->roll_arm * out->roll_gradient));
         /* the first wheel to lift in either turning direction; of a mirrored pair the one
            that unloads in a left turn (a_y > 0) */
         out->liftoff_ay = INFINITY;

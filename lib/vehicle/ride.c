@@ -6,16 +6,16 @@
 #include "trike/io.h"
 #include "trike/ride.h"
 #include "trike/status.h"
+#include "linalg/consts.h"
 
-#define TWO_PI 6.283185307179586476925286766559
 
 /* ---- ISO 2631-1 Wk ------------------------------------------------------------------------- */
 
 /* section k as (b2 s^2 + b1 s + b0) / (s^2 + a1 s + a0) */
 static void wk_sections(double b[4][3], double a[4][2])
 {
-    const double Q1 = 1.0 / sqrt(2.0), w1 = TWO_PI * 0.4, w2 = TWO_PI * 100.0, w3 = TWO_PI * 12.5,
-                 w4 = TWO_PI * 12.5, Q4 = 0.63, w5 = TWO_PI * 2.37, Q5 = 0.91, w6 = TWO_PI * 3.35, Q6 = 0.91;
+    const double Q1 = 1.0 / sqrt(2.0), w1 = TRIKE_TWO_PI * 0.4, w2 = TRIKE_TWO_PI * 100.0, w3 = TRIKE_TWO_PI * 12.5,
+                 w4 = TRIKE_TWO_PI * 12.5, Q4 = 0.63, w5 = TRIKE_TWO_PI * 2.37, Q5 = 0.91, w6 = TRIKE_TWO_PI * 3.35, Q6 = 0.91;
     /* high pass s^2 / (s^2 + w1 s / Q1 + w1^2) */
     b[0][2] = 1; b[0][1] = 0; b[0][0] = 0; a[0][1] = w1 / Q1; a[0][0] = w1 * w1;
     /* low pass w2^2 / (s^2 + w2 s / Q1 + w2^2) */
@@ -32,7 +32,7 @@ double complex trike_wk(double f)
 {
     double b[4][3], a[4][2];
     wk_sections(b, a);
-    double complex s = I * TWO_PI * f, h = 1.0;
+    double complex s = I * TRIKE_TWO_PI * f, h = 1.0;
     for (int k = 0; k < 4; k++)
         h *= (b[k][2] * s * s + b[k][1] * s + b[k][0]) / (s * s + a[k][1] * s + a[k][0]);
     return h;
@@ -395,12 +395,12 @@ static int ride_metrics(trike_ride_stream *rs, trike_ride *out, int keep)
         double f0 = 0.011 * u, f1 = 2.83 * u, sum = 0.0, prev = 0.0, fprev = f0;
         for (int i = 0; rc == TRIKE_OK && i < NF; i++) {
             double f = f0 * pow(f1 / f0, (double)i / (NF - 1));
-            rc = trike_freq_eval(fw, I * TWO_PI * f, G);
+            rc = trike_freq_eval(fw, I * TRIKE_TWO_PI * f, G);
             /* sum_jk H_j conj(H_k) gamma(n, |y_j - y_k|), H_j with its wheel's delay */
             double complex hj[64];
             double hh = 0.0;
             for (int j = 0; j < m && j < 64; j++)
-                hj[j] = rs->delay[j] >= 0.0 ? G[rs->oacc + (size_t)j * p] * cexp(-I * TWO_PI * f * rs->delay[j] / u) : 0.0;
+                hj[j] = rs->delay[j] >= 0.0 ? G[rs->oacc + (size_t)j * p] * cexp(-I * TRIKE_TWO_PI * f * rs->delay[j] / u) : 0.0;
             for (int j = 0; j < m && j < 64; j++)
                 for (int k = 0; k < m && k < 64; k++)
                     if (rs->delay[j] >= 0.0 && rs->delay[k] >= 0.0)

@@ -29,8 +29,8 @@
 #include "trike/io.h"
 #include "trike/road.h"
 #include "trike/status.h"
+#include "linalg/consts.h"
 
-#define TWO_PI 6.283185307179586476925286766559
 #define ISO_N_LO 0.011 /* cycles/m: the ISO 8608 band */
 #define ISO_N_HI 2.83
 
@@ -70,7 +70,7 @@ double trike_road_coherence(const trike_road *r, double n, double separation)
 {
     if (r->kind != TRIKE_ROAD_ISO8608 || r->single)
         return 1.0;
-    return trike_xk1(TWO_PI * fabs(n * separation));
+    return trike_xk1(TRIKE_TWO_PI * fabs(n * separation));
 }
 
 void trike_road_free(trike_road *road)
@@ -210,10 +210,10 @@ static int generate(trike_road *r)
         const double n = (double)(i0 + q) * dn;
         var += trike_iso8608_psd(r->iso_class, n) * dn;
         for (int b = 0; b < np; b++)
-            ph[q * np + b] = cexp(I * TWO_PI * (double)(splitmix(&st[b]) >> 11) * 0x1p-53);
+            ph[q * np + b] = cexp(I * TRIKE_TWO_PI * (double)(splitmix(&st[b]) >> 11) * 0x1p-53);
         for (int a = 0; a < np; a++)
             for (int b = 0; b < np; b++)
-                g[a + b * np] = a == b ? 1.0 : trike_xk1(TWO_PI * n * fabs(r->path_y[a] - r->path_y[b]));
+                g[a + b * np] = a == b ? 1.0 : trike_xk1(TRIKE_TWO_PI * n * fabs(r->path_y[a] - r->path_y[b]));
         chol_psd(np, g, chol + (size_t)q * (size_t)(np * np));
     }
     for (int a = 0; a < np; a++) {
@@ -378,12 +378,12 @@ double trike_road_height(const trike_road *r, double x)
         for (int i = 0; i < r->nbumps; i++) {
             double s = (x - r->start[i]) / r->length[i];
             if (s >= 0.0 && s <= 1.0)
-                z += r->height[i] * 0.5 * (1.0 - cos(TWO_PI * s));
+                z += r->height[i] * 0.5 * (1.0 - cos(TRIKE_TWO_PI * s));
         }
         return z;
     }
     case TRIKE_ROAD_SINE:
-        return x >= 0.0 ? r->amplitude * sin(TWO_PI * x / r->wavelength) : 0.0;
+        return x >= 0.0 ? r->amplitude * sin(TRIKE_TWO_PI * x / r->wavelength) : 0.0;
     case TRIKE_ROAD_ISO8608:
         return trike_road_height_on(r, 0, x);
     case TRIKE_ROAD_PROFILE: {

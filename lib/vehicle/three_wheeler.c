@@ -33,8 +33,8 @@
 #include "io/model_impl.h"
 #include "linalg/solve.h"
 #include "trike/vehicle.h"
+#include "linalg/consts.h"
 
-#define G_ACC 9.80665
 
 void trike_three_wheeler_init(trike_three_wheeler *p)
 {
@@ -233,7 +233,7 @@ static int validate(ctx *c, const trike_three_wheeler *p, trike_tw_geometry *g, 
     if (!(fabs(det) > 1e-9 * scale * scale))
         return fail(c, "wheels", TRIKE_EMODEL, "the wheels are in one line: they cannot carry the vehicle");
     for (int i = 0; i < 3; i++) {
-        g->static_load[i] = Sinv[i][0] * p->mass * G_ACC;
+        g->static_load[i] = Sinv[i][0] * p->mass * TRIKE_G_ACC;
         if (!(g->static_load[i] > 0.0))
             return fail(c, "wheels", TRIKE_EMODEL,
                         "the CG (the origin) is outside the triangle of the wheels: wheel '%s' would carry %.4g N",
@@ -427,7 +427,7 @@ static void assemble_handling(const trike_three_wheeler *p, const trike_tw_geome
     /* (8.3) roll about the roll axis */
     AE(iphid, iphid) = p->roll_inertia + ms * hr * hr;
     AE(iphid, iv) = -ms * hr;
-    AA(0, iphid, iphi) = ms * G_ACC * hr - p->roll_stiffness;
+    AA(0, iphid, iphi) = ms * TRIKE_G_ACC * hr - p->roll_stiffness;
     AA(0, iphid, iphid) = -p->roll_damping;
     AA(1, iphid, ir) = ms * hr + lean * Hu; /* m_s h u r + lean H r */
     if (st->present) {
