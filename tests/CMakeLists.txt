@@ -38,7 +38,7 @@ endif()
 # the shared library's exports are the public headers' functions (trike/export.h)
 find_program(TRIKE_NM nm)
 if(TRIKE_NM)
-  file(GLOB trike_public_headers ${PROJECT_SOURCE_DIR}/lib/include/trike/*.h)
+  file(GLOB trike_public_headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/include/trike/*.h)
   list(APPEND trike_public_headers ${PROJECT_BINARY_DIR}/include/trike/version.h)
   add_test(NAME exports COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:trike_shared> -DNM=${TRIKE_NM}
                                 "-DHEADERS=${trike_public_headers}" -P ${CMAKE_CURRENT_SOURCE_DIR}/exports.cmake)

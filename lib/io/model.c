@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "io/yaml.h"
-#include "linalg/solve.h"
+#include "lti/sos_ws.h"
 #include "trike/io.h"
 #include "trike/modal.h"
 #include "trike/model.h"

@@ -20,7 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <lapacke.h>
-#include "trike/sim.h"
+#include "trike/expm.h"
 #include "trike/status.h"
 
 struct trike_expm_ws {

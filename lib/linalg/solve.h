@@ -23,8 +23,4 @@ void trike_lsolve_free(trike_lsolver *s);
 int trike_lsolve(trike_lsolver *s, const trike_mat *M, const trike_mat *const *b, int nb,
                  double rmin, double *rcond);
 
-/* The solver inside a second-order workspace (lib/lti/sos.c). */
-struct trike_sos_ws;
-trike_lsolver *trike_sos_ws_solver(struct trike_sos_ws *ws);
-
 #endif

@@ -11,7 +11,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include "linalg/solve.h"
+#include "lti/sos_ws.h"
 #include "trike/sos.h"
 #include "trike/status.h"
 

@@ -1,9 +1,6 @@
-/* trike/sim.h - matrix exponential, exact discretization and time responses
+/* trike/sim.h - exact discretization and time responses (the matrix exponential they use is
+ * trike/expm.h, included here).
  *
- * expm: scaling and squaring with Pade approximants of degree 3, 5, 7, 9 or 13, the degree
- * and the scaling chosen from ||A^k||^(1/k) of the powers the approximant needs anyway
- * (Higham, SIAM J. Matrix Anal. Appl. 26 (2005) 1179-1193; Al-Mohy & Higham, SIAM J. Matrix
- * Anal. Appl. 31 (2009) 970-989, without its backward-error correction term).
  * Discretization: zero-order hold, exp([[A, B], [0, 0]] h) = [[Phi, Gamma], [0, I]], exact for
  * inputs constant over each step. Simulation: x_{k+1} = Phi x_k + Gamma w_k, y_k = C x_k + D w_k,
  * in blocks of 256 steps whose input and output terms are matrix products (BLAS-3); the serial
@@ -13,6 +10,7 @@
 #define TRIKE_SIM_H
 
 #include <stddef.h>
+#include "trike/expm.h"
 #include "trike/ss.h"
 
 #include "trike/export.h"
@@ -21,16 +19,6 @@
 extern "C" {
 #endif
 TRIKE_API_BEGIN
-
-typedef struct trike_expm_ws trike_expm_ws;
-int trike_expm_ws_alloc(trike_expm_ws **ws, int n);
-void trike_expm_ws_free(trike_expm_ws *ws);
-/* E := exp(A), both n x n (E may not alias A). TRIKE_EDIM, TRIKE_EDOMAIN (non-finite A or a
- * norm too large to scale), TRIKE_ESINGULAR (Pade denominator singular: cannot happen for a
- * scaled A in exact arithmetic), TRIKE_ELAPACK, TRIKE_ENOCONV. Allocates nothing, except for a
- * stiff A (more than 16 squarings), whose Schur path (lib/linalg/expm.c) allocates its complex
- * workspace for the call (TRIKE_ENOMEM). */
-int trike_expm(const trike_mat *A, trike_mat *E, trike_expm_ws *ws);
 
 typedef struct trike_sim_ws trike_sim_ws;
 /* Workspace for n states, m inputs, p outputs. */

@@ -12,6 +12,7 @@
 #include "trike/margin.h"
 #include "trike/loop.h"
 #include "trike/sweep.h"
+#include "trike/expm.h"
 #include "trike/sim.h"
 #include "trike/road.h"
 #include "trike/ride.h"
