@@ -298,6 +298,55 @@ static void test_update_keeps_comments(void **state)
     rmdir(dir);
 }
 
+
+/* Found by review (issue 14): --update --set of a key that another key of set: also reaches
+ * (wheels.1.x and wheels.front.x name one value) must keep the order the run applied them in;
+ * a no-op --update of a baseline at three speeds is byte for byte the file; a neutral real mode
+ * (damping 0, as trike_modal gives it) is paired with itself, not with a mode nearby. */
+static void test_update_review_cases(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/trike-rev-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char base[256], model[256], copy[1 << 16];
+    snprintf(base, sizeof base, "%s/base.yaml", dir);
+    snprintf(model, sizeof model, "%s/neutral.yaml", dir);
+    const char *init[] = {"check", "--init", "--speed", "5", "--set", "wheels.1.x=1.4", "--set", "wheels.front.x=1.2",
+                          "-o", base, NULL};
+    assert_int_equal(run(init), 0);
+    const char *upd[] = {"check", base, "--update", "--set", "wheels.1.x=1.0", NULL};
+    assert_int_equal(run(upd), 0);
+    assert_non_null(strstr(read_all(base), "set: {wheels.front.x: \"1.2\", wheels.1.x: \"1.0\"}\n"));
+    const char *chk[] = {"check", base, NULL};
+    assert_int_equal(run(chk), 0);
+    /* nothing changed, three speeds, shapes spaced by hand: not a byte moves */
+    const char *init3[] = {"check", "--init", "--speeds", "3,5,8", "-o", base, NULL};
+    assert_int_equal(run(init3), 0);
+    snprintf(copy, sizeof copy, "%s", read_all(base));
+    for (char *p = copy; (p = strstr(p, "shape: {")) != NULL; p += 8) {
+        memmove(p + 9, p + 8, strlen(p + 8) + 1);
+        p[8] = ' ';
+    }
+    write_file(base, copy);
+    const char *upd0[] = {"check", base, "--update", NULL};
+    assert_int_equal(run(upd0), 0);
+    assert_string_equal(read_all(base), copy);
+    /* a neutral real mode (a pole at -1e-20) beside a stable one */
+    write_file(model, "format: trike/1\nkind: state_space\nA: [[-1e-20, -2], [0, -1]]\nB: [[1], [1]]\n");
+    write_file(base, "format: trike-check/1\nmodel: neutral.yaml\nreport_new_modes: false\nmodes:\n"
+                     "  - {speed: 1, label: x1, frequency_hz: 1.5915494309189533e-21, damping: 0, shape: {x1: [1, 0]}}\n");
+    assert_int_equal(run(chk), 0);
+    assert_non_null(strstr(out, "ok  x1 at 1 m/s: frequency [Hz]"));
+    /* a frequency that would overflow 2 pi f is refused where it stands */
+    write_file(base, "format: trike-check/1\nmodel: default\nmodes:\n"
+                     "  - {speed: 5, label: steer, frequency_hz: 1e308, damping: 0.5}\n");
+    assert_int_equal(run(chk), 2);
+    assert_non_null(strstr(err, "base.yaml:4:44: modes[1]: frequency_hz must be from 0 to 1e300"));
+    unlink(model);
+    unlink(base);
+    rmdir(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -307,6 +356,7 @@ int main(void)
         cmocka_unit_test(test_round_trips),
         cmocka_unit_test(test_modes_follow_shapes),
         cmocka_unit_test(test_update_keeps_comments),
+        cmocka_unit_test(test_update_review_cases),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

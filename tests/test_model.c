@@ -539,6 +539,28 @@ static void test_large_matrices(void **state)
     assert_int_equal(d.column, 6); /* "E: [[" then the first number */
     assert_non_null(strstr(d.message, "E must be 60x60, it is 60x59"));
     free(text);
+    /* what the scanner leaves to libfyaml (found by review): a matrix where no matrix belongs
+       is still refused as the wrong type; rows at column 0 are still libfyaml's indentation
+       error; a quoted string after an anchor keeps its text */
+    char zeros[2048];
+    size_t z = (size_t)snprintf(zeros, sizeof zeros, "[[0");
+    for (int i = 0; i < 400; i++)
+        z += (size_t)snprintf(zeros + z, sizeof zeros - z, ", 0");
+    snprintf(zeros + z, sizeof zeros - z, "]]");
+    char t2[8192];
+    snprintf(t2, sizeof t2, "format: trike/1\nkind: state_space\ndescription: %s\nA: [[1]]\nB: [[1]]\n", zeros);
+    read_bad(t2, NULL, 0, &d);
+    assert_int_equal(d.line, 3);
+    assert_int_equal(d.column, 16);
+    assert_non_null(strstr(d.message, "description must be text"));
+    zeros[strlen(zeros) - 1] = '\0'; /* one row: [0, 0, ...] */
+    snprintf(t2, sizeof t2, "format: trike/1\nkind: state_space\nA: [%s,\n%s]\nB: [[1]]\n", zeros + 1, zeros + 1);
+    assert_int_equal(read_bad(t2, NULL, 0, &d), TRIKE_EPARSE);
+    assert_int_equal(d.line, 4);
+    assert_int_equal(d.column, 1);
+    snprintf(t2, sizeof t2, "format: trike/1\nkind: state_space\nname: &n 'x\n  A: %s'\nA: [[1]]\nB: [[1]]\n", zeros);
+    read_bad(t2, NULL, 0, &d); /* the name, 2 KB long, is refused as too long: it was read as text */
+    assert_non_null(strstr(d.message, "name is longer than"));
 }
 
 int main(void)

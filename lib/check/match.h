@@ -13,7 +13,9 @@ double trike_check_mac(const trike_bl_shape *a, const trike_bl_shape *b);
  * (missing). The pairing minimises the sum of costs (optimal assignment) over the pairs
  * allowed: a pair is allowed when the labels agree or, where both have shapes, when the
  * shapes' MAC >= TRIKE_CHECK_MAC_MIN; it costs the eigenvalues' relative distance
- * |lambda - lambda_b| / max(|lambda|, |lambda_b|), plus 1 - MAC where both have shapes, plus
+ * |lambda - lambda_b| / max(|lambda|, |lambda_b|) (lambda_b from the row's frequency and
+ * damping; with damping 0 the nearer of i w and +-w, as a neutral real mode has damping 0 too;
+ * 2 where they overflow), plus 1 - MAC where both have shapes, plus
  * TRIKE_CHECK_RENAME_COST when the labels differ. TRIKE_OK, TRIKE_ENOMEM. */
 #define TRIKE_CHECK_MAC_MIN 0.5
 #define TRIKE_CHECK_RENAME_COST 0.01

@@ -217,6 +217,9 @@ static int read_rows(trike_yaml *y, trike_baseline *b)
         if (rc == TRIKE_OK) rc = req_num(y, e, "speed", w, &m->speed);
         if (rc == TRIKE_OK) rc = req_str(y, e, "label", w, m->label, sizeof m->label);
         if (rc == TRIKE_OK) rc = req_num(y, e, "frequency_hz", w, &m->f);
+        if (rc == TRIKE_OK && !(m->f >= 0 && m->f <= 1e300))
+            rc = trike_yaml_fail(y, trike_yaml_get(e, "frequency_hz", NULL), TRIKE_EMODEL,
+                                 "%s: frequency_hz must be from 0 to 1e300, got %g", w, m->f);
         if (rc == TRIKE_OK) rc = req_num(y, e, "damping", w, &m->z);
         if (rc == TRIKE_OK) rc = read_shape(y, trike_yaml_get(e, "shape", NULL), &m->shape);
         m->tf = b->def[TRIKE_BL_FREQ];
@@ -320,7 +323,7 @@ int trike_baseline_read(const char *path, trike_baseline *b, trike_diag *diag)
 
 void trike_baseline_shape(const double complex *shape, const trike_names *coords, trike_bl_shape *out)
 {
-    out->n = 0;
+    memset(out, 0, sizeof *out);
     int taken[TRIKE_BL_SHAPE_MAX];
     while (out->n < TRIKE_BL_SHAPE_MAX) {
         int best = -1;
@@ -708,6 +711,7 @@ static void add_pair(editor *ed, struct fy_node *map, const char *key, sbuf *tex
 {
     sbuf s = {0};
     size_t at = (size_t)-1;
+    int crlf = 0;
     int k = map && fy_node_is_mapping(map) ? fy_node_mapping_item_count(map) : 0;
     struct fy_node_pair *p = k > 0 ? fy_node_mapping_get_by_index(map, k - 1) : NULL;
     struct fy_node_pair *p0 = k > 0 ? fy_node_mapping_get_by_index(map, 0) : NULL;
@@ -724,6 +728,7 @@ static void add_pair(editor *ed, struct fy_node *map, const char *key, sbuf *tex
         at = e;
         while (at < ed->len && ed->buf[at] != '\n')
             at++;
+        crlf = at > 0 && at < ed->len && ed->buf[at - 1] == '\r';
         if (at < ed->len)
             at++;
         else
@@ -736,20 +741,10 @@ static void add_pair(editor *ed, struct fy_node *map, const char *key, sbuf *tex
     put_key(&s, key);
     puts_(&s, text->s ? text->s : "");
     if (at != (size_t)-1 && fy_node_get_style(map) != FYNS_FLOW)
-        puts_(&s, "\n");
+        puts_(&s, crlf ? "\r\n" : "\n"); /* a CR LF file's own line ends */
     s.failed |= text->failed;
     free(text->s);
     add_edit(ed, at, at, &s);
-}
-
-/* sets key: text in a mapping, replacing a scalar value or adding the pair */
-static void set_pair(editor *ed, struct fy_node *map, const char *key, sbuf *text)
-{
-    struct fy_node *v = trike_yaml_get(map, key, NULL);
-    if (v)
-        replace_scalar(ed, v, text);
-    else
-        add_pair(ed, map, key, text);
 }
 
 static int same_num(double a, double b) { return a == b || (isnan(a) && isnan(b)); }
@@ -761,26 +756,37 @@ static sbuf num_text(double v)
     return s;
 }
 
+static int same_shape(const trike_bl_shape *a, const trike_bl_shape *b)
+{
+    int ok = a->n == b->n;
+    for (int k = 0; ok && k < a->n; k++)
+        ok = !strcmp(a->coord[k], b->coord[k]) && a->mag[k] == b->mag[k] && a->phase[k] == b->phase[k];
+    return ok;
+}
+
 /* the edits that make the file say b */
 static void plan(editor *ed, const trike_baseline *b, const trike_baseline *was, size_t nset_read)
 {
     struct fy_node *root = b->y.root;
-    /* overrides past the file's own: each key's last value, replaced or added */
-    struct fy_node *set = trike_yaml_get(root, "set", NULL);
-    if (!set && b->nset > nset_read) {
+    /* overrides past the file's own: the whole set written again, each key at its last
+       place, so that keys reaching one value (wheels.1.x, wheels.front.x) apply in the order
+       the run applied them (editing a key where it stood could reorder them) */
+    struct fy_node *sk, *set = trike_yaml_get(root, "set", &sk);
+    if (b->nset > nset_read) {
         sbuf s = {0};
-        put_set_flow(&s, b->set, nset_read, b->nset);
-        add_pair(ed, root, "set", &s);
-    }
-    for (size_t i = nset_read; set && i < b->nset; i++) {
-        int again = 0;
-        for (size_t k = i + 1; k < b->nset; k++)
-            again |= !strcmp(b->set[i].key, b->set[k].key);
-        if (again)
-            continue;
-        sbuf s = {0};
-        put_quoted(&s, b->set[i].value);
-        set_pair(ed, set, b->set[i].key, &s);
+        put_set_flow(&s, b->set, 0, b->nset);
+        if (set) {
+            size_t ka, ke;
+            scalar_span(ed, sk, &ka, &ke);
+            sbuf t = {0};
+            puts_(&t, ": ");
+            put(&t, s.s ? s.s : "", s.len);
+            t.failed |= s.failed;
+            free(s.s);
+            add_edit(ed, ke, node_end(ed, set), &t);
+        } else {
+            add_pair(ed, root, "set", &s);
+        }
     }
     for (int i = 0; i < b->nm; i++) {
         const trike_bl_mode *m = &b->m[i], *o = &was->m[i];
@@ -797,7 +803,7 @@ static void plan(editor *ed, const trike_baseline *b, const trike_baseline *was,
             sbuf s = num_text(m->z);
             replace_scalar(ed, trike_yaml_get(m->node, "damping", NULL), &s);
         }
-        if (m->shape.n && memcmp(&m->shape, &o->shape, sizeof m->shape)) {
+        if (m->shape.n && !same_shape(&m->shape, &o->shape)) {
             sbuf s = {0};
             put_shape(&s, &m->shape);
             struct fy_node *k, *v = trike_yaml_get(m->node, "shape", &k);
@@ -840,27 +846,31 @@ static int same_tol(const trike_bl_tol *a, const trike_bl_tol *b)
     return a->abs == b->abs && a->rel == b->rel && a->given == b->given;
 }
 
-/* the value of key in the overrides as they apply (the last wins), or NULL */
-static const char *set_value(const trike_baseline *b, const char *key)
+/* the overrides as they apply: each key at its last place, in order (the last write to
+   every value is kept, and so is the order of those writes) */
+static int last_of(const trike_baseline *b, size_t i)
 {
-    const char *v = NULL;
-    for (size_t i = 0; i < b->nset; i++)
-        if (!strcmp(b->set[i].key, key))
-            v = b->set[i].value;
-    return v;
+    for (size_t k = i + 1; k < b->nset; k++)
+        if (!strcmp(b->set[i].key, b->set[k].key))
+            return 0;
+    return 1;
 }
 
 static int same_set(const trike_baseline *a, const trike_baseline *b)
 {
-    for (int pass = 0; pass < 2; pass++) {
-        const trike_baseline *x = pass ? b : a, *y = pass ? a : b;
-        for (size_t i = 0; i < x->nset; i++) {
-            const char *v = set_value(y, x->set[i].key);
-            if (!v || strcmp(v, set_value(x, x->set[i].key)))
-                return 0;
-        }
+    size_t i = 0, k = 0;
+    for (;;) {
+        while (i < a->nset && !last_of(a, i))
+            i++;
+        while (k < b->nset && !last_of(b, k))
+            k++;
+        if (i == a->nset || k == b->nset)
+            return i == a->nset && k == b->nset;
+        if (strcmp(a->set[i].key, b->set[k].key) || strcmp(a->set[i].value, b->set[k].value))
+            return 0;
+        i++;
+        k++;
     }
-    return 1;
 }
 
 /* b2 (the edited text read back) says what b says */
@@ -875,10 +885,7 @@ static int same(const trike_baseline *b, const trike_baseline *b2)
     for (int i = 0; ok && i < b->nm; i++) {
         const trike_bl_mode *m = &b->m[i], *n = &b2->m[i];
         ok = m->speed == n->speed && same_num(m->f, n->f) && same_num(m->z, n->z) && !strcmp(m->label, n->label) &&
-             same_tol(&m->tf, &n->tf) && same_tol(&m->tz, &n->tz) && m->shape.n == n->shape.n;
-        for (int k = 0; ok && k < m->shape.n; k++)
-            ok = !strcmp(m->shape.coord[k], n->shape.coord[k]) && m->shape.mag[k] == n->shape.mag[k] &&
-                 m->shape.phase[k] == n->shape.phase[k];
+             same_tol(&m->tf, &n->tf) && same_tol(&m->tz, &n->tz) && same_shape(&m->shape, &n->shape);
     }
     for (int i = 0; ok && i < b->nc; i++)
         ok = !strcmp(b->c[i].label, b2->c[i].label) && !strcmp(b->c[i].kind, b2->c[i].kind) &&

@@ -336,15 +336,17 @@ static const trike_yaml_lift *lifted(const trike_yaml *y, struct fy_node *n)
     return lo < y->nlift && y->lift[lo].at == at ? &y->lift[lo] : NULL;
 }
 
-/* the 1-based line and column of byte pos of the text */
+/* the 1-based line and column of byte pos of the text, counted as libfyaml counts them:
+   characters, not bytes, and a line break of LF, CR LF or a lone CR */
 static void where_pos(const trike_yaml *y, size_t pos, int *line, int *column)
 {
     int l = 1, c = 1;
     for (size_t i = 0; i < pos && i < y->len; i++) {
-        if (y->text[i] == '\n') {
+        const unsigned char b = (unsigned char)y->text[i];
+        if (b == '\n' || (b == '\r' && (i + 1 >= y->len || y->text[i + 1] != '\n'))) {
             l++;
             c = 1;
-        } else {
+        } else if (b != '\r' && (b & 0xC0) != 0x80) {
             c++;
         }
     }

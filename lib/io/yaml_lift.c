@@ -84,24 +84,90 @@ void trike_yaml_lift_free(trike_yaml_lift *lifts, size_t n)
 /* a node starts after these (a quote, a block scalar's | or >, a flow collection) */
 static int node_start(char prev, size_t prev_pos, size_t i, const char *t)
 {
-    if (prev == 0 || prev == ',' || prev == '[' || prev == '{' || prev == '?')
+    if (prev == 0 || prev == ',' || prev == '[' || prev == '{')
         return 1;
-    return (prev == ':' || prev == '-') && prev_pos + 1 < i && blank(t[prev_pos + 1]);
+    /* ':', '-' and '?' are indicators only before a blank ("a:b", "-1", "?x" are scalars) */
+    return (prev == ':' || prev == '-' || prev == '?') && prev_pos + 1 < i && blank(t[prev_pos + 1]);
 }
 
-/* the ':' at t[c] ends a key of plain characters that starts a line (after its indentation)
-   or follows '{' or ',' (a flow mapping's key: {0: [[...]], 1: [[...]]}) */
-static int simple_key(const char *t, size_t c)
+static int key_char(char c) { return num_char(c) || (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_'; }
+
+/* the start of the line that holds t[i] */
+static size_t line_start(const char *t, size_t i)
 {
+    while (i > 0 && t[i - 1] != '\n')
+        i--;
+    return i;
+}
+
+/* the spaces that indent the line starting at ls; -1 when a tab comes before its content */
+static long indent_of(const char *t, size_t len, size_t ls)
+{
+    size_t k = ls;
+    while (k < len && t[k] == ' ')
+        k++;
+    return k < len && t[k] == '\t' ? -1 : (long)(k - ls);
+}
+
+typedef struct key {
+    int ok;       /* a key of plain characters at a line's start or after '{' or ',' */
+    int top;      /* at column 0: a key of the model's top-level mapping */
+    int matrix;   /* one of the matrices of a state_space or second_order model */
+    int power;    /* an integer power of speed, -2 to 2 */
+    long indent;  /* its line's indentation */
+} key;
+
+/* the key that the ':' at t[c] ends */
+static key key_at(const char *t, size_t len, size_t c)
+{
+    key k = {0};
     size_t i = c;
-    while (i > 0 && (num_char(t[i - 1]) || (t[i - 1] >= 'A' && t[i - 1] <= 'Z') || (t[i - 1] >= 'a' && t[i - 1] <= 'z') ||
-                     t[i - 1] == '_'))
+    while (i > 0 && key_char(t[i - 1]))
         i--;
-    if (i == c)
+    if (i == c || c - i > 15)
+        return k;
+    size_t j = i;
+    while (j > 0 && (t[j - 1] == ' ' || t[j - 1] == '\t'))
+        j--;
+    if (!(j == 0 || t[j - 1] == '\n' || t[j - 1] == '{' || t[j - 1] == ','))
+        return k;
+    k.ok = 1;
+    const size_t ls = line_start(t, i);
+    k.indent = indent_of(t, len, ls);
+    k.top = i == ls;
+    char name[16], *e;
+    memcpy(name, t + i, c - i);
+    name[c - i] = '\0';
+    k.matrix = c - i == 1 && strchr("ABCDEFKM", name[0]);
+    const double p = strtod(name, &e);
+    k.power = *e == '\0' && p == floor(p) && p >= -2 && p <= 2;
+    return k;
+}
+
+/* every line of the matrix t[at, end) that does not hold its '[' is indented by spaces more
+   than the key's line (indent), and so is the '[' line when the matrix starts below its key:
+   what libfyaml asks of a flow collection's lines, so that the string that replaces the
+   matrix is refused, or not, as the matrix would be */
+static int indented(const char *t, size_t len, size_t at, size_t end, size_t key_pos, long indent)
+{
+    if (indent < 0)
         return 0;
-    while (i > 0 && (t[i - 1] == ' ' || t[i - 1] == '\t'))
-        i--;
-    return i == 0 || t[i - 1] == '\n' || t[i - 1] == '{' || t[i - 1] == ',';
+    const size_t first = line_start(t, at);
+    if (first > key_pos) {
+        const long d = indent_of(t, len, first);
+        if (d <= indent)
+            return 0;
+    }
+    for (size_t k = at; k < end; k++) {
+        if (t[k] != '\n')
+            continue;
+        const long d = indent_of(t, len, k + 1);
+        size_t c = k + 1 + (d > 0 ? (size_t)d : 0);
+        const int content = c < end && t[c] != '\n' && t[c] != '\r';
+        if (d < 0 || (content && d <= indent))
+            return 0;
+    }
+    return 1;
 }
 
 int trike_yaml_lift_scan(const char *t, size_t len, char **mod, trike_yaml_lift **lifts, size_t *n)
@@ -112,7 +178,9 @@ int trike_yaml_lift_scan(const char *t, size_t len, char **mod, trike_yaml_lift 
     size_t cap = 0;
     char prev = 0; /* the last non-blank character outside comments and quotes, 0 at a line's start */
     size_t prev_pos = 0;
-    int key_ok = 0; /* the last ':' ends a simple key at a line's start or in a flow mapping */
+    key k = {0};           /* the key of the last ':' */
+    size_t key_pos = 0;    /* where that ':' is */
+    int top_matrix = 0;    /* the last top-level key names a matrix (its powers are matrices) */
     for (size_t i = 0; i < len; i++) {
         const char ch = t[i];
         if (ch == '\n') {
@@ -122,12 +190,19 @@ int trike_yaml_lift_scan(const char *t, size_t len, char **mod, trike_yaml_lift 
         }
         if (blank(ch))
             continue;
+        if (i == 0 || t[i - 1] == '\n')
+            top_matrix = 0; /* a new top-level entry (or a comment) */
         if (ch == '#' && (i == 0 || blank(t[i - 1]))) {
             while (i + 1 < len && t[i + 1] != '\n')
                 i++;
             continue;
         }
         const int start = node_start(prev, prev_pos, i, t);
+        if (start && (ch == '&' || ch == '!')) { /* an anchor or a tag: the node starts after it */
+            while (i + 1 < len && !blank(t[i + 1]))
+                i++;
+            continue;
+        }
         if (start && (ch == '\'' || ch == '"')) {
             for (i++; i < len; i++) {
                 if (ch == '"' && t[i] == '\\')
@@ -147,12 +222,17 @@ int trike_yaml_lift_scan(const char *t, size_t len, char **mod, trike_yaml_lift 
             *n = 0;
             return TRIKE_OK;
         }
-        if (ch == ':' && i + 1 < len && blank(t[i + 1]))
-            key_ok = simple_key(t, i);
+        if (ch == ':' && i + 1 < len && blank(t[i + 1])) {
+            k = key_at(t, len, i);
+            key_pos = i;
+            if (k.ok && k.top)
+                top_matrix = k.matrix;
+        }
         trike_yaml_lift m = {0};
         size_t end;
-        if (ch == '[' && prev == ':' && key_ok && start &&
-            (end = matrix_at(t, len, i, &m, NULL)) != 0 && end - i >= TRIKE_YAML_LIFT_MIN) {
+        if (ch == '[' && prev == ':' && start && k.ok && ((k.top && k.matrix) || (!k.top && top_matrix && k.power)) &&
+            (end = matrix_at(t, len, i, &m, NULL)) != 0 && end - i >= TRIKE_YAML_LIFT_MIN &&
+            indented(t, len, i, end, key_pos, k.indent)) {
             if (!*mod && !(*mod = malloc(len + 1)))
                 goto nomem;
             if (*n == cap) {
