@@ -15,6 +15,19 @@ static const char usage[] =
     "left and right eigenvectors and dA/dp (theory.md 3.6). --plot draws the pole map: every\n"
     "eigenvalue in the complex plane, a colour per speed.\n";
 
+/* --plot: the pole map of every speed's eigenvalues; -1, or the exit code */
+static int plot_poles(cli_opts *o, const trike_model *model, const double complex *eigs, int n, const double *u, int nu)
+{
+    char title[320], what[64];
+    snprintf(what, sizeof what, nu == 1 ? "eigenvalues at u = %g m/s" : "eigenvalues at %.0f speeds",
+             nu == 1 ? u[0] : (double)nu);
+    const char *mn = trike_model_name(model);
+    snprintf(title, sizeof title, "%s%s%s", mn, mn[0] ? ": " : "", what);
+    trike_diag pd = {0};
+    int prc = trike_plot_pz(eigs, n, u, nu, title, o->plot, &pd);
+    return prc == TRIKE_OK ? -1 : cli_close_output(o, cli_fail_plot(prc, &pd));
+}
+
 int cmd_modes(int argc, char **argv)
 {
     /* --sensitivity is this command's own: taken out before the common parser */
@@ -140,17 +153,8 @@ int cmd_modes(int argc, char **argv)
         rc = trike_modes_writer_end(mw);
         mw = NULL;
     }
-    if (code < 0 && rc == TRIKE_OK && o.plot) {
-        char title[320], what[64];
-        snprintf(what, sizeof what, nu == 1 ? "eigenvalues at u = %g m/s" : "eigenvalues at %.0f speeds",
-                 nu == 1 ? u[0] : (double)nu);
-        const char *mn = trike_model_name(model);
-        snprintf(title, sizeof title, "%s%s%s", mn, mn[0] ? ": " : "", what);
-        trike_diag pd = {0};
-        int prc = trike_plot_pz(eigs, n, u, nu, title, o.plot, &pd);
-        if (prc != TRIKE_OK)
-            code = cli_close_output(&o, cli_fail_plot(prc, &pd));
-    }
+    if (code < 0 && rc == TRIKE_OK && o.plot)
+        code = plot_poles(&o, model, eigs, n, u, nu);
     code = code >= 0 ? cli_close_output(&o, code) : cli_finish_output(&o, rc, "modes");
 done:
     trike_modes_writer_free(mw);

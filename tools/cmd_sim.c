@@ -107,6 +107,117 @@ static int step_figures(sim_src *s, const int *sel, int nsel, trike_step_info *s
     return rc;
 }
 
+/* the outputs to print: --output's list of names or indices, or all of them */
+static int select_outputs(const cli_opts *o, const trike_model *model, const trike_ss *sys, int *sel, int *nsel)
+{
+    *nsel = 0;
+    if (!o->output) {
+        if (sys->p > TRIKE_SIM_MAX_OUTPUTS)
+            return cli_fail("sim: the model has %d outputs; choose at most %d with --output", sys->p,
+                            TRIKE_SIM_MAX_OUTPUTS);
+        for (; *nsel < sys->p; ++*nsel)
+            sel[*nsel] = *nsel;
+        return -1;
+    }
+    char buf[1 << 15];
+    if (strlen(o->output) >= sizeof buf) /* never a cut list whose last name means another */
+        return cli_fail("sim: --output: the list is longer than %zu characters", sizeof buf - 1);
+    snprintf(buf, sizeof buf, "%s", o->output);
+    for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+        if (*nsel == TRIKE_SIM_MAX_OUTPUTS)
+            return cli_fail("sim: --output: at most %d outputs", TRIKE_SIM_MAX_OUTPUTS);
+        cli_opts oo = {0};
+        oo.output = tok;
+        int dummy, code;
+        if ((code = cli_channel(&oo, model, &dummy, &sel[*nsel])) >= 0)
+            return code;
+        ++*nsel;
+    }
+    return -1;
+}
+
+/* --x0: the n initial states */
+static int parse_x0(const char *x0s, int n, double *x0)
+{
+    int nx = 0;
+    char buf[4096];
+    snprintf(buf, sizeof buf, "%s", x0s ? x0s : "");
+    for (char *tok = strtok(buf, ","); tok && nx < 256; tok = strtok(NULL, ",")) {
+        char *end;
+        x0[nx] = strtod(tok, &end);
+        if (*end || !isfinite(x0[nx]))
+            return cli_fail("--x0: expected %d numbers", n);
+        nx++;
+    }
+    if (nx != n)
+        return cli_fail("--signal initial needs --x0 with %d numbers (the states: trike info), got %d", n, nx);
+    return -1;
+}
+
+/* sine:freq=F,amp=A (either or both; freq 1 Hz and amp 1 by default) */
+static int parse_sine(const char *signal, double *freq, double *amp)
+{
+    *freq = 1.0;
+    *amp = 1.0;
+    if (!signal[4])
+        return -1;
+    char buf[256];
+    snprintf(buf, sizeof buf, "%s", signal + (signal[4] == ':' ? 5 : 4));
+    for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+        char *eq = strchr(tok, '='), *end;
+        double v = eq ? strtod(eq + 1, &end) : NAN;
+        if (!eq || *end || !isfinite(v))
+            return cli_fail("--signal '%s': expected sine:freq=F,amp=A", signal);
+        *eq = '\0';
+        if (!strcmp(tok, "freq") && v > 0)
+            *freq = v;
+        else if (!strcmp(tok, "amp"))
+            *amp = v;
+        else
+            return cli_fail("--signal '%s': expected sine:freq=F (> 0),amp=A", signal);
+    }
+    return -1;
+}
+
+/* --plot: the whole response drawn, each output a pane labelled with its unit */
+static int plot_response(sim_src *src, const trike_model *model, const char *signal, int in, double u,
+                         const int *sel, int nsel, const char *path)
+{
+    const trike_ss *sys = src->sys;
+    const int nt = src->nt;
+    /* a plot draws every sample: the one case that holds the whole response */
+    double *ta = malloc((size_t)nt * sizeof *ta), *ya = malloc((size_t)nt * sys->p * sizeof *ya);
+    int rc = ta && ya ? sim_all(src, ta, ya) : TRIKE_ENOMEM, code = -1;
+    trike_diag d = {0};
+    if (rc != TRIKE_OK) {
+        free(ta);
+        free(ya);
+        return cli_fail("sim: %s", trike_strerror(rc));
+    }
+    {
+        char title[320];
+        const char *mn = trike_model_name(model);
+        snprintf(title, sizeof title, "%s%s%s response to %s at u = %g m/s", mn, mn[0] ? ": " : "", signal,
+                 sys->inputs.name[in], u);
+        trike_names lab = {0};
+        rc = trike_names_alloc(&lab, sys->p, "y");
+        for (int q = 0; rc == TRIKE_OK && q < sys->p; q++) {
+            const char *unit = trike_model_unit(model, sys->outputs.name[q]);
+            char buf[160];
+            snprintf(buf, sizeof buf, unit[0] ? "%s [%s]" : "%s", sys->outputs.name[q], unit);
+            rc = trike_names_set(&lab, q, buf);
+        }
+        if (rc == TRIKE_OK)
+            rc = trike_plot_time(ta, nt, ya, sys->p, sel, nsel, &lab, title, path, &d);
+        trike_names_free(&lab);
+    }
+    if (rc != TRIKE_OK)
+        code = cli_fail_plot(rc, &d);
+    free(ta);
+    free(ya);
+    return code;
+}
+
 int cmd_sim(int argc, char **argv)
 {
     const char *signal = "step", *tgrid = NULL, *x0s = NULL;
@@ -143,34 +254,8 @@ int cmd_sim(int argc, char **argv)
     oi.output = NULL; /* outputs are a list here: resolved below */
     if ((code = cli_channel(&oi, model, &in, &sel[0])) >= 0 || (code = cli_system_at(&o, model, &ev, &sys, &u)) >= 0)
         goto done;
-    if (o.output) {
-        char buf[1 << 15];
-        if (strlen(o.output) >= sizeof buf) { /* never a cut list whose last name means another */
-            code = cli_fail("sim: --output: the list is longer than %zu characters", sizeof buf - 1);
-            goto done;
-        }
-        snprintf(buf, sizeof buf, "%s", o.output);
-        for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
-            if (nsel == TRIKE_SIM_MAX_OUTPUTS) {
-                code = cli_fail("sim: --output: at most %d outputs", TRIKE_SIM_MAX_OUTPUTS);
-                goto done;
-            }
-            cli_opts oo = {0};
-            oo.output = tok;
-            int dummy;
-            if ((code = cli_channel(&oo, model, &dummy, &sel[nsel])) >= 0)
-                goto done;
-            nsel++;
-        }
-    } else {
-        if (sys->p > TRIKE_SIM_MAX_OUTPUTS) {
-            code = cli_fail("sim: the model has %d outputs; choose at most %d with --output", sys->p,
-                            TRIKE_SIM_MAX_OUTPUTS);
-            goto done;
-        }
-        for (nsel = 0; nsel < sys->p; nsel++)
-            sel[nsel] = nsel;
-    }
+    if ((code = select_outputs(&o, model, sys, sel, &nsel)) >= 0)
+        goto done;
     int kind = !strcmp(signal, "step") ? 0 : !strcmp(signal, "impulse") ? 1 : !strncmp(signal, "sine", 4) ? 2
              : !strcmp(signal, "initial") ? 4 : 3;
     if (x0s && kind != 4) {
@@ -181,47 +266,9 @@ int cmd_sim(int argc, char **argv)
         code = cli_fail("sim: a signal file gives its own times; drop --t");
         goto done;
     }
-    double x0[256] = {0};
-    if (kind == 4) {
-        int nx = 0;
-        char buf[4096];
-        snprintf(buf, sizeof buf, "%s", x0s ? x0s : "");
-        for (char *tok = strtok(buf, ","); tok && nx < 256; tok = strtok(NULL, ",")) {
-            char *end;
-            x0[nx] = strtod(tok, &end);
-            if (*end || !isfinite(x0[nx])) {
-                code = cli_fail("--x0: expected %d numbers", sys->n);
-                goto done;
-            }
-            nx++;
-        }
-        if (nx != sys->n) {
-            code = cli_fail("--signal initial needs --x0 with %d numbers (the states: trike info), got %d", sys->n, nx);
-            goto done;
-        }
-    }
-    double freq = 1.0, amp = 1.0;
-    if (kind == 2 && signal[4]) {
-        char buf[256];
-        snprintf(buf, sizeof buf, "%s", signal + (signal[4] == ':' ? 5 : 4));
-        for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
-            char *eq = strchr(tok, '='), *end;
-            double v = eq ? strtod(eq + 1, &end) : NAN;
-            if (!eq || *end || !isfinite(v)) {
-                code = cli_fail("--signal '%s': expected sine:freq=F,amp=A", signal);
-                goto done;
-            }
-            *eq = '\0';
-            if (!strcmp(tok, "freq") && v > 0)
-                freq = v;
-            else if (!strcmp(tok, "amp"))
-                amp = v;
-            else {
-                code = cli_fail("--signal '%s': expected sine:freq=F (> 0),amp=A", signal);
-                goto done;
-            }
-        }
-    }
+    double x0[256] = {0}, freq = 1.0, amp = 1.0;
+    if ((kind == 4 && (code = parse_x0(x0s, sys->n, x0)) >= 0) || (kind == 2 && (code = parse_sine(signal, &freq, &amp)) >= 0))
+        goto done;
     src = (sim_src){.sys = sys, .kind = kind, .in = in, .freq = freq, .amp = amp, .x0 = x0};
     if (kind == 3) {
         if (!strchr(signal, '.')) {
@@ -260,36 +307,8 @@ int cmd_sim(int argc, char **argv)
     int rc = src.wbuf ? trike_sim_ws_alloc(&ws, sys->n, sys->m, sys->p) : TRIKE_ENOMEM;
     if (rc == TRIKE_OK) rc = trike_sim_discretize(sys, h, ws);
     src.ws = ws;
-    if (rc == TRIKE_OK && o.plot) {
-        /* a plot draws every sample: the one case that holds the whole response */
-        double *ta = malloc((size_t)nt * sizeof *ta), *ya = malloc((size_t)nt * sys->p * sizeof *ya);
-        rc = ta && ya ? sim_all(&src, ta, ya) : TRIKE_ENOMEM;
-        if (rc == TRIKE_OK) {
-            char title[320];
-            const char *mn = trike_model_name(model);
-            snprintf(title, sizeof title, "%s%s%s response to %s at u = %g m/s", mn, mn[0] ? ": " : "", signal,
-                     sys->inputs.name[in], u);
-            trike_diag d = {0};
-            /* the outputs with their units, as the panes' labels */
-            trike_names lab = {0};
-            rc = trike_names_alloc(&lab, sys->p, "y");
-            for (int q = 0; rc == TRIKE_OK && q < sys->p; q++) {
-                const char *unit = trike_model_unit(model, sys->outputs.name[q]);
-                char buf[160];
-                snprintf(buf, sizeof buf, unit[0] ? "%s [%s]" : "%s", sys->outputs.name[q], unit);
-                rc = trike_names_set(&lab, q, buf);
-            }
-            if (rc == TRIKE_OK)
-                rc = trike_plot_time(ta, nt, ya, sys->p, sel, nsel, &lab, title, o.plot, &d);
-            trike_names_free(&lab);
-            if (rc != TRIKE_OK)
-                code = cli_fail_plot(rc, &d);
-        }
-        free(ta);
-        free(ya);
-        if (code >= 0)
-            goto done;
-    }
+    if (rc == TRIKE_OK && o.plot && (code = plot_response(&src, model, signal, in, u, sel, nsel, o.plot)) >= 0)
+        goto done;
     if (rc == TRIKE_EDOMAIN) { /* from the discretization: exp(A h) cannot be formed */
         code = cli_fail("sim: the step h = %g s is too long for this system: ||A h|| is beyond 2^1000 (or A is not "
                         "finite), so exp(A h) cannot be formed; give a grid with more samples (--t 0:T:N)", h);

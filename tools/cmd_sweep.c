@@ -91,6 +91,66 @@ static int sweep_vary(cli_opts *o, const trike_vary_axis *axes, int naxes, int t
     return code;
 }
 
+/* the table's head: the modes at the nominal speed (or the middle of the sweep) u0 */
+static int nominal_modes(const cli_opts *o, const trike_model *model, double u0, trike_diag *d)
+{
+    trike_eval *ev = NULL;
+    trike_modal_ws *ws = NULL;
+    trike_modes modes = {0};
+    const trike_ss *sys;
+    int rc = trike_eval_alloc(model, &ev);
+    if (rc == TRIKE_OK) rc = trike_modal_ws_alloc(&ws, trike_model_nstates(model));
+    if (rc == TRIKE_OK) rc = trike_modes_alloc(&modes, trike_model_nstates(model), trike_model_ncoords(model));
+    if (rc == TRIKE_OK) rc = trike_eval_at(ev, u0, &sys, d);
+    if (rc == TRIKE_OK) rc = trike_modal(&sys->A, TRIKE_MODAL_FULL, &modes, ws);
+    trike_label *labels = rc == TRIKE_OK ? calloc((size_t)trike_model_nstates(model), sizeof *labels) : NULL;
+    if (rc == TRIKE_OK) rc = labels ? trike_model_label_modes(model, u0, &modes, labels) : TRIKE_ENOMEM;
+    if (rc == TRIKE_OK) {
+        trike_modes_report rep = {.speed = u0, .modes = &modes, .coords = trike_model_coords(model), .labels = trike_model_labels(model), .model = model, .mode_labels = labels};
+        fprintf(o->out, "modes at %g m/s (%g km/h)\n", u0, u0 * 3.6);
+        rc = trike_modes_write(&rep, 1, o->fmt, o->out);
+        fputc('\n', o->out);
+    }
+    free(labels);
+    trike_modes_free(&modes);
+    trike_modal_ws_free(ws);
+    trike_eval_free(ev);
+    return rc;
+}
+
+/* --sensitivity: d(critical speed)/dp of each key where a mode changes stability (NaN for the
+   other transitions), into *dudp (ncrit x nkeys); -1, or the exit code with the message given */
+static int critical_derivatives(cli_opts *o, const trike_model *model, const trike_sweep *sw, const char *const *keys,
+                                int nkeys, double **dudp)
+{
+    double *v = malloc(((size_t)sw->ncrit * nkeys + 1) * sizeof *v);
+    if (!v)
+        return cli_finish_output(o, TRIKE_ENOMEM, "sweep");
+    int rc = TRIKE_OK;
+    for (int q = 0; rc == TRIKE_OK && q < nkeys; q++) {
+        trike_param_deriv *pd = NULL;
+        trike_diag pdg = {0};
+        rc = trike_param_deriv_alloc(o->model_path, o->ov, o->nov, keys[q], &pd, &pdg);
+        if (rc != TRIKE_OK) {
+            free(v);
+            return cli_close_output(o, cli_fail_diag(rc, &pdg));
+        }
+        for (int i = 0; rc == TRIKE_OK && i < sw->ncrit; i++) {
+            const trike_critical *c = &sw->crit[i];
+            v[(size_t)i * nkeys + q] = NAN;
+            if (c->kind == TRIKE_CRIT_STABILISING || c->kind == TRIKE_CRIT_DESTABILISING)
+                rc = trike_param_deriv_critical(pd, model, c->speed, c->eigenvalue, &v[(size_t)i * nkeys + q], &pdg);
+        }
+        trike_param_deriv_free(pd);
+        if (rc != TRIKE_OK) {
+            free(v);
+            return cli_finish_output(o, rc, "sweep");
+        }
+    }
+    *dudp = v;
+    return -1;
+}
+
 int cmd_sweep(int argc, char **argv)
 {
     int threads = (int)sysconf(_SC_NPROCESSORS_ONLN);
@@ -163,9 +223,6 @@ int cmd_sweep(int argc, char **argv)
     double *u = NULL, unom = 0.0;
     int nu = 0, has_nom = trike_model_speed(model, &unom);
     trike_sweep sw = {0};
-    trike_eval *ev = NULL;
-    trike_modal_ws *ws = NULL;
-    trike_modes modes = {0};
     if (o.speed) {
         if ((code = cli_speeds(&o, model, &u, &nu)) >= 0)
             goto done;
@@ -202,48 +259,11 @@ int cmd_sweep(int argc, char **argv)
     cli_provenance(&o, model, u, nu, shard_n ? shard_k : 0, shard_n, &sw.prov);
     if ((code = cli_open_output(&o)) >= 0)
         goto done;
-    if (o.fmt == TRIKE_FORMAT_TABLE || o.fmt == TRIKE_FORMAT_MD) {
-        /* the modes at the nominal speed (or the middle of the sweep) first */
-        double u0 = has_nom && unom > 0 ? unom : u[nu / 2];
-        const trike_ss *sys;
-        rc = trike_eval_alloc(model, &ev);
-        if (rc == TRIKE_OK) rc = trike_modal_ws_alloc(&ws, trike_model_nstates(model));
-        if (rc == TRIKE_OK) rc = trike_modes_alloc(&modes, trike_model_nstates(model), trike_model_ncoords(model));
-        if (rc == TRIKE_OK) rc = trike_eval_at(ev, u0, &sys, &d);
-        if (rc == TRIKE_OK) rc = trike_modal(&sys->A, TRIKE_MODAL_FULL, &modes, ws);
-        trike_label *labels = rc == TRIKE_OK ? calloc((size_t)trike_model_nstates(model), sizeof *labels) : NULL;
-        if (rc == TRIKE_OK) rc = labels ? trike_model_label_modes(model, u0, &modes, labels) : TRIKE_ENOMEM;
-        if (rc == TRIKE_OK) {
-            trike_modes_report rep = {.speed = u0, .modes = &modes, .coords = trike_model_coords(model), .labels = trike_model_labels(model), .model = model, .mode_labels = labels};
-            fprintf(o.out, "modes at %g m/s (%g km/h)\n", u0, u0 * 3.6);
-            rc = trike_modes_write(&rep, 1, o.fmt, o.out);
-            fputc('\n', o.out);
-        }
-        free(labels);
-    }
+    if (o.fmt == TRIKE_FORMAT_TABLE || o.fmt == TRIKE_FORMAT_MD)
+        rc = nominal_modes(&o, model, has_nom && unom > 0 ? unom : u[nu / 2], &d);
     double *dudp = NULL;
-    if (rc == TRIKE_OK && nkeys) {
-        /* d(critical speed)/dp where a mode changes stability; NaN for the other transitions */
-        dudp = malloc(((size_t)sw.ncrit * nkeys + 1) * sizeof *dudp);
-        rc = dudp ? TRIKE_OK : TRIKE_ENOMEM;
-        for (int q = 0; rc == TRIKE_OK && q < nkeys; q++) {
-            trike_param_deriv *pd = NULL;
-            trike_diag pdg = {0};
-            rc = trike_param_deriv_alloc(o.model_path, o.ov, o.nov, keys[q], &pd, &pdg);
-            if (rc != TRIKE_OK) {
-                free(dudp);
-                code = cli_close_output(&o, cli_fail_diag(rc, &pdg));
-                goto done;
-            }
-            for (int i = 0; rc == TRIKE_OK && i < sw.ncrit; i++) {
-                const trike_critical *c = &sw.crit[i];
-                dudp[(size_t)i * nkeys + q] = NAN;
-                if (c->kind == TRIKE_CRIT_STABILISING || c->kind == TRIKE_CRIT_DESTABILISING)
-                    rc = trike_param_deriv_critical(pd, model, c->speed, c->eigenvalue, &dudp[(size_t)i * nkeys + q], &pdg);
-            }
-            trike_param_deriv_free(pd);
-        }
-    }
+    if (rc == TRIKE_OK && nkeys && (code = critical_derivatives(&o, model, &sw, keys, nkeys, &dudp)) >= 0)
+        goto done;
     if (rc == TRIKE_OK)
         rc = trike_sweep_write_sens(&sw, nkeys, keys, dudp, o.fmt, o.out);
     free(dudp);
@@ -257,9 +277,6 @@ int cmd_sweep(int argc, char **argv)
     }
     code = cli_finish_output(&o, rc, "sweep");
 done:
-    trike_modes_free(&modes);
-    trike_modal_ws_free(ws);
-    trike_eval_free(ev);
     trike_sweep_free(&sw);
     free(u);
     trike_model_free(model);
