@@ -617,6 +617,56 @@ int trike_plot_sweep(const trike_sweep *sw, const char *path, trike_diag *diag)
     return trike_plot_sweep_named(sw, NULL, path, diag);
 }
 
+/* the sweep plot's legend: one entry per branch, in its colour, beside the panes; long
+   labels wrapped */
+static void legend(const trike_sweep *sw, const int *shown, int nshow)
+{
+    P->plvpor(0.77, 1.0, 0.55, 0.86);
+    P->plwind(0.0, 1.0, 0.0, 1.0);
+    enum { LEGEND_MAX = 40 };
+    const int nleg = nshow > LEGEND_MAX ? LEGEND_MAX - 1 : nshow; /* the last line counts the rest */
+    int lines = nshow > nleg;
+    static char wrapped[LEGEND_MAX][3][100]; /* under plot_lock */
+    int nlines[LEGEND_MAX] = {0};
+    for (int q = 0; q < nleg; q++)
+        lines += nlines[q] = wrap_label(sw->label[shown[q]], wrapped[q]);
+    const double step = lines > 0 ? fmin(0.07, 1.0 / lines) : 0.07;
+    P->plschr(0, lines > 14 ? 0.5 : 0.6);
+    int at = 0;
+    for (int q = 0; q < nleg; q++) {
+        branch_colour(q, nshow);
+        PLFLT lx[2] = {0.0, 0.09}, ly[2] = {1.0 - (at + 0.5) * step, 1.0 - (at + 0.5) * step};
+        P->plwidth(2.0);
+        P->plline(2, lx, ly);
+        P->plwidth(1.0);
+        for (int r = 0; r < nlines[q]; r++, at++)
+            P->plptex(0.12, 1.0 - (at + 0.5) * step, 1.0, 0.0, 0.0, wrapped[q][r]);
+    }
+    if (nshow > nleg) {
+        char more[64];
+        snprintf(more, sizeof more, "and %d more branches", nshow - nleg);
+        P->plcol0(1);
+        P->plptex(0.12, 1.0 - (at + 0.5) * step, 1.0, 0.0, 0.0, more);
+    }
+}
+
+/* the root locus's colour bar of speed */
+static void speed_bar(double umin, double umax)
+{
+    P->plvpor(0.84, 0.86, 0.08, 0.40);
+    P->plwind(0.0, 1.0, umin, umax);
+    for (int k = 0; k < 64; k++) {
+        const double t = (k + 0.5) / 64.0;
+        P->plscol0(14, (int)(255 * t), 60, (int)(255 * (1.0 - t)));
+        P->plcol0(14);
+        rect(0.0, 1.0, umin + (umax - umin) * k / 64.0, umin + (umax - umin) * (k + 1) / 64.0);
+    }
+    P->plcol0(1);
+    P->plbox("bc", 0.0, 0, "bcmstv", 0.0, 0);
+    P->plschr(0, 0.65);
+    P->plmtex("t", 0.8, 0.5, 0.5, "speed [m/s]");
+}
+
 int trike_plot_sweep_named(const trike_sweep *sw, const char *model_name, const char *path, trike_diag *diag)
 {
     if (sw->npts < 2)
@@ -696,34 +746,7 @@ int trike_plot_sweep_named(const trike_sweep *sw, const char *model_name, const 
         if (rd == TRIKE_OK)
             rd = branch_runs(sw, shown[q], 1, us, col, x, y);
     }
-    /* the legend: one entry per branch, in its colour, beside the panes; long labels wrapped */
-    P->plvpor(0.77, 1.0, 0.55, 0.86);
-    P->plwind(0.0, 1.0, 0.0, 1.0);
-    enum { LEGEND_MAX = 40 };
-    const int nleg = nshow > LEGEND_MAX ? LEGEND_MAX - 1 : nshow; /* the last line counts the rest */
-    int lines = nshow > nleg;
-    static char wrapped[LEGEND_MAX][3][100]; /* under plot_lock */
-    int nlines[LEGEND_MAX] = {0};
-    for (int q = 0; q < nleg; q++)
-        lines += nlines[q] = wrap_label(sw->label[shown[q]], wrapped[q]);
-    const double step = lines > 0 ? fmin(0.07, 1.0 / lines) : 0.07;
-    P->plschr(0, lines > 14 ? 0.5 : 0.6);
-    int at = 0;
-    for (int q = 0; q < nleg; q++) {
-        branch_colour(q, nshow);
-        PLFLT lx[2] = {0.0, 0.09}, ly[2] = {1.0 - (at + 0.5) * step, 1.0 - (at + 0.5) * step};
-        P->plwidth(2.0);
-        P->plline(2, lx, ly);
-        P->plwidth(1.0);
-        for (int r = 0; r < nlines[q]; r++, at++)
-            P->plptex(0.12, 1.0 - (at + 0.5) * step, 1.0, 0.0, 0.0, wrapped[q][r]);
-    }
-    if (nshow > nleg) {
-        char more[64];
-        snprintf(more, sizeof more, "and %d more branches", nshow - nleg);
-        P->plcol0(1);
-        P->plptex(0.12, 1.0 - (at + 0.5) * step, 1.0, 0.0, 0.0, more);
-    }
+    legend(sw, shown, nshow);
     P->plschr(0, 0.75);
     /* root locus over speed, over the oscillatory modes' range (faster real poles lie beyond
        its left edge and are said so); at most 64 speeds marked */
@@ -755,19 +778,7 @@ int trike_plot_sweep_named(const trike_sweep *sw, const char *model_name, const 
             mark(creal(l), cimag(l), 0.004 * (x1 - x0), 0.006 * y1);
         }
     }
-    /* the speed's colour bar */
-    P->plvpor(0.84, 0.86, 0.08, 0.40);
-    P->plwind(0.0, 1.0, umin, umax);
-    for (int k = 0; k < 64; k++) {
-        const double t = (k + 0.5) / 64.0;
-        P->plscol0(14, (int)(255 * t), 60, (int)(255 * (1.0 - t)));
-        P->plcol0(14);
-        rect(0.0, 1.0, umin + (umax - umin) * k / 64.0, umin + (umax - umin) * (k + 1) / 64.0);
-    }
-    P->plcol0(1);
-    P->plbox("bc", 0.0, 0, "bcmstv", 0.0, 0);
-    P->plschr(0, 0.65);
-    P->plmtex("t", 0.8, 0.5, 0.5, "speed [m/s]");
+    speed_bar(umin, umax);
     free(us);
     free(col);
     free(pt);
