@@ -365,6 +365,58 @@ static int by_frequency(const void *pa, const void *pb)
     return (a->w > b->w) - (a->w < b->w);
 }
 
+/* the reported margins, from the crossings sorted by frequency */
+static void choose_margins(trike_margins *mg)
+{
+    mg->has_gm = mg->has_pm = 0;
+    mg->gm = mg->gm_db = mg->pm_deg = mg->delay_margin = INFINITY;
+    mg->w_pc = mg->w_gc = 0.0;
+    int best_in = -1, best_out = -1, best_pm = -1;
+    for (int i = 0; i < mg->ncross; i++) {
+        const trike_crossing *x = &mg->cross[i];
+        if (x->kind == TRIKE_CROSS_PHASE) {
+            if (x->margin >= 1.0) {
+                if (best_in < 0 || x->margin < mg->cross[best_in].margin)
+                    best_in = i;
+            } else if (best_out < 0 || x->margin > mg->cross[best_out].margin) {
+                best_out = i;
+            }
+        } else {
+            /* Octave's choice: the smallest 180 + arg L in (0, 360] */
+            double key = x->margin <= 0.0 ? x->margin + 360.0 : x->margin;
+            double bkey = best_pm < 0 ? INFINITY
+                          : mg->cross[best_pm].margin <= 0.0 ? mg->cross[best_pm].margin + 360.0
+                                                             : mg->cross[best_pm].margin;
+            if (key < bkey)
+                best_pm = i;
+            mg->delay_margin = fmin(mg->delay_margin, x->delay);
+        }
+    }
+    /* a margin of inf (|L| -> 0 at w -> inf) bounds nothing: the upper one is the smallest
+       finite margin >= 1, the headline the upper one, else the lower one (MATLAB's choice:
+       1 / s^2 reports gm = 0 at w = 0), else none */
+    mg->has_gm_lower = best_out >= 0;
+    mg->gm_lower = best_out >= 0 ? mg->cross[best_out].margin : 0.0;
+    mg->w_lower = best_out >= 0 ? mg->cross[best_out].w : 0.0;
+    mg->has_gm_upper = best_in >= 0 && isfinite(mg->cross[best_in].margin);
+    mg->gm_upper = mg->has_gm_upper ? mg->cross[best_in].margin : INFINITY;
+    mg->w_upper = mg->has_gm_upper ? mg->cross[best_in].w : 0.0;
+    if (best_in >= 0 && !mg->has_gm_upper)
+        best_in = -1;
+    int g = best_in >= 0 ? best_in : best_out;
+    if (g >= 0) {
+        mg->has_gm = 1;
+        mg->gm = mg->cross[g].margin;
+        mg->gm_db = 20.0 * log10(mg->gm);
+        mg->w_pc = mg->cross[g].w;
+    }
+    if (best_pm >= 0) {
+        mg->has_pm = 1;
+        mg->pm_deg = mg->cross[best_pm].margin;
+        mg->w_gc = mg->cross[best_pm].w;
+    }
+}
+
 int trike_margins_compute(const trike_ss *sys, int input, int output, trike_margins *mg,
                           trike_margins_ws *ws)
 {
@@ -489,54 +541,7 @@ int trike_margins_compute(const trike_ss *sys, int input, int output, trike_marg
     add_limits(mg, ws, n, a, lda, b, c, d, integrators, lo, hi);
     qsort(mg->cross, (size_t)mg->ncross, sizeof *mg->cross, by_frequency);
 
-    /* the reported margins */
-    mg->has_gm = mg->has_pm = 0;
-    mg->gm = mg->gm_db = mg->pm_deg = mg->delay_margin = INFINITY;
-    mg->w_pc = mg->w_gc = 0.0;
-    int best_in = -1, best_out = -1, best_pm = -1;
-    for (int i = 0; i < mg->ncross; i++) {
-        const trike_crossing *x = &mg->cross[i];
-        if (x->kind == TRIKE_CROSS_PHASE) {
-            if (x->margin >= 1.0) {
-                if (best_in < 0 || x->margin < mg->cross[best_in].margin)
-                    best_in = i;
-            } else if (best_out < 0 || x->margin > mg->cross[best_out].margin) {
-                best_out = i;
-            }
-        } else {
-            /* Octave's choice: the smallest 180 + arg L in (0, 360] */
-            double key = x->margin <= 0.0 ? x->margin + 360.0 : x->margin;
-            double bkey = best_pm < 0 ? INFINITY
-                          : mg->cross[best_pm].margin <= 0.0 ? mg->cross[best_pm].margin + 360.0
-                                                             : mg->cross[best_pm].margin;
-            if (key < bkey)
-                best_pm = i;
-            mg->delay_margin = fmin(mg->delay_margin, x->delay);
-        }
-    }
-    /* a margin of inf (|L| -> 0 at w -> inf) bounds nothing: the upper one is the smallest
-       finite margin >= 1, the headline the upper one, else the lower one (MATLAB's choice:
-       1 / s^2 reports gm = 0 at w = 0), else none */
-    mg->has_gm_lower = best_out >= 0;
-    mg->gm_lower = best_out >= 0 ? mg->cross[best_out].margin : 0.0;
-    mg->w_lower = best_out >= 0 ? mg->cross[best_out].w : 0.0;
-    mg->has_gm_upper = best_in >= 0 && isfinite(mg->cross[best_in].margin);
-    mg->gm_upper = mg->has_gm_upper ? mg->cross[best_in].margin : INFINITY;
-    mg->w_upper = mg->has_gm_upper ? mg->cross[best_in].w : 0.0;
-    if (best_in >= 0 && !mg->has_gm_upper)
-        best_in = -1;
-    int g = best_in >= 0 ? best_in : best_out;
-    if (g >= 0) {
-        mg->has_gm = 1;
-        mg->gm = mg->cross[g].margin;
-        mg->gm_db = 20.0 * log10(mg->gm);
-        mg->w_pc = mg->cross[g].w;
-    }
-    if (best_pm >= 0) {
-        mg->has_pm = 1;
-        mg->pm_deg = mg->cross[best_pm].margin;
-        mg->w_gc = mg->cross[best_pm].w;
-    }
+    choose_margins(mg);
     /* closed loop A - b c / (1 + d) */
     mg->well_posed = 1.0 + d != 0.0;
     mg->stable = 0;
