@@ -271,6 +271,92 @@ static void residual_x(const freq_modal *fm, const double *b, const double compl
     }
 }
 
+/* c~ = (C X)(I + E), by rows in fm->f, with C X as if in quadruple precision (so correctly
+   rounded but for a tiny absolute error); |c~|^2 in fm->cabs2 */
+static void c_tilde(freq_modal *fm, const double *c)
+{
+    const int n = fm->n, p = fm->p;
+    const size_t N = (size_t)n, N4 = (size_t)fm->n4;
+    for (int r = 0; r < p; r++) {
+        for (int j = 0; j < n; j++) {
+            const double complex *xj = fm->x + (size_t)j * N;
+            double rh = 0.0, rl = 0.0, ih = 0.0, il = 0.0;
+            for (int k = 0; k < n; k++) {
+                double ck = c[r + (size_t)k * p];
+                dd_acc(&rh, &rl, ck, creal(xj[k]));
+                dd_acc(&ih, &il, ck, cimag(xj[k]));
+            }
+            fm->rhs[j] = (rh + rl) + I * (ih + il);
+        }
+        for (int j = 0; j < n; j++) {
+            double complex corr = 0.0;
+            for (int i = 0; i < n; i++)
+                corr += fm->rhs[i] * fm->r[i + (size_t)j * N];
+            double complex ct = fm->rhs[j] + corr;
+            fm->f[(size_t)r * N + j] = ct;
+            fm->cabs2[(size_t)r * N4 + j] = creal(ct) * creal(ct) + cimag(ct) * cimag(ct);
+        }
+    }
+}
+
+/* b~ = (I + E)^-1 X^-1 B = (I - E + E^2) X^-1 B to ||E||^3, X^-1 B by a solve with two steps
+   of iterative refinement; |b~|^2 in fm->babs2, the error bound in fm->berr. 0, or -1 when the
+   refinement does not converge (X too ill-conditioned) */
+static int b_tilde(freq_modal *fm, const double *b, double ny, double nx, double ne)
+{
+    const int n = fm->n, m = fm->m;
+    const size_t N = (size_t)n, N4 = (size_t)fm->n4;
+    double berr_max = 0;
+    for (int col = 0; col < m; col++) {
+        const double *bc = b + (size_t)col * N;
+        double complex *v = fm->bt + (size_t)col * N;
+        for (int i = 0; i < n; i++)
+            v[i] = bc[i];
+        if (LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', n, 1, fm->xlu, n, fm->ipiv, v, n) != 0)
+            return -1;
+        double corr = 0;
+        for (int it = 0; it < 2; it++) {
+            residual_x(fm, bc, v, fm->rhs);
+            if (LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', n, 1, fm->xlu, n, fm->ipiv, fm->rhs,
+                                    n) != 0)
+                return -1;
+            for (int i = 0; i < n; i++)
+                v[i] += fm->rhs[i];
+            corr = fro(fm->rhs, N);
+        }
+        const double nv = fro(v, N);
+        if (!(corr <= 4.0 * DBL_EPSILON * nv))
+            return -1; /* refinement did not converge: X too ill-conditioned */
+        /* e1 = E v in rhs, e2 = E e1 in y (Y is no longer needed) */
+        for (int i = 0; i < n; i++) {
+            double complex e1 = 0.0;
+            for (int k = 0; k < n; k++)
+                e1 += fm->r[i + (size_t)k * N] * v[k];
+            fm->rhs[i] = e1;
+        }
+        for (int i = 0; i < n; i++) {
+            double complex e2 = 0.0;
+            for (int k = 0; k < n; k++)
+                e2 += fm->r[i + (size_t)k * N] * fm->rhs[k];
+            fm->y[i] = e2;
+        }
+        for (int i = 0; i < n; i++) {
+            v[i] = (v[i] - fm->rhs[i]) + fm->y[i];
+            fm->babs2[(size_t)col * N4 + i] = creal(v[i]) * creal(v[i]) + cimag(v[i]) * cimag(v[i]);
+        }
+        /* error of b~: the last correction was X^-1 times an accurate residual, so it was the
+         * error of v to a relative accuracy of about cond(X) eps; after adding it, v is wrong
+         * by its own rounding (eps/2 per component, in the per-term constant) and by
+         * cond(X) eps times the correction. Plus the truncated series and the rounding of the
+         * small products. */
+        double be = 4.0 * ny * nx * DBL_EPSILON * corr +
+                    (ne * ne * ne / (1.0 - ne) + 2.0 * n * DBL_EPSILON * ne) * nv;
+        berr_max = be > berr_max ? be : berr_max;
+    }
+    fm->berr = berr_max;
+    return 0;
+}
+
 void freq_modal_setup(freq_modal *fm, const double *a, const double *b, const double *c,
                       const double *d)
 {
@@ -375,78 +461,9 @@ void freq_modal_setup(freq_modal *fm, const double *a, const double *b, const do
         return;
     (void)na;
     (void)lammax;
-    /* C X as if in quadruple precision (so correctly rounded but for a tiny absolute error),
-     * then c~ = (C X)(I + E), by rows in fm->f */
-    for (int r = 0; r < p; r++) {
-        for (int j = 0; j < n; j++) {
-            const double complex *xj = fm->x + (size_t)j * N;
-            double rh = 0.0, rl = 0.0, ih = 0.0, il = 0.0;
-            for (int k = 0; k < n; k++) {
-                double ck = c[r + (size_t)k * p];
-                dd_acc(&rh, &rl, ck, creal(xj[k]));
-                dd_acc(&ih, &il, ck, cimag(xj[k]));
-            }
-            fm->rhs[j] = (rh + rl) + I * (ih + il);
-        }
-        for (int j = 0; j < n; j++) {
-            double complex corr = 0.0;
-            for (int i = 0; i < n; i++)
-                corr += fm->rhs[i] * fm->r[i + (size_t)j * N];
-            double complex ct = fm->rhs[j] + corr;
-            fm->f[(size_t)r * N + j] = ct;
-            fm->cabs2[(size_t)r * N4 + j] = creal(ct) * creal(ct) + cimag(ct) * cimag(ct);
-        }
-    }
-    /* X^-1 B by a solve with two steps of iterative refinement, then
-     * b~ = (I + E)^-1 X^-1 B = (I - E + E^2) X^-1 B, to ||E||^3 */
-    double berr_max = 0;
-    for (int col = 0; col < m; col++) {
-        const double *bc = b + (size_t)col * N;
-        double complex *v = fm->bt + (size_t)col * N;
-        for (int i = 0; i < n; i++)
-            v[i] = bc[i];
-        if (LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', n, 1, fm->xlu, n, fm->ipiv, v, n) != 0)
-            return;
-        double corr = 0;
-        for (int it = 0; it < 2; it++) {
-            residual_x(fm, bc, v, fm->rhs);
-            if (LAPACKE_zgetrs_work(LAPACK_COL_MAJOR, 'N', n, 1, fm->xlu, n, fm->ipiv, fm->rhs,
-                                    n) != 0)
-                return;
-            for (int i = 0; i < n; i++)
-                v[i] += fm->rhs[i];
-            corr = fro(fm->rhs, N);
-        }
-        const double nv = fro(v, N);
-        if (!(corr <= 4.0 * DBL_EPSILON * nv))
-            return; /* refinement did not converge: X too ill-conditioned */
-        /* e1 = E v in rhs, e2 = E e1 in y (Y is no longer needed) */
-        for (int i = 0; i < n; i++) {
-            double complex e1 = 0.0;
-            for (int k = 0; k < n; k++)
-                e1 += fm->r[i + (size_t)k * N] * v[k];
-            fm->rhs[i] = e1;
-        }
-        for (int i = 0; i < n; i++) {
-            double complex e2 = 0.0;
-            for (int k = 0; k < n; k++)
-                e2 += fm->r[i + (size_t)k * N] * fm->rhs[k];
-            fm->y[i] = e2;
-        }
-        for (int i = 0; i < n; i++) {
-            v[i] = (v[i] - fm->rhs[i]) + fm->y[i];
-            fm->babs2[(size_t)col * N4 + i] = creal(v[i]) * creal(v[i]) + cimag(v[i]) * cimag(v[i]);
-        }
-        /* error of b~: the last correction was X^-1 times an accurate residual, so it was the
-         * error of v to a relative accuracy of about cond(X) eps; after adding it, v is wrong
-         * by its own rounding (eps/2 per component, in the per-term constant) and by
-         * cond(X) eps times the correction. Plus the truncated series and the rounding of the
-         * small products. */
-        double be = 4.0 * ny * nx * DBL_EPSILON * corr +
-                    (ne * ne * ne / (1.0 - ne) + 2.0 * n * DBL_EPSILON * ne) * nv;
-        berr_max = be > berr_max ? be : berr_max;
-    }
-    fm->berr = berr_max;
+    c_tilde(fm, c);
+    if (b_tilde(fm, b, ny, nx, ne) != 0)
+        return;
     /* absolute error of c~: the compensated accumulation (2 (n eps)^2 ||C|| ||X||, Ogita, Rump
      * and Oishi 2005, Theorem 4.4) and the small product's rounding */
     double ncmax = 0;
