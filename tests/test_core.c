@@ -241,12 +241,51 @@ static void test_table_spill(void **state)
     free(txt);
 }
 
+
+/* trike_ss_channel: the channel 2 -> 1 of a 3-state, 2-input, 2-output system, entry by entry
+ * against the matrices it came from, and its refusals */
+static void test_channel(void **state)
+{
+    (void)state;
+    trike_ss sys, siso, small;
+    assert_int_equal(trike_ss_alloc(&sys, 3, 2, 2, 0), TRIKE_OK);
+    assert_int_equal(trike_ss_alloc(&siso, 3, 1, 1, 0), TRIKE_OK);
+    assert_int_equal(trike_ss_alloc(&small, 2, 1, 1, 0), TRIKE_OK);
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++)
+            TRIKE_MAT_AT(sys.A, i, j) = 10 * i + j;
+        for (int j = 0; j < 2; j++) {
+            TRIKE_MAT_AT(sys.B, i, j) = 100 + 10 * i + j;
+            TRIKE_MAT_AT(sys.C, j, i) = 200 + 10 * j + i;
+        }
+    }
+    TRIKE_MAT_AT(sys.D, 0, 1) = 7.5;
+    assert_int_equal(trike_ss_channel(&sys, 1, 0, &siso), TRIKE_OK);
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++)
+            assert_true(TRIKE_MAT_AT(siso.A, i, j) == 10 * i + j);
+        assert_true(TRIKE_MAT_AT(siso.B, i, 0) == 100 + 10 * i + 1);
+        assert_true(TRIKE_MAT_AT(siso.C, 0, i) == 200 + i);
+    }
+    assert_true(TRIKE_MAT_AT(siso.D, 0, 0) == 7.5);
+    assert_int_equal(trike_ss_channel(&sys, 2, 0, &siso), TRIKE_EINVAL);
+    assert_int_equal(trike_ss_channel(&sys, 0, -1, &siso), TRIKE_EINVAL);
+    assert_int_equal(trike_ss_channel(&sys, 0, 0, &small), TRIKE_EDIM);
+    trike_ss desc;
+    assert_int_equal(trike_ss_alloc(&desc, 3, 2, 2, 1), TRIKE_OK);
+    assert_int_equal(trike_ss_channel(&desc, 0, 0, &siso), TRIKE_ENOTSUP);
+    trike_ss_free(&desc);
+    trike_ss_free(&small);
+    trike_ss_free(&siso);
+    trike_ss_free(&sys);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_strerror),   cmocka_unit_test(test_table_spill),   cmocka_unit_test(test_mat),
         cmocka_unit_test(test_names),      cmocka_unit_test(test_parse_speed),
-        cmocka_unit_test(test_table_formats),
+        cmocka_unit_test(test_table_formats), cmocka_unit_test(test_channel),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -16,13 +16,8 @@ static int bode_at(trike_eval *ev, double u, int in, int out, const cli_opts *o,
     if (rc != TRIKE_OK)
         return rc;
     *sysp = sys;
-    trike_mat_copy(&sys->A, &siso->A);
-    for (int i = 0; i < sys->n; i++) {
-        TRIKE_MAT_AT(siso->B, i, 0) = TRIKE_MAT_AT(sys->B, i, in);
-        TRIKE_MAT_AT(siso->C, 0, i) = TRIKE_MAT_AT(sys->C, out, i);
-    }
-    TRIKE_MAT_AT(siso->D, 0, 0) = TRIKE_MAT_AT(sys->D, out, in);
     rc = trike_tf_compute(sys, in, out, tf, ws);
+    if (rc == TRIKE_OK) rc = trike_ss_channel(sys, in, out, siso);
     if (rc == TRIKE_OK) rc = trike_freq_setup(siso, fw);
     if (rc == TRIKE_OK) trike_freq_set_tolerance(fw, o->rtol);
     if (rc == TRIKE_OK && w && (rc = trike_bode_compute(tf, fw, w, nw, b)) == TRIKE_ESINGULAR) {

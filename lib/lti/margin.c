@@ -427,15 +427,12 @@ int trike_margins_compute(const trike_ss *sys, int input, int output, trike_marg
         return TRIKE_EINVAL;
     if (sys->E.data)
         return TRIKE_ENOTSUP;
-    trike_mat_copy(&sys->A, &ws->siso.A);
+    int rc = trike_ss_channel(sys, input, output, &ws->siso);
+    if (rc != TRIKE_OK)
+        return rc;
     double *bf = ws->siso.B.data, *cf = ws->siso.C.data;
-    for (int i = 0; i < nf; i++) {
-        bf[i] = TRIKE_MAT_AT(sys->B, i, input);
-        cf[i] = TRIKE_MAT_AT(sys->C, output, i);
-    }
-    const double d = TRIKE_MAT_AT(sys->D, output, input);
-    TRIKE_MAT_AT(ws->siso.D, 0, 0) = d;
-    int rc = trike_freq_setup(&ws->siso, ws->freq);
+    const double d = TRIKE_MAT_AT(ws->siso.D, 0, 0);
+    rc = trike_freq_setup(&ws->siso, ws->freq);
     if (rc != TRIKE_OK)
         return rc;
     mg->ncross = 0;

@@ -121,3 +121,21 @@ void trike_ss_free(trike_ss *sys)
     trike_names_free(&sys->outputs);
     sys->n = sys->m = sys->p = 0;
 }
+
+int trike_ss_channel(const trike_ss *sys, int input, int output, trike_ss *siso)
+{
+    const int n = sys->n;
+    if (siso->n != n || siso->m != 1 || siso->p != 1)
+        return TRIKE_EDIM;
+    if (input < 0 || input >= sys->m || output < 0 || output >= sys->p)
+        return TRIKE_EINVAL;
+    if (sys->E.data)
+        return TRIKE_ENOTSUP;
+    trike_mat_copy(&sys->A, &siso->A);
+    for (int i = 0; i < n; i++) {
+        TRIKE_MAT_AT(siso->B, i, 0) = TRIKE_MAT_AT(sys->B, i, input);
+        TRIKE_MAT_AT(siso->C, 0, i) = TRIKE_MAT_AT(sys->C, output, i);
+    }
+    TRIKE_MAT_AT(siso->D, 0, 0) = TRIKE_MAT_AT(sys->D, output, input);
+    return TRIKE_OK;
+}

@@ -159,14 +159,11 @@ static int tf_compute_once(const trike_ss *sys, int input, int output, trike_tf 
     tf->input = input;
     tf->output = output;
     /* the channel */
-    trike_mat_copy(&sys->A, &ws->siso.A);
-    for (int i = 0; i < n; i++) {
-        TRIKE_MAT_AT(ws->siso.B, i, 0) = TRIKE_MAT_AT(sys->B, i, input);
-        TRIKE_MAT_AT(ws->siso.C, 0, i) = TRIKE_MAT_AT(sys->C, output, i);
-    }
-    double d = TRIKE_MAT_AT(sys->D, output, input);
-    TRIKE_MAT_AT(ws->siso.D, 0, 0) = d;
-    int rc = trike_freq_setup(&ws->siso, ws->freq);
+    int rc = trike_ss_channel(sys, input, output, &ws->siso);
+    if (rc != TRIKE_OK)
+        return rc;
+    double d = TRIKE_MAT_AT(ws->siso.D, 0, 0);
+    rc = trike_freq_setup(&ws->siso, ws->freq);
     if (rc != TRIKE_OK)
         return rc;
     /* the channel's minimal realization (theory.md 5.1), unless every mode is wanted */

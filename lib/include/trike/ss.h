@@ -49,6 +49,12 @@ typedef struct trike_ss {
 int trike_ss_alloc(trike_ss *sys, int n, int m, int p, int descriptor);
 void trike_ss_free(trike_ss *sys);
 
+/* The single channel input -> output of sys (n states, no descriptor) into siso, an n x 1 x 1
+ * system from trike_ss_alloc: A, the input's column of B, the output's row of C, and their D
+ * entry (names are not copied). TRIKE_EDIM (siso's size), TRIKE_EINVAL (no such channel),
+ * TRIKE_ENOTSUP (sys has a descriptor E). Allocates nothing. */
+int trike_ss_channel(const trike_ss *sys, int input, int output, trike_ss *siso);
+
 TRIKE_API_END
 #ifdef __cplusplus
 }
