@@ -184,6 +184,18 @@ static int read_header(trike_yaml *y, trike_baseline *b, const char *path)
     return rc;
 }
 
+/* a row's own tolerances, tolerance: {keys[0]: {abs, rel}, keys[1]: ...}, over the defaults */
+static int read_row_tols(trike_yaml *y, struct fy_node *row, const char *const *keys, trike_bl_tol *t0, trike_bl_tol *t1)
+{
+    struct fy_node *t = trike_yaml_get(row, "tolerance", NULL);
+    if (!t)
+        return TRIKE_OK;
+    int rc = trike_yaml_check_keys(y, t, keys, "tolerance");
+    if (rc == TRIKE_OK) rc = read_tol(y, trike_yaml_get(t, keys[0], NULL), keys[0], t0);
+    if (rc == TRIKE_OK) rc = read_tol(y, trike_yaml_get(t, keys[1], NULL), keys[1], t1);
+    return rc;
+}
+
 static int read_rows(trike_yaml *y, trike_baseline *b)
 {
     struct fy_node *ms = trike_yaml_get(y->root, "modes", NULL), *cs = trike_yaml_get(y->root, "critical_speeds", NULL),
@@ -225,12 +237,7 @@ static int read_rows(trike_yaml *y, trike_baseline *b)
         m->tf = b->def[TRIKE_BL_FREQ];
         m->tz = b->def[TRIKE_BL_DAMP];
         m->tf.given = m->tz.given = 0;
-        struct fy_node *t = rc == TRIKE_OK ? trike_yaml_get(e, "tolerance", NULL) : NULL;
-        if (t) {
-            rc = trike_yaml_check_keys(y, t, mtk, "tolerance");
-            if (rc == TRIKE_OK) rc = read_tol(y, trike_yaml_get(t, "frequency", NULL), "frequency", &m->tf);
-            if (rc == TRIKE_OK) rc = read_tol(y, trike_yaml_get(t, "damping", NULL), "damping", &m->tz);
-        }
+        if (rc == TRIKE_OK) rc = read_row_tols(y, e, mtk, &m->tf, &m->tz);
     }
     it = NULL;
     for (int i = 0; rc == TRIKE_OK && i < nc; i++) {
@@ -271,12 +278,7 @@ static int read_rows(trike_yaml *y, trike_baseline *b)
         g->tg = b->def[TRIKE_BL_GM];
         g->tp = b->def[TRIKE_BL_PM];
         g->tg.given = g->tp.given = 0;
-        struct fy_node *t = rc == TRIKE_OK ? trike_yaml_get(e, "tolerance", NULL) : NULL;
-        if (t) {
-            rc = trike_yaml_check_keys(y, t, gtk, "tolerance");
-            if (rc == TRIKE_OK) rc = read_tol(y, trike_yaml_get(t, "gm_db", NULL), "gm_db", &g->tg);
-            if (rc == TRIKE_OK) rc = read_tol(y, trike_yaml_get(t, "pm_deg", NULL), "pm_deg", &g->tp);
-        }
+        if (rc == TRIKE_OK) rc = read_row_tols(y, e, gtk, &g->tg, &g->tp);
     }
     return rc;
 }
