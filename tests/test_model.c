@@ -288,6 +288,8 @@ static void test_errors(void **state)
         {"format: trike/1\nkind: state_space\nA: [[1]]\nB: [[1]]\nD: [[0]]\n", TRIKE_EMODEL, 5, 6, "without C"},
         {"format: trike/1\nkind: state_space\nA: 5\nB: [[1]]\n", TRIKE_EMODEL, 3, 4, "list of rows"},
         {"format: trike/1\nkind: state_space\nA: [[1]]\nB: [[1]]\nA: [[2]]\n", TRIKE_EPARSE, 5, 1, "duplicate key"},
+        /* libfyaml 0.7.12 crashes showing an error in long lines with tabs: refused at the tab */
+        {"format: trike/1\nname: x\t                                                                                                                                                                                                                                                                                   y\n", TRIKE_EPARSE, 2, 8, "a tab in a line wider than 256 columns"},
         /* libfyaml 0.7.12 leaks on adjacent escaped quotes: refused before it parses */
         {"format: trike/1\nname: 'it''''s'\n", TRIKE_EPARSE, 2, 10, "four single quotes"},
     };

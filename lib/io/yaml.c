@@ -129,11 +129,34 @@ int trike_yaml_read_all(const char *file, char **out, size_t *len, char *msg, si
 /* the bytes a YAML parser is given: text, valid UTF-8, no directives (libfyaml 0.7 spins
    forever in its directive scanner on "%\x97"); 0 or the 1-based line and column of the
    first offence with its message */
+#define TRIKE_YAML_MAX_TAB_WIDTH 256
+
 static int check_text(const char *t, size_t len, int *line, int *col, const char **why)
 {
     int ln = 1, cl = 1, bol = 1;
-    for (size_t i = 0; i < len;) {
-        const unsigned char c = (unsigned char)t[i];
+    int width = 0, tab_col = 0; /* the line's width with tabs expanded (to 8), its first tab */
+    for (size_t i = 0; i <= len;) {
+        const unsigned char c = i < len ? (unsigned char)t[i] : '\n';
+        /* libfyaml 0.7.12 writes past a buffer (a crash) showing an error in lines of several
+           hundred columns that hold tabs (found by tests/fuzz/fuzz_model): such a line is
+           refused at its first tab */
+        if (c == '\n' && tab_col && width > TRIKE_YAML_MAX_TAB_WIDTH) {
+            *line = ln;
+            *col = tab_col;
+            *why = "a tab in a line wider than 256 columns (libfyaml 0.7.12 can crash on it): indent and "
+                   "separate with spaces";
+            return 1;
+        }
+        if (c == '\n')
+            width = tab_col = 0;
+        else if (c == '\t') {
+            tab_col = tab_col ? tab_col : cl;
+            width = (width / 8 + 1) * 8;
+        } else if ((c & 0xC0) != 0x80) {
+            width++;
+        }
+        if (i == len)
+            break;
         int extra = c < 0x80 ? 0 : (c & 0xE0) == 0xC0 ? 1 : (c & 0xF0) == 0xE0 ? 2 : (c & 0xF8) == 0xF0 ? 3 : -1;
         *line = ln;
         *col = cl;
