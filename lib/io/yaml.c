@@ -1,7 +1,8 @@
 /* trike/1 YAML documents through libfyaml (private; see io/yaml.h).
  *
- * libfyaml prints its own diagnostics unless given a diagnostic object: here errors are
- * collected (fy_diag_set_collect_errors) and the first one becomes the trike_diag. Node
+ * libfyaml prints its own diagnostics unless given a diagnostic object: here its output goes
+ * to capture_diag, and the first error becomes the trike_diag (its collect-errors mode leaks).
+ * check_text refuses, before libfyaml sees them, the inputs it hangs, leaks or crashes on. Node
  * locations come from the start mark of the node's first scalar token (libfyaml 0.7 has no
  * start mark for collections); marks are 0-based, trike's lines and columns 1-based.
  */
