@@ -38,6 +38,9 @@ set(TRIKE_SOURCES
   linalg/eig.c
   io/yaml.c
   io/yaml_lift.c
+  model/model.c
+  model/eval.c
+  model/labels.c
   io/model.c
   io/table.c
   io/format.c
@@ -58,6 +61,7 @@ set(TRIKE_SOURCES
   io/export.c
   io/vary.c
   io/suggest.c
+  vehicle/build.c
   vehicle/quarter_car.c
   vehicle/three_wheeler.c
   vehicle/limits.c

@@ -12,7 +12,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "io/model_impl.h"
+#include "io/yaml.h"
+#include "trike/model.h"
 #include "trike/dtoa.h"
 #include "trike/modal.h"
 
@@ -81,7 +82,7 @@ int trike_param_deriv_alloc(const char *path, const trike_override *ov, size_t n
             if (rc == TRIKE_OK) rc = trike_eval_alloc(d->m[k], &d->ev[k]);
         }
     }
-    if (rc == TRIKE_OK) rc = trike_mat_alloc(&d->dA, d->m[0]->n, d->m[0]->n);
+    if (rc == TRIKE_OK) rc = trike_mat_alloc(&d->dA, trike_model_nstates(d->m[0]), trike_model_nstates(d->m[0]));
     free(all);
     if (rc != TRIKE_OK) {
         trike_param_deriv_free(d);
@@ -128,7 +129,7 @@ int trike_param_deriv_critical(trike_param_deriv *d, const trike_model *model, d
     trike_modal_ws *ws = NULL;
     trike_modes md = {0};
     trike_mat Au[4] = {{0}}, dAu = {0};
-    const int n = model->n;
+    const int n = trike_model_nstates(model);
     int rc = trike_eval_alloc(model, &ev);
     if (rc == TRIKE_OK) rc = trike_modal_ws_alloc(&ws, n);
     if (rc == TRIKE_OK) rc = trike_modes_alloc(&md, n, n);

@@ -4,7 +4,9 @@
  * being physical by the builder, whose messages are placed at the key's file:line:column. */
 #include <stdio.h>
 #include <string.h>
-#include "io/model_impl.h"
+#include "io/vehicle_yaml.h"
+#include "model/build.h"
+#include "vehicle/kind.h"
 
 /* the node of a builder's parameter path ("wheels.front.x", "wheels[2]", "steering.caster"),
  * or the deepest existing parent when the key was left out */
@@ -54,15 +56,17 @@ static int built(trike_yaml *y, trike_model *md, int rc)
         char msg[512] = "";
         if (y->diag)
             snprintf(msg, sizeof msg, "%s", y->diag->message);
-        return trike_yaml_fail(y, md->err_key[0] ? node_of(y, md->err_key) : y->root, rc, "%s", msg);
+        const char *key = trike_model_err_key(md);
+        return trike_yaml_fail(y, key[0] ? node_of(y, key) : y->root, rc, "%s", msg);
     }
     /* warnings are placed like errors (a --set override is named as such) */
     trike_diag *keep = y->diag;
-    for (int i = 0; i < md->nwarn; i++) {
+    const trike_diag *w;
+    for (int i = 0; trike_model_warning(md, i, &w); i++) {
         char msg[512];
-        snprintf(msg, sizeof msg, "%s", md->warn[i].message);
-        y->diag = &md->warn[i];
-        trike_yaml_fail(y, node_of(y, md->warn_key[i]), TRIKE_OK, "%s", msg);
+        snprintf(msg, sizeof msg, "%s", w->message);
+        y->diag = trike_model_warning_mut(md, i);
+        trike_yaml_fail(y, node_of(y, trike_model_warning_key(md, i)), TRIKE_OK, "%s", msg);
     }
     y->diag = keep;
     return TRIKE_OK;

@@ -10,16 +10,6 @@
 #include "io/table.h"
 #include "trike/io.h"
 
-void trike_mode_label(const trike_mode *mode, const trike_names *labels, char *buf, size_t size)
-{
-    /* a shape over [q; q'] (second-order models) names the coordinate of a rate entry */
-    if (mode->ndominant > 0 && labels && labels->count > 0)
-        snprintf(buf, size, "%s", labels->name[mode->dominant[0] % labels->count]);
-    else
-        snprintf(buf, size, "-");
-}
-
-
 static void dominant_list(const trike_mode *m, const trike_names *coords, const trike_model *md,
                           char *buf, size_t size, const char *sep)
 {

@@ -17,20 +17,131 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "io/model_impl.h"
 #include "linalg/assign.h"
 #include "trike/modal.h"
 #include "trike/vehicle.h"
+#include "vehicle/kind.h"
 
 #define MAX_DEPTH 12  /* bisections of one step of the line */
 #define FIRST_STEPS 8 /* steps the line starts with */
+
+/* a coordinate's amplitude in a mode, made comparable as an angle (theory.md 8.4) */
+static double label_amp(const trike_vehicle_data *vd, const trike_mode *mode, int i)
+{
+    const double mag = cabs(mode->eigenvalue), a = cabs(mode->shape[i]) * vd->label_weight[i];
+    switch (vd->label_by_angle[i]) {
+    case 1:
+        return a / fmax(mag, 1e-6);
+    case 2:
+        return a / fmax(vd->label_uref, mag * vd->label_len);
+    default:
+        return a;
+    }
+}
+
+static void mode_shape(const trike_model *md, const trike_mode *mode, double complex *out)
+{
+    const trike_vehicle_data *vd = trike_vehicle_data_of(md);
+    const int n = trike_model_ncoords(md);
+    double big = 0.0;
+    int k = 0;
+    for (int i = 0; i < n; i++) {
+        const double a = mode->shape && i < TRIKE_VEHICLE_MAX_LABELLED ? label_amp(vd, mode, i) : 0.0;
+        out[i] = mode->shape && a > 0.0 ? mode->shape[i] * (a / cabs(mode->shape[i])) : 0.0;
+        if (a > big) {
+            big = a;
+            k = i;
+        }
+    }
+    /* the largest 1, the others relative to it in magnitude and phase */
+    const double complex piv = big > 0.0 ? out[k] : 1.0;
+    for (int i = 0; i < n; i++)
+        out[i] = i == k && big > 0.0 ? 1.0 : out[i] / piv;
+}
+
+static void mode_label(const trike_model *md, const trike_mode *mode, char *buf, size_t size)
+{
+    const trike_vehicle_data *vd = trike_vehicle_data_of(md);
+    const trike_names *labels = trike_model_labels(md);
+    const int nq = trike_model_ncoords(md);
+    double best = -1.0;
+    int k = 0;
+    for (int i = 0; i < nq && i < TRIKE_VEHICLE_MAX_LABELLED; i++) {
+        if (vd->label_weight[i] == 0.0)
+            continue;
+        double a = label_amp(vd, mode, i);
+        if (a > best) {
+            best = a;
+            k = i;
+        }
+    }
+    const char *l = labels->name[k];
+    /* two wheels hopping together (a symmetric pair): name both, as written, in the order of
+       the file, and the phase, so that the label does not flip between them with rounding */
+    if (!strncmp(l, "wheel hop ", 10)) {
+        for (int j = 0; j < nq && j < TRIKE_VEHICLE_MAX_LABELLED; j++) {
+            if (j == k || vd->label_weight[j] == 0.0 || strncmp(labels->name[j], "wheel hop ", 10) ||
+                !strcmp(labels->name[j], l) || label_amp(vd, mode, j) < 0.9 * best)
+                continue;
+            const int a = j < k ? j : k, b = j < k ? k : j;
+            double complex ph = mode->shape[k] * conj(mode->shape[j]);
+            snprintf(buf, size, "wheel hop %s+%s (%s)", labels->name[a] + 10, labels->name[b] + 10,
+                     creal(ph) >= 0.0 ? "in phase" : "anti-phase");
+            return;
+        }
+    }
+    const int unstable = creal(mode->eigenvalue) > 0.0;
+    /* a flexible column: the fork against the handlebar is the column's torsion, the two
+       turning together the wobble (theory.md 8.4) */
+    const int ist = vd->label_steer, ihb = vd->label_handlebar;
+    if (!strcmp(l, "wobble") && ist >= 0 && ihb >= 0 &&
+        creal(mode->shape[ist] * conj(mode->shape[ihb])) < 0.0) {
+        snprintf(buf, size, "%s", "column torsion");
+        return;
+    }
+    if (!strcmp(l, "wobble") && mode->wd_hz < 3.0)
+        l = mode->oscillatory ? "weave" : "steer";
+    else if (!strcmp(l, "roll") && !mode->oscillatory)
+        l = unstable ? "capsize" : "roll (real)";
+    snprintf(buf, size, "%s", l);
+}
+
+static int mode_dominant(const trike_model *md, const trike_mode *mode, int *idx, double *amp, int max)
+{
+    const trike_vehicle_data *vd = trike_vehicle_data_of(md);
+    double big = 0.0;
+    const int nq = trike_model_ncoords(md);
+    const int n = nq < TRIKE_VEHICLE_MAX_LABELLED ? nq : TRIKE_VEHICLE_MAX_LABELLED;
+    double a[TRIKE_VEHICLE_MAX_LABELLED];
+    for (int i = 0; i < n; i++) {
+        a[i] = label_amp(vd, mode, i);
+        big = fmax(big, a[i]);
+    }
+    int k = 0;
+    while (k < max && big > 0.0) {
+        int best = -1;
+        for (int i = 0; i < n; i++) {
+            int taken = 0;
+            for (int q = 0; q < k; q++)
+                taken |= idx[q] == i;
+            if (!taken && a[i] >= TRIKE_MODE_DOMINANT_RATIO * big && (best < 0 || a[i] > a[best]))
+                best = i;
+        }
+        if (best < 0)
+            break;
+        idx[k] = best;
+        amp[k++] = a[best] / big;
+    }
+    return k;
+}
 
 /* names from the shapes, numbered where they repeat (|lambda| order: modes arrive sorted) */
 static void label_direct(const trike_model *md, const trike_modes *modes, trike_label *labels)
 {
     for (int k = 0; k < modes->count; k++)
         trike_model_mode_label(md, &modes->mode[k], labels[k], sizeof labels[k]);
-    if (!md->has_label_weights)
+    const trike_vehicle_data *vd = trike_vehicle_data_of(md);
+    if (!vd || !vd->has_label_weights)
         return;
     for (int k = modes->count - 1; k > 0; k--) {
         int same = 1;
@@ -180,9 +291,10 @@ static void requalify(const trike_mode *m, trike_label label)
 
 static int label_tracked(const trike_model *md, double u, const trike_modes *modes, trike_label *labels)
 {
-    trike_three_wheeler a = md->tw_ref, b = md->tw;
-    line l = {&a, &b, u, md->n, NULL, {0}, NULL, NULL, NULL, NULL};
-    const int n = md->n;
+    const trike_vehicle_data *vd = trike_vehicle_data_of(md);
+    trike_three_wheeler a = vd->tw_ref, b = vd->tw;
+    const int n = trike_model_nstates(md);
+    line l = {&a, &b, u, n, NULL, {0}, NULL, NULL, NULL, NULL};
     trike_model *m0 = NULL;
     trike_label *lab_ref = NULL;
     double complex *e0 = malloc((size_t)n * sizeof *e0), *e1 = malloc((size_t)n * sizeof *e1);
@@ -234,10 +346,11 @@ static int label_tracked(const trike_model *md, double u, const trike_modes *mod
     return rc;
 }
 
-int trike_model_label_modes(const trike_model *md, double u, const trike_modes *modes, trike_label *labels)
+static int label_modes(const trike_model *md, double u, const trike_modes *modes, trike_label *labels)
 {
-    int tracked = md->kind == TRIKE_KIND_THREE_WHEELER && md->has_ref && same_structure(&md->tw_ref, &md->tw) &&
-                  memcmp(&md->tw_ref, &md->tw, sizeof md->tw) != 0;
+    const trike_vehicle_data *vd = trike_vehicle_data_of(md);
+    int tracked = trike_model_kind(md) == TRIKE_KIND_THREE_WHEELER && vd->has_ref &&
+                  same_structure(&vd->tw_ref, &vd->tw) && memcmp(&vd->tw_ref, &vd->tw, sizeof vd->tw) != 0;
     for (int k = 0; tracked && k < modes->count; k++)
         tracked = modes->mode[k].shape != NULL;
     if (tracked) {
@@ -250,4 +363,12 @@ int trike_model_label_modes(const trike_model *md, double u, const trike_modes *
     if (!tracked)
         label_direct(md, modes, labels);
     return TRIKE_OK;
+}
+
+static const trike_model_ops weighted = {mode_label, mode_shape, mode_dominant, label_modes};
+static const trike_model_ops unweighted = {NULL, NULL, NULL, label_modes};
+
+const trike_model_ops *trike_vehicle_ops(const trike_vehicle_data *vd)
+{
+    return vd->has_label_weights ? &weighted : &unweighted;
 }

@@ -16,7 +16,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-#include "io/model_impl.h"
+#include "vehicle/kind.h"
 #include "trike/vehicle.h"
 
 void trike_quarter_car_init(trike_quarter_car *p)
@@ -44,7 +44,7 @@ static int validate(const trike_quarter_car *p, trike_model *md, trike_diag *dia
                          p->tyre_damping};
     for (int i = 0; i < 6; i++)
         if (!isfinite(v[i]) || (positive[i] ? !(v[i] > 0.0) : !(v[i] >= 0.0))) {
-            snprintf(md->err_key, sizeof md->err_key, "%s", key[i]);
+            trike_model_set_err_key(md, key[i]);
             if (diag)
                 snprintf(diag->message, sizeof diag->message, "%s must be %s (%s), got %g", key[i],
                          positive[i] ? "> 0" : ">= 0", unit[i], v[i]);
@@ -55,35 +55,29 @@ static int validate(const trike_quarter_car *p, trike_model *md, trike_diag *dia
 
 int trike_vehicle_build_quarter_car(const trike_quarter_car *p, trike_model *md, trike_diag *diag)
 {
-    md->err_key[0] = '\0';
+    trike_model_set_err_key(md, "");
     int rc = validate(p, md, diag);
     if (rc != TRIKE_OK)
         return rc;
-    md->kind = TRIKE_KIND_QUARTER_CAR;
-    md->qc = *p;
+    trike_model_set_kind(md, TRIKE_KIND_QUARTER_CAR);
     if (p->name[0])
-        snprintf(md->name, sizeof md->name, "%s", p->name);
-    if (p->speed >= 0.0) {
-        md->speed = p->speed;
-        md->has_speed = 1;
-    }
+        trike_model_set_name(md, p->name);
+    if (p->speed >= 0.0)
+        trike_model_set_speed(md, p->speed);
     const double ms = p->sprung_mass, mu = p->unsprung_mass, k = p->spring_stiffness, c = p->damping,
                  kt = p->tyre_stiffness, ct = p->tyre_damping;
     const int n = 4, m = 1, np = 6;
-    md->n = n;
-    md->m = m;
-    md->p = np;
-    md->nq = 2;
-    md->nmat = 4;
+    trike_model_set_dims(md, n, m, np, 2, 0);
+    trike_model_set_nmat(md, 4);
     static const char *const mn[4] = {"A", "B", "C", "D"};
     const int rows[4] = {n, n, np, np}, cols[4] = {n, m, n, m};
     trike_mat *T[4];
     for (int i = 0; i < 4 && rc == TRIKE_OK; i++) {
-        md->matname[i] = mn[i];
-        md->present[i] = 1;
-        md->mat[i].rows = rows[i];
-        md->mat[i].cols = cols[i];
-        rc = trike_spmat_term(&md->mat[i], 0, &T[i]);
+        trike_spmat *slot = trike_model_slot(md, i, mn[i]);
+        trike_model_slot_given(md, i, 0, 0);
+        slot->rows = rows[i];
+        slot->cols = cols[i];
+        rc = trike_spmat_term(slot, 0, &T[i]);
     }
     if (rc != TRIKE_OK)
         return rc;
@@ -121,30 +115,25 @@ int trike_vehicle_build_quarter_car(const trike_quarter_car *p, trike_model *md,
     static const char *const out[] = {"body", "wheel", "body_acc", "travel", "tyre_deflection", "tyre_force"};
     static const char *const co[] = {"body", "wheel"};
     static const char *const lb[] = {"bounce", "wheel hop"};
-    rc = set_names(&md->states, n, st);
-    if (rc == TRIKE_OK) rc = set_names(&md->inputs, m, in);
-    if (rc == TRIKE_OK) rc = set_names(&md->outputs, np, out);
-    if (rc == TRIKE_OK) rc = set_names(&md->coords, 2, co);
-    if (rc == TRIKE_OK) rc = set_names(&md->labels, 2, lb);
+    rc = set_names(trike_model_names_of(md, TRIKE_MODEL_STATES), n, st);
+    if (rc == TRIKE_OK) rc = set_names(trike_model_names_of(md, TRIKE_MODEL_INPUTS), m, in);
+    if (rc == TRIKE_OK) rc = set_names(trike_model_names_of(md, TRIKE_MODEL_OUTPUTS), np, out);
+    if (rc == TRIKE_OK) rc = set_names(trike_model_names_of(md, TRIKE_MODEL_COORDS), 2, co);
+    if (rc == TRIKE_OK) rc = set_names(trike_model_names_of(md, TRIKE_MODEL_LABELS), 2, lb);
     if (rc != TRIKE_OK)
         return rc;
     static const char *const pn[] = {"sprung_mass [kg]", "unsprung_mass [kg]", "spring_stiffness [N/m]",
                                      "damping [N s/m]", "tyre_stiffness [N/m]", "tyre_damping [N s/m]"};
     const double pv[] = {ms, mu, k, c, kt, ct};
-    md->nparams = 6;
-    for (int i = 0; i < 6; i++) {
-        md->param_name[i] = pn[i];
-        md->params[i] = pv[i];
-    }
-    return TRIKE_OK;
-}
-
-int trike_model_from_quarter_car(const trike_quarter_car *p, trike_model **out, trike_diag *diag)
-{
-    return trike_model_build(out, diag, NULL, p, NULL);
+    trike_model_set_params(md, 6, pn, pv);
+    trike_vehicle_data vd;
+    memset(&vd, 0, sizeof vd);
+    vd.qc = *p;
+    return trike_model_set_kind_data(md, NULL, &vd, sizeof vd);
 }
 
 const trike_quarter_car *trike_model_quarter_car(const trike_model *md)
 {
-    return md->kind == TRIKE_KIND_QUARTER_CAR ? &md->qc : NULL;
+    const trike_vehicle_data *vd = trike_vehicle_data_of(md);
+    return vd && trike_model_kind(md) == TRIKE_KIND_QUARTER_CAR ? &vd->qc : NULL;
 }

@@ -30,10 +30,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "io/model_impl.h"
+#include "linalg/consts.h"
 #include "linalg/solve.h"
 #include "trike/vehicle.h"
-#include "linalg/consts.h"
+#include "vehicle/kind.h"
 
 
 void trike_three_wheeler_init(trike_three_wheeler *p)
@@ -45,13 +45,13 @@ void trike_three_wheeler_init(trike_three_wheeler *p)
 /* ---- validation -------------------------------------------------------------------------- */
 
 typedef struct ctx {
-    trike_model *md; /* errors and warnings go to md->err_key / diag and md->warn */
+    trike_model *md; /* errors name their key in md (trike_model_set_err_key), warnings go to md */
     trike_diag *diag;
 } ctx;
 
 static int fail(ctx *c, const char *key, int status, const char *fmt, ...)
 {
-    snprintf(c->md->err_key, sizeof c->md->err_key, "%s", key);
+    trike_model_set_err_key(c->md, key);
     if (c->diag) {
         va_list ap;
         va_start(ap, fmt);
@@ -63,12 +63,9 @@ static int fail(ctx *c, const char *key, int status, const char *fmt, ...)
 
 static void warn(ctx *c, const char *key, const char *fmt, ...)
 {
-    trike_model *md = c->md;
-    if (md->nwarn >= TRIKE_MODEL_MAX_WARNINGS)
+    trike_diag *d = trike_model_add_warning(c->md, key);
+    if (!d)
         return;
-    snprintf(md->warn_key[md->nwarn], sizeof md->warn_key[0], "%s", key);
-    trike_diag *d = &md->warn[md->nwarn++];
-    memset(d, 0, sizeof *d);
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(d->message, sizeof d->message, fmt, ap);
@@ -694,10 +691,14 @@ static int add_name(trike_names *nm, int *k, const char *fmt, const char *arg)
 static int set_names(const trike_three_wheeler *p, const layout *L, trike_model *md)
 {
     const int n = L->n, m = L->m, q = L->p;
-    int rc = trike_names_alloc(&md->states, n, "x");
-    if (rc == TRIKE_OK) rc = trike_names_alloc(&md->labels, n, "x");
-    if (rc == TRIKE_OK) rc = trike_names_alloc(&md->inputs, m, "w");
-    if (rc == TRIKE_OK) rc = trike_names_alloc(&md->outputs, q, "y");
+    trike_names *states = trike_model_names_of(md, TRIKE_MODEL_STATES);
+    trike_names *labels = trike_model_names_of(md, TRIKE_MODEL_LABELS);
+    trike_names *inputs = trike_model_names_of(md, TRIKE_MODEL_INPUTS);
+    trike_names *outputs = trike_model_names_of(md, TRIKE_MODEL_OUTPUTS);
+    int rc = trike_names_alloc(states, n, "x");
+    if (rc == TRIKE_OK) rc = trike_names_alloc(labels, n, "x");
+    if (rc == TRIKE_OK) rc = trike_names_alloc(inputs, m, "w");
+    if (rc == TRIKE_OK) rc = trike_names_alloc(outputs, q, "y");
     if (rc != TRIKE_OK)
         return rc;
     char sn[64][48], ln[64][48];
@@ -735,35 +736,35 @@ static int set_names(const trike_three_wheeler *p, const layout *L, trike_model 
     }
 #undef NAME
     for (int i = 0; rc == TRIKE_OK && i < n; i++) {
-        rc = trike_names_set(&md->states, i, sn[i]);
-        if (rc == TRIKE_OK) rc = trike_names_set(&md->labels, i, ln[i]);
+        rc = trike_names_set(states, i, sn[i]);
+        if (rc == TRIKE_OK) rc = trike_names_set(labels, i, ln[i]);
     }
     int k = 0;
     for (int i = 0; rc == TRIKE_OK && i < 3; i++)
-        if (L->ist[i] >= 0) rc = add_name(&md->inputs, &k, "steer_%s", p->wheel[i].name);
-    if (rc == TRIKE_OK && L->iT >= 0) rc = add_name(&md->inputs, &k, "%s", "T_steer");
+        if (L->ist[i] >= 0) rc = add_name(inputs, &k, "steer_%s", p->wheel[i].name);
+    if (rc == TRIKE_OK && L->iT >= 0) rc = add_name(inputs, &k, "%s", "T_steer");
     for (int i = 0; rc == TRIKE_OK && i < 3; i++)
-        if (L->icb[i] >= 0) rc = add_name(&md->inputs, &k, "camber_%s", p->wheel[i].name);
-    if (rc == TRIKE_OK) rc = add_name(&md->inputs, &k, "%s", "Mz");
+        if (L->icb[i] >= 0) rc = add_name(inputs, &k, "camber_%s", p->wheel[i].name);
+    if (rc == TRIKE_OK) rc = add_name(inputs, &k, "%s", "Mz");
     for (int i = 0; rc == TRIKE_OK && i < 3; i++)
-        if (L->irv[i] >= 0) rc = add_name(&md->inputs, &k, "road_%s", p->wheel[i].name);
+        if (L->irv[i] >= 0) rc = add_name(inputs, &k, "road_%s", p->wheel[i].name);
     k = 0;
     const char *fixed[5] = {"lateral_velocity", "yaw_rate", "roll", "lateral_acc", "sideslip"};
     for (int i = 0; rc == TRIKE_OK && i < 5; i++)
-        rc = add_name(&md->outputs, &k, "%s", fixed[i]);
-    if (rc == TRIKE_OK && L->odl >= 0) rc = add_name(&md->outputs, &k, "%s", "steer");
-    if (rc == TRIKE_OK && L->odh >= 0) rc = add_name(&md->outputs, &k, "%s", "handlebar");
+        rc = add_name(outputs, &k, "%s", fixed[i]);
+    if (rc == TRIKE_OK && L->odl >= 0) rc = add_name(outputs, &k, "%s", "steer");
+    if (rc == TRIKE_OK && L->odh >= 0) rc = add_name(outputs, &k, "%s", "handlebar");
     if (rc == TRIKE_OK && L->oz >= 0) {
-        rc = add_name(&md->outputs, &k, "%s", "heave");
-        if (rc == TRIKE_OK) rc = add_name(&md->outputs, &k, "%s", "pitch");
-        if (rc == TRIKE_OK) rc = add_name(&md->outputs, &k, "%s", "body_acc");
+        rc = add_name(outputs, &k, "%s", "heave");
+        if (rc == TRIKE_OK) rc = add_name(outputs, &k, "%s", "pitch");
+        if (rc == TRIKE_OK) rc = add_name(outputs, &k, "%s", "body_acc");
     }
     for (int i = 0; rc == TRIKE_OK && i < 3; i++) {
-        if (L->otr[i] >= 0) rc = add_name(&md->outputs, &k, "travel_%s", p->wheel[i].name);
-        if (rc == TRIKE_OK) rc = add_name(&md->outputs, &k, "tyre_force_%s", p->wheel[i].name);
+        if (L->otr[i] >= 0) rc = add_name(outputs, &k, "travel_%s", p->wheel[i].name);
+        if (rc == TRIKE_OK) rc = add_name(outputs, &k, "tyre_force_%s", p->wheel[i].name);
     }
-    if (rc == TRIKE_OK && L->ogc >= 0) rc = add_name(&md->outputs, &k, "%s", "camber");
-    if (rc == TRIKE_OK) rc = trike_names_copy(&md->states, &md->coords);
+    if (rc == TRIKE_OK && L->ogc >= 0) rc = add_name(outputs, &k, "%s", "camber");
+    if (rc == TRIKE_OK) rc = trike_names_copy(states, trike_model_names_of(md, TRIKE_MODEL_COORDS));
     return rc;
 }
 
@@ -771,9 +772,9 @@ static int set_names(const trike_three_wheeler *p, const layout *L, trike_model 
    r/|lambda|, roll, steer, pitch; lengths over the wheelbase; tyre forces over C_alpha
    (a slip angle); rates of coordinates do not vote (theory.md 8.4) */
 static void set_label_weights(const trike_three_wheeler *p, const trike_tw_geometry *g, const layout *L,
-                              trike_model *md)
+                              trike_vehicle_data *vd)
 {
-    if (L->n > 64)
+    if (L->n > TRIKE_VEHICLE_MAX_LABELLED)
         return;
     double ca0 = 1.0;
     for (int i = 0; i < 3; i++)
@@ -782,47 +783,44 @@ static void set_label_weights(const trike_three_wheeler *p, const trike_tw_geome
     /* translations over half the wheelbase: a pitch angle theta moves the axles by about
        L theta / 2, so a heave z compares with theta as z / (L / 2) */
     const double len = fmax(0.5 * g->wheelbase, 0.25);
-    md->has_label_weights = 1;
-    md->label_uref = fmax(p->speed, 1.0);
-    md->label_len = len;
-    md->label_steer = L->idl;
-    md->label_handlebar = L->idh;
-    md->label_weight[L->iv] = 1.0;
-    md->label_by_angle[L->iv] = 2;
-    md->label_weight[L->ir] = 1.0;
-    md->label_by_angle[L->ir] = 1;
-    md->label_weight[L->iphi] = 1.0;
-    if (L->idl >= 0) md->label_weight[L->idl] = 1.0;
-    if (L->idh >= 0) md->label_weight[L->idh] = 1.0;
+    vd->has_label_weights = 1;
+    vd->label_uref = fmax(p->speed, 1.0);
+    vd->label_len = len;
+    vd->label_steer = L->idl;
+    vd->label_handlebar = L->idh;
+    vd->label_weight[L->iv] = 1.0;
+    vd->label_by_angle[L->iv] = 2;
+    vd->label_weight[L->ir] = 1.0;
+    vd->label_by_angle[L->ir] = 1;
+    vd->label_weight[L->iphi] = 1.0;
+    if (L->idl >= 0) vd->label_weight[L->idl] = 1.0;
+    if (L->idh >= 0) vd->label_weight[L->idh] = 1.0;
     if (L->iz >= 0) {
-        md->label_weight[L->iz] = 1.0 / len;
-        md->label_weight[L->ith] = 1.0;
+        vd->label_weight[L->iz] = 1.0 / len;
+        vd->label_weight[L->ith] = 1.0;
         for (int i = 0; i < 3; i++)
-            md->label_weight[L->izu[i]] = 1.0 / len;
+            vd->label_weight[L->izu[i]] = 1.0 / len;
     }
     for (int i = 0; i < 3; i++)
         if (L->iF[i] >= 0)
-            md->label_weight[L->iF[i]] = 0.25 / ca0; /* a lag state votes weakly */
-    if (L->igc >= 0) md->label_weight[L->igc] = 0.25; /* the actuator follows the vehicle */
+            vd->label_weight[L->iF[i]] = 0.25 / ca0; /* a lag state votes weakly */
+    if (L->igc >= 0) vd->label_weight[L->igc] = 0.25; /* the actuator follows the vehicle */
 }
 
 /* E, A, B, C, D into the model's speed-dependent matrices (powers -1..1 where non-zero) */
 static int store(const sys_t *s, trike_model *md)
 {
     const int n = s->n, m = s->m, q = s->p;
-    md->n = n;
-    md->m = m;
-    md->p = q;
-    md->nq = n;
-    md->nmat = 5;
+    trike_model_set_dims(md, n, m, q, n, 0);
+    trike_model_set_nmat(md, 5);
     static const char *const mn[5] = {"A", "B", "C", "D", "E"};
     const int rows5[5] = {n, n, q, q, n}, cols5[5] = {n, m, n, m, n};
     int rc = TRIKE_OK;
     for (int k = 0; k < 5 && rc == TRIKE_OK; k++) {
-        md->matname[k] = mn[k];
-        md->present[k] = 1;
-        md->mat[k].rows = rows5[k];
-        md->mat[k].cols = cols5[k];
+        trike_spmat *slot = trike_model_slot(md, k, mn[k]);
+        trike_model_slot_given(md, k, 0, 0);
+        slot->rows = rows5[k];
+        slot->cols = cols5[k];
         for (int pw = -1; pw <= 1 && rc == TRIKE_OK; pw++) {
             const double *src = k == 0 ? s->A[pw + 1] : k == 1 ? s->B[pw + 1] : k == 2 ? s->C[pw + 1]
                               : k == 3 ? s->D[pw + 1] : (pw == 0 ? s->E : NULL);
@@ -834,7 +832,7 @@ static int store(const sys_t *s, trike_model *md)
             if (!nz && pw != 0)
                 continue;
             trike_mat *T;
-            rc = trike_spmat_term(&md->mat[k], pw, &T);
+            rc = trike_spmat_term(slot, pw, &T);
             for (int i = 0; rc == TRIKE_OK && i < rows5[k]; i++)
                 for (int j = 0; j < cols5[k]; j++)
                     TRIKE_MAT_AT(*T, i, j) = src[(size_t)i * cols5[k] + j];
@@ -849,19 +847,15 @@ int trike_vehicle_build_three_wheeler(const trike_three_wheeler *p, trike_model 
     trike_tw_geometry g;
     double Sinv[3][3];
     memset(&g, 0, sizeof g);
-    md->err_key[0] = '\0';
+    trike_model_set_err_key(md, "");
     int rc = validate(&c, p, &g, Sinv);
     if (rc != TRIKE_OK)
         return rc;
-    md->kind = TRIKE_KIND_THREE_WHEELER;
-    md->tw = *p;
-    md->twg = g;
+    trike_model_set_kind(md, TRIKE_KIND_THREE_WHEELER);
     if (p->name[0])
-        snprintf(md->name, sizeof md->name, "%s", p->name);
-    if (p->speed >= 0.0) {
-        md->speed = p->speed;
-        md->has_speed = 1;
-    }
+        trike_model_set_name(md, p->name);
+    if (p->speed >= 0.0)
+        trike_model_set_speed(md, p->speed);
     layout L;
     make_layout(p, &L);
     sys_t S = {L.n, L.m, L.p, NULL, {0}, {0}, {0}, {0}}, *s = &S;
@@ -896,7 +890,11 @@ int trike_vehicle_build_three_wheeler(const trike_three_wheeler *p, trike_model 
     if (rc == TRIKE_OK) rc = store(s, md);
     if (rc == TRIKE_OK) rc = set_names(p, &L, md);
     if (rc == TRIKE_OK) {
-        set_label_weights(p, &g, &L, md);
+        trike_vehicle_data vd;
+        memset(&vd, 0, sizeof vd);
+        vd.tw = *p;
+        vd.twg = g;
+        set_label_weights(p, &g, &L, &vd);
         double cf = 0, cr = 0;
         for (int i = 0; i < 3; i++)
             *(p->wheel[i].x > 0 ? &cf : &cr) += p->wheel[i].cornering_stiffness;
@@ -906,11 +904,10 @@ int trike_vehicle_build_three_wheeler(const trike_three_wheeler *p, trike_model 
                                          "rear_cornering_stiffness [N/rad]"};
         const double pv[] = {p->mass, g.sprung_mass, p->cg_height, p->roll_arm,
                              g.roll_axis_height, g.wheelbase, g.track, g.cg_to_single, cf, cr};
-        md->nparams = (int)(sizeof pv / sizeof pv[0]);
-        for (int i = 0; i < md->nparams; i++) {
-            md->param_name[i] = pn[i];
-            md->params[i] = pv[i];
-        }
+        trike_model_set_params(md, (int)(sizeof pv / sizeof pv[0]), pn, pv);
+        rc = trike_model_set_kind_data(md, trike_vehicle_ops(&vd), &vd, sizeof vd);
+        if (rc != TRIKE_OK)
+            rc = fail(&c, "", rc, "out of memory");
     } else if (rc == TRIKE_ENOMEM) {
         rc = fail(&c, "", TRIKE_ENOMEM, "out of memory");
     }
@@ -924,23 +921,14 @@ int trike_vehicle_build_three_wheeler(const trike_three_wheeler *p, trike_model 
     return rc;
 }
 
-int trike_model_from_three_wheeler(const trike_three_wheeler *p, trike_model **out, trike_diag *diag)
-{
-    return trike_model_build(out, diag, p, NULL, NULL);
-}
-
-int trike_model_from_three_wheeler_ref(const trike_three_wheeler *p, const trike_three_wheeler *reference,
-                                       trike_model **out, trike_diag *diag)
-{
-    return trike_model_build(out, diag, p, NULL, reference);
-}
-
 const trike_three_wheeler *trike_model_three_wheeler(const trike_model *md)
 {
-    return md->kind == TRIKE_KIND_THREE_WHEELER ? &md->tw : NULL;
+    const trike_vehicle_data *vd = trike_vehicle_data_of(md);
+    return vd && trike_model_kind(md) == TRIKE_KIND_THREE_WHEELER ? &vd->tw : NULL;
 }
 
 const trike_tw_geometry *trike_model_tw_geometry(const trike_model *md)
 {
-    return md->kind == TRIKE_KIND_THREE_WHEELER ? &md->twg : NULL;
+    const trike_vehicle_data *vd = trike_vehicle_data_of(md);
+    return vd && trike_model_kind(md) == TRIKE_KIND_THREE_WHEELER ? &vd->twg : NULL;
 }

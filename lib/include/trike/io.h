@@ -85,11 +85,6 @@ int trike_modes_writer_add(trike_modes_writer *w, const trike_modes_report *rep)
 int trike_modes_writer_end(trike_modes_writer *w);
 void trike_modes_writer_free(trike_modes_writer *w);
 
-/* Label of a mode: the label of its dominant coordinate (labels: one per coordinate, e.g.
- * "bounce", "wheel hop"; for generic models the coordinate names). buf, size bytes. */
-void trike_mode_label(const trike_mode *mode, const trike_names *labels, char *buf,
-                      size_t size);
-
 /* Writes what `trike info` shows: kind, name, source, nominal speed, dimensions, the names
  * of states/inputs/outputs/coordinates and the matrices with their speed dependence. */
 int trike_info_write(const trike_model *model, trike_format fmt, FILE *fp);

@@ -10,6 +10,7 @@
 
 #include <complex.h>
 #include <stddef.h>
+#include "trike/modal.h"
 #include "trike/status.h"
 #include "trike/ss.h"
 #include "trike/sos.h"
@@ -100,6 +101,27 @@ void trike_model_mode_shape(const trike_model *model, const struct trike_mode *m
  * (comparable angles), for generic kinds mode->dominant. Returns how many. */
 int trike_model_mode_dominant(const trike_model *model, const struct trike_mode *mode, int *idx,
                               double *amp, int max);
+
+/* Label of a mode: the label of its dominant coordinate (labels: one per coordinate, e.g.
+ * "bounce", "wheel hop"; for generic models the coordinate names). buf, size bytes. */
+void trike_mode_label(const trike_mode *mode, const trike_names *labels, char *buf,
+                      size_t size);
+
+/* ---- mode labels (theory.md 8.4) ----------------------------------------------------------- */
+
+#define TRIKE_LABEL_SIZE 64
+typedef char trike_label[TRIKE_LABEL_SIZE];
+
+/* The physical name of each of the modes (trike_modal of the model's A at speed u, with
+ * shapes): named from its shape at the model's reference parameters and numbered where two
+ * would share a name ("roll (real)", "roll (real) 2"); a model whose parameters differ from
+ * its reference (a file read with --set overrides, trike_model_from_three_wheeler_ref)
+ * carries each label along the tracked eigenvalue from the reference to its own parameters,
+ * so a mode keeps its name while a parameter varies. Generic models: the dominant
+ * coordinate's name. labels: modes->count entries. Allocates its own workspace (a setup-type
+ * call, not for inner loops); TRIKE_OK or TRIKE_ENOMEM. */
+int trike_model_label_modes(const trike_model *model, double u, const trike_modes *modes,
+                            trike_label *labels);
 
 /* Plausibility warnings found while building the model (a steering trail of 75 m: given in
  * mm?), each with its file:line:column where it came from a file. Returns 0 past the last. */

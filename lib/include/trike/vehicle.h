@@ -136,22 +136,6 @@ int trike_model_from_quarter_car(const trike_quarter_car *p, trike_model **out,
 int trike_model_from_three_wheeler_ref(const trike_three_wheeler *p, const trike_three_wheeler *reference,
                                        trike_model **out, trike_diag *diag);
 
-/* ---- mode labels (theory.md 8.4) ----------------------------------------------------------- */
-
-#define TRIKE_LABEL_SIZE 64
-typedef char trike_label[TRIKE_LABEL_SIZE];
-
-/* The physical name of each of the modes (trike_modal of the model's A at speed u, with
- * shapes): named from its shape at the model's reference parameters and numbered where two
- * would share a name ("roll (real)", "roll (real) 2"); a model whose parameters differ from
- * its reference (a file read with --set overrides, trike_model_from_three_wheeler_ref)
- * carries each label along the tracked eigenvalue from the reference to its own parameters,
- * so a mode keeps its name while a parameter varies. Generic models: the dominant
- * coordinate's name. labels: modes->count entries. Allocates its own workspace (a setup-type
- * call, not for inner loops); TRIKE_OK or TRIKE_ENOMEM. */
-int trike_model_label_modes(const trike_model *model, double u, const trike_modes *modes,
-                            trike_label *labels);
-
 /* The parameters a three_wheeler model was built from, and its derived geometry; NULL for
  * other kinds. Valid while the model lives. */
 const trike_three_wheeler *trike_model_three_wheeler(const trike_model *model);
