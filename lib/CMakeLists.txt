@@ -18,6 +18,7 @@ set(TRIKE_SOURCES
   linalg/solve.c
   linalg/assign.c
   linalg/balance.c
+  linalg/gemm_small.c
   lti/ss.c
   lti/sos.c
   lti/modal.c
@@ -29,8 +30,6 @@ set(TRIKE_SOURCES
   lti/minreal.c
   lti/margin.c
   lti/loop.c
-  lti/sweep.c
-  lti/sweep_store.c
   lti/tmpfile.c
   lti/sim.c
   lti/stepinfo.c
@@ -41,6 +40,12 @@ set(TRIKE_SOURCES
   model/model.c
   model/eval.c
   model/labels.c
+  model/sweep.c
+  model/sweep_cont.c
+  model/sweep_track.c
+  model/sweep_crit.c
+  model/sweep_shard.c
+  model/sweep_store.c
   io/model.c
   io/table.c
   io/format.c

@@ -3,7 +3,7 @@
  * A shard of 10^5 speeds is 135 MB of JSON. The general reader (libfyaml's document, then
  * the checks below) takes about 20 s for that, so the exact layout trike_sweep_write emits is
  * first read by a one-pass parser of just that structure (a few s, mostly strtod), through a
- * 1 MB buffer into a store on disk (lti/sweep_store.h), column by column. Anything
+ * 1 MB buffer into a store on disk (model/sweep_store.h), column by column. Anything
  * else (keys in another order, an escape in a label, a null, a syntax error, a short list)
  * makes the fast path give up, and the general reader takes over with its file:line:column
  * messages: the fast path never reports an error itself. */
@@ -13,7 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include "lti/sweep_store.h"
+#include "model/sweep_store.h"
 #include "io/yaml.h"
 #include "trike/sweep.h"
 

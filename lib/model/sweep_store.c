@@ -1,5 +1,5 @@
-/* A sweep's tracked points on disk, in blocks stored column by column (lti/sweep_store.h). */
-#include "lti/sweep_store.h"
+/* A sweep's tracked points on disk, in blocks stored column by column (model/sweep_store.h). */
+#include "model/sweep_store.h"
 #include "lti/tmpfile.h"
 
 #include <errno.h>

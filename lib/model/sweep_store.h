@@ -1,4 +1,4 @@
-/* lti/sweep_store.h - a sweep's tracked points kept on disk, so that a sweep's memory does not
+/* model/sweep_store.h - a sweep's tracked points kept on disk, so that a sweep's memory does not
  * grow with its length (issue 13; docs/performance.md, "Output").
  *
  * The points are cut into blocks of P points. Each block is stored column by column: its

@@ -1,0 +1,155 @@
+/* The sweep's critical speeds between tracked points, and its branches' labels
+ * (model/sweep_impl.h; theory.md 10.3). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "model/sweep_impl.h"
+
+/* ---- critical speeds ----------------------------------------------------------------------- */
+
+/* the eigenvalue at u nearest to the guess g */
+static int nearest(ctx *c, double u, double complex g, double complex *out, double complex *buf)
+{
+    int rc = trike_sweep_point(c, u, buf, NULL, NULL);
+    if (rc != TRIKE_OK)
+        return rc;
+    int best = 0;
+    for (int i = 1; i < c->n; i++)
+        if (cabs(buf[i] - g) < cabs(buf[best] - g))
+            best = i;
+    *out = buf[best];
+    return TRIKE_OK;
+}
+
+static int add_crit(track *t, int b, trike_critical_kind kind, double u, double complex lam)
+{
+    if (t->ncrit == t->critcap) { /* as many as there are: no cap */
+        int cap = t->critcap ? 2 * t->critcap : 16;
+        trike_critical *c = realloc(t->crit, (size_t)cap * sizeof *c);
+        if (!c)
+            return TRIKE_ENOMEM;
+        t->crit = c;
+        t->critcap = cap;
+    }
+    trike_critical *c = &t->crit[t->ncrit++];
+    memset(c, 0, sizeof *c);
+    c->branch = b;
+    c->kind = kind;
+    c->speed = u;
+    c->eigenvalue = lam;
+    return TRIKE_OK;
+}
+
+/* the critical speeds between two consecutive tracked points (branch-ordered eigenvalues e0
+   at u0, e1 at u1) */
+int trike_sweep_criticals(track *t, double u0, const double complex *e0, double u1, const double complex *e1)
+{
+    ctx *c = t->c;
+    const double rtol = t->rtol;
+    double complex *buf = t->buf;
+    for (int b = 0; b < t->n; b++) {
+        double complex l0 = e0[b], l1 = e1[b];
+        int rc = TRIKE_OK;
+        /* real part through zero (one member of a pair reports) */
+        if (creal(l0) * creal(l1) < 0.0 && !(cimag(l0) < 0.0 && cimag(l1) < 0.0)) {
+            double a = u0, fa = creal(l0), bb = u1, fb = creal(l1);
+            double complex la = l0, lb = l1, lm = l0;
+            int side = 0;
+            double um = a;
+            for (int it = 0; it < 200; it++) { /* Illinois (regula falsi, Dowell & Jarratt 1971) */
+                um = (a * fb - bb * fa) / (fb - fa);
+                rc = nearest(c, um, la + (lb - la) * (um - a) / (bb - a + 1e-300), &lm, buf);
+                if (rc != TRIKE_OK)
+                    return rc;
+                double fm = creal(lm);
+                if (fm == 0.0 || fabs(bb - a) <= rtol * fabs(um))
+                    break;
+                if ((fm < 0.0) == (fa < 0.0)) {
+                    a = um;
+                    fa = fm;
+                    la = lm;
+                    if (side == -1)
+                        fb *= 0.5;
+                    side = -1;
+                } else {
+                    bb = um;
+                    fb = fm;
+                    lb = lm;
+                    if (side == 1)
+                        fa *= 0.5;
+                    side = 1;
+                }
+                if (fabs(bb - a) <= rtol * fabs(um))
+                    break;
+            }
+            rc = add_crit(t, b, creal(l0) < 0.0 ? TRIKE_CRIT_DESTABILISING : TRIKE_CRIT_STABILISING, um, lm);
+        }
+        /* real <-> complex: reported by the member with Im > 0 */
+        int r0 = cimag(l0) == 0.0, r1 = cimag(l1) == 0.0;
+        if (rc == TRIKE_OK && r0 != r1 && (r0 ? cimag(l1) > 0.0 : cimag(l0) > 0.0)) {
+            double a = u0, bb = u1;
+            double complex lr = r0 ? l0 : l1, lc = r0 ? l1 : l0, lm = lc;
+            while (fabs(bb - a) > rtol * fmax(fabs(a), fabs(bb))) {
+                double um = 0.5 * (a + bb);
+                rc = nearest(c, um, 0.5 * (lr + lc), &lm, buf);
+                if (rc != TRIKE_OK)
+                    return rc;
+                int real = cimag(lm) == 0.0;
+                if (real == r0)
+                    a = um;
+                else
+                    bb = um;
+            }
+            rc = add_crit(t, b, r0 ? TRIKE_CRIT_REAL_TO_COMPLEX : TRIKE_CRIT_COMPLEX_TO_REAL, 0.5 * (a + bb), lm);
+        }
+        if (rc != TRIKE_OK)
+            return rc;
+    }
+    return TRIKE_OK;
+}
+
+/* labels: each branch named as its mode at the tracked point nearest the nominal speed (the
+   middle point without one); the speeds are read in blocks, so a spooled sweep is not loaded */
+int trike_sweep_label_branches(ctx *c, const trike_model *model, trike_sweep *out, trike_diag *diag)
+{
+    const int n = out->n;
+    double unom, ub = 0.0, blk[512];
+    int has = trike_model_speed(model, &unom);
+    int kb = 0, rc = TRIKE_OK;
+    for (int k0 = 0; has && rc == TRIKE_OK && k0 < out->npts; k0 += 512) {
+        const int m = out->npts - k0 < 512 ? out->npts - k0 : 512;
+        rc = trike_sweep_points(out, k0, m, blk, NULL);
+        if (k0 == 0 && rc == TRIKE_OK)
+            ub = blk[0];
+        for (int k = 0; rc == TRIKE_OK && k < m; k++)
+            if (fabs(blk[k] - unom) < fabs(ub - unom)) {
+                kb = k0 + k;
+                ub = blk[k];
+            }
+    }
+    if (!has)
+        kb = out->npts / 2;
+    double complex *at = malloc((size_t)n * sizeof *at);
+    if (rc == TRIKE_OK) rc = at ? trike_sweep_points(out, kb, 1, &ub, at) : TRIKE_ENOMEM;
+    const trike_ss *sys;
+    if (rc == TRIKE_OK) rc = trike_eval_at(c->ev, ub, &sys, diag);
+    if (rc == TRIKE_OK) rc = trike_modal(&sys->A, TRIKE_MODAL_FULL, &c->modes, c->ws);
+    trike_label *labels = rc == TRIKE_OK ? calloc((size_t)c->modes.count + 1, sizeof *labels) : NULL;
+    if (rc == TRIKE_OK) rc = labels ? trike_model_label_modes(model, ub, &c->modes, labels) : TRIKE_ENOMEM;
+    for (int b = 0; rc == TRIKE_OK && b < n; b++) {
+        double complex lam = at[b];
+        double complex key = cimag(lam) < 0 ? conj(lam) : lam;
+        int best = 0;
+        for (int m = 1; m < c->modes.count; m++)
+            if (cabs(c->modes.mode[m].eigenvalue - key) < cabs(c->modes.mode[best].eigenvalue - key))
+                best = m;
+        snprintf(out->label[b], sizeof out->label[b], "%s", labels[best]);
+    }
+    free(labels);
+    free(at);
+    for (int i = 0; i < out->ncrit; i++)
+        snprintf(out->crit[i].label, sizeof out->crit[i].label, "%s", out->label[out->crit[i].branch]);
+    return rc;
+}
+
