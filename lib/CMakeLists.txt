@@ -52,7 +52,11 @@ set(TRIKE_SOURCES
   io/dtoa.c
   io/json.c
   io/writers.c
-  io/writers_lti.c
+  io/tf_write.c
+  io/bode_write.c
+  io/margins_write.c
+  io/limits_write.c
+  io/ride_write.c
   io/sim_write.c
   io/parse.c
   io/version.c

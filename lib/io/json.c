@@ -7,6 +7,7 @@
 #include <string.h>
 #include "io/json.h"
 #include "trike/dtoa.h"
+#include "trike/io.h"
 #include "trike/status.h"
 
 int trike_json_begin(trike_json *j)
@@ -380,4 +381,11 @@ void trike_jw_num_array(trike_jw *w, size_t n, double (*get)(const void *ctx, si
 void trike_jw_end(trike_jw *w)
 {
     fputc('\n', w->fp);
+}
+
+void trike_json_channel(trike_json *j, struct fy_node *o, const trike_channel_info *ch)
+{
+    trike_json_put(j, o, "speed", trike_json_num(j, ch->speed));
+    trike_json_put(j, o, "input", trike_json_str(j, ch->input_name));
+    trike_json_put(j, o, "output", trike_json_str(j, ch->output_name));
 }

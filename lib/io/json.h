@@ -31,6 +31,9 @@ struct fy_node *trike_json_null(trike_json *j);
 struct fy_node *trike_json_complex(trike_json *j, double complex z); /* [re, im] */
 void trike_json_put(trike_json *j, struct fy_node *map, const char *key, struct fy_node *v);
 void trike_json_push(trike_json *j, struct fy_node *seq, struct fy_node *v);
+/* the members "speed", "input", "output" of a channel's result (tf, margins) into o */
+struct trike_channel_info;
+void trike_json_channel(trike_json *j, struct fy_node *o, const struct trike_channel_info *ch);
 /* Emits root as the document and releases it. TRIKE_ENOMEM if a helper failed, TRIKE_EIO. */
 int trike_json_finish(trike_json *j, struct fy_node *root, FILE *fp);
 void trike_json_abort(trike_json *j);

@@ -12,7 +12,14 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <pthread.h>
 #include <sys/stat.h>
+#include <unistd.h>
+#include "io/format.h"
+#include "io/json.h"
+#include "io/table.h"
+#include "trike/dtoa.h"
+#include "trike/io.h"
 #include "model/sweep_store.h"
 #include "io/yaml.h"
 #include "trike/sweep.h"
@@ -474,4 +481,308 @@ int trike_sweep_read_json(const char *path, trike_sweep *out, trike_diag *diag)
 int trike_sweep_read_json_spooled(const char *path, trike_sweep *out, trike_diag *diag)
 {
     return read_json(path, 1, out, diag);
+}
+
+/* ---- writing ------------------------------------------------------------------------------ */
+
+/* The sweep's JSON is written as it goes, in the layout libfyaml's emitter gives the other
+ * writers (two-space indent, one value per line): a 10^5-speed sweep has 3.4 million numbers,
+ * and building them into a document first took 24 s where this takes a few. */
+static const char spaces[] = "                                "; /* 16 levels */
+
+static void json_indent(FILE *fp, int level)
+{
+    fwrite(spaces, 1, (size_t)(2 * level), fp);
+}
+
+/* "<indent>v,\n" at buf; returns its length */
+static size_t num_line(char *buf, int level, double v, int last)
+{
+    memcpy(buf, spaces, (size_t)(2 * level));
+    size_t k = (size_t)(2 * level);
+    k += trike_json_format_num(v, buf + k);
+    if (!last)
+        buf[k++] = ',';
+    buf[k++] = '\n';
+    return k;
+}
+
+static void json_num_line(FILE *fp, int level, double v, int last)
+{
+    char buf[128];
+    fwrite(buf, 1, num_line(buf, level, v, last), fp);
+}
+
+/* [re, im] on four lines at buf; returns the length (at most 4 * level + 2 * 40 + 12) */
+static size_t complex_lines(char *buf, int level, double complex z, int last)
+{
+    size_t k = (size_t)(2 * level);
+    memcpy(buf, spaces, k);
+    buf[k++] = '[';
+    buf[k++] = '\n';
+    k += num_line(buf + k, level + 1, creal(z), 0);
+    k += num_line(buf + k, level + 1, cimag(z), 1);
+    memcpy(buf + k, spaces, (size_t)(2 * level));
+    k += (size_t)(2 * level);
+    buf[k++] = ']';
+    if (!last)
+        buf[k++] = ',';
+    buf[k++] = '\n';
+    return k;
+}
+
+static void json_str_field(FILE *fp, int level, const char *key, const char *val)
+{
+    char buf[6 * sizeof(((trike_sweep_provenance *)0)->model) + 64]; /* labels, kinds, the model's name */
+    trike_json_quote(val, buf, sizeof buf);
+    json_indent(fp, level);
+    fprintf(fp, "\"%s\": %s,\n", key, buf);
+}
+
+/* a spooled sweep is read a block at a time */
+enum { SWEEP_BLOCK = 4096, POINT_TEXT = 256 };
+
+/* A block of a branch's eigenvalues as JSON lines. Formatting is most of the JSON's cost
+   beyond the sweep, and the machine's other cores are idle by then: two blocks are formatted
+   at once (one by a helper thread) while a third thread writes the two before them; the bytes
+   are written in order, the same for any number of cores. */
+typedef struct eig_text {
+    const double complex *z;
+    int m, last; /* values; whether the block ends the branch */
+    char *text;
+    size_t len;
+    FILE *fp;
+} eig_text;
+
+static void *format_eigs(void *arg)
+{
+    eig_text *t = arg;
+    t->len = 0;
+    for (int k = 0; k < t->m; k++)
+        t->len += complex_lines(t->text + t->len, 4, t->z[k], t->last && k + 1 == t->m);
+    return NULL;
+}
+
+static void *write_eigs(void *arg)
+{
+    eig_text *t = arg;
+    fwrite(t[0].text, 1, t[0].len, t[0].fp);
+    fwrite(t[1].text, 1, t[1].len, t[1].fp);
+    return NULL;
+}
+
+/* branch b's "eigenvalues" lines; eb: 4 x SWEEP_BLOCK values, text: 4 x SWEEP_BLOCK x
+   POINT_TEXT bytes (two pairs of blocks: one being formatted, one being written) */
+static int branch_lines(const trike_sweep *sw, int b, double complex *eb, char *text, int threads, FILE *fp)
+{
+    int rc = TRIKE_OK, writing = 0, par = 0;
+    eig_text t[2][2];
+    pthread_t wr;
+    for (int k0 = 0; rc == TRIKE_OK && k0 < sw->npts; k0 += 2 * SWEEP_BLOCK, par ^= 1) {
+        eig_text *p = t[par];
+        for (int h = 0; h < 2; h++) {
+            const size_t slot = (size_t)(2 * par + h);
+            const int a = k0 + h * SWEEP_BLOCK, m = a >= sw->npts ? 0 : sw->npts - a < SWEEP_BLOCK ? sw->npts - a : SWEEP_BLOCK;
+            p[h] = (eig_text){eb + slot * SWEEP_BLOCK, m, a + m == sw->npts, text + slot * SWEEP_BLOCK * POINT_TEXT, 0, fp};
+            if (m > 0 && rc == TRIKE_OK)
+                rc = trike_sweep_branch(sw, b, a, m, eb + slot * SWEEP_BLOCK);
+        }
+        if (rc != TRIKE_OK)
+            break;
+        pthread_t th;
+        const int two = threads > 1 && p[1].m > 0 && pthread_create(&th, NULL, format_eigs, &p[1]) == 0;
+        format_eigs(&p[0]);
+        if (two)
+            pthread_join(th, NULL);
+        else
+            format_eigs(&p[1]);
+        if (writing)
+            pthread_join(wr, NULL);
+        writing = threads > 1 && pthread_create(&wr, NULL, write_eigs, p) == 0;
+        if (!writing)
+            write_eigs(p);
+    }
+    if (writing)
+        pthread_join(wr, NULL);
+    return rc;
+}
+
+static int sweep_json(const trike_sweep *sw, int nk, const char *const *keys, const double *dudp, FILE *fp)
+{
+    const int n = sw->n;
+    double *ub = malloc(SWEEP_BLOCK * sizeof *ub);
+    double complex *eb = malloc(4 * SWEEP_BLOCK * sizeof *eb);
+    char *text = malloc((size_t)4 * SWEEP_BLOCK * POINT_TEXT);
+    const long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    int rc = ub && eb && text ? TRIKE_OK : TRIKE_ENOMEM;
+    fputs("{\n  \"speeds\": [", fp);
+    fputs(sw->npts ? "\n" : "]", fp);
+    for (int k0 = 0; rc == TRIKE_OK && k0 < sw->npts; k0 += SWEEP_BLOCK) {
+        const int m = sw->npts - k0 < SWEEP_BLOCK ? sw->npts - k0 : SWEEP_BLOCK;
+        rc = trike_sweep_points(sw, k0, m, ub, NULL);
+        for (int k = 0; rc == TRIKE_OK && k < m; k++)
+            json_num_line(fp, 2, ub[k], k0 + k + 1 == sw->npts);
+    }
+    if (sw->npts)
+        fputs("  ]", fp);
+    fputs(",\n  \"branches\": [", fp);
+    fputs(n ? "\n" : "]", fp);
+    for (int b = 0; rc == TRIKE_OK && b < n; b++) {
+        fputs("    {\n", fp);
+        json_str_field(fp, 3, "label", sw->label[b]);
+        fputs("      \"eigenvalues\": [", fp);
+        fputs(sw->npts ? "\n" : "]", fp);
+        rc = branch_lines(sw, b, eb, text, cores > 1 ? 2 : 1, fp);
+        fputs(sw->npts ? "      ]\n" : "\n", fp);
+        fputs(b + 1 < n ? "    },\n" : "    }\n", fp);
+    }
+    free(ub);
+    free(eb);
+    free(text);
+    if (rc != TRIKE_OK)
+        return rc;
+    if (n)
+        fputs("  ]", fp);
+    fputs(",\n  \"critical_speeds\": [", fp);
+    fputs(sw->ncrit ? "\n" : "]", fp);
+    for (int i = 0; i < sw->ncrit; i++) {
+        const trike_critical *c = &sw->crit[i];
+        fputs("    {\n", fp);
+        fprintf(fp, "      \"branch\": %d,\n", c->branch);
+        json_str_field(fp, 3, "label", c->label);
+        json_str_field(fp, 3, "kind", trike_critical_kind_name(c->kind));
+        char buf[40];
+        trike_json_format_num(c->speed, buf);
+        fprintf(fp, "      \"speed\": %s,\n      \"eigenvalue\": [\n", buf);
+        json_num_line(fp, 4, creal(c->eigenvalue), 0);
+        json_num_line(fp, 4, cimag(c->eigenvalue), 1);
+        fputs(nk ? "      ],\n      \"sensitivity\": {\n" : "      ]\n", fp);
+        for (int q = 0; q < nk; q++) {
+            const double v = dudp[(size_t)i * nk + q];
+            trike_json_format_num(v, buf);
+            char key[6 * 96 + 8];
+            trike_json_quote(keys[q], key, sizeof key);
+            json_indent(fp, 4);
+            fprintf(fp, "%s: %s%s\n", key, buf, q + 1 < nk ? "," : ""); /* null if not finite */
+        }
+        if (nk)
+            fputs("      }\n", fp);
+        fputs(i + 1 < sw->ncrit ? "    },\n" : "    }\n", fp);
+    }
+    if (sw->ncrit)
+        fputs("  ]", fp);
+    if (sw->prov.present) { /* where the sweep came from (trike merge checks it) */
+        const trike_sweep_provenance *p = &sw->prov;
+        char buf[40];
+        fputs(",\n  \"provenance\": {\n", fp);
+        json_str_field(fp, 2, "trike", p->version);
+        json_str_field(fp, 2, "model", p->model);
+        fprintf(fp, "    \"model_hash\": \"%016llx\",\n", p->model_hash);
+        char set[6 * sizeof p->set + 8];
+        trike_json_quote(p->set, set, sizeof set);
+        fprintf(fp, "    \"set\": %s,\n    \"grid\": {\n      \"count\": %d,\n", set, p->grid_count);
+        trike_json_format_num(p->grid_first, buf);
+        fprintf(fp, "      \"first\": %s,\n", buf);
+        trike_json_format_num(p->grid_last, buf);
+        fprintf(fp, "      \"last\": %s,\n      \"hash\": \"%016llx\"\n    }", buf, p->grid_hash);
+        if (p->nshard > 0)
+            fprintf(fp, ",\n    \"shard\": [\n      %d,\n      %d\n    ]", p->shard, p->nshard);
+        fputs("\n  }", fp);
+    }
+    fputs("\n}\n", fp);
+    return ferror(fp) ? TRIKE_EIO : TRIKE_OK;
+}
+
+int trike_sweep_write(const trike_sweep *sw, trike_format fmt, FILE *fp)
+{
+    return trike_sweep_write_sens(sw, 0, NULL, NULL, fmt, fp);
+}
+
+int trike_sweep_write_sens(const trike_sweep *sw, int nk, const char *const *keys, const double *dudp,
+                           trike_format fmt, FILE *fp)
+{
+    const int n = sw->n;
+    if (nk < 0 || nk > TRIKE_MODES_MAX_SENS || (nk && fmt == TRIKE_FORMAT_CSV))
+        return TRIKE_EINVAL;
+    if (fmt == TRIKE_FORMAT_JSON)
+        return sweep_json(sw, nk, keys, dudp, fp);
+    trike_table *t;
+    int rc;
+    if (fmt == TRIKE_FORMAT_CSV) { /* a row at a time (a table of strings took 380 MB for 10^5 speeds) */
+        static const char *const hdr[] = {"speed_m_s", "branch", "label", "re", "im"};
+        static const int none[5];
+        trike_table_write_row(fp, fmt, 5, hdr, none, none, 1);
+        double *ub = malloc(SWEEP_BLOCK * sizeof *ub);
+        double complex *eb = malloc((size_t)SWEEP_BLOCK * (size_t)(n > 0 ? n : 1) * sizeof *eb);
+        rc = ub && eb ? TRIKE_OK : TRIKE_ENOMEM;
+        for (int k0 = 0; rc == TRIKE_OK && k0 < sw->npts; k0 += SWEEP_BLOCK) {
+            const int m = sw->npts - k0 < SWEEP_BLOCK ? sw->npts - k0 : SWEEP_BLOCK;
+            rc = trike_sweep_points(sw, k0, m, ub, eb);
+            for (int k = 0; rc == TRIKE_OK && k < m; k++)
+                for (int b = 0; b < n; b++) {
+                    char c[5][64];
+                    const char *cells[5] = {c[0], c[1], sw->label[b], c[3], c[4]};
+                    trike_fmt_exact(c[0], ub[k]);
+                    snprintf(c[1], sizeof c[1], "%d", b);
+                    trike_fmt_exact(c[3], creal(eb[(size_t)k * n + b]));
+                    trike_fmt_exact(c[4], cimag(eb[(size_t)k * n + b]));
+                    trike_table_write_row(fp, fmt, 5, cells, none, none, 0);
+                }
+        }
+        free(ub);
+        free(eb);
+        if (rc != TRIKE_OK)
+            return rc;
+        return ferror(fp) ? TRIKE_EIO : TRIKE_OK;
+    } else {
+        const char *hdr[5 + TRIKE_MODES_MAX_SENS] = {"critical speed [m/s]", "[km/h]", "mode", "what happens",
+                                                     "eigenvalue there [1/s]"};
+        char sh[TRIKE_MODES_MAX_SENS][96];
+        for (int q = 0; q < nk; q++) {
+            snprintf(sh[q], sizeof sh[q], "d(speed)/d(%s)", keys[q]);
+            hdr[5 + q] = sh[q];
+        }
+        rc = trike_table_alloc(&t, 5 + nk, hdr);
+        if (rc == TRIKE_OK) {
+            trike_table_set_numeric(t, 0);
+            trike_table_set_numeric(t, 1);
+            for (int q = 0; q < nk; q++)
+                trike_table_set_numeric(t, 5 + q);
+        }
+        for (int i = 0; rc == TRIKE_OK && i < sw->ncrit; i++) {
+            const trike_critical *c = &sw->crit[i];
+            char cc[5 + TRIKE_MODES_MAX_SENS][96];
+            const char *cells[5 + TRIKE_MODES_MAX_SENS];
+            for (int q = 0; q < 5 + nk; q++)
+                cells[q] = cc[q];
+            for (int q = 0; q < nk; q++) {
+                const double v = dudp[(size_t)i * nk + q];
+                if (isfinite(v))
+                    snprintf(cc[5 + q], sizeof cc[0], "%.6g", v);
+                else
+                    snprintf(cc[5 + q], sizeof cc[0], "-");
+            }
+            snprintf(cc[0], sizeof cc[0], "%.10g", c->speed);
+            snprintf(cc[1], sizeof cc[1], "%.6g", c->speed * 3.6);
+            snprintf(cc[2], sizeof cc[2], "%s", c->label);
+            snprintf(cc[3], sizeof cc[3], "%s",
+                     c->kind == TRIKE_CRIT_DESTABILISING ? "becomes unstable"
+                     : c->kind == TRIKE_CRIT_STABILISING ? "becomes stable"
+                     : c->kind == TRIKE_CRIT_REAL_TO_COMPLEX ? "real pair turns oscillatory"
+                                                             : "oscillation turns into a real pair");
+            snprintf(cc[4], sizeof cc[4], "%.6g %c %.6gi", creal(c->eigenvalue), cimag(c->eigenvalue) < 0 ? '-' : '+',
+                     fabs(cimag(c->eigenvalue)));
+            rc = trike_table_add_row(t, cells);
+        }
+        double ua = 0.0, ub = 0.0;
+        if (rc == TRIKE_OK && sw->npts > 0) rc = trike_sweep_points(sw, 0, 1, &ua, NULL);
+        if (rc == TRIKE_OK && sw->npts > 0) rc = trike_sweep_points(sw, sw->npts - 1, 1, &ub, NULL);
+        if (rc == TRIKE_OK)
+            fprintf(fp, "critical speeds over %.6g..%.6g m/s (%d speeds after refinement)%s\n",
+                    ua, ub, sw->npts, sw->ncrit ? "" : ": none");
+    }
+    if (rc == TRIKE_OK && (fmt == TRIKE_FORMAT_CSV || sw->ncrit > 0))
+        rc = trike_table_write(t, fmt, fp);
+    trike_table_free(t);
+    return rc;
 }
