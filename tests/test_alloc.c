@@ -81,7 +81,15 @@ static int pipeline(const char *src, FILE *sink)
     const trike_ss *sys = NULL;
     if (rc == TRIKE_OK) rc = trike_eval_at(ev, 3.0, &sys, NULL);
     if (rc == TRIKE_OK) rc = trike_modal(&sys->A, 0, &modes, ws);
-    trike_modes_report rep = {.speed = 3.0, .modes = &modes, .coords = m ? trike_model_coords(m) : NULL, .labels = m ? trike_model_labels(m) : NULL, .model = m};
+    /* what the analyses say about the modes, for the writer */
+    trike_mode_dominance *dom = rc == TRIKE_OK ? calloc((size_t)modes.count + 1, sizeof *dom) : NULL;
+    trike_label *lab = rc == TRIKE_OK ? calloc((size_t)modes.count + 1, sizeof *lab) : NULL;
+    if (rc == TRIKE_OK && (!dom || !lab))
+        rc = TRIKE_ENOMEM;
+    if (rc == TRIKE_OK)
+        trike_model_modes_dominance(m, &modes, dom);
+    if (rc == TRIKE_OK) rc = trike_model_label_modes(m, 3.0, &modes, lab);
+    trike_modes_report rep = {.speed = 3.0, .modes = &modes, .coords = m ? trike_model_coords(m) : NULL, .labels = m ? trike_model_labels(m) : NULL, .mode_labels = lab, .dominance = dom};
     for (int f = 0; rc == TRIKE_OK && f < 4; f++)
         rc = trike_modes_write(&rep, 1, (trike_format)f, sink);
     for (int f = 0; rc == TRIKE_OK && f < 4; f++)
@@ -166,6 +174,8 @@ static int pipeline(const char *src, FILE *sink)
     trike_tf_free(&tf);
     trike_tf_ws_free(tws);
     trike_modes_free(&modes);
+    free(dom);
+    free(lab);
     trike_modal_ws_free(ws);
     trike_eval_free(ev);
     trike_model_free(m);

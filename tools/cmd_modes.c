@@ -58,24 +58,19 @@ int cmd_modes(int argc, char **argv)
         return code;
     double *u = NULL;
     int nu = 0;
-    trike_eval *ev = NULL;
-    trike_modal_ws *ws = NULL;
-    trike_modes *modes = NULL;
+    trike_model_modes *mm = NULL;
     trike_modes_writer *mw = NULL;
     double complex *eigs = NULL;
-    trike_label *labels = NULL;
     trike_param_deriv *pd[TRIKE_MODES_MAX_SENS] = {0};
     double complex *sens = NULL;
     if ((code = cli_speeds(&o, model, &u, &nu)) >= 0)
         goto done;
-    const int n = trike_model_nstates(model), nc = trike_model_ncoords(model);
+    const int n = trike_model_nstates(model);
     /* one speed at a time: computed, written, and its memory used for the next */
-    modes = calloc(1, sizeof *modes);
-    labels = calloc((size_t)n, sizeof *labels);
     sens = nkeys ? calloc((size_t)n * nkeys, sizeof *sens) : NULL;
     /* --plot: the pole map needs every speed's eigenvalues (only they are kept) */
     eigs = o.plot ? malloc((size_t)nu * n * sizeof *eigs) : NULL;
-    int rc = modes && labels && (sens || !nkeys) && (eigs || !o.plot) ? TRIKE_OK : TRIKE_ENOMEM;
+    int rc = (sens || !nkeys) && (eigs || !o.plot) ? TRIKE_OK : TRIKE_ENOMEM;
     for (int q = 0; rc == TRIKE_OK && q < nkeys; q++) {
         trike_diag d = {0};
         rc = trike_param_deriv_alloc(o.model_path, o.ov, o.nov, keys[q], &pd[q], &d);
@@ -84,9 +79,7 @@ int cmd_modes(int argc, char **argv)
             goto done;
         }
     }
-    if (rc == TRIKE_OK) rc = trike_eval_alloc(model, &ev);
-    if (rc == TRIKE_OK) rc = trike_modal_ws_alloc(&ws, n);
-    if (rc == TRIKE_OK) rc = trike_modes_alloc(modes, n, nc);
+    if (rc == TRIKE_OK) rc = trike_model_modes_alloc(model, &mm);
     if (rc != TRIKE_OK) {
         code = cli_fail("modes: %s", trike_strerror(rc));
         goto done;
@@ -99,28 +92,20 @@ int cmd_modes(int argc, char **argv)
         goto done;
     }
     for (int i = 0; rc == TRIKE_OK && i < nu; i++) {
-        const trike_ss *sys;
         trike_diag d = {0};
-        trike_modes_report rep = {0};
-        rc = trike_eval_at(ev, u[i], &sys, &d);
-        if (rc != TRIKE_OK) {
+        trike_modes_report rep;
+        rc = trike_model_modes_at(mm, u[i], &rep, &d);
+        if (rc != TRIKE_OK && d.file[0]) { /* the evaluation, at its place in the file */
             code = cli_fail_diag(rc, &d);
             break;
         }
-        rc = trike_modal(&sys->A, TRIKE_MODAL_FULL, modes, ws);
         if (rc != TRIKE_OK) {
-            code = cli_fail("modes: at u = %g m/s: %s", u[i], trike_strerror(rc));
+            code = cli_fail("modes: %s", d.message);
             if (rc == TRIKE_EDOMAIN)
                 code = EXIT_NUMERIC; /* the model gave a non-finite state matrix */
             break;
         }
-        /* labels that follow the modes from the model's reference (without --set) */
-        rc = trike_model_label_modes(model, u[i], modes, labels);
-        if (rc != TRIKE_OK) {
-            code = cli_fail("modes: %s", trike_strerror(rc));
-            break;
-        }
-        rep.mode_labels = labels;
+        const trike_modes *modes = rep.modes;
         if (nkeys) {
             const trike_mat *dA[TRIKE_MODES_MAX_SENS];
             for (int q = 0; rc == TRIKE_OK && q < nkeys; q++) {
@@ -131,7 +116,7 @@ int cmd_modes(int argc, char **argv)
             }
             if (rc != TRIKE_OK)
                 break;
-            rc = trike_eig_sensitivity(modes, ws, dA, nkeys, sens); /* ws: this speed's modal */
+            rc = trike_eig_sensitivity(modes, trike_model_modes_ws(mm), dA, nkeys, sens); /* this speed's modal */
             if (rc != TRIKE_OK) {
                 code = cli_fail("modes: sensitivity at u = %g m/s: %s", u[i], trike_strerror(rc));
                 break;
@@ -142,11 +127,6 @@ int cmd_modes(int argc, char **argv)
         }
         for (int q = 0; eigs && q < n; q++)
             eigs[(size_t)i * n + q] = q < modes->count ? modes->mode[q].eigenvalue : NAN;
-        rep.speed = u[i];
-        rep.modes = modes;
-        rep.coords = trike_model_coords(model);
-        rep.labels = trike_model_labels(model);
-        rep.model = model;
         rc = trike_modes_writer_add(mw, &rep);
     }
     if (code < 0 && rc == TRIKE_OK) {
@@ -158,16 +138,11 @@ int cmd_modes(int argc, char **argv)
     code = code >= 0 ? cli_close_output(&o, code) : cli_finish_output(&o, rc, "modes");
 done:
     trike_modes_writer_free(mw);
-    if (modes)
-        trike_modes_free(modes);
-    free(modes);
-    free(labels);
+    trike_model_modes_free(mm);
     free(sens);
     free(eigs);
     for (int q = 0; q < nkeys; q++)
         trike_param_deriv_free(pd[q]);
-    trike_modal_ws_free(ws);
-    trike_eval_free(ev);
     free(u);
     trike_model_free(model);
     return code;

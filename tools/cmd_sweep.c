@@ -94,27 +94,16 @@ static int sweep_vary(cli_opts *o, const trike_vary_axis *axes, int naxes, int t
 /* the table's head: the modes at the nominal speed (or the middle of the sweep) u0 */
 static int nominal_modes(const cli_opts *o, const trike_model *model, double u0, trike_diag *d)
 {
-    trike_eval *ev = NULL;
-    trike_modal_ws *ws = NULL;
-    trike_modes modes = {0};
-    const trike_ss *sys;
-    int rc = trike_eval_alloc(model, &ev);
-    if (rc == TRIKE_OK) rc = trike_modal_ws_alloc(&ws, trike_model_nstates(model));
-    if (rc == TRIKE_OK) rc = trike_modes_alloc(&modes, trike_model_nstates(model), trike_model_ncoords(model));
-    if (rc == TRIKE_OK) rc = trike_eval_at(ev, u0, &sys, d);
-    if (rc == TRIKE_OK) rc = trike_modal(&sys->A, TRIKE_MODAL_FULL, &modes, ws);
-    trike_label *labels = rc == TRIKE_OK ? calloc((size_t)trike_model_nstates(model), sizeof *labels) : NULL;
-    if (rc == TRIKE_OK) rc = labels ? trike_model_label_modes(model, u0, &modes, labels) : TRIKE_ENOMEM;
+    trike_model_modes *mm = NULL;
+    trike_modes_report rep;
+    int rc = trike_model_modes_alloc(model, &mm);
+    if (rc == TRIKE_OK) rc = trike_model_modes_at(mm, u0, &rep, d);
     if (rc == TRIKE_OK) {
-        trike_modes_report rep = {.speed = u0, .modes = &modes, .coords = trike_model_coords(model), .labels = trike_model_labels(model), .model = model, .mode_labels = labels};
         fprintf(o->out, "modes at %g m/s (%g km/h)\n", u0, u0 * 3.6);
         rc = trike_modes_write(&rep, 1, o->fmt, o->out);
         fputc('\n', o->out);
     }
-    free(labels);
-    trike_modes_free(&modes);
-    trike_modal_ws_free(ws);
-    trike_eval_free(ev);
+    trike_model_modes_free(mm);
     return rc;
 }
 

@@ -15,36 +15,27 @@ int trike_check_init(const trike_model *model, const char *model_ref, const doub
 static int init_modes(const trike_model *model, const double *speeds, int ns, trike_baseline *b, trike_diag *diag)
 {
     const int n = trike_model_nstates(model);
-    trike_eval *ev = NULL;
-    trike_modal_ws *ws = NULL;
-    trike_modes modes = {0};
-    trike_label *labels = calloc((size_t)n + 1, sizeof *labels);
+    trike_model_modes *mm = NULL;
     double complex *shape = calloc((size_t)trike_model_ncoords(model) + 1, sizeof *shape);
     b->m = calloc((size_t)n * (size_t)(ns > 0 ? ns : 0) + 1, sizeof *b->m);
-    int rc = labels && shape && b->m ? TRIKE_OK : TRIKE_ENOMEM;
-    if (rc == TRIKE_OK) rc = trike_eval_alloc(model, &ev);
-    if (rc == TRIKE_OK) rc = trike_modal_ws_alloc(&ws, n);
-    if (rc == TRIKE_OK) rc = trike_modes_alloc(&modes, n, trike_model_ncoords(model));
+    int rc = shape && b->m ? TRIKE_OK : TRIKE_ENOMEM;
+    if (rc == TRIKE_OK) rc = trike_model_modes_alloc(model, &mm);
     for (int i = 0; rc == TRIKE_OK && i < ns; i++) {
-        const trike_ss *sys;
-        rc = trike_eval_at(ev, speeds[i], &sys, diag);
-        if (rc == TRIKE_OK) rc = trike_modal(&sys->A, TRIKE_MODAL_FULL, &modes, ws);
-        if (rc == TRIKE_OK) rc = trike_model_label_modes(model, speeds[i], &modes, labels);
-        for (int k = 0; rc == TRIKE_OK && k < modes.count; k++) {
+        trike_modes_report rep;
+        rc = trike_model_modes_at(mm, speeds[i], &rep, diag);
+        for (int k = 0; rc == TRIKE_OK && k < rep.modes->count; k++) {
+            const trike_mode *md = &rep.modes->mode[k];
             trike_bl_mode *m = &b->m[b->nm++];
             m->speed = speeds[i];
-            snprintf(m->label, sizeof m->label, "%s", labels[k]);
-            m->f = modes.mode[k].wn_hz;
-            m->z = modes.mode[k].zeta;
-            trike_model_mode_shape(model, &modes.mode[k], shape);
+            snprintf(m->label, sizeof m->label, "%s", rep.mode_labels[k]);
+            m->f = md->wn_hz;
+            m->z = md->zeta;
+            trike_model_mode_shape(model, md, shape);
             trike_baseline_shape(shape, trike_model_coords(model), &m->shape);
         }
     }
-    free(labels);
     free(shape);
-    trike_modes_free(&modes);
-    trike_modal_ws_free(ws);
-    trike_eval_free(ev);
+    trike_model_modes_free(mm);
     return rc;
 }
 

@@ -53,10 +53,9 @@ void trike_check_free(trike_check_result *res)
 }
 
 typedef struct at_speed {
-    trike_eval *ev;
-    trike_modal_ws *ws;
-    trike_modes modes;
-    trike_label *labels;
+    trike_model_modes *mm;
+    const trike_modes *modes;  /* the last speed's, with their labels (owned by mm) */
+    const trike_label *labels;
     trike_bl_shape *shapes;
     const trike_bl_mode **bm;
     int *pair, *used;
@@ -69,15 +68,15 @@ static int modes_at(const trike_model *model, trike_baseline *b, int first, at_s
                     trike_diag *diag)
 {
     const double u = b->m[first].speed;
-    const trike_ss *sys;
-    int rc = trike_eval_at(w->ev, u, &sys, diag);
-    if (rc == TRIKE_OK) rc = trike_modal(&sys->A, TRIKE_MODAL_FULL, &w->modes, w->ws);
-    if (rc == TRIKE_OK) rc = trike_model_label_modes(model, u, &w->modes, w->labels);
+    trike_modes_report rep;
+    int rc = trike_model_modes_at(w->mm, u, &rep, diag);
     if (rc != TRIKE_OK)
         return rc;
+    w->modes = rep.modes;
+    w->labels = rep.mode_labels;
     const trike_names *coords = trike_model_coords(model);
-    for (int k = 0; k < w->modes.count; k++) {
-        trike_model_mode_shape(model, &w->modes.mode[k], w->shape);
+    for (int k = 0; k < w->modes->count; k++) {
+        trike_model_mode_shape(model, &w->modes->mode[k], w->shape);
         trike_baseline_shape(w->shape, coords, &w->shapes[k]);
         w->used[k] = 0;
     }
@@ -88,7 +87,7 @@ static int modes_at(const trike_model *model, trike_baseline *b, int first, at_s
             row[nb] = q;
             w->bm[nb++] = &b->m[q];
         }
-    rc = trike_check_match(w->bm, nb, &w->modes, w->labels, w->shapes, w->pair);
+    rc = trike_check_match(w->bm, nb, w->modes, w->labels, w->shapes, w->pair);
     for (int i = 0; rc == TRIKE_OK && i < nb; i++) {
         trike_bl_mode *m = &b->m[row[i]];
         const int k = w->pair[i];
@@ -104,7 +103,7 @@ static int modes_at(const trike_model *model, trike_baseline *b, int first, at_s
             snprintf(who, sizeof who, "%.36s (now %.36s)", m->label, w->labels[k]);
         else
             snprintf(who, sizeof who, "%s", m->label);
-        const trike_mode *c = &w->modes.mode[k];
+        const trike_mode *c = &w->modes->mode[k];
         snprintf(name, sizeof name, "%s at %g m/s: frequency [Hz]", who, u);
         rc = compare(out, name, m->f, c->wn_hz, &m->tf);
         snprintf(name, sizeof name, "%s at %g m/s: damping ratio", who, u);
@@ -114,11 +113,11 @@ static int modes_at(const trike_model *model, trike_baseline *b, int first, at_s
         snprintf(m->label, sizeof m->label, "%s", w->labels[k]);
         m->shape = w->shapes[k];
     }
-    for (int k = 0; rc == TRIKE_OK && b->report_new && k < w->modes.count; k++)
+    for (int k = 0; rc == TRIKE_OK && b->report_new && k < w->modes->count; k++)
         if (!w->used[k]) {
             char name[128];
-            snprintf(name, sizeof name, "%.63s at %g m/s: new mode (%.4g Hz)", w->labels[k], u, w->modes.mode[k].wn_hz);
-            rc = add_row(out, name, NAN, w->modes.mode[k].wn_hz, NAN, TRIKE_CHECK_NEW);
+            snprintf(name, sizeof name, "%.63s at %g m/s: new mode (%.4g Hz)", w->labels[k], u, w->modes->mode[k].wn_hz);
+            rc = add_row(out, name, NAN, w->modes->mode[k].wn_hz, NAN, TRIKE_CHECK_NEW);
         }
     return rc;
 }
@@ -127,16 +126,13 @@ static int check_modes(const trike_model *model, trike_baseline *b, trike_check_
 {
     const int n = trike_model_nstates(model);
     at_speed w = {0};
-    w.labels = calloc((size_t)n + 1, sizeof *w.labels); /* a mode per eigenvalue at most */
     w.shapes = calloc((size_t)n + 1, sizeof *w.shapes);
     w.used = calloc((size_t)n + 1, sizeof *w.used);
     w.bm = calloc((size_t)b->nm + 1, sizeof *w.bm);
     w.pair = calloc(2 * (size_t)b->nm + 1, sizeof *w.pair);
     w.shape = calloc((size_t)trike_model_ncoords(model) + 1, sizeof *w.shape);
-    int rc = w.labels && w.shapes && w.used && w.bm && w.pair && w.shape ? TRIKE_OK : TRIKE_ENOMEM;
-    if (rc == TRIKE_OK) rc = trike_eval_alloc(model, &w.ev);
-    if (rc == TRIKE_OK) rc = trike_modal_ws_alloc(&w.ws, n);
-    if (rc == TRIKE_OK) rc = trike_modes_alloc(&w.modes, n, trike_model_ncoords(model));
+    int rc = w.shapes && w.used && w.bm && w.pair && w.shape ? TRIKE_OK : TRIKE_ENOMEM;
+    if (rc == TRIKE_OK) rc = trike_model_modes_alloc(model, &w.mm);
     /* each distinct speed once, in the baseline's order */
     for (int i = 0; rc == TRIKE_OK && i < b->nm; i++) {
         int first = 1;
@@ -145,10 +141,7 @@ static int check_modes(const trike_model *model, trike_baseline *b, trike_check_
         if (first)
             rc = modes_at(model, b, i, &w, out, diag);
     }
-    trike_modes_free(&w.modes);
-    trike_modal_ws_free(w.ws);
-    trike_eval_free(w.ev);
-    free(w.labels);
+    trike_model_modes_free(w.mm);
     free(w.shapes);
     free(w.used);
     free(w.bm);

@@ -10,21 +10,34 @@
 #include "io/table.h"
 #include "trike/io.h"
 
-static void dominant_list(const trike_mode *m, const trike_names *coords, const trike_model *md,
-                          char *buf, size_t size, const char *sep)
+/* mode k's dominant coordinates as the report has them: computed with the modes
+   (rep->dominance), else the modal analysis's own, by amplitude */
+static int dominant_of(const trike_modes_report *rep, int k, int *idx, double *amp)
 {
+    const trike_mode *m = &rep->modes->mode[k];
+    if (rep->dominance) {
+        const trike_mode_dominance *d = &rep->dominance[k];
+        for (int q = 0; q < d->count; q++) {
+            idx[q] = d->idx[q];
+            amp[q] = d->amp[q];
+        }
+        return d->count;
+    }
+    int nd = 0;
+    for (; nd < m->ndominant; nd++) {
+        idx[nd] = m->dominant[nd];
+        amp[nd] = cabs(m->shape[idx[nd]]);
+    }
+    return nd;
+}
+
+static void dominant_list(const trike_modes_report *rep, int k0, char *buf, size_t size, const char *sep)
+{
+    const trike_names *coords = rep->coords;
     buf[0] = '\0';
     int idx[TRIKE_MODE_MAX_DOMINANT];
     double amp[TRIKE_MODE_MAX_DOMINANT];
-    int nd = 0;
-    if (md) {
-        nd = trike_model_mode_dominant(md, m, idx, amp, TRIKE_MODE_MAX_DOMINANT);
-    } else {
-        for (; nd < m->ndominant; nd++) {
-            idx[nd] = m->dominant[nd];
-            amp[nd] = cabs(m->shape[idx[nd]]);
-        }
-    }
+    const int nd = dominant_of(rep, k0, idx, amp);
     for (int k = 0; k < nd; k++) {
         int i = idx[k];
         char part[96];
@@ -44,8 +57,6 @@ static void mode_json(trike_jw *w, const trike_modes_report *rep, int k)
     char label[96];
     if (rep->mode_labels)
         snprintf(label, sizeof label, "%s", rep->mode_labels[k]);
-    else if (rep->model)
-        trike_model_mode_label(rep->model, m, label, sizeof label);
     else
         trike_mode_label(m, rep->labels ? rep->labels : rep->coords, label, sizeof label);
     trike_jw_open(w, '{');
@@ -86,12 +97,11 @@ static void mode_json(trike_jw *w, const trike_modes_report *rep, int k)
         trike_jw_close(w, '}');
         int idx[TRIKE_MODE_MAX_DOMINANT];
         double amp[TRIKE_MODE_MAX_DOMINANT];
-        const int nd = rep->model ? trike_model_mode_dominant(rep->model, m, idx, amp, TRIKE_MODE_MAX_DOMINANT)
-                                  : m->ndominant;
+        const int nd = dominant_of(rep, k, idx, amp);
         trike_jw_key(w, "dominant");
         trike_jw_open(w, '[');
         for (int q = 0; q < nd; q++)
-            trike_jw_str(w, rep->coords->name[rep->model ? idx[q] : m->dominant[q]]);
+            trike_jw_str(w, rep->coords->name[idx[q]]);
         trike_jw_close(w, ']');
     }
     trike_jw_close(w, '}');
@@ -182,13 +192,11 @@ static void mode_cells(const trike_modes_writer *w, const trike_modes_report *re
     snprintf(c[q++], 160, "%s", trike_stability_name(m->stability));
     if (rep->mode_labels)
         snprintf(c[q], 160, "%s", rep->mode_labels[k]);
-    else if (rep->model)
-        trike_model_mode_label(rep->model, m, c[q], 160);
     else
         trike_mode_label(m, rep->labels ? rep->labels : rep->coords, c[q], 160);
     q++;
     if (m->shape)
-        dominant_list(m, rep->coords, rep->model, c[q++], 160, csv ? ";" : " ");
+        dominant_list(rep, k, c[q++], 160, csv ? ";" : " ");
     else
         snprintf(c[q++], 160, "-");
     for (int e = 0; e < w->ns && rep->nsens == w->ns; e++) {

@@ -68,3 +68,9 @@ int trike_model_label_modes(const trike_model *md, double u, const trike_modes *
         trike_model_mode_label(md, &modes->mode[k], labels[k], sizeof labels[k]);
     return TRIKE_OK;
 }
+
+void trike_model_modes_dominance(const trike_model *md, const trike_modes *modes, trike_mode_dominance *out)
+{
+    for (int k = 0; k < modes->count; k++)
+        out[k].count = trike_model_mode_dominant(md, &modes->mode[k], out[k].idx, out[k].amp, TRIKE_MODE_MAX_DOMINANT);
+}

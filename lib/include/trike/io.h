@@ -51,21 +51,6 @@ void trike_table_set_trailer(trike_table *t, int j);
 /* Writes the table as text, CSV or Markdown (TRIKE_EINVAL for JSON). TRIKE_EIO. */
 int trike_table_write(const trike_table *t, trike_format fmt, FILE *fp);
 
-/* The modes of one system at one speed, for the writers. */
-typedef struct trike_modes_report {
-    double speed;               /* m/s */
-    const trike_modes *modes;
-    const trike_names *coords;  /* names of the ncoord shape entries */
-    const trike_names *labels;  /* mode label per coordinate (NULL: the coordinate names) */
-    const trike_model *model;   /* when set, labels come from trike_model_mode_label */
-    const trike_label *mode_labels; /* when set, the label of each mode (trike_model_label_modes) */
-    int nsens;                  /* eigenvalue sensitivities to nsens parameters (<= 8) */
-    const char *const *sens_key;            /* their --set keys */
-    const double complex *sens; /* sens[k * modes->count + i]: d lambda_i / d key_k */
-} trike_modes_report;
-
-#define TRIKE_MODES_MAX_SENS 8
-
 /* Writes nrep mode reports. Text/CSV/Markdown: one row per mode with speed, eigenvalue,
  * wn, wd, zeta, time constant, condition number, label and dominant coordinates. JSON: the
  * object {"speed", "modes": [...]} of DESIGN.md for one report, an array of them for more.

@@ -123,6 +123,53 @@ typedef char trike_label[TRIKE_LABEL_SIZE];
 int trike_model_label_modes(const trike_model *model, double u, const trike_modes *modes,
                             trike_label *labels);
 
+/* The coordinates that dominate each of the modes, as trike_model_mode_dominant gives them
+ * (at most TRIKE_MODE_MAX_DOMINANT each), for a report's writer (trike_modes_report). out:
+ * modes->count entries. */
+typedef struct trike_mode_dominance {
+    int count;
+    int idx[TRIKE_MODE_MAX_DOMINANT];    /* coordinate indices, largest first */
+    double amp[TRIKE_MODE_MAX_DOMINANT]; /* relative amplitudes, 1 for the largest */
+} trike_mode_dominance;
+void trike_model_modes_dominance(const trike_model *model, const trike_modes *modes, trike_mode_dominance *out);
+
+/* The modes of one system at one speed, for the writers. */
+typedef struct trike_modes_report {
+    double speed;               /* m/s */
+    const trike_modes *modes;
+    const trike_names *coords;  /* names of the ncoord shape entries */
+    const trike_names *labels;  /* mode label per coordinate (NULL: the coordinate names) */
+    /* what the analyses computed about each mode (modes->count entries each); the writers only
+       write. mode_labels NULL: the label of the dominant coordinate in labels; dominance NULL:
+       the dominant coordinates trike_modal found, by amplitude */
+    const trike_label *mode_labels;           /* trike_model_label_modes */
+    const trike_mode_dominance *dominance;    /* trike_model_modes_dominance */
+    int nsens;                  /* eigenvalue sensitivities to nsens parameters (<= 8) */
+    const char *const *sens_key;            /* their --set keys */
+    const double complex *sens; /* sens[k * modes->count + i]: d lambda_i / d key_k */
+} trike_modes_report;
+
+#define TRIKE_MODES_MAX_SENS 8
+
+/* ---- the modes of a model at one speed or many (lib/model/modes_at.c) ------------------ */
+
+/* What every "modes at this speed" needs, made once: the evaluator, the modal workspace and
+ * storage, and room for the labels and dominant coordinates. Then for each speed
+ * trike_model_modes_at evaluates the model, finds its modes (TRIKE_MODAL_FULL), labels them
+ * (trike_model_label_modes) and finds their dominant coordinates (trike_model_modes_dominance),
+ * filling a report for the writers. TRIKE_ENOMEM. */
+typedef struct trike_model_modes trike_model_modes;
+int trike_model_modes_alloc(const trike_model *model, trike_model_modes **out);
+void trike_model_modes_free(trike_model_modes *mm);
+/* The modes at speed u into storage owned by mm (valid until the next call), described in
+ * *rep (speed, modes, coords, labels, mode_labels, dominance; no sensitivities). On error
+ * diag says what: the evaluator's message with the model's file:line:column (trike_eval_at's
+ * returns), or, for the modal analysis or the labelling (trike_modal's returns, TRIKE_ENOMEM),
+ * "at u = U m/s: why" with an empty diag->file. */
+int trike_model_modes_at(trike_model_modes *mm, double u, trike_modes_report *rep, trike_diag *diag);
+/* The modal workspace of the last trike_model_modes_at, for trike_eig_sensitivity. */
+const trike_modal_ws *trike_model_modes_ws(const trike_model_modes *mm);
+
 /* Plausibility warnings found while building the model (a steering trail of 75 m: given in
  * mm?), each with its file:line:column where it came from a file. Returns 0 past the last. */
 #define TRIKE_MODEL_MAX_WARNINGS 8
