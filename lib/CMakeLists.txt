@@ -59,7 +59,6 @@ set(TRIKE_SOURCES
   io/limits_write.c
   io/ride_write.c
   io/sim_write.c
-  io/parse.c
   io/version.c
   io/plot.c
   io/plplot_load.c
@@ -136,8 +135,10 @@ if(TRIKE_HAVE_CX_LIMITED_RANGE)
   set(TRIKE_CX_FLAG -fcx-limited-range)
 endif()
 set_source_files_properties(lti/freq.c PROPERTIES COMPILE_OPTIONS "${TRIKE_CX_FLAG}")
-# sweep.c: the same for its O(n^2) complex loops, and -O3 to vectorise its small products
-set_source_files_properties(lti/sweep.c PROPERTIES COMPILE_OPTIONS "${TRIKE_CX_FLAG};-O3")
+# the sweep: the same for its O(n^2) complex loops, and -O3 to vectorise its small products
+set_source_files_properties(model/sweep.c model/sweep_cont.c model/sweep_track.c model/sweep_crit.c
+                            model/sweep_shard.c linalg/gemm_small.c
+                            PROPERTIES COMPILE_OPTIONS "${TRIKE_CX_FLAG};-O3")
 # The error-free transformations of the modal set-up need every rounding where it is written
 # (no fused multiply-add the source does not ask for); -O3 vectorises the per-frequency sums
 # (their four lanes of partial sums are written out, so no reassociation is needed).

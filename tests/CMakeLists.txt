@@ -1,7 +1,7 @@
 # trike tests: one cmocka executable per module, run by ctest. Reference data in tests/data
 # (provenance in tests/data/README.md).
 add_library(trike_test_support STATIC support.c)
-target_link_libraries(trike_test_support PUBLIC trike_static PkgConfig::TRIKE_CMOCKA PkgConfig::TRIKE_FYAML)
+target_link_libraries(trike_test_support PUBLIC trike_static trike_cli_parse PkgConfig::TRIKE_CMOCKA PkgConfig::TRIKE_FYAML)
 target_compile_definitions(trike_test_support PUBLIC
   TRIKE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   TRIKE_EXAMPLES="${PROJECT_SOURCE_DIR}/examples"

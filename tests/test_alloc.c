@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+#include "cli_parse.h"
 #include "support.h"
 
 void *__real_malloc(size_t n);
@@ -91,12 +92,12 @@ static int pipeline(const char *src, FILE *sink)
     if (rc == TRIKE_OK) rc = trike_model_label_modes(m, 3.0, &modes, lab);
     trike_modes_report rep = {.speed = 3.0, .modes = &modes, .coords = m ? trike_model_coords(m) : NULL, .labels = m ? trike_model_labels(m) : NULL, .mode_labels = lab, .dominance = dom};
     for (int f = 0; rc == TRIKE_OK && f < 4; f++)
-        rc = trike_modes_write(&rep, 1, (trike_format)f, sink);
+        rc = trike_io_write_modes(&rep, 1, (trike_format)f, sink);
     for (int f = 0; rc == TRIKE_OK && f < 4; f++)
-        rc = trike_info_write(m, (trike_format)f, sink);
+        rc = trike_io_write_info(m, (trike_format)f, sink);
     double *u = NULL;
     int nu;
-    if (rc == TRIKE_OK) rc = trike_parse_speeds("1:5:9", &u, &nu);
+    if (rc == TRIKE_OK) rc = cli_parse_speeds("1:5:9", &u, &nu);
     free(u);
     /* transfer function, Bode data, margins and their writers */
     trike_tf_ws *tws = NULL;
@@ -118,11 +119,11 @@ static int pipeline(const char *src, FILE *sink)
     if (rc == TRIKE_OK) rc = trike_margins_compute(sys, 0, 0, &mg, mws);
     trike_channel_info ch = {3.0, "in", "out", NULL, NULL, NULL};
     for (int f = 0; rc == TRIKE_OK && f < 4; f++) {
-        rc = trike_tf_write(&tf, &ch, (trike_format)f, sink);
-        if (rc == TRIKE_OK) rc = trike_bode_write(&bode, &ch, (trike_format)f, sink);
-        if (rc == TRIKE_OK) rc = trike_margins_write(&mg, &ch, 1, (trike_format)f, sink);
+        rc = trike_io_write_tf(&tf, &ch, (trike_format)f, sink);
+        if (rc == TRIKE_OK) rc = trike_io_write_bode(&bode, &ch, (trike_format)f, sink);
+        if (rc == TRIKE_OK) rc = trike_io_write_margins(&mg, &ch, 1, (trike_format)f, sink);
     }
-    if (rc == TRIKE_OK) rc = trike_parse_freqs("0.1:10:5", 0, &u, &nu);
+    if (rc == TRIKE_OK) rc = cli_parse_freqs("0.1:10:5", 0, &u, &nu);
     if (rc == TRIKE_OK)
         free(u);
     /* the sweep (in memory on two threads, and spooled), its writers; a step response; for
@@ -133,7 +134,7 @@ static int pipeline(const char *src, FILE *sink)
         trike_sweep_opts so = {2, 10, 1e-12, spool};
         rc = trike_sweep_run(m, us, 5, &so, &sw, NULL);
         for (int f = 0; rc == TRIKE_OK && f < 4; f++)
-            rc = trike_sweep_write(&sw, (trike_format)f, sink);
+            rc = trike_io_write_sweep(&sw, (trike_format)f, sink);
         trike_sweep_free(&sw);
     }
     trike_sim_ws *sim = NULL;
@@ -154,7 +155,7 @@ static int pipeline(const char *src, FILE *sink)
             rc = TRIKE_ENOMEM;
         if (rc == TRIKE_OK) {
             rc = trike_ride_run(m, 3.0, &road, 0.005, 200, &ride, NULL);
-            if (rc == TRIKE_OK) rc = trike_ride_write(&ride, 3.0, TRIKE_FORMAT_JSON, sink);
+            if (rc == TRIKE_OK) rc = trike_io_write_ride(&ride, 3.0, TRIKE_FORMAT_JSON, sink);
             trike_ride_free(&ride);
             trike_road_free(&road);
         }
@@ -162,7 +163,7 @@ static int pipeline(const char *src, FILE *sink)
     if (rc == TRIKE_OK && kind == TRIKE_KIND_THREE_WHEELER) {
         trike_limits lim;
         rc = trike_limits_compute(m, 3.0, 20.0, NULL, 0, &lim);
-        if (rc == TRIKE_OK) rc = trike_limits_write(&lim, TRIKE_FORMAT_JSON, sink);
+        if (rc == TRIKE_OK) rc = trike_io_write_limits(&lim, TRIKE_FORMAT_JSON, sink);
     }
     if (rc == TRIKE_OK) rc = trike_check_init(m, "default", us, 2, sink);
     if (rc == TRIKE_OK && baseline_path[0])

@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "cli_parse.h"
 #include "support.h"
 
 static void test_strerror(void **state)
@@ -71,53 +72,53 @@ static void test_parse_speed(void **state)
 {
     (void)state;
     double u;
-    assert_int_equal(trike_parse_speed("8.33", &u), TRIKE_OK);
+    assert_int_equal(cli_parse_speed("8.33", &u), TRIKE_OK);
     assert_true(u == 8.33);
-    assert_int_equal(trike_parse_speed("36km/h", &u), TRIKE_OK);
+    assert_int_equal(cli_parse_speed("36km/h", &u), TRIKE_OK);
     assert_true(fabs(u - 10.0) <= 2 * DBL_EPSILON * 10.0);
-    assert_int_equal(trike_parse_speed("10 m/s", &u), TRIKE_OK);
+    assert_int_equal(cli_parse_speed("10 m/s", &u), TRIKE_OK);
     assert_true(u == 10.0);
-    assert_int_equal(trike_parse_speed("1mph", &u), TRIKE_OK);
+    assert_int_equal(cli_parse_speed("1mph", &u), TRIKE_OK);
     assert_true(u == 0.44704);
-    assert_int_equal(trike_parse_speed("fast", &u), TRIKE_EINVAL);
-    assert_int_equal(trike_parse_speed("3 furlongs", &u), TRIKE_EINVAL);
-    assert_int_equal(trike_parse_speed("nan", &u), TRIKE_EINVAL);
-    assert_int_equal(trike_parse_speed("inf", &u), TRIKE_EINVAL);
+    assert_int_equal(cli_parse_speed("fast", &u), TRIKE_EINVAL);
+    assert_int_equal(cli_parse_speed("3 furlongs", &u), TRIKE_EINVAL);
+    assert_int_equal(cli_parse_speed("nan", &u), TRIKE_EINVAL);
+    assert_int_equal(cli_parse_speed("inf", &u), TRIKE_EINVAL);
 
     double *v;
     int n;
-    assert_int_equal(trike_parse_speeds("1:20:40", &v, &n), TRIKE_OK);
+    assert_int_equal(cli_parse_speeds("1:20:40", &v, &n), TRIKE_OK);
     assert_int_equal(n, 40);
     assert_true(v[0] == 1.0 && v[39] == 20.0);
     assert_true(fabs(v[1] - (1.0 + 19.0 / 39.0)) <= 4 * DBL_EPSILON * 2);
     free(v);
-    assert_int_equal(trike_parse_speeds("1,2,18km/h", &v, &n), TRIKE_OK);
+    assert_int_equal(cli_parse_speeds("1,2,18km/h", &v, &n), TRIKE_OK);
     assert_int_equal(n, 3);
     assert_true(v[2] == 5.0);
     free(v);
-    assert_int_equal(trike_parse_speeds("1,,2", &v, &n), TRIKE_EINVAL);
-    assert_int_equal(trike_parse_speeds("1:2", &v, &n), TRIKE_EINVAL);
-    assert_int_equal(trike_parse_speeds("1:2:0", &v, &n), TRIKE_EINVAL);
-    assert_int_equal(trike_parse_speeds("", &v, &n), TRIKE_EINVAL);
-    assert_int_equal(trike_parse_speeds("1:2:3:4", &v, &n), TRIKE_EINVAL);
-    assert_int_equal(trike_parse_speeds("1:2:1", &v, &n), TRIKE_EINVAL);
+    assert_int_equal(cli_parse_speeds("1,,2", &v, &n), TRIKE_EINVAL);
+    assert_int_equal(cli_parse_speeds("1:2", &v, &n), TRIKE_EINVAL);
+    assert_int_equal(cli_parse_speeds("1:2:0", &v, &n), TRIKE_EINVAL);
+    assert_int_equal(cli_parse_speeds("", &v, &n), TRIKE_EINVAL);
+    assert_int_equal(cli_parse_speeds("1:2:3:4", &v, &n), TRIKE_EINVAL);
+    assert_int_equal(cli_parse_speeds("1:2:1", &v, &n), TRIKE_EINVAL);
 
     /* Frequencies: Hz to rad/s, log spacing with exact end points (0.1, 1, 10 for three). */
     const double twopi = 6.283185307179586;
-    assert_int_equal(trike_parse_freqs("0.1:10:3", 0, &v, &n), TRIKE_OK);
+    assert_int_equal(cli_parse_freqs("0.1:10:3", 0, &v, &n), TRIKE_OK);
     assert_int_equal(n, 3);
     assert_true(v[0] == twopi * 0.1 && v[2] == twopi * 10.0);
     assert_true(fabs(v[1] - twopi) <= 4 * DBL_EPSILON * twopi);
     free(v);
-    assert_int_equal(trike_parse_freqs("0, 2.5 ,4", 1, &v, &n), TRIKE_OK);
+    assert_int_equal(cli_parse_freqs("0, 2.5 ,4", 1, &v, &n), TRIKE_OK);
     assert_int_equal(n, 3);
     assert_true(v[0] == 0.0 && v[1] == 2.5 && v[2] == 4.0);
     free(v);
-    assert_int_equal(trike_parse_freqs("0:10:5", 0, &v, &n), TRIKE_EINVAL); /* log range from 0 */
-    assert_int_equal(trike_parse_freqs("1,-2", 0, &v, &n), TRIKE_EINVAL);
-    assert_int_equal(trike_parse_freqs("1,,2", 0, &v, &n), TRIKE_EINVAL);
-    assert_int_equal(trike_parse_freqs("1,nan", 0, &v, &n), TRIKE_EINVAL);
-    assert_int_equal(trike_parse_freqs("1:10", 0, &v, &n), TRIKE_EINVAL);
+    assert_int_equal(cli_parse_freqs("0:10:5", 0, &v, &n), TRIKE_EINVAL); /* log range from 0 */
+    assert_int_equal(cli_parse_freqs("1,-2", 0, &v, &n), TRIKE_EINVAL);
+    assert_int_equal(cli_parse_freqs("1,,2", 0, &v, &n), TRIKE_EINVAL);
+    assert_int_equal(cli_parse_freqs("1,nan", 0, &v, &n), TRIKE_EINVAL);
+    assert_int_equal(cli_parse_freqs("1:10", 0, &v, &n), TRIKE_EINVAL);
 }
 
 static char *capture(void (*fn)(FILE *, void *), void *arg)

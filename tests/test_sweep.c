@@ -256,7 +256,7 @@ static void test_shard_merge(void **state)
     trike_model_free(m);
 }
 
-/* A sweep written as JSON reads back exactly, by the fast path (trike_sweep_write's own
+/* A sweep written as JSON reads back exactly, by the fast path (trike_io_write_sweep's own
  * layout) and by the general reader (the same document laid out otherwise: keys reordered,
  * an escaped label, other whitespace); a malformed file is refused with its line. */
 static void write_text(const char *path, const char *text)
@@ -298,7 +298,7 @@ static void test_json_round_trip(void **state)
     snprintf(path, sizeof path, "/tmp/trike-test-%d-sweep.json", (int)getpid());
     FILE *fp = fopen(path, "w");
     assert_non_null(fp);
-    assert_int_equal(trike_sweep_write(&sw, TRIKE_FORMAT_JSON, fp), TRIKE_OK);
+    assert_int_equal(trike_io_write_sweep(&sw, TRIKE_FORMAT_JSON, fp), TRIKE_OK);
     fclose(fp);
     assert_int_equal(trike_sweep_read_json(path, &back, NULL), TRIKE_OK);
     assert_same_sweep(&sw, &back);
@@ -310,7 +310,7 @@ static void test_json_round_trip(void **state)
     for (int general = 0; general < 2; general++) {
         fp = fopen(path, "w");
         assert_non_null(fp);
-        assert_int_equal(trike_sweep_write(&sw, TRIKE_FORMAT_JSON, fp), TRIKE_OK);
+        assert_int_equal(trike_io_write_sweep(&sw, TRIKE_FORMAT_JSON, fp), TRIKE_OK);
         if (general)
             fputs("# not JSON: the fast path gives up, the general (YAML) reader takes it\n", fp);
         fclose(fp);
@@ -403,7 +403,7 @@ static char *written(const trike_sweep *sw, trike_format fmt, size_t *len)
     char *buf = NULL;
     FILE *fp = open_memstream(&buf, len);
     assert_non_null(fp);
-    assert_int_equal(trike_sweep_write(sw, fmt, fp), TRIKE_OK);
+    assert_int_equal(trike_io_write_sweep(sw, fmt, fp), TRIKE_OK);
     fclose(fp);
     return buf;
 }
@@ -449,7 +449,7 @@ static void test_spooled(void **state)
         snprintf(path[s], sizeof path[s], "/tmp/trike-test-%d-shard%d.json", (int)getpid(), s);
         FILE *fp = fopen(path[s], "w");
         assert_non_null(fp);
-        assert_int_equal(trike_sweep_write(&sh[s], TRIKE_FORMAT_JSON, fp), TRIKE_OK);
+        assert_int_equal(trike_io_write_sweep(&sh[s], TRIKE_FORMAT_JSON, fp), TRIKE_OK);
         fclose(fp);
         assert_int_equal(trike_sweep_read_json_spooled(path[s], &back[s], NULL), TRIKE_OK);
         assert_non_null(back[s].store);

@@ -2,6 +2,13 @@
 set(TRIKE_CLI_SOURCES main.c cli.c cli_freq.c cli_loop.c cmd_info.c cmd_modes.c cmd_tf.c cmd_bode.c cmd_margins.c cmd_limits.c
     cmd_sweep.c cmd_merge.c cmd_check.c cmd_sim.c cmd_ride.c cmd_export.c)
 
+# The CLI's parsers of command-line values (speeds with units, ranges), a library of their
+# own so that the tests and the fuzzers reach them.
+add_library(trike_cli_parse STATIC cli_parse.c)
+target_include_directories(trike_cli_parse PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                           ${PROJECT_SOURCE_DIR}/lib/include ${PROJECT_BINARY_DIR}/include)
+target_link_libraries(trike_cli_parse PUBLIC m)
+
 # Start-up (docs/performance.md): mapping and relocating the shared OpenBLAS, its LAPACK,
 # LAPACKE and libgfortran costs every command about 6 ms, more than the work of most. Where
 # Debian's archives of them are installed (libopenblas-pthread-dev, liblapacke-dev and
@@ -27,7 +34,7 @@ endif()
 if(trike_cli_static)
   add_executable(trike_cli ${TRIKE_CLI_SOURCES} $<TARGET_OBJECTS:trike_obj>)
   target_include_directories(trike_cli PRIVATE ${PROJECT_SOURCE_DIR}/lib/include ${PROJECT_BINARY_DIR}/include)
-  target_link_libraries(trike_cli PRIVATE ${TRIKE_LAPACKE_A} ${TRIKE_OPENBLAS_A} ${TRIKE_GFORTRAN_A}
+  target_link_libraries(trike_cli PRIVATE trike_cli_parse ${TRIKE_LAPACKE_A} ${TRIKE_OPENBLAS_A} ${TRIKE_GFORTRAN_A}
                         ${TRIKE_QUADMATH_A} ${TRIKE_FFTW_A} PkgConfig::TRIKE_FYAML ${CMAKE_DL_LIBS} Threads::Threads m)
   target_compile_definitions(trike_cli PRIVATE TRIKE_CLI_STATIC_BLAS)
   # not position-independent: OpenBLAS's tables of kernels would otherwise take 12,000
@@ -37,7 +44,7 @@ if(trike_cli_static)
   set_target_properties(trike_cli PROPERTIES POSITION_INDEPENDENT_CODE OFF)
 else()
   add_executable(trike_cli ${TRIKE_CLI_SOURCES})
-  target_link_libraries(trike_cli PRIVATE trike::trike ${CMAKE_DL_LIBS})
+  target_link_libraries(trike_cli PRIVATE trike_cli_parse trike::trike ${CMAKE_DL_LIBS})
   # run from the build tree without installing
   set_target_properties(trike_cli PROPERTIES BUILD_RPATH "$<TARGET_FILE_DIR:trike_shared>"
                         INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

@@ -236,7 +236,7 @@ int cli_load_model(const cli_opts *o, trike_model **model)
 int cli_speeds(const cli_opts *o, const trike_model *model, double **u, int *n)
 {
     if (o->speed) {
-        int rc = trike_parse_speeds(o->speed, u, n);
+        int rc = cli_parse_speeds(o->speed, u, n);
         if (rc == TRIKE_ENOMEM)
             return cli_fail("out of memory");
         if (rc != TRIKE_OK)

@@ -3,6 +3,7 @@
 #define TRIKE_TOOLS_CLI_H
 
 #include <stdio.h>
+#include "cli_parse.h"
 #include "trike/trike.h"
 
 enum { EXIT_OK = 0, EXIT_CHECK = 1, EXIT_USAGE = 2, EXIT_NUMERIC = 3 };

@@ -46,7 +46,7 @@ int cli_responses(const cli_opts *o, const trike_model *model, int in, int out, 
         goto done;
     }
     if (o->freq) {
-        int prc = trike_parse_freqs(o->freq, o->rad, &w, &nw);
+        int prc = cli_parse_freqs(o->freq, o->rad, &w, &nw);
         if (prc != TRIKE_OK) {
             code = cli_fail("--freq '%s': expected A:B:N (N log-spaced points, A, B > 0) or a list "
                             "F1,F2,... (%s)", o->freq, o->rad ? "rad/s" : "Hz");

@@ -82,7 +82,7 @@ int cmd_bode(int argc, char **argv)
     if (o.plot && (code = plot(&o, model, in, out, us, nu, bode, ch)) >= 0)
         goto done;
     if ((code = cli_open_output(&o)) < 0) {
-        rc = trike_bode_write_many(bode, ch, nu, o.fmt, o.out);
+        rc = trike_io_write_bodes(bode, ch, nu, o.fmt, o.out);
         code = cli_finish_output(&o, rc, "bode");
     }
 done:

@@ -54,7 +54,7 @@ int cmd_export(int argc, char **argv)
     if ((code = cli_system_at(&o, model, &ev, &sys, &u)) >= 0)
         goto done;
     if ((code = cli_open_output(&o)) < 0) {
-        int rc = trike_export_write(sys, u, trike_model_name(model), ef, o.out);
+        int rc = trike_io_write_export(sys, u, trike_model_name(model), ef, o.out);
         code = cli_finish_output(&o, rc, "export");
     }
 done:

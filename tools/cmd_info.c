@@ -16,7 +16,7 @@ int cmd_info(int argc, char **argv)
     if ((code = cli_load_model(&o, &model)) >= 0)
         return code;
     if ((code = cli_open_output(&o)) < 0) {
-        int rc = trike_info_write(model, o.fmt, o.out);
+        int rc = trike_io_write_info(model, o.fmt, o.out);
         code = cli_finish_output(&o, rc, "info");
     }
     trike_model_free(model);

@@ -78,7 +78,7 @@ int cmd_limits(int argc, char **argv)
         goto done;
     }
     if ((code = cli_open_output(&o)) < 0) {
-        rc = trike_limits_write(&lim, o.fmt, o.out);
+        rc = trike_io_write_limits(&lim, o.fmt, o.out);
         code = cli_finish_output(&o, rc, "limits");
     }
 done:

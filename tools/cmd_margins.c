@@ -77,7 +77,7 @@ int cmd_margins(int argc, char **argv)
             goto done;
     }
     if ((code = cli_open_output(&o)) < 0) {
-        rc = trike_margins_write(mg, ch, nu, o.fmt, o.out);
+        rc = trike_io_write_margins(mg, ch, nu, o.fmt, o.out);
         code = cli_finish_output(&o, rc, "margins");
     }
 done:

@@ -133,7 +133,7 @@ int cmd_merge(int argc, char **argv)
             code = d.message[0] ? cli_fail_diag(rc, &d) : cli_fail("merge: %s", trike_strerror(rc));
     }
     if (rc == TRIKE_OK && (code = cli_open_output(&o)) < 0) {
-        rc = trike_sweep_write(&out, o.fmt, o.out);
+        rc = trike_io_write_sweep(&out, o.fmt, o.out);
         code = cli_finish_output(&o, rc, "merge");
     }
     for (int i = 0; i < nread; i++)

@@ -59,7 +59,7 @@ int cmd_modes(int argc, char **argv)
     double *u = NULL;
     int nu = 0;
     trike_model_modes *mm = NULL;
-    trike_modes_writer *mw = NULL;
+    trike_io_modes_writer *mw = NULL;
     double complex *eigs = NULL;
     trike_param_deriv *pd[TRIKE_MODES_MAX_SENS] = {0};
     double complex *sens = NULL;
@@ -86,7 +86,7 @@ int cmd_modes(int argc, char **argv)
     }
     if ((code = cli_open_output(&o)) >= 0)
         goto done;
-    rc = trike_modes_writer_begin(&mw, nu, o.fmt, o.out);
+    rc = trike_io_write_modes_begin(&mw, nu, o.fmt, o.out);
     if (rc != TRIKE_OK) {
         code = cli_close_output(&o, cli_fail("modes: %s", trike_strerror(rc)));
         goto done;
@@ -127,17 +127,17 @@ int cmd_modes(int argc, char **argv)
         }
         for (int q = 0; eigs && q < n; q++)
             eigs[(size_t)i * n + q] = q < modes->count ? modes->mode[q].eigenvalue : NAN;
-        rc = trike_modes_writer_add(mw, &rep);
+        rc = trike_io_write_modes_add(mw, &rep);
     }
     if (code < 0 && rc == TRIKE_OK) {
-        rc = trike_modes_writer_end(mw);
+        rc = trike_io_write_modes_end(mw);
         mw = NULL;
     }
     if (code < 0 && rc == TRIKE_OK && o.plot)
         code = plot_poles(&o, model, eigs, n, u, nu);
     code = code >= 0 ? cli_close_output(&o, code) : cli_finish_output(&o, rc, "modes");
 done:
-    trike_modes_writer_free(mw);
+    trike_io_write_modes_free(mw);
     trike_model_modes_free(mm);
     free(sens);
     free(eigs);

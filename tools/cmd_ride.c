@@ -127,7 +127,7 @@ int cmd_ride(int argc, char **argv)
         }
     }
     if ((code = cli_open_output(&o)) < 0) {
-        rc = rs ? trike_ride_write_stream(rs, &ride, u, o.fmt, o.out) : trike_ride_write(&ride, u, o.fmt, o.out);
+        rc = rs ? trike_io_write_ride_stream(rs, &ride, u, o.fmt, o.out) : trike_io_write_ride(&ride, u, o.fmt, o.out);
         code = cli_finish_output(&o, rc, "ride");
     }
 done:

@@ -36,7 +36,7 @@ static int read_signal(const char *path, double **t, double **w, int *n)
     return code;
 }
 
-/* The response as trike_sim_write_stream asks for it, a block at a time: the simulation
+/* The response as trike_io_write_sim_stream asks for it, a block at a time: the simulation
  * starts again from rest when the writer asks for sample 0 again. */
 typedef struct {
     trike_sim_ws *ws;
@@ -52,7 +52,7 @@ static int sim_fill(void *ctx, int k0, int nk, double *t, double *y)
     sim_src *s = ctx;
     const int m = s->sys->m;
     int rc = k0 == 0 ? trike_sim_start(s->ws, s->kind == 1 || s->kind == 4 ? s->x0 : NULL) : TRIKE_OK;
-    for (int k = 0; k < nk; k++) /* the grid as trike_parse_speeds and the automatic one give it */
+    for (int k = 0; k < nk; k++) /* the grid as cli_parse_speeds and the automatic one give it */
         t[k] = s->kind == 3 ? s->tfile[k0 + k] : k0 + k == s->nt - 1 ? s->tend : s->tend * (k0 + k) / (s->nt - 1);
     if (rc != TRIKE_OK)
         return rc;
@@ -324,7 +324,7 @@ int cmd_sim(int argc, char **argv)
         goto done;
     }
     if ((code = cli_open_output(&o)) < 0) {
-        rc = trike_sim_write_stream(sim_fill, &src, nt, sys->p, sel, nsel, &sys->outputs,
+        rc = trike_io_write_sim_stream(sim_fill, &src, nt, sys->p, sel, nsel, &sys->outputs,
                                     kind == 0 && o.fmt != TRIKE_FORMAT_CSV ? si : NULL, o.fmt, o.out);
         code = cli_finish_output(&o, rc, "sim");
     }

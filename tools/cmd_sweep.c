@@ -53,7 +53,7 @@ static int sweep_vary(cli_opts *o, const trike_vary_axis *axes, int naxes, int t
     double *u = NULL;
     int nu = 0;
     if (o->speed) {
-        int rc = trike_parse_speeds(o->speed, &u, &nu);
+        int rc = cli_parse_speeds(o->speed, &u, &nu);
         if (rc != TRIKE_OK)
             return cli_fail("--speed '%s': expected a speed (8.33, 30km/h), a list (1,2,5) or a range A:B:N (N from 1 to 10^7)", o->speed);
     }
@@ -84,7 +84,7 @@ static int sweep_vary(cli_opts *o, const trike_vary_axis *axes, int naxes, int t
             code = cli_fail_plot(rc, &pd);
     }
     if (code < 0 && (code = cli_open_output(o)) < 0) {
-        rc = trike_vary_write(&v, o->fmt, o->out);
+        rc = trike_io_write_vary(&v, o->fmt, o->out);
         code = cli_finish_output(o, rc, "sweep");
     }
     trike_vary_free(&v);
@@ -100,7 +100,7 @@ static int nominal_modes(const cli_opts *o, const trike_model *model, double u0,
     if (rc == TRIKE_OK) rc = trike_model_modes_at(mm, u0, &rep, d);
     if (rc == TRIKE_OK) {
         fprintf(o->out, "modes at %g m/s (%g km/h)\n", u0, u0 * 3.6);
-        rc = trike_modes_write(&rep, 1, o->fmt, o->out);
+        rc = trike_io_write_modes(&rep, 1, o->fmt, o->out);
         fputc('\n', o->out);
     }
     trike_model_modes_free(mm);
@@ -254,7 +254,7 @@ int cmd_sweep(int argc, char **argv)
     if (rc == TRIKE_OK && nkeys && (code = critical_derivatives(&o, model, &sw, keys, nkeys, &dudp)) >= 0)
         goto done;
     if (rc == TRIKE_OK)
-        rc = trike_sweep_write_sens(&sw, nkeys, keys, dudp, o.fmt, o.out);
+        rc = trike_io_write_sweep_sens(&sw, nkeys, keys, dudp, o.fmt, o.out);
     free(dudp);
     if (rc == TRIKE_OK && o.plot) {
         trike_diag pd = {0};

@@ -54,7 +54,7 @@ int cmd_tf(int argc, char **argv)
     trike_channel_info ch = {u, sys->inputs.name[in], sys->outputs.name[out], trike_model_name(model),
                              trike_model_unit(model, sys->inputs.name[in]), trike_model_unit(model, sys->outputs.name[out])};
     if ((code = cli_open_output(&o)) < 0) {
-        rc = trike_tf_write(&tf, &ch, o.fmt, o.out);
+        rc = trike_io_write_tf(&tf, &ch, o.fmt, o.out);
         code = cli_finish_output(&o, rc, "tf");
     }
 done:

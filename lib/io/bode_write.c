@@ -58,7 +58,7 @@ static void bode_json(trike_jw *w, const trike_bode *b, const trike_channel_info
 
 /* Written row by row (CSV) or column by column (JSON) from the results, without building a
  * table or a document: 10^4 frequencies took 30 ms and 50 MB through libfyaml's document. */
-int trike_bode_write_many(const trike_bode *b, const trike_channel_info *ch, int nb, trike_format fmt, FILE *fp)
+int trike_io_write_bodes(const trike_bode *b, const trike_channel_info *ch, int nb, trike_format fmt, FILE *fp)
 {
     static const char *const keys[] = {"speed_m_s", "freq_hz", "w_rad_s", "re", "im", "mag", "mag_db", "phase_deg"};
     static const char *const hdr_t[] = {"f [Hz]", "w [rad/s]", "re", "im", "|H|", "|H| [dB]", "phase [deg]"};
@@ -130,7 +130,7 @@ int trike_bode_write_many(const trike_bode *b, const trike_channel_info *ch, int
     return ferror(fp) ? TRIKE_EIO : TRIKE_OK;
 }
 
-int trike_bode_write(const trike_bode *b, const trike_channel_info *ch, trike_format fmt, FILE *fp)
+int trike_io_write_bode(const trike_bode *b, const trike_channel_info *ch, trike_format fmt, FILE *fp)
 {
-    return trike_bode_write_many(b, ch, 1, fmt, fp);
+    return trike_io_write_bodes(b, ch, 1, fmt, fp);
 }

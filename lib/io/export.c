@@ -62,7 +62,7 @@ static void csv_matrix(FILE *fp, const char *name, const trike_mat *m, const tri
         }
 }
 
-int trike_export_write(const trike_ss *sys, double u, const char *model_name, trike_export_format fmt, FILE *fp)
+int trike_io_write_export(const trike_ss *sys, double u, const char *model_name, trike_export_format fmt, FILE *fp)
 {
     const trike_mat *mats[5] = {&sys->A, &sys->B, &sys->C, &sys->D, sys->E.data ? &sys->E : NULL};
     static const char *const mn[5] = {"A", "B", "C", "D", "E"};

@@ -10,7 +10,7 @@
 #include "linalg/consts.h"
 #include "trike/limits.h"
 
-int trike_limits_write(const trike_limits *lim, trike_format fmt, FILE *fp)
+int trike_io_write_limits(const trike_limits *lim, trike_format fmt, FILE *fp)
 {
     const int has_r = lim->radius > 0;
     if (fmt == TRIKE_FORMAT_JSON) {

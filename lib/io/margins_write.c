@@ -47,7 +47,7 @@ static struct fy_node *margins_json(trike_json *j, const trike_margins *mg, cons
     return o;
 }
 
-int trike_margins_write(const trike_margins *mg, const trike_channel_info *ch, int n,
+int trike_io_write_margins(const trike_margins *mg, const trike_channel_info *ch, int n,
                         trike_format fmt, FILE *fp)
 {
     if (fmt == TRIKE_FORMAT_JSON) {

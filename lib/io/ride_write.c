@@ -171,7 +171,7 @@ static int ride_write(ride_src *s, double speed, trike_format fmt, FILE *fp)
 
 /* The histories are written a line (CSV) or a column (JSON) at a time, from the result or as
  * the stream produces them: a 10^6-step ride took 520 MB through a table of strings. */
-int trike_ride_write(const trike_ride *r, double speed, trike_format fmt, FILE *fp)
+int trike_io_write_ride(const trike_ride *r, double speed, trike_format fmt, FILE *fp)
 {
     if (r->ntravel < 0 || r->ntravel > 8)
         return TRIKE_EINVAL;
@@ -181,7 +181,7 @@ int trike_ride_write(const trike_ride *r, double speed, trike_format fmt, FILE *
     return rc;
 }
 
-int trike_ride_write_stream(trike_ride_stream *rs, const trike_ride *metrics, double speed, trike_format fmt,
+int trike_io_write_ride_stream(trike_ride_stream *rs, const trike_ride *metrics, double speed, trike_format fmt,
                             FILE *fp)
 {
     if (metrics->ntravel < 0 || metrics->ntravel > 8 || metrics->ntravel != trike_ride_stream_ntravel(rs))

@@ -1,4 +1,4 @@
-/* The time-response writer (trike/io.h: trike_sim_write, trike_sim_write_stream): the samples
+/* The time-response writer (trike/io.h: trike_io_write_sim, trike_io_write_sim_stream): the samples
  * are written as they are produced, a block at a time, so that a run of any length needs
  * the memory of one block. CSV is one pass; text and Markdown need the widths of their
  * columns first (a measuring pass); JSON holds its columns ("t", then each output) and takes
@@ -233,7 +233,7 @@ static int write_figures(const trike_step_info *si, const int *sel, int nsel, co
     return rc;
 }
 
-int trike_sim_write_stream(trike_sim_source src, void *ctx, int nt, int p, const int *sel, int nsel,
+int trike_io_write_sim_stream(trike_sim_source src, void *ctx, int nt, int p, const int *sel, int nsel,
                            const trike_names *names, const trike_step_info *si, trike_format fmt, FILE *fp)
 {
     if (!src || nt < 1 || p < 1 || nsel < 0 || nsel > TRIKE_SIM_MAX_OUTPUTS)
@@ -277,15 +277,15 @@ static int from_arrays(void *ctx, int k0, int nk, double *t, double *y)
     return TRIKE_OK;
 }
 
-int trike_sim_write(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
+int trike_io_write_sim(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
                     const trike_names *names, trike_format fmt, FILE *fp)
 {
-    return trike_sim_write_step(t, nt, y, p, sel, nsel, names, NULL, fmt, fp);
+    return trike_io_write_sim_step(t, nt, y, p, sel, nsel, names, NULL, fmt, fp);
 }
 
-int trike_sim_write_step(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
+int trike_io_write_sim_step(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
                          const trike_names *names, const trike_step_info *si, trike_format fmt, FILE *fp)
 {
     arrays a = {t, y, p};
-    return trike_sim_write_stream(from_arrays, &a, nt, p, sel, nsel, names, si, fmt, fp);
+    return trike_io_write_sim_stream(from_arrays, &a, nt, p, sel, nsel, names, si, fmt, fp);
 }

@@ -1,7 +1,7 @@
-/* Reading a sweep back from the JSON that trike_sweep_write emits (shards for trike merge).
+/* Reading a sweep back from the JSON that trike_io_write_sweep emits (shards for trike merge).
  *
  * A shard of 10^5 speeds is 135 MB of JSON. The general reader (libfyaml's document, then
- * the checks below) takes about 20 s for that, so the exact layout trike_sweep_write emits is
+ * the checks below) takes about 20 s for that, so the exact layout trike_io_write_sweep emits is
  * first read by a one-pass parser of just that structure (a few s, mostly strtod), through a
  * 1 MB buffer into a store on disk (model/sweep_store.h), column by column. Anything
  * else (keys in another order, an escape in a label, a null, a syntax error, a short list)
@@ -161,7 +161,7 @@ static int hex_hash(const char *s, unsigned long long *h)
     return *end == '\0';
 }
 
-/* "provenance": {...} in trike_sweep_write's layout (the "shard" pair only for shards) */
+/* "provenance": {...} in trike_io_write_sweep's layout (the "shard" pair only for shards) */
 static int read_provenance_fast(cursor *c, trike_sweep_provenance *pv)
 {
     char mh[32], gh[32];
@@ -189,7 +189,7 @@ static int read_provenance_fast(cursor *c, trike_sweep_provenance *pv)
 }
 
 /* 1 with out filled (spooled: its points in a store, column by column), or 0 (out empty) when
-   the text is not exactly trike_sweep_write's layout */
+   the text is not exactly trike_io_write_sweep's layout */
 static int read_fast(cursor *c, trike_sweep *out)
 {
     trike_sweep_store *st = NULL;
@@ -693,12 +693,12 @@ static int sweep_json(const trike_sweep *sw, int nk, const char *const *keys, co
     return ferror(fp) ? TRIKE_EIO : TRIKE_OK;
 }
 
-int trike_sweep_write(const trike_sweep *sw, trike_format fmt, FILE *fp)
+int trike_io_write_sweep(const trike_sweep *sw, trike_format fmt, FILE *fp)
 {
-    return trike_sweep_write_sens(sw, 0, NULL, NULL, fmt, fp);
+    return trike_io_write_sweep_sens(sw, 0, NULL, NULL, fmt, fp);
 }
 
-int trike_sweep_write_sens(const trike_sweep *sw, int nk, const char *const *keys, const double *dudp,
+int trike_io_write_sweep_sens(const trike_sweep *sw, int nk, const char *const *keys, const double *dudp,
                            trike_format fmt, FILE *fp)
 {
     const int n = sw->n;

@@ -37,7 +37,7 @@ static struct fy_node *real_list(trike_json *j, const double *x, int n)
     return s;
 }
 
-int trike_tf_write(const trike_tf *tf, const trike_channel_info *ch, trike_format fmt, FILE *fp)
+int trike_io_write_tf(const trike_tf *tf, const trike_channel_info *ch, trike_format fmt, FILE *fp)
 {
     if (fmt == TRIKE_FORMAT_JSON) {
         trike_json j;

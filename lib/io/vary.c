@@ -265,7 +265,7 @@ static int write_json(const trike_vary *v, FILE *fp)
     return ferror(fp) ? TRIKE_EIO : TRIKE_OK;
 }
 
-int trike_vary_write(const trike_vary *v, trike_format fmt, FILE *fp)
+int trike_io_write_vary(const trike_vary *v, trike_format fmt, FILE *fp)
 {
     if (fmt == TRIKE_FORMAT_JSON)
         return write_json(v, fp);

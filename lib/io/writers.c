@@ -109,7 +109,7 @@ static void mode_json(trike_jw *w, const trike_modes_report *rep, int k)
 
 #define MODES_MAX_COLS (12 + 2 * TRIKE_MODES_MAX_SENS)
 
-struct trike_modes_writer {
+struct trike_io_modes_writer {
     trike_format fmt;
     FILE *fp;
     int nrep, added, ns, nc, nbase;
@@ -118,7 +118,7 @@ struct trike_modes_writer {
 };
 
 /* the columns, fixed by the first report's sensitivities */
-static int modes_header(trike_modes_writer *w, const trike_modes_report *rep0)
+static int modes_header(trike_io_modes_writer *w, const trike_modes_report *rep0)
 {
     static const char *const hdr_text[] = {"speed [m/s]", "mode", "eigenvalue [1/s]", "wn [Hz]",
                                            "wd [Hz]", "zeta", "tau [s]", "cond", "stability",
@@ -164,7 +164,7 @@ static int modes_header(trike_modes_writer *w, const trike_modes_report *rep0)
 }
 
 /* the cells of mode k of a report: text (6 digits) or CSV (exact) */
-static void mode_cells(const trike_modes_writer *w, const trike_modes_report *rep, int k, char c[][160])
+static void mode_cells(const trike_io_modes_writer *w, const trike_modes_report *rep, int k, char c[][160])
 {
     const int csv = w->fmt == TRIKE_FORMAT_CSV, dg = csv ? TRIKE_FMT_EXACT : 6;
     const trike_modes *ms = rep->modes;
@@ -214,13 +214,13 @@ static void mode_cells(const trike_modes_writer *w, const trike_modes_report *re
         c[q][0] = '\0';
 }
 
-int trike_modes_writer_begin(trike_modes_writer **out, int nrep, trike_format fmt, FILE *fp)
+int trike_io_write_modes_begin(trike_io_modes_writer **out, int nrep, trike_format fmt, FILE *fp)
 {
     *out = NULL;
     if (nrep < 1 || (fmt != TRIKE_FORMAT_TABLE && fmt != TRIKE_FORMAT_CSV && fmt != TRIKE_FORMAT_MD &&
                      fmt != TRIKE_FORMAT_JSON))
         return TRIKE_EINVAL;
-    trike_modes_writer *w = calloc(1, sizeof *w);
+    trike_io_modes_writer *w = calloc(1, sizeof *w);
     if (!w)
         return TRIKE_ENOMEM;
     w->fmt = fmt;
@@ -233,7 +233,7 @@ int trike_modes_writer_begin(trike_modes_writer **out, int nrep, trike_format fm
     return TRIKE_OK;
 }
 
-int trike_modes_writer_add(trike_modes_writer *w, const trike_modes_report *rep)
+int trike_io_write_modes_add(trike_io_modes_writer *w, const trike_modes_report *rep)
 {
     if (w->added == w->nrep)
         return TRIKE_EINVAL;
@@ -271,7 +271,7 @@ int trike_modes_writer_add(trike_modes_writer *w, const trike_modes_report *rep)
     return rc;
 }
 
-int trike_modes_writer_end(trike_modes_writer *w)
+int trike_io_write_modes_end(trike_io_modes_writer *w)
 {
     int rc = w->added == w->nrep ? TRIKE_OK : TRIKE_EINVAL;
     if (rc == TRIKE_OK && w->fmt == TRIKE_FORMAT_JSON) {
@@ -283,11 +283,11 @@ int trike_modes_writer_end(trike_modes_writer *w)
     }
     if (rc == TRIKE_OK && ferror(w->fp))
         rc = TRIKE_EIO;
-    trike_modes_writer_free(w);
+    trike_io_write_modes_free(w);
     return rc;
 }
 
-void trike_modes_writer_free(trike_modes_writer *w)
+void trike_io_write_modes_free(trike_io_modes_writer *w)
 {
     if (!w)
         return;
@@ -295,17 +295,17 @@ void trike_modes_writer_free(trike_modes_writer *w)
     free(w);
 }
 
-int trike_modes_write(const trike_modes_report *rep, int nrep, trike_format fmt, FILE *fp)
+int trike_io_write_modes(const trike_modes_report *rep, int nrep, trike_format fmt, FILE *fp)
 {
-    trike_modes_writer *w;
-    int rc = trike_modes_writer_begin(&w, nrep, fmt, fp);
+    trike_io_modes_writer *w;
+    int rc = trike_io_write_modes_begin(&w, nrep, fmt, fp);
     for (int r = 0; rc == TRIKE_OK && r < nrep; r++)
-        rc = trike_modes_writer_add(w, &rep[r]);
+        rc = trike_io_write_modes_add(w, &rep[r]);
     if (rc != TRIKE_OK) {
-        trike_modes_writer_free(w);
+        trike_io_write_modes_free(w);
         return rc;
     }
-    return trike_modes_writer_end(w);
+    return trike_io_write_modes_end(w);
 }
 
 /* ---- trike info ------------------------------------------------------------------------- */
@@ -335,7 +335,7 @@ static void powers_text(const trike_model_matrix_info *mi, char *buf, size_t siz
         }
 }
 
-int trike_info_write(const trike_model *md, trike_format fmt, FILE *fp)
+int trike_io_write_info(const trike_model *md, trike_format fmt, FILE *fp)
 {
     double u;
     int has_u = trike_model_speed(md, &u);

@@ -4,7 +4,7 @@
 # .ci/run runs for a bounded time under ASan and UBSan.
 set(TRIKE_FUZZ_HARNESSES model set ranges road signal baseline shard)
 add_library(trike_fuzz_support STATIC fuzz.c)
-target_link_libraries(trike_fuzz_support PUBLIC trike_static)
+target_link_libraries(trike_fuzz_support PUBLIC trike_static trike_cli_parse)
 foreach(h ${TRIKE_FUZZ_HARNESSES})
   add_executable(fuzz_${h}_replay fuzz_${h}.c replay.c)
   target_link_libraries(fuzz_${h}_replay PRIVATE trike_fuzz_support)

@@ -4,6 +4,7 @@
 #include <math.h>
 #include <string.h>
 #include "fuzz.h"
+#include "cli_parse.h"
 #include "trike/trike.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
@@ -14,11 +15,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     memcpy(s, data, size);
     s[size] = '\0';
     double u;
-    if (trike_parse_speed(s, &u) == TRIKE_OK)
+    if (cli_parse_speed(s, &u) == TRIKE_OK)
         FZ_ASSERT(isfinite(u), "speed '%s' read as %g", s, u);
     double *v = NULL;
     int n = 0;
-    if (trike_parse_speeds(s, &v, &n) == TRIKE_OK) {
+    if (cli_parse_speeds(s, &v, &n) == TRIKE_OK) {
         FZ_ASSERT(n >= 1, "speeds '%s': an empty list", s);
         for (int i = 0; i < n; i++)
             FZ_ASSERT(isfinite(v[i]), "speeds '%s': %g", s, v[i]);
@@ -26,7 +27,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     for (int rad = 0; rad < 2; rad++) {
         double *w = NULL;
-        if (trike_parse_freqs(s, rad, &w, &n) == TRIKE_OK) {
+        if (cli_parse_freqs(s, rad, &w, &n) == TRIKE_OK) {
             FZ_ASSERT(n >= 1, "frequencies '%s': an empty list", s);
             for (int i = 0; i < n; i++)
                 FZ_ASSERT(isfinite(w[i]) && w[i] >= 0.0, "frequencies '%s': %g", s, w[i]);

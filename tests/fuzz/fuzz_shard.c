@@ -50,7 +50,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         char *text = NULL;
         size_t len = 0;
         FILE *fp = open_memstream(&text, &len);
-        if (fp && trike_sweep_write(&mem, TRIKE_FORMAT_JSON, fp) == TRIKE_OK) {
+        if (fp && trike_io_write_sweep(&mem, TRIKE_FORMAT_JSON, fp) == TRIKE_OK) {
             fclose(fp);
             fp = NULL;
             char p2[32];

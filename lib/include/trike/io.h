@@ -56,23 +56,23 @@ int trike_table_write(const trike_table *t, trike_format fmt, FILE *fp);
  * object {"speed", "modes": [...]} of DESIGN.md for one report, an array of them for more.
  * With sensitivities: a column per key (CSV: d_KEY_re, d_KEY_im), JSON "sensitivity":
  * {"KEY": [re, im]} in each mode. */
-int trike_modes_write(const trike_modes_report *rep, int nrep, trike_format fmt, FILE *fp);
+int trike_io_write_modes(const trike_modes_report *rep, int nrep, trike_format fmt, FILE *fp);
 
 /* The same written as the reports are computed (the modes over 10^5 speeds): begin with the
  * number of reports to come (JSON: an object for one, an array for more), add each in order
  * (the first fixes the sensitivity columns), end. CSV and JSON are written by each add and
  * hold nothing; text and Markdown tables are laid out after the last row and hold the rows
  * until end. A status from add or end (TRIKE_EIO for a failed write) ends the output; free
- * the writer with trike_modes_writer_free after a failed add (end frees it always). */
-typedef struct trike_modes_writer trike_modes_writer;
-int trike_modes_writer_begin(trike_modes_writer **w, int nrep, trike_format fmt, FILE *fp);
-int trike_modes_writer_add(trike_modes_writer *w, const trike_modes_report *rep);
-int trike_modes_writer_end(trike_modes_writer *w);
-void trike_modes_writer_free(trike_modes_writer *w);
+ * the writer with trike_io_write_modes_free after a failed add (end frees it always). */
+typedef struct trike_io_modes_writer trike_io_modes_writer;
+int trike_io_write_modes_begin(trike_io_modes_writer **w, int nrep, trike_format fmt, FILE *fp);
+int trike_io_write_modes_add(trike_io_modes_writer *w, const trike_modes_report *rep);
+int trike_io_write_modes_end(trike_io_modes_writer *w);
+void trike_io_write_modes_free(trike_io_modes_writer *w);
 
 /* Writes what `trike info` shows: kind, name, source, nominal speed, dimensions, the names
  * of states/inputs/outputs/coordinates and the matrices with their speed dependence. */
-int trike_info_write(const trike_model *model, trike_format fmt, FILE *fp);
+int trike_io_write_info(const trike_model *model, trike_format fmt, FILE *fp);
 
 /* trike export (lib/io/export.c): the system at speed u with the names of its states, inputs
  * and outputs, every number in its shortest exact form. JSON {"model", "speed", "states",
@@ -80,7 +80,7 @@ int trike_info_write(const trike_model *model, trike_format fmt, FILE *fp);
  * sys = ss(A, B, C, D, 'StateName', ...) (dss with E); CSV rows matrix,row,column,row_name,
  * column_name,value (1-based). */
 typedef enum trike_export_format { TRIKE_EXPORT_JSON, TRIKE_EXPORT_M, TRIKE_EXPORT_CSV } trike_export_format;
-int trike_export_write(const trike_ss *sys, double u, const char *model_name, trike_export_format fmt, FILE *fp);
+int trike_io_write_export(const trike_ss *sys, double u, const char *model_name, trike_export_format fmt, FILE *fp);
 
 /* The candidate closest to a mistyped word ("trial" -> "trail"), or NULL when none is within
  * 1 edit (words up to 4 letters), 2 (up to 8) or 3 (longer); n < 0: cand is NULL-terminated. */
@@ -94,29 +94,17 @@ const char *trike_closest(const char *word, const char *const *cand, int n);
 #define TRIKE_CSV_MAX_LINE 4096
 int trike_csv_read_pairs(const char *path, double **x, double **y, int *n, char *msg, size_t size);
 
-/* Parses a speed "8.33", "8.33m/s", "30km/h", "30 kph" into m/s. TRIKE_EINVAL. */
-int trike_parse_speed(const char *s, double *u);
-/* Parses a speed list "1,2,5" (each as trike_parse_speed) or a range "A:B:N" (N linearly
- * spaced points from A to B inclusive, units on A and B allowed) into a newly allocated
- * array *u of *n speeds (free with free()). TRIKE_EINVAL, TRIKE_ENOMEM. */
-int trike_parse_speeds(const char *s, double **u, int *n);
-/* The most points a range A:B:N gives (trike_parse_speeds, trike_parse_freqs): 10^7, 80 MB of
- * values (a sweep of them spools 3.4 GB for the default vehicle); more is refused before
- * anything is allocated (the fuzzer found 10^8, 800 MB a call, accepted). */
-#define TRIKE_MAX_SPEEDS 10000000
-#define TRIKE_MAX_FREQS 10000000
-
 /* trike sim: one row per time with the selected outputs (text/CSV/Markdown); JSON
  * {"t": [...], "outputs": {"name": [...]}}. y is nt rows of p; sel/nsel pick the outputs. */
 #define TRIKE_SIM_MAX_OUTPUTS 256 /* nsel at most this (TRIKE_EINVAL beyond) */
-int trike_sim_write(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
+int trike_io_write_sim(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
                     const trike_names *names, trike_format fmt, FILE *fp);
 /* The same with the step figures of each selected output (si: nsel entries, or NULL): a table
  * of them before the samples (text, Markdown), "step_info": {OUTPUT: {"final_value", "peak",
  * "peak_time", "overshoot_pct", "undershoot_pct", "rise_time", "settling_time"}} in JSON (null
  * where undefined); CSV keeps to the samples. */
 struct trike_step_info;
-int trike_sim_write_step(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
+int trike_io_write_sim_step(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
                          const trike_names *names, const struct trike_step_info *si, trike_format fmt,
                          FILE *fp);
 
@@ -131,43 +119,48 @@ int trike_sim_write_step(const double *t, int nt, const double *y, int p, const 
 #define TRIKE_SIM_STREAM_BLOCK 4096    /* a multiple of trike_sim_advance's 256 */
 #define TRIKE_SIM_STREAM_BUDGET 4194304 /* numbers JSON holds at a time (32 MB) */
 typedef int (*trike_sim_source)(void *ctx, int k0, int nk, double *t, double *y);
-int trike_sim_write_stream(trike_sim_source src, void *ctx, int nt, int p, const int *sel, int nsel,
+int trike_io_write_sim_stream(trike_sim_source src, void *ctx, int nt, int p, const int *sel, int nsel,
                            const trike_names *names, const struct trike_step_info *si, trike_format fmt,
                            FILE *fp);
 
 struct trike_ride;
 /* trike ride: the metrics (text/Markdown: a table; CSV: one row per time with road, body,
  * body_acc, body_acc_weighted, travel and tyre force; JSON: metrics and series, docs/cli.md). */
-int trike_ride_write(const struct trike_ride *r, double speed, trike_format fmt, FILE *fp);
+int trike_io_write_ride(const struct trike_ride *r, double speed, trike_format fmt, FILE *fp);
 /* The same from a stream (trike_ride_stream_open) and its metrics (trike_ride_stream_metrics):
  * the histories are produced again as they are written, in blocks (JSON: a pass per group of
  * its columns that fits TRIKE_SIM_STREAM_BUDGET numbers). */
 struct trike_ride_stream;
-int trike_ride_write_stream(struct trike_ride_stream *rs, const struct trike_ride *metrics, double speed,
+int trike_io_write_ride_stream(struct trike_ride_stream *rs, const struct trike_ride *metrics, double speed,
                             trike_format fmt, FILE *fp);
 
 struct trike_sweep;
 /* trike sweep: text/Markdown: the critical-speed table; CSV: one row per speed and branch
  * (speed, branch, label, re, im); JSON: {"speeds", "branches": [{"label", "eigenvalues"}],
  * "critical_speeds": [{"branch", "label", "kind", "speed", "eigenvalue"}]}. */
-int trike_sweep_write(const struct trike_sweep *sw, trike_format fmt, FILE *fp);
+int trike_io_write_sweep(const struct trike_sweep *sw, trike_format fmt, FILE *fp);
 /* The same with d(critical speed)/d(parameter) for nk keys (dudp[i * nk + k] for critical
  * speed i, NaN where undefined: shown "-" / null): a column per key in tables, "sensitivity":
  * {"KEY": value} in each JSON critical speed. TRIKE_EINVAL for CSV (which has no critical
  * speeds). */
-int trike_sweep_write_sens(const struct trike_sweep *sw, int nk, const char *const *keys, const double *dudp,
+int trike_io_write_sweep_sens(const struct trike_sweep *sw, int nk, const char *const *keys, const double *dudp,
                            trike_format fmt, FILE *fp);
+
+struct trike_vary;
+/* Writes a parameter map (trike/vary.h). Table/Markdown/CSV: one row per point and critical speed (parameter and
+ * value columns per axis, then speed, mode and what happens); JSON: {"axes": [{"key",
+ * "values"}], "speeds": [min, max], "points": [{"values": [...], "onset" (null: stable over the
+ * speeds), "unstable": [[from, to], ...], "critical_speeds": [{"branch", "label", "kind",
+ * "speed", "eigenvalue"}]}]}; a point without critical speeds has one table row saying
+ * whether it is stable or unstable over the speeds.
+ * TRIKE_EIO on a write error. */
+int trike_io_write_vary(const struct trike_vary *v, trike_format fmt, FILE *fp);
 
 struct trike_limits;
 /* trike limits: per surface the skid threshold, the tip-over threshold, which comes first and
  * (with a radius) at what speed; understeer gradient, characteristic or critical speed, yaw
  * gains. JSON keys in docs/cli.md. */
-int trike_limits_write(const struct trike_limits *lim, trike_format fmt, FILE *fp);
-
-/* Parses frequencies: a list "0.5,1,2" or a range "A:B:N" (N log-spaced points from A to B,
- * both > 0), in Hz, or in rad/s when rad != 0; *w (rad/s) is newly allocated (free()).
- * TRIKE_EINVAL, TRIKE_ENOMEM. */
-int trike_parse_freqs(const char *s, int rad, double **w, int *n);
+int trike_io_write_limits(const struct trike_limits *lim, trike_format fmt, FILE *fp);
 
 /* What a channel result is about, for the writers. */
 typedef struct trike_channel_info {
@@ -181,20 +174,20 @@ typedef struct trike_channel_info {
 /* trike tf: gain, poles, zeros (with wn/zeta), relative degree, minimum phase, integrators,
  * DC gain, num and den. JSON keys of DESIGN.md plus input, output, speed, relative_degree,
  * minimum_phase, integrators, coefficients_reliable. */
-int trike_tf_write(const trike_tf *tf, const trike_channel_info *ch, trike_format fmt, FILE *fp);
+int trike_io_write_tf(const trike_tf *tf, const trike_channel_info *ch, trike_format fmt, FILE *fp);
 
 /* trike bode: one row per frequency: f (Hz), w (rad/s), re, im, |H|, dB, phase (deg). */
-int trike_bode_write(const trike_bode *b, const trike_channel_info *ch, trike_format fmt, FILE *fp);
+int trike_io_write_bode(const trike_bode *b, const trike_channel_info *ch, trike_format fmt, FILE *fp);
 /* nb responses of one channel (b[r] at ch[r].speed), as trike bode --speed U1,U2,...: JSON a
  * list of the single-speed objects in order (one: the object itself); CSV one table with a
- * first column speed_m_s (one response: none, as trike_bode_write); text and Markdown a table
+ * first column speed_m_s (one response: none, as trike_io_write_bode); text and Markdown a table
  * per speed. */
-int trike_bode_write_many(const trike_bode *b, const trike_channel_info *ch, int nb, trike_format fmt,
+int trike_io_write_bodes(const trike_bode *b, const trike_channel_info *ch, int nb, trike_format fmt,
                           FILE *fp);
 
 /* trike margins at one speed (n = 1: summary and every crossing) or a table across speeds
  * (n > 1: one row per speed). JSON: the object of DESIGN.md, or an array of them. */
-int trike_margins_write(const trike_margins *mg, const trike_channel_info *ch, int n,
+int trike_io_write_margins(const trike_margins *mg, const trike_channel_info *ch, int n,
                         trike_format fmt, FILE *fp);
 
 TRIKE_API_END

@@ -66,14 +66,6 @@ int trike_vary_run(const char *path, const trike_override *ov, size_t nov, const
                    int naxes, const double *speeds, int ns, const trike_sweep_opts *opts, trike_vary *out,
                    trike_diag *diag);
 void trike_vary_free(trike_vary *v);
-/* Writes the map. Table/Markdown/CSV: one row per point and critical speed (parameter and
- * value columns per axis, then speed, mode and what happens); JSON: {"axes": [{"key",
- * "values"}], "speeds": [min, max], "points": [{"values": [...], "onset" (null: stable over the
- * speeds), "unstable": [[from, to], ...], "critical_speeds": [{"branch", "label", "kind",
- * "speed", "eigenvalue"}]}]}; a point without critical speeds has one table row saying
- * whether it is stable or unstable over the speeds.
- * TRIKE_EIO on a write error. */
-int trike_vary_write(const trike_vary *v, trike_format fmt, FILE *fp);
 /* Plots the map (trike/plot.h conventions; .svg or .png): one parameter, the critical speeds
  * against it (destabilising, stabilising and real/complex marked apart) over the region where
  * a mode is unstable, shaded; two, the parameter plane with each grid cell coloured by its

@@ -1,14 +1,14 @@
-/* Parsers for command-line values: speeds with units, speed lists and ranges (trike/io.h). */
+/* Parsers for command-line values: speeds with units, speed lists and ranges (cli_parse.h). */
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
-#include "trike/io.h"
-#include "linalg/consts.h"
+#include "cli_parse.h"
+#include "trike/status.h"
 
-int trike_parse_speed(const char *s, double *u)
+int cli_parse_speed(const char *s, double *u)
 {
     char *end;
     errno = 0;
@@ -106,7 +106,7 @@ static int parse_freq(const char *s, double *f)
     return TRIKE_OK;
 }
 
-int trike_parse_speeds(const char *s, double **out, int *n)
+int cli_parse_speeds(const char *s, double **out, int *n)
 {
     *out = NULL;
     *n = 0;
@@ -115,11 +115,11 @@ int trike_parse_speeds(const char *s, double **out, int *n)
     if (r < 0)
         return TRIKE_EINVAL;
     if (r == 0)
-        return parse_list(buf, trike_parse_speed, 1.0, out, n);
+        return parse_list(buf, cli_parse_speed, 1.0, out, n);
     double a, b;
     long k;
-    if (trike_parse_speed(buf, &a) || trike_parse_speed(mid, &b) ||
-        parse_count(last, TRIKE_MAX_SPEEDS, a, b, &k))
+    if (cli_parse_speed(buf, &a) || cli_parse_speed(mid, &b) ||
+        parse_count(last, CLI_MAX_SPEEDS, a, b, &k))
         return TRIKE_EINVAL;
     double *u = malloc((size_t)k * sizeof(double));
     if (!u)
@@ -132,11 +132,11 @@ int trike_parse_speeds(const char *s, double **out, int *n)
     return TRIKE_OK;
 }
 
-int trike_parse_freqs(const char *s, int rad, double **out, int *n)
+int cli_parse_freqs(const char *s, int rad, double **out, int *n)
 {
     *out = NULL;
     *n = 0;
-    const double f = rad ? 1.0 : TRIKE_TWO_PI;
+    const double f = rad ? 1.0 : (2.0 * M_PI);
     char buf[4097], *mid, *last;
     int r = split_range(s, buf, &mid, &last);
     if (r < 0)
@@ -146,7 +146,7 @@ int trike_parse_freqs(const char *s, int rad, double **out, int *n)
     double a, b;
     long k;
     if (parse_freq(buf, &a) || parse_freq(mid, &b) || !(a > 0.0) || !(b > 0.0) ||
-        parse_count(last, TRIKE_MAX_FREQS, a, b, &k))
+        parse_count(last, CLI_MAX_FREQS, a, b, &k))
         return TRIKE_EINVAL;
     double *w = malloc((size_t)k * sizeof(double));
     if (!w)
