@@ -67,6 +67,7 @@ set(TRIKE_SOURCES
   io/vehicle_yaml.c
   io/param_deriv.c
   io/csv.c
+  io/road_spec.c
   io/export.c
   io/vary.c
   io/suggest.c

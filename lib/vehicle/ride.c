@@ -3,7 +3,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "trike/io.h"
 #include "trike/ride.h"
 #include "trike/status.h"
 #include "linalg/consts.h"
@@ -84,7 +83,6 @@ const char *trike_comfort_category(double a)
 
 /* ---- the ride ------------------------------------------------------------------------------- */
 #include "trike/freq.h"
-#include "trike/io.h"
 #include "trike/vehicle.h"
 #include "trike/sim.h"
 
