@@ -6,6 +6,8 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
+#include <complex.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -565,6 +567,84 @@ static void test_large_matrices(void **state)
     assert_non_null(strstr(d.message, "name is longer than"));
 }
 
+/* trike_model_modes_at against the closed form of two uncoupled oscillators, q_i'' + c u q_i'
+ * + w_i^2 q_i = 0 (w = 2 pi [1, 2] rad/s): lambda = -zeta w +- i w sqrt(1 - zeta^2), zeta =
+ * c u / (2 w); each mode is its own coordinate, named as it (a generic model), alone
+ * dominant. Then the vehicle model: the report's labels and dominant coordinates are those of
+ * trike_model_label_modes and trike_model_mode_dominant, and an evaluation error is placed
+ * in the file. */
+static void test_modes_at(void **state)
+{
+    (void)state;
+    const double w1 = 2.0 * M_PI, w2 = 4.0 * M_PI, c = 0.1;
+    char text[512];
+    snprintf(text, sizeof text,
+             "format: trike/1\nkind: second_order\ncoordinates: [a, b]\nM: [[1, 0], [0, 1]]\n"
+             "C: {1: [[%.17g, 0], [0, %.17g]]}\nK: [[%.17g, 0], [0, %.17g]]\n",
+             c, c, w1 * w1, w2 * w2);
+    trike_model *m = read_ok(text, NULL, 0);
+    trike_model_modes *mm;
+    assert_int_equal(trike_model_modes_alloc(m, &mm), TRIKE_OK);
+    for (double u = 1.0; u <= 4.0; u += 1.5) {
+        trike_modes_report rep;
+        trike_diag d;
+        assert_int_equal(trike_model_modes_at(mm, u, &rep, &d), TRIKE_OK);
+        assert_true(rep.speed == u);
+        assert_int_equal(rep.modes->count, 2);
+        assert_non_null(rep.mode_labels);
+        assert_non_null(rep.dominance);
+        for (int k = 0; k < 2; k++) {
+            const trike_mode *md = &rep.modes->mode[k];
+            const double w = k == 0 ? w1 : w2, zeta = c * u / (2.0 * w);
+            const double complex exact = -zeta * w + I * w * sqrt(1.0 - zeta * zeta);
+            if (!(cabs(md->eigenvalue - exact) <= 64 * DBL_EPSILON * w))
+                fail_msg("u = %g, mode %d: %.17g%+.17gi, exact %.17g%+.17gi", u, k, creal(md->eigenvalue),
+                         cimag(md->eigenvalue), creal(exact), cimag(exact));
+            assert_string_equal(rep.mode_labels[k], k == 0 ? "a" : "b");
+            assert_int_equal(rep.dominance[k].count, 1);
+            assert_int_equal(rep.dominance[k].idx[0], k);
+            assert_true(rep.dominance[k].amp[0] == 1.0);
+        }
+    }
+    trike_model_modes_free(mm);
+    trike_model_free(m);
+
+    /* the vehicle: what the report says is what the naming calls say */
+    trike_model *v;
+    assert_int_equal(trike_model_read_default(NULL, 0, &v, NULL), TRIKE_OK);
+    assert_int_equal(trike_model_modes_alloc(v, &mm), TRIKE_OK);
+    trike_modes_report rep;
+    assert_int_equal(trike_model_modes_at(mm, 6.0, &rep, NULL), TRIKE_OK);
+    trike_label *lab = calloc((size_t)rep.modes->count, sizeof *lab);
+    assert_non_null(lab);
+    assert_int_equal(trike_model_label_modes(v, 6.0, rep.modes, lab), TRIKE_OK);
+    for (int k = 0; k < rep.modes->count; k++) {
+        int idx[TRIKE_MODE_MAX_DOMINANT];
+        double amp[TRIKE_MODE_MAX_DOMINANT];
+        const int nd = trike_model_mode_dominant(v, &rep.modes->mode[k], idx, amp, TRIKE_MODE_MAX_DOMINANT);
+        assert_string_equal(rep.mode_labels[k], lab[k]);
+        assert_int_equal(rep.dominance[k].count, nd);
+        for (int q = 0; q < nd; q++) {
+            assert_int_equal(rep.dominance[k].idx[q], idx[q]);
+            assert_true(rep.dominance[k].amp[q] == amp[q]);
+        }
+    }
+    free(lab);
+    trike_model_modes_free(mm);
+    trike_model_free(v);
+
+    /* an evaluation error keeps the evaluator's place in the file */
+    m = read_ok("format: trike/1\nkind: state_space\nA: {-1: [[-1]]}\nB: [[1]]\n", NULL, 0);
+    assert_int_equal(trike_model_modes_alloc(m, &mm), TRIKE_OK);
+    trike_diag d;
+    assert_int_equal(trike_model_modes_at(mm, 0.0, &rep, &d), TRIKE_EDOMAIN);
+    assert_string_equal(d.file, "test.yaml");
+    assert_non_null(strstr(d.message, "negative powers of speed"));
+    assert_null(rep.modes);
+    trike_model_modes_free(mm);
+    trike_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -577,6 +657,7 @@ int main(void)
         cmocka_unit_test(test_singular_mass),
         cmocka_unit_test(test_input_paths),
         cmocka_unit_test(test_large_matrices),
+        cmocka_unit_test(test_modes_at),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
