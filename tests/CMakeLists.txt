@@ -43,3 +43,6 @@ if(TRIKE_NM)
   add_test(NAME exports COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:trike_shared> -DNM=${TRIKE_NM}
                                 "-DHEADERS=${trike_public_headers}" -P ${CMAKE_CURRENT_SOURCE_DIR}/exports.cmake)
 endif()
+
+# the library's folders include only their own layer and those below (docs/architecture.md)
+add_test(NAME layers COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layers.cmake)
