@@ -21,6 +21,20 @@ static void root_text(char *buf, size_t size, double complex r)
                  im < 0 ? '-' : '+', fabs(im), mag / TRIKE_TWO_PI, mag > 0 ? -re / mag : 0.0);
 }
 
+/* one row per root: "pole 1", ... */
+static int root_rows(trike_table *t, const char *what, const double complex *z, int n)
+{
+    char val[256], key[64];
+    const char *row[2] = {key, val};
+    int rc = TRIKE_OK;
+    for (int i = 0; i < n && rc == TRIKE_OK; i++) {
+        snprintf(key, sizeof key, "%s %d", what, i + 1);
+        root_text(val, sizeof val, z[i]);
+        rc = trike_table_add_row(t, row);
+    }
+    return rc;
+}
+
 static struct fy_node *complex_list(trike_json *j, const double complex *z, int n)
 {
     struct fy_node *s = trike_json_seq(j);
@@ -99,20 +113,8 @@ int trike_io_write_tf(const trike_tf *tf, const trike_channel_info *ch, trike_fo
         if (tf->integrators)
             ROW("integrators", "%d", tf->integrators);
     }
-    for (int i = 0; i < tf->npoles; i++) {
-        char k2[32];
-        snprintf(k2, sizeof k2, "pole %d", i + 1);
-        root_text(val, sizeof val, tf->poles[i]);
-        snprintf(key, sizeof key, "%s", k2);
-        if (rc == TRIKE_OK) rc = trike_table_add_row(t, row);
-    }
-    for (int i = 0; i < tf->nzeros; i++) {
-        char k2[32];
-        snprintf(k2, sizeof k2, "zero %d", i + 1);
-        root_text(val, sizeof val, tf->zeros[i]);
-        snprintf(key, sizeof key, "%s", k2);
-        if (rc == TRIKE_OK) rc = trike_table_add_row(t, row);
-    }
+    if (rc == TRIKE_OK) rc = root_rows(t, "pole", tf->poles, tf->npoles);
+    if (rc == TRIKE_OK) rc = root_rows(t, "zero", tf->zeros, tf->nzeros);
     /* the modes this channel cannot see, kept apart (--full shows them as poles) */
     for (int i = 0; i < tf->nremoved; i++) {
         snprintf(key, sizeof key, "hidden mode %d", i + 1);

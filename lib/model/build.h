@@ -28,7 +28,9 @@ typedef enum trike_model_names_id {
  * call these when set); a kind without them gets the generic naming by dominant coordinate. */
 typedef struct trike_model_ops {
     void (*mode_label)(const trike_model *md, const trike_mode *mode, char *buf, size_t size);
-    void (*mode_shape)(const trike_model *md, const trike_mode *mode, double complex *out);
+    /* coordinate i's amplitude in the mode, made comparable with the others (the generic
+       naming: |shape[i]|); the mode has a shape */
+    double (*amplitude)(const trike_model *md, const trike_mode *mode, int i);
     int (*mode_dominant)(const trike_model *md, const trike_mode *mode, int *idx, double *amp, int max);
     int (*label_modes)(const trike_model *md, double u, const trike_modes *modes, trike_label *labels);
 } trike_model_ops;

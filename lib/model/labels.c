@@ -24,15 +24,13 @@ void trike_model_mode_label(const trike_model *md, const trike_mode *mode, char 
 
 void trike_model_mode_shape(const trike_model *md, const trike_mode *mode, double complex *out)
 {
-    if (md->ops && md->ops->mode_shape) {
-        md->ops->mode_shape(md, mode, out);
-        return;
-    }
     const int n = md->nq;
     double big = 0.0;
     int k = 0;
     for (int i = 0; i < n; i++) {
-        const double a = mode->shape ? cabs(mode->shape[i]) : 0.0;
+        const double a = !mode->shape                      ? 0.0
+                         : md->ops && md->ops->amplitude ? md->ops->amplitude(md, mode, i)
+                                                          : cabs(mode->shape[i]);
         out[i] = mode->shape && a > 0.0 ? mode->shape[i] * (a / cabs(mode->shape[i])) : 0.0;
         if (a > big) {
             big = a;

@@ -39,24 +39,10 @@ static double label_amp(const trike_vehicle_data *vd, const trike_mode *mode, in
     }
 }
 
-static void mode_shape(const trike_model *md, const trike_mode *mode, double complex *out)
+/* coordinate i's amplitude as an angle, for trike_model_mode_shape */
+static double amplitude(const trike_model *md, const trike_mode *mode, int i)
 {
-    const trike_vehicle_data *vd = trike_vehicle_data_of(md);
-    const int n = trike_model_ncoords(md);
-    double big = 0.0;
-    int k = 0;
-    for (int i = 0; i < n; i++) {
-        const double a = mode->shape && i < TRIKE_VEHICLE_MAX_LABELLED ? label_amp(vd, mode, i) : 0.0;
-        out[i] = mode->shape && a > 0.0 ? mode->shape[i] * (a / cabs(mode->shape[i])) : 0.0;
-        if (a > big) {
-            big = a;
-            k = i;
-        }
-    }
-    /* the largest 1, the others relative to it in magnitude and phase */
-    const double complex piv = big > 0.0 ? out[k] : 1.0;
-    for (int i = 0; i < n; i++)
-        out[i] = i == k && big > 0.0 ? 1.0 : out[i] / piv;
+    return i < TRIKE_VEHICLE_MAX_LABELLED ? label_amp(trike_vehicle_data_of(md), mode, i) : 0.0;
 }
 
 static void mode_label(const trike_model *md, const trike_mode *mode, char *buf, size_t size)
@@ -365,7 +351,7 @@ static int label_modes(const trike_model *md, double u, const trike_modes *modes
     return TRIKE_OK;
 }
 
-static const trike_model_ops weighted = {mode_label, mode_shape, mode_dominant, label_modes};
+static const trike_model_ops weighted = {mode_label, amplitude, mode_dominant, label_modes};
 static const trike_model_ops unweighted = {NULL, NULL, NULL, label_modes};
 
 const trike_model_ops *trike_vehicle_ops(const trike_vehicle_data *vd)
