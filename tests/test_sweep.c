@@ -300,7 +300,7 @@ static void test_json_round_trip(void **state)
     assert_non_null(fp);
     assert_int_equal(trike_io_write_sweep(&sw, TRIKE_FORMAT_JSON, fp), TRIKE_OK);
     fclose(fp);
-    assert_int_equal(trike_sweep_read_json(path, &back, NULL), TRIKE_OK);
+    assert_int_equal(trike_io_read_sweep(path, &back, NULL), TRIKE_OK);
     assert_same_sweep(&sw, &back);
     assert_false(back.prov.present);
     trike_sweep_free(&back);
@@ -314,7 +314,7 @@ static void test_json_round_trip(void **state)
         if (general)
             fputs("# not JSON: the fast path gives up, the general (YAML) reader takes it\n", fp);
         fclose(fp);
-        assert_int_equal(trike_sweep_read_json(path, &back, NULL), TRIKE_OK);
+        assert_int_equal(trike_io_read_sweep(path, &back, NULL), TRIKE_OK);
         assert_same_sweep(&sw, &back);
         assert_true(back.prov.present);
         assert_string_equal(back.prov.version, "0.1.0");
@@ -331,7 +331,7 @@ static void test_json_round_trip(void **state)
                      "  \"label\": \"we\\\"ave\", \"eigenvalue\": [0, 2]}],\n"
                      " \"speeds\": [1, 2], \"branches\": [{\"eigenvalues\": [[-1, 0], [-2, 0]], \"label\": \"a\"},\n"
                      "  {\"label\": \"we\\\"ave\", \"eigenvalues\": [[0.5, 2], [-0.5, 2]]}]}\n");
-    assert_int_equal(trike_sweep_read_json(path, &back, NULL), TRIKE_OK);
+    assert_int_equal(trike_io_read_sweep(path, &back, NULL), TRIKE_OK);
     assert_int_equal(back.n, 2);
     assert_int_equal(back.npts, 2);
     assert_true(back.eig[3] == -0.5 + 2.0 * I);
@@ -343,7 +343,7 @@ static void test_json_round_trip(void **state)
     write_text(path, "{\"speeds\": [1, 2],\n \"branches\": [{\"label\": \"a\", \"eigenvalues\": [[-1, 0]]}],\n"
                      " \"critical_speeds\": []}\n");
     trike_diag d = {0};
-    assert_int_equal(trike_sweep_read_json(path, &back, &d), TRIKE_EMODEL);
+    assert_int_equal(trike_io_read_sweep(path, &back, &d), TRIKE_EMODEL);
     assert_int_equal(d.line, 2);
     assert_non_null(strstr(d.message, "one [re, im] per speed"));
     unlink(path);
@@ -451,7 +451,7 @@ static void test_spooled(void **state)
         assert_non_null(fp);
         assert_int_equal(trike_io_write_sweep(&sh[s], TRIKE_FORMAT_JSON, fp), TRIKE_OK);
         fclose(fp);
-        assert_int_equal(trike_sweep_read_json_spooled(path[s], &back[s], NULL), TRIKE_OK);
+        assert_int_equal(trike_io_read_sweep_spooled(path[s], &back[s], NULL), TRIKE_OK);
         assert_non_null(back[s].store);
         unlink(path[s]);
     }
@@ -513,7 +513,7 @@ static void test_long_numbers(void **state)
     for (int spool = 0; spool < 2; spool++) {
         trike_sweep sw;
         trike_diag d = {0};
-        int rc = spool ? trike_sweep_read_json_spooled(path, &sw, &d) : trike_sweep_read_json(path, &sw, &d);
+        int rc = spool ? trike_io_read_sweep_spooled(path, &sw, &d) : trike_io_read_sweep(path, &sw, &d);
         if (rc != TRIKE_OK)
             fail_msg("%s", d.message);
         assert_int_equal(sw.npts, NP);
@@ -549,7 +549,7 @@ static void test_shard_too_large(void **state)
     fclose(fp);
     trike_sweep sw;
     trike_diag d;
-    assert_int_equal(trike_sweep_read_json(path, &sw, &d), TRIKE_EMODEL);
+    assert_int_equal(trike_io_read_sweep(path, &sw, &d), TRIKE_EMODEL);
     assert_non_null(strstr(d.message, "65536 speeds x 65537 branches cannot be listed"));
     unlink(path);
 }

@@ -112,7 +112,7 @@ int cmd_merge(int argc, char **argv)
     int rc = sh ? TRIKE_OK : TRIKE_ENOMEM, nread = 0;
     for (int i = 0; rc == TRIKE_OK && i < nf; i++) {
         trike_diag d = {0};
-        rc = trike_sweep_read_json_spooled(files[i], &sh[i], &d);
+        rc = trike_io_read_sweep_spooled(files[i], &sh[i], &d);
         if (rc != TRIKE_OK)
             code = cli_fail_diag(rc, &d);
         else

@@ -325,7 +325,7 @@ int cmd_sim(int argc, char **argv)
     }
     if ((code = cli_open_output(&o)) < 0) {
         rc = trike_io_write_sim_stream(sim_fill, &src, nt, sys->p, sel, nsel, &sys->outputs,
-                                    kind == 0 && o.fmt != TRIKE_FORMAT_CSV ? si : NULL, o.fmt, o.out);
+                                       kind == 0 && o.fmt != TRIKE_FORMAT_CSV ? si : NULL, o.fmt, o.out);
         code = cli_finish_output(&o, rc, "sim");
     }
 done:

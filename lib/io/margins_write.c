@@ -48,7 +48,7 @@ static struct fy_node *margins_json(trike_json *j, const trike_margins *mg, cons
 }
 
 int trike_io_write_margins(const trike_margins *mg, const trike_channel_info *ch, int n,
-                        trike_format fmt, FILE *fp)
+                           trike_format fmt, FILE *fp)
 {
     if (fmt == TRIKE_FORMAT_JSON) {
         trike_json j;

@@ -182,7 +182,7 @@ int trike_io_write_ride(const trike_ride *r, double speed, trike_format fmt, FIL
 }
 
 int trike_io_write_ride_stream(trike_ride_stream *rs, const trike_ride *metrics, double speed, trike_format fmt,
-                            FILE *fp)
+                               FILE *fp)
 {
     if (metrics->ntravel < 0 || metrics->ntravel > 8 || metrics->ntravel != trike_ride_stream_ntravel(rs))
         return TRIKE_EINVAL;

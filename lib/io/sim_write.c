@@ -234,7 +234,7 @@ static int write_figures(const trike_step_info *si, const int *sel, int nsel, co
 }
 
 int trike_io_write_sim_stream(trike_sim_source src, void *ctx, int nt, int p, const int *sel, int nsel,
-                           const trike_names *names, const trike_step_info *si, trike_format fmt, FILE *fp)
+                              const trike_names *names, const trike_step_info *si, trike_format fmt, FILE *fp)
 {
     if (!src || nt < 1 || p < 1 || nsel < 0 || nsel > TRIKE_SIM_MAX_OUTPUTS)
         return TRIKE_EINVAL;
@@ -278,13 +278,13 @@ static int from_arrays(void *ctx, int k0, int nk, double *t, double *y)
 }
 
 int trike_io_write_sim(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
-                    const trike_names *names, trike_format fmt, FILE *fp)
+                       const trike_names *names, trike_format fmt, FILE *fp)
 {
     return trike_io_write_sim_step(t, nt, y, p, sel, nsel, names, NULL, fmt, fp);
 }
 
 int trike_io_write_sim_step(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
-                         const trike_names *names, const trike_step_info *si, trike_format fmt, FILE *fp)
+                            const trike_names *names, const trike_step_info *si, trike_format fmt, FILE *fp)
 {
     arrays a = {t, y, p};
     return trike_io_write_sim_stream(from_arrays, &a, nt, p, sel, nsel, names, si, fmt, fp);

@@ -473,12 +473,12 @@ done:
     return rc;
 }
 
-int trike_sweep_read_json(const char *path, trike_sweep *out, trike_diag *diag)
+int trike_io_read_sweep(const char *path, trike_sweep *out, trike_diag *diag)
 {
     return read_json(path, 0, out, diag);
 }
 
-int trike_sweep_read_json_spooled(const char *path, trike_sweep *out, trike_diag *diag)
+int trike_io_read_sweep_spooled(const char *path, trike_sweep *out, trike_diag *diag)
 {
     return read_json(path, 1, out, diag);
 }
@@ -699,7 +699,7 @@ int trike_io_write_sweep(const trike_sweep *sw, trike_format fmt, FILE *fp)
 }
 
 int trike_io_write_sweep_sens(const trike_sweep *sw, int nk, const char *const *keys, const double *dudp,
-                           trike_format fmt, FILE *fp)
+                              trike_format fmt, FILE *fp)
 {
     const int n = sw->n;
     if (nk < 0 || nk > TRIKE_MODES_MAX_SENS || (nk && fmt == TRIKE_FORMAT_CSV))

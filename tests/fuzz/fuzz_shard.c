@@ -40,7 +40,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         return 0;
     trike_sweep mem, sp;
     trike_diag d = {0}, ds = {0};
-    int rc = trike_sweep_read_json(path, &mem, &d), rs = trike_sweep_read_json_spooled(path, &sp, &ds);
+    int rc = trike_io_read_sweep(path, &mem, &d), rs = trike_io_read_sweep_spooled(path, &sp, &ds);
     FZ_ASSERT(rc == rs, "in memory %d, spooled %d", rc, rs);
     if (rc != TRIKE_OK) {
         FZ_ONE_LINE(d.message[0] ? d.message : trike_strerror(rc));
@@ -57,7 +57,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             int fd2 = fz_file(text, len, p2);
             trike_sweep back;
             if (fd2 >= 0) {
-                rc = trike_sweep_read_json(p2, &back, &d);
+                rc = trike_io_read_sweep(p2, &back, &d);
                 FZ_ASSERT(rc == TRIKE_OK, "a written sweep is unreadable: %s", d.message);
                 FZ_ASSERT(same(&mem, &back), "a written sweep reads back otherwise");
                 trike_sweep_free(&back);

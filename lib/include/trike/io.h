@@ -98,15 +98,15 @@ int trike_csv_read_pairs(const char *path, double **x, double **y, int *n, char 
  * {"t": [...], "outputs": {"name": [...]}}. y is nt rows of p; sel/nsel pick the outputs. */
 #define TRIKE_SIM_MAX_OUTPUTS 256 /* nsel at most this (TRIKE_EINVAL beyond) */
 int trike_io_write_sim(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
-                    const trike_names *names, trike_format fmt, FILE *fp);
+                       const trike_names *names, trike_format fmt, FILE *fp);
 /* The same with the step figures of each selected output (si: nsel entries, or NULL): a table
  * of them before the samples (text, Markdown), "step_info": {OUTPUT: {"final_value", "peak",
  * "peak_time", "overshoot_pct", "undershoot_pct", "rise_time", "settling_time"}} in JSON (null
  * where undefined); CSV keeps to the samples. */
 struct trike_step_info;
 int trike_io_write_sim_step(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
-                         const trike_names *names, const struct trike_step_info *si, trike_format fmt,
-                         FILE *fp);
+                            const trike_names *names, const struct trike_step_info *si, trike_format fmt,
+                            FILE *fp);
 
 /* The same written as the samples are produced, for responses longer than memory: src(ctx,
  * k0, nk, t, y) puts samples k0 .. k0 + nk - 1 (nk <= TRIKE_SIM_STREAM_BLOCK) into t[0..nk)
@@ -120,8 +120,8 @@ int trike_io_write_sim_step(const double *t, int nt, const double *y, int p, con
 #define TRIKE_SIM_STREAM_BUDGET 4194304 /* numbers JSON holds at a time (32 MB) */
 typedef int (*trike_sim_source)(void *ctx, int k0, int nk, double *t, double *y);
 int trike_io_write_sim_stream(trike_sim_source src, void *ctx, int nt, int p, const int *sel, int nsel,
-                           const trike_names *names, const struct trike_step_info *si, trike_format fmt,
-                           FILE *fp);
+                              const trike_names *names, const struct trike_step_info *si, trike_format fmt,
+                              FILE *fp);
 
 struct trike_ride;
 /* trike ride: the metrics (text/Markdown: a table; CSV: one row per time with road, body,
@@ -132,7 +132,7 @@ int trike_io_write_ride(const struct trike_ride *r, double speed, trike_format f
  * its columns that fits TRIKE_SIM_STREAM_BUDGET numbers). */
 struct trike_ride_stream;
 int trike_io_write_ride_stream(struct trike_ride_stream *rs, const struct trike_ride *metrics, double speed,
-                            trike_format fmt, FILE *fp);
+                               trike_format fmt, FILE *fp);
 
 struct trike_sweep;
 /* trike sweep: text/Markdown: the critical-speed table; CSV: one row per speed and branch
@@ -144,7 +144,14 @@ int trike_io_write_sweep(const struct trike_sweep *sw, trike_format fmt, FILE *f
  * {"KEY": value} in each JSON critical speed. TRIKE_EINVAL for CSV (which has no critical
  * speeds). */
 int trike_io_write_sweep_sens(const struct trike_sweep *sw, int nk, const char *const *keys, const double *dudp,
-                           trike_format fmt, FILE *fp);
+                              trike_format fmt, FILE *fp);
+/* Reads a sweep written by trike_io_write_sweep as JSON (a shard's output). TRIKE_EIO,
+ * TRIKE_EPARSE, TRIKE_EMODEL with diag naming file:line:column. */
+int trike_io_read_sweep(const char *path, struct trike_sweep *out, trike_diag *diag);
+/* The same, spooled (trike_sweep_opts.spool): trike's own layout is read in one pass with a
+ * buffer of 1 MB, so that memory does not grow with the file (other layouts are read whole,
+ * into memory, by the general reader). */
+int trike_io_read_sweep_spooled(const char *path, struct trike_sweep *out, trike_diag *diag);
 
 struct trike_vary;
 /* Writes a parameter map (trike/vary.h). Table/Markdown/CSV: one row per point and critical speed (parameter and
@@ -183,12 +190,12 @@ int trike_io_write_bode(const trike_bode *b, const trike_channel_info *ch, trike
  * first column speed_m_s (one response: none, as trike_io_write_bode); text and Markdown a table
  * per speed. */
 int trike_io_write_bodes(const trike_bode *b, const trike_channel_info *ch, int nb, trike_format fmt,
-                          FILE *fp);
+                         FILE *fp);
 
 /* trike margins at one speed (n = 1: summary and every crossing) or a table across speeds
  * (n > 1: one row per speed). JSON: the object of DESIGN.md, or an array of them. */
 int trike_io_write_margins(const trike_margins *mg, const trike_channel_info *ch, int n,
-                        trike_format fmt, FILE *fp);
+                           trike_format fmt, FILE *fp);
 
 TRIKE_API_END
 #ifdef __cplusplus

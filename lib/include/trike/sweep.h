@@ -128,14 +128,6 @@ void trike_sweep_shard_range(int ns, int k, int nshard, int *first, int *last);
 int trike_sweep_merge(const trike_model *model, const trike_sweep *shards, int nshard,
                       trike_sweep *out, trike_diag *diag);
 
-/* Reads a sweep written by trike_io_write_sweep as JSON (a shard's output). TRIKE_EIO,
- * TRIKE_EPARSE, TRIKE_EMODEL with diag naming file:line:column. */
-int trike_sweep_read_json(const char *path, trike_sweep *out, trike_diag *diag);
-/* The same, spooled (trike_sweep_opts.spool): trike's own layout is read in one pass with a
- * buffer of 1 MB, so that memory does not grow with the file (other layouts are read whole,
- * into memory, by the general reader). */
-int trike_sweep_read_json_spooled(const char *path, trike_sweep *out, trike_diag *diag);
-
 TRIKE_API_END
 #ifdef __cplusplus
 }
