@@ -165,7 +165,9 @@ void trike_model_modes_free(trike_model_modes *mm);
  * *rep (speed, modes, coords, labels, mode_labels, dominance; no sensitivities). On error
  * diag says what: the evaluator's message with the model's file:line:column (trike_eval_at's
  * returns), or, for the modal analysis or the labelling (trike_modal's returns, TRIKE_ENOMEM),
- * "at u = U m/s: why" with an empty diag->file. */
+ * "at u = U m/s: why" with an empty diag->file. Allocates nothing but what
+ * trike_model_label_modes does: the tracking workspace of a model whose parameters differ
+ * from its reference (a file read with --set). */
 int trike_model_modes_at(trike_model_modes *mm, double u, trike_modes_report *rep, trike_diag *diag);
 /* The modal workspace of the last trike_model_modes_at, for trike_eig_sensitivity. */
 const trike_modal_ws *trike_model_modes_ws(const trike_model_modes *mm);
