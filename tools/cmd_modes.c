@@ -95,7 +95,7 @@ int cmd_modes(int argc, char **argv)
         trike_diag d = {0};
         trike_modes_report rep;
         rc = trike_model_modes_at(mm, u[i], &rep, &d);
-        if (rc != TRIKE_OK && d.file[0]) { /* the evaluation, at its place in the file */
+        if (rc != TRIKE_OK && (d.file[0] || !d.message[0])) { /* the evaluation, at its place */
             code = cli_fail_diag(rc, &d);
             break;
         }

@@ -191,7 +191,6 @@ static int read_common(trike_yaml *y, trike_model *md)
     return TRIKE_OK;
 }
 
-/* what every model gets after its kind's reader or builder: default mode labels */
 /* the parameters of the file without its overrides, whose labels an overridden model
    inherits (lib/vehicle/labels.c); none when the file alone is no valid vehicle */
 static void reference_of(const char *file, const char *text, size_t len, trike_model *md)

@@ -1,4 +1,6 @@
-/* Reading a sweep back from the JSON that trike_io_write_sweep emits (shards for trike merge).
+/* The sweep's JSON: written by trike_io_write_sweep (with its tables and CSV, at the end of
+ * this file) and read back by trike_io_read_sweep (shards for trike merge), so that the
+ * layout written and the layout read are in one place.
  *
  * A shard of 10^5 speeds is 135 MB of JSON. The general reader (libfyaml's document, then
  * the checks below) takes about 20 s for that, so the exact layout trike_io_write_sweep emits is

@@ -1,5 +1,7 @@
 /* The modes of a model at one speed or many (trike/model.h): evaluation, modal analysis,
- * labels and dominant coordinates in one call per speed, with the storage made once. */
+ * labels and dominant coordinates in one call per speed. The evaluator, the modal workspace
+ * and the result storage are made once; the labels allocate as trike_model_label_modes does
+ * (its tracking workspace, for a model whose parameters differ from its reference). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>

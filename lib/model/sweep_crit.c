@@ -1,5 +1,5 @@
 /* The sweep's critical speeds between tracked points, and its branches' labels
- * (model/sweep_impl.h; theory.md 10.3). */
+ * (model/sweep_impl.h; theory.md 10.2). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

@@ -129,7 +129,10 @@ int trike_vehicle_build_quarter_car(const trike_quarter_car *p, trike_model *md,
     trike_vehicle_data vd;
     memset(&vd, 0, sizeof vd);
     vd.qc = *p;
-    return trike_model_set_kind_data(md, NULL, &vd, sizeof vd);
+    rc = trike_model_set_kind_data(md, NULL, &vd, sizeof vd);
+    if (rc != TRIKE_OK && diag)
+        snprintf(diag->message, sizeof diag->message, "%s", "out of memory");
+    return rc;
 }
 
 const trike_quarter_car *trike_model_quarter_car(const trike_model *md)
