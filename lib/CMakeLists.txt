@@ -18,7 +18,6 @@ set(TRIKE_SOURCES
   linalg/solve.c
   linalg/assign.c
   linalg/balance.c
-  linalg/gemm_small.c
   lti/ss.c
   lti/sos.c
   lti/modal.c
@@ -138,7 +137,7 @@ endif()
 set_source_files_properties(lti/freq.c PROPERTIES COMPILE_OPTIONS "${TRIKE_CX_FLAG}")
 # the sweep: the same for its O(n^2) complex loops, and -O3 to vectorise its small products
 set_source_files_properties(model/sweep.c model/sweep_cont.c model/sweep_track.c model/sweep_crit.c
-                            model/sweep_shard.c linalg/gemm_small.c
+                            model/sweep_shard.c
                             PROPERTIES COMPILE_OPTIONS "${TRIKE_CX_FLAG};-O3")
 # The error-free transformations of the modal set-up need every rounding where it is written
 # (no fused multiply-add the source does not ask for); -O3 vectorises the per-frequency sums

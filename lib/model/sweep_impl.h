@@ -7,7 +7,7 @@
  *   sweep_crit.c   the critical speeds between tracked points, and the branches' labels;
  *   sweep_shard.c  shards of a grid and their merge;
  *   sweep_store.c  the spool of tracked points in a temporary file.
- * The small-matrix product the continuation uses is lib/linalg/gemm_small.c. */
+ * The small-matrix product the continuation uses is lib/linalg/gemm_small.h. */
 #ifndef TRIKE_MODEL_SWEEP_IMPL_H
 #define TRIKE_MODEL_SWEEP_IMPL_H
 
