@@ -40,6 +40,16 @@ struct diag_capture {
     char msg[400];
 };
 
+static int all_digits(const char *s)
+{
+    if (!*s)
+        return 0;
+    for (; *s; s++)
+        if (*s < '0' || *s > '9')
+            return 0;
+    return 1;
+}
+
 static void capture_diag(struct fy_diag *d, void *user, const char *buf, size_t len)
 {
     (void)d;
@@ -58,16 +68,16 @@ static void capture_diag(struct fy_diag *d, void *user, const char *buf, size_t 
     char *msg = tag + 9, *nl = strchr(msg, '\n');
     if (nl)
         *nl = '\0';
-    /* LINE and COL are the last two ':'-separated fields before the tag */
+    /* LINE and COL are the last two ':'-separated fields before the tag. A chunk without
+       them, or without a message, is not an error's first line: libfyaml writes a warning's
+       source text (a directive holding ": error: ") in chunks of its own, and the fuzzer
+       found that taken for an error with an empty message. */
     char *c2 = strrchr(text, ':');
-    if (c2) {
-        *c2 = '\0';
-        char *c1 = strrchr(text, ':');
-        if (c1) {
-            c->line = atoi(c1 + 1);
-            c->col = atoi(c2 + 1);
-        }
-    }
+    char *c1 = c2 ? (*c2 = '\0', strrchr(text, ':')) : NULL;
+    if (!c1 || !msg[0] || !all_digits(c1 + 1) || !all_digits(c2 + 1))
+        return;
+    c->line = atoi(c1 + 1);
+    c->col = atoi(c2 + 1);
     snprintf(c->msg, sizeof c->msg, "%s", msg);
     c->got = 1;
 }
