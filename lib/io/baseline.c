@@ -749,6 +749,25 @@ static void add_pair(editor *ed, struct fy_node *map, const char *key, sbuf *tex
     add_edit(ed, at, at, &s);
 }
 
+/* key: text in a mapping: the old value, from after its key to its end, becomes ": text"
+   where the key is there, else the pair is added */
+static void set_pair(editor *ed, struct fy_node *map, const char *key, sbuf *text)
+{
+    struct fy_node *k, *v = trike_yaml_get(map, key, &k);
+    if (!v) {
+        add_pair(ed, map, key, text);
+        return;
+    }
+    size_t ka, ke;
+    scalar_span(ed, k, &ka, &ke);
+    sbuf t = {0};
+    puts_(&t, ": ");
+    put(&t, text->s ? text->s : "", text->len);
+    t.failed |= text->failed;
+    free(text->s);
+    add_edit(ed, ke, node_end(ed, v), &t);
+}
+
 static int same_num(double a, double b) { return a == b || (isnan(a) && isnan(b)); }
 
 static sbuf num_text(double v)
@@ -773,22 +792,10 @@ static void plan(editor *ed, const trike_baseline *b, const trike_baseline *was,
     /* overrides past the file's own: the whole set written again, each key at its last
        place, so that keys reaching one value (wheels.1.x, wheels.front.x) apply in the order
        the run applied them (editing a key where it stood could reorder them) */
-    struct fy_node *sk, *set = trike_yaml_get(root, "set", &sk);
     if (b->nset > nset_read) {
         sbuf s = {0};
         put_set_flow(&s, b->set, 0, b->nset);
-        if (set) {
-            size_t ka, ke;
-            scalar_span(ed, sk, &ka, &ke);
-            sbuf t = {0};
-            puts_(&t, ": ");
-            put(&t, s.s ? s.s : "", s.len);
-            t.failed |= s.failed;
-            free(s.s);
-            add_edit(ed, ke, node_end(ed, set), &t);
-        } else {
-            add_pair(ed, root, "set", &s);
-        }
+        set_pair(ed, root, "set", &s);
     }
     for (int i = 0; i < b->nm; i++) {
         const trike_bl_mode *m = &b->m[i], *o = &was->m[i];
@@ -808,19 +815,7 @@ static void plan(editor *ed, const trike_baseline *b, const trike_baseline *was,
         if (m->shape.n && !same_shape(&m->shape, &o->shape)) {
             sbuf s = {0};
             put_shape(&s, &m->shape);
-            struct fy_node *k, *v = trike_yaml_get(m->node, "shape", &k);
-            if (v) { /* the old value, from after its key to its end, becomes ": {...}" */
-                size_t ka, ke;
-                scalar_span(ed, k, &ka, &ke);
-                sbuf t = {0};
-                puts_(&t, ": ");
-                put(&t, s.s ? s.s : "", s.len);
-                t.failed |= s.failed;
-                free(s.s);
-                add_edit(ed, ke, node_end(ed, v), &t);
-            } else {
-                add_pair(ed, m->node, "shape", &s);
-            }
+            set_pair(ed, m->node, "shape", &s);
         }
     }
     for (int i = 0; i < b->nc; i++)
