@@ -109,9 +109,22 @@ static void test_parse_speed(void **state)
     assert_true(v[0] == 1.0 && v[39] == 20.0);
     assert_true(fabs(v[1] - (1.0 + 19.0 / 39.0)) <= 4 * DBL_EPSILON * 2);
     free(v);
+    /* a unit written once, on a list's last item or a range's one end, is the whole list's or
+     * range's (10:50km/h:5 gave 10 m/s to 50 km/h, issue 25 item 4); an item's own unit stays */
     assert_int_equal(cli_parse_speeds("1,2,18km/h", &v, &n), TRIKE_OK);
     assert_int_equal(n, 3);
-    assert_true(v[2] == 5.0);
+    assert_true(v[0] == 1.0 / 3.6 && v[1] == 2.0 / 3.6 && v[2] == 5.0);
+    free(v);
+    assert_int_equal(cli_parse_speeds("1m/s,2,18km/h", &v, &n), TRIKE_OK);
+    assert_true(v[0] == 1.0 && v[1] == 2.0 / 3.6 && v[2] == 5.0);
+    free(v);
+    assert_int_equal(cli_parse_speeds("10:50km/h:5", &v, &n), TRIKE_OK);
+    assert_true(n == 5 && v[0] == 10.0 / 3.6 && v[4] == 50.0 / 3.6);
+    free(v);
+    assert_int_equal(cli_parse_speeds("10mph:50:2", &v, &n), TRIKE_OK);
+    assert_true(n == 2 && v[0] == 10 * 0.44704 && v[1] == 50 * 0.44704);
+    free(v);
+    assert_int_equal(cli_parse_speeds("10m/s:36km/h:1", &v, &n), TRIKE_OK); /* 36 km/h is 10 m/s */
     free(v);
     assert_int_equal(cli_parse_speeds("1,,2", &v, &n), TRIKE_EINVAL);
     assert_int_equal(cli_parse_speeds("1:2", &v, &n), TRIKE_EINVAL);

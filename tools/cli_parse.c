@@ -8,23 +8,34 @@
 #include "cli_parse.h"
 #include "trike/status.h"
 
-int cli_parse_speed(const char *s, double *u)
+/* A speed's number and its unit's factor to m/s; *has_unit tells whether a unit was written
+ * (a bare number is m/s unless the range or list it is in names a unit once, cli_parse_speeds). */
+static int speed_parts(const char *s, double *v, double *f, int *has_unit)
 {
     char *end;
     errno = 0;
-    double v = strtod(s, &end);
-    if (end == s || !isfinite(v)) /* an overflow is inf; a subnormal (ERANGE too) is a number */
+    *v = strtod(s, &end);
+    if (end == s || !isfinite(*v)) /* an overflow is inf; a subnormal (ERANGE too) is a number */
         return TRIKE_EINVAL;
     while (isspace((unsigned char)*end))
         end++;
-    double f;
+    *has_unit = *end != '\0';
     if (*end == '\0' || !strcasecmp(end, "m/s") || !strcasecmp(end, "mps"))
-        f = 1.0;
+        *f = 1.0;
     else if (!strcasecmp(end, "km/h") || !strcasecmp(end, "kph") || !strcasecmp(end, "kmh"))
-        f = 1.0 / 3.6;
+        *f = 1.0 / 3.6;
     else if (!strcasecmp(end, "mph"))
-        f = 0.44704; /* exact: 1609.344 m / 3600 s */
+        *f = 0.44704; /* exact: 1609.344 m / 3600 s */
     else
+        return TRIKE_EINVAL;
+    return TRIKE_OK;
+}
+
+int cli_parse_speed(const char *s, double *u)
+{
+    double v, f;
+    int unit;
+    if (speed_parts(s, &v, &f, &unit))
         return TRIKE_EINVAL;
     *u = v * f;
     return TRIKE_OK;
@@ -97,6 +108,30 @@ static int parse_list(char *buf, int (*one)(const char *, double *), double scal
     return TRIKE_OK;
 }
 
+/* A speed list "10,20,30km/h": a unit written on the last item only is the whole list's, as
+ * on a range; an item with its own unit keeps it. */
+static int parse_speed_list(char *buf, double **out, int *n)
+{
+    const char *lastc = strrchr(buf, ',');
+    double v, f_last = 1.0;
+    int unit = 0;
+    if (!lastc || speed_parts(lastc + 1, &v, &f_last, &unit) != TRIKE_OK || !unit)
+        return parse_list(buf, cli_parse_speed, 1.0, out, n);
+    char copy[4097]; /* parse_list splits buf in place */
+    memcpy(copy, buf, strlen(buf) + 1);
+    int r = parse_list(buf, cli_parse_speed, 1.0, out, n);
+    if (r)
+        return r;
+    char *save = NULL;
+    int k = 0;
+    for (char *tok = strtok_r(copy, ",", &save); tok && k < *n; tok = strtok_r(NULL, ",", &save), k++) {
+        double f;
+        if (speed_parts(tok, &v, &f, &unit) == TRIKE_OK && !unit)
+            (*out)[k] = v * f_last; /* a bare item takes the last item's unit */
+    }
+    return TRIKE_OK;
+}
+
 /* A frequency list item: a finite number >= 0, surrounding blanks allowed. */
 static int parse_freq(const char *s, double *f)
 {
@@ -120,11 +155,18 @@ int cli_parse_speeds(const char *s, double **out, int *n)
     if (r < 0)
         return TRIKE_EINVAL;
     if (r == 0)
-        return parse_list(buf, cli_parse_speed, 1.0, out, n);
-    double a, b;
+        return parse_speed_list(buf, out, n);
+    double a, b, fa, fb;
+    int ua, ub;
     long k;
-    if (cli_parse_speed(buf, &a) || cli_parse_speed(mid, &b) ||
-        parse_count(last, CLI_MAX_SPEEDS, a, b, &k))
+    if (speed_parts(buf, &a, &fa, &ua) || speed_parts(mid, &b, &fb, &ub))
+        return TRIKE_EINVAL;
+    /* a unit written once is the range's: 10:50km/h:5 is 10 to 50 km/h (it was 10 m/s to 50 km/h) */
+    if (ua != ub)
+        fa = fb = ua ? fa : fb;
+    a *= fa;
+    b *= fb;
+    if (!isfinite(a) || !isfinite(b) || parse_count(last, CLI_MAX_SPEEDS, a, b, &k))
         return TRIKE_EINVAL;
     double *u = malloc((size_t)k * sizeof(double));
     if (!u)

@@ -7,7 +7,8 @@
 /* Parses a speed "8.33", "8.33m/s", "30km/h", "30 kph", "20 mph" into m/s. TRIKE_EINVAL. */
 int cli_parse_speed(const char *s, double *u);
 /* Parses a speed list "1,2,5" (each as cli_parse_speed) or a range "A:B:N" (N linearly
- * spaced points from A to B inclusive, units on A and B allowed) into a newly allocated
+ * spaced points from A to B inclusive, units on A and B allowed; a unit written on one end
+ * only, or on a list's last item only, is the whole range's or list's) into a newly allocated
  * array *u of *n speeds (free with free()). TRIKE_EINVAL, TRIKE_ENOMEM. */
 int cli_parse_speeds(const char *s, double **u, int *n);
 /* Parses frequencies: a list "0.5,1,2" or a range "A:B:N" (N log-spaced points from A to B,
