@@ -134,6 +134,13 @@ const trike_ss *ts_default_at(double u, trike_model **m, trike_eval **ev)
     return sys;
 }
 
+static const char *cli_stdin; /* NULL: /dev/null */
+
+void ts_cli_stdin(const char *path)
+{
+    cli_stdin = path;
+}
+
 int ts_run_cli_fd(const char *const *args, int fd_out, char *err, size_t errsz, long *maxrss_kb)
 {
     char errpath[] = "/tmp/trike-test-err-XXXXXX";
@@ -142,6 +149,11 @@ int ts_run_cli_fd(const char *const *args, int fd_out, char *err, size_t errsz, 
         return -2;
     pid_t pid = fork();
     if (pid == 0) {
+        /* the child's stdin is what the test says, never the runner's (a pipe with data there
+         * would make trike note it: cli.c stdin_unread_note) */
+        int fi = open(cli_stdin ? cli_stdin : "/dev/null", O_RDONLY);
+        if (fi >= 0)
+            dup2(fi, 0);
         dup2(fd_out, 1);
         dup2(fe, 2);
         int n = 0;

@@ -737,6 +737,9 @@ static void test_suggestions(void **state)
         {{"modes", "--set", "steering.trial=0.08", NULL},
          "--set steering.trial=0.08: unknown key 'trial' in steering: did you mean 'trail'?"},
         {{"tf", "--input", "T_stere", "--output", "yaw_rate", NULL}, "did you mean 'T_steer'?"},
+        /* issue 25: a command's own option is suggested too, an index out of range names the range */
+        {{"sweep", "--thread", "2", NULL}, "unknown option '--thread': did you mean '--threads'?"},
+        {{"tf", "--input", "99", "--output", "yaw_rate", NULL}, "or give an index 1..7)"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         int rc = run(cases[i].args);
@@ -744,6 +747,49 @@ static void test_suggestions(void **state)
             fail_msg("case %zu: exit %d: %s", i, rc, err);
     }
     assert_null(trike_closest("zzzzzz", (const char *const[]){"modes", "sweep", NULL}, -1));
+}
+
+/* Issue 25's small surprises, each as it was met: a bad --plot name refused before the table
+ * is printed; -o m.yaml refused (it wrote a text table); --freq 5.57 echoed as 5.57, not
+ * 5.570000000000001; a model on stdin named <stdin> in errors; a model piped to a command
+ * given no MODEL is noted, not silently replaced by the default vehicle. */
+static void test_face_value(void **state)
+{
+    (void)state;
+    const char *p1[] = {"modes", "--plot", "/nonexistent-dir/x.svg", NULL};
+    assert_int_equal(run(p1), 2);
+    assert_string_equal(out, "");
+    assert_non_null(strstr(err, "no such folder"));
+    const char *p2[] = {"modes", "--plot", "pz.pdf", NULL};
+    assert_int_equal(run(p2), 2);
+    assert_string_equal(out, "");
+    assert_int_equal(lines(err), 1);
+    const char *o1[] = {"modes", "-o", "/tmp/trike-face-value.yaml", NULL};
+    assert_int_equal(run(o1), 2);
+    assert_non_null(strstr(err, "give --format"));
+    assert_int_equal(access("/tmp/trike-face-value.yaml", F_OK), -1);
+    const char *f1[] = {"bode", "--input", "T_steer", "--output", "yaw_rate", "--freq", "5.57,0.3", "-f", "csv", NULL};
+    assert_int_equal(run(f1), 0);
+    assert_non_null(strstr(out, "\n5.57,"));
+    assert_non_null(strstr(out, "\n0.3,"));
+    /* stdin: a model with an error names <stdin>; with no MODEL a waiting model is noted */
+    char path[] = "/tmp/trike-face-XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    const char bad[] = "model: three_wheeler\nmass: {total: -1}\n";
+    assert_true(write(fd, bad, sizeof bad - 1) == (ssize_t)(sizeof bad - 1));
+    close(fd);
+    ts_cli_stdin(path);
+    const char *s1[] = {"modes", "-", NULL};
+    assert_int_equal(run(s1), 2);
+    assert_true(!strncmp(err, "trike: <stdin>:", 15));
+    const char *s2[] = {"modes", "-q", NULL};
+    assert_int_equal(run(s2), 0);
+    assert_non_null(strstr(err, "standard input is not read"));
+    ts_cli_stdin(NULL);
+    assert_int_equal(run(s2), 0);
+    assert_string_equal(err, "");
+    unlink(path);
 }
 
 /* -o FILE.json picks JSON when --format does not say; more arguments than a command takes
@@ -1051,6 +1097,7 @@ int main(void)
         cmocka_unit_test(test_pole_map),
         cmocka_unit_test(test_json_escapes),
         cmocka_unit_test(test_suggestions),
+        cmocka_unit_test(test_face_value),
         cmocka_unit_test(test_output_extension),
         cmocka_unit_test(test_sweep_svg),
         cmocka_unit_test(test_bode_margins_svg),

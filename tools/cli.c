@@ -1,5 +1,6 @@
 /* Shared option handling of the trike subcommands (docs/cli.md). */
 #include <getopt.h>
+#include <poll.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -10,6 +11,7 @@
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include "cli.h"
 
 int cli_fail(const char *fmt, ...)
@@ -65,6 +67,35 @@ int cli_fail_plot(int status, const trike_diag *d)
 {
     const int code = cli_fail_diag(status, d);
     return status == TRIKE_EIO ? EXIT_NUMERIC : code;
+}
+
+/* A --plot name the plot writer would refuse (lib/io/plot.c): a wrong extension or a folder
+ * that is not there or not writable. 1 after the message. */
+static int plot_path_bad(const char *path)
+{
+    const char *dot = strrchr(path, '.'), *slash = strrchr(path, '/');
+    if (!dot || (slash && dot < slash) ||
+        (strcmp(dot, ".svg") && strcmp(dot, ".SVG") && strcmp(dot, ".png") && strcmp(dot, ".PNG"))) {
+        cli_fail("%s: a plot file must end in .svg or .png", path);
+        return 1;
+    }
+    struct stat st;
+    if (stat(path, &st) == 0 && !S_ISREG(st.st_mode))
+        return 0; /* a device: written in place */
+    char dir[4096];
+    const int n = slash ? (int)(slash - path) : 0;
+    if (!slash)
+        snprintf(dir, sizeof dir, ".");
+    else if (n == 0)
+        snprintf(dir, sizeof dir, "/");
+    else
+        snprintf(dir, sizeof dir, "%.*s", n, path);
+    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode) || access(dir, W_OK | X_OK) != 0) {
+        cli_fail("%s: cannot create the plot file there (%s)", path,
+                 stat(dir, &st) != 0 ? "no such folder" : !S_ISDIR(st.st_mode) ? "not a folder" : "not writable");
+        return 1;
+    }
+    return 0;
 }
 
 int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *usage)
@@ -147,6 +178,8 @@ int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *u
             if (!(accept & CLI_PLOT))
                 return cli_fail("%s: '--plot' does not apply to this command", o->cmd);
             o->plot = optarg;
+            if (plot_path_bad(optarg)) /* before the work, not after the table (issue 25) */
+                return EXIT_USAGE;
             break;
         case 's': {
             char *eq = strchr(optarg, '=');
@@ -186,9 +219,15 @@ int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *u
             for (size_t i = 0; i < sizeof valued / sizeof valued[0]; i++)
                 if (!strcmp(arg, valued[i]) && optind == argc)
                     return cli_fail("%s: option '%s' needs a value (see trike %s --help)", o->cmd, arg, o->cmd);
+            /* the commands' own options too: --thread was offered nothing (issue 25) */
+            static const char *const own[] = {"threads", "vary", "shard", "sensitivity", "signal", "t", "x0",
+                                              "road", "junit", "radius", "mu", "update", "init", "full",
+                                              "progress"};
             int nc = 0;
             for (int i = 0; longopts[i].name && nc < 32; i++)
                 cand[nc++] = longopts[i].name;
+            for (size_t i = 0; i < sizeof own / sizeof own[0] && nc < 32; i++)
+                cand[nc++] = own[i];
             const char *near = !strncmp(arg, "--", 2) ? trike_closest(arg + 2, cand, nc) : NULL;
             if (near)
                 return cli_fail("%s: unknown option '%s': did you mean '--%s'? (see trike %s --help)", o->cmd, arg,
@@ -201,11 +240,42 @@ int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *u
     const char *dot = o->out_path ? strrchr(o->out_path, '.') : NULL;
     if (!fmt_given && dot && (!strcmp(dot, ".json") || !strcmp(dot, ".csv") || !strcmp(dot, ".md")))
         trike_format_parse(dot + 1, &o->fmt);
+    /* -o m.yaml wrote a text table (issue 25): a name that promises what no format gives is
+     * refused unless --format says what to write (check and export name their own files) */
+    static const char *const foreign[] = {".yaml", ".yml", ".xml", ".html", ".htm", ".tsv", ".svg", ".png",
+                                          ".pdf", ".mat", ".xlsx", ".m"};
+    for (size_t i = 0; !fmt_given && dot && strcmp(o->cmd, "check") && strcmp(o->cmd, "export") &&
+                       i < sizeof foreign / sizeof foreign[0];
+         i++)
+        if (!strcasecmp(dot, foreign[i]))
+            return cli_fail("%s: -o '%s': trike writes a table, CSV, Markdown or JSON (.json, .csv, .md picks it); "
+                            "%sgive --format to write one to this name",
+                            o->cmd, o->out_path,
+                            !strcmp(foreign[i], ".svg") || !strcmp(foreign[i], ".png") ? "a plot is --plot; " : "");
     if (optind < argc)
         o->model_path = argv[optind++];
     if (optind < argc)
         return cli_fail("%s: unexpected argument '%s' (one model file at most)", o->cmd, argv[optind]);
     return -1;
+}
+
+/* `cat bike.yaml | trike modes` analysed the default vehicle without a word (issue 25): with
+ * no MODEL, a model waiting on standard input (a file, or a pipe with data) is named, not read.
+ * An empty or idle pipe (a CI runner's stdin) says nothing. */
+static void stdin_unread_note(void)
+{
+    struct stat st;
+    if (isatty(STDIN_FILENO) || fstat(STDIN_FILENO, &st) != 0)
+        return;
+    int waiting = S_ISREG(st.st_mode) && st.st_size > 0;
+    if (S_ISFIFO(st.st_mode)) {
+        struct pollfd p = {STDIN_FILENO, POLLIN, 0};
+        waiting = poll(&p, 1, 0) == 1 && (p.revents & POLLIN);
+    }
+    if (waiting)
+        fputs("trike: note: no MODEL given, so the embedded default vehicle is analysed and standard input is not "
+              "read (give - to read the model from it)\n",
+              stderr);
 }
 
 int cli_load_model(const cli_opts *o, trike_model **model)
@@ -215,6 +285,8 @@ int cli_load_model(const cli_opts *o, trike_model **model)
                            : trike_model_read_default(o->ov, o->nov, model, &d);
     if (rc != TRIKE_OK)
         return cli_fail_diag(rc, &d);
+    if (!o->model_path)
+        stdin_unread_note();
     /* plausibility warnings: printed (unless -q), and errors with --strict */
     const trike_diag *w;
     int nw = 0;
@@ -459,10 +531,10 @@ int cli_find_channel(const char *what, const char *s, const trike_names *names, 
     }
     const char *near = trike_closest(s, (const char *const *)names->name, names->count);
     if (near)
-        return cli_fail("--%s '%s': no such %s: did you mean '%s'? (the model has %s; or give a 1-based index)",
-                        what, s, what, near, list);
-    return cli_fail("--%s '%s': no such %s (the model has %s; or give a 1-based index)", what, s,
-                    what, list);
+        return cli_fail("--%s '%s': no such %s: did you mean '%s'? (the model has %s; or give an index 1..%d)",
+                        what, s, what, near, list, names->count);
+    return cli_fail("--%s '%s': no such %s (the model has %s; or give an index 1..%d)", what, s, what, list,
+                    names->count);
 }
 
 int cli_channel(const cli_opts *o, const trike_model *model, int *input, int *output)

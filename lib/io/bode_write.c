@@ -3,6 +3,7 @@
  * shortest text that reads back exactly. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include "io/format.h"
 #include "io/json.h"
@@ -10,6 +11,19 @@
 #include "trike/dtoa.h"
 #include "trike/io.h"
 #include "linalg/consts.h"
+
+/* The frequency in Hz of a grid point w (rad/s). w / 2 pi is rarely the number typed: --freq
+ * 5.57 gives w = fl(5.57 * 2 pi), whose w / 2 pi is 5.570000000000001 (issue 25). When the
+ * 15-digit rounding of w / 2 pi gives back w exactly as the CLI forms it (f * 2 pi), that is
+ * the frequency the grid was made from, and it is printed; it reads back to the same w. */
+static double hz_of(double w)
+{
+    const double f = w / TRIKE_TWO_PI;
+    char buf[40];
+    snprintf(buf, sizeof buf, "%.15g", f);
+    const double g = strtod(buf, NULL);
+    return g != f && g * TRIKE_TWO_PI == w ? g : f;
+}
 
 /* the columns of a Bode result, k-th value of column c */
 typedef struct {
@@ -20,7 +34,7 @@ typedef struct {
 static double bode_value(const trike_bode *b, int c, size_t k)
 {
     switch (c) {
-    case 0: return b->w[k] / TRIKE_TWO_PI;
+    case 0: return hz_of(b->w[k]);
     case 1: return b->w[k];
     case 2: return creal(b->h[k]);
     case 3: return cimag(b->h[k]);

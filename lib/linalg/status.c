@@ -40,7 +40,8 @@ void trike_diag_format(const trike_diag *diag, char *buf, unsigned long size)
     }
     /* one line, whatever the file name and message hold */
     char file[3 * sizeof diag->file], message[2 * sizeof diag->message];
-    trike_text_oneline(diag->file, file, sizeof file);
+    /* "-" is standard input; "-:46:3" read as a typo (issue 25) */
+    trike_text_oneline(strcmp(diag->file, "-") ? diag->file : "<stdin>", file, sizeof file);
     trike_text_oneline(diag->message, message, sizeof message);
     if (diag->file[0] && diag->line > 0 && diag->column > 0)
         snprintf(buf, size, "%s:%d:%d: %s", file, diag->line, diag->column, message);
