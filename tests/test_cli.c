@@ -772,6 +772,14 @@ static void test_face_value(void **state)
     assert_int_equal(run(f1), 0);
     assert_non_null(strstr(out, "\n5.57,"));
     assert_non_null(strstr(out, "\n0.3,"));
+    /* an unstable channel's step has no figures, and says why (item 2) */
+    const char *u1[] = {"sim", TRIKE_TEST_DATA "/bicycle-benchmark.yaml", "--speed", "2", "--input", "T_steer",
+                        "--output", "roll", "--t", "0:5:6", "-f", "json", NULL};
+    assert_int_equal(run(u1), 0);
+    assert_non_null(strstr(out, "\"final_value\": null"));
+    assert_non_null(strstr(out, "\"overshoot_pct\": null"));
+    assert_non_null(strstr(out, "\"peak\": null"));
+    assert_non_null(strstr(out, "\"reason\": \"unstable: poles at 2.68"));
     /* stdin: a model with an error names <stdin>; with no MODEL a waiting model is noted */
     char path[] = "/tmp/trike-face-XXXXXX";
     int fd = mkstemp(path);

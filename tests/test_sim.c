@@ -11,6 +11,7 @@
 #include <string.h>
 #include <unistd.h>
 #include "support.h"
+#include "trike/tf.h"
 
 #define EPS DBL_EPSILON
 
@@ -331,6 +332,48 @@ static double bisect(double zeta, double wn, double level, double a, double b)
     return 0.5 * (a + b);
 }
 
+/* The kind of a step response from its channel's poles (issue 25: an unstable system printed
+ * final value -0.0563, overshoot 9041 %, rise time 0.225 s; MATLAB's stepinfo and
+ * python-control give NaN/Inf): stable, unstable, on the axis, an integrator, each from
+ * poles written down, and what each leaves of the figures. */
+static void test_step_kind(void **state)
+{
+    (void)state;
+    static const struct {
+        double complex p[3];
+        int np, integrators, kind;
+    } cases[] = {
+        {{-1.0, -2.0 + 3.0 * I, -2.0 - 3.0 * I}, 3, 0, TRIKE_STEP_SETTLES},
+        {{-1.0, 2.68 + 1.68 * I, 2.68 - 1.68 * I}, 3, 0, TRIKE_STEP_UNSTABLE},
+        {{-1.0, 1e-3}, 2, 0, TRIKE_STEP_UNSTABLE},             /* a slow capsize */
+        {{-1.0, 3.0 * I, -3.0 * I}, 3, 0, TRIKE_STEP_MARGINAL}, /* an undamped oscillator */
+        {{-1.0, 0.0}, 2, 1, TRIKE_STEP_RAMPS},                  /* an integrator */
+        {{-1.0, 1e-17}, 2, 1, TRIKE_STEP_RAMPS},                /* one rounded off 0: 1e-17 < 16 eps */
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        trike_tf tf = {0};
+        tf.npoles = cases[c].np;
+        tf.poles = (double complex *)cases[c].p;
+        tf.integrators = cases[c].integrators;
+        double re, im;
+        const int k = trike_step_kind(&tf, &re, &im);
+        if (k != cases[c].kind)
+            fail_msg("case %zu: kind %d, expected %d", c, k, cases[c].kind);
+        trike_step_info si = {1, 2, 3, 4, 5, 6, 7, 0, 0, 0};
+        trike_step_info_restrict(&si, k, re, im);
+        char why[256];
+        trike_step_kind_text(k, re, im, why, sizeof why);
+        if (k == TRIKE_STEP_SETTLES) {
+            assert_true(si.final_value == 1 && si.settling_time == 7 && why[0] == '\0');
+            continue;
+        }
+        assert_true(isnan(si.final_value) && isnan(si.overshoot_pct) && isnan(si.undershoot_pct) &&
+                    isnan(si.rise_time) && isnan(si.settling_time));
+        assert_true(k == TRIKE_STEP_UNSTABLE ? isnan(si.peak) && isnan(si.peak_time) : si.peak == 2 && si.peak_time == 3);
+        assert_non_null(strstr(why, k == TRIKE_STEP_UNSTABLE ? "unstable" : k == TRIKE_STEP_MARGINAL ? "marginal" : "integrator"));
+    }
+}
+
 /* step figures (MATLAB's stepinfo definitions) of a simulated second-order system against
    closed forms: overshoot 100 exp(-zeta pi / sqrt(1 - zeta^2)) %, peak time pi / wd, and the
    rise (10 -> 90 %) and 2 % settling times from the analytic response by bisection */
@@ -463,6 +506,7 @@ int main(void)
         cmocka_unit_test(test_csv_reader),
         cmocka_unit_test(test_expm_stiff),
         cmocka_unit_test(test_step_info),
+        cmocka_unit_test(test_step_kind),
         cmocka_unit_test(test_pieces),
         cmocka_unit_test(test_expm_closed_forms),
         cmocka_unit_test(test_zoh_exact),

@@ -87,9 +87,15 @@ static int step_figures(sim_src *s, const int *sel, int nsel, trike_step_info *s
     double *t = malloc(TRIKE_SIM_STREAM_BLOCK * sizeof *t), *y = malloc((size_t)TRIKE_SIM_STREAM_BLOCK * sys->p * sizeof *y);
     int rc = acc && t && y ? trike_tf_ws_alloc(&tw, sys->n, sys->m, sys->p) : TRIKE_ENOMEM;
     if (rc == TRIKE_OK) rc = trike_tf_alloc(&tf, sys->n);
+    int *kind = malloc((size_t)nsel * sizeof *kind);
+    double *pole = malloc((size_t)nsel * 2 * sizeof *pole);
+    if (rc == TRIKE_OK && (!kind || !pole))
+        rc = TRIKE_ENOMEM;
     for (int q = 0; rc == TRIKE_OK && q < nsel; q++) {
         rc = trike_tf_compute(sys, s->in, sel[q], &tf, tw);
         trike_step_acc_init(&acc[q], tf.dcgain);
+        /* an unstable channel's figures are not its response's (issue 25: overshoot 9041 %) */
+        kind[q] = trike_step_kind(&tf, &pole[2 * q], &pole[2 * q + 1]);
     }
     for (int k0 = 0; rc == TRIKE_OK && k0 < s->nt; k0 += TRIKE_SIM_STREAM_BLOCK) {
         const int nk = s->nt - k0 < TRIKE_SIM_STREAM_BLOCK ? s->nt - k0 : TRIKE_SIM_STREAM_BLOCK;
@@ -97,8 +103,12 @@ static int step_figures(sim_src *s, const int *sel, int nsel, trike_step_info *s
         for (int q = 0; rc == TRIKE_OK && q < nsel; q++)
             trike_step_acc_add(&acc[q], t, y + sel[q], nk, (size_t)sys->p);
     }
-    for (int q = 0; rc == TRIKE_OK && q < nsel; q++)
+    for (int q = 0; rc == TRIKE_OK && q < nsel; q++) {
         rc = trike_step_acc_finish(&acc[q], &si[q]);
+        trike_step_info_restrict(&si[q], kind[q], pole[2 * q], pole[2 * q + 1]);
+    }
+    free(kind);
+    free(pole);
     trike_tf_free(&tf);
     trike_tf_ws_free(tw);
     free(acc);

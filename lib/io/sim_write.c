@@ -143,8 +143,15 @@ static void json_step_info(FILE *fp, const trike_step_info *si, const int *sel, 
         for (int i = 0; i < 7; i++) {
             char buf[TRIKE_DTOA_SIZE + 8];
             trike_json_format_num(v[i], buf);
-            fprintf(fp, "      \"%s\": %s%s\n", keys[i], buf, i < 6 ? "," : "");
+            fprintf(fp, "      \"%s\": %s,\n", keys[i], buf);
         }
+        /* why figures are null: an unstable, marginal or ramping response (null: it settles) */
+        char why[256];
+        trike_step_kind_text(si[q].kind, si[q].pole_re, si[q].pole_im, why, sizeof why);
+        char quoted[6 * sizeof why + 3];
+        if (why[0])
+            trike_json_quote(why, quoted, sizeof quoted);
+        fprintf(fp, "      \"reason\": %s\n", why[0] ? quoted : "null");
         fputs(q + 1 < nsel ? "    },\n" : "    }\n", fp);
     }
     fputs("  }", fp);
@@ -228,6 +235,24 @@ static int write_figures(const trike_step_info *si, const int *sel, int nsel, co
     if (rc == TRIKE_OK)
         rc = trike_table_write(st, fmt, fp);
     trike_table_free(st);
+    for (int q = 0; rc == TRIKE_OK && q < nsel; q++) { /* why a row's figures are "-" */
+        char why[256];
+        trike_step_kind_text(si[q].kind, si[q].pole_re, si[q].pole_im, why, sizeof why);
+        if (!why[0])
+            continue;
+        char *line = malloc(strlen(names->name[sel[q]]) + strlen(why) + 3);
+        if (!line) {
+            rc = TRIKE_ENOMEM;
+            break;
+        }
+        sprintf(line, "%s: %s", names->name[sel[q]], why);
+        const char *cell[1] = {line};
+        static const int w0[1] = {0}, num0[1] = {0};
+        if (fmt == TRIKE_FORMAT_MD)
+            fputc('\n', fp);
+        trike_table_write_row(fp, TRIKE_FORMAT_TABLE, 1, cell, w0, num0, 0); /* the name escaped */
+        free(line);
+    }
     if (rc == TRIKE_OK)
         fputc('\n', fp);
     return rc;

@@ -6,9 +6,13 @@
  *   settling time  the last time |y / yf - 1| leaves the 2 % band (NaN when the samples end
  *                  outside it: not settled within the simulated time).
  * Crossing times are interpolated linearly between samples. */
+#include <complex.h>
+#include <float.h>
 #include <math.h>
 #include <stddef.h>
+#include <stdio.h>
 #include "trike/sim.h"
+#include "trike/tf.h"
 #include "trike/status.h"
 
 /* the time where g crosses level between (t0, g0) and (t1, g1) */
@@ -68,6 +72,8 @@ void trike_step_acc_add(trike_step_acc *a, const double *t, const double *y, int
 
 int trike_step_acc_finish(const trike_step_acc *a, trike_step_info *out)
 {
+    out->kind = TRIKE_STEP_SETTLES;
+    out->pole_re = out->pole_im = 0.0;
     out->final_value = a->yf;
     out->peak = out->peak_time = out->overshoot_pct = out->undershoot_pct = NAN;
     out->rise_time = out->settling_time = NAN;
@@ -94,4 +100,60 @@ int trike_step_info_compute(const double *t, const double *y, int n, size_t stri
     if (n >= 2 && t && y)
         trike_step_acc_add(&a, t, y, n, stride);
     return trike_step_acc_finish(&a, out);
+}
+
+int trike_step_kind(const trike_tf *tf, double *pole_re, double *pole_im)
+{
+    *pole_re = *pole_im = 0.0;
+    if (!tf || tf->npoles == 0 || tf->identically_zero)
+        return TRIKE_STEP_SETTLES;
+    double S = 0.0;
+    int right = 0;
+    for (int i = 0; i < tf->npoles; i++) {
+        S = fmax(S, cabs(tf->poles[i]));
+        if (creal(tf->poles[i]) > creal(tf->poles[right]) ||
+            (creal(tf->poles[i]) == creal(tf->poles[right]) && cimag(tf->poles[i]) > cimag(tf->poles[right])))
+            right = i;
+    }
+    const double t = 16.0 * DBL_EPSILON * S, re = creal(tf->poles[right]), im = cimag(tf->poles[right]);
+    if (re < -t)
+        return TRIKE_STEP_SETTLES;
+    *pole_re = re;
+    *pole_im = im;
+    if (re > t)
+        return TRIKE_STEP_UNSTABLE;
+    /* on the axis: at 0 an integrator (unless a zero there cancels it: then the DC gain is
+     * finite and the pole at 0 is not the channel's) */
+    return fabs(im) <= t && tf->integrators > 0 ? TRIKE_STEP_RAMPS : TRIKE_STEP_MARGINAL;
+}
+
+void trike_step_info_restrict(trike_step_info *si, int kind, double pole_re, double pole_im)
+{
+    si->kind = kind;
+    si->pole_re = pole_re;
+    si->pole_im = pole_im;
+    if (kind == TRIKE_STEP_SETTLES)
+        return;
+    si->final_value = si->overshoot_pct = si->undershoot_pct = si->rise_time = si->settling_time = NAN;
+    if (kind == TRIKE_STEP_UNSTABLE)
+        si->peak = si->peak_time = NAN;
+}
+
+void trike_step_kind_text(int kind, double pole_re, double pole_im, char *buf, size_t size)
+{
+    if (!buf || size == 0)
+        return;
+    const char *what = kind == TRIKE_STEP_UNSTABLE   ? "unstable"
+                       : kind == TRIKE_STEP_MARGINAL ? "marginal"
+                       : kind == TRIKE_STEP_RAMPS    ? "integrator"
+                                                     : "";
+    const char *then = kind == TRIKE_STEP_UNSTABLE   ? "the response grows without bound, no figure is defined"
+                       : kind == TRIKE_STEP_MARGINAL ? "the response never settles, only the peak over the samples is given"
+                                                     : "the response ramps, no final value: only the peak over the samples";
+    if (kind == TRIKE_STEP_SETTLES)
+        snprintf(buf, size, "%s", "");
+    else if (pole_im != 0.0)
+        snprintf(buf, size, "%s: poles at %.6g +- %.6gi 1/s, %s", what, pole_re, fabs(pole_im), then);
+    else
+        snprintf(buf, size, "%s: a pole at %.6g 1/s, %s", what, pole_re == 0.0 ? 0.0 : pole_re, then);
 }

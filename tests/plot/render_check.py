@@ -72,12 +72,14 @@ def decode_png(data):
     q[rows + 1, rows + cols + 2] = raw[:, 1:].reshape(h, w, ch)
     is_sub, is_up, is_avg, is_paeth = (ftype == k for k in (1, 2, 3, 4))
     for d in range(h + w - 1):
-        x = q[1:, d + 2]
-        a, b, c = q[1:, d + 1], q[:-1, d + 1], q[:-1, d]
+        lo, hi = max(0, d - w + 1), min(h, d + 1)          # rows that have a pixel on it
+        a, b, c = q[lo + 1:hi + 1, d + 1], q[lo:hi, d + 1], q[lo:hi, d]
         pa, pb, pc = np.abs(b - c), np.abs(a - c), np.abs(a + b - 2 * c)
         paeth = np.where((pa <= pb) & (pa <= pc), a, np.where(pb <= pc, b, c))
-        pred = is_sub * a + is_up * b + is_avg * ((a + b) >> 1) + is_paeth * paeth
-        q[1:, d + 2] = (x + pred) & 255
+        pred = (is_sub[lo:hi] * a + is_up[lo:hi] * b + is_avg[lo:hi] * ((a + b) >> 1)
+                + is_paeth[lo:hi] * paeth)
+        q[lo + 1:hi + 1, d + 2] += pred
+        q[lo + 1:hi + 1, d + 2] &= 255
     img = q[rows + 1, rows + cols + 2].astype(np.uint8)
     if ch == 3:
         img = np.concatenate([img, np.full((h, w, 1), 255, np.uint8)], axis=2)
@@ -139,19 +141,30 @@ def reverse_paint_order(el):
             reverse_paint_order(child)
 
 
-def render(doc, page, pad=0):
-    """Text index (0 = no text) of every pixel of `doc` rendered over `page` +/- pad."""
+def render(jobs, page):
+    """For each (doc, pad): the text index (0 = none) of every pixel of doc rendered over
+    page +/- pad.  The rsvg-convert runs go in parallel, through files so no pipe fills."""
     x, y, w, h = page
-    doc = copy.deepcopy(doc)
-    doc.set('viewBox', f'{x - pad} {y - pad} {w + 2 * pad} {h + 2 * pad}')
-    doc.set('width', str(w + 2 * pad))
-    doc.set('height', str(h + 2 * pad))
-    run = subprocess.run([RSVG], input=ET.tostring(doc), capture_output=True)
-    if run.returncode:
-        raise Fatal('rsvg-convert failed: ' + run.stderr.decode(errors='replace').strip())
-    img = decode_png(run.stdout).astype(np.int32)
-    ids = (img[..., 0] << 16) | (img[..., 1] << 8) | img[..., 2]
-    return np.where(img[..., 3] >= 128, ids, 0)
+    with tempfile.TemporaryDirectory(prefix='render_check.') as tmp:
+        procs = []
+        for i, (doc, pad) in enumerate(jobs):
+            doc = copy.deepcopy(doc)
+            doc.set('viewBox', f'{x - pad} {y - pad} {w + 2 * pad} {h + 2 * pad}')
+            doc.set('width', str(w + 2 * pad))
+            doc.set('height', str(h + 2 * pad))
+            src, out = os.path.join(tmp, f'{i}.svg'), os.path.join(tmp, f'{i}.png')
+            ET.ElementTree(doc).write(src)
+            procs.append((subprocess.Popen([RSVG, '-o', out, src], stderr=subprocess.PIPE), out))
+        maps = []
+        for proc, out in procs:
+            err = proc.communicate()[1]
+            if proc.returncode:
+                raise Fatal('rsvg-convert failed: ' + err.decode(errors='replace').strip())
+            with open(out, 'rb') as f:
+                img = decode_png(f.read()).astype(np.int32)
+            ids = (img[..., 0] << 16) | (img[..., 1] << 8) | img[..., 2]
+            maps.append(np.where(img[..., 3] >= 128, ids, 0))
+    return maps
 
 
 def boxes(*maps):
@@ -175,14 +188,12 @@ def check_texts(root, allow_px):
     doc, labels = texts_only(root)
     if not labels:
         return []
-    fwd = render(doc, page)
-    rev_doc = copy.deepcopy(doc)
-    reverse_paint_order(rev_doc)
-    rev = render(rev_doc, page)
+    rev = copy.deepcopy(doc)
+    reverse_paint_order(rev)
     free = copy.deepcopy(doc)                        # no clip paths, canvas beyond the page
     for el in free.iter():
         add_style(el, 'clip-path:none')
-    unclipped = render(free, page, PAD)
+    fwd, rev, unclipped = render([(doc, 0), (rev, 0), (free, PAD)], page)
     H, W = fwd.shape
     inner = unclipped[PAD:PAD + H, PAD:PAD + W]
     outside = unclipped.copy()
@@ -242,14 +253,15 @@ def parse_colour(text):
 
 
 def curve_colours(root):
-    """Distinct stroke colours of the polylines and paths with at least 3 points that are
-    not black, white or grey (axes, ticks and grid lines are all greys in PLplot plots)."""
+    """Distinct stroke colours of the unfilled polylines and paths with at least 3 points
+    that are not black, white or grey (PLplot draws axes, ticks and grid lines in greys, and
+    areas such as colour-bar cells as filled polylines, which are not curves)."""
     found = set()
 
     def walk(el, inherited):
         props = dict(inherited)
-        props.update({k: el.get(k) for k in ('stroke', 'stroke-opacity', 'stroke-width', 'display')
-                      if el.get(k) is not None})
+        props.update({k: el.get(k) for k in ('stroke', 'stroke-opacity', 'stroke-width', 'display',
+                                             'fill', 'fill-opacity') if el.get(k) is not None})
         for decl in el.get('style', '').split(';'):
             if ':' in decl:
                 key, val = decl.split(':', 1)
@@ -263,7 +275,10 @@ def curve_colours(root):
             rgb = parse_colour(props.get('stroke'))
             visible = (float(props.get('stroke-opacity', 1)) > 0
                        and float(re.sub('[a-z%]+$', '', props.get('stroke-width', '1'))) > 0)
-            if len(numbers) >= 6 and rgb and visible and not rgb[0] == rgb[1] == rgb[2]:
+            filled = (props.get('fill', 'black') != 'none'      # SVG fills black by default
+                      and float(props.get('fill-opacity', 1)) > 0)
+            if (len(numbers) >= 6 and rgb and visible and not filled
+                    and not rgb[0] == rgb[1] == rgb[2]):
                 found.add(rgb)
         for child in el:
             walk(child, props)
@@ -325,7 +340,8 @@ def self_test():
          + text(40, 50, 'Clipped', 'clip-path="url(#c)"'), None,
          [r'text "Clipped" is cut: a clip path hides \d+ px']),
         ('curves', line('#0072B2', curve) + line('#D55E00', curve) + line('#D55E00', curve)
-         + line('#C8C8C8', curve) + line('#000000', curve) + line('#009E73', '1,1 9,9'), 3,
+         + line('#C8C8C8', curve) + line('#000000', curve) + line('#009E73', '1,1 9,9')
+         + line('#009E73', curve).replace('fill="none"', 'fill="#009E73"'), 3,
          [r'only 2 distinct curve colour\(s\) \(#0072B2, #D55E00\), expected at least 3']),
         ('close', line('#0072B2', curve) + line('#0A78B8', curve), 2,
          [r'curve colours #0072B2 and #0A78B8 are too close']),

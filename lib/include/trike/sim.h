@@ -73,8 +73,30 @@ int trike_sim_auto_grid(const trike_ss *sys, double *t_end, int *nt);
  * nothing. */
 typedef struct trike_step_info {
     double final_value, peak, peak_time, overshoot_pct, undershoot_pct, rise_time, settling_time;
+    int kind;                /* trike_step_kind: whether the figures describe the response */
+    double pole_re, pole_im; /* the pole that decides the kind (UNSTABLE, MARGINAL, RAMPS) */
 } trike_step_info;
 int trike_step_info_compute(const double *t, const double *y, int n, size_t stride, double yf, trike_step_info *out);
+
+/* What a channel's step response does, from the poles of its transfer function (those it
+ * can see: the minimal realization's, trike/tf.h), as MATLAB's stepinfo and python-control
+ * tell it (NaN/Inf figures for an unstable system), with t = 16 eps max|p| the tolerance
+ * of "on the axis" (theory.md 11.1):
+ *   SETTLES   every pole has Re p < -t: the figures are the response's;
+ *   UNSTABLE  a pole with Re p > t: the response grows without bound, the samples' peak is
+ *             the simulation's last and no figure is defined (all NaN);
+ *   MARGINAL  a pole on the imaginary axis away from 0: the response never settles, only
+ *             the peak over the samples is given;
+ *   RAMPS     a pole at 0 the channel keeps (an integrator, infinite DC gain): only the peak. */
+enum { TRIKE_STEP_SETTLES = 0, TRIKE_STEP_UNSTABLE = 1, TRIKE_STEP_MARGINAL = 2, TRIKE_STEP_RAMPS = 3 };
+struct trike_tf;
+/* The kind (above) and its deciding pole (the rightmost one; 0 for SETTLES). */
+int trike_step_kind(const struct trike_tf *tf, double *pole_re, double *pole_im);
+/* Sets si's kind and pole, and NaN in every figure the kind leaves undefined. */
+void trike_step_info_restrict(trike_step_info *si, int kind, double pole_re, double pole_im);
+/* A one-line reason for a kind other than SETTLES ("" for it), e.g. "unstable: a pole at
+ * 0.12 + 3.4i 1/s, the response grows without bound". */
+void trike_step_kind_text(int kind, double pole_re, double pole_im, char *buf, size_t size);
 
 /* The same figures from samples that arrive in pieces (a response longer than memory):
  * init with yf, add each piece in order, finish. The fields are the accumulator's state. */
