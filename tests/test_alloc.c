@@ -117,7 +117,7 @@ static int pipeline(const char *src, FILE *sink)
     if (rc == TRIKE_OK) rc = trike_margins_ws_alloc(&mws, sys->n, sys->m, sys->p);
     if (rc == TRIKE_OK) rc = trike_margins_alloc(&mg, sys->n);
     if (rc == TRIKE_OK) rc = trike_margins_compute(sys, 0, 0, &mg, mws);
-    trike_channel_info ch = {3.0, "in", "out", NULL, NULL, NULL};
+    trike_channel_info ch = {3.0, "in", "out", NULL, NULL, NULL, NULL};
     for (int f = 0; rc == TRIKE_OK && f < 4; f++) {
         rc = trike_io_write_tf(&tf, &ch, (trike_format)f, sink);
         if (rc == TRIKE_OK) rc = trike_io_write_bode(&bode, &ch, (trike_format)f, sink);

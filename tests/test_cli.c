@@ -550,7 +550,7 @@ static void *plot_big(void *path)
         big_db[k] = -10.0 * log10(1.0 + big_w[k] * big_w[k]);
         big_ph[k] = -atan(big_w[k]) * 57.29577951308232;
     }
-    trike_channel_info ch = {1.0, "u", "y", NULL, NULL, NULL};
+    trike_channel_info ch = {1.0, "u", "y", NULL, NULL, NULL, NULL};
     static int rc;
     rc = trike_plot_bode(&b, &ch, path, NULL);
     return &rc;
@@ -780,6 +780,28 @@ static void test_face_value(void **state)
     assert_non_null(strstr(out, "\"overshoot_pct\": null"));
     assert_non_null(strstr(out, "\"peak\": null"));
     assert_non_null(strstr(out, "\"reason\": \"unstable: poles at 2.68"));
+    /* margins (item 3): the headline is MATLAB's, the phase margin closest to 0 deg; the automatic
+     * Bode grid reaches past every crossing; a loop's header names its law, and a phase that
+     * reaches -180 deg only at w = inf is said so */
+    const char *m1[] = {"margins", "--input", "road_front", "--output", "body_acc", "-f", "json", NULL};
+    assert_int_equal(run(m1), 0);
+    const char *pm = strstr(out, "\"pm_deg\": ");
+    assert_non_null(pm);
+    const double pmv = strtod(pm + 10, NULL);
+    if (!(fabs(pmv) < 1.0))
+        fail_msg("road_front -> body_acc: pm headline %g deg, not the crossing near 0 deg", pmv);
+    const char *b1[] = {"bode", "--input", "road_front", "--output", "body_acc", "-f", "csv", NULL};
+    assert_int_equal(run(b1), 0);
+    const char *lastline = out + strlen(out) - 2;
+    while (lastline > out && *lastline != '\n')
+        lastline--;
+    const double wlast = strtod(strchr(lastline, ',') + 1, NULL);
+    if (!(wlast > 3.0 * 25000.0)) /* the high gain crossover, half a decade beyond */
+        fail_msg("the automatic grid ends at %g rad/s, before the gain crossover near 25000 rad/s", wlast);
+    const char *l1[] = {"margins", "--loop", "T_steer:steer:300", NULL};
+    assert_int_equal(run(l1), 0);
+    assert_true(!strncmp(out, "loop T_steer = -300 steer,", 26));
+    assert_non_null(strstr(out, "gain margin   inf: the phase reaches -180 deg only as w -> inf"));
     /* stdin: a model with an error names <stdin>; with no MODEL a waiting model is noted */
     char path[] = "/tmp/trike-face-XXXXXX";
     int fd = mkstemp(path);

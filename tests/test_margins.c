@@ -81,6 +81,33 @@ static void check_crossing(const char *what, const char *label, const trike_ss *
     outdone++;
 }
 
+/* Octave's margin is one crossing of trike's list (every crossing is there); the headlines
+ * are picked as MATLAB's margin picks (issue 25), which can differ from Octave's where there
+ * are several: the listed crossing nearest Octave's frequency is checked against it, and the
+ * headline against the rule on the whole list. */
+static void check_listed(const char *what, const char *label, const trike_ss *sys, int in, int out,
+                         const trike_margins *mg, int phase, double ref, double wr)
+{
+    const trike_crossing_kind kind = phase ? TRIKE_CROSS_PHASE : TRIKE_CROSS_GAIN;
+    int near = -1;
+    for (int i = 0; i < mg->ncross; i++)
+        if (mg->cross[i].kind == kind && isfinite(mg->cross[i].w) && mg->cross[i].w > 0 &&
+            (near < 0 || fabs(mg->cross[i].w - wr) < fabs(mg->cross[near].w - wr)))
+            near = i;
+    if (near < 0)
+        fail_msg("%s: no %s crossing where Octave has %.17g at %.17g", label, what, ref, wr);
+    check_crossing(what, label, sys, in, out, phase, mg->cross[near].margin, ref, mg->cross[near].w, wr);
+    for (int i = 0; i < mg->ncross; i++) { /* MATLAB's minimum margins */
+        const trike_crossing *x = &mg->cross[i];
+        if (x->kind != kind || (phase && !(isfinite(x->margin) && x->margin > 0)))
+            continue;
+        const double head = phase ? fabs(log(mg->gm)) : fabs(mg->pm_deg), this = phase ? fabs(log(x->margin)) : fabs(x->margin);
+        if (!(head <= this))
+            fail_msg("%s: the %s headline %.17g is farther from the edge than the crossing %.17g at %g", label, what,
+                     phase ? mg->gm : mg->pm_deg, x->margin, x->w);
+    }
+}
+
 static void ss_from_json(struct fy_node *cs, trike_ss *sys)
 {
     trike_mat M[4];
@@ -196,7 +223,7 @@ static void test_octave_cases(void **state)
                     check_crossing("gm", label, &sys, in, out, 1, mg.cross[near].margin, ts_num(gm),
                                    mg.cross[near].w, ts_num(wcg));
                 } else {
-                    check_crossing("gm", label, &sys, in, out, 1, mg.gm, ts_num(gm), mg.w_pc, ts_num(wcg));
+                    check_listed("gm", label, &sys, in, out, &mg, 1, ts_num(gm), ts_num(wcg));
                 }
             }
             if (ts_is_null(wcp)) {
@@ -218,7 +245,7 @@ static void test_octave_cases(void **state)
                 double pref = ts_num(pm); /* Octave: (0, 360]; trike: (-180, 180] */
                 if (pref > 180.0)
                     pref -= 360.0;
-                check_crossing("pm", label, &sys, in, out, 0, mg.pm_deg, pref, mg.w_gc, ts_num(wcp));
+                check_listed("pm", label, &sys, in, out, &mg, 0, pref, ts_num(wcp));
             }
             grid_crosscheck(&sys, in, out, &mg, label);
             checked++;

@@ -62,18 +62,32 @@ int cli_responses(const cli_opts *o, const trike_model *model, int in, int out, 
     if (rc == TRIKE_OK) rc = trike_freq_ws_alloc(&fw, sys->n, 1, 1);
     for (int r = 0; rc == TRIKE_OK && r < nu; r++)
         rc = trike_bode_alloc(&bode[r], nw, 1, 1);
-    /* the automatic grid: a decade beyond the poles and zeros of every speed's channel */
+    /* the automatic grid: a decade beyond the poles and zeros of every speed's channel, and
+     * half a decade beyond every margin crossing (a gain crossover at 2274 Hz lay past a grid
+     * ending at 160 Hz, neither drawn nor marked: issue 25) */
     if (rc == TRIKE_OK && !o->freq) {
         double lo = INFINITY, hi = -INFINITY;
+        trike_margins mg = {0};
+        trike_margins_ws *mw = NULL;
+        rc = trike_margins_ws_alloc(&mw, sys->n, sys->m, sys->p);
+        if (rc == TRIKE_OK) rc = trike_margins_alloc(&mg, sys->n);
         for (int r = 0; rc == TRIKE_OK && r < nu; r++) {
             rc = bode_at(ev, us[r], in, out, o, ws, &tf, &siso, fw, NULL, nw, NULL, &sys, &singular, &d);
             if (rc == TRIKE_OK) {
                 trike_tf_auto_grid(&tf, w, nw);
                 lo = fmin(lo, w[0]);
                 hi = fmax(hi, w[nw - 1]);
+                if (trike_margins_compute(sys, in, out, &mg, mw) == TRIKE_OK) /* else: drawn without them */
+                    for (int i = 0; i < mg.ncross; i++)
+                        if (mg.cross[i].w > 0.0 && isfinite(mg.cross[i].w)) {
+                            lo = fmin(lo, mg.cross[i].w / sqrt(10.0));
+                            hi = fmax(hi, mg.cross[i].w * sqrt(10.0));
+                        }
             }
         }
-        if (rc == TRIKE_OK && nu > 1)
+        trike_margins_free(&mg);
+        trike_margins_ws_free(mw);
+        if (rc == TRIKE_OK)
             for (int k = 0; k < nw; k++)
                 w[k] = pow(10.0, log10(lo) + (log10(hi) - log10(lo)) * k / (nw - 1));
     }
@@ -82,7 +96,7 @@ int cli_responses(const cli_opts *o, const trike_model *model, int in, int out, 
         /* the model's names: the evaluated system goes with this function's workspace */
         ch[r] = (trike_channel_info){us[r], cli_input_name(model, in), cli_output_name(model, out),
                                      trike_model_name(model), trike_model_unit(model, cli_input_name(model, in)),
-                                     trike_model_unit(model, cli_output_name(model, out))};
+                                     trike_model_unit(model, cli_output_name(model, out)), cli_loop_law()};
     }
     if (singular && !o->quiet)
         fprintf(stderr, "trike: %s: the grid hits a pole on the imaginary axis (|H| = inf there)\n", o->cmd);

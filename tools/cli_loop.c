@@ -14,6 +14,7 @@ static struct {
     int on;
     trike_loop lp;
     trike_ss sys;
+    char law[1024]; /* "T_steer = -300 steer, Mz = -5 yaw_rate" or "camber" */
 } cli_lp;
 
 static void loop_release(void)
@@ -31,8 +32,10 @@ int cli_loop_setup(const cli_opts *o, const trike_model *model)
         return cli_fail("%s: --loop is the channel (in and out at the loop's break); drop --input/--output", o->cmd);
     char msg[512];
     int rc;
+    cli_lp.law[0] = '\0';
     if (!strcmp(o->loop, "camber")) {
         rc = trike_loop_camber(model, &cli_lp.lp, msg, sizeof msg);
+        snprintf(cli_lp.law, sizeof cli_lp.law, "camber (the active camber law)");
     } else {
         char buf[4096];
         if (strlen(o->loop) >= sizeof buf)
@@ -57,6 +60,11 @@ int cli_loop_setup(const cli_opts *o, const trike_model *model)
             t[nt].gain = strtod(c2 + 1, &end);
             if (end == c2 + 1 || *end || !isfinite(t[nt].gain))
                 return cli_fail("--loop: the gain '%s' of %s:%s is not a finite number", c2 + 1, tok, c1 + 1);
+            const size_t at = strlen(cli_lp.law);
+            if (at + 1 < sizeof cli_lp.law)
+                snprintf(cli_lp.law + at, sizeof cli_lp.law - at, "%s%s = %.6g %s", nt ? ", " : "",
+                         trike_model_inputs(model)->name[t[nt].input], -t[nt].gain,
+                         trike_model_outputs(model)->name[t[nt].output]);
             nt++;
         }
         rc = trike_loop_terms(trike_model_ninputs(model), trike_model_noutputs(model), t, nt, &cli_lp.lp, msg,
@@ -91,4 +99,9 @@ const char *cli_input_name(const trike_model *model, int in)
 const char *cli_output_name(const trike_model *model, int out)
 {
     return cli_lp.on ? cli_lp.lp.name : trike_model_outputs(model)->name[out];
+}
+
+const char *cli_loop_law(void)
+{
+    return cli_lp.on ? cli_lp.law : NULL;
 }

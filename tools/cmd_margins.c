@@ -59,7 +59,7 @@ int cmd_margins(int argc, char **argv)
         }
         ch[i] = (trike_channel_info){u[i], sys->inputs.name[in], sys->outputs.name[out], trike_model_name(model),
                                      trike_model_unit(model, sys->inputs.name[in]),
-                                     trike_model_unit(model, sys->outputs.name[out])};
+                                     trike_model_unit(model, sys->outputs.name[out]), cli_loop_law()};
     }
     if (o.plot) {
         trike_bode bode[7] = {0};

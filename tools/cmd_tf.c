@@ -52,7 +52,8 @@ int cmd_tf(int argc, char **argv)
         goto done;
     }
     trike_channel_info ch = {u, sys->inputs.name[in], sys->outputs.name[out], trike_model_name(model),
-                             trike_model_unit(model, sys->inputs.name[in]), trike_model_unit(model, sys->outputs.name[out])};
+                             trike_model_unit(model, sys->inputs.name[in]), trike_model_unit(model, sys->outputs.name[out]),
+                             cli_loop_law()};
     if ((code = cli_open_output(&o)) < 0) {
         rc = trike_io_write_tf(&tf, &ch, o.fmt, o.out);
         code = cli_finish_output(&o, rc, "tf");

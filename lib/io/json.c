@@ -388,4 +388,6 @@ void trike_json_channel(trike_json *j, struct fy_node *o, const trike_channel_in
     trike_json_put(j, o, "speed", trike_json_num(j, ch->speed));
     trike_json_put(j, o, "input", trike_json_str(j, ch->input_name));
     trike_json_put(j, o, "output", trike_json_str(j, ch->output_name));
+    if (ch->loop_law && ch->loop_law[0])
+        trike_json_put(j, o, "loop", trike_json_str(j, ch->loop_law));
 }

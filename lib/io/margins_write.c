@@ -123,8 +123,13 @@ int trike_io_write_margins(const trike_margins *mg, const trike_channel_info *ch
             char lim[160] = "";
             if (mg->has_gm)
                 snprintf(gm, sizeof gm, "%.6g (%.4g dB) at %.6g rad/s", mg->gm, mg->gm_db, mg->w_pc);
-            else
-                snprintf(gm, sizeof gm, "none (inf): the phase never reaches -180 deg");
+            else {
+                int at_inf = 0; /* a phase crossing only in the limit w -> inf, where |L| -> 0 */
+                for (int i = 0; i < mg->ncross; i++)
+                    at_inf |= mg->cross[i].kind == TRIKE_CROSS_PHASE && !isfinite(mg->cross[i].margin);
+                snprintf(gm, sizeof gm, "%s", at_inf ? "inf: the phase reaches -180 deg only as w -> inf, where |L| -> 0"
+                                                      : "none (inf): the phase never reaches -180 deg");
+            }
             if (mg->has_gm_lower && mg->has_gm_upper) /* the headline is one of them */
                 snprintf(lim, sizeof lim, "; lower %.6g at %.6g rad/s, upper %.6g at %.6g rad/s", mg->gm_lower,
                          mg->w_lower, mg->gm_upper, mg->w_upper);
@@ -137,10 +142,14 @@ int trike_io_write_margins(const trike_margins *mg, const trike_channel_info *ch
                 snprintf(dm, sizeof dm, "%.6g s", mg->delay_margin);
             else
                 snprintf(dm, sizeof dm, "inf");
-            fprintf(fp, "%s%s -> %s at u = %g m/s (loop L, negative feedback)\n"
-                        "gain margin   %s\nphase margin  %s\ndelay margin  %s\nclosed loop   %s\n\n",
-                    fmt == TRIKE_FORMAT_MD ? "" : "", ch->input_name, ch->output_name, ch->speed, gm,
-                    pm, dm, mg->well_posed ? (mg->stable ? "stable" : "UNSTABLE") : "ill-posed (1 + d = 0)");
+            if (ch->loop_law && ch->loop_law[0])
+                fprintf(fp, "loop %s, broken at its input, at u = %g m/s (loop L, negative feedback)\n", ch->loop_law,
+                        ch->speed);
+            else
+                fprintf(fp, "%s -> %s at u = %g m/s (loop L, negative feedback)\n", ch->input_name, ch->output_name,
+                        ch->speed);
+            fprintf(fp, "gain margin   %s\nphase margin  %s\ndelay margin  %s\nclosed loop   %s\n\n", gm, pm, dm,
+                    mg->well_posed ? (mg->stable ? "stable" : "UNSTABLE") : "ill-posed (1 + d = 0)");
         }
     }
     if (rc == TRIKE_OK)

@@ -292,7 +292,12 @@ static void mark(double px, double py, double hx, double hy)
 static void channel_title(char *buf, size_t size, const trike_channel_info *ch, int nb, const char *what)
 {
     const char *m = ch[0].model_name && ch[0].model_name[0] ? ch[0].model_name : NULL;
-    if (nb == 1)
+    if (ch[0].loop_law && ch[0].loop_law[0] && nb == 1) /* "loop / loop" said nothing (issue 25) */
+        snprintf(buf, size, "%s%s%sloop %s at u = %g m/s", m ? m : "", m ? ": " : "", what, ch[0].loop_law,
+                 ch[0].speed);
+    else if (ch[0].loop_law && ch[0].loop_law[0])
+        snprintf(buf, size, "%s%s%sloop %s at %d speeds", m ? m : "", m ? ": " : "", what, ch[0].loop_law, nb);
+    else if (nb == 1)
         snprintf(buf, size, "%s%s%s%s / %s at u = %g m/s", m ? m : "", m ? ": " : "", what, ch[0].output_name,
                  ch[0].input_name, ch[0].speed);
     else

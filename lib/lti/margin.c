@@ -365,13 +365,19 @@ static int by_frequency(const void *pa, const void *pb)
     return (a->w > b->w) - (a->w < b->w);
 }
 
-/* the reported margins, from the crossings sorted by frequency */
+/* The reported margins, from the crossings sorted by frequency, as MATLAB's `margin` picks
+ * them (its minimum margins): the phase margin closest to 0 deg, the gain margin closest to
+ * 0 dB (|log gm| least). Octave picks the smallest 180 + arg L in (0, 360], so a crossing at
+ * -0.15 deg came out as 359.85 and the headline was a 90 deg crossing at 14286 rad/s
+ * (issue 25). A gain margin of inf (|L| -> 0 at w -> inf) bounds nothing and is never the
+ * headline; 0 (1 / s^2 at w = 0, MATLAB's answer) only when there is no other. */
 static void choose_margins(trike_margins *mg)
 {
     mg->has_gm = mg->has_pm = 0;
     mg->gm = mg->gm_db = mg->pm_deg = mg->delay_margin = INFINITY;
     mg->w_pc = mg->w_gc = 0.0;
-    int best_in = -1, best_out = -1, best_pm = -1;
+    int best_in = -1, best_out = -1, best_pm = -1, best_gm = -1;
+    double gkey = INFINITY;
     for (int i = 0; i < mg->ncross; i++) {
         const trike_crossing *x = &mg->cross[i];
         if (x->kind == TRIKE_CROSS_PHASE) {
@@ -381,34 +387,31 @@ static void choose_margins(trike_margins *mg)
             } else if (best_out < 0 || x->margin > mg->cross[best_out].margin) {
                 best_out = i;
             }
+            if (isfinite(x->margin)) {
+                const double key = x->margin > 0.0 ? fabs(log(x->margin)) : INFINITY;
+                if (best_gm < 0 || key < gkey) {
+                    best_gm = i;
+                    gkey = key;
+                }
+            }
         } else {
-            /* Octave's choice: the smallest 180 + arg L in (0, 360] */
-            double key = x->margin <= 0.0 ? x->margin + 360.0 : x->margin;
-            double bkey = best_pm < 0 ? INFINITY
-                          : mg->cross[best_pm].margin <= 0.0 ? mg->cross[best_pm].margin + 360.0
-                                                             : mg->cross[best_pm].margin;
-            if (key < bkey)
+            if (best_pm < 0 || fabs(x->margin) < fabs(mg->cross[best_pm].margin))
                 best_pm = i;
             mg->delay_margin = fmin(mg->delay_margin, x->delay);
         }
     }
-    /* a margin of inf (|L| -> 0 at w -> inf) bounds nothing: the upper one is the smallest
-       finite margin >= 1, the headline the upper one, else the lower one (MATLAB's choice:
-       1 / s^2 reports gm = 0 at w = 0), else none */
+    /* the bounds on the stable gains, as MATLAB's allmargin lists them */
     mg->has_gm_lower = best_out >= 0;
     mg->gm_lower = best_out >= 0 ? mg->cross[best_out].margin : 0.0;
     mg->w_lower = best_out >= 0 ? mg->cross[best_out].w : 0.0;
     mg->has_gm_upper = best_in >= 0 && isfinite(mg->cross[best_in].margin);
     mg->gm_upper = mg->has_gm_upper ? mg->cross[best_in].margin : INFINITY;
     mg->w_upper = mg->has_gm_upper ? mg->cross[best_in].w : 0.0;
-    if (best_in >= 0 && !mg->has_gm_upper)
-        best_in = -1;
-    int g = best_in >= 0 ? best_in : best_out;
-    if (g >= 0) {
+    if (best_gm >= 0) {
         mg->has_gm = 1;
-        mg->gm = mg->cross[g].margin;
+        mg->gm = mg->cross[best_gm].margin;
         mg->gm_db = 20.0 * log10(mg->gm);
-        mg->w_pc = mg->cross[g].w;
+        mg->w_pc = mg->cross[best_gm].w;
     }
     if (best_pm >= 0) {
         mg->has_pm = 1;

@@ -176,6 +176,8 @@ typedef struct trike_channel_info {
     const char *output_name;
     const char *model_name;   /* for plot titles; NULL or "": none */
     const char *input_unit, *output_unit; /* for plot labels (trike_model_unit); NULL or "": none */
+    const char *loop_law;     /* a loop broken at one point: its law ("T_steer = -300 steer"),
+                                 shown in titles and headers; NULL or "": not a loop */
 } trike_channel_info;
 
 /* trike tf: gain, poles, zeros (with wn/zeta), relative degree, minimum phase, integrators,

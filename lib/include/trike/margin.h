@@ -9,14 +9,14 @@
  *   phase crossovers = the imaginary zeros jw of L(s) - L(-s), whose realization is
  *                      (diag(A, -A), [b; b], [c, c], 0);
  * each then refined by Brent's method on log|L(jw)| or Im L(jw) to full precision.
- * Reported margins (the conventions of Octave's control package, which agree with MATLAB's
- * `margin` for the usual loops):
- *   gm       the gain margin 1/|L| at a phase crossover: the smallest one >= 1 (crossings with
- *            -1 <= Re L < 0), else the largest one < 1; none (INFINITY) without crossings
- *   pm_deg   180 + arg L at a gain crossover, reported in (-180, 180] as MATLAB does (Octave
- *            reports the same angle in (0, 360]); the crossing chosen is the one with the
- *            smallest angle in (0, 360], as Octave chooses; none (INFINITY) when |L| never
- *            crosses 1 (Octave says 180, MATLAB Inf)
+ * Reported margins, as MATLAB's `margin` picks them (its minimum margins):
+ *   gm       the gain margin 1/|L| at a phase crossover closest to 0 dB (|log gm| least);
+ *            a margin of inf never, 0 (1 / s^2) only when there is no other; none (INFINITY)
+ *            without crossings. (Octave's control package takes the smallest one >= 1,
+ *            else the largest one < 1, and can differ where there are several.)
+ *   pm_deg   180 + arg L at a gain crossover, in (-180, 180], the one closest to 0 deg; none
+ *            (INFINITY) when |L| never crosses 1 (Octave says 180, MATLAB Inf). (Octave takes
+ *            the smallest angle in (0, 360], which makes -0.15 deg 359.85.)
  *   gm_lower, gm_upper  every gain margin bounds the stable gains: the largest margin below 1
  *            (the closed loop needs more gain than that) and the smallest at or above 1, each
  *            none when absent, as MATLAB's allmargin lists them;
