@@ -435,6 +435,104 @@ static void test_road_spec_errors(void **state)
 /* The ride as a stream (trike_ride_stream_*): its metrics are trike_ride_run's, and its
  * blocks its histories, bit for bit, on the default three-wheeler over a bump (three road
  * inputs, first-order hold across the block boundaries) */
+/* The start (issue 25 item 1, MODELS.md): on a road that rises steadily, w = w0 + s x, the
+ * vehicle that has long been on it moves up at u s with no acceleration, no suspension travel
+ * and no dynamic tyre load; a ride that starts in that state stays in it. From rest (the
+ * previous start) the offset w0 = 0.03 m and the slope were a step and a ramp: the body's
+ * acceleration jumped to metres per second squared. The quarter car and the default vehicle,
+ * each on its own road file, with the closed form's zero to rounding. */
+static void test_steady_start(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/trike-ramp-XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    FILE *fp = fdopen(fd, "w");
+    for (int i = 0; i <= 80; i++) /* -10 .. 70 m, 0.03 m high at x = 0, rising 1 % */
+        fprintf(fp, "%d,%.17g\n", i - 10, 0.03 + 0.01 * (i - 10));
+    fclose(fp);
+    char spec[64], msg[256];
+    snprintf(spec, sizeof spec, "file:%s", path);
+    trike_quarter_car qc;
+    trike_quarter_car_init(&qc);
+    qc.sprung_mass = 250, qc.unsprung_mass = 35, qc.spring_stiffness = 16000, qc.damping = 1000;
+    qc.tyre_stiffness = 160000, qc.tyre_damping = 0;
+    trike_model *models[2];
+    trike_diag d;
+    assert_int_equal(trike_model_from_quarter_car(&qc, &models[0], &d), TRIKE_OK);
+    assert_int_equal(trike_model_read_default(NULL, 0, &models[1], &d), TRIKE_OK);
+    const double u = 8.0, h = 1e-3, s = 0.01;
+    for (int c = 0; c < 2; c++) {
+        trike_road road;
+        assert_int_equal(trike_road_parse(spec, u, &road, msg, sizeof msg), TRIKE_OK);
+        trike_ride r;
+        assert_int_equal(trike_ride_run(models[c], u, &road, h, 4000, &r, &d), TRIKE_OK);
+        assert_int_equal(r.start_rest, 0);
+        /* rounding: the steady state is solved to eps cond(A); its acceleration is A x + B w */
+        double amax = 0.0, fmax_ = 0.0, tmax = 0.0;
+        for (int k = 0; k < r.nt; k++) {
+            amax = fmax(amax, fabs(r.acc[k]));
+            for (int q = 0; q < r.ntravel; q++) {
+                fmax_ = fmax(fmax_, fabs(r.tyre[k * r.ntravel + q]));
+                tmax = fmax(tmax, fabs(r.travel[k * r.ntravel + q]));
+            }
+        }
+        if (!(amax <= 1e-9 && fmax_ <= 1e-6 && tmax <= 1e-11))
+            fail_msg("model %d: on a steady ramp, |acc| %.3g m/s^2, |dFz| %.3g N, |travel| %.3g m (0 expected)", c,
+                     amax, fmax_, tmax);
+        /* the heave follows the road under the wheels: at t, w0 + s u t at the front for the quarter car */
+        if (c == 0)
+            for (int k = 0; k < r.nt; k += 997)
+                if (!(fabs(r.body[k] - (0.03 + s * u * r.t[k])) <= 1e-12))
+                    fail_msg("quarter car: body %.17g at t = %g, road %.17g", r.body[k], r.t[k], 0.03 + s * u * r.t[k]);
+        for (int q = 0; q < r.ntravel; q++)
+            assert_true(isnan(r.lift_time[q]) && r.static_tyre[q] > 0);
+        trike_ride_free(&r);
+        trike_road_free(&road);
+    }
+    trike_model_free(models[0]);
+    trike_model_free(models[1]);
+    unlink(path);
+}
+
+/* A wheel lifts (issue 25 item 1): a bump tall enough for the load to fall below zero is
+ * reported at the first sample where -dFz exceeds the static load, m g for the quarter car. */
+static void test_wheel_lift(void **state)
+{
+    (void)state;
+    trike_quarter_car qc;
+    trike_quarter_car_init(&qc);
+    qc.sprung_mass = 250, qc.unsprung_mass = 35, qc.spring_stiffness = 16000, qc.damping = 1000;
+    qc.tyre_stiffness = 160000, qc.tyre_damping = 0;
+    trike_model *m;
+    trike_diag d;
+    assert_int_equal(trike_model_from_quarter_car(&qc, &m, &d), TRIKE_OK);
+    const double u = 10.0, h = 1e-3;
+    for (int tall = 0; tall < 2; tall++) {
+        trike_road road;
+        char msg[256];
+        assert_int_equal(trike_road_parse(tall ? "haversine:height=0.1,length=0.5,start=1"
+                                               : "haversine:height=0.005,length=0.5,start=1",
+                                          u, &road, msg, sizeof msg),
+                         TRIKE_OK);
+        trike_ride r;
+        assert_int_equal(trike_ride_run(m, u, &road, h, 3000, &r, &d), TRIKE_OK);
+        const double st = (qc.sprung_mass + qc.unsprung_mass) * 9.80665;
+        assert_true(r.ntravel == 1 && fabs(r.static_tyre[0] - st) <= 1e-12 * st);
+        int first = -1;
+        for (int k = 0; k < r.nt && first < 0; k++)
+            if (-r.tyre[k] > st)
+                first = k;
+        if (tall)
+            assert_true(first >= 0 && r.lift_time[0] == first * h);
+        else
+            assert_true(first < 0 && isnan(r.lift_time[0]));
+        trike_ride_free(&r);
+        trike_road_free(&road);
+    }
+    trike_model_free(m);
+}
+
 static void test_ride_stream(void **state)
 {
     (void)state;
@@ -486,6 +584,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_ride_stream),
+        cmocka_unit_test(test_steady_start),
+        cmocka_unit_test(test_wheel_lift),
         cmocka_unit_test(test_wk),
         cmocka_unit_test(test_road_spec_errors),
         cmocka_unit_test(test_haversine_convolution),

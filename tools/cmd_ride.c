@@ -98,6 +98,17 @@ int cmd_ride(int argc, char **argv)
         code = d.message[0] ? cli_fail_diag(rc, &d) : cli_fail("ride: %s", trike_strerror(rc));
         goto done;
     }
+    /* a wheel that leaves the ground: the numbers after it are the linear model's, not the
+     * vehicle's (a 5071 N dynamic load against 2.3 kN static went without a word: issue 25) */
+    for (int q = 0; !o.quiet && q < ride.ntravel; q++)
+        if (!isnan(ride.lift_time[q]))
+            fprintf(stderr,
+                    "trike: warning: ride: the %s wheel leaves the ground at t = %.4g s (its load falls by more "
+                    "than its static %.4g N); the linear model does not hold after that\n",
+                    ride.travel_name[q], ride.lift_time[q], ride.static_tyre[q]);
+    if (ride.start_rest && !o.quiet)
+        fprintf(stderr, "trike: warning: ride: the model has no steady state under a constant road: it starts "
+                        "from rest, and a road not at zero at t = 0 is a step\n");
     if (o.plot) {
         double *y = malloc((size_t)nt * 3 * sizeof *y);
         trike_names nm;

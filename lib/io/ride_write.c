@@ -61,12 +61,16 @@ static int ride_write(ride_src *s, double speed, trike_format fmt, FILE *fp)
         }
         trike_jw_key(&w, "comfort");
         trike_jw_str(&w, r->comfort);
-        for (int part = 0; part < 2; part++) {
-            trike_jw_key(&w, part ? "max_tyre_force" : "max_travel");
+        trike_jw_key(&w, "start");
+        trike_jw_str(&w, r->start_rest ? "rest" : "steady");
+        static const char *const part_key[] = {"max_travel", "max_tyre_force", "static_tyre_load", "lift_time"};
+        for (int part = 0; part < 4; part++) {
+            trike_jw_key(&w, part_key[part]);
             trike_jw_open(&w, '{');
             for (int q = 0; q < nq; q++) {
                 trike_jw_key(&w, r->travel_name[q]);
-                trike_jw_num(&w, part ? r->max_tyre[q] : r->max_travel[q]);
+                const double v[4] = {r->max_travel[q], r->max_tyre[q], r->static_tyre[q], r->lift_time[q]};
+                trike_jw_num(&w, v[part]); /* NAN: null (never lifts, or unknown) */
             }
             trike_jw_close(&w, '}');
         }
@@ -144,6 +148,8 @@ static int ride_write(ride_src *s, double speed, trike_format fmt, FILE *fp)
         if (rc == TRIKE_OK) rc = trike_table_add_row(t, row); \
     } while (0)
         MROW("speed", "%g m/s (%g km/h)", speed, speed * 3.6);
+        MROW("start", "%s", r->start_rest ? "from rest (the model has no steady state under a constant road)"
+                                          : "in the steady state under the road at t = 0");
         MROW("road amplitude", "%.4g m", r->road_amplitude);
         MROW("peak body displacement / road", "%.4g", r->peak_ratio);
         if (!isnan(r->settling_time))
@@ -159,7 +165,14 @@ static int ride_write(ride_src *s, double speed, trike_format fmt, FILE *fp)
             snprintf(nm, sizeof nm, "max suspension travel %s", r->travel_name[q]);
             MROW(nm, "%.4g m", r->max_travel[q]);
             snprintf(nm, sizeof nm, "max dynamic tyre load %s", r->travel_name[q]);
-            MROW(nm, "%.4g N", r->max_tyre[q]);
+            if (isfinite(r->static_tyre[q]))
+                MROW(nm, "%.4g N (static %.4g N)", r->max_tyre[q], r->static_tyre[q]);
+            else
+                MROW(nm, "%.4g N", r->max_tyre[q]);
+            if (!isnan(r->lift_time[q])) {
+                snprintf(nm, sizeof nm, "WHEEL LIFTS %s", r->travel_name[q]);
+                MROW(nm, "at t = %.4g s: the linear model does not hold after that", r->lift_time[q]);
+            }
         }
 #undef MROW
     }

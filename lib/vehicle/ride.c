@@ -1,11 +1,15 @@
 /* The ISO 2631-1 Wk weighting, comfort categories and the ride over a road (trike/ride.h). */
 #include <math.h>
+#include <float.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "trike/ride.h"
 #include "trike/status.h"
 #include "linalg/consts.h"
+#include "linalg/solve.h"
+#include "trike/vehicle.h"
+#include "trike/model.h"
 
 
 /* ---- ISO 2631-1 Wk ------------------------------------------------------------------------- */
@@ -85,6 +89,7 @@ const char *trike_comfort_category(double a)
 #include "trike/freq.h"
 #include "trike/vehicle.h"
 #include "trike/sim.h"
+#include "linalg/solve.h"
 
 void trike_ride_free(trike_ride *r)
 {
@@ -113,6 +118,9 @@ struct trike_ride_stream {
     trike_ss aug, wk;
     trike_sim_ws *ws;
     double *w, *y, wnext[64]; /* a block of inputs and outputs; the input after the block */
+    double *x0;               /* the start: the steady state under the road at t = 0 (n + 8) */
+    int start_rest;           /* 1: from rest, the model has no steady state under a constant road */
+    double static_load[8];    /* N, each travel's wheel; NAN where unknown */
 };
 
 void trike_ride_stream_free(trike_ride_stream *rs)
@@ -120,6 +128,7 @@ void trike_ride_stream_free(trike_ride_stream *rs)
     if (!rs)
         return;
     trike_sim_ws_free(rs->ws);
+    free(rs->x0);
     free(rs->w);
     free(rs->y);
     trike_ss_free(&rs->aug);
@@ -139,6 +148,73 @@ static void road_inputs(const trike_ride_stream *rs, int k, double *w)
     for (int j = 0; j < rs->m; j++)
         w[j] = j < 64 && rs->delay[j] >= 0.0 ? trike_road_height_on(&rs->road, rs->path[j], rs->u * tk - rs->delay[j])
                                               : 0.0;
+}
+
+/* The start (MODELS.md, "Inputs, road and ride"): the state the vehicle and its Wk filter
+ * have when they have long been on a road that rises as it does at t = 0, w(t) = w0 + w1 t
+ * (w1 the slope of the first step, which the first-order hold follows): x = p + q t with
+ * q = -A^-1 B w1 and p = A^-1 (q - B w0). From rest, a road that is not at zero there is a
+ * step: an ISO 8608 class C road at -0.026 m under the front wheel gave a peak body
+ * acceleration of 9.3 m/s^2 against 2.55 past the first second (issue 25). A model with no
+ * such state (A singular to working precision: a free coordinate such as a lateral position)
+ * starts from rest, and the result says so (start_rest). */
+static int steady_start(trike_ride_stream *rs)
+{
+    const int na = rs->n + 8, m = rs->m;
+    double w0[64], w1[64];
+    road_inputs(rs, 0, w0);
+    road_inputs(rs, 1, w1);
+    if (!(rs->x0 = calloc((size_t)na, sizeof *rs->x0)))
+        return TRIKE_ENOMEM;
+    int any = 0;
+    for (int j = 0; j < m; j++) {
+        w1[j] = (w1[j] - w0[j]) / rs->h;
+        any |= w0[j] != 0.0 || w1[j] != 0.0;
+    }
+    if (!any)
+        return TRIKE_OK; /* a bump: the road is flat at zero at the start, and so is the vehicle */
+    trike_lsolver ls;
+    trike_mat b = {0};
+    int rc = trike_lsolve_alloc(&ls, na, 1);
+    if (rc == TRIKE_OK) rc = trike_mat_alloc(&b, na, 1);
+    const trike_mat *bb[1] = {&b};
+    double rcond = 0.0;
+    for (int pass = 0; rc == TRIKE_OK && pass < 2; pass++) { /* q, then p */
+        for (int i = 0; i < na; i++) {
+            double sw = 0.0;
+            for (int j = 0; j < m; j++)
+                sw += TRIKE_MAT_AT(rs->aug.B, i, j) * (pass ? w0[j] : w1[j]);
+            TRIKE_MAT_AT(b, i, 0) = pass ? rs->x0[i] - sw : -sw;
+        }
+        const int src = trike_lsolve(&ls, &rs->aug.A, bb, 1, 1e3 * DBL_EPSILON, &rcond);
+        if (src == TRIKE_OK) {
+            memcpy(rs->x0, ls.x, (size_t)na * sizeof *rs->x0);
+        } else {
+            memset(rs->x0, 0, (size_t)na * sizeof *rs->x0);
+            rs->start_rest = src == TRIKE_ESINGULAR;
+            rc = src == TRIKE_ESINGULAR ? TRIKE_OK : src;
+            break;
+        }
+    }
+    trike_mat_free(&b);
+    trike_lsolve_free(&ls);
+    return rc;
+}
+
+/* the static load of each travel's wheel, for the lift-off check (NAN: unknown) */
+static void static_loads(trike_ride_stream *rs, const trike_model *md)
+{
+    const trike_three_wheeler *tw = trike_model_three_wheeler(md);
+    const trike_tw_geometry *g = trike_model_tw_geometry(md);
+    const trike_quarter_car *qc = trike_model_quarter_car(md);
+    for (int q = 0; q < rs->ntravel; q++) {
+        rs->static_load[q] = NAN;
+        if (qc)
+            rs->static_load[q] = (qc->sprung_mass + qc->unsprung_mass) * TRIKE_G_ACC;
+        for (int w = 0; tw && g && w < TRIKE_TW_WHEELS; w++)
+            if (!strcmp(tw->wheel[w].name, rs->travel_name[q]))
+                rs->static_load[q] = g->static_load[w];
+    }
 }
 
 int trike_ride_stream_open(const trike_model *md, double u, const trike_road *road, double h, int nt,
@@ -278,6 +354,11 @@ int trike_ride_stream_open(const trike_model *md, double u, const trike_road *ro
         trike_ride_stream_free(rs);
         return rc;
     }
+    if ((rc = steady_start(rs)) != TRIKE_OK) {
+        trike_ride_stream_free(rs);
+        return rc;
+    }
+    static_loads(rs, md);
     rs->k_next = -1;
     *out = rs;
     return TRIKE_OK;
@@ -288,7 +369,7 @@ int trike_ride_stream_fill(trike_ride_stream *rs, int k0, int nk, double *t, dou
 {
     if (nk < 0 || nk > TRIKE_RIDE_BLOCK || k0 < 0 || k0 + nk > rs->nt || (k0 != 0 && k0 != rs->k_next))
         return TRIKE_EINVAL; /* blocks in order, from 0 */
-    int rc = k0 == 0 ? trike_sim_start(rs->ws, NULL) : TRIKE_OK;
+    int rc = k0 == 0 ? trike_sim_start(rs->ws, rs->x0) : TRIKE_OK;
     const int m = rs->m, p1 = rs->p + 1, nq = rs->ntravel;
     for (int k = 0; k < nk; k++)
         road_inputs(rs, k0 + k, rs->w + (size_t)k * m);
@@ -323,8 +404,12 @@ static int ride_metrics(trike_ride_stream *rs, trike_ride *out, int keep)
     const double u = rs->u, h = rs->h;
     memset(out, 0, sizeof *out);
     out->ntravel = nq;
-    for (int q = 0; q < nq; q++)
+    out->start_rest = rs->start_rest;
+    for (int q = 0; q < nq; q++) {
         memcpy(out->travel_name[q], rs->travel_name[q], sizeof out->travel_name[q]);
+        out->static_tyre[q] = rs->static_load[q];
+        out->lift_time[q] = NAN;
+    }
     const size_t len = keep ? (size_t)nt : TRIKE_RIDE_BLOCK, qlen = len * (nq ? nq : 1);
     out->t = malloc(len * sizeof(double));
     out->road = malloc(len * sizeof(double));
@@ -347,6 +432,10 @@ static int ride_metrics(trike_ride_stream *rs, trike_ride *out, int keep)
                 out->max_travel[q] = fmax(out->max_travel[q], fabs(out->travel[i * nq + q]));
                 if (rs->tyr[q] >= 0)
                     out->max_tyre[q] = fmax(out->max_tyre[q], fabs(out->tyre[i * nq + q]));
+                /* the wheel lifts where the load's fall passes the static load (compression
+                   positive): the first time, beyond which the linear model does not hold */
+                if (rs->tyr[q] >= 0 && isnan(out->lift_time[q]) && -out->tyre[i * nq + q] > out->static_tyre[q])
+                    out->lift_time[q] = (double)(k0 + k) * h;
             }
             zmax = fmax(zmax, fabs(out->body[i]));
             out->peak_acc = fmax(out->peak_acc, fabs(out->acc[i]));

@@ -42,6 +42,12 @@ typedef struct trike_ride {
     double road_amplitude, peak_ratio, settling_time, peak_acc, rms_acc, aw_rms, vdv;
     double aw_rms_freq;       /* random roads: from |Wk H|^2 times the road PSD; NAN otherwise */
     double max_travel[8], max_tyre[8];
+    double static_tyre[8];    /* N: each travel's wheel's static load (NAN: unknown) */
+    double lift_time[8];      /* s: the first time the wheel's load falls below zero (its dynamic
+                                 load under -static_tyre), where the linear model stops holding;
+                                 NAN: it never does */
+    int start_rest;           /* 0: started in the steady state under the road at t = 0; 1: from
+                                 rest (the model has no steady state under a constant road) */
     const char *comfort;
 } trike_ride;
 
