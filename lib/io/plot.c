@@ -229,7 +229,8 @@ static void axes(double vx0, double vx1, double vy0, double vy1, double xmin, do
     P->plvpor(vx0, vx1, vy0, vy1);
     P->plwind(xmin, xmax, ymin, ymax);
     P->plcol0(15);
-    P->plbox("g", 0.0, 0, "g", 0.0, 0);
+    /* the grid on the ticks: a phase pane's ticks every 90 deg had grid lines at -100, -200 */
+    P->plbox(strchr(xopt, 'l') ? "gl" : "g", 0.0, 0, "g", axes_ytick, 0);
     P->plcol0(1);
     P->plslabelfunc(tick_label, &span);
     char xo[32];
@@ -276,7 +277,18 @@ static void axes(double vx0, double vx1, double vy0, double vy1, double xmin, do
     } else {
         P->pllab(xl, "", t);
     }
-    P->plmtex("l", 1.2 + 0.85 * (double)longest, 0.5, 0.5, yl);
+    /* a y label longer than its pane is drawn smaller to fit it: it ran into the title and the
+       pane above (issue 25). About 0.0156 of the page's height per character at PLplot's
+       default height (measured: 33 characters over 333 of 720 points at 0.9). */
+    size_t nyl = 0;
+    for (const char *p = yl; *p; p++)
+        nyl += ((unsigned char)*p & 0xC0) != 0x80;
+    const double yfit = nyl > 0 ? 0.96 * (vy1 - vy0) / (0.0156 * (double)nyl) : scale;
+    if (yfit < scale)
+        P->plschr(0, yfit);
+    P->plmtex("l", (1.2 + 0.85 * (double)longest) * (yfit < scale ? scale / yfit : 1.0), 0.5, 0.5, yl);
+    if (yfit < scale)
+        P->plschr(0, scale);
 }
 
 /* a point as a small cross of two line segments, half-sizes hx, hy in world units: real paths
@@ -330,12 +342,26 @@ static double phase_at(const trike_bode *b, double w)
     return b->phase_deg[b->nw - 1];
 }
 
-/* the margins of response r in pane 0 (magnitude) or 1 (phase), in its colour */
+static void branch_colour(int b, int nb);
+
+/* response r's colour among nb: one response black marks; several, a colour each, distinct
+   for up to 8 (Okabe & Ito's seven, then hues around the wheel) */
+static void response_colour(int r, int nb)
+{
+    if (nb == 1)
+        P->plcol0(1);
+    else
+        branch_colour(r, nb);
+}
+
+/* The margins of response r in pane 0 (magnitude) or 1 (phase), in its colour: a line from
+ * the reference to the curve; the values beside it for one response, in the legend for
+ * several (labels at nearby crossings stacked on each other's lines: issue 25). */
 static void mark_margins(const trike_bode *b, const trike_margins *mg, int r, int nb, int pane, double xlo,
                          double xhi, double lo, double hi)
 {
     char lab[64];
-    P->plcol0(nb == 1 ? 1 : 2 + r % 7);
+    response_colour(r, nb);
     P->plschr(0, 0.65);
     P->plwidth(1.5);
     if (pane == 0 && mg->has_gm && mg->w_pc > 0.0 && isfinite(mg->w_pc)) {
@@ -344,7 +370,8 @@ static void mark_margins(const trike_bode *b, const trike_margins *mg, int r, in
             PLFLT sx[2] = {xv, xv}, sy[2] = {fmax(fmin(-mg->gm_db, hi), lo), fmax(fmin(0.0, hi), lo)};
             P->plline(2, sx, sy);
             snprintf(lab, sizeof lab, "GM %.3g dB", mg->gm_db);
-            P->plptex(xv, 0.5 * (sy[0] + sy[1]) - 0.08 * r * (hi - lo), 1.0, 0.0, -0.1, lab); /* one under another */
+            if (nb == 1)
+                P->plptex(xv, 0.5 * (sy[0] + sy[1]), 1.0, 0.0, -0.1, lab);
         }
     }
     if (pane == 1 && mg->has_pm && mg->w_gc > 0.0 && isfinite(mg->w_gc)) {
@@ -354,10 +381,59 @@ static void mark_margins(const trike_bode *b, const trike_margins *mg, int r, in
             PLFLT sx[2] = {xv, xv}, sy[2] = {fmax(fmin(ref, hi), lo), fmax(fmin(ph, hi), lo)};
             P->plline(2, sx, sy);
             snprintf(lab, sizeof lab, "PM %.3g deg", mg->pm_deg);
-            P->plptex(xv, 0.5 * (sy[0] + sy[1]) - 0.08 * r * (hi - lo), 1.0, 0.0, -0.1, lab);
+            if (nb == 1)
+                P->plptex(xv, 0.5 * (sy[0] + sy[1]), 1.0, 0.0, -0.1, lab);
         }
     }
     P->plwidth(1.0);
+    P->plschr(0, 0.9);
+}
+
+/* a margin's text for a legend: "GM 12.3 dB" and where it is off the log axis, "at w = 0" */
+static void margin_text(char *buf, size_t size, const trike_margins *mg)
+{
+    char gm[64] = "", pm[64] = "";
+    if (mg->has_gm)
+        snprintf(gm, sizeof gm, "GM %.3g dB%s", mg->gm_db,
+                 mg->w_pc == 0.0 ? " at w = 0" : isinf(mg->w_pc) ? " at w = inf" : "");
+    if (mg->has_pm)
+        snprintf(pm, sizeof pm, "PM %.3g deg", mg->pm_deg);
+    snprintf(buf, size, "%s%s%s", gm, gm[0] && pm[0] ? ", " : "", pm);
+}
+
+/* The magnitude pane's legend, right of the panes: each speed in its colour with its margins
+ * (several responses); for one, only margins the axis cannot show (at w = 0 or inf). */
+static void bode_legend(const trike_channel_info *ch, int nb, const trike_margins *mg, double xlo, double xhi)
+{
+    P->plvpor(0.80, 0.99, 0.56, 0.92);
+    P->plwind(0.0, 1.0, 0.0, 1.0);
+    P->plschr(0, 0.6);
+    for (int r = 0; r < nb; r++) {
+        char leg[160], m[128] = "";
+        if (mg)
+            margin_text(m, sizeof m, &mg[r]);
+        if (nb == 1) {
+            const int off = mg && mg->has_gm && (mg->w_pc == 0.0 || isinf(mg->w_pc));
+            if (off) {
+                snprintf(leg, sizeof leg, "GM %.3g dB at w = %s", mg->gm_db, mg->w_pc == 0.0 ? "0" : "inf");
+                P->plcol0(1);
+                P->plptex(0.02, 0.95, 1.0, 0.0, 0.0, leg);
+                P->plptex(0.02, 0.88, 1.0, 0.0, 0.0, "(off the log axis)");
+            }
+            continue;
+        }
+        response_colour(r, nb);
+        PLFLT lx[2] = {0.0, 0.08}, ly[2] = {0.95 - 0.12 * r, 0.95 - 0.12 * r};
+        P->plwidth(2.0);
+        P->plline(2, lx, ly);
+        P->plwidth(1.0);
+        snprintf(leg, sizeof leg, "u = %g m/s", ch[r].speed);
+        P->plptex(0.11, 0.95 - 0.12 * r, 1.0, 0.0, 0.0, leg);
+        if (m[0])
+            P->plptex(0.11, 0.95 - 0.12 * r - 0.055, 1.0, 0.0, 0.0, m);
+    }
+    (void)xlo;
+    (void)xhi;
     P->plschr(0, 0.9);
 }
 
@@ -408,11 +484,11 @@ int trike_plot_bode_margins(const trike_bode *b, const trike_channel_info *ch, i
                 snprintf(ml, sizeof ml, "magnitude [dB re 1 %s%s%s/%s%s%s]", po ? "(" : "", ou[0] ? ou : "1",
                          po ? ")" : "", pi ? "(" : "", iu[0] ? iu : "1", pi ? ")" : "");
             }
-            axes(0.11, 0.95, 0.56, 0.92, xlo, xhi, lo, hi, "bclnst", "", ml, title);
+            axes(0.11, 0.78, 0.56, 0.92, xlo, xhi, lo, hi, "bclnst", "", ml, title);
         }
         else {
             axes_ytick = hi - lo <= 1440.0 ? 90.0 : 0.0; /* a tick every quarter turn */
-            axes(0.11, 0.95, 0.10, 0.46, xlo, xhi, lo, hi, "bcnlst", "frequency [Hz]", "phase [deg]", "");
+            axes(0.11, 0.78, 0.10, 0.46, xlo, xhi, lo, hi, "bcnlst", "frequency [Hz]", "phase [deg]", "");
         }
         if (mg) { /* the references: 0 dB; -180 deg and its turns within the pane */
             P->plcol0(1);
@@ -428,20 +504,18 @@ int trike_plot_bode_margins(const trike_bode *b, const trike_channel_info *ch, i
         /* one response: magnitude vermillion, phase bluish green, as before; several: a colour
          * each (Okabe & Ito) in both panes, named in the magnitude pane's legend */
         for (size_t k0 = 0, r = 0; r < (size_t)nb; k0 += (size_t)b[r].nw, r++) {
-            P->plcol0(nb == 1 ? 2 + pane : 2 + (int)r % 7);
+            if (nb == 1)
+                P->plcol0(2 + pane);
+            else
+                response_colour((int)r, nb);
             P->plwidth(2.0);
             P->plline(b[r].nw, x + k0, y + k0);
             P->plwidth(1.0);
-            if (nb > 1 && pane == 0) {
-                char leg[64];
-                snprintf(leg, sizeof leg, "u = %g m/s", ch[r].speed);
-                P->plschr(0, 0.7);
-                P->plptex(xhi - 0.02 * (xhi - xlo), hi - (0.06 + 0.07 * (double)r) * (hi - lo), 1.0, 0.0, 1.0, leg);
-                P->plschr(0, 0.9);
-            }
             if (mg)
                 mark_margins(b, &mg[r], (int)r, nb, pane, xlo, xhi, lo, hi);
         }
+        if (pane == 0)
+            bode_legend(ch, nb, mg, xlo, xhi);
     }
     return plot_end(x, path, diag);
 }
@@ -593,21 +667,34 @@ static void branch_colour(int b, int nb)
 }
 
 /* the runs of branch b where it is oscillatory (the member with Im > 0), as frequency (Hz) or
-   damping ratio against speed, each run drawn as a line; us: the speeds, col: scratch for the
-   branch (read from the sweep, which may be spooled) */
-static int branch_runs(const trike_sweep *sw, int b, int zeta, const double *us, double complex *col, PLFLT *x,
+   damping ratio against speed (what 0, 1), or where it is real or the member with Im > 0, as
+   its real part (what 2: every mode's stability, real ones too), each run drawn as a line;
+   us: the speeds, col: scratch for the branch (read from the sweep, which may be spooled) */
+static int branch_runs(const trike_sweep *sw, int b, int what, const double *us, double complex *col, PLFLT *x,
                        PLFLT *y)
 {
     int rc = trike_sweep_branch(sw, b, 0, sw->npts, col);
     if (rc != TRIKE_OK)
         return rc;
     int np2 = 0;
+    for (int k = 0; what == 2 && k + 1 < sw->npts; k++) { /* each sign change: a line at its speed */
+        const double a = creal(col[k]), b2 = creal(col[k + 1]);
+        if (cimag(col[k]) >= 0.0 && cimag(col[k + 1]) >= 0.0 && (a > 0.0) != (b2 > 0.0) && a != b2) {
+            PLFLT wx0, wx1, wy0, wy1;
+            P->plgvpw(&wx0, &wx1, &wy0, &wy1);
+            const double uc = us[k] + (us[k + 1] - us[k]) * a / (a - b2);
+            PLFLT vx[2] = {uc, uc}, vy[2] = {wy0, wy1};
+            P->pllsty(2);
+            P->plline(2, vx, vy);
+            P->pllsty(1);
+        }
+    }
     for (int k = 0; k <= sw->npts; k++) {
         const double complex l = k < sw->npts ? col[k] : 0.0;
-        if (k < sw->npts && cimag(l) > 0.0) {
+        if (k < sw->npts && (cimag(l) > 0.0 || (what == 2 && cimag(l) == 0.0))) {
             const double m = cabs(l);
             x[np2] = us[k];
-            y[np2++] = zeta ? -creal(l) / m : m / TRIKE_TWO_PI;
+            y[np2++] = what == 2 ? creal(l) : what == 1 ? -creal(l) / m : m / TRIKE_TWO_PI;
             continue;
         }
         if (np2 > 1)
@@ -658,7 +745,7 @@ static void legend(const trike_sweep *sw, const int *shown, int nshow)
 /* the root locus's colour bar of speed */
 static void speed_bar(double umin, double umax)
 {
-    P->plvpor(0.84, 0.86, 0.08, 0.40);
+    P->plvpor(0.455, 0.47, 0.08, 0.40);
     P->plwind(0.0, 1.0, umin, umax);
     for (int k = 0; k < 64; k++) {
         const double t = (k + 0.5) / 64.0;
@@ -669,7 +756,7 @@ static void speed_bar(double umin, double umax)
     P->plcol0(1);
     P->plbox("bc", 0.0, 0, "bcmstv", 0.0, 0);
     P->plschr(0, 0.65);
-    P->plmtex("t", 0.8, 0.5, 0.5, "speed [m/s]");
+    P->plmtex("t", 1.6, 0.5, 0.5, "u [m/s]");
 }
 
 int trike_plot_sweep_named(const trike_sweep *sw, const char *model_name, const char *path, trike_diag *diag)
@@ -684,13 +771,26 @@ int trike_plot_sweep_named(const trike_sweep *sw, const char *model_name, const 
     int rd = us && col && pt && shown ? trike_sweep_points(sw, 0, np, us, NULL) : TRIKE_ENOMEM;
     double umin = rd == TRIKE_OK ? us[0] : 0.0, umax = rd == TRIKE_OK ? us[np - 1] : 1.0, fmax_ = 0.0, zmin = 0.0,
            zmax = 0.0;
-    double rmin = 0.0, rmax = 0.0, imax = 0.0, rall = 0.0;
+    double rmin = 0.0, rmax = 0.0, imax = 0.0, rall = 0.0, remax = 0.0;
+    /* pass 1: the largest real part of any mode (the real-part pane's top) */
     for (int b = 0; rd == TRIKE_OK && b < n; b++) {
-        int osc = 0;
+        rd = trike_sweep_branch(sw, b, 0, np, col);
+        for (int k = 0; rd == TRIKE_OK && k < np; k++)
+            remax = fmax(remax, creal(col[k]));
+    }
+    /* the real-part pane reaches down to a few times the largest growth rate, at least 5 1/s:
+       the modes that can cross zero in the range; faster ones lie below it, said so */
+    const double relo = -fmax(5.0, 4.0 * remax);
+    char *real_shown = calloc((size_t)n, 1);
+    if (rd == TRIKE_OK && !real_shown)
+        rd = TRIKE_ENOMEM;
+    for (int b = 0; rd == TRIKE_OK && b < n; b++) {
+        int osc = 0, real = 0;
         rd = trike_sweep_branch(sw, b, 0, np, col);
         for (int k = 0; rd == TRIKE_OK && k < np; k++) {
             const double complex l = col[k];
             rall = fmin(rall, creal(l));
+            real |= cimag(l) == 0.0 && creal(l) >= relo;
             if (!(cimag(l) > 0.0))
                 continue;
             osc = 1;
@@ -702,8 +802,9 @@ int trike_plot_sweep_named(const trike_sweep *sw, const char *model_name, const 
             rmax = fmax(rmax, creal(l));
             imax = fmax(imax, cimag(l));
         }
-        if (osc)
+        if (osc || real)
             shown[nshow++] = b;
+        real_shown[b] = (char)(osc ? 1 : real ? 2 : 0); /* 2: real only: drawn in the real-part pane */
     }
     PLFLT *x = NULL;
     int rc = rd == TRIKE_OK ? plot_begin(path, 2 * (size_t)np, &x, diag) : TRIKE_OK;
@@ -712,6 +813,7 @@ int trike_plot_sweep_named(const trike_sweep *sw, const char *model_name, const 
         free(col);
         free(pt);
         free(shown);
+        free(real_shown);
         return rd == TRIKE_ENOMEM ? fail(diag, path, TRIKE_ENOMEM, "out of memory")
                : rd != TRIKE_OK   ? fail(diag, path, rd, "cannot read the sweep's points (its temporary file)")
                                   : rc;
@@ -736,7 +838,7 @@ int trike_plot_sweep_named(const trike_sweep *sw, const char *model_name, const 
          "natural frequency [Hz]", "oscillatory modes against speed");
     for (int q = 0; q < nshow; q++) {
         branch_colour(q, nshow);
-        if (rd == TRIKE_OK)
+        if (rd == TRIKE_OK && real_shown[shown[q]] == 1)
             rd = branch_runs(sw, shown[q], 0, us, col, x, y);
     }
     /* their damping ratio */
@@ -748,10 +850,32 @@ int trike_plot_sweep_named(const trike_sweep *sw, const char *model_name, const 
     P->plwidth(1.0);
     for (int q = 0; q < nshow; q++) {
         branch_colour(q, nshow);
-        if (rd == TRIKE_OK)
+        if (rd == TRIKE_OK && real_shown[shown[q]] == 1)
             rd = branch_runs(sw, shown[q], 1, us, col, x, y);
     }
     legend(sw, shown, nshow);
+    P->plschr(0, 0.75);
+    /* every mode's real part against speed, real modes too: the bicycle's capsize, a real mode
+       unstable above 6.02 m/s, was in no pane, and the picture read "stable above 4.29 m/s"
+       (issue 25) */
+    int below = 0;
+    for (int b = 0; b < n; b++)
+        below += !real_shown[b];
+    char ret[160];
+    if (below)
+        snprintf(ret, sizeof ret, "real parts, sign changes dashed (%d faster below)", below);
+    else
+        snprintf(ret, sizeof ret, "real parts (> 0: unstable), sign changes dashed");
+    const double rehi = remax > 0.0 ? 1.15 * remax : 0.1 * -relo;
+    axes(0.58, 0.97, 0.08, 0.40, umin, umax, relo, rehi, "bcnst", "speed [m/s]", "real part [1/s]", ret);
+    P->plwidth(2.0);
+    P->plline(2, zx, zy);
+    P->plwidth(1.0);
+    for (int q = 0; q < nshow; q++) {
+        branch_colour(q, nshow);
+        if (rd == TRIKE_OK)
+            rd = branch_runs(sw, shown[q], 2, us, col, x, y);
+    }
     P->plschr(0, 0.75);
     /* root locus over speed, over the oscillatory modes' range (faster real poles lie beyond
        its left edge and are said so); at most 64 speeds marked */
@@ -764,10 +888,10 @@ int trike_plot_sweep_named(const trike_sweep *sw, const char *model_name, const 
         beyond += creal(pt[b]) < x0 && cimag(pt[b]) == 0.0;
     char rt[160];
     if (beyond)
-        snprintf(rt, sizeof rt, "root locus over speed (%d faster real pole%s to the left)", beyond, beyond > 1 ? "s" : "");
+        snprintf(rt, sizeof rt, "root locus (%d faster real pole%s left)", beyond, beyond > 1 ? "s" : "");
     else
         snprintf(rt, sizeof rt, "root locus over speed");
-    axes(0.09, 0.81, 0.08, 0.40, x0, x1, 0.0, y1, "bcnst", "real part [1/s]", "imaginary part [rad/s]", rt);
+    axes(0.09, 0.44, 0.08, 0.40, x0, x1, 0.0, y1, "bcnst", "real part [1/s]", "imaginary part [rad/s]", rt);
     PLFLT ry[2] = {0.0, y1}, rx[2] = {0.0, 0.0};
     P->plline(2, rx, ry);
     const int every = np > 64 ? (np + 63) / 64 : 1;
@@ -788,6 +912,7 @@ int trike_plot_sweep_named(const trike_sweep *sw, const char *model_name, const 
     free(col);
     free(pt);
     free(shown);
+    free(real_shown);
     if (rd != TRIKE_OK) { /* a plot missing points is not written: the old file stays */
         free(x);
         plot_abandon();
@@ -867,13 +992,21 @@ int trike_plot_pz(const double complex *eig, int n, const double *speeds, int ns
     return plot_end(x, path, diag);
 }
 
+/* Every output asked for, in a grid of panes: one column up to 6, then as many columns of
+ * up to 6 rows as it takes, at most TRIKE_PLOT_TIME_MAX (15 outputs were drawn as 6 panes
+ * without a word, and their y labels ran into each other: issue 25). Each pane is named by a
+ * title over it, level, in its curve's colour; only the bottom row carries the time axis. */
 int trike_plot_time(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
                     const trike_names *names, const char *title, const char *path, trike_diag *diag)
 {
     if (nt < 2 || nsel < 1)
         return fail(diag, path, TRIKE_EINVAL, "a time plot needs two samples and an output");
-    if (nsel > 6)
-        nsel = 6;
+    if (nsel > TRIKE_PLOT_TIME_MAX) {
+        char msg[128];
+        snprintf(msg, sizeof msg, "a time plot draws at most %d outputs, %d asked for: choose them with --output",
+                 TRIKE_PLOT_TIME_MAX, nsel);
+        return fail(diag, path, TRIKE_EINVAL, msg);
+    }
     PLFLT *x;
     int rc = plot_begin(path, 2 * (size_t)nt, &x, diag);
     if (rc != TRIKE_OK)
@@ -881,18 +1014,35 @@ int trike_plot_time(const double *t, int nt, const double *y, int p, const int *
     PLFLT *v = x + nt;
     for (int k = 0; k < nt; k++)
         x[k] = t[k];
+    const int ncol = (nsel + 5) / 6, nrow = (nsel + ncol - 1) / ncol;
     P->pladv(0);
-    P->plschr(0, nsel > 3 ? 0.6 : 0.8);
-    const double top = 0.93, bottom = 0.08, gap = 0.06, hgt = (top - bottom - gap * (nsel - 1)) / nsel;
+    if (title && title[0]) { /* the plot's title over every pane */
+        char t1[256];
+        snprintf(t1, sizeof t1, "%s", title);
+        utf8_trim(t1);
+        P->plschr(0, 0.8);
+        P->plvpor(0.05, 0.95, 0.90, 0.95);
+        P->plwind(0.0, 1.0, 0.0, 1.0);
+        P->plcol0(1);
+        P->plptex(0.5, 0.5, 1.0, 0.0, 0.5, t1);
+    }
+    const double top = 0.89, bottom = 0.08, gap = nrow > 3 ? 0.055 : 0.07, hgt = (top - bottom - gap * (nrow - 1)) / nrow;
+    const double left = 0.08, right = 0.97, cgap = 0.07, wid = (right - left - cgap * (ncol - 1)) / ncol;
     for (int q = 0; q < nsel; q++) {
+        const int row = q % nrow, col = q / nrow, last = row == nrow - 1 || q == nsel - 1;
         for (int k = 0; k < nt; k++)
             v[k] = y[(size_t)k * p + sel[q]];
         double lo, hi;
         range(v, nt, &lo, &hi);
-        double y1 = top - q * (hgt + gap);
-        axes(0.12, 0.96, y1 - hgt, y1, t[0], t[nt - 1], lo, hi, q == nsel - 1 ? "bcnst" : "bcst",
-             q == nsel - 1 ? "time [s]" : "", names->name[sel[q]], q == 0 ? title : "");
-        P->plcol0(2 + q % 7);
+        const double y1 = top - row * (hgt + gap), x0 = left + col * (wid + cgap);
+        P->plschr(0, nrow > 3 || ncol > 1 ? 0.55 : 0.75);
+        axes(x0, x0 + wid, y1 - hgt, y1, t[0], t[nt - 1], lo, hi, last ? "bcnst" : "bcst", last ? "time [s]" : "", "",
+             "");
+        branch_colour(q, nsel);
+        char nm[256];
+        snprintf(nm, sizeof nm, "%s", names->name[sel[q]]);
+        utf8_trim(nm);
+        P->plmtex("t", 1.0, 0.0, 0.0, nm);
         P->plwidth(2.0);
         P->plline(nt, x, v);
         P->plwidth(1.0);
@@ -920,6 +1070,17 @@ static void rect(double x0, double x1, double y0, double y1)
 }
 
 /* one parameter: critical speeds against it, over the shaded region where a mode is unstable */
+/* "steering.trail [m]": a key with its unit where it has one */
+static void key_label(char *buf, size_t size, const char *key, const char *unit)
+{
+    snprintf(buf, size, "%s%s%s%s", key, unit && unit[0] ? " [" : "", unit && unit[0] ? unit : "",
+             unit && unit[0] ? "]" : "");
+}
+
+/* One parameter: the critical speeds against it over the region where a mode is unstable,
+ * shaded, drawn once (the axes were drawn twice, under and over the shading); the x range a
+ * little wider than the values so the end markers are whole; the legend beside the frame,
+ * not across it (issue 25). */
 static void vary_1d(const trike_vary *v)
 {
     const trike_vary_axis *ax = &v->axis[0];
@@ -928,25 +1089,29 @@ static void vary_1d(const trike_vary *v)
         x0 -= 0.5 * (fabs(x0) + 1.0);
         x1 += 0.5 * (fabs(x1) + 1.0);
     }
+    const double xpad = 0.03 * (x1 - x0);
+    x0 -= xpad;
+    x1 += xpad;
     const double u0 = v->umin, u1 = v->umax > v->umin ? v->umax : v->umin + 1.0;
-    char xl[160], title[400];
-    snprintf(xl, sizeof xl, "%s", ax->key);
-    snprintf(title, sizeof title, "%s%scritical speeds against %s (shaded: a mode is unstable)", v->model_name,
-             v->model_name[0] ? ": " : "", ax->key);
-    axes(0.10, 0.95, 0.12, 0.84, x0, x1, u0, u1, "bcnst", xl, "speed [m/s]", title);
-    /* the unstable region: each point's speeds with a mode unstable, over a cell half-way to
-       its neighbours */
+    char xl[200], title[400];
+    key_label(xl, sizeof xl, ax->key, v->unit[0]);
+    snprintf(title, sizeof title, "%s%scritical speeds against %s", v->model_name, v->model_name[0] ? ": " : "",
+             ax->key);
+    /* the unstable region first: each point's speeds with a mode unstable, over a cell
+       half-way to its neighbours; the grid and frame over it */
+    P->plvpor(0.10, 0.78, 0.12, 0.84);
+    P->plwind(x0, x1, u0, u1);
     P->plscol0(13, 250, 215, 200);
     P->plcol0(13);
     for (int i = 0; i < v->npts; i++) {
         const trike_vary_point *pt = &v->pt[i];
-        const double xa = v->npts == 1 ? x0 : i > 0 ? 0.5 * (v->pt[i - 1].value[0] + pt->value[0]) : pt->value[0];
-        const double xb = v->npts == 1 ? x1 : i + 1 < v->npts ? 0.5 * (pt->value[0] + v->pt[i + 1].value[0]) : pt->value[0];
+        const double xa = v->npts == 1 ? x0 : i > 0 ? 0.5 * (v->pt[i - 1].value[0] + pt->value[0]) : pt->value[0] - xpad;
+        const double xb = v->npts == 1 ? x1 : i + 1 < v->npts ? 0.5 * (pt->value[0] + v->pt[i + 1].value[0]) : pt->value[0] + xpad;
         for (int q = 0; q < pt->nunstable; q++)
             if (xb != xa && pt->unstable[q][1] > pt->unstable[q][0])
                 rect(fmin(xa, xb), fmax(xa, xb), pt->unstable[q][0], pt->unstable[q][1]);
     }
-    axes(0.10, 0.95, 0.12, 0.84, x0, x1, u0, u1, "bcnst", xl, "speed [m/s]", title); /* the grid over it */
+    axes(0.10, 0.78, 0.12, 0.84, x0, x1, u0, u1, "bcnst", xl, "speed [m/s]", title);
     const double hx = 0.006 * (x1 - x0), hy = 0.008 * (u1 - u0);
     P->plwidth(1.5);
     for (int i = 0; i < v->npts; i++)
@@ -956,14 +1121,25 @@ static void vary_1d(const trike_vary *v)
             mark(v->pt[i].value[0], cr->speed, hx, hy);
         }
     P->plwidth(1.0);
-    /* the legend, one line above the frame */
-    P->plschr(0, 0.7);
-    P->plcol0(3);
-    P->plmtex("t", 0.6, 0.0, 0.0, "x: a mode becomes unstable");
-    P->plcol0(2);
-    P->plmtex("t", 0.6, 0.36, 0.0, "x: a mode becomes stable");
-    P->plcol0(1);
-    P->plmtex("t", 0.6, 0.68, 0.0, "grey x: real <-> oscillatory");
+    /* the legend, right of the frame */
+    P->plvpor(0.80, 0.99, 0.60, 0.84);
+    P->plwind(0.0, 1.0, 0.0, 1.0);
+    P->plschr(0, 0.6);
+    static const char *const what[4] = {"turns unstable", "turns stable", "real <-> complex", "unstable"};
+    static const int colour[4] = {3, 2, 15, 13};
+    for (int k = 0; k < 4; k++) {
+        const double yk = 0.92 - 0.2 * k;
+        P->plcol0(colour[k]);
+        if (k < 3) {
+            P->plwidth(1.5);
+            mark(0.05, yk, 0.03, 0.03);
+            P->plwidth(1.0);
+        } else {
+            rect(0.01, 0.09, yk - 0.04, yk + 0.04);
+        }
+        P->plcol0(1);
+        P->plptex(0.13, yk, 1.0, 0.0, 0.0, what[k]);
+    }
 }
 
 /* two parameters: each grid cell coloured by its onset speed, and a colour bar */
@@ -976,10 +1152,12 @@ static void vary_2d(const trike_vary *v)
     const double x0 = fmin(ax->a, ax->b) - 0.5 * dx, x1 = fmax(ax->a, ax->b) + 0.5 * dx;
     const double y0 = fmin(ay->a, ay->b) - 0.5 * dy, y1 = fmax(ay->a, ay->b) + 0.5 * dy;
     const double u0 = v->umin, u1 = v->umax > v->umin ? v->umax : v->umin + 1.0;
-    char title[260];
+    char title[260], xl[200], yl[200];
     snprintf(title, sizeof title, "%s%sthe lowest speed with a mode unstable (white: stable to %g m/s)", v->model_name,
              v->model_name[0] ? ": " : "", v->umax);
-    P->plvpor(0.10, 0.82, 0.12, 0.88);
+    key_label(xl, sizeof xl, ax->key, v->unit[0]);
+    key_label(yl, sizeof yl, ay->key, v->unit[1]);
+    P->plvpor(0.10, 0.80, 0.12, 0.88);
     P->plwind(x0, x1, y0, y1);
     for (int i = 0; i < v->npts; i++) {
         const double on = v->pt[i].onset;
@@ -989,9 +1167,9 @@ static void vary_2d(const trike_vary *v)
         rect(v->pt[i].value[0] - 0.5 * dx, v->pt[i].value[0] + 0.5 * dx, v->pt[i].value[1] - 0.5 * dy,
              v->pt[i].value[1] + 0.5 * dy);
     }
-    axes(0.10, 0.82, 0.12, 0.88, x0, x1, y0, y1, "bcnst", ax->key, ay->key, title);
-    /* the colour bar: the onset speed from u0 (bottom) to u1 */
-    P->plvpor(0.87, 0.90, 0.12, 0.88);
+    axes(0.10, 0.80, 0.12, 0.88, x0, x1, y0, y1, "bcnst", xl, yl, title);
+    /* the colour bar: the onset speed from u0 (bottom) to u1, named beside it */
+    P->plvpor(0.85, 0.88, 0.12, 0.88);
     P->plwind(0.0, 1.0, u0, u1);
     for (int k = 0; k < 64; k++) {
         ramp((k + 0.5) / 64.0);
@@ -1000,7 +1178,7 @@ static void vary_2d(const trike_vary *v)
     P->plcol0(1);
     P->plbox("bc", 0.0, 0, "bcmstv", 0.0, 0);
     P->plschr(0, 0.7);
-    P->plmtex("t", 0.8, 0.5, 0.5, "[m/s]");
+    P->plmtex("r", 5.0, 0.5, 0.5, "lowest unstable speed [m/s]");
 }
 
 int trike_plot_vary(const trike_vary *v, const char *path, trike_diag *diag)

@@ -12,7 +12,7 @@
 /* functions that plplot.h names c_NAME behind a macro NAME, and those it names plainly */
 #define TRIKE_PL_PREFIXED(X)                                                                       \
     X(pladv) X(plbox) X(plcol0) X(plend) X(plfill) X(plfontld) X(plgchr) X(plinit) X(pllab) X(plline) \
-    X(plpoin) \
+    X(plpoin) X(plgvpw) X(pllsty) \
     X(plmtex) X(plptex) X(plschr) X(plscol0) X(plscolbg) X(plsdev) X(plsfnam) X(plslabelfunc) X(plspage)       \
     X(plvpor) X(plwidth) X(plwind)
 #define TRIKE_PL_PLAIN(X) X(plsabort) X(plgDevs)

@@ -6,6 +6,7 @@
 #include <string.h>
 #include "io/json.h"
 #include "io/yaml.h"
+#include "trike/vehicle.h"
 #include "trike/dtoa.h"
 #include "trike/vary.h"
 
@@ -30,14 +31,18 @@ void trike_vary_free(trike_vary *v)
 /* the sweep at one point: the model with the overrides, over the speeds or its default range */
 static int point(const char *text, size_t len, const char *name, const trike_override *ov, size_t nov,
                  const double *speeds, int ns, const trike_sweep_opts *opts, trike_vary_point *pt, double *umin,
-                 double *umax, int *nwarn, trike_diag *warning, char *name_out, trike_diag *diag)
+                 double *umax, int *nwarn, trike_diag *warning, char *name_out, const trike_vary_axis *axes,
+                 int naxes, char (*units)[32], trike_diag *diag)
 {
     trike_model *model = NULL;
     int rc = trike_model_read_string(text, len, name, ov, nov, &model, diag);
     if (rc != TRIKE_OK)
         return rc;
-    if (!name_out[0])
+    if (!name_out[0]) {
         snprintf(name_out, 128, "%s", trike_model_name(model));
+        for (int k = 0; k < naxes; k++)
+            snprintf(units[k], 32, "%s", trike_param_unit(model, axes[k].key));
+    }
     const trike_diag *w;
     for (int i = 0; trike_model_warning(model, i, &w); i++)
         if ((*nwarn)++ == 0)
@@ -175,7 +180,7 @@ int trike_vary_run(const char *path, const trike_override *ov, size_t nov, const
         }
         const int had = out->nwarn;
         rc = point(text, len, name, all, nov + (size_t)naxes, speeds, ns, opts, pt, &out->umin, &out->umax,
-                   &out->nwarn, &out->warning, out->model_name, diag);
+                   &out->nwarn, &out->warning, out->model_name, axes, naxes, out->unit, diag);
         trike_diag *named = rc != TRIKE_OK ? diag : had == 0 && out->nwarn > 0 ? &out->warning : NULL;
         if (named) { /* which point */
             char where[360];

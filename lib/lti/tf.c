@@ -397,10 +397,13 @@ static double factor_phase(const trike_tf *tf, double w, int fast)
 }
 
 /* the branch whose low-frequency limit (w -> 0+) lies in (-180, 180] deg, as the offset in
- * degrees to add to the factors' phase: a positive DC gain starts at 0 deg, not 360 */
+ * degrees to add to the factors' phase: a positive DC gain starts at 0 deg, not 360. A limit
+ * of exactly 180 deg (s^2, two zeros at the origin) is 180 however it rounds: pi in degrees
+ * is 180.00000000000003, which took the branch below, and a quarter car's road -> body_acc
+ * ran -180 -> -450 deg where MATLAB shows +180 -> -90 (issue 25). */
 static double branch_offset(const trike_tf *tf)
 {
-    return -360.0 * ceil((factor_phase(tf, 0.0, 0) * (180.0 / M_PI) - 180.0) / 360.0);
+    return -360.0 * ceil((factor_phase(tf, 0.0, 0) * (180.0 / M_PI) - 180.0) / 360.0 - 1e-9);
 }
 
 /* arg h on the branch of the factors' continuous phase; that phase itself where h is 0 or

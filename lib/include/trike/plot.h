@@ -52,7 +52,10 @@ int trike_plot_pz(const double complex *eig, int n, const double *speeds, int ns
 int trike_plot_nyquist(const trike_bode *b, const trike_channel_info *ch, int nb, const char *path,
                        trike_diag *diag);
 
-/* Time responses: each selected output against time, one pane per output (at most 6). */
+/* Time responses: each selected output against time, one pane per output in a grid (one
+ * column up to 6, then columns of up to 6 rows), each named over it; more than
+ * TRIKE_PLOT_TIME_MAX outputs is TRIKE_EINVAL with the limit in diag. */
+#define TRIKE_PLOT_TIME_MAX 24
 int trike_plot_time(const double *t, int nt, const double *y, int p, const int *sel, int nsel,
                     const trike_names *names, const char *title, const char *path, trike_diag *diag);
 

@@ -50,6 +50,7 @@ typedef struct trike_vary {
     trike_vary_point *pt;  /* npts; owned */
     double umin, umax;     /* the speeds swept (m/s; the widest over the points) */
     char model_name[128];  /* the model's name (its first point's), for titles */
+    char unit[TRIKE_VARY_MAX_AXES][32]; /* each axis key's unit ("" unknown: trike_param_unit) */
     int nwarn;             /* the models' plausibility warnings over the points */
     trike_diag warning;    /* the first of them, its point named in the message */
 } trike_vary;

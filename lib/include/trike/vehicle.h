@@ -164,6 +164,10 @@ const trike_quarter_car *trike_model_quarter_car(const trike_model *model);
 /* The SI unit of a channel or state of a vehicle model ("rad/s" for yaw_rate, "N" for
  * tyre_force_front, "N m" for T_steer, ...); "" for generic models and unknown names. */
 const char *trike_model_unit(const trike_model *model, const char *name);
+/* The unit of a parameter key of a vehicle model ("m" for steering.trail, "N s/m" for
+ * wheels.front.suspension.damping), as docs/file-format.md gives it; "" for generic models,
+ * matrix entries and unknown keys (lib/vehicle/units.c). */
+const char *trike_param_unit(const trike_model *model, const char *key);
 
 /* The three-wheeler's active camber loop (theory.md 8.4), broken at the actuator's command:
  * the loop's state is camber_actuator and its time constant camber_control.time_constant
