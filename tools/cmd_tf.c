@@ -5,10 +5,12 @@
 static const char usage[] =
     "usage: trike tf [MODEL.yaml] [--input NAME|K] [--output NAME|K] [--speed U]\n"
     "                [--format table|csv|md|json] [-o FILE] [--set KEY=VALUE] [--full]\n"
+    "                [--plot FILE.svg|png]\n"
     "Poles, zeros, gain, relative degree, minimum-phase flag, DC gain (+-inf with\n"
     "integrators) and numerator/denominator coefficients of H = output / input, from the\n"
     "channel's minimal realization; the modes it cannot see are listed apart. --full keeps\n"
-    "every eigenvalue of A as a pole (cancelling pole-zero pairs then show).\n";
+    "every eigenvalue of A as a pole (cancelling pole-zero pairs then show). --plot draws the\n"
+    "pole-zero map with guides of constant damping ratio and natural frequency (pzmap, sgrid).\n";
 
 int cmd_tf(int argc, char **argv)
 {
@@ -27,7 +29,7 @@ int cmd_tf(int argc, char **argv)
     }
     args[k] = NULL;
     cli_opts o = {0};
-    int code = cli_parse(k, args, &o, CLI_SPEED | CLI_CHANNEL, usage);
+    int code = cli_parse(k, args, &o, CLI_SPEED | CLI_CHANNEL | CLI_PLOT, usage);
     if (code >= 0)
         return code;
     trike_model *model = NULL;
@@ -54,6 +56,13 @@ int cmd_tf(int argc, char **argv)
     trike_channel_info ch = {u, sys->inputs.name[in], sys->outputs.name[out], trike_model_name(model),
                              trike_model_unit(model, sys->inputs.name[in]), trike_model_unit(model, sys->outputs.name[out]),
                              cli_loop_law()};
+    if (o.plot) {
+        trike_diag pd = {0};
+        if ((rc = trike_plot_pzmap(&tf, &ch, o.plot, &pd)) != TRIKE_OK) {
+            code = cli_fail_plot(rc, &pd);
+            goto done;
+        }
+    }
     if ((code = cli_open_output(&o)) < 0) {
         rc = trike_io_write_tf(&tf, &ch, o.fmt, o.out);
         code = cli_finish_output(&o, rc, "tf");

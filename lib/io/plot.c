@@ -9,6 +9,7 @@
 #include "io/plplot_load.h"
 #include "trike/margin.h"
 #include "trike/plot.h"
+#include "trike/tf.h"
 #include "trike/sweep.h"
 #include "trike/vary.h"
 #include "linalg/consts.h"
@@ -520,6 +521,33 @@ int trike_plot_bode_margins(const trike_bode *b, const trike_channel_info *ch, i
     return plot_end(x, path, diag);
 }
 
+/* Arrowheads along a curve (x, y) in the direction of its points, at a quarter, half and
+ * three quarters of its length within the window of radius R: which way w runs. */
+static void nyquist_arrows(const PLFLT *x, const PLFLT *y, int n, double R)
+{
+    double len = 0.0;
+    for (int k = 1; k < n; k++)
+        if (isfinite(x[k]) && isfinite(x[k - 1]) && fabs(x[k]) <= R && fabs(y[k]) <= R)
+            len += hypot(x[k] - x[k - 1], y[k] - y[k - 1]);
+    if (!(len > 0.0))
+        return;
+    double at = 0.0;
+    int next = 1;
+    for (int k = 1; k < n && next < 4; k++) {
+        if (!(isfinite(x[k]) && isfinite(x[k - 1]) && fabs(x[k]) <= R && fabs(y[k]) <= R))
+            continue;
+        const double d = hypot(x[k] - x[k - 1], y[k] - y[k - 1]);
+        at += d;
+        if (at < next * len / 4.0 || d == 0.0)
+            continue;
+        next++;
+        const double ux = (x[k] - x[k - 1]) / d, uy = (y[k] - y[k - 1]) / d, a = 0.04 * R;
+        PLFLT hx[3] = {x[k] - a * (ux - 0.5 * uy), x[k], x[k] - a * (ux + 0.5 * uy)};
+        PLFLT hy[3] = {y[k] - a * (uy + 0.5 * ux), y[k], y[k] - a * (uy - 0.5 * ux)};
+        P->plline(3, hx, hy);
+    }
+}
+
 int trike_plot_nyquist(const trike_bode *b, const trike_channel_info *ch, int nb, const char *path,
                        trike_diag *diag)
 {
@@ -535,9 +563,11 @@ int trike_plot_nyquist(const trike_bode *b, const trike_channel_info *ch, int nb
             if (isfinite(b[r].mag[k]))
                 rmax = fmax(rmax, b[r].mag[k]);
     }
-    /* the window: the whole curve, within 5 (an integrator's curve runs off to infinity), and
-     * never so small that -1 falls outside */
-    const double R = fmax(1.2, fmin(1.1 * rmax, 5.0));
+    /* the window: the whole curve, within 5 (an integrator's curve runs off to infinity); a
+     * loop that stays small is drawn at its own size, with -1 off the window and said so (a
+     * window of radius >= 1.2 made |L| <= 0.01 a dot: issue 25) */
+    const double R = rmax > 0.0 ? fmin(1.1 * rmax, 5.0) : 1.2;
+    const int minus_one_shown = R >= 1.05;
     PLFLT *x;
     int rc = plot_begin(path, 2 * total, &x, diag);
     if (rc != TRIKE_OK)
@@ -559,7 +589,8 @@ int trike_plot_nyquist(const trike_bode *b, const trike_channel_info *ch, int nb
         cx[k] = cos(2.0 * M_PI * k / 120.0);
         cy[k] = sin(2.0 * M_PI * k / 120.0);
     }
-    P->plline(121, cx, cy);
+    if (minus_one_shown)
+        P->plline(121, cx, cy);
     for (size_t k0 = 0, r = 0; r < (size_t)nb; k0 += (size_t)b[r].nw, r++) {
         const int n = b[r].nw;
         for (int part = 0; part < 2; part++) { /* w > 0, and its mirror w < 0 */
@@ -571,23 +602,45 @@ int trike_plot_nyquist(const trike_bode *b, const trike_channel_info *ch, int nb
             P->plcol0(2 + (int)r % 7);
             P->plwidth(part ? 1.0 : 2.0);
             P->plline(n, x + k0, y + k0);
+            if (part == 0)
+                nyquist_arrows(x + k0, y + k0, n, R);
         }
         P->plwidth(1.0);
-        if (nb > 1) {
-            char leg[64];
-            snprintf(leg, sizeof leg, "u = %g m/s", ch[r].speed);
-            P->plschr(0, 0.7);
-            P->plptex(-0.95 * R, (0.9 - 0.08 * (double)r) * R, 1.0, 0.0, 0.0, leg);
-            P->plschr(0, 0.9);
-        }
     }
-    /* the critical point */
+    /* the critical point, or where it is */
     P->plcol0(1);
-    P->plwidth(2.0);
-    mark(-1.0, 0.0, 0.025 * R, 0.025 * R);
-    P->plwidth(1.0);
-    P->plschr(0, 0.7);
-    P->plptex(-1.0, -0.08 * R, 1.0, 0.0, 0.5, "-1");
+    if (minus_one_shown) {
+        P->plwidth(2.0);
+        mark(-1.0, 0.0, 0.025 * R, 0.025 * R);
+        P->plwidth(1.0);
+        P->plschr(0, 0.7);
+        P->plptex(-1.0, -0.08 * R, 1.0, 0.0, 0.5, "-1");
+    }
+    /* the legend beside the square: the speeds, the arrows, and -1 when it is off the window */
+    P->plvpor(0.84, 0.99, 0.50, 0.90);
+    P->plwind(0.0, 1.0, 0.0, 1.0);
+    P->plschr(0, 0.6);
+    double yl = 0.96;
+    for (int r = 0; nb > 1 && r < nb; r++, yl -= 0.07) {
+        char leg[64];
+        snprintf(leg, sizeof leg, "u = %g m/s", ch[r].speed);
+        P->plcol0(2 + r % 7);
+        PLFLT lx[2] = {0.0, 0.12}, ly[2] = {yl, yl};
+        P->plwidth(2.0);
+        P->plline(2, lx, ly);
+        P->plwidth(1.0);
+        P->plcol0(1);
+        P->plptex(0.16, yl, 1.0, 0.0, 0.0, leg);
+    }
+    P->plcol0(1);
+    P->plptex(0.0, yl, 1.0, 0.0, 0.0, "arrows: w rising");
+    P->plptex(0.0, yl - 0.07, 1.0, 0.0, 0.0, "thin: w < 0");
+    if (!minus_one_shown) {
+        char m1[64];
+        snprintf(m1, sizeof m1, "|L| <= %.3g:", rmax);
+        P->plptex(0.0, yl - 0.16, 1.0, 0.0, 0.0, m1);
+        P->plptex(0.0, yl - 0.23, 1.0, 0.0, 0.0, "-1 is off the window");
+    }
     return plot_end(x, path, diag);
 }
 
@@ -918,6 +971,101 @@ int trike_plot_sweep_named(const trike_sweep *sw, const char *model_name, const 
         plot_abandon();
         return fail(diag, path, rd, "cannot read the sweep's points (its temporary file): the old file is kept");
     }
+    return plot_end(x, path, diag);
+}
+
+/* a circle of radius rr about (cx, cy) in world units, as a polyline of 96 segments */
+static void circle(double cx, double cy, double rx, double ry)
+{
+    PLFLT x[97], y[97];
+    for (int k = 0; k <= 96; k++) {
+        x[k] = cx + rx * cos(2.0 * M_PI * k / 96.0);
+        y[k] = cy + ry * sin(2.0 * M_PI * k / 96.0);
+    }
+    P->plline(97, x, y);
+}
+
+int trike_plot_pzmap(const trike_tf *tf, const trike_channel_info *ch, const char *path, trike_diag *diag)
+{
+    if (!tf || tf->npoles + tf->nzeros < 1)
+        return fail(diag, path, TRIKE_EINVAL, "a pole-zero map needs a pole or a zero");
+    double rmin = 0.0, rmax = 0.0, imax = 0.0;
+    for (int i = 0; i < tf->npoles + tf->nzeros; i++) {
+        const double complex l = i < tf->npoles ? tf->poles[i] : tf->zeros[i - tf->npoles];
+        if (!isfinite(creal(l)) || !isfinite(cimag(l)))
+            continue;
+        rmin = fmin(rmin, creal(l));
+        rmax = fmax(rmax, creal(l));
+        imax = fmax(imax, fabs(cimag(l)));
+    }
+    if (imax == 0.0)
+        imax = fmax(1.0, 0.3 * (rmax - rmin));
+    const double pr = 0.06 * (rmax - rmin) + 1e-9;
+    rmin -= pr;
+    rmax += pr;
+    imax *= 1.1;
+    PLFLT *x;
+    int rc = plot_begin(path, 2, &x, diag);
+    if (rc != TRIKE_OK)
+        return rc;
+    char title[256];
+    channel_title(title, sizeof title, ch, 1, "poles (x) and zeros (o): ");
+    P->pladv(0);
+    P->plschr(0, 0.9);
+    axes(0.11, 0.95, 0.12, 0.90, rmin, rmax, -imax, imax, "bcnst", "real part [1/s]", "imaginary part [rad/s]", title);
+    /* sgrid: rays of constant zeta in the left half-plane, circles of constant wn */
+    const double reach = hypot(fmax(-rmin, rmax), imax);
+    P->plcol0(15);
+    P->plschr(0, 0.55);
+    for (int z = 1; z <= 9; z++) {
+        const double zeta = z / 10.0, c = -zeta, sn = sqrt(1.0 - zeta * zeta);
+        PLFLT lx[2] = {0.0, c * reach}, ly[2] = {0.0, sn * reach}, ly2[2] = {0.0, -sn * reach};
+        P->plline(2, lx, ly);
+        P->plline(2, lx, ly2);
+        /* the label where the upper ray leaves the window (top edge or left edge) */
+        const double tt = fmin(0.93 * imax / sn, 0.93 * -rmin / zeta);
+        if (z % 2 == 1 && tt > 0.0 && c * tt >= rmin && sn * tt <= imax) {
+            char lab[16];
+            snprintf(lab, sizeof lab, "%.1f", zeta);
+            P->plcol0(1);
+            P->plptex(c * tt, sn * tt, 1.0, 0.0, 0.5, lab);
+            P->plcol0(15);
+        }
+    }
+    const double step10 = pow(10.0, floor(log10(reach / 2.0)));
+    static const double mult[3] = {1.0, 2.0, 5.0};
+    for (int dec = -1; dec <= 1; dec++)
+        for (int m = 0; m < 3; m++) {
+            const double wn = step10 * pow(10.0, dec) * mult[m];
+            if (wn > reach || wn < reach / 12.0)
+                continue;
+            circle(0.0, 0.0, wn, wn);
+            if (-wn >= rmin) { /* the label where the circle meets the negative real axis */
+                char lab[24];
+                snprintf(lab, sizeof lab, "%g", wn);
+                P->plcol0(1);
+                P->plptex(-wn, 0.02 * imax, 1.0, 0.0, 1.1, lab);
+                P->plcol0(15);
+            }
+        }
+    P->plcol0(1);
+    PLFLT ax[2] = {0.0, 0.0}, ay[2] = {-imax, imax}, rx[2] = {rmin, rmax}, ry[2] = {0.0, 0.0};
+    P->plline(2, ax, ay);
+    P->plline(2, rx, ry);
+    const double hx = 0.009 * (rmax - rmin), hy = 0.012 * 2.0 * imax;
+    P->plwidth(2.0);
+    P->plcol0(7); /* vermillion: the poles */
+    for (int i = 0; i < tf->npoles; i++)
+        if (isfinite(creal(tf->poles[i])) && isfinite(cimag(tf->poles[i])))
+            mark(creal(tf->poles[i]), cimag(tf->poles[i]), hx, hy);
+    P->plcol0(2); /* blue: the zeros */
+    for (int i = 0; i < tf->nzeros; i++)
+        if (isfinite(creal(tf->zeros[i])) && isfinite(cimag(tf->zeros[i])))
+            circle(creal(tf->zeros[i]), cimag(tf->zeros[i]), hx, hy);
+    P->plwidth(1.0);
+    P->plschr(0, 0.6);
+    P->plcol0(1);
+    P->plmtex("t", 0.5, 1.0, 1.0, "grey: constant zeta (rays) and w_n [rad/s] (circles)");
     return plot_end(x, path, diag);
 }
 

@@ -46,6 +46,14 @@ int trike_plot_bode_margins(const trike_bode *b, const trike_channel_info *ch, i
 int trike_plot_pz(const double complex *eig, int n, const double *speeds, int ns, const char *title,
                   const char *path, trike_diag *diag);
 
+/* Pole-zero map of one channel, as MATLAB's pzmap with sgrid: its poles as crosses and its
+ * zeros as circles (the minimal realization's, trike/tf.h; the modes it cannot see are not
+ * drawn), over guides of constant damping ratio (rays at zeta = 0.1 .. 0.9, labelled) and
+ * constant natural frequency (circles at 1-2-5 steps, labelled in rad/s), with the
+ * imaginary axis. The window holds every finite pole and zero. */
+struct trike_tf;
+int trike_plot_pzmap(const struct trike_tf *tf, const trike_channel_info *ch, const char *path, trike_diag *diag);
+
 /* Nyquist plot of nb (1..7) loops L(jw) = b[r].h at the speeds ch[r]: the curve for w > 0
  * (thick) and its mirror for w < 0 (thin), the critical point -1 and the unit circle, in a
  * window of radius max(1.2, min(1.1 max |L|, 5)). */
