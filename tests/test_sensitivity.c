@@ -12,6 +12,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 #include <complex.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -96,6 +97,62 @@ static void check(const char *path, const char *key, double u)
     trike_eval_free(ev);
     trike_model_free(m);
     trike_param_deriv_free(pd);
+}
+
+/* A mode the parameter does not touch has sensitivity 0, not rounding (issue 25: the bounce
+ * against the trail printed -2.06e-29 + 2.10e-29i): A = Q blockdiag(A1, A2) Q^T with dA =
+ * Q blockdiag(D1, 0) Q^T, Q orthogonal and dense, so every entry of the vectors is rounded;
+ * A2's eigenvalues get exactly 0, A1's the closed form of a 2 x 2 block. */
+static void test_untouched_mode(void **state)
+{
+    (void)state;
+    enum { N = 6 };
+    double Q[N * N];
+    ts_orthogonal(N, 7, Q);
+    /* A1 = [[-1, 2], [-2, -1]] (-1 +- 2i), D1 = [[1, 0], [0, 1]] (each eigenvalue moves by 1);
+       A2: -3 +- 5i and -7, -11 */
+    const double B[N][N] = {{-1, 2, 0, 0, 0, 0}, {-2, -1, 0, 0, 0, 0}, {0, 0, -3, 5, 0, 0},
+                            {0, 0, -5, -3, 0, 0}, {0, 0, 0, 0, -7, 0}, {0, 0, 0, 0, 0, -11}};
+    const double Db[N][N] = {{1, 0}, {0, 1}};
+    trike_mat A, dA;
+    assert_int_equal(trike_mat_alloc(&A, N, N), TRIKE_OK);
+    assert_int_equal(trike_mat_alloc(&dA, N, N), TRIKE_OK);
+    for (int i = 0; i < N; i++)
+        for (int j = 0; j < N; j++) {
+            double a = 0.0, d = 0.0;
+            for (int k = 0; k < N; k++)
+                for (int l = 0; l < N; l++) {
+                    a += Q[i + k * N] * B[k][l] * Q[j + l * N];
+                    d += Q[i + k * N] * Db[k][l] * Q[j + l * N];
+                }
+            TRIKE_MAT_AT(A, i, j) = a;
+            TRIKE_MAT_AT(dA, i, j) = d;
+        }
+    trike_modal_ws *ws;
+    trike_modes md;
+    assert_int_equal(trike_modal_ws_alloc(&ws, N), TRIKE_OK);
+    assert_int_equal(trike_modes_alloc(&md, N, N), TRIKE_OK);
+    assert_int_equal(trike_modal(&A, TRIKE_MODAL_FULL, &md, ws), TRIKE_OK);
+    double complex s[N];
+    const trike_mat *dd = &dA;
+    assert_int_equal(trike_eig_sensitivity(&md, ws, &dd, 1, s), TRIKE_OK);
+    int touched = 0;
+    for (int i = 0; i < md.count; i++) {
+        const double complex z = md.mode[i].eigenvalue;
+        if (fabs(creal(z) + 1.0) < 1e-6) { /* -1 + 2i: d lambda = 1 */
+            touched++;
+            if (!(cabs(s[i] - 1.0) <= 64 * DBL_EPSILON))
+                fail_msg("-1+2i: %.17g%+.17gi, expected 1", creal(s[i]), cimag(s[i]));
+        } else if (s[i] != 0.0) {
+            fail_msg("mode %g%+gi: %.3g%+.3gi where the parameter does not reach it", creal(z), cimag(z), creal(s[i]),
+                     cimag(s[i]));
+        }
+    }
+    assert_int_equal(touched, 1);
+    trike_modes_free(&md);
+    trike_modal_ws_free(ws);
+    trike_mat_free(&A);
+    trike_mat_free(&dA);
 }
 
 static void test_bicycle(void **state)
@@ -195,6 +252,7 @@ static void test_critical_speed(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_untouched_mode),
         cmocka_unit_test(test_bicycle),
         cmocka_unit_test(test_default_vehicle),
         cmocka_unit_test(test_tadpole),

@@ -1169,12 +1169,12 @@ int trike_plot_time(const double *t, int nt, const double *y, int p, const int *
         snprintf(t1, sizeof t1, "%s", title);
         utf8_trim(t1);
         P->plschr(0, 0.8);
-        P->plvpor(0.05, 0.95, 0.90, 0.95);
+        P->plvpor(0.05, 0.95, 0.92, 0.97);
         P->plwind(0.0, 1.0, 0.0, 1.0);
         P->plcol0(1);
         P->plptex(0.5, 0.5, 1.0, 0.0, 0.5, t1);
     }
-    const double top = 0.89, bottom = 0.08, gap = nrow > 3 ? 0.055 : 0.07, hgt = (top - bottom - gap * (nrow - 1)) / nrow;
+    const double top = 0.87, bottom = 0.08, gap = nrow > 3 ? 0.055 : 0.07, hgt = (top - bottom - gap * (nrow - 1)) / nrow;
     const double left = 0.08, right = 0.97, cgap = 0.07, wid = (right - left - cgap * (ncol - 1)) / ncol;
     for (int q = 0; q < nsel; q++) {
         const int row = q % nrow, col = q / nrow, last = row == nrow - 1 || q == nsel - 1;

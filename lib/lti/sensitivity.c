@@ -6,8 +6,15 @@
  * (Wilkinson 1965, ch. 2; Golub & Van Loan, 4th ed., section 7.2.2). The eigenvectors are
  * those the modal analysis just computed (dgeevx with balancing, in its workspace), so no
  * second decomposition is made; a defective eigenvalue (y^H x = 0) has no derivative and gets
- * NaN + NaN i. */
+ * NaN + NaN i.
+ *
+ * Rounding: the computed vectors carry errors of eps ||A|| / gap, so the product carries at
+ * least t = 16 eps ||dA||_F / |y^H x| (unit vectors, 1 / |y^H x| the eigenvalue's condition
+ * number); a real or imaginary part at or below t is rounding and is given as exactly 0. A
+ * mode the parameter does not touch (the bounce of a symmetric vehicle against the trail)
+ * printed -2.06e-29 + 2.10e-29i (issue 25). */
 #include <complex.h>
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include "lti/modal_ws.h"
@@ -51,6 +58,18 @@ int trike_eig_sensitivity(const trike_modes *modes, const trike_modal_ws *ws, co
         for (int i = 0; i < n; i++)
             yx += conj(entry(ws->vl, n, best, bpair, i)) * entry(ws->vr, n, best, bpair, i);
         for (int k = 0; k < nd; k++) {
+            double nf = 0.0, sc = 0.0; /* ||dA||_F, scaled against overflow */
+            for (int j = 0; j < n; j++)
+                for (int i = 0; i < n; i++) {
+                    const double a = fabs(TRIKE_MAT_AT(*dA[k], i, j));
+                    if (a > sc) {
+                        nf = nf * (sc / a) * (sc / a) + 1.0;
+                        sc = a;
+                    } else if (a > 0.0) {
+                        nf += (a / sc) * (a / sc);
+                    }
+                }
+            nf = sc * sqrt(nf);
             double complex s = 0.0;
             for (int j = 0; j < n; j++) {
                 const double complex xj = entry(ws->vr, n, best, bpair, j);
@@ -61,7 +80,12 @@ int trike_eig_sensitivity(const trike_modes *modes, const trike_modal_ws *ws, co
                     col += conj(entry(ws->vl, n, best, bpair, i)) * TRIKE_MAT_AT(*dA[k], i, j);
                 s += col * xj;
             }
-            out[(size_t)k * modes->count + m] = yx != 0.0 ? s / yx : NAN + I * NAN;
+            double complex d = yx != 0.0 ? s / yx : NAN + I * NAN;
+            if (yx != 0.0) {
+                const double t = 16.0 * DBL_EPSILON * nf / cabs(yx);
+                d = (fabs(creal(d)) <= t ? 0.0 : creal(d)) + I * (fabs(cimag(d)) <= t ? 0.0 : cimag(d));
+            }
+            out[(size_t)k * modes->count + m] = d;
         }
     }
     return TRIKE_OK;

@@ -37,7 +37,11 @@ static int add_crit(track *t, int b, trike_critical_kind kind, double u, double 
     c->branch = b;
     c->kind = kind;
     c->speed = u;
-    c->eigenvalue = lam;
+    /* where a real pair turns oscillatory (or back) the two eigenvalues are one double real
+       one: the imaginary part the solver gives there is its rounding, O(sqrt(eps)) of the
+       modulus for a defective pair, not a frequency (it was printed as -30.68 + 1.35e-05i:
+       issue 25) */
+    c->eigenvalue = kind == TRIKE_CRIT_REAL_TO_COMPLEX || kind == TRIKE_CRIT_COMPLEX_TO_REAL ? creal(lam) : lam;
     return TRIKE_OK;
 }
 

@@ -88,7 +88,8 @@ int trike_modal(const trike_mat *A, int flags, trike_modes *out, trike_modal_ws 
 /* d lambda = y^H dA x / (y^H x) for every mode, from the eigenvectors the last
  * trike_modal(A, TRIKE_MODAL_FULL, modes, ws) left in ws, for each of the nd derivative
  * matrices dA[k] (n x n): out[k * modes->count + i] for mode i, NaN for a defective
- * eigenvalue. TRIKE_EINVAL when that call computed no left eigenvectors, TRIKE_EDIM.
+ * eigenvalue; a real or imaginary part at or below its rounding level 16 eps ||dA||_F /
+ * |y^H x| (unit vectors) is exactly 0. TRIKE_EINVAL when that call computed no left eigenvectors, TRIKE_EDIM.
  * Allocates nothing. */
 int trike_eig_sensitivity(const trike_modes *modes, const trike_modal_ws *ws, const trike_mat *const *dA, int nd,
                           double complex *out);
