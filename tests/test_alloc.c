@@ -131,7 +131,7 @@ static int pipeline(const char *src, FILE *sink)
     const double us[5] = {1.0, 2.0, 3.0, 4.0, 5.0};
     for (int spool = 0; rc == TRIKE_OK && spool < 2; spool++) {
         trike_sweep sw = {0};
-        trike_sweep_opts so = {2, 10, 1e-12, spool};
+        trike_sweep_opts so = {2, 10, 1e-12, spool, NULL, NULL};
         rc = trike_sweep_run(m, us, 5, &so, &sw, NULL);
         for (int f = 0; rc == TRIKE_OK && f < 4; f++)
             rc = trike_io_write_sweep(&sw, (trike_format)f, sink);

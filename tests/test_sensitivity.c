@@ -193,7 +193,7 @@ static double crit_speed(const char *path, const trike_override *ov, size_t nov,
     for (int k = 0; k < NS; k++)
         u[k] = a + (b - a) * k / (NS - 1);
     trike_sweep sw;
-    trike_sweep_opts o = {1, 30, 1e-14, 0};
+    trike_sweep_opts o = {1, 30, 1e-14, 0, NULL, NULL};
     assert_int_equal(trike_sweep_run(m, u, NS, &o, &sw, NULL), TRIKE_OK);
     double us = NAN;
     for (int i = 0; i < sw.ncrit; i++)

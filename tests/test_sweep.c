@@ -43,7 +43,7 @@ static void check_bicycle(int ns)
     for (int k = 0; k < ns; k++)
         u[k] = 10.0 * k / (ns - 1);
     trike_sweep sw;
-    trike_sweep_opts o = {2, 10, 1e-12, 0};
+    trike_sweep_opts o = {2, 10, 1e-12, 0, NULL, NULL};
     assert_int_equal(trike_sweep_run(m, u, ns, &o, &sw, NULL), TRIKE_OK);
     free(u);
     const double ref[3] = {0.68428307889246, 4.29238253634111, 6.02426201538837};
@@ -160,7 +160,7 @@ static void test_threads(void **state)
     for (int k = 0; k < NS; k++)
         u[k] = 1.0 + 14.5 * k / (NS - 1);
     trike_sweep a, b;
-    trike_sweep_opts o1 = {1, 10, 1e-12, 0}, o2 = {2, 10, 1e-12, 0};
+    trike_sweep_opts o1 = {1, 10, 1e-12, 0, NULL, NULL}, o2 = {2, 10, 1e-12, 0, NULL, NULL};
     assert_int_equal(trike_sweep_run(m, u, NS, &o1, &a, NULL), TRIKE_OK);
     assert_int_equal(trike_sweep_run(m, u, NS, &o2, &b, NULL), TRIKE_OK);
     assert_int_equal(a.npts, b.npts);
@@ -465,7 +465,7 @@ static void test_spooled(void **state)
     for (int k = 0; k < NS; k++)
         u[k] = 1.0 + 19.0 * k / (NS - 1);
     trike_sweep mem, sp1, sp2;
-    trike_sweep_opts om = {2, 10, 1e-12, 0}, o1 = {1, 10, 1e-12, 1}, o2 = {2, 10, 1e-12, 1};
+    trike_sweep_opts om = {2, 10, 1e-12, 0, NULL, NULL}, o1 = {1, 10, 1e-12, 1, NULL, NULL}, o2 = {2, 10, 1e-12, 1, NULL, NULL};
     assert_int_equal(trike_sweep_run(m, u, NS, &om, &mem, NULL), TRIKE_OK);
     assert_true(mem.ncrit > 0);
     assert_int_equal(trike_sweep_run(m, u, NS, &o1, &sp1, NULL), TRIKE_OK);
@@ -596,6 +596,15 @@ static void test_shard_too_large(void **state)
     unlink(path);
 }
 
+/* a progress callback that counts its calls and keeps the last count done */
+static void count_progress(void *ctx, long done, long total)
+{
+    long *c = ctx;
+    c[0]++;
+    c[1] = done;
+    assert_true(done >= 1 && done <= total);
+}
+
 /* A map over two parameters: every grid point's critical speeds are those of a single sweep
  * of the model read with both --set overrides (the same computation: equal bit for bit), and
  * its onset of instability is the lowest speed where the single sweep has an eigenvalue with
@@ -609,7 +618,7 @@ static void test_vary_map(void **state)
     double us[30];
     for (int i = 0; i < ns; i++)
         us[i] = 1.0 + 19.0 * i / (ns - 1);
-    trike_sweep_opts so = {2, 10, 1e-12, 0};
+    trike_sweep_opts so = {2, 10, 1e-12, 0, NULL, NULL};
     trike_vary v;
     trike_diag d;
     assert_int_equal(trike_vary_run(NULL, NULL, 0, ax, 2, us, ns, &so, &v, &d), TRIKE_OK);
@@ -649,6 +658,29 @@ static void test_vary_map(void **state)
     }
     print_message("map: %d of 9 points become unstable below 20 m/s\n", unstable);
     assert_true(unstable >= 2 && unstable <= 7);
+    /* the points on 1 and 3 threads (issue 25: --vary ignored --threads): the same result, and
+       progress reported once a point, up to the total */
+    for (int th = 1; th <= 3; th += 2) {
+        trike_sweep_opts sot = {th, 10, 1e-12, 0, count_progress, NULL};
+        long calls[2] = {0, 0};
+        sot.progress_ctx = calls;
+        trike_vary w;
+        assert_int_equal(trike_vary_run(NULL, NULL, 0, ax, 2, us, ns, &sot, &w, &d), TRIKE_OK);
+        assert_true(calls[0] == 9 && calls[1] == 9);
+        assert_true(w.npts == v.npts && w.umin == v.umin && w.umax == v.umax && w.nwarn == v.nwarn);
+        assert_string_equal(w.model_name, v.model_name);
+        for (int i = 0; i < v.npts; i++) {
+            const trike_vary_point *a = &v.pt[i], *b = &w.pt[i];
+            assert_true(a->ncrit == b->ncrit && a->nunstable == b->nunstable &&
+                        (a->onset == b->onset || (isnan(a->onset) && isnan(b->onset))));
+            for (int c = 0; c < a->ncrit; c++)
+                assert_true(a->crit[c].speed == b->crit[c].speed && a->crit[c].kind == b->crit[c].kind &&
+                            a->crit[c].eigenvalue == b->crit[c].eigenvalue);
+            for (int q = 0; q < a->nunstable; q++)
+                assert_true(a->unstable[q][0] == b->unstable[q][0] && a->unstable[q][1] == b->unstable[q][1]);
+        }
+        trike_vary_free(&w);
+    }
     trike_vary_free(&v);
     /* errors: the same key twice, no axis */
     trike_vary_axis same[2] = {ax[0], ax[0]};
@@ -702,7 +734,7 @@ static void test_vary_bicycle_window(void **state)
     double us[100];
     for (int i = 0; i < 100; i++)
         us[i] = 0.1 + 9.9 * i / 99.0;
-    trike_sweep_opts so = {2, 10, 1e-12, 0};
+    trike_sweep_opts so = {2, 10, 1e-12, 0, NULL, NULL};
     trike_vary v;
     trike_diag d;
     assert_int_equal(trike_vary_run(TRIKE_TEST_DATA "/bicycle-benchmark.yaml", NULL, 0, &ax, 1, us, 100, &so, &v, &d),

@@ -2,6 +2,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 #include "cli.h"
 
@@ -14,7 +15,9 @@ static const char usage[] =
     "the nominal speed and the critical speeds; CSV and JSON give every branch.\n"
     "Default speeds: 0.5 .. 2 x nominal (or 1..20 m/s), 40 points.\n"
     "  --vary KEY=A:B:N  repeat for N values of a model parameter: critical speeds against it;\n"
-    "                    twice: a map over the grid of both (--plot: the onset of instability)\n"
+    "                    twice: a map over the grid of both (--plot: the onset of instability);\n"
+    "                    the points run on --threads, with the same result for any count\n"
+    "  --progress        the points done, on stderr (default when stderr is a terminal)\n"
     "  --shard K/N       compute part K of N of the speeds (JSON) for trike merge\n"
     "  --plot FILE.svg|png  frequency, damping ratio and root locus against speed (with --vary: the\n"
     "                    critical speeds against the parameter, or the map)\n"
@@ -42,9 +45,23 @@ static int parse_vary(const char *vary, trike_vary_axis *ax)
     return -1;
 }
 
+/* "points done/total" on stderr, rewritten in place at most ten times a second and at the end
+   (a 31 x 31 map printed nothing for 23 s: issue 25) */
+static void vary_progress(void *ctx, long done, long total)
+{
+    struct timespec *last = ctx, now;
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    const double dt = (double)(now.tv_sec - last->tv_sec) + 1e-9 * (double)(now.tv_nsec - last->tv_nsec);
+    if (done < total && dt < 0.1)
+        return;
+    *last = now;
+    fprintf(stderr, "\rtrike: sweep --vary: %ld/%ld points%s", done, total, done == total ? "\n" : "");
+    fflush(stderr);
+}
+
 /* --vary once or twice: the sweep at each value (each grid point), critical speeds against
    the parameters (trike/vary.h) */
-static int sweep_vary(cli_opts *o, const trike_vary_axis *axes, int naxes, int threads)
+static int sweep_vary(cli_opts *o, const trike_vary_axis *axes, int naxes, int threads, int progress)
 {
     if (naxes == 2 && !strcmp(axes[0].key, axes[1].key))
         return cli_fail("--vary: the two parameters are the same key '%s'", axes[0].key);
@@ -57,7 +74,12 @@ static int sweep_vary(cli_opts *o, const trike_vary_axis *axes, int naxes, int t
         if (rc != TRIKE_OK)
             return cli_fail("--speed '%s': expected a speed (8.33, 30km/h), a list (1,2,5) or a range A:B:N (N from 1 to 10^7)", o->speed);
     }
-    trike_sweep_opts so = {threads, 10, 1e-12, 0};
+    trike_sweep_opts so = {threads, 10, 1e-12, 0, NULL, NULL};
+    struct timespec last = {0, 0};
+    if (progress > 0 || (progress < 0 && !o->quiet && isatty(STDERR_FILENO))) {
+        so.progress = vary_progress;
+        so.progress_ctx = &last;
+    }
     trike_vary v;
     trike_diag d = {0};
     int rc = trike_vary_run(o->model_path, o->ov, o->nov, axes, naxes, u, nu, &so, &v, &d), code = -1;
@@ -142,7 +164,7 @@ static int critical_derivatives(cli_opts *o, const trike_model *model, const tri
 
 int cmd_sweep(int argc, char **argv)
 {
-    int threads = (int)sysconf(_SC_NPROCESSORS_ONLN);
+    int threads = (int)sysconf(_SC_NPROCESSORS_ONLN), progress = -1; /* -1: when stderr is a terminal */
     const char *shard = NULL;
     trike_vary_axis axes[TRIKE_VARY_MAX_AXES];
     int naxes = 0;
@@ -166,6 +188,10 @@ int cmd_sweep(int argc, char **argv)
             int code = parse_vary(argv[++i], &axes[naxes++]);
             if (code >= 0)
                 return code;
+            continue;
+        }
+        if (!strcmp(argv[i], "--progress")) {
+            progress = 1;
             continue;
         }
         if (!strcmp(argv[i], "--shard") && i + 1 < argc) {
@@ -194,7 +220,7 @@ int cmd_sweep(int argc, char **argv)
     if (naxes && shard)
         return cli_fail("sweep: --shard goes with a plain sweep, not with --vary");
     if (naxes)
-        return sweep_vary(&o, axes, naxes, threads);
+        return sweep_vary(&o, axes, naxes, threads, progress);
     int shard_k = 0, shard_n = 0;
     if (shard) {
         char *end;
@@ -226,7 +252,7 @@ int cmd_sweep(int argc, char **argv)
         for (int i = 0; i < nu; i++)
             u[i] = a + (b - a) * i / (nu - 1);
     }
-    trike_sweep_opts so = {threads, 10, 1e-12, 1};
+    trike_sweep_opts so = {threads, 10, 1e-12, 1, NULL, NULL};
     trike_diag d = {0};
     int first = 0, last = nu - 1;
     if (shard_n) {

@@ -1,6 +1,7 @@
 /* Critical speeds against one or two model parameters (trike/vary.h): the sweep at each
  * point of a grid of --set values, and its writers. */
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -59,7 +60,7 @@ static int point(const char *text, size_t len, const char *name, const trike_ove
         speeds = own;
     }
     trike_sweep sw = {0};
-    trike_sweep_opts so = {1, 10, 1e-12, 0};
+    trike_sweep_opts so = {1, 10, 1e-12, 0, NULL, NULL};
     if (opts)
         so = *opts;
     so.spool = 0; /* the eigenvalues are read below from sw.eig */
@@ -116,6 +117,101 @@ static int point(const char *text, size_t len, const char *name, const trike_ove
     return rc;
 }
 
+/* the grid's points shared by the workers of trike_vary_run */
+typedef struct {
+    const char *text, *name;
+    size_t len;
+    const trike_override *ov;
+    size_t nov;
+    const trike_vary_axis *axes;
+    int naxes;
+    const double *speeds;
+    int ns;
+    trike_sweep_opts so; /* each point's sweep: one thread, no progress */
+    trike_vary *out;
+    void (*progress)(void *ctx, long done, long total);
+    void *progress_ctx;
+    pthread_mutex_t lock;
+    int next, done, stop_at; /* under lock: the next point to take; points past stop_at are skipped */
+    int err_at, err_rc;      /* the lowest failing point, its status and diagnostic */
+    trike_diag err_diag;
+    int nwarn, warn_at;      /* the warnings over the points; the lowest point's first */
+    trike_diag warn_diag;
+} vary_job;
+
+/* point i of the grid: its values, its overrides, its sweep; errors and the first warning
+   named with the point */
+static int vary_point(vary_job *j, int i, trike_override *all, int *nwarn, trike_diag *warning, trike_diag *diag)
+{
+    const trike_vary_axis *axes = j->axes;
+    const int naxes = j->naxes;
+    trike_vary_point *pt = &j->out->pt[i];
+    char val[TRIKE_VARY_MAX_AXES][32];
+    for (int k = 0, rest = i; k < naxes; k++) {
+        /* the first axis slowest: i = i0 n1 + i1 */
+        const int stride = k + 1 < naxes ? axes[k + 1].n : 1, ik = rest / stride;
+        rest -= ik * stride;
+        pt->value[k] = trike_vary_value(&axes[k], ik);
+        trike_dtoa(pt->value[k], val[k]);
+        all[j->nov + k] = (trike_override){axes[k].key, val[k]};
+    }
+    pt->umin_ = INFINITY;
+    pt->umax_ = -INFINITY;
+    char name_buf[128] = "x"; /* only point 0 names the model and the units */
+    char units_buf[TRIKE_VARY_MAX_AXES][32];
+    *nwarn = 0;
+    int rc = point(j->text, j->len, j->name, all, j->nov + (size_t)naxes, j->speeds, j->ns, &j->so, pt, &pt->umin_,
+                   &pt->umax_, nwarn, warning, i == 0 ? j->out->model_name : name_buf, axes, naxes,
+                   i == 0 ? j->out->unit : units_buf, diag);
+    trike_diag *named = rc != TRIKE_OK ? diag : *nwarn > 0 ? warning : NULL;
+    if (named) { /* which point */
+        char where[360];
+        if (naxes == 1)
+            snprintf(where, sizeof where, " (at %s=%s)", axes[0].key, val[0]);
+        else
+            snprintf(where, sizeof where, " (at %s=%s, %s=%s)", axes[0].key, val[0], axes[1].key, val[1]);
+        size_t ml = strlen(named->message);
+        snprintf(named->message + ml, sizeof named->message - ml, "%s", where);
+    }
+    return rc;
+}
+
+static void *vary_worker(void *arg)
+{
+    vary_job *j = arg;
+    trike_override *all = malloc((j->nov + TRIKE_VARY_MAX_AXES) * sizeof *all);
+    if (all && j->nov)
+        memcpy(all, j->ov, j->nov * sizeof *all);
+    for (;;) {
+        pthread_mutex_lock(&j->lock);
+        const int i = j->next < j->stop_at ? j->next++ : -1;
+        pthread_mutex_unlock(&j->lock);
+        if (i < 0)
+            break;
+        trike_diag d = {0}, w = {0};
+        int nw = 0;
+        const int rc = all ? vary_point(j, i, all, &nw, &w, &d) : TRIKE_ENOMEM;
+        pthread_mutex_lock(&j->lock);
+        if (rc != TRIKE_OK && i < j->err_at) {
+            j->err_at = i;
+            j->err_rc = rc;
+            j->err_diag = d;
+            j->stop_at = i; /* the points before it still finish: the error is the lowest one's */
+        }
+        j->nwarn += nw;
+        if (nw > 0 && i < j->warn_at) {
+            j->warn_at = i;
+            j->warn_diag = w;
+        }
+        j->done++;
+        if (j->progress && rc == TRIKE_OK)
+            j->progress(j->progress_ctx, j->done, j->out->npts);
+        pthread_mutex_unlock(&j->lock);
+    }
+    free(all);
+    return NULL;
+}
+
 int trike_vary_run(const char *path, const trike_override *ov, size_t nov, const trike_vary_axis *axes, int naxes,
                    const double *speeds, int ns, const trike_sweep_opts *opts, trike_vary *out, trike_diag *diag)
 {
@@ -136,16 +232,12 @@ int trike_vary_run(const char *path, const trike_override *ov, size_t nov, const
     out->naxes = naxes;
     out->umin = INFINITY;
     out->umax = -INFINITY;
-    trike_override *all = malloc((nov + TRIKE_VARY_MAX_AXES) * sizeof *all);
     out->pt = calloc((size_t)npts, sizeof *out->pt);
-    if (!all || !out->pt) {
-        free(all);
+    if (!out->pt) {
         trike_vary_free(out);
         return TRIKE_ENOMEM;
     }
     out->npts = (int)npts;
-    if (nov)
-        memcpy(all, ov, nov * sizeof *all);
     /* the model's text, read once (a pipe or standard input can be read only once) */
     char *own = NULL;
     const char *text = trike_model_default_text(), *name = "<default>";
@@ -159,45 +251,51 @@ int trike_vary_run(const char *path, const trike_override *ov, size_t nov, const
                 diag->line = diag->column = 0;
                 snprintf(diag->message, sizeof diag->message, "%s", msg);
             }
-            free(all);
             trike_vary_free(out);
             return rrc;
         }
         text = own;
         name = path;
     }
-    char val[TRIKE_VARY_MAX_AXES][32];
-    int rc = TRIKE_OK;
-    for (int i = 0; rc == TRIKE_OK && i < out->npts; i++) {
-        trike_vary_point *pt = &out->pt[i];
-        for (int k = 0, rest = i; k < naxes; k++) {
-            /* the first axis slowest: i = i0 n1 + i1 */
-            const int stride = k + 1 < naxes ? axes[k + 1].n : 1, ik = rest / stride;
-            rest -= ik * stride;
-            pt->value[k] = trike_vary_value(&axes[k], ik);
-            trike_dtoa(pt->value[k], val[k]);
-            all[nov + k] = (trike_override){axes[k].key, val[k]};
-        }
-        const int had = out->nwarn;
-        rc = point(text, len, name, all, nov + (size_t)naxes, speeds, ns, opts, pt, &out->umin, &out->umax,
-                   &out->nwarn, &out->warning, out->model_name, axes, naxes, out->unit, diag);
-        trike_diag *named = rc != TRIKE_OK ? diag : had == 0 && out->nwarn > 0 ? &out->warning : NULL;
-        if (named) { /* which point */
-            char where[360];
-            if (naxes == 1)
-                snprintf(where, sizeof where, " (at %s=%s)", axes[0].key, val[0]);
-            else
-                snprintf(where, sizeof where, " (at %s=%s, %s=%s)", axes[0].key, val[0], axes[1].key, val[1]);
-            size_t ml = strlen(named->message);
-            snprintf(named->message + ml, sizeof named->message - ml, "%s", where);
-        }
+    /* the points on opts->threads workers, each point's sweep on one thread: a 20-speed sweep
+       gains nothing from more, and --vary ran on one core whatever --threads said (issue 25).
+       Every point's result goes to its own slot, and the error and the warning reported are
+       the lowest point's, so the result is the same for any number of threads. */
+    vary_job job = {.text = text, .len = len, .name = name, .ov = ov, .nov = nov, .axes = axes, .naxes = naxes,
+                    .speeds = speeds, .ns = ns, .out = out, .stop_at = out->npts, .err_at = out->npts,
+                    .warn_at = out->npts};
+    job.so = opts ? *opts : (trike_sweep_opts){1, 10, 1e-12, 0, NULL, NULL};
+    const int nthreads = job.so.threads < 1 ? 1 : job.so.threads > out->npts ? out->npts : job.so.threads;
+    job.so.threads = 1;
+    job.so.progress = NULL;
+    job.progress = opts ? opts->progress : NULL;
+    job.progress_ctx = opts ? opts->progress_ctx : NULL;
+    pthread_mutex_init(&job.lock, NULL);
+    pthread_t tid[64];
+    int started = 0;
+    for (; started < nthreads - 1 && started < 64; started++)
+        if (pthread_create(&tid[started], NULL, vary_worker, &job) != 0)
+            break; /* fewer workers: the same result */
+    vary_worker(&job);
+    for (int t = 0; t < started; t++)
+        pthread_join(tid[t], NULL);
+    pthread_mutex_destroy(&job.lock);
+    int rc = job.err_at < out->npts ? job.err_rc : TRIKE_OK;
+    if (rc != TRIKE_OK && diag)
+        *diag = job.err_diag;
+    for (int i = 0; i < out->npts && rc == TRIKE_OK; i++) {
+        out->umin = fmin(out->umin, out->pt[i].umin_);
+        out->umax = fmax(out->umax, out->pt[i].umax_);
     }
-    free(all);
+    out->nwarn = job.nwarn;
+    if (job.warn_at < out->npts)
+        out->warning = job.warn_diag;
     free(own);
     if (rc != TRIKE_OK)
         trike_vary_free(out);
     return rc;
 }
+
 
 static int write_json(const trike_vary *v, FILE *fp)
 {

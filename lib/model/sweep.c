@@ -240,7 +240,7 @@ int trike_sweep_run_range(const trike_model *model, const double *speeds, int ns
                           trike_diag *diag)
 {
     memset(out, 0, sizeof *out);
-    trike_sweep_opts o = {1, 10, 1e-12, 0};
+    trike_sweep_opts o = {1, 10, 1e-12, 0, NULL, NULL};
     if (opts) {
         o = *opts;
         if (o.threads < 1)

@@ -60,7 +60,7 @@ int main(int argc, char **argv)
     for (int th = 1; th <= 2; th++)
         for (int r = 0; r < R; r++) {
             trike_sweep sw;
-            trike_sweep_opts o = {th, 10, 1e-12, 0};
+            trike_sweep_opts o = {th, 10, 1e-12, 0, NULL, NULL};
             double t0 = now();
             if (trike_sweep_run(m, u, N, &o, &sw, NULL) != TRIKE_OK)
                 return 3;

@@ -59,6 +59,10 @@ typedef struct trike_sweep_opts {
                         does not grow with the number of speeds; speeds and eig are then NULL
                         and the points are read with trike_sweep_points / trike_sweep_branch.
                         0 (default): they are kept in speeds and eig. */
+    /* trike_vary_run: called as grid points finish, with the count done and the total, one
+       call at a time (from the worker threads, under a lock); NULL: none */
+    void (*progress)(void *ctx, long done, long total);
+    void *progress_ctx;
 } trike_sweep_opts;
 
 struct trike_sweep_store;

@@ -41,6 +41,7 @@ typedef struct trike_vary_point {
                               critical speeds that bound them; owned */
     double onset;         /* m/s: the lowest speed swept at which a mode is unstable (the lowest
                              speed itself when one is there); NAN when none is */
+    double umin_, umax_;  /* private: the speeds this point swept */
 } trike_vary_point;
 
 typedef struct trike_vary {
