@@ -103,6 +103,36 @@ static void test_missing_and_new(void **state)
     x = read_all(path);
     assert_non_null(strstr(x, "abs: 0.001"));
     assert_non_null(strstr(x, "frequency_hz: 1.2363033814832238"));
+    /* --update --prune drops the MISSING rows, in block and in flow layout, and keeps the
+       comments and the other rows where they stand (issue 25: they could not be dropped, and
+       --update kept failing on them) */
+    static const char *const layouts[2] = {
+        "format: trike-check/1  # ride modes\nmodel: golden-car.yaml\nreport_new_modes: false\nmodes:\n"
+        "  # the body\n"
+        "  - speed: 22.22\n    label: bounce   # keep\n    frequency_hz: 1.1\n    damping: 0.3\n"
+        "  - speed: 22.22\n    label: wobble\n    frequency_hz: 5.5  # gone\n    damping: 0.05\n"
+        "# the end\n",
+        "format: trike-check/1  # ride modes\nmodel: golden-car.yaml\nreport_new_modes: false\nmodes:\n"
+        "  # the body\n"
+        "  - {speed: 22.22, label: wobble, frequency_hz: 5.5, damping: 0.05}\n"
+        "  - {speed: 22.22, label: bounce, frequency_hz: 1.1, damping: 0.3}   # keep\n"
+        "# the end\n"};
+    for (int l = 0; l < 2; l++) {
+        write_file(path, layouts[l]);
+        const char *u1[] = {"check", path, "--update", NULL};
+        assert_int_equal(run(u1), 1); /* MISSING stays: the baseline needs it gone */
+        x = read_all(path);
+        assert_non_null(strstr(x, "wobble"));
+        const char *u2[] = {"check", path, "--prune", NULL};
+        assert_int_equal(run(u2), 2);
+        const char *u3[] = {"check", path, "--update", "--prune", NULL};
+        assert_int_equal(run(u3), 0);
+        x = read_all(path);
+        if (strstr(x, "wobble") || !strstr(x, "# ride modes") || !strstr(x, "# the body") || !strstr(x, "# keep") ||
+            !strstr(x, "# the end") || !strstr(x, "1.2363033814832238"))
+            fail_msg("layout %d: pruned baseline:\n%s", l, x);
+        assert_int_equal(run(a3), 0);
+    }
     unlink(path);
     unlink(model);
     unlink(junit);

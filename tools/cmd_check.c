@@ -7,14 +7,15 @@
 #include "cli.h"
 
 static const char usage[] =
-    "usage: trike check BASELINE.yaml [--junit FILE] [--update] [--format ...] [-o FILE] [--set KEY=VALUE]\n"
+    "usage: trike check BASELINE.yaml [--junit FILE] [--update [--prune]] [--format ...] [-o FILE] [--set KEY=VALUE]\n"
     "       trike check --init [MODEL.yaml] [--speeds U1,U2,...] [-o BASELINE.yaml]\n"
     "Recomputes the baseline's modes (matched by shape and eigenvalue, or by label where the\n"
     "baseline records no shapes), critical speeds and margins and compares them with their\n"
     "tolerances. Exit 0 when all hold, 1 when any does not (or a mode disappeared or\n"
     "appeared), 2 for a malformed baseline or model. --update edits the expected values where\n"
-    "they stand (comments, layout and tolerances kept); --init writes a new baseline for a\n"
-    "model with default tolerances.\n";
+    "they stand (comments, layout and tolerances kept), and with --prune leaves out the rows\n"
+    "that are MISSING (a mode or critical speed the model no longer has); --init writes a new\n"
+    "baseline for a model with default tolerances.\n";
 
 /* the model's path relative to the directory of the baseline being written (baselines refer
  * to their model relative to themselves) */
@@ -47,12 +48,12 @@ static void relative_ref(const char *model, const char *baseline, char *out, siz
     strncat(out, m + common + 1, size - strlen(out) - 1);
 }
 
-/* rows --update cannot carry over: a baseline mode not found (MISSING), a mode not in the
-   baseline (NEW); the baseline needs --init again */
-static int unmatched(const trike_check_result *res)
+/* rows --update cannot carry over: a baseline mode not found (MISSING, unless --prune left
+   it out), a mode not in the baseline (NEW); the baseline needs --init again */
+static int unmatched(const trike_check_result *res, int prune)
 {
     for (int i = 0; i < res->nrows; i++)
-        if (res->rows[i].status == TRIKE_CHECK_MISSING || res->rows[i].status == TRIKE_CHECK_NEW)
+        if ((res->rows[i].status == TRIKE_CHECK_MISSING && !prune) || res->rows[i].status == TRIKE_CHECK_NEW)
             return 1;
     return 0;
 }
@@ -60,7 +61,7 @@ static int unmatched(const trike_check_result *res)
 int cmd_check(int argc, char **argv)
 {
     const char *junit = NULL;
-    int init = 0, update = 0, k = 1;
+    int init = 0, update = 0, prune = 0, k = 1;
     char *args[256];
     args[0] = argv[0];
     for (int i = 1; i < argc; i++) {
@@ -72,6 +73,8 @@ int cmd_check(int argc, char **argv)
             init = 1;
         else if (!strcmp(argv[i], "--update"))
             update = 1;
+        else if (!strcmp(argv[i], "--prune"))
+            prune = 1;
         else
             args[k++] = argv[i];
     }
@@ -125,7 +128,9 @@ int cmd_check(int argc, char **argv)
             return code;
         up = uo.out;
     }
-    int rc = trike_check_run(o.model_path, o.ov, o.nov, &res, up, &d);
+    if (prune && !update)
+        return cli_fail("check: --prune goes with --update (it leaves the MISSING rows out of the rewritten baseline)");
+    int rc = trike_check_run_flags(o.model_path, o.ov, o.nov, &res, up, prune ? TRIKE_CHECK_PRUNE : 0, &d);
     if (up) {
         const int ucode = cli_close_output(&uo, rc == TRIKE_OK ? EXIT_OK : EXIT_USAGE);
         if (rc == TRIKE_OK && ucode != EXIT_OK) {
@@ -140,7 +145,7 @@ int cmd_check(int argc, char **argv)
         if (rc == TRIKE_EIO && ferror(o.out)) /* a failed write: reported by the close, exit 3 */
             code = cli_close_output(&o, EXIT_OK);
         else
-            code = cli_close_output(&o, rc == TRIKE_OK ? (res.nfail && (!update || unmatched(&res)) ? EXIT_CHECK : EXIT_OK)
+            code = cli_close_output(&o, rc == TRIKE_OK ? (res.nfail && (!update || unmatched(&res, prune)) ? EXIT_CHECK : EXIT_OK)
                                                        : cli_fail("check: %s", trike_strerror(rc)));
     }
     if (junit) {

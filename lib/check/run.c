@@ -95,6 +95,7 @@ static int modes_at(const trike_model *model, trike_baseline *b, int first, at_s
         if (k < 0) {
             snprintf(name, sizeof name, "%s at %g m/s: mode missing", m->label, u);
             rc = add_row(out, name, m->f, NAN, NAN, TRIKE_CHECK_MISSING);
+            m->drop = b->prune;
             continue;
         }
         w->used[k] = 1;
@@ -179,6 +180,7 @@ static int check_crits(const trike_model *model, trike_baseline *b, trike_check_
         if (best < 0) {
             snprintf(name, sizeof name, "%s: %s: critical speed missing", c->label, what);
             rc = add_row(out, name, c->speed, NAN, NAN, TRIKE_CHECK_MISSING);
+            c->drop = b->prune;
             continue;
         }
         used[best] = 1;
@@ -244,11 +246,18 @@ static int check_margins(const trike_model *model, trike_baseline *b, const char
 int trike_check_run(const char *path, const trike_override *ov, size_t nov, trike_check_result *out, FILE *update,
                     trike_diag *diag)
 {
+    return trike_check_run_flags(path, ov, nov, out, update, 0, diag);
+}
+
+int trike_check_run_flags(const char *path, const trike_override *ov, size_t nov, trike_check_result *out,
+                          FILE *update, unsigned flags, trike_diag *diag)
+{
     memset(out, 0, sizeof *out);
     trike_baseline b;
     int rc = trike_baseline_read(path, &b, diag);
     if (rc != TRIKE_OK)
         return rc;
+    b.prune = update && (flags & TRIKE_CHECK_PRUNE);
     /* the baseline's overrides, then the caller's, which the update records */
     const size_t nset_read = b.nset;
     for (size_t i = 0; rc == TRIKE_OK && i < nov; i++)

@@ -540,9 +540,14 @@ static void text_new(const trike_baseline *b, sbuf *s)
     puts_(s, "tolerances:\n");
     for (int q = 0; q < TRIKE_BL_NQ; q++)
         put_tol(s, 2, trike_bl_qname[q], &b->def[q]);
-    puts_(s, b->nm ? "modes:\n" : "modes: []\n");
+    int kept = 0;
+    for (int i = 0; i < b->nm; i++)
+        kept += !b->m[i].drop;
+    puts_(s, kept ? "modes:\n" : "modes: []\n");
     for (int i = 0; i < b->nm; i++) {
         const trike_bl_mode *m = &b->m[i];
+        if (m->drop)
+            continue;
         puts_(s, "- ");
         line_num(s, 0, "speed", m->speed);
         line_str(s, 2, "label", m->label);
@@ -559,20 +564,30 @@ static void text_new(const trike_baseline *b, sbuf *s)
             puts_(s, "\n");
         }
     }
-    if (b->nc)
+    kept = 0;
+    for (int i = 0; i < b->nc; i++)
+        kept += !b->c[i].drop;
+    if (kept)
         puts_(s, "critical_speeds:\n");
     for (int i = 0; i < b->nc; i++) {
         const trike_bl_crit *c = &b->c[i];
+        if (c->drop)
+            continue;
         puts_(s, "- ");
         line_str(s, 0, "label", c->label);
         line_str(s, 2, "kind", c->kind);
         line_num(s, 2, "speed", c->speed);
         if (c->ts.given) put_tol(s, 2, "tolerance", &c->ts);
     }
-    if (b->ng)
+    kept = 0;
+    for (int i = 0; i < b->ng; i++)
+        kept += !b->g[i].drop;
+    if (kept)
         puts_(s, "margins:\n");
     for (int i = 0; i < b->ng; i++) {
         const trike_bl_margin *g = &b->g[i];
+        if (g->drop)
+            continue;
         puts_(s, "- ");
         line_str(s, 0, "input", g->input);
         line_str(s, 2, "output", g->output);
@@ -797,6 +812,40 @@ static int same_shape(const trike_bl_shape *a, const trike_bl_shape *b)
 }
 
 /* the edits that make the file say b */
+/* Deletes a row of a block sequence ("- speed: 5" and its lines, or "- {speed: 5, ...}"),
+ * with its line end and a comment on its last line; any other layout (a flow sequence) makes
+ * the editor fail, and the file is written new. */
+static void drop_row(editor *ed, struct fy_node *row)
+{
+    struct fy_node_pair *p = row && fy_node_is_mapping(row) ? fy_node_mapping_get_by_index(row, 0) : NULL;
+    struct fy_token *t = p ? fy_node_get_scalar_token(fy_node_pair_key(p)) : NULL;
+    const struct fy_mark *sm = t ? fy_token_start_mark(t) : NULL;
+    size_t end = node_end(ed, row);
+    if (!sm || end == (size_t)-1 || sm->input_pos > ed->len) {
+        ed->failed = 1;
+        return;
+    }
+    size_t ls = sm->input_pos;
+    while (ls > 0 && ed->buf[ls - 1] != '\n')
+        ls--;
+    int dash = 0; /* the line before the first key: blanks, one '-', a '{' at most */
+    for (size_t i = ls; i < sm->input_pos; i++) {
+        const char c = ed->buf[i];
+        if (c == '-' && !dash)
+            dash = 1;
+        else if (c != ' ' && c != '\t' && !(c == '{' && dash))
+            dash = -1;
+    }
+    if (dash != 1) {
+        ed->failed = 1;
+        return;
+    }
+    while (end < ed->len && ed->buf[end] != '\n')
+        end++;
+    sbuf none = {0};
+    add_edit(ed, ls, end < ed->len ? end + 1 : end, &none);
+}
+
 static void plan(editor *ed, const trike_baseline *b, const trike_baseline *was, size_t nset_read)
 {
     struct fy_node *root = b->y.root;
@@ -810,6 +859,10 @@ static void plan(editor *ed, const trike_baseline *b, const trike_baseline *was,
     }
     for (int i = 0; i < b->nm; i++) {
         const trike_bl_mode *m = &b->m[i], *o = &was->m[i];
+        if (m->drop) {
+            drop_row(ed, m->node);
+            continue;
+        }
         if (strcmp(m->label, o->label)) {
             sbuf s = {0};
             put_quoted(&s, m->label);
@@ -830,12 +883,18 @@ static void plan(editor *ed, const trike_baseline *b, const trike_baseline *was,
         }
     }
     for (int i = 0; i < b->nc; i++)
-        if (!same_num(b->c[i].speed, was->c[i].speed)) {
+        if (b->c[i].drop)
+            drop_row(ed, b->c[i].node);
+        else if (!same_num(b->c[i].speed, was->c[i].speed)) {
             sbuf s = num_text(b->c[i].speed);
             replace_scalar(ed, trike_yaml_get(b->c[i].node, "speed", NULL), &s);
         }
     for (int i = 0; i < b->ng; i++) {
         const trike_bl_margin *g = &b->g[i], *o = &was->g[i];
+        if (g->drop) {
+            drop_row(ed, g->node);
+            continue;
+        }
         if (g->has_gm && !same_num(g->gm, o->gm)) {
             sbuf s = {0};
             put_margin(&s, g->gm);
@@ -884,22 +943,39 @@ static int same_set(const trike_baseline *a, const trike_baseline *b)
 /* b2 (the edited text read back) says what b says */
 static int same(const trike_baseline *b, const trike_baseline *b2)
 {
+    int nm = 0, nc = 0, ng = 0; /* b's rows the update keeps */
+    for (int i = 0; i < b->nm; i++)
+        nm += !b->m[i].drop;
+    for (int i = 0; i < b->nc; i++)
+        nc += !b->c[i].drop;
+    for (int i = 0; i < b->ng; i++)
+        ng += !b->g[i].drop;
     int ok = !strcmp(b->model_ref, b2->model_ref) && same_set(b, b2) && b->has_sweep == b2->has_sweep &&
-             b->report_new == b2->report_new && b->nm == b2->nm && b->nc == b2->nc && b->ng == b2->ng;
+             b->report_new == b2->report_new && nm == b2->nm && nc == b2->nc && ng == b2->ng;
     if (ok && b->has_sweep)
         ok = b->from == b2->from && b->to == b2->to && b->points == b2->points;
     for (int q = 0; ok && q < TRIKE_BL_NQ; q++)
         ok = same_tol(&b->def[q], &b2->def[q]);
-    for (int i = 0; ok && i < b->nm; i++) {
-        const trike_bl_mode *m = &b->m[i], *n = &b2->m[i];
+    for (int i = 0, j = 0; ok && i < b->nm; i++) {
+        const trike_bl_mode *m = &b->m[i];
+        if (m->drop)
+            continue;
+        const trike_bl_mode *n = &b2->m[j++];
         ok = m->speed == n->speed && same_num(m->f, n->f) && same_num(m->z, n->z) && !strcmp(m->label, n->label) &&
              same_tol(&m->tf, &n->tf) && same_tol(&m->tz, &n->tz) && same_shape(&m->shape, &n->shape);
     }
-    for (int i = 0; ok && i < b->nc; i++)
-        ok = !strcmp(b->c[i].label, b2->c[i].label) && !strcmp(b->c[i].kind, b2->c[i].kind) &&
-             same_num(b->c[i].speed, b2->c[i].speed) && same_tol(&b->c[i].ts, &b2->c[i].ts);
-    for (int i = 0; ok && i < b->ng; i++) {
-        const trike_bl_margin *g = &b->g[i], *h = &b2->g[i];
+    for (int i = 0, j = 0; ok && i < b->nc; i++) {
+        if (b->c[i].drop)
+            continue;
+        const trike_bl_crit *c = &b->c[i], *d = &b2->c[j++];
+        ok = !strcmp(c->label, d->label) && !strcmp(c->kind, d->kind) && same_num(c->speed, d->speed) &&
+             same_tol(&c->ts, &d->ts);
+    }
+    for (int i = 0, j = 0; ok && i < b->ng; i++) {
+        const trike_bl_margin *g = &b->g[i];
+        if (g->drop)
+            continue;
+        const trike_bl_margin *h = &b2->g[j++];
         ok = !strcmp(g->input, h->input) && !strcmp(g->output, h->output) && g->speed == h->speed &&
              g->has_gm == h->has_gm && g->has_pm == h->has_pm && (!g->has_gm || same_num(g->gm, h->gm)) &&
              (!g->has_pm || same_num(g->pm, h->pm)) && same_tol(&g->tg, &h->tg) && same_tol(&g->tp, &h->tp);

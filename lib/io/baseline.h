@@ -32,6 +32,7 @@ typedef struct trike_bl_mode {
     trike_bl_shape shape; /* n = 0: none recorded */
     trike_bl_tol tf, tz;
     struct fy_node *node; /* the row, while the file is open */
+    int drop;             /* the update leaves the row out (check --update --prune: MISSING) */
 } trike_bl_mode;
 
 typedef struct trike_bl_crit {
@@ -39,6 +40,7 @@ typedef struct trike_bl_crit {
     double speed;
     trike_bl_tol ts;
     struct fy_node *node;
+    int drop;
 } trike_bl_crit;
 
 typedef struct trike_bl_margin {
@@ -47,6 +49,7 @@ typedef struct trike_bl_margin {
     int has_gm, has_pm;
     trike_bl_tol tg, tp;
     struct fy_node *node;
+    int drop;
 } trike_bl_margin;
 
 enum { TRIKE_BL_FREQ, TRIKE_BL_DAMP, TRIKE_BL_SPEED, TRIKE_BL_GM, TRIKE_BL_PM, TRIKE_BL_NQ };
@@ -68,6 +71,7 @@ typedef struct trike_baseline {
     trike_bl_crit *c;
     trike_bl_margin *g;
     int open; /* y holds the parsed file (for trike_baseline_update) */
+    int prune; /* trike_check_run_flags: MISSING rows are marked drop */
     trike_yaml y;
 } trike_baseline;
 

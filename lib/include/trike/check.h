@@ -48,6 +48,12 @@ typedef struct trike_check_result {
  * labels of renamed modes, each mode's shape, and ov recorded under set. */
 int trike_check_run(const char *baseline, const trike_override *ov, size_t nov,
                     trike_check_result *out, FILE *update, trike_diag *diag);
+/* The same with flags: TRIKE_CHECK_PRUNE leaves the rows that are MISSING (a mode or a
+ * critical speed the model no longer has) out of the updated baseline, the other rows and
+ * the comments where they stand (check --update --prune). */
+#define TRIKE_CHECK_PRUNE 1u
+int trike_check_run_flags(const char *baseline, const trike_override *ov, size_t nov, trike_check_result *out,
+                          FILE *update, unsigned flags, trike_diag *diag);
 void trike_check_free(trike_check_result *res);
 
 /* Writes a baseline for model (referred to in the file as model_ref) with every mode at the
