@@ -749,6 +749,8 @@ static void test_suggestions(void **state)
     assert_null(trike_closest("zzzzzz", (const char *const[]){"modes", "sweep", NULL}, -1));
 }
 
+static int svg_texts(const char *path, char *out, size_t cap, int *outside, long *bytes);
+
 /* Issue 25's small surprises, each as it was met: a bad --plot name refused before the table
  * is printed; -o m.yaml refused (it wrote a text table); --freq 5.57 echoed as 5.57, not
  * 5.570000000000001; a model on stdin named <stdin> in errors; a model piped to a command
@@ -780,6 +782,24 @@ static void test_face_value(void **state)
     assert_non_null(strstr(out, "\"overshoot_pct\": null"));
     assert_non_null(strstr(out, "\"peak\": null"));
     assert_non_null(strstr(out, "\"reason\": \"unstable: poles at 2.68"));
+    /* a channel like s^2 starts at +180 deg, as MATLAB's bode (it ran -180 -> -450: item 7) */
+    const char *q1[] = {"bode", TRIKE_EXAMPLES "/quarter-car.yaml", "--input", "road", "--output", "body_acc",
+                        "--freq", "0.01", "-f", "csv", NULL};
+    assert_int_equal(run(q1), 0);
+    const char *row = strchr(out, '\n') + 1, *ph = strrchr(row, ',') + 1;
+    if (!(strtod(ph, NULL) > 179.0 && strtod(ph, NULL) <= 180.0))
+        fail_msg("quarter car road -> body_acc at 0.01 Hz: phase %s", ph);
+    /* tf --plot: the pole-zero map with its guides (deliverable) */
+    const char *z1[] = {"tf", "--input", "T_steer", "--output", "yaw_rate", "--plot", "/tmp/trike-face-pz.svg", "-o",
+                        "/dev/null", NULL};
+    assert_int_equal(run(z1), 0);
+    static char ztexts[1 << 14];
+    int zout;
+    long zbytes;
+    svg_texts("/tmp/trike-face-pz.svg", ztexts, sizeof ztexts, &zout, &zbytes);
+    assert_non_null(strstr(ztexts, "grey: constant zeta (rays) and w_n [rad/s] (circles)"));
+    assert_non_null(strstr(ztexts, "\n0.5\n"));
+    unlink("/tmp/trike-face-pz.svg");
     /* margins (item 3): the headline is MATLAB's, the phase margin closest to 0 deg; the automatic
      * Bode grid reaches past every crossing; a loop's header names its law, and a phase that
      * reaches -180 deg only at w = inf is said so */
@@ -1038,6 +1058,14 @@ static void test_sweep_svg(void **state)
             fail_msg("the sweep SVG lacks the text '%s'", want[i] + 1);
     assert_int_equal(outside, 0);
     assert_true(bytes < 500000);
+    /* the bicycle's capsize, a real mode unstable above 6.02 m/s, is in the real-part pane and
+       its legend (issue 25 item 5: only oscillatory branches were drawn) */
+    const char *b[] = {"sweep", TRIKE_TEST_DATA "/bicycle-benchmark.yaml", "--speeds", "0:10:101", "--plot", svg, "-o",
+                       "/dev/null", NULL};
+    assert_int_equal(run(b), 0);
+    svg_texts(svg, texts, sizeof texts, &outside, &bytes);
+    if (!strstr(texts, "\nreal parts (> 0: unstable), sign changes dashed\n") || !strstr(texts, "\nroll (real)\n"))
+        fail_msg("the bicycle's sweep SVG lacks the real-part pane or its real modes:\n%s", texts);
     unlink(svg);
 }
 
