@@ -85,6 +85,8 @@ static void check_crossing(const char *what, const char *label, const trike_ss *
  * are picked as MATLAB's margin picks (issue 25), which can differ from Octave's where there
  * are several: the listed crossing nearest Octave's frequency is checked against it, and the
  * headline against the rule on the whole list. */
+static int picked_otherwise;
+
 static void check_listed(const char *what, const char *label, const trike_ss *sys, int in, int out,
                          const trike_margins *mg, int phase, double ref, double wr)
 {
@@ -97,6 +99,8 @@ static void check_listed(const char *what, const char *label, const trike_ss *sy
     if (near < 0)
         fail_msg("%s: no %s crossing where Octave has %.17g at %.17g", label, what, ref, wr);
     check_crossing(what, label, sys, in, out, phase, mg->cross[near].margin, ref, mg->cross[near].w, wr);
+    if (mg->cross[near].w != (phase ? mg->w_pc : mg->w_gc))
+        picked_otherwise++; /* MATLAB's headline is another crossing than Octave's */
     for (int i = 0; i < mg->ncross; i++) { /* MATLAB's minimum margins */
         const trike_crossing *x = &mg->cross[i];
         if (x->kind != kind || (phase && !(isfinite(x->margin) && x->margin > 0)))
@@ -255,7 +259,8 @@ static void test_octave_cases(void **state)
         trike_ss_free(&sys);
     }
     print_message("%d channels checked; %d margins where Octave's crossing is less exact than "
-                  "trike's\n", checked, outdone);
+                  "trike's; %d headlines where MATLAB's choice is another crossing than Octave's\n", checked,
+                  outdone, picked_otherwise);
     fy_document_destroy(doc);
 }
 
