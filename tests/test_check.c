@@ -133,6 +133,14 @@ static void test_missing_and_new(void **state)
             fail_msg("layout %d: pruned baseline:\n%s", l, x);
         assert_int_equal(run(a3), 0);
     }
+    /* every row of a section pruned: the section is [] and the comments stay */
+    write_file(path, "format: trike-check/1  # ride modes\nmodel: golden-car.yaml\nreport_new_modes: false\nmodes:\n"
+                     "  - {speed: 22.22, label: wobble, frequency_hz: 5.5, damping: 0.05}\n# the end\n");
+    const char *u4[] = {"check", path, "--update", "--prune", NULL};
+    assert_int_equal(run(u4), 0);
+    x = read_all(path);
+    if (!strstr(x, "modes: []") || !strstr(x, "# ride modes") || !strstr(x, "# the end") || strstr(x, "wobble"))
+        fail_msg("the emptied baseline:\n%s", x);
     unlink(path);
     unlink(model);
     unlink(junit);

@@ -740,6 +740,8 @@ static void test_suggestions(void **state)
         /* issue 25: a command's own option is suggested too, an index out of range names the range */
         {{"sweep", "--thread", "2", NULL}, "unknown option '--thread': did you mean '--threads'?"},
         {{"tf", "--input", "99", "--output", "yaw_rate", NULL}, "or give an index 1..7)"},
+        {{"modes", "--progress", NULL}, "option '--progress' belongs to trike sweep"},
+        {{"ride", "--rod", "x", NULL}, "did you mean '--road'?"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         int rc = run(cases[i].args);
@@ -762,6 +764,11 @@ static void test_face_value(void **state)
     assert_int_equal(run(p1), 2);
     assert_string_equal(out, "");
     assert_non_null(strstr(err, "no such folder"));
+    mkdir("/tmp/trike-face-dir.svg", 0700); /* a folder: it got past the check and failed late */
+    const char *p3[] = {"modes", "--plot", "/tmp/trike-face-dir.svg", NULL};
+    assert_int_equal(run(p3), 2);
+    assert_string_equal(out, "");
+    rmdir("/tmp/trike-face-dir.svg");
     const char *p2[] = {"modes", "--plot", "pz.pdf", NULL};
     assert_int_equal(run(p2), 2);
     assert_string_equal(out, "");
@@ -822,6 +829,12 @@ static void test_face_value(void **state)
     assert_int_equal(run(l1), 0);
     assert_true(!strncmp(out, "loop T_steer = -300 steer,", 26));
     assert_non_null(strstr(out, "gain margin   inf: the phase reaches -180 deg only as w -> inf"));
+    /* --vary's progress on stderr, and its line ended before an error at a point */
+    const char *v1[] = {"sweep", "--vary", "mass=600:-200:5", "--speeds", "1:20:10", "--threads", "1", "--progress", NULL};
+    assert_int_equal(run(v1), 2);
+    const char *verr = strstr(err, "trike: --set mass=0");
+    assert_non_null(strstr(err, "trike: sweep --vary: 1/5 points"));
+    assert_true(verr && verr > err && verr[-1] == '\n');
     /* stdin: a model with an error names <stdin>; with no MODEL a waiting model is noted */
     char path[] = "/tmp/trike-face-XXXXXX";
     int fd = mkstemp(path);

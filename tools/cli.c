@@ -80,8 +80,12 @@ static int plot_path_bad(const char *path)
         return 1;
     }
     struct stat st;
+    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {
+        cli_fail("%s: cannot create the plot file there (a folder)", path);
+        return 1;
+    }
     if (stat(path, &st) == 0 && !S_ISREG(st.st_mode))
-        return 0; /* a device: written in place */
+        return 0; /* a device or a pipe: written in place */
     char dir[4096];
     const int n = slash ? (int)(slash - path) : 0;
     if (!slash)
@@ -219,15 +223,28 @@ int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *u
             for (size_t i = 0; i < sizeof valued / sizeof valued[0]; i++)
                 if (!strcmp(arg, valued[i]) && optind == argc)
                     return cli_fail("%s: option '%s' needs a value (see trike %s --help)", o->cmd, arg, o->cmd);
-            /* the commands' own options too: --thread was offered nothing (issue 25) */
-            static const char *const own[] = {"threads", "vary", "shard", "sensitivity", "signal", "t", "x0",
-                                              "road", "junit", "radius", "mu", "update", "init", "full",
-                                              "progress"};
-            int nc = 0;
+            /* the command's own options too (--thread was offered nothing: issue 25), and an
+               option of another command named as such */
+            static const struct {
+                const char *cmd, *opts[6];
+            } own[] = {{"sweep", {"threads", "vary", "shard", "sensitivity", "progress", NULL}},
+                       {"modes", {"sensitivity", NULL}},
+                       {"sim", {"signal", "t", "x0", NULL}},
+                       {"ride", {"road", "t", NULL}},
+                       {"check", {"junit", "update", "prune", "init", NULL}},
+                       {"limits", {"radius", "mu", NULL}},
+                       {"tf", {"full", NULL}}};
+            int nc = 0; /* the command's own first: a tie (--rod: rad or road) goes to them */
+            for (size_t c = 0; c < sizeof own / sizeof own[0]; c++)
+                for (int i = 0; !strcmp(own[c].cmd, o->cmd) && own[c].opts[i] && nc < 32; i++)
+                    cand[nc++] = own[c].opts[i];
             for (int i = 0; longopts[i].name && nc < 32; i++)
                 cand[nc++] = longopts[i].name;
-            for (size_t i = 0; i < sizeof own / sizeof own[0] && nc < 32; i++)
-                cand[nc++] = own[i];
+            for (size_t c = 0; !strncmp(arg, "--", 2) && c < sizeof own / sizeof own[0]; c++)
+                for (int i = 0; own[c].opts[i]; i++)
+                    if (!strcmp(arg + 2, own[c].opts[i]) && strcmp(own[c].cmd, o->cmd))
+                        return cli_fail("%s: option '%s' belongs to trike %s (see trike %s --help)", o->cmd, arg,
+                                        own[c].cmd, o->cmd);
             const char *near = !strncmp(arg, "--", 2) ? trike_closest(arg + 2, cand, nc) : NULL;
             if (near)
                 return cli_fail("%s: unknown option '%s': did you mean '--%s'? (see trike %s --help)", o->cmd, arg,
@@ -261,21 +278,43 @@ int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *u
 
 /* `cat bike.yaml | trike modes` analysed the default vehicle without a word (issue 25): with
  * no MODEL, a model waiting on standard input (a file, or a pipe with data) is named, not read.
- * An empty or idle pipe (a CI runner's stdin) says nothing. */
-static void stdin_unread_note(void)
+ * An empty or idle pipe (a CI runner's stdin) says nothing. A pipe is looked at now and, if
+ * its writer has not written yet (cat racing the start of trike), once more at exit, after
+ * the work: no command waits for it. */
+static int stdin_waiting(void)
 {
     struct stat st;
     if (isatty(STDIN_FILENO) || fstat(STDIN_FILENO, &st) != 0)
+        return 0;
+    if (S_ISREG(st.st_mode))
+        return st.st_size > 0;
+    struct pollfd p = {STDIN_FILENO, POLLIN, 0};
+    return S_ISFIFO(st.st_mode) && poll(&p, 1, 0) == 1 && (p.revents & POLLIN);
+}
+
+static void stdin_note(void)
+{
+    fputs("trike: note: no MODEL given, so the embedded default vehicle is analysed and standard input is not "
+          "read (give - to read the model from it)\n",
+          stderr);
+}
+
+static void stdin_note_at_exit(void)
+{
+    if (stdin_waiting())
+        stdin_note();
+}
+
+void cli_stdin_unread_note(void)
+{
+    static int done;
+    if (done++)
         return;
-    int waiting = S_ISREG(st.st_mode) && st.st_size > 0;
-    if (S_ISFIFO(st.st_mode)) {
-        struct pollfd p = {STDIN_FILENO, POLLIN, 0};
-        waiting = poll(&p, 1, 0) == 1 && (p.revents & POLLIN);
-    }
-    if (waiting)
-        fputs("trike: note: no MODEL given, so the embedded default vehicle is analysed and standard input is not "
-              "read (give - to read the model from it)\n",
-              stderr);
+    struct stat st;
+    if (stdin_waiting())
+        stdin_note();
+    else if (!isatty(STDIN_FILENO) && fstat(STDIN_FILENO, &st) == 0 && S_ISFIFO(st.st_mode))
+        atexit(stdin_note_at_exit);
 }
 
 int cli_load_model(const cli_opts *o, trike_model **model)
@@ -286,7 +325,7 @@ int cli_load_model(const cli_opts *o, trike_model **model)
     if (rc != TRIKE_OK)
         return cli_fail_diag(rc, &d);
     if (!o->model_path)
-        stdin_unread_note();
+        cli_stdin_unread_note();
     /* plausibility warnings: printed (unless -q), and errors with --strict */
     const trike_diag *w;
     int nw = 0;

@@ -75,6 +75,8 @@ int cli_loop_setup(const cli_opts *o, const trike_model *model);
 int cli_eval(trike_eval *ev, double u, const trike_ss **sys, trike_diag *d);
 /* The channel's names: the model's, or the loop's. */
 const char *cli_input_name(const trike_model *model, int in);
+/* With no MODEL, a model waiting on standard input is named on stderr, not read. */
+void cli_stdin_unread_note(void);
 /* The --loop law as a title shows it ("T_steer = -300 steer"), NULL without --loop. */
 const char *cli_loop_law(void);
 const char *cli_output_name(const trike_model *model, int out);

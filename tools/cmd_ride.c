@@ -103,9 +103,10 @@ int cmd_ride(int argc, char **argv)
     for (int q = 0; !o.quiet && q < ride.ntravel; q++)
         if (!isnan(ride.lift_time[q]))
             fprintf(stderr,
-                    "trike: warning: ride: the %s wheel leaves the ground at t = %.4g s (its load falls by more "
+                    "trike: warning: ride: the %s%s leaves the ground at t = %.4g s (its load falls by more "
                     "than its static %.4g N); the linear model does not hold after that\n",
-                    ride.travel_name[q], ride.lift_time[q], ride.static_tyre[q]);
+                    ride.travel_name[q], strcmp(ride.travel_name[q], "wheel") ? " wheel" : "", ride.lift_time[q],
+                    ride.static_tyre[q]);
     if (ride.start_rest && !o.quiet)
         fprintf(stderr, "trike: warning: ride: the model has no steady state under a constant road: it starts "
                         "from rest, and a road not at zero at t = 0 is a step\n");

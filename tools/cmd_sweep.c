@@ -47,15 +47,22 @@ static int parse_vary(const char *vary, trike_vary_axis *ax)
 
 /* "points done/total" on stderr, rewritten in place at most ten times a second and at the end
    (a 31 x 31 map printed nothing for 23 s: issue 25) */
+typedef struct {
+    struct timespec last;
+    int open; /* a progress line is on stderr without its line end */
+} progress_state;
+
 static void vary_progress(void *ctx, long done, long total)
 {
-    struct timespec *last = ctx, now;
+    progress_state *ps = ctx;
+    struct timespec now;
     clock_gettime(CLOCK_MONOTONIC, &now);
-    const double dt = (double)(now.tv_sec - last->tv_sec) + 1e-9 * (double)(now.tv_nsec - last->tv_nsec);
+    const double dt = (double)(now.tv_sec - ps->last.tv_sec) + 1e-9 * (double)(now.tv_nsec - ps->last.tv_nsec);
     if (done < total && dt < 0.1)
         return;
-    *last = now;
+    ps->last = now;
     fprintf(stderr, "\rtrike: sweep --vary: %ld/%ld points%s", done, total, done == total ? "\n" : "");
+    ps->open = done < total;
     fflush(stderr);
 }
 
@@ -75,14 +82,18 @@ static int sweep_vary(cli_opts *o, const trike_vary_axis *axes, int naxes, int t
             return cli_fail("--speed '%s': expected a speed (8.33, 30km/h), a list (1,2,5) or a range A:B:N (N from 1 to 10^7)", o->speed);
     }
     trike_sweep_opts so = {threads, 10, 1e-12, 0, NULL, NULL};
-    struct timespec last = {0, 0};
+    progress_state ps = {{0, 0}, 0};
     if (progress > 0 || (progress < 0 && !o->quiet && isatty(STDERR_FILENO))) {
         so.progress = vary_progress;
-        so.progress_ctx = &last;
+        so.progress_ctx = &ps;
     }
+    if (!o->model_path)
+        cli_stdin_unread_note();
     trike_vary v;
     trike_diag d = {0};
     int rc = trike_vary_run(o->model_path, o->ov, o->nov, axes, naxes, u, nu, &so, &v, &d), code = -1;
+    if (ps.open) /* a point failed before the last: the error starts its own line */
+        fputc('\n', stderr);
     free(u);
     if (rc != TRIKE_OK)
         return d.message[0] ? cli_fail_diag(rc, &d)

@@ -857,10 +857,27 @@ static void plan(editor *ed, const trike_baseline *b, const trike_baseline *was,
         put_set_flow(&s, b->set, 0, b->nset);
         set_pair(ed, root, "set", &s);
     }
+    /* a section whose every row goes becomes [] (an empty block sequence would read as null) */
+    int keep_m = 0, keep_c = 0, keep_g = 0;
+    for (int i = 0; i < b->nm; i++)
+        keep_m += !b->m[i].drop;
+    for (int i = 0; i < b->nc; i++)
+        keep_c += !b->c[i].drop;
+    for (int i = 0; i < b->ng; i++)
+        keep_g += !b->g[i].drop;
+    static const char *const section[3] = {"modes", "critical_speeds", "margins"};
+    const int n_of[3] = {b->nm, b->nc, b->ng}, kept_of[3] = {keep_m, keep_c, keep_g};
+    for (int q = 0; q < 3; q++)
+        if (n_of[q] > 0 && kept_of[q] == 0) {
+            sbuf s = {0};
+            puts_(&s, "[]");
+            set_pair(ed, root, section[q], &s);
+        }
     for (int i = 0; i < b->nm; i++) {
         const trike_bl_mode *m = &b->m[i], *o = &was->m[i];
         if (m->drop) {
-            drop_row(ed, m->node);
+            if (keep_m)
+                drop_row(ed, m->node);
             continue;
         }
         if (strcmp(m->label, o->label)) {
@@ -883,16 +900,18 @@ static void plan(editor *ed, const trike_baseline *b, const trike_baseline *was,
         }
     }
     for (int i = 0; i < b->nc; i++)
-        if (b->c[i].drop)
-            drop_row(ed, b->c[i].node);
-        else if (!same_num(b->c[i].speed, was->c[i].speed)) {
+        if (b->c[i].drop) {
+            if (keep_c)
+                drop_row(ed, b->c[i].node);
+        } else if (!same_num(b->c[i].speed, was->c[i].speed)) {
             sbuf s = num_text(b->c[i].speed);
             replace_scalar(ed, trike_yaml_get(b->c[i].node, "speed", NULL), &s);
         }
     for (int i = 0; i < b->ng; i++) {
         const trike_bl_margin *g = &b->g[i], *o = &was->g[i];
         if (g->drop) {
-            drop_row(ed, g->node);
+            if (keep_g)
+                drop_row(ed, g->node);
             continue;
         }
         if (g->has_gm && !same_num(g->gm, o->gm)) {

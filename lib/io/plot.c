@@ -1000,7 +1000,9 @@ int trike_plot_pzmap(const trike_tf *tf, const trike_channel_info *ch, const cha
     }
     if (imax == 0.0)
         imax = fmax(1.0, 0.3 * (rmax - rmin));
-    const double pr = 0.06 * (rmax - rmin) + 1e-9;
+    /* poles on the imaginary axis (an undamped oscillator) left a real axis of +-1e-9 with
+       every zeta ray and label on its edge: the real axis at least 0.4 of the imaginary */
+    const double pr = fmax(0.06 * (rmax - rmin), 0.2 * imax) + 1e-9;
     rmin -= pr;
     rmax += pr;
     imax *= 1.1;

@@ -150,7 +150,7 @@ static void road_inputs(const trike_ride_stream *rs, int k, double *w)
                                               : 0.0;
 }
 
-/* The start (MODELS.md, "Inputs, road and ride"): the state the vehicle and its Wk filter
+/* The start (the design contract, MODELS.md "Inputs, road and ride"; docs/theory.md 12): the state the vehicle and its Wk filter
  * have when they have long been on a road that rises as it does at t = 0, w(t) = w0 + w1 t
  * (w1 the slope of the first step, which the first-order hold follows): x = p + q t with
  * q = -A^-1 B w1 and p = A^-1 (q - B w0). From rest, a road that is not at zero there is a

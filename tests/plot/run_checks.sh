@@ -38,6 +38,7 @@ check nyquist-loop 1 margins --loop T_steer:steer:300
 check nyquist-speeds 3 margins --input T_steer --output yaw_rate --speed 5,10,15
 check pole-map 0 modes --speed 5,10,15
 check pzmap 0 tf --input T_steer --output yaw_rate
+check pzmap-on-axis 0 tf "$ex/../tests/data/undamped-oscillator.yaml"
 check sim-all-outputs 15 sim --input T_steer
 check sim-two 2 sim --input T_steer --output roll,steer
 check ride 3 ride --road iso8608:C --speed 40km/h --t 10

@@ -55,8 +55,9 @@ struct trike_tf;
 int trike_plot_pzmap(const struct trike_tf *tf, const trike_channel_info *ch, const char *path, trike_diag *diag);
 
 /* Nyquist plot of nb (1..7) loops L(jw) = b[r].h at the speeds ch[r]: the curve for w > 0
- * (thick) and its mirror for w < 0 (thin), the critical point -1 and the unit circle, in a
- * window of radius max(1.2, min(1.1 max |L|, 5)). */
+ * (thick, arrows the way w rises) and its mirror for w < 0 (thin), the critical point -1
+ * and the unit circle, in a window of radius min(1.1 max |L|, 5): a loop inside |L| < 0.95
+ * at its own size, the legend saying that -1 is off the window. */
 int trike_plot_nyquist(const trike_bode *b, const trike_channel_info *ch, int nb, const char *path,
                        trike_diag *diag);
 
