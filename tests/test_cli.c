@@ -46,6 +46,8 @@ static void test_bad_input_files(void **state)
     (void)state;
     static const struct bad_file cases[] = {
         {"syntax.yaml", "syntax.yaml:5:1", "flow sequence"},
+        /* a directive after a lone CR: libfyaml spun in its scanner (fuzz_model) */
+        {"directive-after-cr.yaml", "directive-after-cr.yaml:3:13", "YAML directives"},
         {"unknown-key.yaml", "unknown-key.yaml:5:1", "unknown key 'damping'"},
         {"missing-key.yaml", "missing-key.yaml:1:1", "missing key 'M'"},
         {"wrong-shape.yaml", "wrong-shape.yaml:4:6", "K must be 2x2, it is 2x3"},

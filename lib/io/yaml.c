@@ -194,7 +194,9 @@ static int check_text(const char *t, size_t len, int *line, int *col, const char
                 *why = "not valid UTF-8 text";
                 return 1;
             }
-        bol = c == '\n';
+        /* a lone CR ends a line for YAML too: "\r%" sent libfyaml 0.7 into its directive
+           scanner for good (fuzz_model, tests/fuzz/corpus/model/model-timeout-eb5ca6e5) */
+        bol = c == '\n' || c == '\r';
         if (c == '\n') {
             ln++;
             cl = 1;
