@@ -53,6 +53,16 @@ if(TRIKE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+# The Python package (python/, docs/python.md): on by default where Debian's python3-dev and
+# python3-numpy are found, for Debian's /usr/bin/python3 (never another Python on the PATH).
+set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the trike package is built for")
+find_package(Python3 COMPONENTS Interpreter Development.Module NumPy QUIET)
+option(TRIKE_PYTHON "Build the trike Python package (python3-dev, python3-numpy)" ${Python3_NumPy_FOUND})
+if(TRIKE_PYTHON)
+  find_package(Python3 COMPONENTS Interpreter Development.Module NumPy REQUIRED)
+  add_subdirectory(python)
+endif()
+
 # ---- install, CMake package, pkg-config ---------------------------------------------------
 install(DIRECTORY lib/include/trike DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS trike_shared trike_static trike_cli

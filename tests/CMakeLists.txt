@@ -44,9 +44,10 @@ if(TRIKE_NM)
                                 "-DHEADERS=${trike_public_headers}" -P ${CMAKE_CURRENT_SOURCE_DIR}/exports.cmake)
 endif()
 
-# the library's folders include only their own layer and those below (docs/architecture.md)
 # every plot kind rendered to PNG and checked as a reader sees it (rsvg-convert, numpy)
 add_test(NAME plot_render COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/plot/run_checks.sh $<TARGET_FILE:trike_cli>
          ${PROJECT_SOURCE_DIR}/examples)
 set_tests_properties(plot_render PROPERTIES SKIP_RETURN_CODE 77)
+
+# the library's folders include only their own layer and those below (docs/architecture.md)
 add_test(NAME layers COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layers.cmake)
