@@ -884,6 +884,78 @@ static PyObject *py_check(PyObject *self, PyObject *args)
     return rows;
 }
 
+/* a --vary grid: axes [(key, a, b, n), ...] (one or two) over speeds, for a model read
+   from path (None: the default) with overrides; points in the grid's order */
+static PyObject *py_vary(PyObject *self, PyObject *args)
+{
+    (void)self;
+    const char *path;
+    PyObject *list, *axo, *uo;
+    int threads;
+    if (!PyArg_ParseTuple(args, "zOOOi", &path, &list, &axo, &uo, &threads))
+        return NULL;
+    trike_vary_axis ax[TRIKE_VARY_MAX_AXES];
+    memset(ax, 0, sizeof ax);
+    const Py_ssize_t na = PyList_Check(axo) ? PyList_Size(axo) : -1;
+    if (na < 1 || na > TRIKE_VARY_MAX_AXES || threads < 1 || threads > 64) {
+        PyErr_SetString(PyExc_ValueError, "vary: one or two axes (key, first, last, n), threads 1..64");
+        return NULL;
+    }
+    for (Py_ssize_t k = 0; k < na; k++) {
+        const char *key;
+        if (!PyArg_ParseTuple(PyList_GetItem(axo, k), "sddi", &key, &ax[k].a, &ax[k].b, &ax[k].n))
+            return NULL;
+        if (strlen(key) >= sizeof ax[k].key) {
+            PyErr_SetString(PyExc_ValueError, "vary: the key is too long");
+            return NULL;
+        }
+        snprintf(ax[k].key, sizeof ax[k].key, "%s", key);
+    }
+    PyArrayObject *ua = as_doubles(uo);
+    if (!ua)
+        return NULL;
+    trike_override *ov;
+    size_t nov;
+    if (overrides(list, &ov, &nov) < 0) {
+        Py_DECREF(ua);
+        return NULL;
+    }
+    trike_vary v;
+    trike_diag d = {0};
+    trike_sweep_opts so = {threads, 10, 1e-12, 0, NULL, NULL};
+    int rc;
+    const double *us = PyArray_DATA(ua);
+    const int ns = (int)PyArray_SIZE(ua);
+    Py_BEGIN_ALLOW_THREADS rc = trike_vary_run(path, ov, nov, ax, (int)na, us, ns, &so, &v, &d);
+    Py_END_ALLOW_THREADS PyMem_Free(ov);
+    Py_DECREF(ua);
+    if (rc != TRIKE_OK)
+        return rc == TRIKE_EINVAL && !d.message[0] ? (PyErr_SetString(PyExc_ValueError, "vary: bad axes or speeds"), NULL)
+                                                   : raise_diag(rc, &d);
+    PyObject *pts = PyList_New(v.npts);
+    for (int i = 0; pts && i < v.npts; i++) {
+        const trike_vary_point *pt = &v.pt[i];
+        PyObject *vals = PyTuple_New(v.naxes), *crit = PyList_New(pt->ncrit), *un = PyList_New(pt->nunstable);
+        for (int k = 0; vals && k < v.naxes; k++)
+            PyTuple_SET_ITEM(vals, k, PyFloat_FromDouble(pt->value[k]));
+        for (int c = 0; crit && c < pt->ncrit; c++) {
+            const trike_critical *cr = &pt->crit[c];
+            static const char *const ck[] = {"branch", "label", "kind", "speed", "eigenvalue"};
+            PyObject *cv[5] = {PyLong_FromLong(cr->branch), PyUnicode_FromString(cr->label),
+                               PyUnicode_FromString(trike_critical_kind_name(cr->kind)), PyFloat_FromDouble(cr->speed),
+                               PyComplex_FromDoubles(creal(cr->eigenvalue), cimag(cr->eigenvalue))};
+            PyList_SET_ITEM(crit, c, dict_of(5, ck, cv));
+        }
+        for (int q = 0; un && q < pt->nunstable; q++)
+            PyList_SET_ITEM(un, q, Py_BuildValue("(dd)", pt->unstable[q][0], pt->unstable[q][1]));
+        static const char *const keys[] = {"values", "onset", "critical_speeds", "unstable"};
+        PyObject *vv[4] = {vals, isnan(pt->onset) ? Py_NewRef(Py_None) : PyFloat_FromDouble(pt->onset), crit, un};
+        PyList_SET_ITEM(pts, i, dict_of(4, keys, vv));
+    }
+    trike_vary_free(&v);
+    return pts;
+}
+
 static PyMethodDef module_methods[] = {
     {"load_file", py_load_file, METH_VARARGS, "load_file(path, overrides) -> Model"},
     {"load_text", py_load_text, METH_VARARGS, "load_text(text, name, overrides) -> Model"},
@@ -891,6 +963,7 @@ static PyMethodDef module_methods[] = {
     {"default_text", py_default_text, METH_NOARGS, "the default vehicle's YAML text"},
     {"sensitivity", py_sensitivity, METH_VARARGS, "sensitivity(path or None, overrides, key, u)"},
     {"check", py_check, METH_VARARGS, "check(baseline, overrides) -> rows"},
+    {"vary", py_vary, METH_VARARGS, "vary(path or None, overrides, axes, speeds, threads) -> points"},
     {NULL, NULL, 0, NULL}};
 
 static struct PyModuleDef module_def = {PyModuleDef_HEAD_INIT, "_trike",

@@ -219,3 +219,28 @@ def test_example_wobble_study():
         return min(min(z for z, l in zip(r["zeta"], r["labels"]) if l == "wobble") for r in m.modes(speeds))
 
     assert worst(c) >= 0.05 - 1e-6 and worst(c - 1e-3) < 0.05
+
+
+def test_vary_equal_cli():
+    m = trike.default_vehicle()
+    pts = m.vary({"steering.trail": (0.03, 0.1, 4)}, np.linspace(1, 20, 20), threads=2)
+    ref = cli_json("sweep", "--speeds", "1:20:20", "--vary", "steering.trail=0.03:0.1:4")
+    assert len(pts) == len(ref["points"])
+    for p, r in zip(pts, ref["points"]):
+        assert list(p["values"]) == r["values"]
+        assert [c["speed"] for c in p["critical_speeds"]] == [c["speed"] for c in r["critical_speeds"]]
+
+
+def test_every_bad_file_raises_not_crashes():
+    """the reliability suite's bad model files: an exception, never a crash (ASan builds run
+    this too)"""
+    bad = os.path.join(DATA, "bad")
+    n = 0
+    for name in sorted(os.listdir(bad)):
+        if not name.endswith((".yaml", ".yml")):
+            continue
+        try:
+            trike.load(os.path.join(bad, name)).modes(5.0)
+        except (trike.ModelError, ValueError):
+            n += 1
+    assert n >= 10

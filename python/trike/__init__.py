@@ -224,3 +224,19 @@ class Model:
         if kind == "text":
             raise ValueError("sensitivity: for a model read from a file or the default vehicle")
         return _trike.sensitivity(src if kind == "file" else None, self._ov, str(key), self._u(u))
+
+    def vary(self, params, speeds, threads=0):
+        """A parameter study as ``trike sweep --vary``: ``params`` maps one or two keys to their
+        values ``(first, last, n)``; over the grid (the first key slowest), each point's
+        ``values``, ``onset`` (the lowest speed with a mode unstable, None: stable),
+        ``critical_speeds`` and ``unstable`` speed intervals. For a model read from a file or
+        the default vehicle."""
+        kind, src = self._source
+        if kind == "text":
+            raise ValueError("vary: for a model read from a file or the default vehicle")
+        if not isinstance(params, dict) or not 1 <= len(params) <= 2:
+            raise ValueError("vary: one or two keys {key: (first, last, n)}")
+        axes = [(str(k), float(v[0]), float(v[1]), int(v[2])) for k, v in params.items()]
+        us = np.asarray(speeds, dtype=float)
+        t = int(threads) if threads else (os.cpu_count() or 1)
+        return _trike.vary(src if kind == "file" else None, self._ov, axes, us, max(1, min(t, 64)))
