@@ -245,12 +245,21 @@ static PyObject *m_info(ModelObject *self, PyObject *args)
     (void)args;
     double u = NAN;
     const int has = trike_model_speed(self->model, &u);
-    static const char *const keys[] = {"name", "states", "inputs", "outputs", "coords", "speed", "source"};
-    PyObject *v[7] = {PyUnicode_FromString(trike_model_name(self->model)), names_list(trike_model_states(self->model)),
+    PyObject *params = PyDict_New();
+    const char *pname;
+    double pval;
+    for (int i = 0; params && trike_model_param(self->model, i, &pname, &pval); i++) {
+        PyObject *x = PyFloat_FromDouble(pval);
+        if (!x || PyDict_SetItemString(params, pname, x) != 0)
+            Py_CLEAR(params);
+        Py_XDECREF(x);
+    }
+    static const char *const keys[] = {"name", "states", "inputs", "outputs", "coords", "speed", "source", "params"};
+    PyObject *v[8] = {PyUnicode_FromString(trike_model_name(self->model)), names_list(trike_model_states(self->model)),
                       names_list(trike_model_inputs(self->model)), names_list(trike_model_outputs(self->model)),
                       names_list(trike_model_coords(self->model)), has ? PyFloat_FromDouble(u) : Py_NewRef(Py_None),
-                      PyUnicode_FromString(trike_model_source(self->model))};
-    return dict_of(7, keys, v);
+                      PyUnicode_FromString(trike_model_source(self->model)), params};
+    return dict_of(8, keys, v);
 }
 
 /* the system at u: (A, B, C, D, E or None) */

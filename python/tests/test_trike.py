@@ -28,7 +28,8 @@ def test_model_names():
     m = trike.default_vehicle()
     info = cli_json("info")
     assert m.states == info["states"] and m.inputs == info["inputs"] and m.outputs == info["outputs"]
-    assert m.speed == pytest.approx(8.33, abs=0) or m.speed == 8.33
+    assert m.speed == info["speed"]
+    assert m.params == info["parameters"] and m.params["mass [kg]"] == 610
 
 
 def test_modes_equal_cli():

@@ -105,7 +105,8 @@ class Model:
         self.outputs = info["outputs"]
         self.coordinates = info["coords"]
         self.speed = info["speed"]
-        self.params = dict(self._ov)
+        self.params = info["params"]  # the parameters as trike info lists them, names with units
+        self.overrides = dict(self._ov)
 
     def __repr__(self):
         return f"<trike.Model {self.name!r}: {len(self.states)} states, {len(self.inputs)} inputs, " \
