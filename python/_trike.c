@@ -676,6 +676,94 @@ static PyObject *m_step(ModelObject *self, PyObject *args)
     return r;
 }
 
+/* a time response of every output on nt samples from 0 to t_end (0: the automatic grid), as
+   trike sim makes it: kind 1 an impulse on input `in` (x(0+) = B e_in), 2 a sine on it
+   (amp sin(2 pi freq t)), 4 from the initial state x0 with no input */
+static PyObject *m_sim(ModelObject *self, PyObject *args)
+{
+    int in, nt, kind;
+    double u, t_end, freq, amp;
+    PyObject *x0o;
+    if (!PyArg_ParseTuple(args, "iddiiddO", &in, &u, &t_end, &nt, &kind, &freq, &amp, &x0o))
+        return NULL;
+    trike_eval *ev = NULL;
+    const trike_ss *sys = NULL;
+    trike_sim_ws *ws = NULL;
+    trike_diag d = {0};
+    int rc = trike_eval_alloc(self->model, &ev);
+    if (rc == TRIKE_OK) rc = trike_eval_at(ev, u, &sys, &d);
+    if (rc != TRIKE_OK) {
+        trike_eval_free(ev);
+        return raise_diag(rc, &d);
+    }
+    const char *bad = (kind != 1 && kind != 2 && kind != 4) ? "signal: impulse, sine or initial"
+                      : kind != 4 && (in < 0 || in >= sys->m) ? "no such input (0-based index)"
+                                                             : NULL;
+    PyArrayObject *x0a = NULL;
+    if (!bad && kind == 4) {
+        x0a = as_doubles(x0o);
+        if (!x0a) {
+            trike_eval_free(ev);
+            return NULL;
+        }
+        if (PyArray_SIZE(x0a) != sys->n)
+            bad = "x0: one value per state";
+    }
+    if (!bad && (t_end <= 0.0 || nt < 2) && (rc = trike_sim_auto_grid(sys, &t_end, &nt)) != TRIKE_OK)
+        bad = "no automatic time grid for this system: give t_end and nt";
+    if (!bad && (nt < 2 || nt > 100000000 || !(t_end > 0.0) || !isfinite(t_end)))
+        bad = "t_end > 0 and 2 <= nt <= 1e8";
+    const double h = bad ? 0.0 : t_end / (nt - 1);
+    if (!bad && kind == 2 && !(freq * h <= 0.5 && freq >= 0.0 && isfinite(amp)))
+        bad = "sine: the frequency must be below the grid's Nyquist frequency 1 / (2 h), the amplitude finite";
+    if (bad) {
+        Py_XDECREF(x0a);
+        trike_eval_free(ev);
+        PyErr_SetString(PyExc_ValueError, bad);
+        return NULL;
+    }
+    const int p = sys->p, m = sys->m, n = sys->n;
+    npy_intp dims[2] = {nt, p}, nnt = nt;
+    PyObject *ya = PyArray_SimpleNew(2, dims, NPY_DOUBLE), *ta = PyArray_SimpleNew(1, &nnt, NPY_DOUBLE);
+    double *x0 = PyMem_Calloc((size_t)n, sizeof *x0), *w = PyMem_Calloc((size_t)TRIKE_SIM_STREAM_BLOCK * (m ? m : 1), sizeof *w);
+    rc = ya && ta && x0 && w ? TRIKE_OK : TRIKE_ENOMEM;
+    if (rc == TRIKE_OK) {
+        double *t = PyArray_DATA((PyArrayObject *)ta), *y = PyArray_DATA((PyArrayObject *)ya);
+        const double *xin = x0a ? PyArray_DATA(x0a) : NULL;
+        Py_BEGIN_ALLOW_THREADS for (int k = 0; k < nt; k++) t[k] = k == nt - 1 ? t_end : t_end * k / (nt - 1);
+        for (int i = 0; i < n; i++)
+            x0[i] = kind == 1 ? TRIKE_MAT_AT(sys->B, i, in) : kind == 4 ? xin[i] : 0.0;
+        rc = trike_sim_ws_alloc(&ws, n, m, p);
+        if (rc == TRIKE_OK) rc = trike_sim_discretize(sys, h, ws);
+        if (rc == TRIKE_OK) rc = trike_sim_start(ws, kind == 2 ? NULL : x0);
+        for (int k0 = 0; rc == TRIKE_OK && k0 < nt; k0 += TRIKE_SIM_STREAM_BLOCK) {
+            const int nk = nt - k0 < TRIKE_SIM_STREAM_BLOCK ? nt - k0 : TRIKE_SIM_STREAM_BLOCK;
+            if (kind == 2)
+                for (int k = 0; k < nk; k++)
+                    w[(size_t)k * m + in] = amp * sin(2.0 * M_PI * freq * t[k0 + k]);
+            rc = trike_sim_advance(ws, kind == 2 ? w : NULL, nk, NULL, y + (size_t)k0 * p);
+        }
+        Py_END_ALLOW_THREADS
+    }
+    PyObject *r = NULL;
+    if (rc == TRIKE_OK) {
+        static const char *const keys[] = {"t", "y", "outputs"};
+        PyObject *v[3] = {ta, ya, names_list(trike_model_outputs(self->model))};
+        ta = ya = NULL;
+        r = dict_of(3, keys, v);
+    } else {
+        raise_diag(rc, &d);
+    }
+    Py_XDECREF(ta);
+    Py_XDECREF(ya);
+    Py_XDECREF(x0a);
+    PyMem_Free(x0);
+    PyMem_Free(w);
+    trike_sim_ws_free(ws);
+    trike_eval_free(ev);
+    return r;
+}
+
 /* skid and tip-over limits at u on radius R, with extra friction coefficients */
 static PyObject *m_limits(ModelObject *self, PyObject *args)
 {
@@ -798,6 +886,7 @@ static PyMethodDef model_methods[] = {
     {"margins", (PyCFunction)m_margins, METH_VARARGS, "margins(in, out, u) -> dict"},
     {"step", (PyCFunction)m_step, METH_VARARGS, "step(in, u, t_end, nt) -> dict"},
     {"limits", (PyCFunction)m_limits, METH_VARARGS, "limits(u, radius, mu) -> dict"},
+    {"sim", (PyCFunction)m_sim, METH_VARARGS, "sim(in, u, t_end, nt, kind, freq, amp, x0) -> dict"},
     {"ride", (PyCFunction)m_ride, METH_VARARGS, "ride(spec, u, h, nt) -> dict"},
     {NULL, NULL, 0, NULL}};
 

@@ -68,16 +68,30 @@ def test_sweep_equal_cli():
 
 
 def test_bicycle_weave_and_capsize():
-    """Meijaard et al. 2007, Proc. R. Soc. A 463: weave 4.292382536341 m/s, capsize
-    6.024262015388 m/s (their 15 digits)"""
+    """Meijaard et al. 2007, Proc. R. Soc. A 463, Table 2 (tests/data/meijaard-2007.json)"""
+    ref = json.load(open(os.path.join(DATA, "meijaard-2007.json")))
     m = trike.load(BICYCLE)
     s = m.sweep(np.linspace(0.5, 10.0, 96))
-    stab = [c for c in s["critical_speeds"] if c["kind"] in ("destabilising", "stabilising")]
-    weave = [c["speed"] for c in stab if c["kind"] == "stabilising"]
-    capsize = [c["speed"] for c in stab if c["kind"] == "destabilising"]
-    assert weave and capsize
-    assert abs(weave[0] - 4.292382536341) <= 1e-10 * 4.29
-    assert abs(capsize[-1] - 6.024262015388) <= 1e-10 * 6.02
+    weave = [c["speed"] for c in s["critical_speeds"] if c["kind"] == "stabilising"]
+    capsize = [c["speed"] for c in s["critical_speeds"] if c["kind"] == "destabilising"]
+    assert abs(weave[0] - ref["weave_speed"]) <= 1e-12 * ref["weave_speed"]
+    assert abs(capsize[-1] - ref["capsize_speed"]) <= 1e-12 * ref["capsize_speed"]
+
+
+def test_golden_loop_against_closed_form_and_matlab():
+    """L = 25 / (s^3 + 10 s^2 + 10 s + 10) (tests/data/loop-golden.yaml): H(jw) against the
+    closed form to a few eps, the margins against MATLAB's documentation (margins-golden.json,
+    its 4-5 digits)"""
+    m = trike.load(os.path.join(DATA, "loop-golden.yaml"))
+    w = np.logspace(-2, 2, 81)
+    s = 1j * w
+    exact = 25.0 / (s ** 3 + 10 * s ** 2 + 10 * s + 10)
+    h = m.freqresp(0, 0, w, u=0.0)
+    assert np.max(np.abs(h - exact) / np.abs(exact)) <= 1e-14
+    g = json.load(open(os.path.join(DATA, "margins-golden.json")))["cases"][0]
+    mg = m.margins(0, 0, u=0.0)
+    assert abs(mg["gm"] - g["gm"]) <= 5e-5 * g["gm"] and abs(mg["pm_deg"] - g["pm_deg"]) <= 5e-5 * g["pm_deg"]
+    assert abs(mg["w_gc"] - g["w_gc"]) <= 5e-5 * g["w_gc"] and mg["stable"] == g["stable"]
 
 
 def test_freqresp_equal_cli():
@@ -245,3 +259,19 @@ def test_every_bad_file_raises_not_crashes():
         except (trike.ModelError, ValueError):
             n += 1
     assert n >= 10
+
+
+def test_sim_equal_cli():
+    m = trike.default_vehicle()
+    for sig, spec, kw in (("impulse", "impulse", {}), ("sine", "sine:freq=2,amp=1.5", {"freq": 2.0, "amplitude": 1.5})):
+        ref = cli_json("sim", "--input", "T_steer", "--signal", spec, "--t", "0:2:201")
+        got = m.sim("T_steer", t_end=2.0, nt=201, signal=sig, **kw)
+        for q, name in enumerate(got["outputs"]):
+            assert np.array_equal(got["y"][:, q], np.array(ref["outputs"][name])), (sig, name)
+    x0 = np.zeros(len(m.states))
+    x0[m.states.index("roll")] = 0.01
+    ref = cli_json("sim", "--signal", "initial", "--x0", ",".join(repr(v) for v in x0), "--t", "0:1:101")
+    got = m.sim(t_end=1.0, nt=101, signal="initial", x0=x0)
+    assert np.array_equal(got["y"][:, m.outputs.index("roll")], np.array(ref["outputs"]["roll"]))
+    with pytest.raises(ValueError):
+        m.sim("T_steer", t_end=1.0, nt=11, signal="sine", freq=100.0)

@@ -241,3 +241,19 @@ class Model:
         us = np.asarray(speeds, dtype=float)
         t = int(threads) if threads else (os.cpu_count() or 1)
         return _trike.vary(src if kind == "file" else None, self._ov, axes, us, max(1, min(t, 64)))
+
+    def sim(self, input=0, u=None, t_end=0.0, nt=0, signal="impulse", freq=1.0, amplitude=1.0, x0=None):
+        """A time response of every output, as ``trike sim --signal``: ``signal`` "impulse" (on
+        ``input``), "sine" (``amplitude`` sin(2 pi ``freq`` t) on ``input``, below the grid's
+        Nyquist frequency) or "initial" (from the state ``x0``, no input); "step" is
+        :meth:`step`. ``t``, ``y`` (samples x outputs), ``outputs``. t_end = 0: the automatic grid."""
+        kinds = {"impulse": 1, "sine": 2, "initial": 4}
+        if signal == "step":
+            return self.step(input, u, t_end, nt)
+        if signal not in kinds:
+            raise ValueError(f"signal {signal!r}: step, impulse, sine or initial")
+        i = 0 if signal == "initial" else self._channel(self.inputs, "input", input)
+        if signal == "initial" and x0 is None:
+            raise ValueError("signal 'initial' needs x0 (one value per state)")
+        x = np.asarray(x0 if x0 is not None else [], dtype=float)
+        return self._m.sim(i, self._u(u), float(t_end), int(nt), kinds[signal], float(freq), float(amplitude), x)
