@@ -18,25 +18,46 @@
 
 static PyObject *ModelError;
 
+/* a str from the library's UTF-8 text: its messages and labels are cut at a fixed number of
+   bytes, which can split a character (a mode label of 31 accented letters and " 2" gave
+   SystemError); such bytes become U+FFFD, never an exception */
+static PyObject *text(const char *s)
+{
+    return PyUnicode_DecodeUTF8(s ? s : "", (Py_ssize_t)strlen(s ? s : ""), "replace");
+}
+
+/* obj.name = value, value's reference dropped (SetAttr takes none) */
+static void set_attr(PyObject *obj, const char *name, PyObject *value)
+{
+    if (value)
+        PyObject_SetAttrString(obj, name, value);
+    Py_XDECREF(value);
+}
+
 /* ---- errors ----------------------------------------------------------------------------- */
 
 /* trike.ModelError(message) with .file, .line, .column, .message and .status from a diagnostic */
 static PyObject *raise_diag(int status, const trike_diag *d)
 {
-    char text[2048];
+    if (PyErr_Occurred()) /* a MemoryError from numpy, say: it is the error */
+        return NULL;
+    if (status == TRIKE_ENOMEM)
+        return PyErr_NoMemory();
+    char buf[2048];
     if (d && d->message[0])
-        trike_diag_format(d, text, sizeof text);
+        trike_diag_format(d, buf, sizeof buf);
     else
-        snprintf(text, sizeof text, "%s", trike_strerror(status));
-    PyObject *e = PyObject_CallFunction(ModelError, "s", text);
+        snprintf(buf, sizeof buf, "%s", trike_strerror(status));
+    PyObject *msg = text(buf), *e = msg ? PyObject_CallOneArg(ModelError, msg) : NULL;
+    Py_XDECREF(msg);
     if (!e)
         return NULL;
     const int has = d && d->message[0];
-    PyObject_SetAttrString(e, "file", PyUnicode_FromString(has ? d->file : ""));
-    PyObject_SetAttrString(e, "line", PyLong_FromLong(has ? d->line : 0));
-    PyObject_SetAttrString(e, "column", PyLong_FromLong(has ? d->column : 0));
-    PyObject_SetAttrString(e, "message", PyUnicode_FromString(has ? d->message : trike_strerror(status)));
-    PyObject_SetAttrString(e, "status", PyLong_FromLong(status));
+    set_attr(e, "file", text(has ? d->file : ""));
+    set_attr(e, "line", PyLong_FromLong(has ? d->line : 0));
+    set_attr(e, "column", PyLong_FromLong(has ? d->column : 0));
+    set_attr(e, "message", text(has ? d->message : trike_strerror(status)));
+    set_attr(e, "status", PyLong_FromLong(status));
     PyErr_SetObject(ModelError, e);
     Py_DECREF(e);
     return NULL;
@@ -105,8 +126,9 @@ static int overrides(PyObject *list, trike_override **ov, size_t *nov)
         if (!PyTuple_Check(it) || !PyArg_ParseTuple(it, "ss", &k, &v)) {
             PyMem_Free(*ov);
             *ov = NULL;
-            PyErr_SetString(PyExc_TypeError, "overrides: a list of (key, value) strings");
-            return -1;
+            if (!PyErr_Occurred())
+                PyErr_SetString(PyExc_TypeError, "overrides: a list of (key, value) strings");
+            return -1; /* ParseTuple's own error: a NUL character, not a str */
         }
         (*ov)[i] = (trike_override){k, v};
     }
@@ -165,8 +187,9 @@ static PyObject *py_default_vehicle(PyObject *self, PyObject *args)
         return NULL;
     trike_model *m = NULL;
     trike_diag d = {0};
-    const int rc = trike_model_read_default(ov, nov, &m, &d);
-    PyMem_Free(ov);
+    int rc;
+    Py_BEGIN_ALLOW_THREADS rc = trike_model_read_default(ov, nov, &m, &d);
+    Py_END_ALLOW_THREADS PyMem_Free(ov);
     return rc == TRIKE_OK ? wrap(m) : raise_diag(rc, &d);
 }
 
@@ -174,7 +197,7 @@ static PyObject *py_default_text(PyObject *self, PyObject *args)
 {
     (void)self;
     (void)args;
-    return PyUnicode_FromString(trike_model_default_text());
+    return text(trike_model_default_text());
 }
 
 /* ---- conversions -------------------------------------------------------------------------- */
@@ -183,7 +206,7 @@ static PyObject *names_list(const trike_names *n)
 {
     PyObject *l = PyList_New(n ? n->count : 0);
     for (int i = 0; l && n && i < n->count; i++)
-        PyList_SET_ITEM(l, i, PyUnicode_FromString(n->name[i]));
+        PyList_SET_ITEM(l, i, text(n->name[i]));
     return l;
 }
 
@@ -255,10 +278,10 @@ static PyObject *m_info(ModelObject *self, PyObject *args)
         Py_XDECREF(x);
     }
     static const char *const keys[] = {"name", "states", "inputs", "outputs", "coords", "speed", "source", "params"};
-    PyObject *v[8] = {PyUnicode_FromString(trike_model_name(self->model)), names_list(trike_model_states(self->model)),
+    PyObject *v[8] = {text(trike_model_name(self->model)), names_list(trike_model_states(self->model)),
                       names_list(trike_model_inputs(self->model)), names_list(trike_model_outputs(self->model)),
                       names_list(trike_model_coords(self->model)), has ? PyFloat_FromDouble(u) : Py_NewRef(Py_None),
-                      PyUnicode_FromString(trike_model_source(self->model)), params};
+                      text(trike_model_source(self->model)), params};
     return dict_of(8, keys, v);
 }
 
@@ -334,8 +357,8 @@ static PyObject *m_modes(ModelObject *self, PyObject *args)
             pw[i] = mo->wn_hz;
             pz[i] = mo->zeta;
             pc[i] = mo->cond;
-            PyList_SET_ITEM(stab, i, PyUnicode_FromString(trike_stability_name(mo->stability)));
-            PyList_SET_ITEM(labels, i, PyUnicode_FromString(rep.mode_labels ? rep.mode_labels[i] : ""));
+            PyList_SET_ITEM(stab, i, text(trike_stability_name(mo->stability)));
+            PyList_SET_ITEM(labels, i, text(rep.mode_labels ? rep.mode_labels[i] : ""));
             for (int c = 0; mo->shape && c < md->ncoord; c++)
                 ps[i * md->ncoord + c] = mo->shape[c];
         }
@@ -392,12 +415,12 @@ static PyObject *m_sweep(ModelObject *self, PyObject *args)
         memcpy(PyArray_DATA((PyArrayObject *)eig), sw.eig, (size_t)sw.npts * sw.n * sizeof *sw.eig);
     PyObject *labels = PyList_New(sw.n), *crit = PyList_New(sw.ncrit);
     for (int b = 0; labels && b < sw.n; b++)
-        PyList_SET_ITEM(labels, b, PyUnicode_FromString(sw.label[b]));
+        PyList_SET_ITEM(labels, b, text(sw.label[b]));
     for (int c = 0; crit && c < sw.ncrit; c++) {
         const trike_critical *cr = &sw.crit[c];
         static const char *const keys[] = {"branch", "label", "kind", "speed", "eigenvalue"};
-        PyObject *v[5] = {PyLong_FromLong(cr->branch), PyUnicode_FromString(cr->label),
-                          PyUnicode_FromString(trike_critical_kind_name(cr->kind)), PyFloat_FromDouble(cr->speed),
+        PyObject *v[5] = {PyLong_FromLong(cr->branch), text(cr->label),
+                          text(trike_critical_kind_name(cr->kind)), PyFloat_FromDouble(cr->speed),
                           PyComplex_FromDoubles(creal(cr->eigenvalue), cimag(cr->eigenvalue))};
         PyObject *one = dict_of(5, keys, v);
         if (!one) {
@@ -554,7 +577,7 @@ static PyObject *m_margins(ModelObject *self, PyObject *args)
         for (int i = 0; cr && i < mg.ncross; i++) {
             const trike_crossing *x = &mg.cross[i];
             static const char *const ck[] = {"kind", "w", "mag", "phase_deg", "margin", "delay"};
-            PyObject *cv[6] = {PyUnicode_FromString(x->kind == TRIKE_CROSS_GAIN ? "gain" : "phase"),
+            PyObject *cv[6] = {text(x->kind == TRIKE_CROSS_GAIN ? "gain" : "phase"),
                                PyFloat_FromDouble(x->w), PyFloat_FromDouble(x->mag), PyFloat_FromDouble(x->phase_deg),
                                PyFloat_FromDouble(x->margin), PyFloat_FromDouble(x->delay)};
             PyList_SET_ITEM(cr, i, dict_of(6, ck, cv));
@@ -576,6 +599,34 @@ static PyObject *m_margins(ModelObject *self, PyObject *args)
     trike_margins_ws_free(ws);
     trike_eval_free(ev);
     return r;
+}
+
+/* The time grid of step and sim, as trike sim --t: t_end = nt = 0 the automatic grid;
+   t_end > 0 with nt = 0 that long at the automatic grid's step; t_end > 0 and nt >= 2 as
+   given. 0, or -1 with a ValueError set. */
+static int time_grid(const trike_ss *sys, double *t_end, int *nt)
+{
+    if (*t_end == 0.0 && *nt == 0)
+        return trike_sim_auto_grid(sys, t_end, nt) == TRIKE_OK ? 0 : (PyErr_SetString(PyExc_ValueError, "no automatic time grid for this system: give t_end and nt"), -1);
+    if (!(*t_end > 0.0) || !isfinite(*t_end) || *nt < 0 || *nt == 1 || *nt > 100000000) {
+        PyErr_SetString(PyExc_ValueError, "t_end > 0 (s) and nt = 0 (the automatic step) or 2 <= nt <= 1e8");
+        return -1;
+    }
+    if (*nt == 0) {
+        double ta;
+        int na;
+        if (trike_sim_auto_grid(sys, &ta, &na) != TRIKE_OK) {
+            PyErr_SetString(PyExc_ValueError, "no automatic time step for this system: give nt");
+            return -1;
+        }
+        const double n = ceil(*t_end / (ta / (na - 1))) + 1.0;
+        if (!(n <= 100000000.0)) {
+            PyErr_SetString(PyExc_ValueError, "t_end at the automatic step needs more than 1e8 samples: give nt");
+            return -1;
+        }
+        *nt = n < 2.0 ? 2 : (int)n;
+    }
+    return 0;
 }
 
 /* the unit step response of every output to input `in` on nt samples from 0 to t_end (both
@@ -600,11 +651,8 @@ static PyObject *m_step(ModelObject *self, PyObject *args)
         PyErr_SetString(PyExc_ValueError, "no such input (0-based index)");
         return NULL;
     }
-    if (rc == TRIKE_OK && (t_end <= 0.0 || nt < 2))
-        rc = trike_sim_auto_grid(sys, &t_end, &nt);
-    if (rc == TRIKE_OK && (nt < 2 || nt > 100000000 || !(t_end > 0.0) || !isfinite(t_end))) {
+    if (rc == TRIKE_OK && time_grid(sys, &t_end, &nt) < 0) {
         trike_eval_free(ev);
-        PyErr_SetString(PyExc_ValueError, "t_end > 0 and 2 <= nt <= 1e8");
         return NULL;
     }
     const int p = rc == TRIKE_OK ? sys->p : 0;
@@ -653,7 +701,7 @@ static PyObject *m_step(ModelObject *self, PyObject *args)
             PyObject *v[8];
             for (int i = 0; i < 7; i++)
                 v[i] = isnan(x[i]) ? Py_NewRef(Py_None) : PyFloat_FromDouble(x[i]);
-            v[7] = why[0] ? PyUnicode_FromString(why) : Py_NewRef(Py_None);
+            v[7] = why[0] ? text(why) : Py_NewRef(Py_None);
             PyObject *one = dict_of(8, k, v);
             if (!one || PyDict_SetItemString(info, on->name[q], one) != 0)
                 Py_CLEAR(info);
@@ -708,11 +756,15 @@ static PyObject *m_sim(ModelObject *self, PyObject *args)
         }
         if (PyArray_SIZE(x0a) != sys->n)
             bad = "x0: one value per state";
+        for (npy_intp i = 0; !bad && i < PyArray_SIZE(x0a); i++)
+            if (!isfinite(((const double *)PyArray_DATA(x0a))[i]))
+                bad = "x0: finite values";
     }
-    if (!bad && (t_end <= 0.0 || nt < 2) && (rc = trike_sim_auto_grid(sys, &t_end, &nt)) != TRIKE_OK)
-        bad = "no automatic time grid for this system: give t_end and nt";
-    if (!bad && (nt < 2 || nt > 100000000 || !(t_end > 0.0) || !isfinite(t_end)))
-        bad = "t_end > 0 and 2 <= nt <= 1e8";
+    if (!bad && time_grid(sys, &t_end, &nt) < 0) {
+        Py_XDECREF(x0a);
+        trike_eval_free(ev);
+        return NULL;
+    }
     const double h = bad ? 0.0 : t_end / (nt - 1);
     if (!bad && kind == 2 && !(freq * h <= 0.5 && freq >= 0.0 && isfinite(amp)))
         bad = "sine: the frequency must be below the grid's Nyquist frequency 1 / (2 h), the amplitude finite";
@@ -793,7 +845,7 @@ static PyObject *m_limits(ModelObject *self, PyObject *args)
     PyObject *surf = PyList_New(lim.nsurf);
     for (int k = 0; surf && k < lim.nsurf; k++) {
         static const char *const sk[] = {"surface", "mu", "skid_ay", "skid_speed", "tips_first"};
-        PyObject *sv[5] = {PyUnicode_FromString(lim.surface[k]), PyFloat_FromDouble(lim.mu[k]),
+        PyObject *sv[5] = {text(lim.surface[k]), PyFloat_FromDouble(lim.mu[k]),
                            PyFloat_FromDouble(lim.skid_ay[k]), PyFloat_FromDouble(lim.skid_speed[k]),
                            PyBool_FromLong(lim.tips_first[k])};
         PyList_SET_ITEM(surf, k, dict_of(5, sk, sv));
@@ -811,7 +863,7 @@ static PyObject *m_limits(ModelObject *self, PyObject *args)
                                        "characteristic_speed", "yaw_gains"};
     PyObject *v[16] = {NUM(lim.speed), NUM(lim.radius), surf, NUM(lim.tip_ay), NUM(lim.tip_speed),
                        NUM(lim.tip_ay_roll), NUM(lim.tip_speed_roll), NUM(lim.roll_gradient), NUM(lim.steady_speed),
-                       NUM(lim.liftoff_ay), NUM(lim.liftoff_speed), PyUnicode_FromString(lim.liftoff_wheel),
+                       NUM(lim.liftoff_ay), NUM(lim.liftoff_speed), text(lim.liftoff_wheel),
                        lim.has_understeer ? NUM(lim.understeer) : Py_NewRef(Py_None),
                        lim.has_understeer ? NUM(lim.kinematic_term) : Py_NewRef(Py_None),
                        lim.has_understeer ? NUM(lim.char_speed) : Py_NewRef(Py_None), gains};
@@ -835,7 +887,9 @@ static PyObject *m_ride(ModelObject *self, PyObject *args)
     char msg[512];
     int rc = trike_road_parse(spec, u, &road, msg, sizeof msg);
     if (rc != TRIKE_OK) {
-        PyErr_SetString(PyExc_ValueError, msg);
+        PyObject *m = text(msg);
+        PyErr_SetObject(PyExc_ValueError, m);
+        Py_XDECREF(m);
         return NULL;
     }
     trike_ride r;
@@ -853,7 +907,7 @@ static PyObject *m_ride(ModelObject *self, PyObject *args)
     }
     PyObject *wheels = PyList_New(nq), *lift = PyDict_New(), *stat = PyDict_New();
     for (int q = 0; wheels && lift && stat && q < nq; q++) {
-        PyList_SET_ITEM(wheels, q, PyUnicode_FromString(r.travel_name[q]));
+        PyList_SET_ITEM(wheels, q, text(r.travel_name[q]));
         PyObject *a = isnan(r.lift_time[q]) ? Py_NewRef(Py_None) : PyFloat_FromDouble(r.lift_time[q]);
         PyObject *b = PyFloat_FromDouble(r.static_tyre[q]);
         PyDict_SetItemString(lift, r.travel_name[q], a);
@@ -869,25 +923,48 @@ static PyObject *m_ride(ModelObject *self, PyObject *args)
     PyObject *v[19] = {double_array(r.t, r.nt), double_array(r.road, r.nt), double_array(r.body, r.nt),
                        double_array(r.acc, r.nt), double_array(r.accw, r.nt), wheels, trav, tyre,
                        NUM(r.peak_ratio), NUM(r.settling_time), NUM(r.peak_acc), NUM(r.rms_acc), NUM(r.aw_rms),
-                       NUM(r.aw_rms_freq), NUM(r.vdv), PyUnicode_FromString(r.comfort),
-                       PyUnicode_FromString(r.start_rest ? "rest" : "steady"), lift, stat};
+                       NUM(r.aw_rms_freq), NUM(r.vdv), text(r.comfort),
+                       text(r.start_rest ? "rest" : "steady"), lift, stat};
 #undef NUM
     trike_ride_free(&r);
     return dict_of(19, keys, v);
 }
 
+/* every method's result: where an item could not be made (memory, a string), the error it
+   set is raised and the half-built result dropped (a list with a NULL item was returned) */
+#define CHECKED(fn, selftype)                                        \
+    static PyObject *fn##_checked(selftype self, PyObject *args)     \
+    {                                                                \
+        PyObject *r = fn(self, args);                                \
+        if (r && PyErr_Occurred()) {                                 \
+            Py_DECREF(r);                                            \
+            return NULL;                                             \
+        }                                                            \
+        return r;                                                    \
+    }
+CHECKED(m_ss, ModelObject *)
+CHECKED(m_modes, ModelObject *)
+CHECKED(m_sweep, ModelObject *)
+CHECKED(m_freqresp, ModelObject *)
+CHECKED(m_tf, ModelObject *)
+CHECKED(m_margins, ModelObject *)
+CHECKED(m_step, ModelObject *)
+CHECKED(m_sim, ModelObject *)
+CHECKED(m_limits, ModelObject *)
+CHECKED(m_ride, ModelObject *)
+
 static PyMethodDef model_methods[] = {
     {"info", (PyCFunction)m_info, METH_NOARGS, "name, states, inputs, outputs, coords, speed, source"},
-    {"ss", (PyCFunction)m_ss, METH_VARARGS, "ss(u) -> (A, B, C, D, E or None)"},
-    {"modes", (PyCFunction)m_modes, METH_VARARGS, "modes(speeds) -> [dict per speed]"},
-    {"sweep", (PyCFunction)m_sweep, METH_VARARGS, "sweep(speeds, threads) -> dict"},
-    {"freqresp", (PyCFunction)m_freqresp, METH_VARARGS, "freqresp(in, out, w, u[, rtol]) -> dict"},
-    {"tf", (PyCFunction)m_tf, METH_VARARGS, "tf(in, out, u) -> dict"},
-    {"margins", (PyCFunction)m_margins, METH_VARARGS, "margins(in, out, u) -> dict"},
-    {"step", (PyCFunction)m_step, METH_VARARGS, "step(in, u, t_end, nt) -> dict"},
-    {"limits", (PyCFunction)m_limits, METH_VARARGS, "limits(u, radius, mu) -> dict"},
-    {"sim", (PyCFunction)m_sim, METH_VARARGS, "sim(in, u, t_end, nt, kind, freq, amp, x0) -> dict"},
-    {"ride", (PyCFunction)m_ride, METH_VARARGS, "ride(spec, u, h, nt) -> dict"},
+    {"ss", (PyCFunction)m_ss_checked, METH_VARARGS, "ss(u) -> (A, B, C, D, E or None)"},
+    {"modes", (PyCFunction)m_modes_checked, METH_VARARGS, "modes(speeds) -> [dict per speed]"},
+    {"sweep", (PyCFunction)m_sweep_checked, METH_VARARGS, "sweep(speeds, threads) -> dict"},
+    {"freqresp", (PyCFunction)m_freqresp_checked, METH_VARARGS, "freqresp(in, out, w, u[, rtol]) -> dict"},
+    {"tf", (PyCFunction)m_tf_checked, METH_VARARGS, "tf(in, out, u) -> dict"},
+    {"margins", (PyCFunction)m_margins_checked, METH_VARARGS, "margins(in, out, u) -> dict"},
+    {"step", (PyCFunction)m_step_checked, METH_VARARGS, "step(in, u, t_end, nt) -> dict"},
+    {"limits", (PyCFunction)m_limits_checked, METH_VARARGS, "limits(u, radius, mu) -> dict"},
+    {"sim", (PyCFunction)m_sim_checked, METH_VARARGS, "sim(in, u, t_end, nt, kind, freq, amp, x0) -> dict"},
+    {"ride", (PyCFunction)m_ride_checked, METH_VARARGS, "ride(spec, u, h, nt) -> dict"},
     {NULL, NULL, 0, NULL}};
 
 static PyTypeObject ModelType = {
@@ -971,10 +1048,10 @@ static PyObject *py_check(PyObject *self, PyObject *args)
     for (int i = 0; rows && i < res.nrows; i++) {
         const trike_check_row *w = &res.rows[i];
         static const char *const keys[] = {"name", "expected", "actual", "tolerance", "status"};
-        PyObject *v[5] = {PyUnicode_FromString(w->name), isnan(w->expected) ? Py_NewRef(Py_None) : PyFloat_FromDouble(w->expected),
+        PyObject *v[5] = {text(w->name), isnan(w->expected) ? Py_NewRef(Py_None) : PyFloat_FromDouble(w->expected),
                           isnan(w->actual) ? Py_NewRef(Py_None) : PyFloat_FromDouble(w->actual),
                           isnan(w->tolerance) ? Py_NewRef(Py_None) : PyFloat_FromDouble(w->tolerance),
-                          PyUnicode_FromString(w->status == TRIKE_CHECK_PASS ? "ok" : w->status == TRIKE_CHECK_FAIL ? "FAIL"
+                          text(w->status == TRIKE_CHECK_PASS ? "ok" : w->status == TRIKE_CHECK_FAIL ? "FAIL"
                                                : w->status == TRIKE_CHECK_MISSING ? "MISSING" : "NEW")};
         PyList_SET_ITEM(rows, i, dict_of(5, keys, v));
     }
@@ -1039,8 +1116,8 @@ static PyObject *py_vary(PyObject *self, PyObject *args)
         for (int c = 0; crit && c < pt->ncrit; c++) {
             const trike_critical *cr = &pt->crit[c];
             static const char *const ck[] = {"branch", "label", "kind", "speed", "eigenvalue"};
-            PyObject *cv[5] = {PyLong_FromLong(cr->branch), PyUnicode_FromString(cr->label),
-                               PyUnicode_FromString(trike_critical_kind_name(cr->kind)), PyFloat_FromDouble(cr->speed),
+            PyObject *cv[5] = {PyLong_FromLong(cr->branch), text(cr->label),
+                               text(trike_critical_kind_name(cr->kind)), PyFloat_FromDouble(cr->speed),
                                PyComplex_FromDoubles(creal(cr->eigenvalue), cimag(cr->eigenvalue))};
             PyList_SET_ITEM(crit, c, dict_of(5, ck, cv));
         }
@@ -1054,14 +1131,18 @@ static PyObject *py_vary(PyObject *self, PyObject *args)
     return pts;
 }
 
+CHECKED(py_sensitivity, PyObject *)
+CHECKED(py_check, PyObject *)
+CHECKED(py_vary, PyObject *)
+
 static PyMethodDef module_methods[] = {
     {"load_file", py_load_file, METH_VARARGS, "load_file(path, overrides) -> Model"},
     {"load_text", py_load_text, METH_VARARGS, "load_text(text, name, overrides) -> Model"},
     {"default_vehicle", py_default_vehicle, METH_VARARGS, "default_vehicle(overrides) -> Model"},
     {"default_text", py_default_text, METH_NOARGS, "the default vehicle's YAML text"},
-    {"sensitivity", py_sensitivity, METH_VARARGS, "sensitivity(path or None, overrides, key, u)"},
-    {"check", py_check, METH_VARARGS, "check(baseline, overrides) -> rows"},
-    {"vary", py_vary, METH_VARARGS, "vary(path or None, overrides, axes, speeds, threads) -> points"},
+    {"sensitivity", py_sensitivity_checked, METH_VARARGS, "sensitivity(path or None, overrides, key, u)"},
+    {"check", py_check_checked, METH_VARARGS, "check(baseline, overrides) -> rows"},
+    {"vary", py_vary_checked, METH_VARARGS, "vary(path or None, overrides, axes, speeds, threads) -> points"},
     {NULL, NULL, 0, NULL}};
 
 static struct PyModuleDef module_def = {PyModuleDef_HEAD_INIT, "_trike",

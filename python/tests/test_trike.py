@@ -275,3 +275,31 @@ def test_sim_equal_cli():
     assert np.array_equal(got["y"][:, m.outputs.index("roll")], np.array(ref["outputs"]["roll"]))
     with pytest.raises(ValueError):
         m.sim("T_steer", t_end=1.0, nt=11, signal="sine", freq=100.0)
+
+
+def test_review_findings():
+    """what a review found (issue 26): errors that leaked references, strings cut inside a
+    character, t_end ignored, bad arguments raising other types"""
+    import sys
+    m = trike.default_vehicle()
+    z0 = sys.getrefcount(0)
+    for _ in range(200):
+        with pytest.raises(trike.ModelError):
+            m.modes(0.0)  # the default vehicle needs u > 0
+    assert sys.getrefcount(0) - z0 < 10
+    with pytest.raises(trike.ModelError):
+        trike.load("format: trike/1\nkind: quarter_car\na" + "\u00e9" * 100 + ": 1\n")
+    assert m.step(0, t_end=5.0)["t"][-1] == 5.0
+    with pytest.raises(ValueError):
+        m.step(0, t_end=-5.0, nt=100)
+    for bad in (lambda: m.limits(-5), lambda: m.limits(5, float("nan")), lambda: m.limits(5, 20, mu=[-1]),
+                lambda: m.vary({"steering.trail": (0.03, 0.1, 4)}, [3, 2, 1]), lambda: m.ride("iso8608:C", h=0),
+                lambda: m.vary({"steering.trail": (0.03, 0.1)}, [1, 2]),
+                lambda: trike.default_vehicle(set={"steering.trail": "0.1\0"}),
+                lambda: m.sim(signal="initial", x0=[float("nan")] * len(m.states)),
+                lambda: m.freqresp(0, 0, [1.0], rtol=-1)):
+        with pytest.raises(ValueError):
+            bad()
+    with pytest.raises(trike.ModelError) as e:
+        trike.load("/nope.yaml")
+    assert e.value.file == "/nope.yaml"

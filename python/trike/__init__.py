@@ -38,7 +38,10 @@ def _overrides(params):
             raise TypeError(f"set: {k}: a number or a string")
         if isinstance(v, float) and not math.isfinite(v):
             raise ValueError(f"set: {k}: {v} is not finite")
-        out.append((k, repr(v) if isinstance(v, float) else str(v)))
+        text = repr(v) if isinstance(v, float) else str(v)
+        if "\0" in k or "\0" in text:
+            raise ValueError(f"set: {k!r}: a NUL character")
+        out.append((k, text))
     return out
 
 
@@ -51,7 +54,9 @@ def load(path_or_text, set=None):
     if "\n" not in path_or_text and os.path.exists(path_or_text):
         return Model(_trike.load_file(path_or_text, ov), ("file", path_or_text), ov)
     if "\n" not in path_or_text and (path_or_text.endswith((".yaml", ".yml", ".json"))):
-        raise ModelError(f"{path_or_text}: no such model file")
+        e = ModelError(f"{path_or_text}: no such model file")
+        e.file, e.line, e.column, e.message, e.status = path_or_text, 0, 0, "no such model file", 0
+        raise e
     return Model(_trike.load_text(path_or_text, "<text>", ov), ("text", path_or_text), ov)
 
 
@@ -125,6 +130,23 @@ class Model:
         return Model(core, self._source, ov)
 
     # -- helpers ---------------------------------------------------------------------------
+    @staticmethod
+    def _finite(name, x, lo=None, strict=False):
+        x = float(x)
+        if not math.isfinite(x) or (lo is not None and (x <= lo if strict else x < lo)):
+            raise ValueError(f"{name} {x}: a finite number {'>' if strict else '>='} {lo}" if lo is not None
+                             else f"{name} {x}: a finite number")
+        return x
+
+    @staticmethod
+    def _speeds(speeds):
+        us = np.asarray(speeds, dtype=float)
+        if us.ndim != 1 or us.size < 1 or not np.all(np.isfinite(us)):
+            raise ValueError("speeds: a 1-D array of finite speeds")
+        if np.any(np.diff(us) <= 0):
+            raise ValueError("speeds must increase")
+        return us
+
     def _u(self, u):
         if u is None:
             if self.speed is None:
@@ -165,9 +187,7 @@ class Model:
         """Modes over increasing speeds, tracked into branches: ``speeds`` (after refinement),
         ``eigenvalues`` (points x branches), ``labels`` (per branch) and ``critical_speeds``
         (dicts of branch, label, kind, speed, eigenvalue). threads=0: the machine's cores."""
-        us = np.asarray(speeds, dtype=float)
-        if us.ndim != 1 or us.size < 1 or not np.all(np.isfinite(us)):
-            raise ValueError("speeds: a 1-D array of finite speeds")
+        us = self._speeds(speeds)
         t = int(threads) if threads else (os.cpu_count() or 1)
         return self._m.sweep(us, max(1, min(t, 64)))
 
@@ -182,7 +202,7 @@ class Model:
         w = np.atleast_1d(np.asarray(w, dtype=float))
         if w.ndim != 1 or not np.all(np.isfinite(w)) or np.any(w < 0):
             raise ValueError("w: finite frequencies >= 0 (rad/s)")
-        return self._m.freqresp(i, o, w, self._u(u), float(rtol))
+        return self._m.freqresp(i, o, w, self._u(u), self._finite("rtol", rtol, 0.0))
 
     def tf(self, input, output, u=None):
         """The channel's transfer function: ``poles``, ``zeros``, ``gain``, ``dcgain``,
@@ -199,24 +219,30 @@ class Model:
     def step(self, input, u=None, t_end=0.0, nt=0):
         """The unit step response of every output: ``t``, ``y`` (nt x outputs), ``outputs`` and
         ``step_info`` per output (MATLAB's stepinfo; None where undefined, with the reason).
-        t_end = 0: the automatic time grid."""
+        t_end = nt = 0: the automatic time grid; t_end alone: that long at its step."""
         return self._m.step(self._channel(self.inputs, "input", input), self._u(u), float(t_end), int(nt))
 
     def limits(self, u=None, radius=0.0, mu=()):
         """Skid and tip-over limits (a three_wheeler), as ``trike limits``: at speed u (default
         the nominal one; 0: the static limits), on a radius (m, 0: none), with extra friction
         coefficients beside the four surfaces."""
-        u = (self.speed or 0.0) if u is None else float(u)
-        return self._m.limits(u, float(radius), np.asarray(mu, dtype=float))
+        u = self._finite("speed", (self.speed or 0.0) if u is None else u, 0.0)
+        mu = np.atleast_1d(np.asarray(mu, dtype=float))
+        if mu.ndim != 1 or not np.all(np.isfinite(mu)) or np.any(mu <= 0):
+            raise ValueError("mu: finite friction coefficients > 0")
+        return self._m.limits(u, self._finite("radius", radius, 0.0), mu)
 
     def ride(self, road, u=None, t=None, h=1e-3):
         """A ride over a road spec as ``trike ride --road`` takes it (``"iso8608:C"``,
         ``"haversine:height=0.05,length=2,start=5"``, ``"file:PATH"``): the histories and the
         metrics. t: the duration in s (default 20 s), h the step."""
         u = self._u(u)
-        t = 20.0 if t is None else float(t)
-        nt = int(round(t / h)) + 1
-        return self._m.ride(str(road), u, float(h), nt)
+        t = 20.0 if t is None else self._finite("t", t, 0.0, strict=True)
+        h = self._finite("h", h, 0.0, strict=True)
+        n = round(t / h) + 1
+        if n > 1e8:
+            raise ValueError(f"ride: t / h = {t / h:g} steps, more than 1e8")
+        return self._m.ride(str(road), u, h, int(n))
 
     def sensitivity(self, key, u=None):
         """d(eigenvalue)/d(key) of every mode at u (theory.md 3.6): (eigenvalues, derivatives).
@@ -237,8 +263,12 @@ class Model:
             raise ValueError("vary: for a model read from a file or the default vehicle")
         if not isinstance(params, dict) or not 1 <= len(params) <= 2:
             raise ValueError("vary: one or two keys {key: (first, last, n)}")
-        axes = [(str(k), float(v[0]), float(v[1]), int(v[2])) for k, v in params.items()]
-        us = np.asarray(speeds, dtype=float)
+        axes = []
+        for k, v in params.items():
+            if not isinstance(v, (tuple, list)) or len(v) != 3:
+                raise ValueError(f"vary: {k}: (first, last, n)")
+            axes.append((str(k), self._finite(k, v[0]), self._finite(k, v[1]), int(v[2])))
+        us = self._speeds(speeds)
         t = int(threads) if threads else (os.cpu_count() or 1)
         return _trike.vary(src if kind == "file" else None, self._ov, axes, us, max(1, min(t, 64)))
 
@@ -246,7 +276,8 @@ class Model:
         """A time response of every output, as ``trike sim --signal``: ``signal`` "impulse" (on
         ``input``), "sine" (``amplitude`` sin(2 pi ``freq`` t) on ``input``, below the grid's
         Nyquist frequency) or "initial" (from the state ``x0``, no input); "step" is
-        :meth:`step`. ``t``, ``y`` (samples x outputs), ``outputs``. t_end = 0: the automatic grid."""
+        :meth:`step`. ``t``, ``y`` (samples x outputs), ``outputs``. t_end = nt = 0: the
+        automatic grid; t_end alone: that long at its step."""
         kinds = {"impulse": 1, "sine": 2, "initial": 4}
         if signal == "step":
             return self.step(input, u, t_end, nt)
