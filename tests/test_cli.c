@@ -108,6 +108,8 @@ static void test_one_document(void **state)
     unlink(base);
 }
 
+static int svg_texts(const char *path, char *out, size_t cap, int *outside, long *bytes);
+
 /* names are escaped for where they go (issue 29 item 15): a model name with a newline cannot end
    the .m file's comment and run the next line; control characters in names reach neither a
    MATLAB string literal raw nor a terminal (tables and CSV write them as \xNN) */
@@ -136,6 +138,20 @@ static void test_names_escaped(void **state)
     assert_int_equal(run(c), 0);
     assert_non_null(strstr(out, ",a\\x01b,"));
     assert_null(strchr(out, 0x01));
+    /* plots: a name's control bytes drawn as '?', PLplot's markup '#' kept literal (a "#u"
+       was a superscript) */
+    char svg[] = "/tmp/trike-esc-XXXXXX.svg";
+    close(mkstemps(svg, 4));
+    const char *p1[] = {"sim", TRIKE_TEST_DATA "/escaped-names.yaml", "--speed", "1", "--t", "0:1:11", "--plot", svg,
+                        "--set", "name=x#u1\x1b[31m", "-o", "/dev/null", NULL};
+    assert_int_equal(run(p1), 0);
+    static char texts[1 << 14];
+    int outside;
+    long bytes;
+    svg_texts(svg, texts, sizeof texts, &outside, &bytes);
+    if (!strstr(texts, "x#u1?[31m") || !strstr(texts, "a?b") || strchr(texts, 0x1b) || strchr(texts, 0x01))
+        fail_msg("plot texts:\n%s", texts);
+    unlink(svg);
     unlink(path);
 }
 
@@ -837,6 +853,15 @@ static void test_face_value(void **state)
     const char *verr = strstr(err, "trike: --set mass=0");
     assert_non_null(strstr(err, "trike: sweep --vary: 1/5 points"));
     assert_true(verr && verr > err && verr[-1] == '\n');
+    /* issue 29: a weight that overflows (1 / 1e-320) printed -nan as a dominance; /dev/zero was
+       read for 1 GiB before its NUL was refused */
+    const char *n1[] = {"modes", "--set", "wheels.front.cornering_stiffness=1e-320", "-f", "csv", NULL};
+    assert_int_equal(run(n1), 0);
+    assert_null(strstr(out, "nan)"));
+    assert_null(strstr(out, ",nan"));
+    const char *z1[] = {"modes", "/dev/zero", NULL};
+    assert_int_equal(run(z1), 2);
+    assert_non_null(strstr(err, "/dev/zero:1:1: a NUL byte"));
     /* stdin: a model with an error names <stdin>; with no MODEL a waiting model is noted */
     char path[] = "/tmp/trike-face-XXXXXX";
     int fd = mkstemp(path);

@@ -116,7 +116,10 @@ int trike_yaml_read_all(const char *file, char **out, size_t *len, char *msg, si
             cap = ncap;
         }
         size_t got = fread(buf + n, 1, cap - 1 - n, fp);
+        const int nul = got > 0 && memchr(buf + n, 0, got) != NULL;
         n += got;
+        if (nul) /* not text: refused at its first NUL (check_text), not after 1 GiB of /dev/zero */
+            break;
         if (got == 0) {
             if (ferror(fp)) {
                 snprintf(msg, msize, "cannot read the file: %s", errno == EISDIR ? "it is a directory" : strerror(errno));

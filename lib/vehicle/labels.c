@@ -13,6 +13,7 @@
  * from the shapes. Only the qualifier that says what the eigenvalue is now (capsize versus a
  * stable real roll) follows the eigenvalue. */
 #include <complex.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -26,7 +27,11 @@
 /* a coordinate's amplitude in a mode, made comparable as an angle (theory.md 8.4) */
 static double label_amp(const trike_vehicle_data *vd, const trike_mode *mode, int i)
 {
-    const double mag = cabs(mode->eigenvalue), a = cabs(mode->shape[i]) * vd->label_weight[i];
+    const double mag = cabs(mode->eigenvalue), s = cabs(mode->shape[i]);
+    /* a weight that overflowed (1 / a cornering stiffness of 1e-320) made the amplitude and
+       the dominance printed from it NaN (issue 29 item 8): an infinite weight on a nonzero
+       amplitude is the largest amplitude there is, on a zero one none */
+    const double a = !isfinite(vd->label_weight[i]) ? (s > 0.0 ? DBL_MAX : 0.0) : fmin(s * vd->label_weight[i], DBL_MAX);
     switch (vd->label_by_angle[i]) {
     case 1:
         return a / fmax(mag, 1e-6);
