@@ -859,8 +859,8 @@ static void test_face_value(void **state)
     assert_int_equal(run(n1), 0);
     assert_null(strstr(out, "nan)"));
     assert_null(strstr(out, ",nan"));
-    const char *z1[] = {"modes", "/dev/zero", NULL};
-    assert_int_equal(run(z1), 2);
+    const char *dz[] = {"modes", "/dev/zero", NULL};
+    assert_int_equal(run(dz), 2);
     assert_non_null(strstr(err, "/dev/zero:1:1: a NUL byte"));
     /* stdin: a model with an error names <stdin>; with no MODEL a waiting model is noted */
     char path[] = "/tmp/trike-face-XXXXXX";
