@@ -495,6 +495,55 @@ static void test_steady_start(void **state)
     unlink(path);
 }
 
+/* A time step the road cannot be seen at is refused (issue 29 item 4: the default bump on
+ * 11 samples over 5 s gave a peak ratio of 0), as sim refuses a sine above Nyquist, and so is
+ * a ride longer than its file profile (item 5: it held the last height). The limits, 8 steps
+ * over a bump or a wavelength, pass just inside. */
+static void test_ride_refuses_coarse_steps(void **state)
+{
+    (void)state;
+    trike_model *m;
+    trike_diag d;
+    assert_int_equal(trike_model_read_default(NULL, 0, &m, &d), TRIKE_OK);
+    const double u = 8.0;
+    static const struct {
+        const char *spec;
+        double hmax; /* the largest step allowed */
+    } cases[] = {{"haversine:height=0.05,length=2,start=4", 2.0 / (8 * 8.0)},
+                 {"sine:amplitude=0.01,wavelength=1", 1.0 / (8 * 8.0)},
+                 {"iso8608:C,length=1000", 1.0 / (2.83 * 8 * 8.0)}};
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        trike_road road;
+        char msg[256];
+        assert_int_equal(trike_road_parse(cases[c].spec, u, &road, msg, sizeof msg), TRIKE_OK);
+        trike_ride_stream *rs = NULL;
+        d.message[0] = '\0';
+        assert_int_equal(trike_ride_stream_open(m, u, &road, 1.01 * cases[c].hmax, 100, &rs, &d), TRIKE_EDOMAIN);
+        assert_non_null(strstr(d.message, "too coarse"));
+        assert_int_equal(trike_ride_stream_open(m, u, &road, 0.99 * cases[c].hmax, 100, &rs, &d), TRIKE_OK);
+        trike_ride_stream_free(rs);
+        trike_road_free(&road);
+    }
+    char path[] = "/tmp/trike-short-XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    FILE *fp = fdopen(fd, "w");
+    fprintf(fp, "0,0\n10,0.01\n20,0\n");
+    fclose(fp);
+    char spec[64], msg[256];
+    snprintf(spec, sizeof spec, "file:%s", path);
+    trike_road road;
+    assert_int_equal(trike_road_parse(spec, u, &road, msg, sizeof msg), TRIKE_OK);
+    trike_ride_stream *rs = NULL;
+    assert_int_equal(trike_ride_stream_open(m, u, &road, 1e-3, 3001, &rs, &d), TRIKE_EDOMAIN); /* 24 m */
+    assert_non_null(strstr(d.message, "past the road profile's end at 20 m"));
+    assert_int_equal(trike_ride_stream_open(m, u, &road, 1e-3, 2001, &rs, &d), TRIKE_OK); /* 16 m */
+    trike_ride_stream_free(rs);
+    trike_road_free(&road);
+    unlink(path);
+    trike_model_free(m);
+}
+
 /* A wheel lifts (issue 25 item 1): a bump tall enough for the load to fall below zero is
  * reported at the first sample where -dFz exceeds the static load, m g for the quarter car. */
 static void test_wheel_lift(void **state)
@@ -585,6 +634,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_ride_stream),
         cmocka_unit_test(test_steady_start),
+        cmocka_unit_test(test_ride_refuses_coarse_steps),
         cmocka_unit_test(test_wheel_lift),
         cmocka_unit_test(test_wk),
         cmocka_unit_test(test_road_spec_errors),

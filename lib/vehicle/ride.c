@@ -278,6 +278,49 @@ int trike_ride_stream_open(const trike_model *md, double u, const trike_road *ro
         }
         return TRIKE_ENOTSUP;
     }
+    /* a time step the road cannot be seen at (issue 29 item 4: the default bump on
+       --t 0:5:11 gave peak ratio 0 and a_w 0, a sine of 1 m wavelength a_w 0.019 for 2.58):
+       at least 8 steps over each bump, over a sine's wavelength and over the shortest
+       wavelength of the ISO 8608 band (1 / 2.83 m); and a file profile must reach as far as
+       the ride (it held its last height) */
+    const char *coarse = NULL;
+    double need = 0.0;
+    for (int b = 0; road->kind == TRIKE_ROAD_HAVERSINE && b < road->nbumps; b++)
+        if (h > road->length[b] / (8.0 * u)) {
+            coarse = "a bump";
+            need = road->length[b] / (8.0 * u);
+        }
+    if (road->kind == TRIKE_ROAD_SINE && h > road->wavelength / (8.0 * u)) {
+        coarse = "the sine's wavelength";
+        need = road->wavelength / (8.0 * u);
+    }
+    if (road->kind == TRIKE_ROAD_ISO8608 && h > 1.0 / (2.83 * 8.0 * u)) {
+        coarse = "the ISO 8608 band's shortest wavelength, 0.35 m";
+        need = 1.0 / (2.83 * 8.0 * u);
+    }
+    double reach = 0.0;
+    if (road->kind == TRIKE_ROAD_PROFILE && road->nprof > 0 && (reach = u * h * (nt - 1)) > road->px[road->nprof - 1]) {
+        trike_ride_stream_free(rs);
+        if (diag) {
+            diag->file[0] = '\0';
+            diag->line = diag->column = 0;
+            snprintf(diag->message, sizeof diag->message,
+                     "the ride runs to %.6g m, past the road profile's end at %.6g m: give a shorter time (--t) or a "
+                     "longer profile", reach, road->px[road->nprof - 1]);
+        }
+        return TRIKE_EDOMAIN;
+    }
+    if (coarse) {
+        trike_ride_stream_free(rs);
+        if (diag) {
+            diag->file[0] = '\0';
+            diag->line = diag->column = 0;
+            snprintf(diag->message, sizeof diag->message,
+                     "the time step %.6g s is too coarse for %s at %.6g m/s: it needs 8 steps over it, a step of at "
+                     "most %.6g s; give more samples (--t 0:T:N)", h, coarse, u, need);
+        }
+        return TRIKE_EDOMAIN;
+    }
     /* the road over the ride's distance, with a path for each wheel */
     double ys[64], dmax = 0.0;
     int ny = 0;
