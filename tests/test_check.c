@@ -332,12 +332,20 @@ static void test_update_keeps_comments(void **state)
     assert_null(strstr(t, "frequency_hz: 1.4 "));
     const char *chk[] = {"check", base, NULL};
     assert_int_equal(run(chk), 0);
-    /* an empty shape: the editor gives up, the file is written new, and reads back */
+    /* an empty shape: the editor gives up; with a comment in the file the update is refused
+       and the file left as it was (issue 29 item 10: the comments went without a word),
+       without one the file is written new and reads back */
+    static const char gone[] = "format: trike-check/1\nmodel: default\nreport_new_modes: false\n"
+                               "modes:\n  - {speed: 5, label: yaw/sideslip, frequency_hz: 1.4, damping: 0.3, shape: {}}  # gone\n";
+    write_file(base, gone);
+    assert_int_equal(run(upd), 2);
+    assert_non_null(strstr(err, "would lose its comments"));
+    t = read_all(base);
+    assert_string_equal(t, gone);
     write_file(base, "format: trike-check/1\nmodel: default\nreport_new_modes: false\n"
-                     "modes:\n  - {speed: 5, label: yaw/sideslip, frequency_hz: 1.4, damping: 0.3, shape: {}}  # gone\n");
+                     "modes:\n  - {speed: 5, label: yaw/sideslip, frequency_hz: 1.4, damping: 0.3, shape: {}}\n");
     assert_int_equal(run(upd), 0);
     t = read_all(base);
-    assert_null(strstr(t, "# gone"));
     assert_non_null(strstr(t, "- speed: 5\n  label: \"yaw/sideslip\"\n"));
     assert_int_equal(run(chk), 0);
     unlink(base);

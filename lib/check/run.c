@@ -270,8 +270,13 @@ int trike_check_run_flags(const char *path, const trike_override *ov, size_t nov
     if (rc == TRIKE_OK) rc = check_crits(model, &b, out, diag);
     if (rc == TRIKE_OK) rc = check_margins(model, &b, path, out, diag);
     /* --update: the file with the actual values in it */
-    if (rc == TRIKE_OK && update)
-        rc = trike_baseline_update(&b, nset_read, update);
+    if (rc == TRIKE_OK && update && (rc = trike_baseline_update(&b, nset_read, update)) == TRIKE_ENOTSUP && diag) {
+        snprintf(diag->file, sizeof diag->file, "%s", path);
+        diag->line = diag->column = 0;
+        snprintf(diag->message, sizeof diag->message,
+                 "--update cannot make this edit where the values stand, and writing the file new would lose its "
+                 "comments: the file is left as it was (remove the comments, or make it again with --init)");
+    }
     trike_model_free(model);
     trike_baseline_free(&b);
     if (rc != TRIKE_OK)

@@ -1024,6 +1024,36 @@ static void apply(editor *ed, sbuf *out)
     put(out, ed->buf + pos, ed->len - pos);
 }
 
+/* whether YAML text holds a comment: a '#' at a line's start or after a blank, outside
+   quotes (single quotes escape by doubling, double quotes by backslash) */
+static int has_comment(const char *t, size_t len)
+{
+    char q = 0;
+    for (size_t i = 0; i < len; i++) {
+        const char c = t[i];
+        if (c == '\n') {
+            q = 0; /* a quoted scalar over lines is rare in a baseline: a comment after it still counts */
+            continue;
+        }
+        if (q == '"' && c == '\\') {
+            i++;
+            continue;
+        }
+        if (q && c == q) {
+            if (q == '\'' && i + 1 < len && t[i + 1] == '\'')
+                i++;
+            else
+                q = 0;
+            continue;
+        }
+        if (!q && (c == '"' || c == '\''))
+            q = c;
+        else if (!q && c == '#' && (i == 0 || t[i - 1] == ' ' || t[i - 1] == '\t' || t[i - 1] == '\n'))
+            return 1;
+    }
+    return 0;
+}
+
 int trike_baseline_update(const trike_baseline *b, size_t nset_read, FILE *fp)
 {
     trike_baseline was, back;
@@ -1054,5 +1084,9 @@ int trike_baseline_update(const trike_baseline *b, size_t nset_read, FILE *fp)
     if (!ed.failed)
         return emit(&out, fp);
     free(out.s);
+    /* a layout the editor cannot change in place: the file written new would lose its
+       comments, so it is refused (issue 29 item 10: they went without a word) */
+    if (b->y.buf && has_comment(b->y.buf, b->y.len))
+        return TRIKE_ENOTSUP;
     return trike_baseline_write(b, fp);
 }
