@@ -642,6 +642,69 @@ static void test_atomic_output(void **state)
     assert_int_equal(rmdir(dir), 0); /* nothing else left in it */
 }
 
+/* -o and links, owners, modes (issue 29 item 14): a symbolic link is written through, a
+ * dangling one creates its target (the link was replaced by a file), a loop is refused; a
+ * hard-linked file keeps its inode and its other names see the new content (the rename split
+ * them); a read-only file is refused (it was overwritten); the owner and group stay where the
+ * user may set them (root here: a file of another user keeps that user). */
+static void test_output_links(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/trike-links-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char a[300], b[300], t[300];
+    snprintf(a, sizeof a, "%s/dangling", dir);
+    snprintf(t, sizeof t, "%s/target.txt", dir);
+    assert_int_equal(symlink("target.txt", a), 0);
+    const char *o1[] = {"info", "-o", a, NULL};
+    assert_int_equal(run(o1), 0);
+    struct stat st;
+    assert_true(lstat(a, &st) == 0 && S_ISLNK(st.st_mode));
+    assert_true(stat(t, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0);
+    snprintf(a, sizeof a, "%s/loop1", dir);
+    snprintf(b, sizeof b, "%s/loop2", dir);
+    assert_int_equal(symlink("loop2", a), 0);
+    assert_int_equal(symlink("loop1", b), 0);
+    const char *o2[] = {"info", "-o", a, NULL};
+    assert_int_equal(run(o2), 2);
+    assert_non_null(strstr(err, "a loop of symbolic links"));
+    snprintf(a, sizeof a, "%s/h1", dir);
+    snprintf(b, sizeof b, "%s/h2", dir);
+    FILE *fp = fopen(a, "w");
+    fputs("old\n", fp);
+    fclose(fp);
+    assert_int_equal(link(a, b), 0);
+    struct stat s0;
+    assert_int_equal(stat(a, &s0), 0);
+    const char *o3[] = {"info", "-o", a, NULL};
+    assert_int_equal(run(o3), 0);
+    struct stat s1, s2;
+    assert_true(stat(a, &s1) == 0 && stat(b, &s2) == 0);
+    assert_true(s1.st_ino == s0.st_ino && s2.st_ino == s0.st_ino && s1.st_nlink == 2 && s1.st_size > 4);
+    snprintf(a, sizeof a, "%s/ro", dir);
+    fp = fopen(a, "w");
+    fputs("keep\n", fp);
+    fclose(fp);
+    chmod(a, 0444);
+    const char *o4[] = {"info", "-o", a, NULL};
+    assert_int_equal(run(o4), 2);
+    assert_non_null(strstr(err, "read-only (mode 0444)"));
+    assert_true(stat(a, &st) == 0 && st.st_size == 5);
+    if (geteuid() == 0) {
+        snprintf(a, sizeof a, "%s/owned", dir);
+        fp = fopen(a, "w");
+        fclose(fp);
+        assert_int_equal(chown(a, 1234, 4321), 0);
+        const char *o5[] = {"info", "-o", a, NULL};
+        assert_int_equal(run(o5), 0);
+        assert_true(stat(a, &st) == 0 && st.st_uid == 1234 && st.st_gid == 4321 && st.st_size > 0);
+        unlink(a);
+    }
+    char cmd[400];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
 /* trike export: the JSON's A read back gives the model's eigenvalues bit for bit (every number
    shortest-exact), the CSV has one row per matrix entry, the script builds sys = ss(...) */
 static void test_export(void **state)
@@ -1195,6 +1258,7 @@ int main(void)
         cmocka_unit_test(test_pole_map),
         cmocka_unit_test(test_json_escapes),
         cmocka_unit_test(test_suggestions),
+        cmocka_unit_test(test_output_links),
         cmocka_unit_test(test_face_value),
         cmocka_unit_test(test_output_extension),
         cmocka_unit_test(test_sweep_svg),

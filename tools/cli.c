@@ -429,6 +429,39 @@ static void pending_drop(const char *path)
             npending_set[i] = 0;
 }
 
+/* The file a path names for writing, through symbolic links, dangling ones included (the
+ * file they point to is created there; -o replaced the link with a file), into out. 0, or -1
+ * with errno: ELOOP for a loop (40 links), ENAMETOOLONG. */
+static int link_target(const char *path, char *out, size_t cap)
+{
+    char cur[4096], buf[4096];
+    if (snprintf(cur, sizeof cur, "%s", path) >= (int)sizeof cur)
+        return errno = ENAMETOOLONG, -1;
+    for (int hops = 0;; hops++) {
+        struct stat st;
+        if (lstat(cur, &st) != 0 || !S_ISLNK(st.st_mode))
+            break; /* a file, a folder's entry not there yet, or something else: the answer */
+        if (hops == 40)
+            return errno = ELOOP, -1;
+        const ssize_t n = readlink(cur, buf, sizeof buf - 1);
+        if (n < 0)
+            return -1;
+        buf[n] = '\0';
+        if (buf[0] == '/') {
+            snprintf(cur, sizeof cur, "%s", buf);
+        } else { /* relative to the link's folder */
+            const char *slash = strrchr(cur, '/');
+            char next[4096];
+            if (snprintf(next, sizeof next, "%.*s%s", slash ? (int)(slash - cur) + 1 : 0, cur, buf) >= (int)sizeof next)
+                return errno = ENAMETOOLONG, -1;
+            snprintf(cur, sizeof cur, "%s", next);
+        }
+    }
+    if (snprintf(out, cap, "%s", cur) >= (int)cap)
+        return errno = ENAMETOOLONG, -1;
+    return 0;
+}
+
 int cli_open_output(cli_opts *o)
 {
     o->out_tmp[0] = '\0';
@@ -449,8 +482,17 @@ int cli_open_output(cli_opts *o)
         o->out = fopen(o->out_path, "w");
         return o->out ? -1 : cli_fail("cannot write '%s': %s", o->out_path, strerror(errno));
     }
-    if (realpath(o->out_path, real))
-        target = real;
+    /* through links (issue 29 item 14: a dangling link was replaced by a file, a loop too) */
+    if (link_target(o->out_path, real, sizeof real) != 0)
+        return cli_fail("cannot write '%s': %s", o->out_path,
+                        errno == ELOOP ? "a loop of symbolic links" : strerror(errno));
+    target = real;
+    o->out_copy = 0;
+    if (stat(target, &st) == 0 && S_ISREG(st.st_mode)) {
+        if (!(st.st_mode & S_IWUSR)) /* a read-only file is not replaced behind its mode's back */
+            return cli_fail("cannot write '%s': it is read-only (mode %04o)", o->out_path, (unsigned)(st.st_mode & 07777));
+        o->out_copy = st.st_nlink > 1; /* its other names keep seeing the new content */
+    }
     const char *slash = strrchr(target, '/');
     int dlen = slash ? (int)(slash - target) + 1 : 0;
     const int len = snprintf(o->out_tmp, sizeof o->out_tmp, "%.*s.%s.XXXXXX", dlen, target, slash ? slash + 1 : target);
@@ -467,8 +509,13 @@ int cli_open_output(cli_opts *o)
     /* the new file gets the old one's mode, or the usual 0666 less the umask */
     mode_t um = umask(0);
     umask(um);
-    if (fchmod(fd, stat(target, &st) == 0 ? st.st_mode & 07777 : 0666 & ~um) != 0) {
+    const int had = stat(target, &st) == 0;
+    if (fchmod(fd, had ? st.st_mode & 07777 : 0666 & ~um) != 0) {
         /* not fatal: the mode stays mkstemp's 0600 */
+    }
+    if (had && (st.st_uid != geteuid() || st.st_gid != getegid()) && fchown(fd, st.st_uid, st.st_gid) != 0) {
+        /* the owner and group are kept where this user may set them (root; a group the user
+           is in), else the new file is the user's, as with any editor that replaces a file */
     }
     o->out = fdopen(fd, "w");
     if (!o->out) {
@@ -482,6 +529,27 @@ int cli_open_output(cli_opts *o)
     if ((o->out_buffer = malloc(OUT_BUFFER)))
         setvbuf(o->out, o->out_buffer, _IOFBF, OUT_BUFFER);
     return -1;
+}
+
+/* the bytes of file `from` written over file `to` in place (its inode, links, owner kept). 0,
+   or -1 with errno */
+static int copy_into(const char *from, const char *to)
+{
+    FILE *in = fopen(from, "rb"), *out = in ? fopen(to, "r+b") : NULL;
+    int rc = in && out ? 0 : -1, e = errno;
+    char buf[65536];
+    size_t n;
+    while (rc == 0 && (n = fread(buf, 1, sizeof buf, in)) > 0)
+        if (fwrite(buf, 1, n, out) != n)
+            rc = -1, e = errno;
+    if (rc == 0 && (ferror(in) || fflush(out) != 0 || ftruncate(fileno(out), ftell(out)) != 0))
+        rc = -1, e = errno;
+    if (in)
+        fclose(in);
+    if (out && fclose(out) != 0 && rc == 0)
+        rc = -1, e = errno;
+    errno = e;
+    return rc;
 }
 
 int cli_close_output(cli_opts *o, int code)
@@ -507,6 +575,12 @@ int cli_close_output(cli_opts *o, int code)
     o->out_buffer = NULL;
     if (o->out_tmp[0]) {
         if (bad || code != EXIT_OK) {
+            unlink(o->out_tmp);
+        } else if (o->out_copy) { /* hard links: the content copied into the file, its inode kept */
+            if (copy_into(o->out_tmp, o->out_final) != 0) {
+                bad = 1;
+                err = errno;
+            }
             unlink(o->out_tmp);
         } else if (rename(o->out_tmp, o->out_final) != 0) {
             bad = 1;

@@ -31,6 +31,7 @@ typedef struct cli_opts {
     char out_tmp[4096];     /* the temporary file -o writes, renamed onto out_final when done */
     char out_final[4096];   /* out_path, or the file it links to */
     char *out_buffer;       /* the stream buffer of a file output */
+    int out_copy;           /* out_final has other hard links: the result is copied into it, not renamed */
 } cli_opts;
 
 /* Option flags a subcommand accepts beyond --format/-o/--set/-q/--help. */
