@@ -925,6 +925,38 @@ static void test_face_value(void **state)
     const char *dz[] = {"modes", "/dev/zero", NULL};
     assert_int_equal(run(dz), 2);
     assert_non_null(strstr(err, "/dev/zero:1:1: a NUL byte"));
+    /* a --set value at the byte offset of a lifted (large) matrix is not that matrix (issue 29
+       item 7: C='<blanks>"abc"' took K's values, exit 0) */
+    {
+        static char text[8192], val[4096];
+        size_t k = (size_t)snprintf(text, sizeof text, "format: trike/1\nkind: second_order\nM: [");
+        for (int i = 0; i < 20; i++) {
+            k += (size_t)snprintf(text + k, sizeof text - k, "%s[", i ? ", " : "");
+            for (int j = 0; j < 20; j++)
+                k += (size_t)snprintf(text + k, sizeof text - k, "%s%d", j ? ", " : "", i == j);
+            k += (size_t)snprintf(text + k, sizeof text - k, "]");
+        }
+        k += (size_t)snprintf(text + k, sizeof text - k, "]\nK: [");
+        const size_t at = k - 1; /* the '[' of K's rows */
+        for (int i = 0; i < 20; i++) {
+            k += (size_t)snprintf(text + k, sizeof text - k, "%s[", i ? ", " : "");
+            for (int j = 0; j < 20; j++)
+                k += (size_t)snprintf(text + k, sizeof text - k, "%s%d", j ? ", " : "", i == j ? i + 1 : 0);
+            k += (size_t)snprintf(text + k, sizeof text - k, "]");
+        }
+        snprintf(text + k, sizeof text - k, "]\n");
+        char lp[] = "/tmp/trike-lift-XXXXXX";
+        int lf = mkstemp(lp);
+        assert_true(lf >= 0 && write(lf, text, strlen(text)) == (ssize_t)strlen(text));
+        close(lf);
+        memcpy(val, "C=", 2);
+        memset(val + 2, ' ', at);
+        snprintf(val + 2 + at, sizeof val - 2 - at, "\"abc\"");
+        const char *l1[] = {"modes", lp, "--set", val, NULL};
+        assert_int_equal(run(l1), 2);
+        assert_non_null(strstr(err, "C must be a matrix"));
+        unlink(lp);
+    }
     /* stdin: a model with an error names <stdin>; with no MODEL a waiting model is noted */
     char path[] = "/tmp/trike-face-XXXXXX";
     int fd = mkstemp(path);

@@ -384,14 +384,18 @@ static int override_of(const trike_yaml *y, struct fy_node *n)
     return -1;
 }
 
-/* the lifted matrix that node n stands for, or NULL: the double-quoted string at its bytes */
+/* the lifted matrix that node n stands for, or NULL: the double-quoted string at its bytes,
+   from start to end, in the file's own text. A --set value is a document of its own whose
+   marks count from its own start: C='<5566 blanks>"abc"' sat at a lifted K's offset and
+   took its values (issue 29 item 7). */
 static const trike_yaml_lift *lifted(const trike_yaml *y, struct fy_node *n)
 {
-    if (!y->nlift || !n || fy_node_get_type(n) != FYNT_SCALAR || fy_node_get_style(n) != FYNS_DOUBLE_QUOTED)
+    if (!y->nlift || !n || fy_node_get_type(n) != FYNT_SCALAR || fy_node_get_style(n) != FYNS_DOUBLE_QUOTED ||
+        override_of(y, n) >= 0)
         return NULL;
     struct fy_token *tok = fy_node_get_scalar_token(n);
-    const struct fy_mark *m = tok ? fy_token_start_mark(tok) : NULL;
-    if (!m || m->input_pos == 0)
+    const struct fy_mark *m = tok ? fy_token_start_mark(tok) : NULL, *e = tok ? fy_token_end_mark(tok) : NULL;
+    if (!m || !e || m->input_pos == 0)
         return NULL;
     const size_t at = m->input_pos - 1; /* the opening quote */
     size_t lo = 0, hi = y->nlift;
@@ -402,7 +406,7 @@ static const trike_yaml_lift *lifted(const trike_yaml *y, struct fy_node *n)
         else
             hi = mid;
     }
-    return lo < y->nlift && y->lift[lo].at == at ? &y->lift[lo] : NULL;
+    return lo < y->nlift && y->lift[lo].at == at && e->input_pos + 1 == y->lift[lo].end ? &y->lift[lo] : NULL;
 }
 
 /* the 1-based line and column of byte pos of the text, counted as libfyaml counts them:
