@@ -957,6 +957,11 @@ static void test_face_value(void **state)
         assert_non_null(strstr(err, "C must be a matrix"));
         unlink(lp);
     }
+    /* a response that overflows is said so and exits 3 (it printed inf with exit 0) */
+    const char *ov1[] = {"sim", TRIKE_TEST_DATA "/overflow.yaml", "--t", "0:80:81", "-f", "csv", NULL};
+    assert_int_equal(run(ov1), 3);
+    assert_non_null(strstr(err, "x1 is not finite from t = 72 s"));
+    assert_non_null(strstr(out, "\n80,inf,1\r\n") ? out : strstr(out, "\n80,inf,1"));
     /* stdin: a model with an error names <stdin>; with no MODEL a waiting model is noted */
     char path[] = "/tmp/trike-face-XXXXXX";
     int fd = mkstemp(path);

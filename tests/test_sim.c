@@ -332,6 +332,41 @@ static double bisect(double zeta, double wn, double level, double a, double b)
     return 0.5 * (a + b);
 }
 
+/* Overflow (issue 29 item 8): with A = diag(10, -1) the state x1 overflows near t = 71 s; the
+ * uncoupled x2 = 1 - e^-t stays itself (0 * inf made it NaN), and a step so long that
+ * exp(A h) overflows (h = 75: e^750) is refused rather than run as NaN. */
+static void test_overflow_keeps_independent_states(void **state)
+{
+    (void)state;
+    trike_ss sys;
+    assert_int_equal(trike_ss_alloc(&sys, 2, 1, 2, 0), TRIKE_OK);
+    TRIKE_MAT_AT(sys.A, 0, 0) = 10.0;
+    TRIKE_MAT_AT(sys.A, 1, 1) = -1.0;
+    TRIKE_MAT_AT(sys.B, 0, 0) = TRIKE_MAT_AT(sys.B, 1, 0) = 1.0;
+    TRIKE_MAT_AT(sys.C, 0, 0) = TRIKE_MAT_AT(sys.C, 1, 1) = 1.0;
+    trike_sim_ws *ws;
+    assert_int_equal(trike_sim_ws_alloc(&ws, 2, 1, 2), TRIKE_OK);
+    assert_int_equal(trike_sim_discretize(&sys, 75.0, ws), TRIKE_EDOMAIN);
+    assert_int_equal(trike_sim_discretize(&sys, 1.0, ws), TRIKE_OK);
+    enum { NT = 100 };
+    double y[NT * 2], w[NT];
+    for (int k = 0; k < NT; k++)
+        w[k] = 1.0;
+    for (int pass = 0; pass < 2; pass++) { /* the block product and the step's own loop */
+        assert_int_equal(trike_sim_start(ws, NULL), TRIKE_OK);
+        assert_int_equal(pass ? trike_sim_advance_step(ws, 0, NT, y) : trike_sim_advance(ws, w, NT, NULL, y), TRIKE_OK);
+        int over = 0;
+        for (int k = 0; k < NT; k++) {
+            over |= !isfinite(y[2 * k]);
+            if (!(fabs(y[2 * k + 1] - (1.0 - exp(-(double)k))) <= 1e-14))
+                fail_msg("pass %d, t = %d: x2 = %.17g, 1 - e^-t = %.17g", pass, k, y[2 * k + 1], 1.0 - exp(-(double)k));
+        }
+        assert_true(over);
+    }
+    trike_sim_ws_free(ws);
+    trike_ss_free(&sys);
+}
+
 /* The kind of a step response from its channel's poles (issue 25: an unstable system printed
  * final value -0.0563, overshoot 9041 %, rise time 0.225 s; MATLAB's stepinfo and
  * python-control give NaN/Inf): stable, unstable, on the axis, an integrator, each from
@@ -507,6 +542,7 @@ int main(void)
         cmocka_unit_test(test_expm_stiff),
         cmocka_unit_test(test_step_info),
         cmocka_unit_test(test_step_kind),
+        cmocka_unit_test(test_overflow_keeps_independent_states),
         cmocka_unit_test(test_pieces),
         cmocka_unit_test(test_expm_closed_forms),
         cmocka_unit_test(test_zoh_exact),

@@ -45,7 +45,24 @@ typedef struct {
     double tend, freq, amp;
     const double *tfile, *wfile, *x0; /* signal file samples; x0: impulse B e_j or --x0 */
     double *wbuf;                     /* a block of inputs, m per sample */
+    int over_k, over_q;               /* the first sample and output that is not finite (-1: none) */
+    double over_t;
 } sim_src;
+
+/* the first output sample that overflowed, for the warning and exit status 3 (issue 29 item 8:
+   inf and '-' were printed with exit 0) */
+static void note_overflow(sim_src *s, int k0, int nk, const double *t, const double *y)
+{
+    const int p = s->sys->p;
+    for (int k = 0; s->over_k < 0 && k < nk; k++)
+        for (int q = 0; q < p; q++)
+            if (!isfinite(y[(size_t)k * p + q])) {
+                s->over_k = k0 + k;
+                s->over_q = q;
+                s->over_t = t[k];
+                break;
+            }
+}
 
 static int sim_fill(void *ctx, int k0, int nk, double *t, double *y)
 {
@@ -57,13 +74,18 @@ static int sim_fill(void *ctx, int k0, int nk, double *t, double *y)
     if (rc != TRIKE_OK)
         return rc;
     if (s->kind == 0)
-        return trike_sim_advance_step(s->ws, s->in, nk, y);
-    if (s->kind == 1 || s->kind == 4)
-        return trike_sim_advance(s->ws, NULL, nk, NULL, y);
-    memset(s->wbuf, 0, (size_t)nk * m * sizeof *s->wbuf);
-    for (int k = 0; k < nk; k++)
-        s->wbuf[(size_t)k * m + s->in] = s->kind == 2 ? s->amp * sin(2.0 * M_PI * s->freq * t[k]) : s->wfile[k0 + k];
-    return trike_sim_advance(s->ws, s->wbuf, nk, NULL, y);
+        rc = trike_sim_advance_step(s->ws, s->in, nk, y);
+    else if (s->kind == 1 || s->kind == 4)
+        rc = trike_sim_advance(s->ws, NULL, nk, NULL, y);
+    else {
+        memset(s->wbuf, 0, (size_t)nk * m * sizeof *s->wbuf);
+        for (int k = 0; k < nk; k++)
+            s->wbuf[(size_t)k * m + s->in] = s->kind == 2 ? s->amp * sin(2.0 * M_PI * s->freq * t[k]) : s->wfile[k0 + k];
+        rc = trike_sim_advance(s->ws, s->wbuf, nk, NULL, y);
+    }
+    if (rc == TRIKE_OK)
+        note_overflow(s, k0, nk, t, y);
+    return rc;
 }
 
 /* the whole response, for a plot */
@@ -303,6 +325,7 @@ int cmd_sim(int argc, char **argv)
         }
     }
     src.nt = nt;
+    src.over_k = src.over_q = -1;
     if (kind == 1)
         for (int i = 0; i < sys->n; i++)
             x0[i] = TRIKE_MAT_AT(sys->B, i, in); /* x(0+) = B e_j */
@@ -320,8 +343,9 @@ int cmd_sim(int argc, char **argv)
     if (rc == TRIKE_OK && o.plot && (code = plot_response(&src, model, signal, in, u, sel, nsel, o.plot)) >= 0)
         goto done;
     if (rc == TRIKE_EDOMAIN) { /* from the discretization: exp(A h) cannot be formed */
-        code = cli_fail("sim: the step h = %g s is too long for this system: ||A h|| is beyond 2^1000 (or A is not "
-                        "finite), so exp(A h) cannot be formed; give a grid with more samples (--t 0:T:N)", h);
+        code = cli_fail("sim: the step h = %g s is too long for this system: exp(A h) overflows (||A h|| beyond "
+                        "2^1000, a growth rate times h beyond 709, or A not finite); give a grid with more samples "
+                        "(--t 0:T:N)", h);
         goto done;
     }
     if (rc != TRIKE_OK) {
@@ -337,6 +361,13 @@ int cmd_sim(int argc, char **argv)
         rc = trike_io_write_sim_stream(sim_fill, &src, nt, sys->p, sel, nsel, &sys->outputs,
                                        kind == 0 && o.fmt != TRIKE_FORMAT_CSV ? si : NULL, o.fmt, o.out);
         code = cli_finish_output(&o, rc, "sim");
+        if (code == EXIT_OK && src.over_k >= 0) { /* written as inf / '-', said, and not a success */
+            fprintf(stderr,
+                    "trike: sim: the response overflows: %s is not finite from t = %g s (sample %d) on; the states "
+                    "it does not couple to are kept\n",
+                    sys->outputs.name[src.over_q], src.over_t, src.over_k + 1);
+            code = EXIT_NUMERIC;
+        }
     }
 done:
     free(t);

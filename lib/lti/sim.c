@@ -112,6 +112,12 @@ int trike_sim_discretize(const trike_ss *sys, double h, trike_sim_ws *ws)
     int rc = trike_expm(&ws->M, &ws->EM, ws->ex);
     if (rc != TRIKE_OK)
         return rc;
+    /* exp(A h) itself beyond the doubles (A = diag(10, -1) at h = 75: e^750): every sample
+       would be NaN, the stable states too (issue 29 item 8); the step is too long */
+    for (int j = 0; j < n + m; j++)
+        for (int i = 0; i < n; i++)
+            if (!isfinite(TRIKE_MAT_AT(ws->EM, i, j)))
+                return TRIKE_EDOMAIN;
     for (int j = 0; j < n; j++)
         for (int i = 0; i < n; i++)
             TRIKE_MAT_AT(ws->phi, i, j) = TRIKE_MAT_AT(ws->EM, i, j);
@@ -206,14 +212,32 @@ int trike_sim_advance(trike_sim_ws *ws, const double *w, int nt, const double *w
             memcpy(xn, g, (size_t)n * sizeof(double));
             for (int c = 0; c < n; c++) {
                 const double xc = x[c], *pc = phi + (size_t)c * ws->phi.ld;
-                for (int i = 0; i < n; i++)
-                    xn[i] += pc[i] * xc;
+                if (isfinite(xc)) {
+                    for (int i = 0; i < n; i++)
+                        xn[i] += pc[i] * xc;
+                } else { /* an overflowed state: 0 * inf is NaN, but an uncoupled state stays itself */
+                    for (int i = 0; i < n; i++)
+                        if (pc[i] != 0.0)
+                            xn[i] += pc[i] * xc;
+                }
             }
             memcpy(x, xn, (size_t)n * sizeof(double));
         }
         double *yb = y + (size_t)k0 * p;
         cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, p, B, n, 1.0, ws->C.data, ws->C.ld, ws->xb, n, 0.0,
                     yb, p);
+        for (int j = 0; j < B; j++) /* an output that does not see an overflowed state is not NaN */
+            for (int c = 0; c < n; c++)
+                if (!isfinite(ws->xb[(size_t)j * n + c])) {
+                    for (int r = 0; r < p; r++) {
+                        double acc = 0.0;
+                        for (int i = 0; i < n; i++)
+                            if (TRIKE_MAT_AT(ws->C, r, i) != 0.0)
+                                acc += TRIKE_MAT_AT(ws->C, r, i) * ws->xb[(size_t)j * n + i];
+                        yb[(size_t)j * p + r] = acc;
+                    }
+                    break;
+                }
         if (wb && m > 0)
             cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, p, B, m, 1.0, ws->D.data, ws->D.ld, wb, m, 1.0,
                         yb, p);
@@ -233,16 +257,21 @@ int trike_sim_advance_step(trike_sim_ws *ws, int input, int nt, double *y)
         return TRIKE_EINVAL;
     const int n = ws->n, p = ws->p;
     for (int k = 0; k < nt; k++) {
+        int over = 0; /* an overflowed state reaches only what its coefficients couple it to */
+        for (int i = 0; i < n; i++)
+            over |= !isfinite(ws->x[i]);
         for (int r = 0; r < p; r++) {
             double acc = TRIKE_MAT_AT(ws->D, r, input);
             for (int i = 0; i < n; i++)
-                acc += TRIKE_MAT_AT(ws->C, r, i) * ws->x[i];
+                if (!over || TRIKE_MAT_AT(ws->C, r, i) != 0.0)
+                    acc += TRIKE_MAT_AT(ws->C, r, i) * ws->x[i];
             y[(size_t)k * p + r] = acc;
         }
         for (int i = 0; i < n; i++) {
             double acc = TRIKE_MAT_AT(ws->gamma, i, input);
             for (int j = 0; j < n; j++)
-                acc += TRIKE_MAT_AT(ws->phi, i, j) * ws->x[j];
+                if (!over || TRIKE_MAT_AT(ws->phi, i, j) != 0.0)
+                    acc += TRIKE_MAT_AT(ws->phi, i, j) * ws->x[j];
             ws->xn[i] = acc;
         }
         double *t = ws->x;
