@@ -637,10 +637,12 @@ typedef struct editor {
     edit *e;
     int n, cap;
     int failed; /* a layout the editor does not know, or no memory: write the file new */
+    int nomem;  /* the failure was memory, not the layout */
 } editor;
 
 static void add_edit(editor *ed, size_t at, size_t end, sbuf *text)
 {
+    ed->nomem |= text->failed;
     if (text->failed || at == (size_t)-1 || end == (size_t)-1 || end < at || end > ed->len)
         ed->failed = 1;
     if (!ed->failed && ed->n == ed->cap) {
@@ -650,7 +652,7 @@ static void add_edit(editor *ed, size_t at, size_t end, sbuf *text)
             ed->e = t;
             ed->cap = cap;
         } else {
-            ed->failed = 1;
+            ed->failed = ed->nomem = 1;
         }
     }
     if (ed->failed) {
@@ -659,7 +661,7 @@ static void add_edit(editor *ed, size_t at, size_t end, sbuf *text)
     }
     ed->e[ed->n++] = (edit){at, end, text->s ? text->s : strdup("")};
     if (!ed->e[ed->n - 1].text)
-        ed->failed = 1;
+        ed->failed = ed->nomem = 1;
 }
 
 /* the bytes of a scalar, its quotes included; (size_t)-1 for other styles */
@@ -1057,11 +1059,14 @@ static int has_comment(const char *t, size_t len)
 int trike_baseline_update(const trike_baseline *b, size_t nset_read, FILE *fp)
 {
     trike_baseline was, back;
-    editor ed = {b->y.buf, b->y.len, NULL, 0, 0, !b->open || !b->y.buf};
+    editor ed = {b->y.buf, b->y.len, NULL, 0, 0, !b->open || !b->y.buf, 0};
     sbuf out = {0};
     /* the file as it was, to see what changed */
-    if (!ed.failed && read_from(b->y.file, b->y.buf, b->y.len, &was, NULL) != TRIKE_OK)
+    int rrc = TRIKE_OK;
+    if (!ed.failed && (rrc = read_from(b->y.file, b->y.buf, b->y.len, &was, NULL)) != TRIKE_OK) {
         ed.failed = 1;
+        ed.nomem |= rrc == TRIKE_ENOMEM;
+    }
     if (!ed.failed) {
         if (was.nm != b->nm || was.nc != b->nc || was.ng != b->ng)
             ed.failed = 1;
@@ -1072,10 +1077,11 @@ int trike_baseline_update(const trike_baseline *b, size_t nset_read, FILE *fp)
     if (!ed.failed)
         apply(&ed, &out);
     ed.failed |= out.failed;
-    if (!ed.failed && read_from(b->y.file, out.s, out.len, &back, NULL) == TRIKE_OK) {
+    if (!ed.failed && (rrc = read_from(b->y.file, out.s, out.len, &back, NULL)) == TRIKE_OK) {
         ed.failed = !same(b, &back);
         trike_baseline_free(&back);
     } else {
+        ed.nomem |= !ed.failed && rrc == TRIKE_ENOMEM;
         ed.failed = 1;
     }
     for (int i = 0; i < ed.n; i++)
@@ -1086,7 +1092,7 @@ int trike_baseline_update(const trike_baseline *b, size_t nset_read, FILE *fp)
     free(out.s);
     /* a layout the editor cannot change in place: the file written new would lose its
        comments, so it is refused (issue 29 item 10: they went without a word) */
-    if (b->y.buf && has_comment(b->y.buf, b->y.len))
+    if (!ed.nomem && !out.failed && b->y.buf && has_comment(b->y.buf, b->y.len))
         return TRIKE_ENOTSUP;
     return trike_baseline_write(b, fp);
 }
