@@ -117,8 +117,10 @@ typedef struct key {
     long indent;  /* its line's indentation */
 } key;
 
-/* the key that the ':' at t[c] ends */
-static key key_at(const char *t, size_t len, size_t c)
+/* the key that the ':' at t[c] ends, on the line that starts at ls (the scanner knows it:
+   walking back to it for every key made a long line of many keys quadratic, 640 KB 7.6 s:
+   issue 29 item 16) */
+static key key_at(const char *t, size_t len, size_t c, size_t ls)
 {
     key k = {0};
     size_t i = c;
@@ -132,7 +134,6 @@ static key key_at(const char *t, size_t len, size_t c)
     if (!(j == 0 || t[j - 1] == '\n' || t[j - 1] == '{' || t[j - 1] == ','))
         return k;
     k.ok = 1;
-    const size_t ls = line_start(t, i);
     k.indent = indent_of(t, len, ls);
     k.top = i == ls;
     char name[16], *e;
@@ -181,9 +182,11 @@ int trike_yaml_lift_scan(const char *t, size_t len, char **mod, trike_yaml_lift 
     key k = {0};           /* the key of the last ':' */
     size_t key_pos = 0;    /* where that ':' is */
     int top_matrix = 0;    /* the last top-level key names a matrix (its powers are matrices) */
+    size_t ls = 0;         /* the start of the line the scan is on */
     for (size_t i = 0; i < len; i++) {
         const char ch = t[i];
         if (ch == '\n') {
+            ls = i + 1;
             prev = prev == ':' || prev == '-' || prev == ',' || prev == '[' || prev == '{' ? prev : 0;
             prev_pos = i;
             continue;
@@ -205,8 +208,10 @@ int trike_yaml_lift_scan(const char *t, size_t len, char **mod, trike_yaml_lift 
         }
         if (start && (ch == '\'' || ch == '"')) {
             for (i++; i < len; i++) {
-                if (ch == '"' && t[i] == '\\')
-                    i++;
+                if (t[i] == '\n')
+                    ls = i + 1; /* a quoted scalar over lines */
+                if (ch == '"' && t[i] == '\\' && ++i < len && t[i] == '\n')
+                    ls = i + 1; /* an escaped line break */
                 else if (t[i] == ch && !(ch == '\'' && i + 1 < len && t[i + 1] == '\'' && (i++, 1)))
                     break;
             }
@@ -223,7 +228,7 @@ int trike_yaml_lift_scan(const char *t, size_t len, char **mod, trike_yaml_lift 
             return TRIKE_OK;
         }
         if (ch == ':' && i + 1 < len && blank(t[i + 1])) {
-            k = key_at(t, len, i);
+            k = key_at(t, len, i, ls);
             key_pos = i;
             if (k.ok && k.top)
                 top_matrix = k.matrix;
