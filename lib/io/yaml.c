@@ -212,6 +212,93 @@ static int check_text(const char *t, size_t len, int *line, int *col, const char
 }
 
 static int open_text(trike_yaml *y, const char *file, const char *text, size_t len, int lift, trike_diag *diag);
+/* a mapping's scalar key, for sorting: its text and length */
+typedef struct {
+    const char *s;
+    size_t len;
+    struct fy_node *key;
+    size_t pos; /* its place in the text: the later of two equal keys is the one reported */
+} key_ref;
+
+static int key_cmp(const void *a, const void *b)
+{
+    const key_ref *x = a, *y = b;
+    if (x->len != y->len)
+        return x->len < y->len ? -1 : 1;
+    const int c = memcmp(x->s, y->s, x->len);
+    return c ? c : (x->pos > y->pos) - (x->pos < y->pos);
+}
+
+/* Every mapping's keys distinct, in O(k log k) a mapping (sorted, then neighbours compared);
+ * the second of two equal keys is reported where it stands, "duplicate key", as libfyaml did.
+ * Walked with a stack of its own: a deep document does not deepen the C stack. */
+static int dup_keys(struct fy_node *root, const char *file, trike_diag *diag)
+{
+    size_t cap = 64, top = 0;
+    struct fy_node **stack = malloc(cap * sizeof *stack);
+    if (!stack)
+        return diag_set(diag, file, 0, 0, "out of memory"), TRIKE_ENOMEM;
+    stack[top++] = root;
+    int rc = TRIKE_OK;
+    while (rc == TRIKE_OK && top > 0) {
+        struct fy_node *n = stack[--top];
+        const enum fy_node_type t = fy_node_get_type(n);
+        const int count = t == FYNT_MAPPING ? fy_node_mapping_item_count(n) : t == FYNT_SEQUENCE ? fy_node_sequence_item_count(n) : 0;
+        if (count <= 0)
+            continue;
+        if (top + (size_t)count > cap) { /* room for the children */
+            size_t nc = cap;
+            while (top + (size_t)count > nc)
+                nc *= 2;
+            struct fy_node **ns = realloc(stack, nc * sizeof *ns);
+            if (!ns) {
+                rc = TRIKE_ENOMEM;
+                diag_set(diag, file, 0, 0, "out of memory");
+                break;
+            }
+            stack = ns;
+            cap = nc;
+        }
+        /* by the iterators: get_by_index walks the list from its start each call */
+        if (t == FYNT_SEQUENCE) {
+            void *it = NULL;
+            for (struct fy_node *c; (c = fy_node_sequence_iterate(n, &it));)
+                stack[top++] = c;
+            continue;
+        }
+        key_ref *keys = malloc((size_t)count * sizeof *keys);
+        if (!keys) {
+            rc = TRIKE_ENOMEM;
+            diag_set(diag, file, 0, 0, "out of memory");
+            break;
+        }
+        int nk = 0, i = 0;
+        void *it = NULL;
+        for (struct fy_node_pair *p; (p = fy_node_mapping_iterate(n, &it)); i++) {
+            struct fy_node *k = fy_node_pair_key(p), *v = fy_node_pair_value(p);
+            if (v)
+                stack[top++] = v;
+            size_t len = 0;
+            const char *ks = k && fy_node_get_type(k) == FYNT_SCALAR ? fy_node_get_scalar(k, &len) : NULL;
+            struct fy_token *tok = ks ? fy_node_get_scalar_token(k) : NULL;
+            const struct fy_mark *m = tok ? fy_token_start_mark(tok) : NULL;
+            if (ks)
+                keys[nk++] = (key_ref){ks, len, k, m ? m->input_pos : (size_t)i};
+        }
+        qsort(keys, (size_t)nk, sizeof *keys, key_cmp);
+        for (int i = 1; i < nk && rc == TRIKE_OK; i++)
+            if (keys[i].len == keys[i - 1].len && !memcmp(keys[i].s, keys[i - 1].s, keys[i].len)) {
+                struct fy_token *tok = fy_node_get_scalar_token(keys[i].key);
+                const struct fy_mark *m = tok ? fy_token_start_mark(tok) : NULL;
+                diag_set(diag, file, m ? m->line + 1 : 0, m ? m->column + 1 : 0, "duplicate key");
+                rc = TRIKE_EPARSE;
+            }
+        free(keys);
+    }
+    free(stack);
+    return rc;
+}
+
 static int parse(trike_yaml *y, const char *text, size_t len);
 
 int trike_yaml_open(trike_yaml *y, const char *file, const char *text, size_t len,
@@ -307,7 +394,9 @@ static int parse(trike_yaml *y, const char *text, size_t len)
     }
     struct fy_parse_cfg pc;
     memset(&pc, 0, sizeof pc);
-    pc.flags = FYPCF_QUIET | FYPCF_DEFAULT_VERSION_1_2;
+    /* duplicate keys are trike's own check (dup_keys): libfyaml's compares every key with every
+       other, and a flow mapping of 870 KB took more than 120 s (issue 29 item 16) */
+    pc.flags = FYPCF_QUIET | FYPCF_DEFAULT_VERSION_1_2 | FYPCF_ALLOW_DUPLICATE_KEYS;
     pc.diag = fyd;
     /* one document: a second one (after a "---") is refused where it starts, not dropped; a
        document end marker "..." alone stays allowed */
@@ -344,7 +433,8 @@ static int parse(trike_yaml *y, const char *text, size_t len)
         rc = TRIKE_EPARSE;
     } else {
         y->root = fy_document_root(y->doc);
-        if (!y->root || fy_node_get_type(y->root) != FYNT_MAPPING) {
+        if (y->root && (rc = dup_keys(y->root, file, diag)) != TRIKE_OK) {
+        } else if (!y->root || fy_node_get_type(y->root) != FYNT_MAPPING) {
             diag_set(diag, file, 1, 1, "a trike model file is a YAML mapping (format: trike/1, kind: ...)");
             rc = TRIKE_EMODEL;
         }
