@@ -16,13 +16,15 @@
 
 int cli_fail(const char *fmt, ...)
 {
+    char buf[4096];
     va_list ap;
-    fputs("trike: ", stderr);
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
+    vsnprintf(buf, sizeof buf, fmt, ap);
     va_end(ap);
-    fputc('\n', stderr);
-    return EXIT_USAGE;
+    fprintf(stderr, "trike: %s\n", buf);
+    /* out of memory is the machine's limit, not bad usage: exit 3 wherever it is said (the
+       messages are trike_strerror(TRIKE_ENOMEM)'s; bode's said so with exit 2: issue 29 item 17) */
+    return strstr(buf, trike_strerror(TRIKE_ENOMEM)) ? EXIT_NUMERIC : EXIT_USAGE;
 }
 
 int cli_exit_code(int status)
