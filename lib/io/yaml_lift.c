@@ -210,10 +210,12 @@ int trike_yaml_lift_scan(const char *t, size_t len, char **mod, trike_yaml_lift 
             for (i++; i < len; i++) {
                 if (t[i] == '\n')
                     ls = i + 1; /* a quoted scalar over lines */
-                if (ch == '"' && t[i] == '\\' && ++i < len && t[i] == '\n')
-                    ls = i + 1; /* an escaped line break */
-                else if (t[i] == ch && !(ch == '\'' && i + 1 < len && t[i + 1] == '\'' && (i++, 1)))
+                if (ch == '"' && t[i] == '\\') { /* an escape: the next character is skipped */
+                    if (++i < len && t[i] == '\n')
+                        ls = i + 1; /* an escaped line break */
+                } else if (t[i] == ch && !(ch == '\'' && i + 1 < len && t[i + 1] == '\'' && (i++, 1))) {
                     break;
+                }
             }
             prev = ch;
             prev_pos = i;
