@@ -133,6 +133,15 @@ static void test_missing_and_new(void **state)
             fail_msg("layout %d: pruned baseline:\n%s", l, x);
         assert_int_equal(run(a3), 0);
     }
+    /* an apostrophe in a plain scalar does not hide the comment after it: refused, kept */
+    static const char apos[] = "format: trike-check/1\nmodel: golden-car.yaml\nreport_new_modes: false\n"
+                               "set: {name: rider's trike}  # tuned by hand\n"
+                               "modes:\n  - {speed: 22.22, label: bounce, frequency_hz: 1.1, damping: 0.3, shape: {}}\n";
+    write_file(path, apos);
+    const char *ua[] = {"check", path, "--update", NULL};
+    assert_int_equal(run(ua), 2);
+    x = read_all(path);
+    assert_string_equal(x, apos);
     /* every row of a section pruned: the section is [] and the comments stay */
     write_file(path, "format: trike-check/1  # ride modes\nmodel: golden-car.yaml\nreport_new_modes: false\nmodes:\n"
                      "  - {speed: 22.22, label: wobble, frequency_hz: 5.5, damping: 0.05}\n# the end\n");

@@ -957,6 +957,31 @@ static void test_face_value(void **state)
         assert_non_null(strstr(err, "C must be a matrix"));
         unlink(lp);
     }
+    /* a message that only quotes "out of memory" is bad usage, not the machine's limit */
+    const char *om[] = {"modes", "-f", "out of memory", NULL};
+    assert_int_equal(run(om), 2);
+    /* an overflow only in outputs not asked for is no warning */
+    const char *ov2[] = {"sim", TRIKE_TEST_DATA "/overflow.yaml", "--t", "0:100:11", "--output", "x2", "-f", "csv", NULL};
+    assert_int_equal(run(ov2), 0);
+    assert_string_equal(err, "");
+    /* a ride on a file profile: the default time stops at the profile's end, and a grid that
+       reaches it exactly is not past it */
+    {
+        char pp[] = "/tmp/trike-prof-XXXXXX";
+        int pf = mkstemp(pp);
+        const char prof[] = "0,0\n10,0.01\n50,0\n";
+        assert_true(pf >= 0 && write(pf, prof, sizeof prof - 1) == (ssize_t)(sizeof prof - 1));
+        close(pf);
+        char spec[64];
+        snprintf(spec, sizeof spec, "file:%s", pp);
+        const char *r1[] = {"ride", "--road", spec, "--speed", "7", "-o", "/dev/null", NULL};
+        assert_int_equal(run(r1), 0);
+        const char *r2[] = {"ride", "--road", spec, "--speed", "7", "--t", "0:7.142857142857143:101", "-o", "/dev/null", NULL};
+        assert_int_equal(run(r2), 0);
+        const char *r3[] = {"ride", "--road", spec, "--speed", "7", "--t", "0:8:101", "-o", "/dev/null", NULL};
+        assert_int_equal(run(r3), 2);
+        unlink(pp);
+    }
     /* a response that overflows is said so and exits 3 (it printed inf with exit 0) */
     const char *ov1[] = {"sim", TRIKE_TEST_DATA "/overflow.yaml", "--t", "0:80:81", "-f", "csv", NULL};
     assert_int_equal(run(ov1), 3);

@@ -290,6 +290,13 @@ static void test_errors(void **state)
         {"format: trike/1\nkind: state_space\nA: [[1]]\nB: [[1]]\nD: [[0]]\n", TRIKE_EMODEL, 5, 6, "without C"},
         {"format: trike/1\nkind: state_space\nA: 5\nB: [[1]]\n", TRIKE_EMODEL, 3, 4, "list of rows"},
         {"format: trike/1\nkind: state_space\nA: [[1]]\nB: [[1]]\nA: [[2]]\n", TRIKE_EPARSE, 5, 1, "duplicate key"},
+        /* trike's own duplicate check (issue 29 item 16): the first duplicate in the text, in a
+           flow mapping too, and quoting and escapes do not make two keys different */
+        {"format: trike/1\nkind: state_space\nx: {b: 1, a: 2, b: 3, a: 4}\n", TRIKE_EPARSE, 3, 17, "duplicate key"},
+        {"format: trike/1\nkind: state_space\nx: {a: 1, \"a\": 2}\n", TRIKE_EPARSE, 3, 11, "duplicate key"},
+        {"x: {q: 1, q: 2}\nformat: trike/1\nformat: trike/1\n", TRIKE_EPARSE, 1, 11, "duplicate key"},
+        /* an alias key is its anchor's node: not a duplicate of a key with the anchor's name */
+        {"format: trike/1\nkind: state_space\nA: [[1]]\nB: [[1]]\nname: &n2 foo\nx: {n2: 1, *n2 : 2}\n", TRIKE_EMODEL, 6, 1, "unknown key 'x'"},
         /* libfyaml 0.7.12 crashes showing an error in long lines with tabs: refused at the tab */
         {"format: trike/1\nname: x\t                                                                                                                                                                                                                                                                                   y\n", TRIKE_EPARSE, 2, 8, "a tab in a line wider than 256 columns"},
         /* libfyaml 0.7.12 leaks on adjacent escaped quotes: refused before it parses */

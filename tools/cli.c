@@ -1,4 +1,5 @@
 /* Shared option handling of the trike subcommands (docs/cli.md). */
+#include <fcntl.h>
 #include <getopt.h>
 #include <poll.h>
 #include <math.h>
@@ -22,9 +23,11 @@ int cli_fail(const char *fmt, ...)
     vsnprintf(buf, sizeof buf, fmt, ap);
     va_end(ap);
     fprintf(stderr, "trike: %s\n", buf);
-    /* out of memory is the machine's limit, not bad usage: exit 3 wherever it is said (the
-       messages are trike_strerror(TRIKE_ENOMEM)'s; bode's said so with exit 2: issue 29 item 17) */
-    return strstr(buf, trike_strerror(TRIKE_ENOMEM)) ? EXIT_NUMERIC : EXIT_USAGE;
+    /* out of memory is the machine's limit, not bad usage: exit 3 wherever a message ends in
+       trike_strerror(TRIKE_ENOMEM) (bode's said so with exit 2: issue 29 item 17); a message
+       that only quotes it (--format 'out of memory') stays bad usage */
+    const size_t nb = strlen(buf), no = strlen(trike_strerror(TRIKE_ENOMEM));
+    return nb >= no && !strcmp(buf + nb - no, trike_strerror(TRIKE_ENOMEM)) ? EXIT_NUMERIC : EXIT_USAGE;
 }
 
 int cli_exit_code(int status)
@@ -491,7 +494,9 @@ int cli_open_output(cli_opts *o)
     target = real;
     o->out_copy = 0;
     if (stat(target, &st) == 0 && S_ISREG(st.st_mode)) {
-        if (!(st.st_mode & S_IWUSR)) /* a read-only file is not replaced behind its mode's back */
+        /* a file the user may not write is not replaced behind its mode's back: no write bit
+           at all (root too), or none for this user (another user's 0644 file was replaced) */
+        if (!(st.st_mode & 0222) || faccessat(AT_FDCWD, target, W_OK, AT_EACCESS) != 0)
             return cli_fail("cannot write '%s': it is read-only (mode %04o)", o->out_path, (unsigned)(st.st_mode & 07777));
         o->out_copy = st.st_nlink > 1; /* its other names keep seeing the new content */
     }
@@ -515,9 +520,10 @@ int cli_open_output(cli_opts *o)
     if (fchmod(fd, had ? st.st_mode & 07777 : 0666 & ~um) != 0) {
         /* not fatal: the mode stays mkstemp's 0600 */
     }
-    if (had && (st.st_uid != geteuid() || st.st_gid != getegid()) && fchown(fd, st.st_uid, st.st_gid) != 0) {
+    if (had && (st.st_uid != geteuid() || st.st_gid != getegid()) && fchown(fd, st.st_uid, st.st_gid) != 0 &&
+        fchown(fd, (uid_t)-1, st.st_gid) != 0) {
         /* the owner and group are kept where this user may set them (root; a group the user
-           is in), else the new file is the user's, as with any editor that replaces a file */
+           is in, when only the group can be kept), else the new file is the user's */
     }
     o->out = fdopen(fd, "w");
     if (!o->out) {
@@ -539,6 +545,16 @@ static int copy_into(const char *from, const char *to)
 {
     FILE *in = fopen(from, "rb"), *out = in ? fopen(to, "r+b") : NULL;
     int rc = in && out ? 0 : -1, e = errno;
+    struct stat st;
+    /* the room first: a disk that fills half-way would leave the file cut and lose both */
+    if (rc == 0 && (fstat(fileno(in), &st) != 0 || (e = posix_fallocate(fileno(out), 0, st.st_size > 0 ? st.st_size : 1)) != 0)) {
+        rc = -1;
+        e = e ? e : errno;
+        fclose(in);
+        fclose(out);
+        errno = e;
+        return rc;
+    }
     char buf[65536];
     size_t n;
     while (rc == 0 && (n = fread(buf, 1, sizeof buf, in)) > 0)
@@ -580,8 +596,11 @@ int cli_close_output(cli_opts *o, int code)
             unlink(o->out_tmp);
         } else if (o->out_copy) { /* hard links: the content copied into the file, its inode kept */
             if (copy_into(o->out_tmp, o->out_final) != 0) {
-                bad = 1;
-                err = errno;
+                err = errno; /* the result stays in the temporary file, which the message names */
+                pending_drop(o->out_tmp);
+                cli_fail("writing '%s' failed: %s; the result is kept in '%s'", o->out_path, strerror(err), o->out_tmp);
+                o->out_tmp[0] = '\0';
+                return code == EXIT_OK ? EXIT_NUMERIC : code;
             }
             unlink(o->out_tmp);
         } else if (rename(o->out_tmp, o->out_final) != 0) {

@@ -12,7 +12,8 @@ static const char usage[] =
     "      file:PATH (distance,height)\n"
     "Peak body displacement over road amplitude, settling time, peak and RMS body acceleration,\n"
     "ISO 2631-1 Wk-weighted RMS and VDV with the comfort category, suspension travel and tyre\n"
-    "load. Default time: the bump plus 5 s (20 s on other roads), 1 ms steps.\n";
+    "load. Default time: the bump plus 5 s (20 s on other roads, at most a file profile's length),\n"
+    "1 ms steps (shorter where the road needs them: 8 over a bump or a wavelength).\n";
 
 int cmd_ride(int argc, char **argv)
 {
@@ -62,9 +63,13 @@ int cmd_ride(int argc, char **argv)
         code = cli_fail("%s", msg);
         goto done;
     }
-    double T = 20.0, h = 1e-3;
+    /* the default grid: what the road allows, not a refusal of a grid the user never chose
+       (a profile shorter than 20 s of road, a short bump, a fast random road) */
+    double T = 20.0, h = fmin(1e-3, trike_ride_max_step(&road, u));
     if (road.kind == TRIKE_ROAD_HAVERSINE)
         T = (road.start[road.nbumps - 1] + road.length[road.nbumps - 1] + 3.0) / u + 5.0;
+    if (!tgrid)
+        T = fmin(T, trike_road_end(&road) / u);
     int nt = 0;
     if (tgrid && strchr(tgrid, ':')) {
         if (cli_parse_time_grid(tgrid, &T, &nt) < 0) {
@@ -79,10 +84,12 @@ int cmd_ride(int argc, char **argv)
             goto done;
         }
         if (!(ceil(T / h) + 1.0 <= CLI_MAX_SAMPLES)) {
-            code = cli_fail("ride: %g s in 1 ms steps is more than %d samples; give --t 0:T:N", T, CLI_MAX_SAMPLES);
+            code = cli_fail("ride: %g s in steps of %g s is more than %d samples; give --t 0:T:N", T, h, CLI_MAX_SAMPLES);
             goto done;
         }
         nt = (int)(ceil(T / h) + 1.0);
+        while (nt > 2 && u * h * (nt - 1) > trike_road_end(&road) * (1.0 + 1e-9))
+            nt--; /* the last step inside the profile */
     }
     if (o.plot && nt > 2000001) { /* a plot holds every sample */
         code = cli_fail("ride: --plot draws at most 2000001 samples, got %d", nt);

@@ -47,6 +47,8 @@ typedef struct {
     double *wbuf;                     /* a block of inputs, m per sample */
     int over_k, over_q;               /* the first sample and output that is not finite (-1: none) */
     double over_t;
+    const int *sel;                   /* the outputs written: only theirs count */
+    int nsel;
 } sim_src;
 
 /* the first output sample that overflowed, for the warning and exit status 3 (issue 29 item 8:
@@ -55,10 +57,10 @@ static void note_overflow(sim_src *s, int k0, int nk, const double *t, const dou
 {
     const int p = s->sys->p;
     for (int k = 0; s->over_k < 0 && k < nk; k++)
-        for (int q = 0; q < p; q++)
-            if (!isfinite(y[(size_t)k * p + q])) {
+        for (int j = 0; j < s->nsel; j++)
+            if (!isfinite(y[(size_t)k * p + s->sel[j]])) {
                 s->over_k = k0 + k;
-                s->over_q = q;
+                s->over_q = s->sel[j];
                 s->over_t = t[k];
                 break;
             }
@@ -326,6 +328,8 @@ int cmd_sim(int argc, char **argv)
     }
     src.nt = nt;
     src.over_k = src.over_q = -1;
+    src.sel = sel;
+    src.nsel = nsel;
     if (kind == 1)
         for (int i = 0; i < sys->n; i++)
             x0[i] = TRIKE_MAT_AT(sys->B, i, in); /* x(0+) = B e_j */

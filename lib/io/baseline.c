@@ -1027,14 +1027,16 @@ static void apply(editor *ed, sbuf *out)
 }
 
 /* whether YAML text holds a comment: a '#' at a line's start or after a blank, outside
-   quotes (single quotes escape by doubling, double quotes by backslash) */
+   quotes (single quotes escape by doubling, double quotes by backslash); a quote opens only
+   where a scalar starts (at a line's start, after ": ", "- ", '[', '{' or ','), so the
+   apostrophe of "rider's trike" hides no comment after it */
 static int has_comment(const char *t, size_t len)
 {
-    char q = 0;
+    char q = 0, last = 0; /* last: the line's last non-blank character outside quotes */
     for (size_t i = 0; i < len; i++) {
         const char c = t[i];
         if (c == '\n') {
-            q = 0; /* a quoted scalar over lines is rare in a baseline: a comment after it still counts */
+            q = last = 0; /* a quoted scalar over lines is rare in a baseline: a comment after it still counts */
             continue;
         }
         if (q == '"' && c == '\\') {
@@ -1048,10 +1050,14 @@ static int has_comment(const char *t, size_t len)
                 q = 0;
             continue;
         }
-        if (!q && (c == '"' || c == '\''))
+        if (!q && (c == '"' || c == '\'') &&
+            (last == 0 || last == '[' || last == '{' || last == ',' || ((last == ':' || last == '-') && i > 0 &&
+                                                                         (t[i - 1] == ' ' || t[i - 1] == '\t'))))
             q = c;
         else if (!q && c == '#' && (i == 0 || t[i - 1] == ' ' || t[i - 1] == '\t' || t[i - 1] == '\n'))
             return 1;
+        if (!q && c != ' ' && c != '\t')
+            last = c;
     }
     return 0;
 }

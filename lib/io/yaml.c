@@ -230,7 +230,8 @@ static int key_cmp(const void *a, const void *b)
 }
 
 /* Every mapping's keys distinct, in O(k log k) a mapping (sorted, then neighbours compared);
- * the second of two equal keys is reported where it stands, "duplicate key", as libfyaml did.
+ * the duplicate that comes first in the text is reported where it stands, "duplicate key", as
+ * libfyaml did.
  * Walked with a stack of its own: a deep document does not deepen the C stack. */
 static int dup_keys(struct fy_node *root, const char *file, trike_diag *diag)
 {
@@ -240,6 +241,8 @@ static int dup_keys(struct fy_node *root, const char *file, trike_diag *diag)
         return diag_set(diag, file, 0, 0, "out of memory"), TRIKE_ENOMEM;
     stack[top++] = root;
     int rc = TRIKE_OK;
+    struct fy_node *dup = NULL; /* the duplicate that comes first in the text */
+    size_t dup_pos = 0;
     while (rc == TRIKE_OK && top > 0) {
         struct fy_node *n = stack[--top];
         const enum fy_node_type t = fy_node_get_type(n);
@@ -278,24 +281,31 @@ static int dup_keys(struct fy_node *root, const char *file, trike_diag *diag)
             struct fy_node *k = fy_node_pair_key(p), *v = fy_node_pair_value(p);
             if (v)
                 stack[top++] = v;
-            size_t len = 0;
-            const char *ks = k && fy_node_get_type(k) == FYNT_SCALAR ? fy_node_get_scalar(k, &len) : NULL;
+            size_t len = 0; /* an alias key is its anchor's node, not its name: left out */
+            const char *ks = k && fy_node_get_type(k) == FYNT_SCALAR && !fy_node_is_alias(k) ? fy_node_get_scalar(k, &len) : NULL;
             struct fy_token *tok = ks ? fy_node_get_scalar_token(k) : NULL;
             const struct fy_mark *m = tok ? fy_token_start_mark(tok) : NULL;
             if (ks)
                 keys[nk++] = (key_ref){ks, len, k, m ? m->input_pos : (size_t)i};
         }
         qsort(keys, (size_t)nk, sizeof *keys, key_cmp);
-        for (int i = 1; i < nk && rc == TRIKE_OK; i++)
-            if (keys[i].len == keys[i - 1].len && !memcmp(keys[i].s, keys[i - 1].s, keys[i].len)) {
-                struct fy_token *tok = fy_node_get_scalar_token(keys[i].key);
-                const struct fy_mark *m = tok ? fy_token_start_mark(tok) : NULL;
-                diag_set(diag, file, m ? m->line + 1 : 0, m ? m->column + 1 : 0, "duplicate key");
-                rc = TRIKE_EPARSE;
+        for (int i = 1; i < nk; i++) /* the first duplicate in the text, wherever it lies */
+            if (keys[i].len == keys[i - 1].len && !memcmp(keys[i].s, keys[i - 1].s, keys[i].len) &&
+                (!dup || keys[i].pos < dup_pos)) {
+                dup = keys[i].key;
+                dup_pos = keys[i].pos;
             }
         free(keys);
     }
     free(stack);
+    if (rc == TRIKE_OK && dup) {
+        struct fy_token *tok = fy_node_get_scalar_token(dup);
+        const struct fy_mark *m = tok ? fy_token_start_mark(tok) : NULL;
+        const enum fy_node_style st = fy_node_get_style(dup); /* a quoted key: at its quote */
+        const int q = st == FYNS_SINGLE_QUOTED || st == FYNS_DOUBLE_QUOTED;
+        diag_set(diag, file, m ? m->line + 1 : 0, m ? m->column + 1 - q : 0, "duplicate key");
+        rc = TRIKE_EPARSE;
+    }
     return rc;
 }
 

@@ -262,16 +262,24 @@ int trike_sim_advance_step(trike_sim_ws *ws, int input, int nt, double *y)
             over |= !isfinite(ws->x[i]);
         for (int r = 0; r < p; r++) {
             double acc = TRIKE_MAT_AT(ws->D, r, input);
-            for (int i = 0; i < n; i++)
-                if (!over || TRIKE_MAT_AT(ws->C, r, i) != 0.0)
+            if (!over) /* the loops chosen once a step: a test inside cost 10 % */
+                for (int i = 0; i < n; i++)
                     acc += TRIKE_MAT_AT(ws->C, r, i) * ws->x[i];
+            else
+                for (int i = 0; i < n; i++)
+                    if (TRIKE_MAT_AT(ws->C, r, i) != 0.0)
+                        acc += TRIKE_MAT_AT(ws->C, r, i) * ws->x[i];
             y[(size_t)k * p + r] = acc;
         }
         for (int i = 0; i < n; i++) {
             double acc = TRIKE_MAT_AT(ws->gamma, i, input);
-            for (int j = 0; j < n; j++)
-                if (!over || TRIKE_MAT_AT(ws->phi, i, j) != 0.0)
+            if (!over)
+                for (int j = 0; j < n; j++)
                     acc += TRIKE_MAT_AT(ws->phi, i, j) * ws->x[j];
+            else
+                for (int j = 0; j < n; j++)
+                    if (TRIKE_MAT_AT(ws->phi, i, j) != 0.0)
+                        acc += TRIKE_MAT_AT(ws->phi, i, j) * ws->x[j];
             ws->xn[i] = acc;
         }
         double *t = ws->x;

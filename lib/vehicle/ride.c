@@ -217,6 +217,23 @@ static void static_loads(trike_ride_stream *rs, const trike_model *md)
     }
 }
 
+double trike_ride_max_step(const trike_road *road, double u)
+{
+    double hmax = INFINITY;
+    for (int b = 0; road->kind == TRIKE_ROAD_HAVERSINE && b < road->nbumps; b++)
+        hmax = fmin(hmax, road->length[b] / (8.0 * u));
+    if (road->kind == TRIKE_ROAD_SINE)
+        hmax = road->wavelength / (8.0 * u);
+    if (road->kind == TRIKE_ROAD_ISO8608)
+        hmax = 1.0 / (2.83 * 8.0 * u);
+    return hmax;
+}
+
+double trike_road_end(const trike_road *road)
+{
+    return road->kind == TRIKE_ROAD_PROFILE && road->nprof > 0 ? road->px[road->nprof - 1] : INFINITY;
+}
+
 int trike_ride_stream_open(const trike_model *md, double u, const trike_road *road, double h, int nt,
                            trike_ride_stream **out, trike_diag *diag)
 {
@@ -283,30 +300,20 @@ int trike_ride_stream_open(const trike_model *md, double u, const trike_road *ro
        at least 8 steps over each bump, over a sine's wavelength and over the shortest
        wavelength of the ISO 8608 band (1 / 2.83 m); and a file profile must reach as far as
        the ride (it held its last height) */
-    const char *coarse = NULL;
-    double need = 0.0;
-    for (int b = 0; road->kind == TRIKE_ROAD_HAVERSINE && b < road->nbumps; b++)
-        if (h > road->length[b] / (8.0 * u)) {
-            coarse = "a bump";
-            need = road->length[b] / (8.0 * u);
-        }
-    if (road->kind == TRIKE_ROAD_SINE && h > road->wavelength / (8.0 * u)) {
-        coarse = "the sine's wavelength";
-        need = road->wavelength / (8.0 * u);
-    }
-    if (road->kind == TRIKE_ROAD_ISO8608 && h > 1.0 / (2.83 * 8.0 * u)) {
-        coarse = "the ISO 8608 band's shortest wavelength, 0.35 m";
-        need = 1.0 / (2.83 * 8.0 * u);
-    }
-    double reach = 0.0;
-    if (road->kind == TRIKE_ROAD_PROFILE && road->nprof > 0 && (reach = u * h * (nt - 1)) > road->px[road->nprof - 1]) {
+    const double need = trike_ride_max_step(road, u), end = trike_road_end(road);
+    const char *coarse = h > need ? (road->kind == TRIKE_ROAD_HAVERSINE ? "a bump"
+                                     : road->kind == TRIKE_ROAD_SINE    ? "the sine's wavelength"
+                                                                        : "the ISO 8608 band's shortest wavelength, 0.35 m")
+                                  : NULL;
+    const double reach = u * h * (nt - 1);
+    if (reach > end * (1.0 + 1e-9)) { /* exactly to the end, to rounding, is not past it */
         trike_ride_stream_free(rs);
         if (diag) {
             diag->file[0] = '\0';
             diag->line = diag->column = 0;
             snprintf(diag->message, sizeof diag->message,
                      "the ride runs to %.6g m, past the road profile's end at %.6g m: give a shorter time (--t) or a "
-                     "longer profile", reach, road->px[road->nprof - 1]);
+                     "longer profile", reach, end);
         }
         return TRIKE_EDOMAIN;
     }

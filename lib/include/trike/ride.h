@@ -52,6 +52,12 @@ typedef struct trike_ride {
 } trike_ride;
 
 struct trike_model;
+/* The largest time step (s) a ride over road at speed u may take (INFINITY: no bound): 8 steps
+ * over each bump, over a sine's wavelength and over the ISO 8608 band's shortest wavelength
+ * (1/2.83 m). And the distance a file profile reaches (INFINITY for other roads). A ride
+ * past either is refused (TRIKE_EDOMAIN). */
+double trike_ride_max_step(const trike_road *road, double u);
+double trike_road_end(const trike_road *road);
 /* Computes the ride on nt samples of step h (s) at speed u. TRIKE_ENOTSUP (no road input or
  * no body acceleration output), TRIKE_EDOMAIN, TRIKE_ENOMEM; allocates the result. */
 int trike_ride_run(const struct trike_model *model, double u, const trike_road *road, double h,
