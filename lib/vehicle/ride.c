@@ -1,6 +1,7 @@
 /* The ISO 2631-1 Wk weighting, comfort categories and the ride over a road (trike/ride.h). */
 #include <math.h>
 #include <float.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -217,6 +218,21 @@ static void static_loads(trike_ride_stream *rs, const trike_model *md)
     }
 }
 
+/* a ride the road cannot carry: the stream freed, diag's message (no file position), EDOMAIN */
+__attribute__((format(printf, 3, 4))) static int refuse(trike_ride_stream *rs, trike_diag *diag, const char *fmt, ...)
+{
+    trike_ride_stream_free(rs);
+    if (diag) {
+        diag->file[0] = '\0';
+        diag->line = diag->column = 0;
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(diag->message, sizeof diag->message, fmt, ap);
+        va_end(ap);
+    }
+    return TRIKE_EDOMAIN;
+}
+
 double trike_ride_max_step(const trike_road *road, double u)
 {
     double hmax = INFINITY;
@@ -306,28 +322,14 @@ int trike_ride_stream_open(const trike_model *md, double u, const trike_road *ro
                                                                         : "the ISO 8608 band's shortest wavelength, 0.35 m")
                                   : NULL;
     const double reach = u * h * (nt - 1);
-    if (reach > end * (1.0 + 1e-9)) { /* exactly to the end, to rounding, is not past it */
-        trike_ride_stream_free(rs);
-        if (diag) {
-            diag->file[0] = '\0';
-            diag->line = diag->column = 0;
-            snprintf(diag->message, sizeof diag->message,
-                     "the ride runs to %.6g m, past the road profile's end at %.6g m: give a shorter time (--t) or a "
-                     "longer profile", reach, end);
-        }
-        return TRIKE_EDOMAIN;
-    }
-    if (coarse) {
-        trike_ride_stream_free(rs);
-        if (diag) {
-            diag->file[0] = '\0';
-            diag->line = diag->column = 0;
-            snprintf(diag->message, sizeof diag->message,
-                     "the time step %.6g s is too coarse for %s at %.6g m/s: it needs 8 steps over it, a step of at "
-                     "most %.6g s; give more samples (--t 0:T:N)", h, coarse, u, need);
-        }
-        return TRIKE_EDOMAIN;
-    }
+    if (reach > end * (1.0 + 1e-9)) /* exactly to the end, to rounding, is not past it */
+        return refuse(rs, diag,
+                      "the ride runs to %.6g m, past the road profile's end at %.6g m: give a shorter time (--t) or a "
+                      "longer profile", reach, end);
+    if (coarse)
+        return refuse(rs, diag,
+                      "the time step %.6g s is too coarse for %s at %.6g m/s: it needs 8 steps over it, a step of at "
+                      "most %.6g s; give more samples (--t 0:T:N)", h, coarse, u, need);
     /* the road over the ride's distance, with a path for each wheel */
     double ys[64], dmax = 0.0;
     int ny = 0;
