@@ -47,6 +47,7 @@ set(TRIKE_SOURCES
   model/sweep_crit.c
   model/sweep_shard.c
   model/sweep_store.c
+  model/param.c
   io/model.c
   io/table.c
   io/format.c
@@ -65,11 +66,10 @@ set(TRIKE_SOURCES
   io/sweep_json.c
   io/baseline.c
   io/vehicle_yaml.c
-  io/param_deriv.c
   io/csv.c
   io/road_spec.c
   io/export.c
-  io/vary.c
+  io/vary_write.c
   io/suggest.c
   vehicle/build.c
   vehicle/quarter_car.c
@@ -80,6 +80,9 @@ set(TRIKE_SOURCES
   vehicle/camber_loop.c
   vehicle/units.c
   vehicle/ride.c
+  vehicle/params.c
+  study/param_deriv.c
+  study/vary.c
   check/match.c
   check/run.c
   check/init.c

@@ -998,8 +998,8 @@ static PyObject *py_sensitivity(PyObject *self, PyObject *args)
     const trike_mat *dA = NULL;
     double complex *sens = NULL;
     int rc;
-    Py_BEGIN_ALLOW_THREADS rc = trike_param_deriv_alloc(path, ov, nov, key, &pd, &d);
-    if (rc == TRIKE_OK) rc = path ? trike_model_read_file(path, ov, nov, &m, &d) : trike_model_read_default(ov, nov, &m, &d);
+    Py_BEGIN_ALLOW_THREADS rc = path ? trike_model_read_file(path, ov, nov, &m, &d) : trike_model_read_default(ov, nov, &m, &d);
+    if (rc == TRIKE_OK) rc = trike_param_deriv_alloc(m, key, &pd, &d);
     if (rc == TRIKE_OK) rc = trike_model_modes_alloc(m, &mm);
     if (rc == TRIKE_OK) rc = trike_model_modes_at(mm, u, &rep, &d);
     if (rc == TRIKE_OK) rc = trike_param_deriv_at(pd, u, &dA, &d);
@@ -1101,7 +1101,10 @@ static PyObject *py_vary(PyObject *self, PyObject *args)
     int rc;
     const double *us = PyArray_DATA(ua);
     const int ns = (int)PyArray_SIZE(ua);
-    Py_BEGIN_ALLOW_THREADS rc = trike_vary_run(path, ov, nov, ax, (int)na, us, ns, &so, &v, &d);
+    trike_model *base = NULL;
+    Py_BEGIN_ALLOW_THREADS rc = path ? trike_model_read_file(path, ov, nov, &base, &d) : trike_model_read_default(ov, nov, &base, &d);
+    if (rc == TRIKE_OK) rc = trike_vary_run(base, ax, (int)na, us, ns, &so, &v, &d);
+    trike_model_free(base);
     Py_END_ALLOW_THREADS PyMem_Free(ov);
     Py_DECREF(ua);
     if (rc != TRIKE_OK)

@@ -1,15 +1,16 @@
 # The library's folders use only those below them (docs/architecture.md):
-#   linalg -> lti -> model -> vehicle -> io -> check
+#   linalg -> lti -> model -> vehicle -> study -> io -> check
 # Each file of lib/<folder>/ may include the private headers of its own folder and those
 # below, and the public headers (lib/include/trike/) of its layer and those below; tools/
 # includes public headers only. A file that reaches up fails, by name:   cmake -DSRC=<source dir> -P layers.cmake
-set(order linalg lti model vehicle io check)
+set(order linalg lti model vehicle study io check)
 # the layer of each public header: where what it declares is built
 set(pub_linalg mat status expm export)
 set(pub_lti ss sos modal freq tf margin loop sim)
 set(pub_model model sweep)
 set(pub_vehicle vehicle limits ride road)
-set(pub_io io dtoa plot vary version)
+set(pub_study study vary design)
+set(pub_io io dtoa plot version)
 set(pub_check check trike)
 set(bad "")
 foreach(folder ${order})

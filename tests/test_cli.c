@@ -913,7 +913,7 @@ static void test_face_value(void **state)
     /* --vary's progress on stderr, and its line ended before an error at a point */
     const char *v1[] = {"sweep", "--vary", "mass=600:-200:5", "--speeds", "1:20:10", "--threads", "1", "--progress", NULL};
     assert_int_equal(run(v1), 2);
-    const char *verr = strstr(err, "trike: --set mass=0");
+    const char *verr = strstr(err, "trike: <default>: mass must be > 0 (kg), got 0 (at mass=0)");
     assert_non_null(strstr(err, "trike: sweep --vary: 1/5 points"));
     assert_true(verr && verr > err && verr[-1] == '\n');
     /* issue 29: a weight that overflows (1 / 1e-320) printed -nan as a dominance; /dev/zero was

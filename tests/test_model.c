@@ -652,6 +652,107 @@ static void test_modes_at(void **state)
     trike_model_free(m);
 }
 
+
+/* the parameter interface (issue 28 item 5): a model built from another with one parameter set
+ * equals, bit for bit in every matrix at a speed, the file read with that --set override (the
+ * reader is the independent path: it parses the text); and the value reads back */
+static void same_system(const trike_model *a, const trike_model *b, double u, const char *what)
+{
+    trike_eval *ea, *eb;
+    const trike_ss *sa, *sb;
+    assert_int_equal(trike_eval_alloc(a, &ea), TRIKE_OK);
+    assert_int_equal(trike_eval_alloc(b, &eb), TRIKE_OK);
+    assert_int_equal(trike_eval_at(ea, u, &sa, NULL), TRIKE_OK);
+    assert_int_equal(trike_eval_at(eb, u, &sb, NULL), TRIKE_OK);
+    assert_true(sa->n == sb->n && sa->m == sb->m && sa->p == sb->p);
+    const trike_mat *ma[4] = {&sa->A, &sa->B, &sa->C, &sa->D}, *mb[4] = {&sb->A, &sb->B, &sb->C, &sb->D};
+    for (int k = 0; k < 4; k++)
+        for (int j = 0; j < ma[k]->cols; j++)
+            for (int i = 0; i < ma[k]->rows; i++)
+                if (memcmp(&TRIKE_MAT_AT(*ma[k], i, j), &TRIKE_MAT_AT(*mb[k], i, j), sizeof(double)))
+                    fail_msg("%s: matrix %d (%d,%d) %.17g vs %.17g", what, k, i, j, TRIKE_MAT_AT(*ma[k], i, j),
+                             TRIKE_MAT_AT(*mb[k], i, j));
+    trike_eval_free(ea);
+    trike_eval_free(eb);
+}
+
+static void test_with_param(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *file, *key, *value;
+        double v;
+    } cases[] = {
+        {NULL, "steering.trail", "0.0731", 0.0731},
+        {NULL, "steering.damping", "17.5", 17.5},
+        {NULL, "mass", "512.25", 512.25},
+        {NULL, "wheels.front.cornering_stiffness", "12345.5", 12345.5},
+        {NULL, "wheels.2.x", "-0.91", -0.91},
+        {NULL, "speed", "9.5", 9.5},
+        {TRIKE_EXAMPLES "/auto-rickshaw-flexible.yaml", "steering.bending.stiffness", "4100", 4100},
+        {TRIKE_EXAMPLES "/auto-rickshaw-flexible.yaml", "wheels.rear_left.suspension.damping", "1234.5", 1234.5},
+        {TRIKE_EXAMPLES "/tadpole.yaml", "camber_control.gain_roll", "0.37", 0.37},
+        {TRIKE_TEST_DATA "/golden-car.yaml", "tyre_stiffness", "190000.5", 190000.5},
+        {TRIKE_TEST_DATA "/bicycle-benchmark.yaml", "M.1.2", "2.5", 2.5},
+        {TRIKE_TEST_DATA "/bicycle-benchmark.yaml", "K.2.1.2", "75.25", 75.25},
+        {TRIKE_TEST_DATA "/bicycle-benchmark.yaml", "C.1.2.1", "-0.75", -0.75},
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        trike_model *base, *set, *ref;
+        trike_diag d;
+        const trike_override ov = {cases[c].key, cases[c].value};
+        const char *f = cases[c].file;
+        assert_int_equal(f ? trike_model_read_file(f, NULL, 0, &base, &d) : trike_model_read_default(NULL, 0, &base, &d),
+                         TRIKE_OK);
+        assert_int_equal(f ? trike_model_read_file(f, &ov, 1, &ref, &d) : trike_model_read_default(&ov, 1, &ref, &d),
+                         TRIKE_OK);
+        if (trike_model_with_param(base, cases[c].key, cases[c].v, &set, &d) != TRIKE_OK)
+            fail_msg("%s: %s", cases[c].key, d.message);
+        double got;
+        assert_int_equal(trike_model_param_get(set, cases[c].key, &got, &d), TRIKE_OK);
+        assert_true(got == cases[c].v);
+        assert_true(trike_model_hash(set) != trike_model_hash(base));
+        assert_string_equal(trike_model_source(set), trike_model_source(base));
+        same_system(set, ref, 3.7, cases[c].key);
+        /* and the labels: the same names at a speed, inherited from the same reference */
+        trike_model_modes *ma, *mb;
+        trike_modes_report ra, rb;
+        assert_int_equal(trike_model_modes_alloc(set, &ma), TRIKE_OK);
+        assert_int_equal(trike_model_modes_alloc(ref, &mb), TRIKE_OK);
+        assert_int_equal(trike_model_modes_at(ma, 3.7, &ra, &d), TRIKE_OK);
+        assert_int_equal(trike_model_modes_at(mb, 3.7, &rb, &d), TRIKE_OK);
+        for (int i = 0; i < ra.modes->count; i++)
+            assert_string_equal(ra.mode_labels[i], rb.mode_labels[i]);
+        trike_model_modes_free(ma);
+        trike_model_modes_free(mb);
+        trike_model_free(set);
+        trike_model_free(ref);
+        trike_model_free(base);
+    }
+    /* refusals: no such key, a section the model lacks, a value the builder refuses, a speed
+       term the matrix lacks, a dependent matrix addressed without its power, not finite */
+    trike_model *m, *out;
+    trike_diag d;
+    assert_int_equal(trike_model_read_default(NULL, 0, &m, &d), TRIKE_OK);
+    static const char *const bad[] = {"nokey", "steering.bending.stiffness", "camber_control.gain_roll",
+                                      "wheels.middle.x", "mass"};
+    const double bv[] = {1, 1, 1, 1, -5};
+    for (int i = 0; i < 5; i++) {
+        assert_int_equal(trike_model_with_param(m, bad[i], bv[i], &out, &d), TRIKE_EMODEL);
+        assert_null(out);
+        assert_true(d.message[0] != '\0');
+    }
+    assert_int_equal(trike_model_with_param(m, "mass", NAN, &out, &d), TRIKE_EDOMAIN);
+    trike_model_free(m);
+    assert_int_equal(trike_model_read_file(TRIKE_TEST_DATA "/bicycle-benchmark.yaml", NULL, 0, &m, &d), TRIKE_OK);
+    static const char *const gbad[] = {"K.1.2", "K.1.1.2", "M.3.1", "X.1.1", "M.1.1.1.1", "K.9.1.1"};
+    for (int i = 0; i < 6; i++) {
+        assert_int_equal(trike_model_with_param(m, gbad[i], 1.0, &out, &d), TRIKE_EMODEL);
+        assert_non_null(strstr(d.message, gbad[i]));
+    }
+    trike_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -665,6 +766,7 @@ int main(void)
         cmocka_unit_test(test_input_paths),
         cmocka_unit_test(test_large_matrices),
         cmocka_unit_test(test_modes_at),
+        cmocka_unit_test(test_with_param),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

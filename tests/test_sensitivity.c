@@ -52,11 +52,11 @@ static void check(const char *path, const char *key, double u)
 {
     trike_param_deriv *pd;
     trike_diag d;
-    if (trike_param_deriv_alloc(path, NULL, 0, key, &pd, &d) != TRIKE_OK)
-        fail_msg("%s: %s", key, d.message);
-    const double p = trike_param_deriv_value(pd);
     trike_model *m;
     assert_int_equal(trike_model_read_file(path, NULL, 0, &m, &d), TRIKE_OK);
+    if (trike_param_deriv_alloc(m, key, &pd, &d) != TRIKE_OK)
+        fail_msg("%s: %s", key, d.message);
+    const double p = trike_param_deriv_value(pd);
     trike_eval *ev;
     const trike_ss *sys;
     trike_modal_ws *ws;
@@ -223,7 +223,7 @@ static void test_critical_speed(void **state)
     assert_int_equal(trike_model_read_file(path, NULL, 0, &m, &d), TRIKE_OK);
     for (size_t k = 0; k < 3; k++) {
         trike_param_deriv *pd;
-        assert_int_equal(trike_param_deriv_alloc(path, NULL, 0, keys[k], &pd, &d), TRIKE_OK);
+        assert_int_equal(trike_param_deriv_alloc(m, keys[k], &pd, &d), TRIKE_OK);
         const double p = trike_param_deriv_value(pd), h = 2e-3 * fabs(p), at[4] = {1, -1, 0.5, -0.5};
         for (int q = 0; q < 2; q++) {
             double complex lam = 0.0;

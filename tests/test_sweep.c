@@ -621,7 +621,9 @@ static void test_vary_map(void **state)
     trike_sweep_opts so = {2, 10, 1e-12, 0, NULL, NULL};
     trike_vary v;
     trike_diag d;
-    assert_int_equal(trike_vary_run(NULL, NULL, 0, ax, 2, us, ns, &so, &v, &d), TRIKE_OK);
+    trike_model *base;
+    assert_int_equal(trike_model_read_default(NULL, 0, &base, &d), TRIKE_OK);
+    assert_int_equal(trike_vary_run(base, ax, 2, us, ns, &so, &v, &d), TRIKE_OK);
     assert_int_equal(v.npts, 9);
     int unstable = 0;
     for (int i = 0; i < 9; i++) {
@@ -665,7 +667,7 @@ static void test_vary_map(void **state)
         long calls[2] = {0, 0};
         sot.progress_ctx = calls;
         trike_vary w;
-        assert_int_equal(trike_vary_run(NULL, NULL, 0, ax, 2, us, ns, &sot, &w, &d), TRIKE_OK);
+        assert_int_equal(trike_vary_run(base, ax, 2, us, ns, &sot, &w, &d), TRIKE_OK);
         assert_true(calls[0] == 9 && calls[1] == 9);
         assert_true(w.npts == v.npts && w.umin == v.umin && w.umax == v.umax && w.nwarn == v.nwarn);
         assert_string_equal(w.model_name, v.model_name);
@@ -684,8 +686,9 @@ static void test_vary_map(void **state)
     trike_vary_free(&v);
     /* errors: the same key twice, no axis */
     trike_vary_axis same[2] = {ax[0], ax[0]};
-    assert_int_equal(trike_vary_run(NULL, NULL, 0, same, 2, us, ns, &so, &v, &d), TRIKE_EINVAL);
-    assert_int_equal(trike_vary_run(NULL, NULL, 0, ax, 0, us, ns, &so, &v, &d), TRIKE_EINVAL);
+    assert_int_equal(trike_vary_run(base, same, 2, us, ns, &so, &v, &d), TRIKE_EINVAL);
+    assert_int_equal(trike_vary_run(base, ax, 0, us, ns, &so, &v, &d), TRIKE_EINVAL);
+    trike_model_free(base);
     /* the CLI */
     static char out[1 << 17], err[2048];
     const char *j[] = {"sweep", "--vary", "steering.damping=0:3:3", "--vary", "steering.column_stiffness=500:4000:3",
@@ -737,8 +740,10 @@ static void test_vary_bicycle_window(void **state)
     trike_sweep_opts so = {2, 10, 1e-12, 0, NULL, NULL};
     trike_vary v;
     trike_diag d;
-    assert_int_equal(trike_vary_run(TRIKE_TEST_DATA "/bicycle-benchmark.yaml", NULL, 0, &ax, 1, us, 100, &so, &v, &d),
-                     TRIKE_OK);
+    trike_model *base;
+    assert_int_equal(trike_model_read_file(TRIKE_TEST_DATA "/bicycle-benchmark.yaml", NULL, 0, &base, &d), TRIKE_OK);
+    assert_int_equal(trike_vary_run(base, &ax, 1, us, 100, &so, &v, &d), TRIKE_OK);
+    trike_model_free(base);
     assert_int_equal(v.npts, 1);
     const trike_vary_point *pt = &v.pt[0];
     assert_int_equal(pt->nunstable, 2);

@@ -73,7 +73,7 @@ int cmd_modes(int argc, char **argv)
     int rc = (sens || !nkeys) && (eigs || !o.plot) ? TRIKE_OK : TRIKE_ENOMEM;
     for (int q = 0; rc == TRIKE_OK && q < nkeys; q++) {
         trike_diag d = {0};
-        rc = trike_param_deriv_alloc(o.model_path, o.ov, o.nov, keys[q], &pd[q], &d);
+        rc = trike_param_deriv_alloc(model, keys[q], &pd[q], &d);
         if (rc != TRIKE_OK) {
             code = cli_fail_diag(rc, &d);
             goto done;

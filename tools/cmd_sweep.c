@@ -87,11 +87,22 @@ static int sweep_vary(cli_opts *o, const trike_vary_axis *axes, int naxes, int t
         so.progress = vary_progress;
         so.progress_ctx = &ps;
     }
+    /* the model once; each point's model is built from it with the point's values (its
+       warnings are the points', below) */
+    trike_model *base = NULL;
+    trike_diag d = {0};
+    int rc = o->model_path ? trike_model_read_file(o->model_path, o->ov, o->nov, &base, &d)
+                           : trike_model_read_default(o->ov, o->nov, &base, &d);
+    if (rc != TRIKE_OK) {
+        free(u);
+        return cli_fail_diag(rc, &d);
+    }
     if (!o->model_path)
         cli_stdin_unread_note();
     trike_vary v;
-    trike_diag d = {0};
-    int rc = trike_vary_run(o->model_path, o->ov, o->nov, axes, naxes, u, nu, &so, &v, &d), code = -1;
+    rc = trike_vary_run(base, axes, naxes, u, nu, &so, &v, &d);
+    trike_model_free(base);
+    int code = -1;
     if (ps.open) /* a point failed before the last: the error starts its own line */
         fputc('\n', stderr);
     free(u);
@@ -152,7 +163,7 @@ static int critical_derivatives(cli_opts *o, const trike_model *model, const tri
     for (int q = 0; rc == TRIKE_OK && q < nkeys; q++) {
         trike_param_deriv *pd = NULL;
         trike_diag pdg = {0};
-        rc = trike_param_deriv_alloc(o->model_path, o->ov, o->nov, keys[q], &pd, &pdg);
+        rc = trike_param_deriv_alloc(model, keys[q], &pd, &pdg);
         if (rc != TRIKE_OK) {
             free(v);
             return cli_close_output(o, cli_fail_diag(rc, &pdg));

@@ -73,6 +73,18 @@ int trike_model_set_kind_data(trike_model *md, const trike_model_ops *ops, const
 /* The kind's data (NULL when it has none): the builder's, which may update it (a reference). */
 void *trike_model_kind_data(const trike_model *md);
 
+/* How a kind sets its parameters on a built model (trike_model_param_get, trike_model_with_param;
+ * model/param.c): a vehicle through its typed parameters and builder (lib/vehicle/params.c).
+ * NULL (the generic kinds): the model's matrix entries. */
+typedef struct trike_model_param_ops {
+    int (*get)(const trike_model *md, const char *key, double *value, trike_diag *diag);
+    /* a new model: md with key set to value, rebuilt (source, hash and warnings' file are the
+       caller's, model/param.c) */
+    int (*with)(const trike_model *md, const char *key, double value, trike_model **out, trike_diag *diag);
+} trike_model_param_ops;
+void trike_model_set_param_ops(trike_model *md, const trike_model_param_ops *ops);
+void trike_model_set_source(trike_model *md, const char *source);
+
 /* The parameter a builder's error is about ("wheels.front.x"; "" the whole model). */
 void trike_model_set_err_key(trike_model *md, const char *key);
 const char *trike_model_err_key(const trike_model *md);

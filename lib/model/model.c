@@ -145,6 +145,13 @@ int trike_model_set_kind_data(trike_model *md, const trike_model_ops *ops, const
 
 void *trike_model_kind_data(const trike_model *md) { return md->kind_data; }
 
+void trike_model_set_param_ops(trike_model *md, const trike_model_param_ops *ops) { md->param_ops = ops; }
+
+void trike_model_set_source(trike_model *md, const char *source)
+{
+    snprintf(md->source, sizeof md->source, "%s", source);
+}
+
 void trike_model_set_err_key(trike_model *md, const char *key)
 {
     snprintf(md->err_key, sizeof md->err_key, "%s", key);

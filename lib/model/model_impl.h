@@ -28,6 +28,7 @@ struct trike_model {
        mode naming; NULL ops: the generic naming by dominant coordinate */
     const trike_model_ops *ops;
     void *kind_data;
+    const trike_model_param_ops *param_ops; /* NULL: the matrix entries (model/param.c) */
     /* the parameter a builder's error or warning is about ("wheels.front.x"; "" the whole
        model), so that a file reader can point at its place */
     char err_key[96];

@@ -60,6 +60,9 @@ const trike_vehicle_data *trike_vehicle_data_of(const trike_model *md);
 int trike_vehicle_build_quarter_car(const trike_quarter_car *p, trike_model *md, trike_diag *diag);
 int trike_vehicle_build_three_wheeler(const trike_three_wheeler *p, trike_model *md, trike_diag *diag);
 
+/* How a vehicle's parameters are set on its built model (lib/vehicle/params.c). */
+const trike_model_param_ops *trike_vehicle_param_ops(void);
+
 /* The parameters whose mode labels a three_wheeler model inherits (no-op for other kinds). */
 void trike_vehicle_set_reference(trike_model *md, const trike_three_wheeler *ref);
 

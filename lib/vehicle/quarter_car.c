@@ -130,6 +130,7 @@ int trike_vehicle_build_quarter_car(const trike_quarter_car *p, trike_model *md,
     memset(&vd, 0, sizeof vd);
     vd.qc = *p;
     rc = trike_model_set_kind_data(md, NULL, &vd, sizeof vd);
+    trike_model_set_param_ops(md, trike_vehicle_param_ops());
     if (rc != TRIKE_OK && diag)
         snprintf(diag->message, sizeof diag->message, "%s", "out of memory");
     return rc;

@@ -1157,6 +1157,7 @@ int trike_vehicle_build_three_wheeler(const trike_three_wheeler *p, trike_model 
                              g.roll_axis_height, g.wheelbase, g.track, g.cg_to_single, cf, cr};
         trike_model_set_params(md, (int)(sizeof pv / sizeof pv[0]), pn, pv);
         rc = trike_model_set_kind_data(md, trike_vehicle_ops(&vd), &vd, sizeof vd);
+        trike_model_set_param_ops(md, trike_vehicle_param_ops());
         if (rc != TRIKE_OK)
             rc = fail(&c, "", rc, "out of memory");
     } else if (rc == TRIKE_ENOMEM) {

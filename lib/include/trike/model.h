@@ -212,32 +212,24 @@ int trike_eval_state_matrix(trike_eval *ev, double u, const trike_mat **A, trike
 /* The second-order form at the last speed evaluated (NULL for state_space models). */
 const trike_sos *trike_eval_sos(const trike_eval *ev);
 
-/* ---- the derivative of A(u) with respect to a parameter (lib/io/param_deriv.c) ------- */
-
-/* For the numeric value at KEY (a --set key) of a model file (path NULL: the default model)
- * with overrides ov: dA/dp at any speed, by central differences at p +- h and p +- h/2 with
- * one Richardson step (error O(h^4)), h = 1e-3 |p| (1e-3 when p = 0): four models built once.
- * TRIKE_EMODEL (diag says why: no such key, not a number), TRIKE_ENOMEM, and the readers'
- * codes. */
-typedef struct trike_param_deriv trike_param_deriv;
-int trike_param_deriv_alloc(const char *path, const trike_override *ov, size_t nov, const char *key,
-                            trike_param_deriv **out, trike_diag *diag);
-void trike_param_deriv_free(trike_param_deriv *d);
-/* The parameter's value p and step h. */
-double trike_param_deriv_value(const trike_param_deriv *d);
-double trike_param_deriv_step(const trike_param_deriv *d);
-/* dA/dp at speed u into storage owned by d (valid until the next call); the models'
- * evaluation errors. Allocates nothing. */
-int trike_param_deriv_at(trike_param_deriv *d, double u, const trike_mat **dA, trike_diag *diag);
-
-/* The derivative of a critical speed u* where a branch's real part crosses zero (eigenvalue
- * lam there), by the implicit function theorem on Re lambda(u, p) = 0:
- *     du* / dp = -Re(d lambda / dp) / Re(d lambda / du),
- * both from the eigenvector formula at u* (dA/du by the same Richardson difference, in u).
- * model: the one d was made for. *dudp = NaN where Re(d lambda / du) is zero. Allocates its
- * own workspaces (a setup-type call). */
-int trike_param_deriv_critical(trike_param_deriv *d, const trike_model *model, double u_crit,
-                               double complex lam, double *dudp, trike_diag *diag);
+/* ---- parameters of a built model (lib/model/param.c; docs/architecture.md) ----------- */
+/* A parameter is a number a --set key reaches, named by the same key (docs/file-format.md,
+ * "Overrides"): a vehicle's field ("steering.trail", "wheels.front.cornering_stiffness",
+ * "wheels.2.suspension.damping"), a generic model's matrix entry ("M.1.2"; a speed term's
+ * "K.2.1.2": power 2, row 1, column 2) or "speed", the nominal speed. */
+/* The parameter's value. TRIKE_EMODEL (diag says why: no such key, a section the model does
+ * not have, a matrix the file did not give), TRIKE_EINVAL (empty key). */
+int trike_model_param_get(const trike_model *model, const char *key, double *value, trike_diag *diag);
+/* A new model: model with the parameter set to value (finite), built again from the kind's
+ * typed parameters (vehicles) or copied with the entry changed (generic models): the same
+ * matrices, bit for bit, as the file read with `--set KEY=VALUE` gives, without reading text.
+ * It keeps model's source and name, inherits its mode labels' reference, and has a content
+ * hash of model's and the key and value (trike_model_hash). Returns TRIKE_OK, TRIKE_EMODEL
+ * (no such key, or the builder refuses the value: diag's message says why, its file the
+ * model's source), TRIKE_EDOMAIN (value not finite), TRIKE_ENOMEM. Thread-safe: many threads may
+ * derive models from one. */
+int trike_model_with_param(const trike_model *model, const char *key, double value, trike_model **out,
+                           trike_diag *diag);
 
 TRIKE_API_END
 #ifdef __cplusplus

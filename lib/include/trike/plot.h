@@ -12,6 +12,7 @@
 #include "trike/status.h"
 #include "trike/tf.h"
 #include "trike/io.h"
+#include "trike/vary.h"
 
 #include "trike/export.h"
 
@@ -76,6 +77,12 @@ struct trike_sweep;
 int trike_plot_sweep(const struct trike_sweep *sw, const char *path, trike_diag *diag);
 /* The same with the model's name (NULL or "": none) leading the panes' titles. */
 int trike_plot_sweep_named(const struct trike_sweep *sw, const char *model_name, const char *path, trike_diag *diag);
+
+/* Plots the map (trike/plot.h conventions; .svg or .png): one parameter, the critical speeds
+ * against it (destabilising, stabilising and real/complex marked apart) over the region where
+ * a mode is unstable, shaded; two, the parameter plane with each grid cell coloured by its
+ * onset speed of instability (white: stable over the speeds) and a colour bar. */
+int trike_plot_vary(const trike_vary *v, const char *path, trike_diag *diag);
 
 TRIKE_API_END
 #ifdef __cplusplus

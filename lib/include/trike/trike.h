@@ -24,6 +24,7 @@
 #include "trike/limits.h"
 #include "trike/check.h"
 #include "trike/vary.h"
+#include "trike/study.h"
 #include "trike/version.h"
 
 #endif

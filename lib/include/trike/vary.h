@@ -1,8 +1,9 @@
 /* trike/vary.h - critical speeds against one or two model parameters: a stability map
- * (docs/cli.md#sweep, --vary)
+ * (docs/cli.md#sweep, --vary; the study layer, lib/study/vary.c)
  *
- * For each value of the parameter (or each point of the grid of two), the model is read with
- * the value as a --set override and swept over speed (trike/sweep.h); the critical speeds,
+ * For each value of the parameter (or each point of the grid of two), the model is built with
+ * the value (trike_model_with_param: the file with --set KEY=VALUE, not read again) and swept
+ * over speed (trike/sweep.h); the critical speeds,
  * where a mode changes stability or a real pair turns oscillatory, are kept per point. Axis
  * values: a + (b - a) i / (n - 1), i = 0 .. n-1 (a for n = 1), each written as its shortest
  * round-trip decimal for the override, so the point is exactly `--set KEY=VALUE`.
@@ -11,7 +12,6 @@
 #define TRIKE_VARY_H
 
 #include <stdio.h>
-#include "trike/io.h"
 #include "trike/model.h"
 #include "trike/sweep.h"
 
@@ -58,22 +58,16 @@ typedef struct trike_vary {
 
 /* The value i of an axis. */
 double trike_vary_value(const trike_vary_axis *ax, int i);
-/* Sweeps the model (the file path, or the embedded default when NULL, with the overrides
- * ov[0..nov)) at every point of the axes' grid over the speeds (ns > 0), or, with ns = 0, over
- * 40 speeds from half to twice each point's nominal speed (1..20 m/s without one).
- * TRIKE_EINVAL (no axis or more than two, an axis with n < 1 or a key given twice, more than
- * TRIKE_VARY_MAX_POINTS points), a model or sweep error at a point (diag names the point's
- * value in its message), TRIKE_ENOMEM. Allocates out (trike_vary_free it). */
-int trike_vary_run(const char *path, const trike_override *ov, size_t nov, const trike_vary_axis *axes,
-                   int naxes, const double *speeds, int ns, const trike_sweep_opts *opts, trike_vary *out,
-                   trike_diag *diag);
+/* Sweeps model (with parameters set through trike_model_with_param) at every point of the
+ * axes' grid over the speeds (ns > 0), or, with ns = 0, over 40 speeds from half to twice each
+ * point's nominal speed (1..20 m/s without one). The points run on opts->threads workers with
+ * the same result for any number. TRIKE_EINVAL (no axis or more than two, an axis with n < 1 or
+ * a key given twice, more than TRIKE_VARY_MAX_POINTS points), a parameter, model or sweep error
+ * at a point (diag names the point's value in its message), TRIKE_ENOMEM. Allocates out
+ * (trike_vary_free it). */
+int trike_vary_run(const trike_model *model, const trike_vary_axis *axes, int naxes, const double *speeds, int ns,
+                   const trike_sweep_opts *opts, trike_vary *out, trike_diag *diag);
 void trike_vary_free(trike_vary *v);
-/* Plots the map (trike/plot.h conventions; .svg or .png): one parameter, the critical speeds
- * against it (destabilising, stabilising and real/complex marked apart) over the region where
- * a mode is unstable, shaded; two, the parameter plane with each grid cell coloured by its
- * onset speed of instability (white: stable over the speeds) and a colour bar. */
-int trike_plot_vary(const trike_vary *v, const char *path, trike_diag *diag);
-
 TRIKE_API_END
 #ifdef __cplusplus
 }

@@ -1,21 +1,19 @@
 /* The derivative of a model's state matrix with respect to one of its parameters
- * (trike/model.h; theory.md 3.6).
+ * (trike/study.h; theory.md 3.6).
  *
- * Any number a --set key reaches is a parameter. The model is read four more times with the
- * key overridden to p +- h and p +- h/2, and
+ * Any number a --set key reaches is a parameter. The model is built four more times with the
+ * parameter set to p +- h and p +- h/2 (trike_model_with_param), and
  *     D(h) = (A(p + h) - A(p - h)) / (2 h),   dA/dp = (4 D(h/2) - D(h)) / 3 + O(h^4)
  * (Richardson's extrapolation of the central difference). A is smooth in its parameters (the
  * builders are rational in them), so with h = 1e-3 |p| the truncation error is ~1e-12 of the
- * derivative and the rounding error eps ||A|| / h ~ 1e-13 of ||A|| / |p|. The models are read
+ * derivative and the rounding error eps ||A|| / h ~ 1e-13 of ||A|| / |p|. The models are built
  * once; evaluating them at a speed allocates nothing. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "io/yaml.h"
-#include "trike/model.h"
-#include "trike/dtoa.h"
 #include "trike/modal.h"
+#include "trike/study.h"
 
 struct trike_param_deriv {
     double p, h;
@@ -36,54 +34,22 @@ void trike_param_deriv_free(trike_param_deriv *d)
     free(d);
 }
 
-/* the number at key in the document with its overrides */
-static int value_of(const char *path, const trike_override *ov, size_t nov, const char *key, double *v,
-                    trike_diag *diag)
-{
-    trike_yaml y;
-    const char *text = path ? NULL : trike_model_default_text();
-    int rc = trike_yaml_open(&y, path ? path : "<default>", text, text ? strlen(text) : 0, diag);
-    if (rc != TRIKE_OK)
-        return rc;
-    rc = trike_yaml_apply_overrides(&y, ov, nov);
-    struct fy_node *n = rc == TRIKE_OK ? trike_yaml_lookup(&y, key) : NULL;
-    if (rc == TRIKE_OK && !n)
-        rc = trike_yaml_fail(&y, NULL, TRIKE_EMODEL, "parameter '%s': the model has no such key", key);
-    if (rc == TRIKE_OK && fy_node_get_type(n) != FYNT_SCALAR)
-        rc = trike_yaml_fail(&y, n, TRIKE_EMODEL, "parameter '%s' is not a number", key);
-    if (rc == TRIKE_OK)
-        rc = trike_yaml_number(&y, n, key, v);
-    trike_yaml_close(&y);
-    return rc;
-}
-
-int trike_param_deriv_alloc(const char *path, const trike_override *ov, size_t nov, const char *key,
-                            trike_param_deriv **out, trike_diag *diag)
+int trike_param_deriv_alloc(const trike_model *model, const char *key, trike_param_deriv **out, trike_diag *diag)
 {
     *out = NULL;
     if (diag)
         memset(diag, 0, sizeof *diag);
-    if (nov >= TRIKE_YAML_MAX_OVERRIDES)
-        return TRIKE_EINVAL;
     trike_param_deriv *d = calloc(1, sizeof *d);
-    trike_override *all = malloc((nov + 1) * sizeof *all);
-    int rc = d && all ? TRIKE_OK : TRIKE_ENOMEM;
-    if (rc == TRIKE_OK) rc = value_of(path, ov, nov, key, &d->p, diag);
+    int rc = d ? trike_model_param_get(model, key, &d->p, diag) : TRIKE_ENOMEM;
     if (rc == TRIKE_OK) {
         d->h = d->p != 0.0 ? 1e-3 * fabs(d->p) : 1e-3;
-        if (nov) memcpy(all, ov, nov * sizeof *all);
         static const double at[4] = {1.0, -1.0, 0.5, -0.5};
         for (int k = 0; rc == TRIKE_OK && k < 4; k++) {
-            char val[40];
-            trike_dtoa(d->p + at[k] * d->h, val);
-            all[nov] = (trike_override){key, val};
-            rc = path ? trike_model_read_file(path, all, nov + 1, &d->m[k], diag)
-                      : trike_model_read_default(all, nov + 1, &d->m[k], diag);
+            rc = trike_model_with_param(model, key, d->p + at[k] * d->h, &d->m[k], diag);
             if (rc == TRIKE_OK) rc = trike_eval_alloc(d->m[k], &d->ev[k]);
         }
     }
     if (rc == TRIKE_OK) rc = trike_mat_alloc(&d->dA, trike_model_nstates(d->m[0]), trike_model_nstates(d->m[0]));
-    free(all);
     if (rc != TRIKE_OK) {
         trike_param_deriv_free(d);
         return rc;

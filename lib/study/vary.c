@@ -1,14 +1,12 @@
 /* Critical speeds against one or two model parameters (trike/vary.h): the sweep at each
- * point of a grid of --set values, and its writers. */
+ * point of a grid of parameter values, each point's model built from the base model
+ * (trike_model_with_param). The writers are lib/io/vary_write.c. */
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "io/json.h"
-#include "io/yaml.h"
 #include "trike/vehicle.h"
-#include "trike/dtoa.h"
 #include "trike/vary.h"
 
 double trike_vary_value(const trike_vary_axis *ax, int i)
@@ -30,13 +28,18 @@ void trike_vary_free(trike_vary *v)
 }
 
 /* the sweep at one point: the model with the overrides, over the speeds or its default range */
-static int point(const char *text, size_t len, const char *name, const trike_override *ov, size_t nov,
-                 const double *speeds, int ns, const trike_sweep_opts *opts, trike_vary_point *pt, double *umin,
-                 double *umax, int *nwarn, trike_diag *warning, char *name_out, const trike_vary_axis *axes,
-                 int naxes, char (*units)[32], trike_diag *diag)
+static int point(const trike_model *base, const double *value, const double *speeds, int ns,
+                 const trike_sweep_opts *opts, trike_vary_point *pt, double *umin, double *umax, int *nwarn,
+                 trike_diag *warning, char *name_out, const trike_vary_axis *axes, int naxes, char (*units)[32],
+                 trike_diag *diag)
 {
-    trike_model *model = NULL;
-    int rc = trike_model_read_string(text, len, name, ov, nov, &model, diag);
+    trike_model *model = NULL, *step = NULL;
+    int rc = trike_model_with_param(base, axes[0].key, value[0], &model, diag);
+    if (rc == TRIKE_OK && naxes == 2) {
+        rc = trike_model_with_param(model, axes[1].key, value[1], &step, diag);
+        trike_model_free(model);
+        model = step;
+    }
     if (rc != TRIKE_OK)
         return rc;
     if (!name_out[0]) {
@@ -119,10 +122,7 @@ static int point(const char *text, size_t len, const char *name, const trike_ove
 
 /* the grid's points shared by the workers of trike_vary_run */
 typedef struct {
-    const char *text, *name;
-    size_t len;
-    const trike_override *ov;
-    size_t nov;
+    const trike_model *model;
     const trike_vary_axis *axes;
     int naxes;
     const double *speeds;
@@ -141,7 +141,7 @@ typedef struct {
 
 /* point i of the grid: its values, its overrides, its sweep; errors and the first warning
    named with the point */
-static int vary_point(vary_job *j, int i, trike_override *all, int *nwarn, trike_diag *warning, trike_diag *diag)
+static int vary_point(vary_job *j, int i, int *nwarn, trike_diag *warning, trike_diag *diag)
 {
     const trike_vary_axis *axes = j->axes;
     const int naxes = j->naxes;
@@ -152,15 +152,16 @@ static int vary_point(vary_job *j, int i, trike_override *all, int *nwarn, trike
         const int stride = k + 1 < naxes ? axes[k + 1].n : 1, ik = rest / stride;
         rest -= ik * stride;
         pt->value[k] = trike_vary_value(&axes[k], ik);
-        trike_dtoa(pt->value[k], val[k]);
-        all[j->nov + k] = (trike_override){axes[k].key, val[k]};
+        snprintf(val[k], sizeof val[k], "%.15g", pt->value[k]); /* for messages: 15 digits, or 17 */
+        if (strtod(val[k], NULL) != pt->value[k])
+            snprintf(val[k], sizeof val[k], "%.17g", pt->value[k]);
     }
     pt->umin_ = INFINITY;
     pt->umax_ = -INFINITY;
     char name_buf[128] = "x"; /* only point 0 names the model and the units */
     char units_buf[TRIKE_VARY_MAX_AXES][32];
     *nwarn = 0;
-    int rc = point(j->text, j->len, j->name, all, j->nov + (size_t)naxes, j->speeds, j->ns, &j->so, pt, &pt->umin_,
+    int rc = point(j->model, pt->value, j->speeds, j->ns, &j->so, pt, &pt->umin_,
                    &pt->umax_, nwarn, warning, i == 0 ? j->out->model_name : name_buf, axes, naxes,
                    i == 0 ? j->out->unit : units_buf, diag);
     trike_diag *named = rc != TRIKE_OK ? diag : *nwarn > 0 ? warning : NULL;
@@ -179,9 +180,6 @@ static int vary_point(vary_job *j, int i, trike_override *all, int *nwarn, trike
 static void *vary_worker(void *arg)
 {
     vary_job *j = arg;
-    trike_override *all = malloc((j->nov + TRIKE_VARY_MAX_AXES) * sizeof *all);
-    if (all && j->nov)
-        memcpy(all, j->ov, j->nov * sizeof *all);
     for (;;) {
         pthread_mutex_lock(&j->lock);
         const int i = j->next < j->stop_at ? j->next++ : -1;
@@ -190,7 +188,7 @@ static void *vary_worker(void *arg)
             break;
         trike_diag d = {0}, w = {0};
         int nw = 0;
-        const int rc = all ? vary_point(j, i, all, &nw, &w, &d) : TRIKE_ENOMEM;
+        const int rc = vary_point(j, i, &nw, &w, &d);
         pthread_mutex_lock(&j->lock);
         if (rc != TRIKE_OK && i < j->err_at) {
             j->err_at = i;
@@ -208,12 +206,11 @@ static void *vary_worker(void *arg)
             j->progress(j->progress_ctx, j->done, j->out->npts);
         pthread_mutex_unlock(&j->lock);
     }
-    free(all);
     return NULL;
 }
 
-int trike_vary_run(const char *path, const trike_override *ov, size_t nov, const trike_vary_axis *axes, int naxes,
-                   const double *speeds, int ns, const trike_sweep_opts *opts, trike_vary *out, trike_diag *diag)
+int trike_vary_run(const trike_model *model, const trike_vary_axis *axes, int naxes, const double *speeds, int ns,
+                   const trike_sweep_opts *opts, trike_vary *out, trike_diag *diag)
 {
     memset(out, 0, sizeof *out);
     if (naxes < 1 || naxes > TRIKE_VARY_MAX_AXES || ns < 0)
@@ -238,30 +235,11 @@ int trike_vary_run(const char *path, const trike_override *ov, size_t nov, const
         return TRIKE_ENOMEM;
     }
     out->npts = (int)npts;
-    /* the model's text, read once (a pipe or standard input can be read only once) */
-    char *own = NULL;
-    const char *text = trike_model_default_text(), *name = "<default>";
-    size_t len = strlen(text);
-    if (path) {
-        char msg[sizeof diag->message];
-        int rrc = trike_yaml_read_all(path, &own, &len, msg, sizeof msg);
-        if (rrc != TRIKE_OK) {
-            if (diag) {
-                snprintf(diag->file, sizeof diag->file, "%s", path);
-                diag->line = diag->column = 0;
-                snprintf(diag->message, sizeof diag->message, "%s", msg);
-            }
-            trike_vary_free(out);
-            return rrc;
-        }
-        text = own;
-        name = path;
-    }
     /* the points on opts->threads workers, each point's sweep on one thread: a 20-speed sweep
        gains nothing from more, and --vary ran on one core whatever --threads said (issue 25).
        Every point's result goes to its own slot, and the error and the warning reported are
        the lowest point's, so the result is the same for any number of threads. */
-    vary_job job = {.text = text, .len = len, .name = name, .ov = ov, .nov = nov, .axes = axes, .naxes = naxes,
+    vary_job job = {.model = model, .axes = axes, .naxes = naxes,
                     .speeds = speeds, .ns = ns, .out = out, .stop_at = out->npts, .err_at = out->npts,
                     .warn_at = out->npts};
     job.so = opts ? *opts : (trike_sweep_opts){1, 10, 1e-12, 0, NULL, NULL};
@@ -290,136 +268,8 @@ int trike_vary_run(const char *path, const trike_override *ov, size_t nov, const
     out->nwarn = job.nwarn;
     if (job.warn_at < out->npts)
         out->warning = job.warn_diag;
-    free(own);
     if (rc != TRIKE_OK)
         trike_vary_free(out);
     return rc;
 }
 
-
-static int write_json(const trike_vary *v, FILE *fp)
-{
-    trike_jw w;
-    trike_jw_init(&w, fp);
-    trike_jw_open(&w, '{');
-    trike_jw_key(&w, "axes");
-    trike_jw_open(&w, '[');
-    for (int k = 0; k < v->naxes; k++) {
-        trike_jw_open(&w, '{');
-        trike_jw_key(&w, "key");
-        trike_jw_str(&w, v->axis[k].key);
-        trike_jw_key(&w, "values");
-        trike_jw_open(&w, '[');
-        for (int i = 0; i < v->axis[k].n; i++)
-            trike_jw_num(&w, trike_vary_value(&v->axis[k], i));
-        trike_jw_close(&w, ']');
-        trike_jw_close(&w, '}');
-    }
-    trike_jw_close(&w, ']');
-    trike_jw_key(&w, "speeds");
-    trike_jw_open(&w, '[');
-    trike_jw_num(&w, v->umin);
-    trike_jw_num(&w, v->umax);
-    trike_jw_close(&w, ']');
-    trike_jw_key(&w, "points");
-    trike_jw_open(&w, '[');
-    for (int i = 0; i < v->npts; i++) {
-        const trike_vary_point *pt = &v->pt[i];
-        trike_jw_open(&w, '{');
-        trike_jw_key(&w, "values");
-        trike_jw_open(&w, '[');
-        for (int k = 0; k < v->naxes; k++)
-            trike_jw_num(&w, pt->value[k]);
-        trike_jw_close(&w, ']');
-        trike_jw_key(&w, "onset");
-        trike_jw_num(&w, pt->onset);
-        trike_jw_key(&w, "unstable");
-        trike_jw_open(&w, '[');
-        for (int q = 0; q < pt->nunstable; q++) {
-            trike_jw_open(&w, '[');
-            trike_jw_num(&w, pt->unstable[q][0]);
-            trike_jw_num(&w, pt->unstable[q][1]);
-            trike_jw_close(&w, ']');
-        }
-        trike_jw_close(&w, ']');
-        trike_jw_key(&w, "critical_speeds");
-        trike_jw_open(&w, '[');
-        for (int c = 0; c < pt->ncrit; c++) {
-            const trike_critical *cr = &pt->crit[c];
-            trike_jw_open(&w, '{');
-            trike_jw_key(&w, "branch");
-            trike_jw_num(&w, cr->branch);
-            trike_jw_key(&w, "label");
-            trike_jw_str(&w, cr->label);
-            trike_jw_key(&w, "kind");
-            trike_jw_str(&w, trike_critical_kind_name(cr->kind));
-            trike_jw_key(&w, "speed");
-            trike_jw_num(&w, cr->speed);
-            trike_jw_key(&w, "eigenvalue");
-            trike_jw_complex(&w, cr->eigenvalue);
-            trike_jw_close(&w, '}');
-        }
-        trike_jw_close(&w, ']');
-        trike_jw_close(&w, '}');
-    }
-    trike_jw_close(&w, ']');
-    trike_jw_close(&w, '}');
-    trike_jw_end(&w);
-    return ferror(fp) ? TRIKE_EIO : TRIKE_OK;
-}
-
-int trike_io_write_vary(const trike_vary *v, trike_format fmt, FILE *fp)
-{
-    if (fmt == TRIKE_FORMAT_JSON)
-        return write_json(v, fp);
-    const int two = v->naxes == 2, csv = fmt == TRIKE_FORMAT_CSV, nc = two ? 7 : 5;
-    static const char *const hdr1[] = {"parameter", "value", "critical speed [m/s]", "mode", "what happens"};
-    static const char *const hdr1c[] = {"parameter", "value", "speed_m_s", "label", "kind"};
-    static const char *const hdr2[] = {"parameter", "value", "parameter 2", "value 2", "critical speed [m/s]",
-                                       "mode", "what happens"};
-    static const char *const hdr2c[] = {"parameter", "value", "parameter2", "value2", "speed_m_s", "label", "kind"};
-    trike_table *t;
-    if (trike_table_alloc(&t, nc, two ? (csv ? hdr2c : hdr2) : (csv ? hdr1c : hdr1)) != TRIKE_OK)
-        return TRIKE_ENOMEM;
-    for (int j = 0; j < nc; j++)
-        if (j == 1 || j == nc - 3 || (two && j == 3))
-            trike_table_set_numeric(t, j);
-    int rc = TRIKE_OK;
-    for (int i = 0; rc == TRIKE_OK && i < v->npts; i++) {
-        const trike_vary_point *pt = &v->pt[i];
-        if (pt->ncrit == 0) { /* a row still: stable or unstable over the speeds */
-            char vv[TRIKE_VARY_MAX_AXES][32];
-            for (int k = 0; k < v->naxes; k++) {
-                if (csv)
-                    trike_dtoa(pt->value[k], vv[k]);
-                else
-                    snprintf(vv[k], sizeof vv[k], "%g", pt->value[k]);
-            }
-            const char *what = pt->nunstable ? "unstable over the speeds" : "stable over the speeds";
-            const char *c1[5] = {v->axis[0].key, vv[0], "-", "-", what};
-            const char *c2[7] = {v->axis[0].key, vv[0], two ? v->axis[1].key : "", two ? vv[1] : "", "-", "-", what};
-            rc = trike_table_add_row(t, two ? c2 : c1);
-        }
-        for (int c = 0; rc == TRIKE_OK && c < pt->ncrit; c++) {
-            char sp[32], vv[TRIKE_VARY_MAX_AXES][32];
-            if (csv) {
-                trike_dtoa(pt->crit[c].speed, sp);
-                for (int k = 0; k < v->naxes; k++)
-                    trike_dtoa(pt->value[k], vv[k]);
-            } else {
-                snprintf(sp, sizeof sp, "%.10g", pt->crit[c].speed);
-                for (int k = 0; k < v->naxes; k++)
-                    snprintf(vv[k], sizeof vv[k], "%g", pt->value[k]);
-            }
-            const char *kind = csv ? trike_critical_kind_name(pt->crit[c].kind) : trike_critical_kind_text(pt->crit[c].kind);
-            const char *c1[5] = {v->axis[0].key, vv[0], sp, pt->crit[c].label, kind};
-            const char *c2[7] = {v->axis[0].key, vv[0], two ? v->axis[1].key : "", two ? vv[1] : "", sp,
-                                 pt->crit[c].label, kind};
-            rc = trike_table_add_row(t, two ? c2 : c1);
-        }
-    }
-    if (rc == TRIKE_OK)
-        rc = trike_table_write(t, fmt, fp);
-    trike_table_free(t);
-    return rc;
-}
