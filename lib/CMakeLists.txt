@@ -70,6 +70,7 @@ set(TRIKE_SOURCES
   io/road_spec.c
   io/export.c
   io/vary_write.c
+  io/design_write.c
   io/suggest.c
   vehicle/build.c
   vehicle/quarter_car.c
@@ -83,6 +84,12 @@ set(TRIKE_SOURCES
   vehicle/params.c
   study/param_deriv.c
   study/vary.c
+  study/point.c
+  study/margin.c
+  study/tune.c
+  study/trace.c
+  study/boundary.c
+  study/boundary2.c
   check/match.c
   check/run.c
   check/init.c

@@ -9,7 +9,7 @@ target_compile_definitions(trike_test_support PUBLIC
 target_include_directories(trike_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${PROJECT_SOURCE_DIR}/lib)
 
-foreach(t test_core test_dtoa test_modal test_bicycle test_octave test_model test_cli test_freq test_margins test_vehicle test_steering test_sensitivity test_sweep test_check test_sim test_ride test_stream test_loop)
+foreach(t test_core test_dtoa test_modal test_bicycle test_octave test_model test_cli test_freq test_margins test_vehicle test_steering test_sensitivity test_sweep test_check test_sim test_ride test_stream test_loop test_design)
   add_executable(${t} ${t}.c)
   target_link_libraries(${t} PRIVATE trike_test_support)
   add_test(NAME ${t} COMMAND ${t})

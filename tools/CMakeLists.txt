@@ -1,6 +1,7 @@
 # The trike CLI: a thin client of the public API, one file per subcommand.
 set(TRIKE_CLI_SOURCES main.c cli.c cli_freq.c cli_loop.c cmd_info.c cmd_modes.c cmd_tf.c cmd_bode.c cmd_margins.c cmd_limits.c
-    cmd_sweep.c cmd_merge.c cmd_check.c cmd_sim.c cmd_ride.c cmd_export.c)
+    cmd_sweep.c cmd_merge.c cmd_check.c cmd_sim.c cmd_ride.c cmd_export.c cli_design.c cmd_boundary.c
+    cmd_tune.c)
 
 # The CLI's parsers of command-line values (speeds with units, ranges), a library of their
 # own so that the tests and the fuzzers reach them.

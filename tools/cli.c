@@ -223,7 +223,8 @@ int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *u
         default: {
             /* a command's own option given last, without its value: it reaches here unparsed */
             static const char *const valued[] = {"--threads", "--vary", "--shard", "--sensitivity", "--signal",
-                                                 "--t", "--x0", "--road", "--junit", "--radius", "--mu"};
+                                                 "--t", "--x0", "--road", "--junit", "--radius", "--mu",
+                                                 "--param", "--seeds", "--require", "--minimize", "--maximize"};
             const char *arg = argv[optind - 1], *cand[32];
             for (size_t i = 0; i < sizeof valued / sizeof valued[0]; i++)
                 if (!strcmp(arg, valued[i]) && optind == argc)
@@ -238,7 +239,9 @@ int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *u
                        {"ride", {"road", "t", NULL}},
                        {"check", {"junit", "update", "prune", "init", NULL}},
                        {"limits", {"radius", "mu", NULL}},
-                       {"tf", {"full", NULL}}};
+                       {"tf", {"full", NULL}},
+                       {"boundary", {"param", "seeds", NULL}},
+                       {"tune", {"param", "require", "minimize", "maximize", NULL}}};
             int nc = 0; /* the command's own first: a tie (--rod: rad or road) goes to them */
             for (size_t c = 0; c < sizeof own / sizeof own[0]; c++)
                 for (int i = 0; !strcmp(own[c].cmd, o->cmd) && own[c].opts[i] && nc < 32; i++)

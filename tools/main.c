@@ -17,6 +17,8 @@ int cmd_check(int argc, char **argv);
 int cmd_sim(int argc, char **argv);
 int cmd_ride(int argc, char **argv);
 int cmd_export(int argc, char **argv);
+int cmd_boundary(int argc, char **argv);
+int cmd_tune(int argc, char **argv);
 
 static const struct {
     const char *name;
@@ -26,6 +28,8 @@ static const struct {
     {"info", cmd_info, "states, inputs, outputs, matrices and speed dependence of a model"},
     {"modes", cmd_modes, "eigenvalues at --speed: frequency, damping, stability, mode shapes"},
     {"sweep", cmd_sweep, "modes against --speeds: tracked branches and critical speeds"},
+    {"boundary", cmd_boundary, "critical speeds against a parameter, traced exactly; stable regions in two"},
+    {"tune", cmd_tune, "parameter ranges meeting a requirement (stable, zeta>=Z) over a speed window"},
     {"check", cmd_check, "compare modes, critical speeds, margins against a baseline (CI)"},
     {"merge", cmd_merge, "join the outputs of trike sweep --shard K/N into the single-run result"},
     {"tf", cmd_tf, "poles, zeros, gain, coefficients and DC gain of one channel"},

@@ -1347,3 +1347,103 @@ int trike_plot_vary(const trike_vary *v, const char *path, trike_diag *diag)
         vary_2d(v);
     return plot_end(x, path, diag);
 }
+
+/* A stability boundary (trike/design.h): one parameter, the (p, u) plane with the unstable
+ * region shaded from shade (nx x ny points, trike_boundary_shade), each curve in its colour,
+ * folds and meetings circled and crossings marked; two parameters, the (p1, p2) plane with the
+ * cells unstable somewhere in the speed window shaded and the boundary over them. The legend
+ * names every curve beside the frame. */
+int trike_plot_boundary(const trike_boundary *b, const unsigned char *shade, int nx, int ny, const char *path,
+                        trike_diag *diag)
+{
+    if (b->nparams < 1 || b->nparams > 2 || (shade && (nx < 2 || ny < 2)))
+        return fail(diag, path, TRIKE_EINVAL, "a boundary needs one or two parameters");
+    int maxn = 2;
+    for (int c = 0; c < b->ncurves; c++)
+        maxn = b->curve[c].npts > maxn ? b->curve[c].npts : maxn;
+    PLFLT *x;
+    int rc = plot_begin(path, 2 * (size_t)maxn, &x, diag);
+    if (rc != TRIKE_OK)
+        return rc;
+    PLFLT *y = x + maxn;
+    P->pladv(0);
+    P->plschr(0, 0.85);
+    const int two = b->nparams == 2;
+    const double x0 = b->param[0].lo, x1 = b->param[0].hi;
+    const double y0 = two ? b->param[1].lo : b->umin, y1 = two ? b->param[1].hi : b->umax;
+    char xl[200], yl[200], title[400];
+    key_label(xl, sizeof xl, b->param[0].key, b->unit[0]);
+    if (two)
+        key_label(yl, sizeof yl, b->param[1].key, b->unit[1]);
+    else
+        snprintf(yl, sizeof yl, "%s", "speed [m/s]");
+    if (two)
+        snprintf(title, sizeof title, "%s%sstable over %g..%g m/s: its boundary", b->model_name,
+                 b->model_name[0] ? ": " : "", b->umin, b->umax);
+    else
+        snprintf(title, sizeof title, "%s%scritical speeds against %s", b->model_name, b->model_name[0] ? ": " : "",
+                 b->param[0].key);
+    P->plvpor(0.10, 0.74, 0.12, 0.84);
+    P->plwind(x0, x1, y0, y1);
+    P->plscol0(12, 250, 215, 200);
+    P->plcol0(12);
+    const double dx = shade ? (x1 - x0) / (nx - 1) : 0, dy = shade ? (y1 - y0) / (ny - 1) : 0;
+    for (int j = 0; shade && j < ny; j++)
+        for (int i = 0; i < nx; i++)
+            if (shade[(size_t)j * nx + i])
+                rect(fmax(x0, x0 + (i - 0.5) * dx), fmin(x1, x0 + (i + 0.5) * dx), fmax(y0, y0 + (j - 0.5) * dy),
+                     fmin(y1, y0 + (j + 0.5) * dy));
+    axes(0.10, 0.74, 0.12, 0.84, x0, x1, y0, y1, "bcnst", xl, yl, title);
+    P->plwidth(2.0);
+    for (int c = 0; c < b->ncurves; c++) {
+        for (int i = 0; i < b->curve[c].npts; i++) {
+            x[i] = b->curve[c].pt[i][0];
+            y[i] = b->curve[c].pt[i][1];
+        }
+        branch_colour(c, b->ncurves);
+        P->plline(b->curve[c].npts, x, y);
+    }
+    P->plwidth(1.5);
+    P->plcol0(1);
+    const double rx = 0.012 * (x1 - x0), ry = 0.016 * (y1 - y0);
+    for (int f = 0; f < b->nfolds; f++)
+        circle(b->fold[f].p, b->fold[f].u, rx, ry);
+    for (int k = 0; k < b->ncross; k++)
+        mark(b->cross[k].p, b->cross[k].u, 0.6 * rx, 0.6 * ry);
+    P->plwidth(1.0);
+    /* the legend, right of the frame: the curves, then the marks and the shading */
+    P->plvpor(0.76, 0.99, 0.12, 0.84);
+    P->plwind(0.0, 1.0, 0.0, 1.0);
+    P->plschr(0, 0.55);
+    const int shown = b->ncurves < 16 ? b->ncurves : 16;
+    const double step = 1.0 / (shown + 5);
+    for (int c = 0; c < shown; c++) {
+        const double yk = 1.0 - step * (c + 0.5);
+        char name[80];
+        snprintf(name, sizeof name, "%d %s", c + 1, b->curve[c].mode);
+        utf8_trim(name);
+        branch_colour(c, b->ncurves);
+        PLFLT lx[2] = {0.01, 0.09}, ly[2] = {yk, yk};
+        P->plwidth(2.0);
+        P->plline(2, lx, ly);
+        P->plwidth(1.0);
+        P->plcol0(1);
+        P->plptex(0.12, yk, 1.0, 0.0, 0.0, name);
+    }
+    static const char *const what[3] = {"fold or meeting", "crossing", "unstable"};
+    for (int k = 0; k < 3; k++) {
+        const double yk = 1.0 - step * (shown + 0.5 + k);
+        P->plcol0(k == 2 ? 12 : 1);
+        /* the legend's viewport is 0.23 of the page wide and 0.72 high, the page 4:3: a round
+           mark is 0.23 / (0.72 * 0.75) as high as wide in these units */
+        if (k == 0)
+            circle(0.05, yk, 0.03, 0.03 * 0.23 / 0.54);
+        else if (k == 1)
+            mark(0.05, yk, 0.025, 0.025 * 0.23 / 0.54);
+        else
+            rect(0.01, 0.09, yk - 0.3 * step, yk + 0.3 * step);
+        P->plcol0(1);
+        P->plptex(0.12, yk, 1.0, 0.0, 0.0, what[k]);
+    }
+    return plot_end(x, path, diag);
+}

@@ -163,6 +163,22 @@ struct trike_vary;
  * TRIKE_EIO on a write error. */
 int trike_io_write_vary(const struct trike_vary *v, trike_format fmt, FILE *fp);
 
+struct trike_boundary;
+/* Writes a stability boundary (trike/design.h). Table/Markdown: a head (the window, the folds,
+ * meetings and crossings with their parameter, speed and mode) and one row per curve point
+ * (curve, mode, parameter, speed or second parameter, end); CSV: the rows; JSON: {"model",
+ * "params": [{"key", "unit", "range"}], "speeds", "curves": [{"mode", "oscillatory", "ends",
+ * "points": [[p, u], ...]}], "folds": [[p, u], ...], "fold_info": [{"kind", "curve", "mode"}],
+ * "crossings": [{"point", "curves"}], "eigendecompositions"} (docs/cli.md#boundary). */
+int trike_io_write_boundary(const struct trike_boundary *b, trike_format fmt, FILE *fp);
+
+struct trike_tune;
+/* Writes design tolerances (trike/design.h): per parameter its nominal value and the lowest and
+ * highest values meeting the requirement, what limits each and where; JSON {"intervals": {KEY:
+ * [lo, hi]} (null: unbounded), "details", "extreme": {"key", "value", "speed", "mode",
+ * "sensitivities"}} (docs/cli.md#tune). */
+int trike_io_write_tune(const struct trike_tune *t, trike_format fmt, FILE *fp);
+
 struct trike_limits;
 /* trike limits: per surface the skid threshold, the tip-over threshold, which comes first and
  * (with a radius) at what speed; understeer gradient, characteristic or critical speed, yaw

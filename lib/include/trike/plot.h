@@ -13,6 +13,7 @@
 #include "trike/tf.h"
 #include "trike/io.h"
 #include "trike/vary.h"
+#include "trike/design.h"
 
 #include "trike/export.h"
 
@@ -83,6 +84,13 @@ int trike_plot_sweep_named(const struct trike_sweep *sw, const char *model_name,
  * a mode is unstable, shaded; two, the parameter plane with each grid cell coloured by its
  * onset speed of instability (white: stable over the speeds) and a colour bar. */
 int trike_plot_vary(const trike_vary *v, const char *path, trike_diag *diag);
+
+/* Plots a stability boundary (trike/design.h; .svg or .png): one parameter, the (p, u) plane
+ * with its curves, folds, meetings and crossings over the unstable region, shaded from shade
+ * (nx x ny points from trike_boundary_shade, row-major by u; NULL: no shading); two
+ * parameters, the (p1, p2) plane, the cells unstable somewhere in the speed window shaded. */
+int trike_plot_boundary(const trike_boundary *b, const unsigned char *shade, int nx, int ny, const char *path,
+                        trike_diag *diag);
 
 TRIKE_API_END
 #ifdef __cplusplus

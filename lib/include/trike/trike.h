@@ -25,6 +25,7 @@
 #include "trike/check.h"
 #include "trike/vary.h"
 #include "trike/study.h"
+#include "trike/design.h"
 #include "trike/version.h"
 
 #endif
