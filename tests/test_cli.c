@@ -1303,6 +1303,93 @@ static void test_utf8_plot_labels(void **state)
     unlink(svg);
 }
 
+
+/* issue 27: trike boundary and trike tune give the library's numbers (bit for bit through JSON's
+   shortest round-trip decimals), keep the exit-status contract and refuse bad input */
+static void test_design_cli(void **state)
+{
+    (void)state;
+    const char *b1[] = {"boundary", TRIKE_TEST_DATA "/two-oscillators.yaml", "--param", "C.0.1.1=-45:10", "--speed",
+                        "0.5:12", "-f", "json", NULL};
+    assert_int_equal(run(b1), 0);
+    struct fy_document *doc = fy_document_build_from_string(NULL, out, strlen(out));
+    assert_non_null(doc);
+    struct fy_node *root = fy_document_root(doc);
+    trike_model *m;
+    trike_diag d;
+    assert_int_equal(trike_model_read_file(TRIKE_TEST_DATA "/two-oscillators.yaml", NULL, 0, &m, &d), TRIKE_OK);
+    trike_design_param p = {"C.0.1.1", -45.0, 10.0, 1};
+    trike_boundary_opts bo = {0.5, 12.0, 0, 0, 0, 0, 1};
+    trike_boundary b;
+    assert_int_equal(trike_boundary_run(m, &p, 1, &bo, &b, &d), TRIKE_OK);
+    assert_int_equal(ts_count(ts_at(root, "/curves")), b.ncurves);
+    for (int c = 0; c < b.ncurves; c++) {
+        char path[96];
+        snprintf(path, sizeof path, "/curves/%d/points", c);
+        assert_int_equal(ts_count(ts_at(root, path)), b.curve[c].npts);
+        for (int i = 0; i < b.curve[c].npts; i++)
+            for (int q = 0; q < 2; q++) {
+                snprintf(path, sizeof path, "/curves/%d/points/%d/%d", c, i, q);
+                assert_true(ts_num(ts_at(root, path)) == b.curve[c].pt[i][q]);
+            }
+    }
+    assert_int_equal(ts_count(ts_at(root, "/folds")), 1);
+    assert_true(ts_num(ts_at(root, "/folds/0/0")) == b.fold[0].p);
+    assert_int_equal(ts_count(ts_at(root, "/crossings")), 1);
+    trike_boundary_free(&b);
+    trike_model_free(m);
+    fy_document_destroy(doc);
+    /* the table names the fold and the crossing */
+    b1[7] = "table";
+    assert_int_equal(run(b1), 0);
+    assert_non_null(strstr(out, "C.0.1.1 = 9, speed 3 m/s"));
+    assert_non_null(strstr(out, "cross"));
+    /* tune: the nominal model fails: exit 1, said on stderr; meets: intervals in JSON */
+    const char *t1[] = {"tune", "--require", "zeta(wobble)>=0.1", "--param", "steering.damping", "--speed", "1:16",
+                        NULL};
+    assert_int_equal(run(t1), 1);
+    assert_non_null(strstr(err, "the nominal model fails zeta(wobble)>=0.1"));
+    const char *t2[] = {"tune", TRIKE_TEST_DATA "/two-oscillators.yaml", "--require", "stable", "--param",
+                        "C.0.1.1", "--speed", "0.5:8", "--set", "C.0.1.1=12", "--minimize", "C.0.1.1", "-f", "json",
+                        NULL};
+    assert_int_equal(run(t2), 0);
+    doc = fy_document_build_from_string(NULL, out, strlen(out));
+    assert_non_null(doc);
+    root = fy_document_root(doc);
+    const double lo = ts_num(ts_at(root, "/intervals/C.0.1.1/0"));
+    assert_true(fabs(lo - 9.0) <= 1e-10 * 9.0);
+    assert_true(ts_is_null(ts_at(root, "/intervals/C.0.1.1/1")));
+    assert_true(ts_num(ts_at(root, "/extreme/value")) == lo);
+    fy_document_destroy(doc);
+    assert_null(strstr(out, "nan"));
+    /* bad input: exit 2 with one line naming what */
+    static const struct {
+        const char *args[12];
+        const char *msg;
+    } bad[] = {
+        {{"boundary", NULL}, "give --param"},
+        {{"boundary", "--param", "steering.trail", NULL}, "expected KEY=LO:HI"},
+        {{"boundary", "--param", "steering.trail=0.1:0.05", NULL}, "LO must be below HI"},
+        {{"boundary", "--param", "steering.trail=nan:1", NULL}, "two numbers"},
+        {{"boundary", "--param", "steering.trial=0:1", NULL}, "no such key"},
+        {{"boundary", "--param", "steering.bending.stiffness=1:2", NULL}, "no steering.bending"},
+        {{"boundary", "--param", "mass=1:2", "--param", "mass=3:4", NULL}, "same key"},
+        {{"boundary", "--param", "mass=500:600", "--speed", "5", NULL}, "expected a window"},
+        {{"boundary", "--param", "mass=500:600", "--speed", "9:3", NULL}, "0 <= A < B"},
+        {{"tune", "--param", "mass", NULL}, "give --require"},
+        {{"tune", "--require", "zeta>=2", "--param", "mass", NULL}, "[0, 1)"},
+        {{"tune", "--require", "damped", "--param", "mass", NULL}, "expected stable"},
+        {{"tune", "--require", "stable", "--param", "mass", "--minimize", "trail", NULL}, "not one of the --param"},
+        {{"tune", "--require", "stable", "--param", "mass", "--param", "mass", NULL}, "given twice"},
+        {{"tune", "--require", "zeta(nothing)>=0.1", "--param", "mass", NULL}, "no mode is labelled 'nothing'"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        const int rc = run(bad[i].args);
+        if (rc != 2 || !strstr(err, bad[i].msg) || lines(err) != 1)
+            fail_msg("trike %s ...: exit %d, stderr '%s' (expected 2 and '%s')", bad[i].args[0], rc, err, bad[i].msg);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1322,6 +1409,7 @@ int main(void)
         cmocka_unit_test(test_suggestions),
         cmocka_unit_test(test_output_links),
         cmocka_unit_test(test_face_value),
+        cmocka_unit_test(test_design_cli),
         cmocka_unit_test(test_output_extension),
         cmocka_unit_test(test_sweep_svg),
         cmocka_unit_test(test_bode_margins_svg),

@@ -44,6 +44,9 @@ check sim-two 2 sim --input T_steer --output roll,steer
 check ride 3 ride --road iso8608:C --speed 40km/h --t 10
 check vary-1 0 sweep --speeds 1:20:5 --vary steering.trail=0.03:0.1:4
 check vary-2 0 sweep --speeds 1:20:5 --vary steering.trail=0.03:0.1:4 --vary steering.damping=0:20:3
+check boundary-bicycle 3 boundary "$ex/bicycle-benchmark.yaml" --param K.2.1.2=55:110 --speed 0.5:12
+check boundary-oscillators 2 boundary "$ex/../tests/data/two-oscillators.yaml" --param C.0.1.1=-45:10 --speed 0.5:12
+check boundary-two 1 boundary "$ex/../tests/data/two-oscillators.yaml" --param C.0.1.1=0:100 --param C.1.1.1=-20:-2 --speed 0.5:8
 check vary-flexible 0 sweep "$ex/auto-rickshaw-flexible.yaml" --speeds 2:10:9 --vary steering.bending.stiffness=8000:20000:4
 $py "$here/render_check.py" --self-test >/dev/null || { echo "render_check.py --self-test failed"; fail=1; }
 [ $fail -eq 0 ] && echo "every plot kind rendered and checked"
