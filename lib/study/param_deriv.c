@@ -17,7 +17,8 @@
 
 struct trike_param_deriv {
     double p, h;
-    trike_model *m[4]; /* p + h, p - h, p + h/2, p - h/2 */
+    int side; /* 0: central; +1 / -1: one-sided, at the edge of the model's domain (below) */
+    trike_model *m[4]; /* p + h, p - h, p + h/2, p - h/2; one-sided: p + s h, p, p + s h/2 */
     trike_eval *ev[4];
     trike_mat dA;
 };
@@ -43,10 +44,24 @@ int trike_param_deriv_alloc(const trike_model *model, const char *key, trike_par
     int rc = d ? trike_model_param_get(model, key, &d->p, diag) : TRIKE_ENOMEM;
     if (rc == TRIKE_OK) {
         d->h = d->p != 0.0 ? 1e-3 * fabs(d->p) : 1e-3;
-        static const double at[4] = {1.0, -1.0, 0.5, -0.5};
-        for (int k = 0; rc == TRIKE_OK && k < 4; k++) {
-            rc = trike_model_with_param(model, key, d->p + at[k] * d->h, &d->m[k], diag);
-            if (rc == TRIKE_OK) rc = trike_eval_alloc(d->m[k], &d->ev[k]);
+        /* central where the model accepts p +- h; at the edge of its domain (a damping of 0:
+           p - h is refused) one-sided, from p, p + s h/2, p + s h (2 D(h/2) - D(h), O(h^2)) */
+        static const double at[3][4] = {{1.0, -1.0, 0.5, -0.5}, {1.0, 0.0, 0.5, 0.0}, {-1.0, 0.0, -0.5, 0.0}};
+        for (int side = 0; side < 3; side++) {
+            rc = TRIKE_OK;
+            for (int k = 0; rc == TRIKE_OK && k < (side ? 3 : 4); k++) {
+                rc = trike_model_with_param(model, key, d->p + at[side][k] * d->h, &d->m[k], diag);
+                if (rc == TRIKE_OK) rc = trike_eval_alloc(d->m[k], &d->ev[k]);
+            }
+            d->side = side == 2 ? -1 : side;
+            if (rc != TRIKE_EMODEL)
+                break;
+            for (int k = 0; k < 4; k++) { /* refused: the other way */
+                trike_eval_free(d->ev[k]);
+                trike_model_free(d->m[k]);
+                d->ev[k] = NULL;
+                d->m[k] = NULL;
+            }
         }
     }
     if (rc == TRIKE_OK) rc = trike_mat_alloc(&d->dA, trike_model_nstates(d->m[0]), trike_model_nstates(d->m[0]));
@@ -75,14 +90,24 @@ static void richardson(const trike_mat *const A[4], double h, trike_mat *out)
 int trike_param_deriv_at(trike_param_deriv *d, double u, const trike_mat **dA, trike_diag *diag)
 {
     const trike_mat *A[4];
-    for (int k = 0; k < 4; k++) {
+    for (int k = 0; k < (d->side ? 3 : 4); k++) {
         int rc = trike_eval_state_matrix(d->ev[k], u, &A[k], diag);
         if (rc != TRIKE_OK)
             return rc;
         if (A[k]->rows != d->dA.rows)
             return TRIKE_EDIM; /* the parameter changed the model's structure */
     }
-    richardson(A, d->h, &d->dA);
+    if (d->side == 0) {
+        richardson(A, d->h, &d->dA);
+    } else {
+        const double sh = d->side * d->h;
+        for (int j = 0; j < d->dA.cols; j++)
+            for (int i = 0; i < d->dA.rows; i++) {
+                const double a0 = TRIKE_MAT_AT(*A[1], i, j);
+                const double d1 = (TRIKE_MAT_AT(*A[0], i, j) - a0) / sh, d2 = (TRIKE_MAT_AT(*A[2], i, j) - a0) / (0.5 * sh);
+                TRIKE_MAT_AT(d->dA, i, j) = 2.0 * d2 - d1;
+            }
+    }
     *dA = &d->dA;
     return TRIKE_OK;
 }

@@ -19,7 +19,9 @@ TRIKE_API_BEGIN
 /* ---- the derivative of A(u) with respect to a parameter (lib/study/param_deriv.c) ---- */
 /* For the parameter KEY of model (trike_model_param_get's keys): dA/dp at any speed, by
  * central differences at p +- h and p +- h/2 with one Richardson step (error O(h^4)),
- * h = 1e-3 |p| (1e-3 when p = 0): four models built once with trike_model_with_param.
+ * h = 1e-3 |p| (1e-3 when p = 0): four models built once with trike_model_with_param; at the
+ * edge of the model's domain (p - h or p + h refused, a damping of 0) one-sided from p,
+ * p +- h/2, p +- h instead (2 D(h/2) - D(h), error O(h^2)).
  * TRIKE_EMODEL (diag says why: no such key, a value the builder refuses), TRIKE_ENOMEM. */
 typedef struct trike_param_deriv trike_param_deriv;
 int trike_param_deriv_alloc(const trike_model *model, const char *key, trike_param_deriv **out, trike_diag *diag);
