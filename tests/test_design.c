@@ -262,6 +262,40 @@ static void test_tune_default(void **state)
     trike_model_free(m);
 }
 
+
+/* at the edge of a model's domain (a steering damping of 0: -h is refused) the parameter
+   derivative is one-sided; A is linear in the damping, so it equals the central difference at
+   another value to rounding */
+static void test_derivative_at_domain_edge(void **state)
+{
+    (void)state;
+    trike_model *m, *m0, *m1;
+    trike_diag d;
+    assert_int_equal(trike_model_read_default(NULL, 0, &m, &d), TRIKE_OK);
+    assert_int_equal(trike_model_with_param(m, "steering.damping", 0.0, &m0, &d), TRIKE_OK);
+    assert_int_equal(trike_model_with_param(m, "steering.damping", 2.0, &m1, &d), TRIKE_OK);
+    trike_param_deriv *p0, *p1;
+    assert_int_equal(trike_param_deriv_alloc(m0, "steering.damping", &p0, &d), TRIKE_OK);
+    assert_int_equal(trike_param_deriv_alloc(m1, "steering.damping", &p1, &d), TRIKE_OK);
+    const trike_mat *a0, *a1;
+    assert_int_equal(trike_param_deriv_at(p0, 7.0, &a0, &d), TRIKE_OK);
+    assert_int_equal(trike_param_deriv_at(p1, 7.0, &a1, &d), TRIKE_OK);
+    double big = 0.0, diff = 0.0;
+    for (int j = 0; j < a0->cols; j++)
+        for (int i = 0; i < a0->rows; i++) {
+            big = fmax(big, fabs(TRIKE_MAT_AT(*a1, i, j)));
+            diff = fmax(diff, fabs(TRIKE_MAT_AT(*a0, i, j) - TRIKE_MAT_AT(*a1, i, j)));
+        }
+    assert_true(big > 0.0);
+    if (!(diff <= 1e-9 * big))
+        fail_msg("one-sided dA/dp differs from the central one by %g of %g", diff, big);
+    trike_param_deriv_free(p0);
+    trike_param_deriv_free(p1);
+    trike_model_free(m1);
+    trike_model_free(m0);
+    trike_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -270,6 +304,7 @@ int main(void)
         cmocka_unit_test(test_two_parameters),
         cmocka_unit_test(test_tune_closed_form),
         cmocka_unit_test(test_tune_default),
+        cmocka_unit_test(test_derivative_at_domain_edge),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
