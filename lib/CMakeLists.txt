@@ -70,6 +70,7 @@ set(TRIKE_SOURCES
   io/road_spec.c
   io/export.c
   io/vary_write.c
+  io/vary_read.c
   io/design_write.c
   io/suggest.c
   vehicle/build.c

@@ -1072,7 +1072,7 @@ static PyObject *py_vary(PyObject *self, PyObject *args)
     trike_vary_axis ax[TRIKE_VARY_MAX_AXES];
     memset(ax, 0, sizeof ax);
     const Py_ssize_t na = PyList_Check(axo) ? PyList_Size(axo) : -1;
-    if (na < 1 || na > TRIKE_VARY_MAX_AXES || threads < 1 || threads > 64) {
+    if (na < 1 || na > TRIKE_VARY_MAX_GRID || threads < 1 || threads > 64) {
         PyErr_SetString(PyExc_ValueError, "vary: one or two axes (key, first, last, n), threads 1..64");
         return NULL;
     }

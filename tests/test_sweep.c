@@ -613,7 +613,7 @@ static void count_progress(void *ctx, long done, long total)
 static void test_vary_map(void **state)
 {
     (void)state;
-    trike_vary_axis ax[2] = {{"steering.damping", 0.0, 3.0, 3}, {"steering.column_stiffness", 500.0, 4000.0, 3}};
+    trike_vary_axis ax[2] = {{"steering.damping", 0.0, 3.0, 3, TRIKE_VARY_GRID}, {"steering.column_stiffness", 500.0, 4000.0, 3, TRIKE_VARY_GRID}};
     const int ns = 30;
     double us[30];
     for (int i = 0; i < ns; i++)
@@ -710,12 +710,20 @@ static void test_vary_map(void **state)
     assert_true(sig[1] == 'P' && sig[2] == 'N' && sig[3] == 'G');
     unlink(png);
     static const struct {
-        const char *args[10], *needle;
+        const char *args[12], *needle;
     } bad[] = {
         {{"sweep", "--vary", "a=1:2:2", "--vary", "b=1:2:2", "--vary", "c=1:2:2", NULL}, "at most 2 --vary"},
-        {{"sweep", "--vary", "steering.trail=0.06:0.08:2", "--shard", "1/2", NULL}, "not with --vary"},
-        {{"sweep", "--vary", "steering.trail=1:2:2", "--vary", "steering.trail=1:2:2", NULL}, "the same key"},
+        {{"sweep", "--vary", "steering.trail=0.06:0.08:2", "--shard", "1/2", "-f", "csv", NULL}, "written as JSON"},
+        {{"sweep", "--vary", "steering.trail=0.06:0.08:2", "--shard", "3/3", NULL}, "cannot make 3 shards"},
+        {{"sweep", "--vary", "steering.trail=1:2:2", "--vary", "steering.trail=1:2:2", NULL}, "given twice"},
         {{"sweep", "--vary", "steering.trail=0.06:0.08", NULL}, "expected KEY=A:B:N"},
+        {{"sweep", "--vary", "steering.trail=normal:0.07:0.01", NULL}, "goes with --sample"},
+        {{"sweep", "--vary", "steering.trail=0.06:0.08:2", "--sample", "10", NULL}, "each --vary is a distribution"},
+        {{"sweep", "--vary", "steering.trail=normal:0.07:-1", "--sample", "10", NULL}, "deviation must be >= 0"},
+        {{"sweep", "--vary", "steering.trail=uniform:0.08:0.07", "--sample", "10", NULL}, "must not exceed"},
+        {{"sweep", "--sample", "10", NULL}, "go with --vary"},
+        {{"sweep", "--vary", "steering.trail=normal:0.07:0.01", "--seed", "3", NULL}, "goes with --sample"},
+        {{"sweep", "--vary", "steering.trail=normal:0.07:0.01", "--sample", "0", NULL}, "expected 1.."},
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         int rc = ts_run_cli(bad[i].args, out, sizeof out, err, sizeof err);
@@ -733,7 +741,7 @@ static void test_vary_map(void **state)
 static void test_vary_bicycle_window(void **state)
 {
     (void)state;
-    trike_vary_axis ax = {"M.1.1", 80.81722, 80.81722, 1};
+    trike_vary_axis ax = {"M.1.1", 80.81722, 80.81722, 1, TRIKE_VARY_GRID};
     double us[100];
     for (int i = 0; i < 100; i++)
         us[i] = 0.1 + 9.9 * i / 99.0;
@@ -757,6 +765,93 @@ static void test_vary_bicycle_window(void **state)
     trike_vary_free(&v);
 }
 
+
+/* a study written to memory as JSON */
+static char *study_json(const trike_vary *v, size_t *len)
+{
+    char *buf = NULL;
+    FILE *fp = open_memstream(&buf, len);
+    assert_non_null(fp);
+    assert_int_equal(trike_io_write_vary(v, TRIKE_FORMAT_JSON, fp), TRIKE_OK);
+    fclose(fp);
+    return buf;
+}
+
+/* issue 28: Monte Carlo over a damping c ~ normal(m, s) of q'' + c q' + 4 q = 0, unstable
+   exactly when c < 0: the probability Phi(-m/s) lies in the study's own 95 % interval; two
+   threads and three shards merged give the single run's bytes; merge refuses another seed, a
+   missing shard and an edited point */
+static void test_sample_closed_form(void **state)
+{
+    (void)state;
+    trike_model *m;
+    trike_diag d;
+    assert_int_equal(trike_model_read_file(TRIKE_TEST_DATA "/damped-oscillator.yaml", NULL, 0, &m, &d), TRIKE_OK);
+    const double us[3] = {1.0, 2.0, 3.0};
+    const double ratio[4] = {0.0, 0.5, 1.0, 2.0};
+    trike_sweep_opts so = {2, 10, 1e-12, 0, NULL, NULL};
+    for (int c = 0; c < 4; c++) {
+        trike_vary_axis ax = {"C.1.1", ratio[c] * 0.3, 0.3, 0, TRIKE_VARY_NORMAL};
+        trike_vary v;
+        assert_int_equal(trike_vary_run_part(m, &ax, 1, 4000, 11, us, 3, &so, 0, -1, &v, &d), TRIKE_OK);
+        trike_vary_summary sm;
+        trike_vary_summarize(&v, &sm);
+        const double P = 0.5 * erfc(ratio[c] / sqrt(2.0));
+        printf("m/s = %g: P = %.4f, estimate %.4f in [%.4f, %.4f]\n", ratio[c], P, sm.p_any, sm.ci_any[0], sm.ci_any[1]);
+        assert_true(sm.n == 4000 && sm.ci_any[0] <= P && P <= sm.ci_any[1]);
+        for (int i = 0; i < v.npts; i++) /* each sample: unstable exactly when its damping is negative */
+            assert_int_equal(v.pt[i].unstable_any, v.pt[i].value[0] < 0.0);
+        trike_vary_free(&v);
+    }
+    /* threads and shards: the same bytes */
+    trike_vary_axis ax = {"C.1.1", 0.3, 0.3, 0, TRIKE_VARY_NORMAL};
+    trike_vary one, sh[3], merged, other;
+    trike_sweep_opts s1 = {1, 10, 1e-12, 0, NULL, NULL};
+    assert_int_equal(trike_vary_run_part(m, &ax, 1, 500, 3, us, 3, &s1, 0, -1, &one, &d), TRIKE_OK);
+    size_t n1, n2, n3;
+    char *j1 = study_json(&one, &n1);
+    trike_vary two;
+    assert_int_equal(trike_vary_run_part(m, &ax, 1, 500, 3, us, 3, &so, 0, -1, &two, &d), TRIKE_OK);
+    char *j2 = study_json(&two, &n2);
+    assert_true(n1 == n2 && !memcmp(j1, j2, n1));
+    for (int k = 0; k < 3; k++) {
+        long first, count;
+        trike_vary_shard_range(500, k, 3, &first, &count);
+        assert_int_equal(trike_vary_run_part(m, &ax, 1, 500, 3, us, 3, &s1, first, count, &sh[k], &d), TRIKE_OK);
+        sh[k].prov.present = 1;
+        sh[k].prov.shard = k + 1;
+        sh[k].prov.nshard = 3;
+    }
+    /* another seed's shard, a missing shard, an edited point: refused */
+    long f2, c2;
+    trike_vary_shard_range(500, 1, 3, &f2, &c2);
+    assert_int_equal(trike_vary_run_part(m, &ax, 1, 500, 4, us, 3, &s1, f2, c2, &other, &d), TRIKE_OK);
+    other.prov = sh[1].prov;
+    trike_vary mix[3] = {sh[0], other, sh[2]};
+    assert_int_equal(trike_vary_merge(mix, 3, &merged, &d), TRIKE_EINVAL);
+    assert_non_null(strstr(d.message, "different studies"));
+    other.seed = 3; /* the seed claimed, the values not: the points are checked */
+    mix[1] = other;
+    assert_int_equal(trike_vary_merge(mix, 3, &merged, &d), TRIKE_EINVAL);
+    assert_non_null(strstr(d.message, "values"));
+    assert_int_equal(trike_vary_merge(sh, 2, &merged, &d), TRIKE_EINVAL);
+    assert_non_null(strstr(d.message, "missing"));
+    trike_vary_free(&other);
+    assert_int_equal(trike_vary_merge(sh, 3, &merged, &d), TRIKE_OK);
+    for (int k = 0; k < 3; k++)
+        trike_vary_free(&sh[k]);
+    merged.prov = one.prov;
+    char *j3 = study_json(&merged, &n3);
+    assert_true(n1 == n3 && !memcmp(j1, j3, n1));
+    free(j1);
+    free(j2);
+    free(j3);
+    trike_vary_free(&merged);
+    trike_vary_free(&one);
+    trike_vary_free(&two);
+    trike_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -772,6 +867,7 @@ int main(void)
         cmocka_unit_test(test_shard_too_large),
         cmocka_unit_test(test_vary_map),
         cmocka_unit_test(test_vary_bicycle_window),
+        cmocka_unit_test(test_sample_closed_form),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

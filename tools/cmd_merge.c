@@ -8,7 +8,9 @@ static const char usage[] =
     "usage: trike merge [MODEL.yaml] SHARD1.json SHARD2.json ... [--format table|csv|md|json]\n"
     "                   [-o FILE] [--set KEY=VALUE]\n"
     "Joins the outputs of trike sweep --shard 1/N .. N/N (same model, speeds and --set; in any\n"
-    "order) into exactly what one trike sweep over all the speeds gives. The shards' provenance\n"
+    "order) into exactly what one trike sweep over all the speeds gives; the same for the shards\n"
+    "of a --vary map or a --sample study, whose points are checked against the study's grid or\n"
+    "seed. The shards' provenance\n"
     "is checked: shards of another model, --set, grid or trike version, and missing or repeated\n"
     "shards, are refused.\n";
 
@@ -72,6 +74,52 @@ static int check_provenance(const cli_opts *o, const trike_model *model, trike_s
     return -1;
 }
 
+/* the file is a study's JSON (sweep --vary or --sample): its first key is "study" */
+static int is_study(const char *path)
+{
+    FILE *fp = fopen(path, "rb");
+    char head[256] = "";
+    if (!fp)
+        return 0;
+    const size_t n = fread(head, 1, sizeof head - 1, fp);
+    fclose(fp);
+    head[n] = '\0';
+    const char *q = strchr(head, '"');
+    return q && !strncmp(q, "\"study\"", 7);
+}
+
+/* the shards of a study: checked (another model, study, seed, grid or version; a part missing,
+   repeated, short or edited) and joined into what the single run writes */
+static int merge_studies(cli_opts *o, const trike_model *model, const char **files, int nf)
+{
+    trike_vary *sh = calloc((size_t)nf, sizeof *sh), out = {0};
+    int rc = sh ? TRIKE_OK : TRIKE_ENOMEM, nread = 0, code = -1;
+    for (int i = 0; rc == TRIKE_OK && i < nf; i++) {
+        trike_diag d = {0};
+        if ((rc = trike_io_read_vary(files[i], &sh[i], &d)) != TRIKE_OK)
+            code = cli_fail_diag(rc, &d);
+        else
+            nread++;
+    }
+    if (rc == TRIKE_OK && trike_model_hash(model) != sh[0].prov.model_hash) {
+        code = cli_fail("merge: the shards were computed for another model or --set (theirs: '%s' with '%s')",
+                        sh[0].prov.model, sh[0].prov.set[0] ? sh[0].prov.set : "no --set");
+        rc = TRIKE_EINVAL;
+    }
+    if (rc == TRIKE_OK) {
+        trike_diag d = {0};
+        if ((rc = trike_vary_merge(sh, nf, &out, &d)) != TRIKE_OK)
+            code = d.message[0] ? cli_fail("merge: %s", d.message) : cli_fail("merge: %s", trike_strerror(rc));
+    }
+    if (rc == TRIKE_OK && (code = cli_open_output(o)) < 0)
+        code = cli_finish_output(o, trike_io_write_vary(&out, o->fmt, o->out), "merge");
+    for (int i = 0; i < nread; i++)
+        trike_vary_free(&sh[i]);
+    free(sh);
+    trike_vary_free(&out);
+    return code;
+}
+
 int cmd_merge(int argc, char **argv)
 {
     const char *files[256];
@@ -108,6 +156,11 @@ int cmd_merge(int argc, char **argv)
     trike_model *model = NULL;
     if ((code = cli_load_model(&o, &model)) >= 0)
         return code;
+    if (is_study(files[0])) {
+        code = merge_studies(&o, model, files, nf);
+        trike_model_free(model);
+        return code;
+    }
     trike_sweep *sh = calloc((size_t)nf, sizeof *sh), out = {0};
     int rc = sh ? TRIKE_OK : TRIKE_ENOMEM, nread = 0;
     for (int i = 0; rc == TRIKE_OK && i < nf; i++) {

@@ -1,4 +1,5 @@
 /* trike sweep: modes against speed, tracked branches and critical speeds (docs/cli.md#sweep). */
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,24 +18,46 @@ static const char usage[] =
     "  --vary KEY=A:B:N  repeat for N values of a model parameter: critical speeds against it;\n"
     "                    twice: a map over the grid of both (--plot: the onset of instability);\n"
     "                    the points run on --threads, with the same result for any count\n"
+    "  --sample N [--seed S]  a Monte Carlo study of N samples of the --vary distributions\n"
+    "                    KEY=normal:MEAN:SD or KEY=uniform:LO:HI (up to 8 keys): per sample the\n"
+    "                    critical speeds and least damping, overall the probability that any mode\n"
+    "                    or the wobble is unstable over the speeds, with its 95 % interval\n"
     "  --progress        the points done, on stderr (default when stderr is a terminal)\n"
-    "  --shard K/N       compute part K of N of the speeds (JSON) for trike merge\n"
+    "  --shard K/N       compute part K of N of the speeds, or of the --vary or --sample points\n"
+    "                    (JSON), for trike merge\n"
     "  --plot FILE.svg|png  frequency, damping ratio and root locus against speed (with --vary: the\n"
     "                    critical speeds against the parameter, or the map)\n"
     "  --sensitivity KEY[,KEY...]  d(critical speed)/d(parameter) of each critical speed where a\n"
     "                    mode changes stability (implicit function theorem; theory.md 3.6); at most\n"
     "                    8 keys, with a plain sweep written as a table, md or json\n";
 
-/* --vary KEY=A:B:N into an axis */
+/* --vary KEY=A:B:N (a grid), KEY=normal:MEAN:SD or KEY=uniform:LO:HI (a distribution) */
 static int parse_vary(const char *vary, trike_vary_axis *ax)
 {
+    memset(ax, 0, sizeof *ax);
     const char *eq = strchr(vary, '=');
     if (!eq || eq == vary || (size_t)(eq - vary) >= sizeof ax->key)
-        return cli_fail("--vary '%s': expected KEY=A:B:N", vary);
+        return cli_fail("--vary '%s': expected KEY=A:B:N, KEY=normal:MEAN:SD or KEY=uniform:LO:HI", vary);
     memcpy(ax->key, vary, (size_t)(eq - vary));
     ax->key[eq - vary] = '\0';
+    const char *v = eq + 1;
+    if (!strncmp(v, "normal:", 7) || !strncmp(v, "uniform:", 8)) {
+        ax->dist = v[0] == 'n' ? TRIKE_VARY_NORMAL : TRIKE_VARY_UNIFORM;
+        v += v[0] == 'n' ? 7 : 8;
+        char *end;
+        ax->a = strtod(v, &end);
+        if (end == v || *end != ':' || !isfinite(ax->a))
+            return cli_fail("--vary '%s': expected %s", vary, ax->dist == TRIKE_VARY_NORMAL ? "KEY=normal:MEAN:SD" : "KEY=uniform:LO:HI");
+        const char *b = end + 1;
+        ax->b = strtod(b, &end);
+        if (end == b || *end || !isfinite(ax->b))
+            return cli_fail("--vary '%s': expected %s", vary, ax->dist == TRIKE_VARY_NORMAL ? "KEY=normal:MEAN:SD" : "KEY=uniform:LO:HI");
+        if (ax->dist == TRIKE_VARY_NORMAL ? !(ax->b >= 0.0) : !(ax->b >= ax->a))
+            return cli_fail("--vary '%s': %s", vary, ax->dist == TRIKE_VARY_NORMAL ? "the deviation must be >= 0" : "LO must not exceed HI");
+        return -1;
+    }
     char *end;
-    ax->a = strtod(eq + 1, &end);
+    ax->a = strtod(v, &end);
     if (*end != ':' || !isfinite(ax->a))
         return cli_fail("--vary '%s': expected KEY=A:B:N", vary);
     ax->b = strtod(end + 1, &end);
@@ -68,11 +91,28 @@ static void vary_progress(void *ctx, long done, long total)
 
 /* --vary once or twice: the sweep at each value (each grid point), critical speeds against
    the parameters (trike/vary.h) */
-static int sweep_vary(cli_opts *o, const trike_vary_axis *axes, int naxes, int threads, int progress)
+typedef struct {
+    long nsamples;
+    unsigned long long seed;
+    int shard_k, shard_n;
+} study_opts;
+
+static int sweep_vary(cli_opts *o, const trike_vary_axis *axes, int naxes, const study_opts *st, int threads,
+                      int progress)
 {
-    if (naxes == 2 && !strcmp(axes[0].key, axes[1].key))
-        return cli_fail("--vary: the two parameters are the same key '%s'", axes[0].key);
-    if ((long)axes[0].n * (naxes > 1 ? axes[1].n : 1) > TRIKE_VARY_MAX_POINTS)
+    for (int k = 0; k < naxes; k++) {
+        for (int q = 0; q < k; q++)
+            if (!strcmp(axes[k].key, axes[q].key))
+                return cli_fail("--vary: the key '%s' is given twice", axes[k].key);
+        if (st->nsamples && axes[k].dist == TRIKE_VARY_GRID)
+            return cli_fail("--vary %s: with --sample each --vary is a distribution (KEY=normal:MEAN:SD or "
+                            "KEY=uniform:LO:HI)", axes[k].key);
+        if (!st->nsamples && axes[k].dist != TRIKE_VARY_GRID)
+            return cli_fail("--vary %s: a distribution goes with --sample N", axes[k].key);
+    }
+    if (!st->nsamples && naxes > TRIKE_VARY_MAX_GRID)
+        return cli_fail("sweep: at most %d --vary (a map over two parameters); more with --sample", TRIKE_VARY_MAX_GRID);
+    if (!st->nsamples && (long)axes[0].n * (naxes > 1 ? axes[1].n : 1) > TRIKE_VARY_MAX_POINTS)
         return cli_fail("--vary: at most %d points", TRIKE_VARY_MAX_POINTS);
     double *u = NULL;
     int nu = 0;
@@ -100,7 +140,30 @@ static int sweep_vary(cli_opts *o, const trike_vary_axis *axes, int naxes, int t
     if (!o->model_path)
         cli_stdin_unread_note();
     trike_vary v;
-    rc = trike_vary_run(base, axes, naxes, u, nu, &so, &v, &d);
+    const long total = st->nsamples ? st->nsamples : (long)axes[0].n * (naxes > 1 ? axes[1].n : 1);
+    long first = 0, count = total;
+    if (st->shard_n && total < st->shard_n) {
+        free(u);
+        trike_model_free(base);
+        return cli_fail("--shard %d/%d: %ld points cannot make %d shards", st->shard_k, st->shard_n, total, st->shard_n);
+    }
+    if (st->shard_n)
+        trike_vary_shard_range(total, st->shard_k - 1, st->shard_n, &first, &count);
+    rc = trike_vary_run_part(base, axes, naxes, st->nsamples, st->seed, u, nu, &so, first, count, &v, &d);
+    if (rc == TRIKE_OK) { /* where it came from, for trike merge */
+        trike_sweep_provenance sp;
+        const double none = 0.0;
+        cli_provenance(o, base, nu ? u : &none, nu ? nu : 1, st->shard_k, st->shard_n, &sp);
+        v.prov.present = 1;
+        snprintf(v.prov.version, sizeof v.prov.version, "%s", sp.version);
+        snprintf(v.prov.model, sizeof v.prov.model, "%s", sp.model);
+        v.prov.model_hash = sp.model_hash;
+        snprintf(v.prov.set, sizeof v.prov.set, "%s", sp.set);
+        v.prov.grid_count = nu;
+        v.prov.grid_hash = nu ? sp.grid_hash : 0;
+        v.prov.shard = st->shard_k;
+        v.prov.nshard = st->shard_n;
+    }
     trike_model_free(base);
     int code = -1;
     if (ps.open) /* a point failed before the last: the error starts its own line */
@@ -122,7 +185,9 @@ static int sweep_vary(cli_opts *o, const trike_vary_axis *axes, int naxes, int t
         trike_vary_free(&v);
         return EXIT_USAGE;
     }
-    if (o->plot) {
+    if (o->plot && (st->nsamples || st->shard_n)) {
+        code = cli_fail("sweep: --plot draws a whole map (not a shard or a sample)");
+    } else if (o->plot) {
         trike_diag pd = {0};
         if ((rc = trike_plot_vary(&v, o->plot, &pd)) != TRIKE_OK)
             code = cli_fail_plot(rc, &pd);
@@ -188,6 +253,8 @@ int cmd_sweep(int argc, char **argv)
 {
     int threads = (int)sysconf(_SC_NPROCESSORS_ONLN), progress = -1; /* -1: when stderr is a terminal */
     const char *shard = NULL;
+    study_opts st = {0, 1, 0, 0};
+    int seed_given = 0;
     trike_vary_axis axes[TRIKE_VARY_MAX_AXES];
     int naxes = 0;
     char sens_buf[512] = "";
@@ -206,10 +273,28 @@ int cmd_sweep(int argc, char **argv)
         }
         if (!strcmp(argv[i], "--vary") && i + 1 < argc) {
             if (naxes == TRIKE_VARY_MAX_AXES)
-                return cli_fail("sweep: at most %d --vary (a map over two parameters)", TRIKE_VARY_MAX_AXES);
+                return cli_fail("sweep: at most %d --vary", TRIKE_VARY_MAX_AXES);
             int code = parse_vary(argv[++i], &axes[naxes++]);
             if (code >= 0)
                 return code;
+            continue;
+        }
+        if ((!strcmp(argv[i], "--sample") || !strcmp(argv[i], "--seed")) && i + 1 < argc) {
+            const int is_seed = argv[i][3] == 'e';
+            char *end;
+            const char *val = argv[++i];
+            errno = 0;
+            const unsigned long long x = strtoull(val, &end, 10);
+            if (end == val || *end || errno || val[0] == '-' ||
+                (is_seed ? x > 9007199254740992ULL : x < 1 || x > TRIKE_VARY_MAX_POINTS))
+                return is_seed ? cli_fail("--seed '%s': expected a whole number 0..2^53 (JSON keeps it exactly)", val)
+                               : cli_fail("--sample '%s': expected 1..%d samples", val, TRIKE_VARY_MAX_POINTS);
+            if (is_seed) {
+                st.seed = x;
+                seed_given = 1;
+            } else {
+                st.nsamples = (long)x;
+            }
             continue;
         }
         if (!strcmp(argv[i], "--progress")) {
@@ -239,10 +324,10 @@ int cmd_sweep(int argc, char **argv)
         return EXIT_USAGE;
     if (nkeys && (naxes || shard || o.fmt == TRIKE_FORMAT_CSV))
         return cli_fail("sweep: --sensitivity goes with a plain sweep written as a table, md or json");
-    if (naxes && shard)
-        return cli_fail("sweep: --shard goes with a plain sweep, not with --vary");
-    if (naxes)
-        return sweep_vary(&o, axes, naxes, threads, progress);
+    if ((st.nsamples || seed_given) && !naxes)
+        return cli_fail("sweep: --sample and --seed go with --vary KEY=normal:MEAN:SD or KEY=uniform:LO:HI");
+    if (seed_given && !st.nsamples)
+        return cli_fail("sweep: --seed goes with --sample N");
     int shard_k = 0, shard_n = 0;
     if (shard) {
         char *end;
@@ -253,6 +338,11 @@ int cmd_sweep(int argc, char **argv)
             o.fmt = TRIKE_FORMAT_JSON;
         if (o.fmt != TRIKE_FORMAT_JSON)
             return cli_fail("--shard: shards are written as JSON (for trike merge)");
+    }
+    if (naxes) {
+        st.shard_k = shard_k;
+        st.shard_n = shard_n;
+        return sweep_vary(&o, axes, naxes, &st, threads, progress);
     }
     trike_model *model = NULL;
     if ((code = cli_load_model(&o, &model)) >= 0)

@@ -29,7 +29,11 @@ int trike_require_parse(const char *text, trike_require *out, char *msg, size_t 
         out->kind = TRIKE_REQUIRE_ZETA;
     } else if (sscanf(text, "zeta(%63[^)])>=%lf%n", label, &z, &used) == 2 && text[used] == '\0') {
         out->kind = TRIKE_REQUIRE_ZETA_MODE;
-        snprintf(out->mode, sizeof out->mode, "%s", label);
+        if (strlen(label) >= sizeof out->mode) {
+            snprintf(msg, msgsize, "'%.200s': a mode's label has at most %d characters", text, (int)sizeof out->mode - 1);
+            return TRIKE_EINVAL;
+        }
+        memcpy(out->mode, label, strlen(label) + 1);
     } else {
         snprintf(msg, msgsize, "'%.200s': expected stable, zeta>=Z or zeta(MODE)>=Z (e.g. zeta(wobble)>=0.1)", text);
         return TRIKE_EINVAL;

@@ -162,6 +162,10 @@ struct trike_vary;
  * whether it is stable or unstable over the speeds.
  * TRIKE_EIO on a write error. */
 int trike_io_write_vary(const struct trike_vary *v, trike_format fmt, FILE *fp);
+/* Reads a study's JSON (trike_io_write_vary's, a whole study or a shard) back: the same
+ * numbers, bit for bit. TRIKE_EIO, TRIKE_EPARSE, TRIKE_EMODEL (diag names the place),
+ * TRIKE_ENOMEM. */
+int trike_io_read_vary(const char *path, struct trike_vary *out, trike_diag *diag);
 
 struct trike_boundary;
 /* Writes a stability boundary (trike/design.h). Table/Markdown: a head (the window, the folds,
