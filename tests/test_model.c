@@ -753,6 +753,125 @@ static void test_with_param(void **state)
     trike_model_free(m);
 }
 
+
+/* issue 28 item 3: every layout a YAML writer produces is read straight from the text (block
+ * rows of flow sequences, at the key's column or below it, block-in-block, flow with comments
+ * and trailing commas, speed terms in block style), each entry equal to strtod of its token,
+ * an override into one still applied, and a ragged row refused where libfyaml's path refuses
+ * it; and the fast decimal path agrees with strtod bit for bit on tokens of every shape */
+static char *layout_text(int n, int layout)
+{
+    size_t cap = (size_t)n * n * 40 + 4096, k = 0;
+    char *t = malloc(cap);
+    assert_non_null(t);
+    k += (size_t)snprintf(t + k, cap - k, "format: trike/1\nkind: state_space\n%s",
+                          layout == 4 ? "A:\n  0:\n" : layout == 3 ? "A: [\n" : "A:\n");
+    for (int i = 0; i < n; i++) {
+        char row[4096];
+        size_t r = 0;
+        for (int j = 0; j < n; j++) {
+            char tok[64];
+            token(i, j, tok, sizeof tok);
+            r += (size_t)snprintf(row + r, sizeof row - r, layout == 2 ? "%s%s" : "%s%s",
+                                  layout == 2 ? (j ? "\n    - " : "") : (j ? ", " : ""), tok);
+        }
+        if (layout == 0) /* block rows of flow rows, below the key, a comment on each */
+            k += (size_t)snprintf(t + k, cap - k, "  - [%s]  # row %d\n", row, i + 1);
+        else if (layout == 1) /* at the key's own column, a comment line between */
+            k += (size_t)snprintf(t + k, cap - k, "- [%s]\n%s", row, i == 3 ? "# between\n" : "");
+        else if (layout == 2) /* block in block */
+            k += (size_t)snprintf(t + k, cap - k, "  - - %s\n", row);
+        else if (layout == 3) /* flow, a comment after each row, a trailing comma */
+            k += (size_t)snprintf(t + k, cap - k, "  [%s],  # row %d\n", row, i + 1);
+        else /* a speed term, block rows */
+            k += (size_t)snprintf(t + k, cap - k, "    - [%s]\n", row);
+    }
+    k += (size_t)snprintf(t + k, cap - k, "%sB: [", layout == 3 ? "  ]\n" : "");
+    for (int i = 0; i < n; i++)
+        k += (size_t)snprintf(t + k, cap - k, "%s[1]", i ? ", " : "");
+    snprintf(t + k, cap - k, "]\n");
+    return t;
+}
+
+static void test_matrix_layouts(void **state)
+{
+    (void)state;
+    const int n = 60;
+    for (int layout = 0; layout < 5; layout++) {
+        char *text = layout_text(n, layout);
+        trike_override ov = {layout == 4 ? "A.0.2.3" : "A.2.3", "7"};
+        for (int with_ov = 0; with_ov < 2; with_ov++) {
+            trike_model *m = read_ok(text, &ov, (size_t)with_ov);
+            trike_eval *ev = NULL;
+            const trike_ss *sys;
+            assert_int_equal(trike_eval_alloc(m, &ev), TRIKE_OK);
+            assert_int_equal(trike_eval_at(ev, 1.0, &sys, NULL), TRIKE_OK);
+            for (int i = 0; i < n; i++)
+                for (int j = 0; j < n; j++) {
+                    char tok[64];
+                    token(i, j, tok, sizeof tok);
+                    const double want = with_ov && i == 1 && j == 2 ? 7.0 : strtod(tok, NULL);
+                    if (memcmp(&TRIKE_MAT_AT(sys->A, i, j), &want, sizeof want))
+                        fail_msg("layout %d: A[%d][%d] = %.17g, the text says %s", layout, i + 1, j + 1,
+                                 TRIKE_MAT_AT(sys->A, i, j), tok);
+                }
+            trike_eval_free(ev);
+            trike_model_free(m);
+        }
+        free(text);
+    }
+    /* a ragged block row: refused, naming the row, by the same path as a small matrix */
+    char *text = layout_text(n, 0);
+    char *row5 = strstr(text, "# row 5\n") + 8, *cut = strchr(row5, ']');
+    char *comma = cut;
+    while (*comma != ',')
+        comma--;
+    memmove(comma, cut, strlen(cut) + 1); /* row 6 loses its last entry */
+    trike_diag d;
+    read_bad(text, NULL, 0, &d);
+    assert_non_null(strstr(d.message, "row 6 has 59 entries where row 1 has 60"));
+    int line, col;
+    line_col(text, "# row 6", &line, &col);
+    assert_int_equal(d.line, line);
+    free(text);
+    /* decimals of every shape through the fast path and strtod: bit for bit */
+    static const char *const forms[] = {"%.1f", "%.6f", "%.12g", "%.15g", "%.17g", "%.3e", "%.8E", "%+.5g", "%.0f", "%.9e"};
+    unsigned long long x = 12345;
+    enum { N = 40 };
+    size_t cap = N * N * 40 + 256, k = 0;
+    char *t = malloc(cap), (*tok)[40] = malloc(N * N * sizeof *tok);
+    assert_true(t && tok);
+    k += (size_t)snprintf(t + k, cap - k, "format: trike/1\nkind: state_space\nA: [");
+    for (int i = 0; i < N * N; i++) {
+        x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+        const double mant = (double)(x >> 11) * 0x1.0p-53, ex = (double)((int)((x >> 3) % 45) - 22);
+        double v = (x & 1 ? -1 : 1) * mant * pow(10.0, ex);
+        if (i % 97 == 0) v = i % 2 ? -0.0 : 1e22;
+        snprintf(tok[i], sizeof tok[i], forms[i % 10], v);
+        k += (size_t)snprintf(t + k, cap - k, "%s%s%s%s", i % N ? ", " : (i ? "], [" : "["), tok[i], "",
+                              i == N * N - 1 ? "]]\n" : "");
+    }
+    k += (size_t)snprintf(t + k, cap - k, "B: [");
+    for (int i = 0; i < N; i++)
+        k += (size_t)snprintf(t + k, cap - k, "%s[1]", i ? ", " : "");
+    snprintf(t + k, cap - k, "]\n");
+    trike_model *m = read_ok(t, NULL, 0);
+    trike_eval *ev = NULL;
+    const trike_ss *sys;
+    assert_int_equal(trike_eval_alloc(m, &ev), TRIKE_OK);
+    assert_int_equal(trike_eval_at(ev, 1.0, &sys, NULL), TRIKE_OK);
+    for (int i = 0; i < N * N; i++) {
+        /* == and not the bits: A(u) = 0 + 1 * A_0 turns -0 into +0 in the evaluation */
+        const double want = strtod(tok[i], NULL), got = TRIKE_MAT_AT(sys->A, i / N, i % N);
+        if (!(got == want))
+            fail_msg("'%s' read as %.17g, strtod gives %.17g", tok[i], got, want);
+    }
+    trike_eval_free(ev);
+    trike_model_free(m);
+    free(t);
+    free(tok);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -765,6 +884,7 @@ int main(void)
         cmocka_unit_test(test_singular_mass),
         cmocka_unit_test(test_input_paths),
         cmocka_unit_test(test_large_matrices),
+        cmocka_unit_test(test_matrix_layouts),
         cmocka_unit_test(test_modes_at),
         cmocka_unit_test(test_with_param),
     };

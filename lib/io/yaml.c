@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 #include "io/yaml.h"
 #include "io/yaml_lift.h"
 #include "trike/io.h"
@@ -95,6 +96,12 @@ int trike_yaml_read_all(const char *file, char **out, size_t *len, char *msg, si
     size_t cap = 0, n = 0;
     char *buf = NULL;
     int rc = TRIKE_OK;
+    /* a regular file: its size at once (growing by doubling copied a 40 MB model's text 10
+       times); a pipe or a file that grows: by doubling */
+    struct stat st;
+    if (!is_stdin && fstat(fileno(fp), &st) == 0 && S_ISREG(st.st_mode) && st.st_size >= 0 &&
+        (size_t)st.st_size < TRIKE_YAML_MAX_BYTES && (buf = malloc((size_t)st.st_size + 2)) != NULL)
+        cap = (size_t)st.st_size + 2;
     for (;;) {
         if (n + 1 >= cap) {
             size_t ncap = cap ? 2 * cap : 65536;
@@ -150,6 +157,18 @@ static int check_text(const char *t, size_t len, int *line, int *col, const char
     int ln = 1, cl = 1, bol = 1;
     int width = 0, tab_col = 0; /* the line's width with tabs expanded (to 8), its first tab */
     for (size_t i = 0; i <= len;) {
+        /* a run of plain ASCII (printable, no quote, '%' or tab), which needs only counting: most of
+           a large model's text, numbers */
+        size_t j = i;
+        while (j < len && (unsigned char)t[j] >= 0x20 && (unsigned char)t[j] < 0x7F && t[j] != '\'' && t[j] != '%')
+            j++;
+        if (j > i) {
+            width += (int)(j - i);
+            cl += (int)(j - i);
+            bol = 0;
+            i = j;
+            continue;
+        }
         const unsigned char c = i < len ? (unsigned char)t[i] : '\n';
         /* libfyaml 0.7.12 writes past a buffer (a crash) showing an error in lines of several
            hundred columns that hold tabs (found by tests/fuzz/fuzz_model): such a line is
@@ -488,9 +507,21 @@ static int override_of(const trike_yaml *y, struct fy_node *n)
    from start to end, in the file's own text. A --set value is a document of its own whose
    marks count from its own start: C='<5566 blanks>"abc"' sat at a lifted K's offset and
    took its values (issue 29 item 7). */
+static const trike_yaml_lift *lifted_scalar(const trike_yaml *y, struct fy_node *n, int block);
+
 static const trike_yaml_lift *lifted(const trike_yaml *y, struct fy_node *n)
 {
-    if (!y->nlift || !n || fy_node_get_type(n) != FYNT_SCALAR || fy_node_get_style(n) != FYNS_DOUBLE_QUOTED ||
+    if (!y->nlift || !n)
+        return NULL;
+    /* a block matrix: a one-item block sequence of its placeholder */
+    if (fy_node_get_type(n) == FYNT_SEQUENCE && fy_node_sequence_item_count(n) == 1 && override_of(y, n) < 0)
+        return lifted_scalar(y, fy_node_sequence_get_by_index(n, 0), 1);
+    return lifted_scalar(y, n, 0);
+}
+
+static const trike_yaml_lift *lifted_scalar(const trike_yaml *y, struct fy_node *n, int block)
+{
+    if (!n || fy_node_get_type(n) != FYNT_SCALAR || fy_node_get_style(n) != FYNS_DOUBLE_QUOTED ||
         override_of(y, n) >= 0)
         return NULL;
     struct fy_token *tok = fy_node_get_scalar_token(n);
@@ -506,7 +537,9 @@ static const trike_yaml_lift *lifted(const trike_yaml *y, struct fy_node *n)
         else
             hi = mid;
     }
-    return lo < y->nlift && y->lift[lo].at == at && e->input_pos + 1 == y->lift[lo].end ? &y->lift[lo] : NULL;
+    return lo < y->nlift && y->lift[lo].at == at && e->input_pos + 1 == y->lift[lo].end && y->lift[lo].block == block
+               ? &y->lift[lo]
+               : NULL;
 }
 
 /* the 1-based line and column of byte pos of the text, counted as libfyaml counts them:

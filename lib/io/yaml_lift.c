@@ -8,17 +8,116 @@
 static int blank(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
 static int num_char(char c) { return (c >= '0' && c <= '9') || c == '+' || c == '-' || c == '.' || c == 'e' || c == 'E'; }
 
+/* blanks, line breaks and comments ('#' after a blank or at a line's start, to the line's end) */
 static size_t skip(const char *t, size_t len, size_t i)
 {
-    while (i < len && blank(t[i]))
+    for (;;) {
+        while (i < len && blank(t[i]))
+            i++;
+        if (i < len && t[i] == '#' && i > 0 && blank(t[i - 1])) {
+            while (i < len && t[i] != '\n')
+                i++;
+            continue;
+        }
+        return i;
+    }
+}
+
+/* Clinger's fast path (W. D. Clinger, "How to read floating point numbers accurately", PLDI
+   1990): a decimal w 10^q with the integer w < 2^53 and |q| <= 22 is w * 10^q or w / 10^-q
+   correctly rounded, one IEEE operation on two exact doubles. The token [s, e) in the plain
+   form [-+]digits[.digits][(e|E)[-+]digits]; 0 when it is not, or is beyond the fast path
+   (then strtod reads it) */
+static int fast_decimal(const char *t, size_t s, size_t e, double *x)
+{
+    static const double p10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                   1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+    size_t i = s;
+    const int neg = t[i] == '-';
+    if (t[i] == '-' || t[i] == '+')
         i++;
-    return i;
+    unsigned long long w = 0;
+    int q = 0, nd = 0, any = 0;
+    for (; i < e && t[i] >= '0' && t[i] <= '9'; i++, any = 1) {
+        if (w >= (1ULL << 53) / 10)
+            return 0;
+        w = 10 * w + (unsigned)(t[i] - '0');
+        nd += w != 0;
+    }
+    if (i < e && t[i] == '.')
+        for (i++; i < e && t[i] >= '0' && t[i] <= '9'; i++, any = 1) {
+            if (w >= (1ULL << 53) / 10)
+                return 0;
+            w = 10 * w + (unsigned)(t[i] - '0');
+            q--;
+        }
+    if (!any)
+        return 0;
+    if (i < e && (t[i] == 'e' || t[i] == 'E')) {
+        int eneg = 0, ex = 0, dig = 0;
+        i++;
+        if (i < e && (t[i] == '-' || t[i] == '+'))
+            eneg = t[i++] == '-';
+        for (; i < e && t[i] >= '0' && t[i] <= '9'; i++, dig = 1)
+            if ((ex = 10 * ex + (t[i] - '0')) > 400)
+                return 0;
+        if (!dig)
+            return 0;
+        q += eneg ? -ex : ex;
+    }
+    if (i != e || q < -22 || q > 22)
+        return 0;
+    (void)nd;
+    const double v = q >= 0 ? (double)w * p10[q] : (double)w / p10[-q];
+    *x = neg ? -v : v;
+    return 1;
+}
+
+/* one number token at t[i] read whole (the fast path, else strtod), finite: its end, or 0 */
+static size_t number_at(const char *t, size_t len, size_t i, double *x)
+{
+    const size_t s = i;
+    while (i < len && num_char(t[i]))
+        i++;
+    if (i > s && fast_decimal(t, s, i, x))
+        return isfinite(*x) ? i : 0;
+    char buf[64], *e;
+    if (i == s || i - s >= sizeof buf)
+        return 0;
+    memcpy(buf, t + s, i - s);
+    buf[i - s] = '\0';
+    *x = strtod(buf, &e);
+    return *e || !isfinite(*x) ? 0 : i;
+}
+
+/* the entries read so far (grown as read, so that each number is converted once) */
+typedef struct dbuf {
+    double *v;
+    size_t n, cap;
+    int nomem;
+} dbuf;
+
+static int push(dbuf *b, double x)
+{
+    if (b->n == b->cap) {
+        const size_t cap = b->cap ? 2 * b->cap : 1024;
+        double *v = realloc(b->v, cap * sizeof *v);
+        if (!v) {
+            b->nomem = 1;
+            return 0;
+        }
+        b->v = v;
+        b->cap = cap;
+    }
+    b->v[b->n++] = x;
+    return 1;
 }
 
 /* the matrix whose '[' is t[p]: its end (past the last ']'), or 0 when it is not one of rows
-   of finite numbers of one length; the entries into v (row-major) when v is not NULL */
-static size_t matrix_at(const char *t, size_t len, size_t p, trike_yaml_lift *m, double *v)
+   of finite numbers of one length; the entries into v (row-major) */
+static size_t matrix_at(const char *t, size_t len, size_t p, trike_yaml_lift *m, dbuf *v)
 {
+    v->n = 0;
     size_t i = skip(t, len, p + 1), k = 0;
     int r = 0, c = -1;
     for (;;) {
@@ -29,25 +128,22 @@ static size_t matrix_at(const char *t, size_t len, size_t p, trike_yaml_lift *m,
         for (;;) {
             i = skip(t, len, i);
             const size_t s = i;
-            while (i < len && num_char(t[i]))
-                i++;
-            char buf[64], *e;
-            if (i == s || i - s >= sizeof buf)
-                return 0;
-            memcpy(buf, t + s, i - s);
-            buf[i - s] = '\0';
-            const double x = strtod(buf, &e);
-            if (*e || !isfinite(x))
+            double x;
+            if (!(i = number_at(t, len, i, &x)))
                 return 0;
             if (k == 0)
                 m->first = s;
-            if (v)
-                v[k] = x;
+            if (!push(v, x))
+                return 0;
             k++;
             ci++;
             i = skip(t, len, i);
-            if (i < len && t[i] == ',') {
-                i++;
+            if (i < len && t[i] == ',') { /* a trailing comma ("[1, 2, ]") is YAML's too */
+                i = skip(t, len, i + 1);
+                if (i < len && t[i] == ']') {
+                    i++;
+                    break;
+                }
                 continue;
             }
             if (i < len && t[i] == ']') {
@@ -63,6 +159,8 @@ static size_t matrix_at(const char *t, size_t len, size_t p, trike_yaml_lift *m,
         i = skip(t, len, i);
         if (i < len && t[i] == ',') {
             i = skip(t, len, i + 1);
+            if (i < len && t[i] == ']')
+                break;
             continue;
         }
         if (i < len && t[i] == ']')
@@ -72,6 +170,144 @@ static size_t matrix_at(const char *t, size_t len, size_t p, trike_yaml_lift *m,
     m->rows = r;
     m->cols = c;
     return i + 1;
+}
+
+/* the column of t[i] (bytes from its line's start) */
+static size_t column_of(const char *t, size_t i)
+{
+    size_t c = 0;
+    while (i > c && t[i - c - 1] != '\n')
+        c++;
+    return c;
+}
+
+/* past blanks and tabs on a line */
+static size_t skip_line(const char *t, size_t len, size_t i)
+{
+    while (i < len && (t[i] == ' ' || t[i] == '\t'))
+        i++;
+    return i;
+}
+
+/* the line's rest from i holds nothing but blanks or a comment */
+static int line_rest_empty(const char *t, size_t len, size_t i)
+{
+    i = skip_line(t, len, i);
+    return i >= len || t[i] == '\n' || t[i] == '\r' || (t[i] == '#' && blank(t[i - 1]));
+}
+
+/* the next line's content after the line that holds t[i]: its position (len at the text's end),
+   skipping lines that are blank or comments; -1 in *col when a tab indents it */
+static size_t next_content(const char *t, size_t len, size_t i, long *col)
+{
+    for (;;) {
+        while (i < len && t[i] != '\n')
+            i++;
+        if (i >= len)
+            return len;
+        size_t j = ++i;
+        while (j < len && t[j] == ' ')
+            j++;
+        if (j < len && t[j] == '\t') {
+            *col = -1;
+            return j;
+        }
+        if (j >= len || t[j] == '\n' || t[j] == '\r' || t[j] == '#')
+            continue;
+        *col = (long)(j - i);
+        return j;
+    }
+}
+
+/* a "- " item at t[i] of a block sequence */
+static int dash(const char *t, size_t len, size_t i) { return i + 1 < len && t[i] == '-' && blank(t[i + 1]); }
+
+/* one row of a block matrix after its "- ": a flow row [a, b, ...] or a block sequence of
+   numbers ("- a" lines at one column); the entries into v at k (when v), their count in *n;
+   the end of its last token, or 0 */
+static size_t block_row(const char *t, size_t len, size_t i, dbuf *v, size_t k, int *n, trike_yaml_lift *m)
+{
+    *n = 0;
+    if (t[i] == '[') {
+        for (i++;;) {
+            i = skip(t, len, i);
+            const size_t s = i;
+            double x;
+            if (!(i = number_at(t, len, i, &x)))
+                return 0;
+            if (k + (size_t)*n == 0)
+                m->first = s;
+            if (!push(v, x))
+                return 0;
+            ++*n;
+            i = skip(t, len, i);
+            if (i < len && t[i] == ',') {
+                i = skip(t, len, i + 1);
+                if (i < len && t[i] == ']')
+                    return i + 1;
+                continue;
+            }
+            return i < len && t[i] == ']' ? i + 1 : 0;
+        }
+    }
+    if (!dash(t, len, i))
+        return 0;
+    const long col = (long)column_of(t, i);
+    for (;;) { /* "- x" items at col */
+        size_t s = skip_line(t, len, i + 1);
+        double x;
+        const size_t e = number_at(t, len, s, &x);
+        if (!e || !line_rest_empty(t, len, e))
+            return 0;
+        if (k + (size_t)*n == 0)
+            m->first = s;
+        if (!push(v, x))
+            return 0;
+        ++*n;
+        long c = 0;
+        const size_t nx = next_content(t, len, e, &c);
+        if (nx >= len || c != col || !dash(t, len, nx))
+            return e;
+        i = nx;
+    }
+}
+
+/* the block sequence of rows whose first "- " is t[p] (at column d, below or at the key's
+   indentation ind): its end (past the last row's last token), or 0 when it is not rows of
+   finite numbers of one length; the entries into v (row-major) */
+static size_t block_at(const char *t, size_t len, size_t p, long ind, trike_yaml_lift *m, dbuf *v)
+{
+    v->n = 0;
+    const long d = (long)column_of(t, p);
+    if (d < ind)
+        return 0;
+    size_t i = p, k = 0, end = 0;
+    int r = 0, c = -1;
+    for (;;) {
+        const size_t s = skip_line(t, len, i + 1);
+        int n;
+        if (s >= len || !(end = block_row(t, len, s, v, k, &n, m)) || !line_rest_empty(t, len, end))
+            return 0;
+        if ((c >= 0 && n != c) || n < 1)
+            return 0;
+        c = n;
+        k += (size_t)n;
+        r++;
+        long col = 0;
+        const size_t nx = next_content(t, len, end, &col);
+        if (col < 0)
+            return 0;
+        if (nx < len && col == d && dash(t, len, nx)) {
+            i = nx;
+            continue;
+        }
+        if (nx < len && col > d)
+            return 0; /* more of something at a deeper indentation: not a plain matrix */
+        break;
+    }
+    m->rows = r;
+    m->cols = c;
+    return end;
 }
 
 void trike_yaml_lift_free(trike_yaml_lift *lifts, size_t n)
@@ -183,6 +419,7 @@ int trike_yaml_lift_scan(const char *t, size_t len, char **mod, trike_yaml_lift 
     size_t key_pos = 0;    /* where that ':' is */
     int top_matrix = 0;    /* the last top-level key names a matrix (its powers are matrices) */
     size_t ls = 0;         /* the start of the line the scan is on */
+    dbuf vals = {0};       /* the candidate matrix's entries */
     for (size_t i = 0; i < len; i++) {
         const char ch = t[i];
         if (ch == '\n') {
@@ -223,6 +460,7 @@ int trike_yaml_lift_scan(const char *t, size_t len, char **mod, trike_yaml_lift 
         }
         if (start && (ch == '|' || ch == '>') && prev != ',' && prev != '[' && prev != '{') {
             trike_yaml_lift_free(*lifts, *n); /* a block scalar: its lines are not followed */
+            free(vals.v);
             free(*mod);
             *mod = NULL;
             *lifts = NULL;
@@ -237,8 +475,54 @@ int trike_yaml_lift_scan(const char *t, size_t len, char **mod, trike_yaml_lift 
         }
         trike_yaml_lift m = {0};
         size_t end;
+        /* a block sequence of rows below a matrix's key ("A:" then "- [1, 2]" or "- - 1" lines):
+           its first "- " stays, the row after it becomes "" and every other byte of the rows a
+           blank, so the node is a one-item sequence whose item the reader recognises */
+        if (ch == '-' && prev == ':' && k.ok && ((k.top && k.matrix) || (!k.top && top_matrix && k.power)) &&
+            key_pos < ls && skip_line(t, len, ls) == i && (end = block_at(t, len, i, k.indent, &m, &vals)) != 0 &&
+            end - i >= TRIKE_YAML_LIFT_MIN) {
+            if (!*mod && !(*mod = malloc(len + 1)))
+                goto nomem;
+            if (*n == cap) {
+                size_t nc = cap ? 2 * cap : 8;
+                trike_yaml_lift *l = realloc(*lifts, nc * sizeof *l);
+                if (!l)
+                    goto nomem;
+                *lifts = l;
+                cap = nc;
+            }
+            if (*n == 0) {
+                memcpy(*mod, t, len);
+                (*mod)[len] = '\0';
+            }
+            const size_t q = skip_line(t, len, i + 1); /* the first row's start */
+            /* rows indented below the key: one quoted string over them (their lines keep their
+               indentation, so it is a valid multi-line scalar, which libfyaml reads faster
+               than as many lines of blanks); rows at the key's own column: "" and blank lines */
+            const int whole = (long)column_of(t, i) > k.indent;
+            m.at = q;
+            m.end = whole ? end : q + 2;
+            m.block = 1;
+            m.v = vals.v; /* the entries, read once, kept at their size */
+            if (vals.n && vals.n < vals.cap) {
+                double *fit = realloc(vals.v, vals.n * sizeof *fit);
+                m.v = fit ? fit : vals.v;
+            }
+            vals = (dbuf){0};
+            (*lifts)[(*n)++] = m;
+            for (size_t b = q; b < end; b++)
+                if ((*mod)[b] != '\n' && (*mod)[b] != '\r')
+                    (*mod)[b] = ' ';
+            (*mod)[q] = '"';
+            (*mod)[whole ? end - 1 : q + 1] = '"';
+            /* the scan goes on after the matrix: its last line's comment, if any, is the text's */
+            i = end - 1;
+            prev = '"';
+            prev_pos = i;
+            continue;
+        }
         if (ch == '[' && prev == ':' && start && k.ok && ((k.top && k.matrix) || (!k.top && top_matrix && k.power)) &&
-            (end = matrix_at(t, len, i, &m, NULL)) != 0 && end - i >= TRIKE_YAML_LIFT_MIN &&
+            (end = matrix_at(t, len, i, &m, &vals)) != 0 && end - i >= TRIKE_YAML_LIFT_MIN &&
             indented(t, len, i, end, key_pos, k.indent)) {
             if (!*mod && !(*mod = malloc(len + 1)))
                 goto nomem;
@@ -256,12 +540,16 @@ int trike_yaml_lift_scan(const char *t, size_t len, char **mod, trike_yaml_lift 
             }
             m.at = i;
             m.end = end;
-            m.v = malloc((size_t)m.rows * (size_t)m.cols * sizeof *m.v);
-            if (!m.v)
-                goto nomem;
-            matrix_at(t, len, i, &m, m.v);
+            m.v = vals.v; /* the entries, read once, kept at their size */
+            if (vals.n && vals.n < vals.cap) {
+                double *fit = realloc(vals.v, vals.n * sizeof *fit);
+                m.v = fit ? fit : vals.v;
+            }
+            vals = (dbuf){0};
             (*lifts)[(*n)++] = m;
-            /* the same bytes as a quoted string: line breaks kept, so lines and columns stay */
+            /* the same bytes as a quoted string, line breaks kept, so that lines and columns stay
+               (an empty string followed by the blanks, tried, made libfyaml quadratic in a long
+               line's trailing blanks) */
             for (size_t k = i; k < end; k++)
                 if ((*mod)[k] != '\n' && (*mod)[k] != '\r')
                     (*mod)[k] = ' ';
@@ -271,11 +559,15 @@ int trike_yaml_lift_scan(const char *t, size_t len, char **mod, trike_yaml_lift 
             prev_pos = i;
             continue;
         }
+        if (vals.nomem)
+            goto nomem;
         prev = ch;
         prev_pos = i;
     }
+    free(vals.v);
     return TRIKE_OK;
 nomem:
+    free(vals.v);
     trike_yaml_lift_free(*lifts, *n);
     free(*mod);
     *mod = NULL;
