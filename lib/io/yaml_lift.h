@@ -12,10 +12,12 @@
 
 #include <stddef.h>
 
+#ifndef TRIKE_YAML_LIFT_MIN /* a build may set it: -DTRIKE_YAML_LIFT_MIN=... (a huge value: the node reader alone) */
 #ifdef TRIKE_FUZZ_BUILD
 #define TRIKE_YAML_LIFT_MIN 8 /* nearly every matrix, so that the fuzzers reach the scanner */
 #else
 #define TRIKE_YAML_LIFT_MIN 1024
+#endif
 #endif
 
 typedef struct trike_yaml_lift {

@@ -2,7 +2,7 @@
 # on its corpus (seeds and the crashes and hangs found, kept as regressions), with any
 # compiler; with TRIKE_FUZZ=ON (clang) each is also a libFuzzer binary fuzz_NAME, which
 # .ci/run runs for a bounded time under ASan and UBSan.
-set(TRIKE_FUZZ_HARNESSES model set ranges road signal baseline shard)
+set(TRIKE_FUZZ_HARNESSES model set ranges road signal baseline shard study)
 add_library(trike_fuzz_support STATIC fuzz.c)
 target_link_libraries(trike_fuzz_support PUBLIC trike_static trike_cli_parse)
 foreach(h ${TRIKE_FUZZ_HARNESSES})
