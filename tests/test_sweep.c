@@ -337,7 +337,7 @@ static void test_json_round_trip(void **state)
     trike_sweep_free(&back);
     /* a shard's provenance reads back, by the fast path and by the general reader */
     sw.prov = (trike_sweep_provenance){1, "0.1.0", "bicycle", 0x0123456789abcdefULL, "a=1; b=[2, 3]", 41, 0.0, 10.0,
-                                       trike_sweep_grid_hash(u, 41), 2, 3};
+                                       trike_sweep_grid_hash(u, 41), 2, 3, 0, 0};
     for (int general = 0; general < 2; general++) {
         fp = fopen(path, "w");
         assert_non_null(fp);
@@ -852,6 +852,62 @@ static void test_sample_closed_form(void **state)
     trike_model_free(m);
 }
 
+
+/* issue 29 item 12: a shard edited after trike wrote it (speeds removed, a speed changed, a
+   critical speed injected) no longer matches the digest its provenance records: refused */
+static void test_shard_digest(void **state)
+{
+    (void)state;
+    static char out[1 << 16], err[2048];
+    char dir[] = "/tmp/trike-digest-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char p1[64], p2[64], bad[64];
+    snprintf(p1, sizeof p1, "%s/p1.json", dir);
+    snprintf(p2, sizeof p2, "%s/p2.json", dir);
+    snprintf(bad, sizeof bad, "%s/bad.json", dir);
+    const char *a1[] = {"sweep", "--speeds", "1:20:200", "--shard", "1/2", "-o", p1, NULL};
+    const char *a2[] = {"sweep", "--speeds", "1:20:200", "--shard", "2/2", "-o", p2, NULL};
+    assert_int_equal(ts_run_cli(a1, out, sizeof out, err, sizeof err), 0);
+    assert_int_equal(ts_run_cli(a2, out, sizeof out, err, sizeof err), 0);
+    FILE *f = fopen(p2, "rb");
+    assert_non_null(f);
+    static char text[1 << 22];
+    const size_t n = fread(text, 1, sizeof text - 1, f);
+    fclose(f);
+    text[n] = '\0';
+    for (int edit = 0; edit < 3; edit++) {
+        static char t2[1 << 22];
+        memcpy(t2, text, n + 1);
+        char *sp = strstr(t2, "\"speeds\": [\n") + 12;
+        if (edit == 0) { /* the first speed's line gone: one speed fewer (the branches keep theirs) */
+            char *nl = strchr(sp, '\n');
+            memmove(sp, nl + 1, strlen(nl + 1) + 1);
+        } else if (edit == 1) { /* the third speed changed */
+            char *l3 = strchr(strchr(sp, '\n') + 1, '\n') + 1;
+            l3[strspn(l3, " ")] = '9';
+        } else { /* a critical speed's speed changed: "speed": X -> 9X */
+            char *cs = strstr(t2, "\"critical_speeds\"");
+            char *s = cs ? strstr(cs, "\"speed\": ") : NULL;
+            if (!s)
+                continue;
+            s[9] = '7';
+        }
+        f = fopen(bad, "wb");
+        fwrite(t2, 1, strlen(t2), f);
+        fclose(f);
+        const char *m[] = {"merge", p1, bad, "-o", "/dev/null", NULL};
+        const int rc = ts_run_cli(m, out, sizeof out, err, sizeof err);
+        if (rc != 2 || !strstr(err, "digest"))
+            fail_msg("edit %d: merge exit %d, '%s'", edit, rc, err);
+    }
+    const char *ok[] = {"merge", p1, p2, "-o", "/dev/null", NULL};
+    assert_int_equal(ts_run_cli(ok, out, sizeof out, err, sizeof err), 0);
+    unlink(p1);
+    unlink(p2);
+    unlink(bad);
+    rmdir(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -868,6 +924,7 @@ int main(void)
         cmocka_unit_test(test_vary_map),
         cmocka_unit_test(test_vary_bicycle_window),
         cmocka_unit_test(test_sample_closed_form),
+        cmocka_unit_test(test_shard_digest),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -177,9 +177,17 @@ static int read_provenance_fast(cursor *c, trike_sweep_provenance *pv)
              lit(c, "\"first\"") && lit(c, ":") && number(c, &pv->grid_first) && lit(c, ",") && lit(c, "\"last\"") &&
              lit(c, ":") && number(c, &pv->grid_last) && lit(c, ",") && lit(c, "\"hash\"") && lit(c, ":") &&
              string(c, gh, sizeof gh) && hex_hash(gh, &pv->grid_hash) && lit(c, "}");
-    if (ok && lit(c, ","))
-        ok = lit(c, "\"shard\"") && lit(c, ":") && lit(c, "[") && number(c, &k) && lit(c, ",") && number(c, &n) &&
-             lit(c, "]") && k >= 1 && k <= n && n <= 1e6 && k == floor(k) && n == floor(n);
+    int comma = ok && lit(c, ",");
+    if (comma && lit(c, "\"shard\"")) {
+        ok = lit(c, ":") && lit(c, "[") && number(c, &k) && lit(c, ",") && number(c, &n) && lit(c, "]") && k >= 1 &&
+             k <= n && n <= 1e6 && k == floor(k) && n == floor(n);
+        comma = ok && lit(c, ",");
+    }
+    if (comma) {
+        char dg[32];
+        ok = lit(c, "\"digest\"") && lit(c, ":") && string(c, dg, sizeof dg) && hex_hash(dg, &pv->digest);
+        pv->has_digest = ok;
+    }
     ok = ok && lit(c, "}") && count >= 1 && count <= INT32_MAX && count == floor(count);
     if (ok) {
         pv->present = 1;
@@ -322,7 +330,7 @@ static int hash_field(trike_yaml *y, struct fy_node *map, const char *key, unsig
 /* the general reader's "provenance" */
 static int read_provenance(trike_yaml *y, struct fy_node *pn, trike_sweep_provenance *pv)
 {
-    static const char *const keys[] = {"trike", "model", "model_hash", "set", "grid", "shard", NULL};
+    static const char *const keys[] = {"trike", "model", "model_hash", "set", "grid", "shard", "digest", NULL};
     static const char *const gkeys[] = {"count", "first", "last", "hash", NULL};
     struct fy_node *g = trike_yaml_get(pn, "grid", NULL), *sh = trike_yaml_get(pn, "shard", NULL);
     double count = 0, k = 0, n = 0;
@@ -336,6 +344,10 @@ static int read_provenance(trike_yaml *y, struct fy_node *pn, trike_sweep_proven
     if (rc == TRIKE_OK) rc = trike_yaml_number(y, trike_yaml_get(g, "first", NULL), "grid first", &pv->grid_first);
     if (rc == TRIKE_OK) rc = trike_yaml_number(y, trike_yaml_get(g, "last", NULL), "grid last", &pv->grid_last);
     if (rc == TRIKE_OK) rc = hash_field(y, g, "hash", &pv->grid_hash);
+    if (rc == TRIKE_OK && trike_yaml_get(pn, "digest", NULL)) {
+        rc = hash_field(y, pn, "digest", &pv->digest);
+        pv->has_digest = rc == TRIKE_OK;
+    }
     if (rc == TRIKE_OK && !(count >= 1 && count <= INT32_MAX && count == floor(count)))
         rc = trike_yaml_fail(y, g, TRIKE_EMODEL, "the grid's count must be a whole number from 1");
     if (rc == TRIKE_OK && sh) {
@@ -475,14 +487,37 @@ done:
     return rc;
 }
 
+/* a file that records its digest holds what was written: checked */
+static int check_digest(const char *path, trike_sweep *out, int rc, trike_diag *diag)
+{
+    if (rc != TRIKE_OK || !out->prov.has_digest)
+        return rc;
+    unsigned long long h = 0;
+    rc = trike_sweep_digest(out, &h);
+    if (rc == TRIKE_OK && h != out->prov.digest) {
+        if (diag) {
+            memset(diag, 0, sizeof *diag);
+            snprintf(diag->file, sizeof diag->file, "%s", path);
+            snprintf(diag->message, sizeof diag->message,
+                     "the sweep's content does not match the digest it records (%016llx, the content's %016llx): "
+                     "the file was edited or cut after trike wrote it",
+                     out->prov.digest, h);
+        }
+        rc = TRIKE_EMODEL;
+    }
+    if (rc != TRIKE_OK)
+        trike_sweep_free(out);
+    return rc;
+}
+
 int trike_io_read_sweep(const char *path, trike_sweep *out, trike_diag *diag)
 {
-    return read_json(path, 0, out, diag);
+    return check_digest(path, out, read_json(path, 0, out, diag), diag);
 }
 
 int trike_io_read_sweep_spooled(const char *path, trike_sweep *out, trike_diag *diag)
 {
-    return read_json(path, 1, out, diag);
+    return check_digest(path, out, read_json(path, 1, out, diag), diag);
 }
 
 /* ---- writing ------------------------------------------------------------------------------ */
@@ -689,6 +724,10 @@ static int sweep_json(const trike_sweep *sw, int nk, const char *const *keys, co
         fprintf(fp, "      \"last\": %s,\n      \"hash\": \"%016llx\"\n    }", buf, p->grid_hash);
         if (p->nshard > 0)
             fprintf(fp, ",\n    \"shard\": [\n      %d,\n      %d\n    ]", p->shard, p->nshard);
+        unsigned long long dg = 0; /* what this file holds, for the readers to check */
+        if (trike_sweep_digest(sw, &dg) != TRIKE_OK)
+            return TRIKE_EIO;
+        fprintf(fp, ",\n    \"digest\": \"%016llx\"", dg);
         fputs("\n  }", fp);
     }
     fputs("\n}\n", fp);

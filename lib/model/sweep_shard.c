@@ -1,11 +1,60 @@
 /* Shards of a sweep's grid and their merge into the single-run result (trike/sweep.h,
  * model/sweep_impl.h). */
+#include <complex.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "linalg/assign.h"
 #include "model/sweep_impl.h"
+
+/* ---- the content's digest ------------------------------------------------------------------ */
+
+static unsigned long long fnv(unsigned long long h, const void *p, size_t n)
+{
+    const unsigned char *b = p;
+    for (size_t i = 0; i < n; i++)
+        h = (h ^ b[i]) * 1099511628211ULL;
+    return h;
+}
+
+int trike_sweep_digest(const trike_sweep *sw, unsigned long long *digest)
+{
+    unsigned long long h = 14695981039346656037ULL;
+    h = fnv(h, &sw->n, sizeof sw->n);
+    h = fnv(h, &sw->npts, sizeof sw->npts);
+    enum { BLOCK = 4096 };
+    double u[BLOCK];
+    double complex e[BLOCK];
+    for (int k = 0; k < sw->npts; k += BLOCK) {
+        const int m = sw->npts - k < BLOCK ? sw->npts - k : BLOCK;
+        int rc = trike_sweep_points(sw, k, m, u, NULL);
+        if (rc != TRIKE_OK)
+            return rc;
+        h = fnv(h, u, (size_t)m * sizeof *u);
+    }
+    for (int b = 0; b < sw->n; b++) {
+        h = fnv(h, sw->label[b], strlen(sw->label[b]) + 1);
+        for (int k = 0; k < sw->npts; k += BLOCK) {
+            const int m = sw->npts - k < BLOCK ? sw->npts - k : BLOCK;
+            int rc = trike_sweep_branch(sw, b, k, m, e);
+            if (rc != TRIKE_OK)
+                return rc;
+            h = fnv(h, e, (size_t)m * sizeof *e);
+        }
+    }
+    for (int i = 0; i < sw->ncrit; i++) {
+        const trike_critical *c = &sw->crit[i];
+        const int kind = (int)c->kind;
+        h = fnv(h, &c->branch, sizeof c->branch);
+        h = fnv(h, &kind, sizeof kind);
+        h = fnv(h, &c->speed, sizeof c->speed);
+        h = fnv(h, &c->eigenvalue, sizeof c->eigenvalue);
+        h = fnv(h, c->label, strlen(c->label) + 1);
+    }
+    *digest = h;
+    return TRIKE_OK;
+}
 
 /* ---- shards ------------------------------------------------------------------------------- */
 

@@ -80,6 +80,8 @@ typedef struct trike_sweep_provenance {
     double grid_first, grid_last;
     unsigned long long grid_hash;  /* trike_sweep_grid_hash */
     int shard, nshard;             /* shard K (1-based) of N; 0 and 0 for a whole sweep */
+    int has_digest;                /* read: the file records its content's digest */
+    unsigned long long digest;     /* trike_sweep_digest of what the file holds */
 } trike_sweep_provenance;
 
 /* FNV-1a (64 bits) of the speeds' bit patterns: equal grids, equal hashes. */
@@ -97,6 +99,11 @@ typedef struct trike_sweep {
     struct trike_sweep_store *store; /* the points of a spooled sweep (private) */
 } trike_sweep;
 
+/* FNV-1a (64 bits) of a sweep's content: its speeds, every branch's eigenvalues and label, its
+ * critical speeds (bit patterns), in that order. The JSON writer records it in the provenance
+ * and the readers check it, so a file edited or cut after it was written (speeds removed or
+ * changed, a critical speed injected) is refused. TRIKE_EIO (a spooled sweep's file). */
+int trike_sweep_digest(const trike_sweep *sw, unsigned long long *digest);
 /* Points k0 .. k0 + count - 1 of a sweep, in memory or spooled: their speeds into u (may be
  * NULL) and eigenvalues into eig[(k - k0) * n + b] (may be NULL). Allocates nothing; safe to
  * call from several threads at once. TRIKE_EINVAL (out of range), TRIKE_EIO (the temporary
