@@ -1364,7 +1364,7 @@ static void test_design_cli(void **state)
     assert_null(strstr(out, "nan"));
     /* bad input: exit 2 with one line naming what */
     static const struct {
-        const char *args[12];
+        const char *args[14];
         const char *msg;
     } bad[] = {
         {{"boundary", NULL}, "give --param"},
@@ -1382,6 +1382,15 @@ static void test_design_cli(void **state)
         {{"tune", "--require", "stable", "--param", "mass", "--minimize", "trail", NULL}, "not one of the --param"},
         {{"tune", "--require", "stable", "--param", "mass", "--param", "mass", NULL}, "given twice"},
         {{"tune", "--require", "zeta(nothing)>=0.1", "--param", "mass", NULL}, "no mode is labelled 'nothing'"},
+        /* found by the review of this batch: aliases of a key, windows and counts taken in part */
+        {{"boundary", "--param", "steering..trail=0.03:0.1", NULL}, "no such key"},
+        {{"boundary", "--param", "mass=500:600", "--speed", "1:12:3:abc", NULL}, "expected a window"},
+        {{"boundary", "--param", "mass=500:600", "--speed", "1::12", NULL}, "expected a window"},
+        {{"boundary", "--param", "mass=500:600", "--speed", "1:20:100000", NULL}, "2..2000"},
+        {{"boundary", "--param", "mass=500:600", "--seeds", "4294967298", NULL}, "expected 2..101"},
+        {{"boundary", "--param", "mass=-1e308:1e308", NULL}, "wider than a double"},
+        {{"boundary", "--param", "mass=500:600", "--param", "steering.trail=0.03:0.1", "--seeds", "51", NULL},
+         "at most 31"},
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         const int rc = run(bad[i].args);

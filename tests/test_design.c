@@ -157,6 +157,22 @@ static void test_two_parameters(void **state)
     }
     assert_true(corner_side[0] && corner_side[1]);
     trike_boundary_free(&b);
+    /* a boundary at constant p1 (found by review: seeds were looked for along p1 = const only,
+       and a Newton step cut short where a real pair turns complex passed for a root at P = 5):
+       with M.2.2 as the other parameter the boundary is P = 9 whatever M.2.2, in either order */
+    for (int order = 0; order < 2; order++) {
+        trike_design_param q[2] = {{"C.0.1.1", 0.0, 100.0, 1}, {"M.2.2", 1.0, 2.0, 1}};
+        if (order) {
+            const trike_design_param t = q[0];
+            q[0] = q[1];
+            q[1] = t;
+        }
+        assert_int_equal(trike_boundary_run(m, q, 2, &o, &b, &d), TRIKE_OK);
+        assert_int_equal(b.ncurves, 1);
+        for (int i = 0; i < b.curve[0].npts; i++)
+            relclose(b.curve[0].pt[i][order ? 1 : 0], 9.0, 1e-9, "the boundary P = 9");
+        trike_boundary_free(&b);
+    }
     trike_model_free(m);
 }
 

@@ -735,9 +735,10 @@ static void test_with_param(void **state)
     trike_diag d;
     assert_int_equal(trike_model_read_default(NULL, 0, &m, &d), TRIKE_OK);
     static const char *const bad[] = {"nokey", "steering.bending.stiffness", "camber_control.gain_roll",
-                                      "wheels.middle.x", "mass"};
-    const double bv[] = {1, 1, 1, 1, -5};
-    for (int i = 0; i < 5; i++) {
+                                      "wheels.middle.x", "mass", "steering..trail", "steering.trail.",
+                                      "wheels.front.suspension.stiffness.junk", ".mass"};
+    const double bv[] = {1, 1, 1, 1, -5, 1, 1, 1, 1};
+    for (int i = 0; i < 9; i++) {
         assert_int_equal(trike_model_with_param(m, bad[i], bv[i], &out, &d), TRIKE_EMODEL);
         assert_null(out);
         assert_true(d.message[0] != '\0');
@@ -745,8 +746,10 @@ static void test_with_param(void **state)
     assert_int_equal(trike_model_with_param(m, "mass", NAN, &out, &d), TRIKE_EDOMAIN);
     trike_model_free(m);
     assert_int_equal(trike_model_read_file(TRIKE_TEST_DATA "/bicycle-benchmark.yaml", NULL, 0, &m, &d), TRIKE_OK);
-    static const char *const gbad[] = {"K.1.2", "K.1.1.2", "M.3.1", "X.1.1", "M.1.1.1.1", "K.9.1.1"};
-    for (int i = 0; i < 6; i++) {
+    static const char *const gbad[] = {"K.1.2", "K.1.1.2", "M.3.1", "X.1.1", "M.1.1.1.1", "K.9.1.1",
+                                       /* other spellings of an entry are not keys (review) */
+                                       "C..1.1.2", "C.1.01.2", "C.+1.1.2", "C.1.1.2."};
+    for (int i = 0; i < 10; i++) {
         assert_int_equal(trike_model_with_param(m, gbad[i], 1.0, &out, &d), TRIKE_EMODEL);
         assert_non_null(strstr(d.message, gbad[i]));
     }

@@ -25,8 +25,24 @@ int cli_parse_param(const char *s, int need_range, trike_design_param *p)
         return cli_fail("--param '%s': expected KEY=LO:HI (two numbers)", s);
     if (!(p->lo < p->hi))
         return cli_fail("--param '%s': LO must be below HI", s);
+    if (!isfinite(p->hi - p->lo))
+        return cli_fail("--param '%s': the range is wider than a double holds", s);
     p->has_range = 1;
     return -1;
+}
+
+/* one end of a window: a speed with its unit, or without one (then *unitless) */
+static int window_end(const char *s, size_t n, double *u, int *unitless)
+{
+    char buf[128];
+    if (n == 0 || n >= sizeof buf)
+        return -1;
+    memcpy(buf, s, n);
+    buf[n] = '\0';
+    char *end;
+    strtod(buf, &end);
+    *unitless = *end == '\0';
+    return cli_parse_speed(buf, u) == TRIKE_OK ? 0 : -1;
 }
 
 int cli_window(const cli_opts *o, const trike_model *model, double *umin, double *umax, int *n)
@@ -36,34 +52,40 @@ int cli_window(const cli_opts *o, const trike_model *model, double *umin, double
     *umin = has && unom > 0 ? 0.5 * unom : 1.0;
     *umax = has && unom > 0 ? 2.0 * unom : 20.0;
     if (o->speed) {
-        char buf[256], *parts[3];
-        int np = 0;
-        if (strlen(o->speed) >= sizeof buf)
-            return cli_fail("--speed '%.40s...': too long", o->speed);
-        snprintf(buf, sizeof buf, "%s", o->speed);
-        char *save = NULL;
-        for (char *t = strtok_r(buf, ":", &save); t && np < 3; t = strtok_r(NULL, ":", &save))
-            parts[np++] = t;
+        /* A:B or A:B:N, each part non-empty; a unit on one end only is the window's (as for
+           ranges: 10km/h:60 and 10:60km/h are both 10 to 60 km/h) */
+        const char *s = o->speed, *c1 = strchr(s, ':'), *c2 = c1 ? strchr(c1 + 1, ':') : NULL;
+        const char *bad = "--speed '%s': expected a window A:B or A:B:N (8:20, 10km/h:60km/h:200)";
         double a, b;
-        if (np < 2 || strtok_r(NULL, ":", &save) || cli_parse_speed(parts[0], &a) || cli_parse_speed(parts[1], &b))
-            return cli_fail("--speed '%s': expected a window A:B or A:B:N (8:20, 10km/h:60km/h:200)", o->speed);
-        /* a unit on one end only is the window's (as for ranges) */
-        const char *ua = parts[0] + strspn(parts[0], "0123456789.eE+- "),
-                   *ub = parts[1] + strspn(parts[1], "0123456789.eE+- ");
-        if (!*ua && *ub && cli_parse_speed(parts[0], &a) == 0) {
-            char withu[128];
-            snprintf(withu, sizeof withu, "%s%s", parts[0], ub);
-            cli_parse_speed(withu, &a);
+        int ua, ub;
+        if (!c1 || (c2 && strchr(c2 + 1, ':')) || window_end(s, (size_t)(c1 - s), &a, &ua) ||
+            window_end(c1 + 1, c2 ? (size_t)(c2 - c1 - 1) : strlen(c1 + 1), &b, &ub))
+            return cli_fail(bad, o->speed);
+        if (ua != ub) { /* the unit written once, read on the other end too */
+            char buf[160];
+            const char *unit_end = ua ? c1 + 1 : s;
+            const size_t ul = ua ? (c2 ? (size_t)(c2 - c1 - 1) : strlen(c1 + 1)) : (size_t)(c1 - s);
+            char *e;
+            char tmp[128];
+            snprintf(tmp, sizeof tmp, "%.*s", (int)ul, unit_end);
+            strtod(tmp, &e); /* e: the unit */
+            const char *num = ua ? s : c1 + 1;
+            const size_t nl = ua ? (size_t)(c1 - s) : (c2 ? (size_t)(c2 - c1 - 1) : strlen(c1 + 1));
+            snprintf(buf, sizeof buf, "%.*s%s", (int)nl, num, e);
+            if (cli_parse_speed(buf, ua ? &a : &b) != TRIKE_OK)
+                return cli_fail(bad, o->speed);
         }
-        if (np == 3) {
+        if (c2) {
             char *end;
-            const long k = strtol(parts[2], &end, 10);
-            if (*end || k < 2 || k > 100000)
-                return cli_fail("--speed '%s': N must be 2..100000", o->speed);
+            const long k = strtol(c2 + 1, &end, 10);
+            if (!c2[1] || *end || k < 2 || k > 2000)
+                return cli_fail("--speed '%s': N (the speeds of each sweep of the window) must be 2..2000", o->speed);
             *n = (int)k;
         }
         if (!(a >= 0.0 && b > a) || !isfinite(b))
             return cli_fail("--speed '%s': the window needs 0 <= A < B", o->speed);
+        if (b - a < 1e-9 * b)
+            return cli_fail("--speed '%s': the window is narrower than 1e-9 of its speeds", o->speed);
         *umin = a;
         *umax = b;
     }

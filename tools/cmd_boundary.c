@@ -14,7 +14,8 @@ static const char usage[] =
     "points where an oscillatory and a real critical speed meet, and crossings of two modes'\n"
     "curves. Two: the boundary of the region stable over the whole speed window, in the plane of\n"
     "the two. --speed: the window (default half to twice the nominal speed), N the speeds of each\n"
-    "seeding sweep (100); --seeds N: values of each parameter seeded by a sweep (11).\n";
+    "seeding sweep (100, at most 2000); --seeds N: values of each parameter seeded by a sweep (11;\n"
+    "2..101, 31 with two parameters).\n";
 
 int cmd_boundary(int argc, char **argv)
 {
@@ -35,9 +36,10 @@ int cmd_boundary(int argc, char **argv)
         }
         if (!strcmp(argv[i], "--seeds") && i + 1 < argc) {
             char *end;
-            seeds = (int)strtol(argv[++i], &end, 10);
-            if (*end || seeds < 2 || seeds > 1001)
-                return cli_fail("--seeds '%s': expected 2..1001", argv[i]);
+            const long v = strtol(argv[++i], &end, 10);
+            if (end == argv[i] || *end || v < 2 || v > 101)
+                return cli_fail("--seeds '%s': expected 2..101", argv[i]);
+            seeds = (int)v;
             continue;
         }
         args[k++] = argv[i];
@@ -51,6 +53,8 @@ int cmd_boundary(int argc, char **argv)
         return cli_fail("boundary: give --param KEY=LO:HI (see trike boundary --help)");
     if (npar == 2 && !strcmp(par[0].key, par[1].key))
         return cli_fail("boundary: the two parameters are the same key '%s'", par[0].key);
+    if (npar == 2 && seeds > 31) /* each seed of two parameters is a sweep of the window: seeds^2 */
+        return cli_fail("--seeds %d: at most 31 with two parameters (a sweep at each of seeds^2 points)", seeds);
     trike_model *model = NULL;
     if ((code = cli_load_model(&o, &model)) >= 0)
         return code;

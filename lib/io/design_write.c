@@ -333,10 +333,16 @@ int trike_io_write_tune(const trike_tune *t, trike_format fmt, FILE *fp)
     char req[96];
     require_text(&t->req, req, sizeof req);
     if (!csv) {
-        fprintf(fp, "%srequirement %s over speeds %.10g..%.10g m/s: nominal model %s (margin %.6g 1/s, largest at "
-                "%.10g m/s, %s)\n\n",
-                fmt == TRIKE_FORMAT_MD ? "## " : "", req, t->umin, t->umax,
-                t->nominal_margin < 0 ? "meets it" : "FAILS it", t->nominal_margin, t->nominal_speed, t->nominal_mode);
+        if (isfinite(t->nominal_margin))
+            fprintf(fp, "%srequirement %s over speeds %.10g..%.10g m/s: nominal model %s (margin %.6g 1/s, largest "
+                    "at %.10g m/s, %s)\n\n",
+                    fmt == TRIKE_FORMAT_MD ? "## " : "", req, t->umin, t->umax,
+                    t->nominal_margin < 0 ? "meets it" : "FAILS it", t->nominal_margin, t->nominal_speed,
+                    t->nominal_mode);
+        else /* every eigenvalue at rounding level: nothing the requirement counts */
+            fprintf(fp, "%srequirement %s over speeds %.10g..%.10g m/s: no mode counted at the nominal values (every "
+                    "eigenvalue is at rounding level: an integrator's)\n\n",
+                    fmt == TRIKE_FORMAT_MD ? "## " : "", req, t->umin, t->umax);
         if (t->nominal_margin >= 0)
             return ferror(fp) ? TRIKE_EIO : TRIKE_OK;
     }

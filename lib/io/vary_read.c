@@ -212,7 +212,7 @@ int trike_io_read_vary(const char *path, trike_vary *out, trike_diag *diag)
         out->npts = np;
     for (int i = 0; rc == TRIKE_OK && i < np; i++)
         rc = read_point(&y, out, fy_node_sequence_get_by_index(pts, i), &out->pt[i]);
-    out->first = np ? out->pt[0].index : 0;
+    out->first = out->npts ? out->pt[0].index : 0;
     struct fy_node *pn = rc == TRIKE_OK ? trike_yaml_get(y.root, "provenance", NULL) : NULL;
     if (pn) rc = read_prov(&y, pn, &out->prov);
     trike_yaml_close(&y);

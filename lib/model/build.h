@@ -83,6 +83,9 @@ typedef struct trike_model_param_ops {
     int (*with)(const trike_model *md, const char *key, double value, trike_model **out, trike_diag *diag);
 } trike_model_param_ops;
 void trike_model_set_param_ops(trike_model *md, const trike_model_param_ops *ops);
+/* A parameter key's dotted parts into part[0..max) (buf holds them): their count, or -1 for an
+ * empty part ("a..b", "a.", ".a"), more than max parts or a key longer than size. */
+int trike_key_split(const char *key, char *buf, size_t size, char **part, int max);
 void trike_model_set_source(trike_model *md, const char *source);
 
 /* The parameter a builder's error is about ("wheels.front.x"; "" the whole model). */

@@ -40,33 +40,52 @@ static unsigned long long mix(unsigned long long h, const char *key, double v)
     return h;
 }
 
-/* a whole integer of the key's dotted parts */
+/* a whole integer of the key's dotted parts, written as one: no sign but a leading '-', no
+   leading zero ("01", "+1" would be other keys for the same entry) */
 static int part_int(const char *s, long lo, long hi, long *out)
 {
     char *end;
+    const char *d = s[0] == '-' ? s + 1 : s;
+    if (!(d[0] >= '1' && d[0] <= '9') && strcmp(d, "0"))
+        return 0;
     errno = 0;
     const long v = strtol(s, &end, 10);
-    if (end == s || *end || errno || v < lo || v > hi)
+    if (end == s || *end || errno || v < lo || v > hi || !strcmp(s, "-0"))
         return 0;
     *out = v;
     return 1;
+}
+
+int trike_key_split(const char *key, char *buf, size_t size, char **part, int max)
+{
+    if (strlen(key) >= size)
+        return -1;
+    memcpy(buf, key, strlen(key) + 1);
+    int np = 0;
+    for (char *s = buf;;) {
+        char *dot = strchr(s, '.');
+        if (dot)
+            *dot = '\0';
+        if (!*s || np == max) /* an empty part ("a..b", "a.") or too many */
+            return -1;
+        part[np++] = s;
+        if (!dot)
+            return np;
+        s = dot + 1;
+    }
 }
 
 /* the entry a generic model's key names: matrix slot, power, row, column (0-based) */
 static int entry_of(const trike_model *md, const char *key, int *slot, int *power, int *r, int *c, trike_diag *diag)
 {
     char buf[128], *part[5];
-    int np = 0;
-    if (strlen(key) >= sizeof buf)
-        return fail(diag, md, TRIKE_EMODEL, "parameter '%.100s': the model has no such key", key);
-    snprintf(buf, sizeof buf, "%s", key);
-    char *save = NULL;
-    for (char *t = strtok_r(buf, ".", &save); t && np < 5; t = strtok_r(NULL, ".", &save))
-        part[np++] = t;
+    const int np = trike_key_split(key, buf, sizeof buf, part, 5);
     int k = -1;
     for (int i = 0; np >= 1 && i < md->nmat; i++)
         if (md->matname[i] && !strcmp(part[0], md->matname[i]))
             k = i;
+    if (np < 0)
+        return fail(diag, md, TRIKE_EMODEL, "parameter '%.100s': the model has no such key", key);
     if (k < 0 || np < 3 || np > 4)
         return fail(diag, md, TRIKE_EMODEL,
                     "parameter '%.100s': a generic model's parameters are its matrix entries (M.1.2; a speed "

@@ -62,6 +62,9 @@ static int eig_eval(tracer *tr, double X, double Y, trace_pt *p)
     p->lam = tr->sp.md.mode[i].eigenvalue;
     p->osc = tr->sp.md.mode[i].oscillatory;
     p->H = creal(p->lam);
+    p->scale = 0.0;
+    for (int m = 0; m < tr->sp.md.count; m++)
+        p->scale = fmax(p->scale, cabs(tr->sp.md.mode[m].eigenvalue));
     p->dlX = dldp * tr->span[0];
     p->dlY = dldu * tr->span[1];
     p->gX = creal(p->dlX);
@@ -372,7 +375,7 @@ static int check_opts(const trike_design_param *params, int np, const trike_boun
         o->threads < 0)
         return TRIKE_EINVAL;
     for (int k = 0; k < np; k++)
-        if (!params[k].key[0] || !(params[k].lo < params[k].hi) || !isfinite(params[k].lo) || !isfinite(params[k].hi))
+        if (!params[k].key[0] || !(params[k].lo < params[k].hi) || !isfinite(params[k].hi - params[k].lo))
             return TRIKE_EINVAL;
     return np == 2 && !strcmp(params[0].key, params[1].key) ? TRIKE_EINVAL : TRIKE_OK;
 }

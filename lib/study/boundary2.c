@@ -34,6 +34,7 @@ static int margin_eval(tracer *tr, double X, double Y, trace_pt *p)
     p->dlX = p->dlY = 0;
     p->osc = 0;
     p->gap = INFINITY;
+    p->scale = m.scale;
     return TRIKE_OK;
 }
 
@@ -42,12 +43,13 @@ typedef struct {
     int used;
 } seed2;
 
-/* F's sign changes along the grid's lines X_j, each solved on its line (Newton, else bisection) */
+/* F's sign changes between neighbours along the grid's lines X_j and Y_i, each solved on its
+   line (Newton, else bisection) */
 static int seeds_of(tracer *tr, seed2 **out, int *nout)
 {
     const int m = tr->nseeds;
     double *F = malloc((size_t)m * m * sizeof *F);
-    seed2 *s = malloc((size_t)m * m * sizeof *s);
+    seed2 *s = malloc(2 * (size_t)m * m * sizeof *s);
     int rc = F && s ? TRIKE_OK : TRIKE_ENOMEM, n = 0;
     for (int j = 0; rc == TRIKE_OK && j < m; j++)
         for (int i = 0; rc == TRIKE_OK && i < m; i++) {
@@ -55,25 +57,30 @@ static int seeds_of(tracer *tr, seed2 **out, int *nout)
             rc = margin_eval(tr, (double)j / (m - 1), (double)i / (m - 1), &p);
             F[j * m + i] = p.H;
         }
-    for (int j = 0; rc == TRIKE_OK && j < m; j++)
-        for (int i = 0; rc == TRIKE_OK && i + 1 < m; i++) {
-            double a = (double)i / (m - 1), b = (double)(i + 1) / (m - 1), fa = F[j * m + i];
-            if ((fa >= 0) == (F[j * m + i + 1] >= 0))
-                continue;
-            const double X = (double)j / (m - 1);
-            trace_pt q;
-            if (trace_solve_on_line(tr, 0, X, 0.5 * (a + b), &q) == TRIKE_OK && q.Y >= a && q.Y <= b) {
-                s[n++] = (seed2){X, q.Y, 0};
-                continue;
-            }
-            for (int it = 0; it < 60 && rc == TRIKE_OK && b - a > trace_tol(tr, 1, a); it++) {
-                const double c = 0.5 * (a + b);
-                if ((rc = margin_eval(tr, X, c, &q)) == TRIKE_OK) {
-                    if ((q.H >= 0) == (fa >= 0)) a = c; else b = c;
+    for (int axis = 0; axis < 2; axis++) /* 0: along Y on X_j; 1: along X on Y_j */
+        for (int j = 0; rc == TRIKE_OK && j < m; j++)
+            for (int i = 0; rc == TRIKE_OK && i + 1 < m; i++) {
+                const double fa = axis ? F[i * m + j] : F[j * m + i], fb = axis ? F[(i + 1) * m + j] : F[j * m + i + 1];
+                if ((fa >= 0) == (fb >= 0))
+                    continue;
+                double a = (double)i / (m - 1), b = (double)(i + 1) / (m - 1);
+                const double line = (double)j / (m - 1);
+                trace_pt q;
+                const double X = axis ? 0.5 * (a + b) : line, Y = axis ? line : 0.5 * (a + b);
+                /* on X_j (axis 0) Y is solved (fix X: 0), on Y_j X is (fix Y: 1) */
+                if (trace_solve_on_line(tr, axis, X, Y, &q) == TRIKE_OK && (axis ? q.X : q.Y) >= a &&
+                    (axis ? q.X : q.Y) <= b) {
+                    s[n++] = axis ? (seed2){q.X, line, 0} : (seed2){line, q.Y, 0};
+                    continue;
                 }
+                for (int it = 0; it < 60 && rc == TRIKE_OK && b - a > trace_tol(tr, axis ? 0 : 1, a); it++) {
+                    const double c = 0.5 * (a + b);
+                    if ((rc = margin_eval(tr, axis ? c : line, axis ? line : c, &q)) == TRIKE_OK) {
+                        if ((q.H >= 0) == (fa >= 0)) a = c; else b = c;
+                    }
+                }
+                s[n++] = axis ? (seed2){0.5 * (a + b), line, 0} : (seed2){line, 0.5 * (a + b), 0};
             }
-            s[n++] = (seed2){X, 0.5 * (a + b), 0};
-        }
     free(F);
     if (rc != TRIKE_OK) {
         free(s);
@@ -111,7 +118,7 @@ int study_boundary2(const trike_model *model, const trike_design_param *params, 
                     trike_boundary *out, trike_diag *diag)
 {
     static const trike_require stable = {TRIKE_REQUIRE_STABLE, 0.0, ""};
-    tracer tr = {.diag = diag, .req = &stable, .eval = margin_eval};
+    tracer tr = {.diag = diag, .req = &stable, .eval = margin_eval, .grid_y = 1};
     for (int k = 0; k < 2; k++) {
         tr.lo[k] = params[k].lo;
         tr.span[k] = params[k].hi - params[k].lo;

@@ -189,6 +189,8 @@ int study_margin_eval(study_point *sp, const double *p, const trike_require *req
     if (rc != TRIKE_OK)
         return rc;
     const int i = study_point_nearest(sp, out->lam, NULL);
+    for (int m = 0; m < sp->md.count; m++)
+        out->scale = fmax(out->scale, cabs(sp->md.mode[m].eigenvalue));
     if (req->kind == TRIKE_REQUIRE_ZETA_MODE)
         snprintf(out->mode, sizeof out->mode, "%s", req->mode);
     if (want_grad) {

@@ -15,6 +15,7 @@ typedef struct study_margin {
     double complex lam;  /* the eigenvalue there (Im >= 0) */
     char mode[48];       /* its label */
     double grad[STUDY_MAX_KEYS]; /* dG/dp_k (want_grad) */
+    double scale;        /* the largest eigenvalue's modulus at the maximiser */
 } study_margin;
 
 /* g of an eigenvalue, and dg from d lambda */

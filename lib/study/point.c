@@ -5,6 +5,7 @@
  * (trike_eig_sensitivity), with dA/du the Richardson-extrapolated central difference of A at
  * u +- h, u +- h/2 (h = 1e-3 max(|u|, 1); error O(h^4), as trike_param_deriv's in p). */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "study/point.h"
@@ -73,6 +74,17 @@ static int model_at(study_point *sp, const double *p, trike_diag *diag)
         rc = trike_model_with_param(m, sp->key[k], p[k], &next, diag);
         trike_model_free(m);
         m = next;
+    }
+    if (rc == TRIKE_OK && trike_model_nstates(m) != sp->n) { /* a lag or a column taken away, say */
+        if (diag) {
+            memset(diag, 0, sizeof *diag);
+            snprintf(diag->file, sizeof diag->file, "%s", trike_model_source(sp->base));
+            snprintf(diag->message, sizeof diag->message,
+                     "parameter '%.100s' = %.17g changes the model's states (%d, not %d): a study keeps them "
+                     "(a relaxation length or a column stiffness of 0 removes one)",
+                     sp->key[sp->nkeys - 1], p[sp->nkeys - 1], trike_model_nstates(m), sp->n);
+        }
+        rc = TRIKE_EMODEL;
     }
     if (rc == TRIKE_OK) rc = trike_eval_alloc(m, &sp->ev);
     if (rc != TRIKE_OK) {

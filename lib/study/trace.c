@@ -42,6 +42,14 @@ double trace_tol(const tracer *tr, int k, double x)
     return tr->rtol * fmax(fabs(v), 1e-3 * tr->span[k]) / tr->span[k];
 }
 
+/* a converged Newton iterate is a root: the next step would be as small, and H is small
+   against the eigenvalues' scale (an iteration stopped short at a kink of H, where its gradient
+   is unbounded, as where a real pair turns complex, is neither) */
+static int root_ok(const trace_pt *p, double g, double tol)
+{
+    return fabs(p->H) <= 10.0 * g * tol && fabs(p->H) <= 1e-7 * p->scale + 1e-300;
+}
+
 int trace_solve_on_line(tracer *tr, int fix, double X, double Y, trace_pt *p)
 {
     for (int it = 0; it < 30; it++) {
@@ -53,8 +61,14 @@ int trace_solve_on_line(tracer *tr, int fix, double X, double Y, trace_pt *p)
             return TRIKE_ENOCONV;
         const double d = -p->H / g;
         if (fix == 0) Y += d; else X += d;
-        if (fabs(d) <= trace_tol(tr, fix == 0 ? 1 : 0, fix == 0 ? Y : X))
-            return tr->eval(tr, X, Y, p);
+        if (fabs(d) <= trace_tol(tr, fix == 0 ? 1 : 0, fix == 0 ? Y : X)) {
+            /* converged where H is 0: the next step would be as small (a step cut short by a
+               kink of H, where its gradient jumps, is not a root) */
+            if ((rc = tr->eval(tr, X, Y, p)) != TRIKE_OK)
+                return rc;
+            const double gn = fix == 0 ? p->gY : p->gX;
+            return root_ok(p, fabs(gn), trace_tol(tr, fix == 0 ? 1 : 0, fix == 0 ? Y : X)) ? TRIKE_OK : TRIKE_ENOCONV;
+        }
         if (fabs(d) > 0.5) /* far outside the window */
             return TRIKE_ENOCONV;
     }
@@ -76,8 +90,12 @@ static int correct(tracer *tr, double X0, double Y0, double tX, double tY, trace
         X += dX;
         Y += dY;
         *iters = it + 1;
-        if (fabs(dX) <= trace_tol(tr, 0, X) && fabs(dY) <= trace_tol(tr, 1, Y))
-            return tr->eval(tr, X, Y, p);
+        if (fabs(dX) <= trace_tol(tr, 0, X) && fabs(dY) <= trace_tol(tr, 1, Y)) {
+            if ((rc = tr->eval(tr, X, Y, p)) != TRIKE_OK) /* and H is 0 there (see trace_solve_on_line) */
+                return rc;
+            const double tol = fmax(trace_tol(tr, 0, X), trace_tol(tr, 1, Y));
+            return root_ok(p, hypot(p->gX, p->gY), tol) ? TRIKE_OK : TRIKE_ENOCONV;
+        }
         if (fabs(dX) + fabs(dY) > 1.0)
             return TRIKE_ENOCONV;
     }
@@ -136,32 +154,45 @@ static int locate_fold(tracer *tr, const trace_pt *a, const trace_pt *b)
     return TRIKE_OK;
 }
 
-/* the exact points where the segment a -> b crosses the seed grid's lines X_j (one parameter) */
-static int grid_points(tracer *tr, const trace_pt *a, const trace_pt *b)
+/* the exact points where the segment a -> b crosses the seed grid's lines X_j (axis 0) or
+   Y_j (axis 1), solved on the line */
+static int grid_axis(tracer *tr, const trace_pt *a, const trace_pt *b, int axis)
 {
-    if (tr->nseeds < 2)
-        return TRIKE_OK;
     const double m = tr->nseeds - 1;
-    const double x0 = fmin(a->X, b->X), x1 = fmax(a->X, b->X);
+    const double va = axis ? a->Y : a->X, vb = axis ? b->Y : b->X;
+    const double x0 = fmin(va, vb), x1 = fmax(va, vb);
     const int j0 = (int)ceil(x0 * m), j1 = (int)floor(x1 * m);
     for (int jj = 0; jj <= j1 - j0; jj++) {
-        const int j = a->X < b->X ? j0 + jj : j1 - jj;
+        const int j = va < vb ? j0 + jj : j1 - jj;
         const double xj = j / m;
         if (!(xj > x0 && xj < x1))
             continue;
-        const double w = (xj - a->X) / (b->X - a->X);
+        const double w = (xj - va) / (vb - va);
         trace_pt q;
         q.lam = a->lam + w * (b->lam - a->lam);
-        if (trace_solve_on_line(tr, 0, xj, a->Y + w * (b->Y - a->Y), &q) != TRIKE_OK)
+        const double X = axis ? a->X + w * (b->X - a->X) : xj, Y = axis ? xj : a->Y + w * (b->Y - a->Y);
+        if (trace_solve_on_line(tr, axis, X, Y, &q) != TRIKE_OK)
             continue;
-        if (fabs(q.Y - (a->Y + w * (b->Y - a->Y))) > 2 * fabs(b->Y - a->Y) + 1e-9)
+        const double other = axis ? q.X : q.Y, want = axis ? X : Y, span = axis ? fabs(b->X - a->X) : fabs(b->Y - a->Y);
+        if (fabs(other - want) > 2 * span + 1e-9)
             continue; /* another root of the line */
-        q.X = xj; /* exactly the grid's value */
+        if (axis) q.Y = xj; else q.X = xj; /* exactly the grid's value */
         int rc = trace_push(tr, &q);
         if (rc != TRIKE_OK)
             return rc;
     }
     return TRIKE_OK;
+}
+
+/* the grid's points between a and b: on the lines X_j, and Y_j too for two parameters (in the
+   order the segment meets them is not needed: a point on each line, the curve's own order is
+   kept by the step being short) */
+static int grid_points(tracer *tr, const trace_pt *a, const trace_pt *b)
+{
+    if (tr->nseeds < 2)
+        return TRIKE_OK;
+    int rc = grid_axis(tr, a, b, 0);
+    return rc == TRIKE_OK && tr->grid_y ? grid_axis(tr, a, b, 1) : rc;
 }
 
 /* where the step a -> b leaves the unit square: the side crossed first, and the point on it */

@@ -15,6 +15,7 @@ typedef struct trace_pt {
     double complex lam, dlX, dlY;
     int osc;        /* the eigenvalue is of an oscillatory mode */
     double gap;     /* the distance to the nearest other eigenvalue */
+    double scale;   /* the largest eigenvalue's modulus there (a root has |H| far below it) */
 } trace_pt;
 
 typedef struct tracer tracer;
@@ -29,6 +30,7 @@ struct tracer {
     int nseeds;              /* the grid X_j = j / (nseeds - 1) where exact points are added */
     int oscillatory;         /* of the curve being traced (one parameter) */
     int folds;               /* locate folds (one parameter: where the curve turns in p) */
+    int grid_y;              /* exact points on the lines Y_j too (two parameters) */
     trike_diag *diag;
     /* two parameters: the margin's speed grid */
     const trike_require *req;

@@ -86,10 +86,21 @@ typedef struct {
     trike_diag *diag;
 } search;
 
-/* G at p: TRIKE_OK, or TRIKE_EMODEL where the model refuses p (outside its domain) */
+/* G at p: TRIKE_OK, or TRIKE_EMODEL where the model refuses p (outside its domain). Where the
+   mode a zeta(MODE) requirement names is not found any more, the requirement cannot hold: G is
+   +inf there (the interval ends where the mode is lost) */
 static int margin_at(search *s, double p, study_margin *m, int full)
 {
-    return study_margin_eval(&s->sp, &p, s->req, s->us, s->ns, full, full, m, s->diag);
+    int rc = study_margin_eval(&s->sp, &p, s->req, s->us, s->ns, full, full, m, s->diag);
+    if (rc == TRIKE_EINVAL && s->req->kind == TRIKE_REQUIRE_ZETA_MODE) {
+        memset(m, 0, sizeof *m);
+        m->G = INFINITY;
+        m->u = NAN;
+        snprintf(m->mode, sizeof m->mode, "%s", s->req->mode);
+        m->grad[0] = NAN;
+        return TRIKE_OK;
+    }
+    return rc;
 }
 
 /* Brent's root of G between a (G < 0) and b (G >= 0) */
@@ -141,20 +152,34 @@ static int brent(search *s, double a, double fa, double b, double fb, double *ro
     return TRIKE_OK;
 }
 
-/* the edge of the model's domain between ok (accepted) and bad (refused), to rtol */
-static int domain_edge(search *s, double ok, double bad, double *edge)
+/* the parameter's value is one the model accepts (built, with its states): no eigenvalues */
+static int valid_at(search *s, double p)
 {
-    study_margin m;
-    if (ok * bad < 0.0) { /* a sign change: the edge is 0 when 0 is accepted and just below refused */
-        const double tiny = s->rtol * fmax(fabs(ok), 1e-300) * (bad < 0 ? -1.0 : 1.0);
-        if (margin_at(s, 0.0, &m, 0) == TRIKE_OK && margin_at(s, tiny, &m, 0) == TRIKE_EMODEL) {
-            *edge = 0.0;
+    trike_model *m = NULL;
+    trike_diag d;
+    int rc = trike_model_with_param(s->sp.base, s->sp.key[0], p, &m, &d);
+    if (rc == TRIKE_OK && trike_model_nstates(m) != s->sp.n)
+        rc = TRIKE_EMODEL;
+    trike_model_free(m);
+    return rc;
+}
+
+/* the edge of the model's domain between ok (accepted) and bad (refused), to rtol; 0 itself
+   where the domain ends at 0 (a damping >= 0, a relaxation length > 0: 6.6e-63 was printed) */
+static int domain_edge(search *s, double ok, double bad, double scale, double *edge, double *probe)
+{
+    if (ok * bad <= 0.0 && valid_at(s, -ok * 1e-12) != TRIKE_OK) {
+        /* the edge is 0, within 1e-12 of the scale: itself accepted (a damping of 0) or not (a
+           mass of 0), the requirement then checked at the nearest value kept */
+        *edge = *probe = 0.0;
+        if (valid_at(s, 0.0) != TRIKE_OK)
+            *probe = ok > 0 ? 1e-12 * scale : -1e-12 * scale;
+        if (valid_at(s, *probe) == TRIKE_OK)
             return TRIKE_OK;
-        }
     }
-    for (int it = 0; it < 200 && fabs(bad - ok) > s->rtol * fmax(fabs(ok), 1e-300); it++) {
+    for (int it = 0; it < 200 && fabs(bad - ok) > s->rtol * fmax(fabs(ok), 1e-12 * scale); it++) {
         const double mid = 0.5 * (ok + bad);
-        const int rc = margin_at(s, mid, &m, 0);
+        const int rc = valid_at(s, mid);
         if (rc == TRIKE_OK)
             ok = mid;
         else if (rc == TRIKE_EMODEL)
@@ -162,7 +187,7 @@ static int domain_edge(search *s, double ok, double bad, double *edge)
         else
             return rc;
     }
-    *edge = ok;
+    *edge = *probe = ok;
     return TRIKE_OK;
 }
 
@@ -184,17 +209,17 @@ static int search_side(search *s, const trike_design_param *par, double p0, int 
             q = limit;
         rc = margin_at(s, q, &m, 0);
         if (rc == TRIKE_EMODEL) { /* past the domain's edge: the edge, unless G rises to 0 before it */
-            double edge;
-            if ((rc = domain_edge(s, prev, q, &edge)) != TRIKE_OK)
+            double edge, probe;
+            if ((rc = domain_edge(s, prev, q, scale, &edge, &probe)) != TRIKE_OK)
                 return rc;
-            if ((rc = margin_at(s, edge, &m, 0)) != TRIKE_OK)
+            if ((rc = margin_at(s, probe, &m, 0)) != TRIKE_OK)
                 return rc;
             if (m.G < 0) {
                 out->value = edge;
                 out->limit = TRIKE_TUNE_DOMAIN;
                 return TRIKE_OK;
             }
-            q = edge;
+            q = probe;
         }
         if (rc == TRIKE_OK && m.G >= 0) {
             if ((rc = brent(s, prev, fprev, q, m.G, &root)) != TRIKE_OK)

@@ -68,15 +68,7 @@ static int fail(trike_diag *diag, const char *why, const char *key)
 static double *tw_field(trike_three_wheeler *p, const char *key, trike_diag *diag)
 {
     char buf[128], *part[4];
-    int np = 0;
-    if (strlen(key) >= sizeof buf) {
-        fail(diag, "the model has no such key", key);
-        return NULL;
-    }
-    snprintf(buf, sizeof buf, "%s", key);
-    char *save = NULL;
-    for (char *t = strtok_r(buf, ".", &save); t && np < 4; t = strtok_r(NULL, ".", &save))
-        part[np++] = t;
+    const int np = trike_key_split(key, buf, sizeof buf, part, 4);
     double *f = NULL;
     const char *why = "the model has no such key";
     if (np == 1) {
