@@ -407,6 +407,27 @@ static int indented(const char *t, size_t len, size_t at, size_t end, size_t key
     return 1;
 }
 
+/* room for one more lift, and the modified copy of the text made at the first (the caller's
+   text need not end in a NUL) */
+static int room(const char *t, size_t len, char **mod, trike_yaml_lift **lifts, size_t n, size_t *cap)
+{
+    if (!*mod) {
+        if (!(*mod = malloc(len + 1)))
+            return TRIKE_ENOMEM;
+        memcpy(*mod, t, len);
+        (*mod)[len] = '\0';
+    }
+    if (n == *cap) {
+        const size_t nc = *cap ? 2 * *cap : 8;
+        trike_yaml_lift *l = realloc(*lifts, nc * sizeof *l);
+        if (!l)
+            return TRIKE_ENOMEM;
+        *lifts = l;
+        *cap = nc;
+    }
+    return TRIKE_OK;
+}
+
 int trike_yaml_lift_scan(const char *t, size_t len, char **mod, trike_yaml_lift **lifts, size_t *n)
 {
     *mod = NULL;
@@ -481,20 +502,8 @@ int trike_yaml_lift_scan(const char *t, size_t len, char **mod, trike_yaml_lift 
         if (ch == '-' && prev == ':' && k.ok && ((k.top && k.matrix) || (!k.top && top_matrix && k.power)) &&
             key_pos < ls && skip_line(t, len, ls) == i && (end = block_at(t, len, i, k.indent, &m, &vals)) != 0 &&
             end - i >= TRIKE_YAML_LIFT_MIN) {
-            if (!*mod && !(*mod = malloc(len + 1)))
+            if (room(t, len, mod, lifts, *n, &cap) != TRIKE_OK)
                 goto nomem;
-            if (*n == cap) {
-                size_t nc = cap ? 2 * cap : 8;
-                trike_yaml_lift *l = realloc(*lifts, nc * sizeof *l);
-                if (!l)
-                    goto nomem;
-                *lifts = l;
-                cap = nc;
-            }
-            if (*n == 0) {
-                memcpy(*mod, t, len);
-                (*mod)[len] = '\0';
-            }
             const size_t q = skip_line(t, len, i + 1); /* the first row's start */
             /* rows indented below the key: one quoted string over them (their lines keep their
                indentation, so it is a valid multi-line scalar, which libfyaml reads faster
@@ -524,20 +533,8 @@ int trike_yaml_lift_scan(const char *t, size_t len, char **mod, trike_yaml_lift 
         if (ch == '[' && prev == ':' && start && k.ok && ((k.top && k.matrix) || (!k.top && top_matrix && k.power)) &&
             (end = matrix_at(t, len, i, &m, &vals)) != 0 && end - i >= TRIKE_YAML_LIFT_MIN &&
             indented(t, len, i, end, key_pos, k.indent)) {
-            if (!*mod && !(*mod = malloc(len + 1)))
+            if (room(t, len, mod, lifts, *n, &cap) != TRIKE_OK)
                 goto nomem;
-            if (*n == cap) {
-                size_t nc = cap ? 2 * cap : 8;
-                trike_yaml_lift *l = realloc(*lifts, nc * sizeof *l);
-                if (!l)
-                    goto nomem;
-                *lifts = l;
-                cap = nc;
-            }
-            if (*n == 0) { /* the caller's text need not end in a NUL */
-                memcpy(*mod, t, len);
-                (*mod)[len] = '\0';
-            }
             m.at = i;
             m.end = end;
             m.v = vals.v; /* the entries, read once, kept at their size */

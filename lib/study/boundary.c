@@ -201,35 +201,6 @@ static void mark_used(const tracer *tr, seeds *ss)
                 ss->s[k].used = 1;
 }
 
-/* the curve just traced into out (physical units) */
-static int keep_curve(tracer *tr, const seed *s, const trike_boundary_end *end, trike_boundary *out)
-{
-    trike_boundary_curve *nc = realloc(out->curve, (size_t)(out->ncurves + 1) * sizeof *nc);
-    if (!nc)
-        return TRIKE_ENOMEM;
-    out->curve = nc;
-    trike_boundary_curve *c = &nc[out->ncurves];
-    memset(c, 0, sizeof *c);
-    c->pt = malloc((size_t)tr->npts * sizeof *c->pt);
-    if (!c->pt)
-        return TRIKE_ENOMEM;
-    out->ncurves++;
-    snprintf(c->mode, sizeof c->mode, "%s", s->label);
-    c->oscillatory = tr->oscillatory;
-    c->npts = tr->npts;
-    for (int i = 0; i < tr->npts; i++) {
-        c->pt[i][0] = tr->lo[0] + tr->pt[i][0] * tr->span[0];
-        c->pt[i][1] = tr->lo[1] + tr->pt[i][1] * tr->span[1];
-        if (tr->pt[i][0] == 0.0 || tr->pt[i][0] == 1.0) /* the range's ends exactly */
-            c->pt[i][0] = tr->pt[i][0] == 0.0 ? tr->lo[0] : tr->lo[0] + tr->span[0];
-        if (tr->pt[i][1] == 0.0 || tr->pt[i][1] == 1.0)
-            c->pt[i][1] = tr->pt[i][1] == 0.0 ? tr->lo[1] : tr->lo[1] + tr->span[1];
-    }
-    c->end[0] = end[0];
-    c->end[1] = end[1];
-    return TRIKE_OK;
-}
-
 /* from each unused seed, a curve; the folds and meetings found on it; each curve's eigenvalues
    into lams[curve] (for the crossings) */
 static int trace_all(tracer *tr, seeds *ss, trike_boundary *out, double complex ***lams)
@@ -262,15 +233,8 @@ static int trace_all(tracer *tr, seeds *ss, trike_boundary *out, double complex 
             if (end[e] != TRIKE_BEND_REAL)
                 continue;
             const double *q = tr->pt[e ? tr->npts - 1 : 0];
-            if (tr->nfolds == tr->fcap) {
-                const int cap = tr->fcap ? 2 * tr->fcap : 8;
-                trike_boundary_fold *nf = realloc(tr->fold, (size_t)cap * sizeof *nf);
-                if (!nf)
-                    return TRIKE_ENOMEM;
-                tr->fold = nf;
-                tr->fcap = cap;
-            }
-            tr->fold[tr->nfolds++] = (trike_boundary_fold){q[0], q[1], out->ncurves, TRIKE_FOLD_MEETING};
+            if ((rc = trace_add_fold(tr, q[0], q[1], out->ncurves, TRIKE_FOLD_MEETING)) != TRIKE_OK)
+                return rc;
         }
         mark_used(tr, ss);
         ss->s[k].used = 1;
@@ -282,7 +246,7 @@ static int trace_all(tracer *tr, seeds *ss, trike_boundary *out, double complex 
         if (!nl[out->ncurves])
             return TRIKE_ENOMEM;
         memcpy(nl[out->ncurves], tr->lam, (size_t)tr->npts * sizeof **nl);
-        if ((rc = keep_curve(tr, &ss->s[k], end, out)) != TRIKE_OK) {
+        if ((rc = trace_keep(tr, ss->s[k].label, tr->oscillatory, end, out)) != TRIKE_OK) {
             free(nl[out->ncurves]);
             return rc;
         }
@@ -410,8 +374,8 @@ int trike_boundary_run(const trike_model *model, const trike_design_param *param
         return rc;
     }
     tracer tr = {.eval = eig_eval, .diag = diag, .folds = 1};
-    tr.lo[0] = params[0].lo, tr.span[0] = params[0].hi - params[0].lo;
-    tr.lo[1] = opts->umin, tr.span[1] = opts->umax - opts->umin;
+    tr.lo[0] = params[0].lo, tr.span[0] = params[0].hi - params[0].lo, tr.hi[0] = params[0].hi;
+    tr.lo[1] = opts->umin, tr.span[1] = opts->umax - opts->umin, tr.hi[1] = opts->umax;
     tr.rtol = opts->rtol > 0 ? opts->rtol : 1e-12;
     tr.max_step = opts->max_step > 0 ? opts->max_step : 0.02;
     tr.nseeds = opts->nseeds ? opts->nseeds : 11;

@@ -91,29 +91,6 @@ static int seeds_of(tracer *tr, seed2 **out, int *nout)
     return TRIKE_OK;
 }
 
-static int keep(tracer *tr, const trike_boundary_end *end, trike_boundary *out)
-{
-    trike_boundary_curve *nc = realloc(out->curve, (size_t)(out->ncurves + 1) * sizeof *nc);
-    if (!nc)
-        return TRIKE_ENOMEM;
-    out->curve = nc;
-    trike_boundary_curve *c = &nc[out->ncurves];
-    memset(c, 0, sizeof *c);
-    if (!(c->pt = malloc((size_t)tr->npts * sizeof *c->pt)))
-        return TRIKE_ENOMEM;
-    out->ncurves++;
-    snprintf(c->mode, sizeof c->mode, "%s", "stable over the speeds");
-    c->npts = tr->npts;
-    for (int i = 0; i < tr->npts; i++)
-        for (int q = 0; q < 2; q++) {
-            const double v = tr->pt[i][q];
-            c->pt[i][q] = v == 0.0 ? tr->lo[q] : v == 1.0 ? tr->lo[q] + tr->span[q] : tr->lo[q] + v * tr->span[q];
-        }
-    c->end[0] = end[0];
-    c->end[1] = end[1];
-    return TRIKE_OK;
-}
-
 int study_boundary2(const trike_model *model, const trike_design_param *params, const trike_boundary_opts *o,
                     trike_boundary *out, trike_diag *diag)
 {
@@ -122,6 +99,7 @@ int study_boundary2(const trike_model *model, const trike_design_param *params, 
     for (int k = 0; k < 2; k++) {
         tr.lo[k] = params[k].lo;
         tr.span[k] = params[k].hi - params[k].lo;
+        tr.hi[k] = params[k].hi;
     }
     tr.rtol = o->rtol > 0 ? o->rtol : 1e-12;
     tr.max_step = o->max_step > 0 ? o->max_step : 0.02;
@@ -142,7 +120,8 @@ int study_boundary2(const trike_model *model, const trike_design_param *params, 
         if ((rc = margin_eval(&tr, s[k].X, s[k].Y, &sd)) != TRIKE_OK)
             break;
         trike_boundary_end end[2];
-        if ((rc = trace_curve(&tr, &sd, end)) != TRIKE_OK || (rc = keep(&tr, end, out)) != TRIKE_OK)
+        if ((rc = trace_curve(&tr, &sd, end)) != TRIKE_OK ||
+            (rc = trace_keep(&tr, "stable over the speeds", 0, end, out)) != TRIKE_OK)
             break;
         for (int q = 0; q < ns; q++) /* the seeds this curve passes through */
             for (int i = 0; !s[q].used && i < tr.npts; i++)

@@ -13,6 +13,7 @@
  * or where ds falls below 1e-10 (stalled).
  */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "study/trace.h"
@@ -113,6 +114,44 @@ static void tangent(const trace_pt *p, double ref_x, double ref_y, double *tX, d
     }
 }
 
+int trace_keep(tracer *tr, const char *mode, int oscillatory, const trike_boundary_end *end, trike_boundary *out)
+{
+    trike_boundary_curve *nc = realloc(out->curve, (size_t)(out->ncurves + 1) * sizeof *nc);
+    if (!nc)
+        return TRIKE_ENOMEM;
+    out->curve = nc;
+    trike_boundary_curve *c = &nc[out->ncurves];
+    memset(c, 0, sizeof *c);
+    if (!(c->pt = malloc((size_t)tr->npts * sizeof *c->pt)))
+        return TRIKE_ENOMEM;
+    out->ncurves++;
+    snprintf(c->mode, sizeof c->mode, "%s", mode);
+    c->oscillatory = oscillatory;
+    c->npts = tr->npts;
+    for (int i = 0; i < tr->npts; i++)
+        for (int q = 0; q < 2; q++) {
+            const double v = tr->pt[i][q];
+            c->pt[i][q] = v == 0.0 ? tr->lo[q] : v == 1.0 ? tr->hi[q] : tr->lo[q] + v * tr->span[q];
+        }
+    c->end[0] = end[0];
+    c->end[1] = end[1];
+    return TRIKE_OK;
+}
+
+int trace_add_fold(tracer *tr, double X, double Y, int curve, trike_boundary_fold_kind kind)
+{
+    if (tr->nfolds == tr->fcap) {
+        const int cap = tr->fcap ? 2 * tr->fcap : 8;
+        trike_boundary_fold *nf = realloc(tr->fold, (size_t)cap * sizeof *nf);
+        if (!nf)
+            return TRIKE_ENOMEM;
+        tr->fold = nf;
+        tr->fcap = cap;
+    }
+    tr->fold[tr->nfolds++] = (trike_boundary_fold){X, Y, curve, kind};
+    return TRIKE_OK;
+}
+
 /* the fold between a and b (H_Y changes sign; one parameter): on the curve parametrised by Y
    (X solved at fixed Y, well posed there: H_X != 0), the root of H_Y in Y by Illinois */
 static int locate_fold(tracer *tr, const trace_pt *a, const trace_pt *b)
@@ -142,16 +181,7 @@ static int locate_fold(tracer *tr, const trace_pt *a, const trace_pt *b)
         }
     }
     const trace_pt *f = fabs(pa.gY) < fabs(pb.gY) ? &pa : &pb;
-    if (tr->nfolds == tr->fcap) {
-        const int cap = tr->fcap ? 2 * tr->fcap : 8;
-        trike_boundary_fold *nf = realloc(tr->fold, (size_t)cap * sizeof *nf);
-        if (!nf)
-            return TRIKE_ENOMEM;
-        tr->fold = nf;
-        tr->fcap = cap;
-    }
-    tr->fold[tr->nfolds++] = (trike_boundary_fold){f->X, f->Y, -1, TRIKE_FOLD};
-    return TRIKE_OK;
+    return trace_add_fold(tr, f->X, f->Y, -1, TRIKE_FOLD);
 }
 
 /* the exact points where the segment a -> b crosses the seed grid's lines X_j (axis 0) or

@@ -26,6 +26,7 @@ struct tracer {
     study_point sp;
     trace_eval_fn eval;
     double lo[2], span[2];   /* X = (x - lo[0]) / span[0], Y likewise */
+    double hi[2];            /* the ranges' ends, exactly (lo + span may round otherwise) */
     double rtol, max_step;
     int nseeds;              /* the grid X_j = j / (nseeds - 1) where exact points are added */
     int oscillatory;         /* of the curve being traced (one parameter) */
@@ -55,6 +56,11 @@ int trace_curve(tracer *tr, const trace_pt *seed, trike_boundary_end end[2]);
 /* The corrector's tolerance on a scaled coordinate (k 0: X, 1: Y) near x: rtol relative to
    the coordinate's value in its own units (or 1e-3 of its span, near 0). */
 double trace_tol(const tracer *tr, int k, double x);
+/* The curve just traced into out in physical units (the window's sides exactly), named mode,
+   with its ends. TRIKE_ENOMEM. */
+int trace_keep(tracer *tr, const char *mode, int oscillatory, const trike_boundary_end *end, trike_boundary *out);
+/* Appends a fold (scaled coordinates) to tr's list. TRIKE_ENOMEM. */
+int trace_add_fold(tracer *tr, double X, double Y, int curve, trike_boundary_fold_kind kind);
 /* Appends a point to tr's curve. */
 int trace_push(tracer *tr, const trace_pt *p);
 
