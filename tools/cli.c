@@ -510,12 +510,23 @@ int cli_open_output(cli_opts *o)
         o->out_tmp[0] = '\0';
         return cli_fail("cannot write '%s': the path is too long", o->out_path);
     }
+    /* the file made and its name registered with the fatal signals held back, so that a signal
+       cannot end the process between the two and leave the file (seen under load in CI) */
+    sigset_t hold, prev;
+    sigemptyset(&hold);
+    sigaddset(&hold, SIGINT);
+    sigaddset(&hold, SIGTERM);
+    sigaddset(&hold, SIGHUP);
+    sigprocmask(SIG_BLOCK, &hold, &prev);
     int fd = mkstemp(o->out_tmp);
+    if (fd >= 0)
+        pending_add(o->out_tmp);
+    const int mk_errno = errno;
+    sigprocmask(SIG_SETMASK, &prev, NULL);
     if (fd < 0) {
         o->out_tmp[0] = '\0';
-        return cli_fail("cannot write '%s': %s", o->out_path, strerror(errno));
+        return cli_fail("cannot write '%s': %s", o->out_path, strerror(mk_errno));
     }
-    pending_add(o->out_tmp);
     /* the new file gets the old one's mode, or the usual 0666 less the umask */
     mode_t um = umask(0);
     umask(um);
