@@ -79,9 +79,11 @@ static size_t number_at(const char *t, size_t len, size_t i, double *x)
     const size_t s = i;
     while (i < len && num_char(t[i]))
         i++;
-    if (i > s && fast_decimal(t, s, i, x))
-        return isfinite(*x) ? i : 0;
     char buf[64], *e;
+    if (i == s || i - s >= sizeof buf) /* a longer token is the node reader's (it caps them) */
+        return 0;
+    if (fast_decimal(t, s, i, x))
+        return isfinite(*x) ? i : 0;
     if (i == s || i - s >= sizeof buf)
         return 0;
     memcpy(buf, t + s, i - s);
@@ -230,7 +232,10 @@ static size_t block_row(const char *t, size_t len, size_t i, dbuf *v, size_t k, 
     *n = 0;
     if (t[i] == '[') {
         for (i++;;) {
+            const size_t from = i;
             i = skip(t, len, i);
+            if (memchr(t + from, '\n', i - from)) /* a row over lines: its indentation is libfyaml's to judge */
+                return 0;
             const size_t s = i;
             double x;
             if (!(i = number_at(t, len, i, &x)))
@@ -240,13 +245,19 @@ static size_t block_row(const char *t, size_t len, size_t i, dbuf *v, size_t k, 
             if (!push(v, x))
                 return 0;
             ++*n;
+            const size_t from2 = i;
             i = skip(t, len, i);
             if (i < len && t[i] == ',') {
+                const size_t from3 = i + 1;
                 i = skip(t, len, i + 1);
+                if (memchr(t + from2, '\n', i - from2) || memchr(t + from3, '\n', i - from3))
+                    return 0;
                 if (i < len && t[i] == ']')
                     return i + 1;
                 continue;
             }
+            if (memchr(t + from2, '\n', i - from2))
+                return 0;
             return i < len && t[i] == ']' ? i + 1 : 0;
         }
     }
@@ -286,6 +297,8 @@ static size_t block_at(const char *t, size_t len, size_t p, long ind, trike_yaml
     for (;;) {
         const size_t s = skip_line(t, len, i + 1);
         int n;
+        if (memchr(t + i + 1, '\t', s - i - 1)) /* a tab after the dash: libfyaml's rules for it */
+            return 0;
         if (s >= len || !(end = block_row(t, len, s, v, k, &n, m)) || !line_rest_empty(t, len, end))
             return 0;
         if ((c >= 0 && n != c) || n < 1)
@@ -321,6 +334,9 @@ void trike_yaml_lift_free(trike_yaml_lift *lifts, size_t n)
 static int node_start(char prev, size_t prev_pos, size_t i, const char *t)
 {
     if (prev == 0 || prev == ',' || prev == '[' || prev == '{')
+        return 1;
+    /* after a quoted key, ':' is an indicator with or without a blank ("name":'x', JSON-like) */
+    if (prev == ':' && prev_pos > 0 && (t[prev_pos - 1] == '"' || t[prev_pos - 1] == '\''))
         return 1;
     /* ':', '-' and '?' are indicators only before a blank ("a:b", "-1", "?x" are scalars) */
     return (prev == ':' || prev == '-' || prev == '?') && prev_pos + 1 < i && blank(t[prev_pos + 1]);
@@ -433,6 +449,10 @@ int trike_yaml_lift_scan(const char *t, size_t len, char **mod, trike_yaml_lift 
     *mod = NULL;
     *lifts = NULL;
     *n = 0;
+    /* a lone CR ends a line for libfyaml, not for this scanner: such a text is read the old way */
+    for (const char *c = memchr(t, '\r', len); c; c = memchr(c + 1, '\r', len - (size_t)(c + 1 - t)))
+        if ((size_t)(c + 1 - t) >= len || c[1] != '\n')
+            return TRIKE_OK;
     size_t cap = 0;
     char prev = 0; /* the last non-blank character outside comments and quotes, 0 at a line's start */
     size_t prev_pos = 0;
