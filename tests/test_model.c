@@ -875,6 +875,46 @@ static void test_matrix_layouts(void **state)
     free(tok);
 }
 
+
+/* the differential review's cases (tests/data/lift/, each padded past the lift threshold): what
+ * libfyaml's node reader gives, the scanner must give too; it now leaves them to libfyaml */
+static void test_lift_differential_cases(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *file, *where, *msg; /* where NULL: read, with the rows libfyaml sees */
+        int noutputs;
+    } cases[] = {
+        {"cr_comment.yaml", NULL, NULL, 3},   /* a lone CR ends the comment's line: C has 3 rows */
+        {"cr_block.yaml", NULL, NULL, 3},
+        {"cr_flow_indent.yaml", ":5:1", "wrongly indented sequence start in flow mode", 0},
+        {"span.yaml", ":5:1", "wrongly indented flow sequence", 0},
+        {"tab_bib.yaml", ":4:4", "cannot use tab for indentation of block entry", 0},
+        {"zeros.yaml", ":3:6", "must be a number", 0},
+        {"json_adjacent_ok.yaml", ":1:63", "name is longer than 127 characters", 0},
+        {"json_adjacent.yaml", ":1:64", "got ' A: [[1.25, 1.25", 0},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        char path[512];
+        snprintf(path, sizeof path, "%s/lift/%s", TRIKE_TEST_DATA, cases[i].file);
+        trike_model *m = NULL;
+        trike_diag d;
+        const int rc = trike_model_read_file(path, NULL, 0, &m, &d);
+        if (!cases[i].where) {
+            if (rc != TRIKE_OK)
+                fail_msg("%s: %s", cases[i].file, d.message);
+            assert_int_equal(trike_model_noutputs(m), cases[i].noutputs);
+            trike_model_free(m);
+            continue;
+        }
+        char where[64];
+        snprintf(where, sizeof where, ":%d:%d", d.line, d.column);
+        if (rc == TRIKE_OK || strcmp(where, cases[i].where) || !strstr(d.message, cases[i].msg))
+            fail_msg("%s: status %d at %s: %s (expected %s: %s)", cases[i].file, rc, where, d.message, cases[i].where,
+                     cases[i].msg);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -888,6 +928,7 @@ int main(void)
         cmocka_unit_test(test_input_paths),
         cmocka_unit_test(test_large_matrices),
         cmocka_unit_test(test_matrix_layouts),
+        cmocka_unit_test(test_lift_differential_cases),
         cmocka_unit_test(test_modes_at),
         cmocka_unit_test(test_with_param),
     };
