@@ -200,12 +200,27 @@ static void test_tune_closed_form(void **state)
         const trike_tune_side *lo = &t.interval[0].side[0];
         assert_int_equal(lo->limit, TRIKE_TUNE_SPEC);
         relclose(lo->value, want[s], 1e-10, specs[s]);
-        relclose(lo->speed, 3.0, 1e-6, "the limiting speed");
+        relclose(lo->speed, 3.0, 1e-10, "the limiting speed");
         assert_string_equal(lo->mode, "q1");
         assert_true(t.has_extreme && t.extreme.value == lo->value);
         /* above: nothing limits P within 1e4 of its value */
         assert_int_equal(t.interval[0].side[1].limit, TRIKE_TUNE_NONE);
         assert_true(isnan(t.interval[0].side[1].value));
+    }
+    /* the extreme's sensitivity to another parameter, closed form: with q1's damping
+       u^2 + Q u + P the least P is Q^2/4 + 4Z (stable, zeta(q1) >= Z while |c| < 4), so
+       d(least P)/dQ = Q/2 = -3 at Q = -6, for a named mode too (a review found it taken from q2) */
+    trike_design_param pq[2] = {{"C.0.1.1", 0, 0, 0}, {"C.1.1.1", 0, 0, 0}};
+    const char *sspecs[2] = {"stable", "zeta(q1)>=0.5"};
+    const double sw[2] = {9.0, 11.0};
+    for (int q = 0; q < 2; q++) {
+        trike_require req;
+        char msg[200];
+        assert_int_equal(trike_require_parse(sspecs[q], &req, msg, sizeof msg), TRIKE_OK);
+        o.minimize = 0;
+        assert_int_equal(trike_tune_run(m, &req, pq, 2, &o, &t, &d), TRIKE_OK);
+        relclose(t.extreme.value, sw[q], 1e-10, sspecs[q]);
+        relclose(t.extreme_sens[1], -3.0, 1e-6, "d(extreme)/dQ");
     }
     trike_model_free(m);
     trike_model_free(m0);

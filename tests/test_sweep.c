@@ -803,6 +803,22 @@ static void test_sample_closed_form(void **state)
             assert_int_equal(v.pt[i].unstable_any, v.pt[i].value[0] < 0.0);
         trike_vary_free(&v);
     }
+    /* the Wilson interval against independent values (k = 1 of 10: [0.0178762131, 0.4041500268];
+       0 of 40: upper end 0.0876216012; scipy-free: the closed formula evaluated by hand in
+       Python's decimal module) */
+    trike_vary syn = {0};
+    trike_vary_point pts[40];
+    memset(pts, 0, sizeof pts);
+    syn.pt = pts;
+    syn.npts = 10;
+    pts[3].unstable_any = 1;
+    trike_vary_summary ws;
+    trike_vary_summarize(&syn, &ws);
+    assert_true(fabs(ws.ci_any[0] - 0.0178762131) < 1e-9 && fabs(ws.ci_any[1] - 0.4041500268) < 1e-9);
+    pts[3].unstable_any = 0;
+    syn.npts = 40;
+    trike_vary_summarize(&syn, &ws);
+    assert_true(ws.ci_any[0] == 0.0 && fabs(ws.ci_any[1] - 0.0876216012) < 1e-9);
     /* threads and shards: the same bytes */
     trike_vary_axis ax = {"C.1.1", 0.3, 0.3, 0, TRIKE_VARY_NORMAL};
     trike_vary one, sh[3], merged, other;
@@ -865,8 +881,9 @@ static void test_shard_digest(void **state)
     snprintf(p1, sizeof p1, "%s/p1.json", dir);
     snprintf(p2, sizeof p2, "%s/p2.json", dir);
     snprintf(bad, sizeof bad, "%s/bad.json", dir);
-    const char *a1[] = {"sweep", "--speeds", "1:20:200", "--shard", "1/2", "-o", p1, NULL};
-    const char *a2[] = {"sweep", "--speeds", "1:20:200", "--shard", "2/2", "-o", p2, NULL};
+    /* the bicycle: its second shard holds the capsize speed, so the third edit has one to change */
+    const char *a1[] = {"sweep", TRIKE_TEST_DATA "/bicycle-benchmark.yaml", "--speeds", "0.5:10:200", "--shard", "1/2", "-o", p1, NULL};
+    const char *a2[] = {"sweep", TRIKE_TEST_DATA "/bicycle-benchmark.yaml", "--speeds", "0.5:10:200", "--shard", "2/2", "-o", p2, NULL};
     assert_int_equal(ts_run_cli(a1, out, sizeof out, err, sizeof err), 0);
     assert_int_equal(ts_run_cli(a2, out, sizeof out, err, sizeof err), 0);
     FILE *f = fopen(p2, "rb");
@@ -888,19 +905,18 @@ static void test_shard_digest(void **state)
         } else { /* a critical speed's speed changed: "speed": X -> 9X */
             char *cs = strstr(t2, "\"critical_speeds\"");
             char *s = cs ? strstr(cs, "\"speed\": ") : NULL;
-            if (!s)
-                continue;
-            s[9] = '7';
+            assert_non_null(s); /* the edit happens */
+            s[9] = s[9] == '7' ? '8' : '7';
         }
         f = fopen(bad, "wb");
         fwrite(t2, 1, strlen(t2), f);
         fclose(f);
-        const char *m[] = {"merge", p1, bad, "-o", "/dev/null", NULL};
+        const char *m[] = {"merge", TRIKE_TEST_DATA "/bicycle-benchmark.yaml", p1, bad, "-o", "/dev/null", NULL};
         const int rc = ts_run_cli(m, out, sizeof out, err, sizeof err);
         if (rc != 2 || !strstr(err, "digest"))
             fail_msg("edit %d: merge exit %d, '%s'", edit, rc, err);
     }
-    const char *ok[] = {"merge", p1, p2, "-o", "/dev/null", NULL};
+    const char *ok[] = {"merge", TRIKE_TEST_DATA "/bicycle-benchmark.yaml", p1, p2, "-o", "/dev/null", NULL};
     assert_int_equal(ts_run_cli(ok, out, sizeof out, err, sizeof err), 0);
     unlink(p1);
     unlink(p2);

@@ -12,7 +12,7 @@ static const char usage[] =
     "zeta(MODE)>=Z (the modes labelled MODE, e.g. zeta(wobble)>=0.1), over the speed window (default\n"
     "half to twice the nominal speed). For each --param, with the others nominal: the interval\n"
     "around its nominal value in which SPEC holds (within LO..HI when given, else as far as the\n"
-    "model allows), what limits each end, at what speed and in which mode, to 1e-10 relative.\n"
+    "model allows), what limits each end, at what speed and in which mode, to 1e-12 relative.\n"
     "--minimize/--maximize KEY: that end as the extreme, with d(extreme)/d(other parameter).\n"
     "Exit status 1 when the nominal model fails SPEC.\n";
 

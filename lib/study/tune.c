@@ -83,6 +83,8 @@ typedef struct {
     const double *us;
     int ns;
     double rtol;
+    double scale;   /* the parameter's: its range, or its nominal value (a tolerance's floor near 0) */
+    double g0;      /* G at the nominal value */
     trike_diag *diag;
 } search;
 
@@ -115,7 +117,7 @@ static int brent(search *s, double a, double fa, double b, double fb, double *ro
             a = b, b = c, c = a;
             fa = fb, fb = fc, fc = fa;
         }
-        const double tol = s->rtol * fmax(fabs(b), 1e-300), m = 0.5 * (c - b);
+        const double tol = s->rtol * fmax(fabs(b), 1e-12 * s->scale), m = 0.5 * (c - b); /* a root at 0 too */
         if (fabs(m) <= tol || fb == 0.0)
             break;
         if (fabs(e) >= tol && fabs(fa) > fabs(fb)) { /* interpolation: secant or inverse quadratic */
@@ -160,6 +162,11 @@ static int valid_at(search *s, double p)
     int rc = trike_model_with_param(s->sp.base, s->sp.key[0], p, &m, &d);
     if (rc == TRIKE_OK && trike_model_nstates(m) != s->sp.n)
         rc = TRIKE_EMODEL;
+    trike_eval *ev = NULL;
+    const trike_mat *A;
+    if (rc == TRIKE_OK && (rc = trike_eval_alloc(m, &ev)) == TRIKE_OK) /* a singular mass matrix, say */
+        rc = trike_eval_state_matrix(ev, s->us[0], &A, &d) == TRIKE_OK ? TRIKE_OK : TRIKE_EMODEL;
+    trike_eval_free(ev);
     trike_model_free(m);
     return rc;
 }
@@ -200,7 +207,8 @@ static int search_side(search *s, const trike_design_param *par, double p0, int 
     out->margin_slope = NAN;
     const double scale = par->has_range ? par->hi - par->lo : (p0 != 0.0 ? fabs(p0) : 1.0);
     const double limit = par->has_range ? (dir < 0 ? par->lo : par->hi) : p0 + dir * 1e4 * fmax(fabs(p0), 1.0);
-    double prev = p0, fprev = -1.0, step = 1e-3 * scale, root = NAN;
+    s->scale = scale;
+    double prev = p0, fprev = s->g0, step = 1e-3 * scale, root = NAN;
     study_margin m;
     int rc = TRIKE_OK;
     for (int it = 0; it < 400 && rc == TRIKE_OK && prev != limit; it++, step *= 1.6) {
@@ -208,6 +216,8 @@ static int search_side(search *s, const trike_design_param *par, double p0, int 
         if ((dir < 0 && q < limit) || (dir > 0 && q > limit))
             q = limit;
         rc = margin_at(s, q, &m, 0);
+        if (rc == TRIKE_ESINGULAR)
+            rc = TRIKE_EMODEL; /* a singular mass matrix there: the domain's edge too */
         if (rc == TRIKE_EMODEL) { /* past the domain's edge: the edge, unless G rises to 0 before it */
             double edge, probe;
             if ((rc = domain_edge(s, prev, q, scale, &edge, &probe)) != TRIKE_OK)
@@ -226,11 +236,13 @@ static int search_side(search *s, const trike_design_param *par, double p0, int 
                 return rc;
             if ((rc = margin_at(s, root, &m, 1)) != TRIKE_OK)
                 return rc;
-            out->value = root;
+            /* a root within the tolerance's floor of 0 is 0 (G jumps where a mass passes 0) */
+            out->value = fabs(root) <= 2e-12 * scale ? 0.0 : root;
             out->limit = TRIKE_TUNE_SPEC;
             out->speed = m.u;
             snprintf(out->mode, sizeof out->mode, "%s", m.mode);
             out->margin_slope = m.grad[0];
+            out->eigenvalue = m.lam;
             return TRIKE_OK;
         }
         prev = q;
@@ -255,17 +267,17 @@ static int extreme_sens(const trike_model *model, const trike_require *req, cons
         int rc = study_point_alloc(&sp, model, keys, 2);
         if (rc == TRIKE_OK) rc = study_point_modes(&sp, p, ex->speed, diag);
         if (rc == TRIKE_OK) {
-            /* the limiting eigenvalue: the counted mode with the largest g there */
-            int best = 0;
-            for (int q = 1; q < sp.md.count; q++)
-                if (study_g(req, sp.md.mode[q].eigenvalue) > study_g(req, sp.md.mode[best].eigenvalue))
-                    best = q;
+            /* the limiting eigenvalue: the one the root's margin found (the named mode's for
+               zeta(MODE), never an integrator's) */
+            const int best = study_point_nearest(&sp, ex->eigenvalue, NULL);
             double complex dldu, dldp[2];
             rc = study_point_derivs(&sp, best, &dldu, dldp, diag);
-            const double complex lam = sp.md.mode[best].eigenvalue;
-            const double gi = study_dg(req, lam, dldp[0]), gk = study_dg(req, lam, dldp[1]);
-            if (rc == TRIKE_OK && gi != 0.0)
-                sens[k] = -gk / gi;
+            if (rc == TRIKE_OK) {
+                const double complex lam = sp.md.mode[best].eigenvalue;
+                const double gi = study_dg(req, lam, dldp[0]), gk = study_dg(req, lam, dldp[1]);
+                if (gi != 0.0)
+                    sens[k] = -gk / gi;
+            }
         }
         study_point_free(&sp);
         if (rc != TRIKE_OK)
@@ -325,7 +337,8 @@ int trike_tune_run(const trike_model *model, const trike_require *req, const tri
     }
     /* the intervals: only where the nominal model meets the requirement */
     for (int k = 0; rc == TRIKE_OK && out->nominal_margin < 0 && k < np; k++) {
-        search s = {.req = req, .us = us, .ns = ns, .rtol = opts->rtol > 0 ? opts->rtol : 1e-12, .diag = diag};
+        search s = {.req = req, .us = us, .ns = ns, .rtol = opts->rtol > 0 ? opts->rtol : 1e-12,
+                    .g0 = out->nominal_margin, .diag = diag};
         const char *key = params[k].key;
         rc = study_point_alloc(&s.sp, model, &key, 1);
         for (int dir = 0; rc == TRIKE_OK && dir < 2; dir++)

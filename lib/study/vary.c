@@ -89,6 +89,17 @@ void trike_vary_free(trike_vary *v)
     v->npts = 0;
 }
 
+/* branch b unstable at the sweep's point k: Re lambda above its rounding level, 64 eps times the
+   largest eigenvalue there (an integrator's zero, computed as +1e-17, is neutral, not unstable:
+   a review's neutral model came out unstable with P = 1) */
+static int unstable_at(const trike_sweep *sw, int k, int b)
+{
+    double scale = 0.0;
+    for (int q = 0; q < sw->n; q++)
+        scale = fmax(scale, cabs(sw->eig[(size_t)k * sw->n + q]));
+    return creal(sw->eig[(size_t)k * sw->n + b]) > 64.0 * 2.220446049250313e-16 * scale;
+}
+
 /* the sweep at one point: the model with the overrides, over the speeds or its default range */
 static int point(const trike_model *base, const double *value, const double *speeds, int ns,
                  const trike_sweep_opts *opts, trike_vary_point *pt, double *umin, double *umax, int *nwarn,
@@ -141,7 +152,7 @@ static int point(const trike_model *base, const double *value, const double *spe
         for (int k = 0; rc == TRIKE_OK && k < sw.npts; k++) {
             int u = 0;
             for (int b = 0; b < sw.n; b++)
-                u |= creal(sw.eig[(size_t)k * sw.n + b]) > 0.0;
+                u |= unstable_at(&sw, k, b);
             if (k > 0 && u != state) {
                 double at = sw.speeds[k];
                 for (int c = 0; c < sw.ncrit; c++) {
@@ -174,8 +185,8 @@ static int point(const trike_model *base, const double *value, const double *spe
             const int wobble = !strncmp(sw.label[b], "wobble", 6) && (sw.label[b][6] == '\0' || sw.label[b][6] == ' ');
             for (int k = 0; k < sw.npts; k++) {
                 const double complex l = sw.eig[(size_t)k * sw.n + b];
-                pt->unstable_any |= creal(l) > 0.0;
-                pt->unstable_wobble |= wobble && creal(l) > 0.0;
+                pt->unstable_any |= unstable_at(&sw, k, b);
+                pt->unstable_wobble |= wobble && unstable_at(&sw, k, b);
                 if (cimag(l) != 0.0 && !(-creal(l) / cabs(l) >= pt->least_zeta))
                     pt->least_zeta = -creal(l) / cabs(l);
             }

@@ -148,6 +148,7 @@ typedef struct trike_tune_side {
     double speed;           /* TRIKE_TUNE_SPEC: where the requirement fails first, m/s */
     char mode[48];          /* and the mode that fails it */
     double margin_slope;    /* dG/dp there (G the requirement's margin, theory.md 13.4) */
+    double complex eigenvalue; /* TRIKE_TUNE_SPEC: the eigenvalue that fails it there */
 } trike_tune_side;
 
 typedef struct trike_tune_interval {
@@ -159,7 +160,7 @@ typedef struct trike_tune_interval {
 typedef struct trike_tune_opts {
     double umin, umax;  /* the speed window */
     int nspeeds;        /* the speed grid each margin evaluation starts from (0: 100) */
-    double rtol;        /* the interval ends, relative (0: 1e-10) */
+    double rtol;        /* the interval ends, relative (0: 1e-12) */
     int minimize, maximize; /* -1, or the index of the parameter to minimize / maximize */
 } trike_tune_opts;
 
