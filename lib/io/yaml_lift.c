@@ -92,27 +92,36 @@ static size_t number_at(const char *t, size_t len, size_t i, double *x)
     return *e || !isfinite(*x) ? 0 : i;
 }
 
-/* the entries read so far (grown as read, so that each number is converted once) */
+/* the entries: counted in a first pass over the matrix (count: only the tokens' form is
+   looked at), then converted, each once, into an array of exactly their number (a grown one
+   cost 3 times the entries at its last doubling: 65 bytes an entry, tests/test_stream.c) */
 typedef struct dbuf {
     double *v;
     size_t n, cap;
-    int nomem;
+    int count;
 } dbuf;
 
 static int push(dbuf *b, double x)
 {
-    if (b->n == b->cap) {
-        const size_t cap = b->cap ? 2 * b->cap : 1024;
-        double *v = realloc(b->v, cap * sizeof *v);
-        if (!v) {
-            b->nomem = 1;
+    if (!b->count) {
+        if (b->n == b->cap)
             return 0;
-        }
-        b->v = v;
-        b->cap = cap;
+        b->v[b->n] = x;
     }
-    b->v[b->n++] = x;
+    b->n++;
     return 1;
+}
+
+/* a number token at t[i]: its end, or 0; converted into *x unless b only counts */
+static size_t token_at(const char *t, size_t len, size_t i, double *x, const dbuf *b)
+{
+    if (!b->count)
+        return number_at(t, len, i, x);
+    const size_t s = i;
+    while (i < len && num_char(t[i]))
+        i++;
+    *x = 0.0;
+    return i > s && i - s < 64 ? i : 0;
 }
 
 /* the matrix whose '[' is t[p]: its end (past the last ']'), or 0 when it is not one of rows
@@ -131,7 +140,7 @@ static size_t matrix_at(const char *t, size_t len, size_t p, trike_yaml_lift *m,
             i = skip(t, len, i);
             const size_t s = i;
             double x;
-            if (!(i = number_at(t, len, i, &x)))
+            if (!(i = token_at(t, len, i, &x, v)))
                 return 0;
             if (k == 0)
                 m->first = s;
@@ -238,7 +247,7 @@ static size_t block_row(const char *t, size_t len, size_t i, dbuf *v, size_t k, 
                 return 0;
             const size_t s = i;
             double x;
-            if (!(i = number_at(t, len, i, &x)))
+            if (!(i = token_at(t, len, i, &x, v)))
                 return 0;
             if (k + (size_t)*n == 0)
                 m->first = s;
@@ -267,7 +276,7 @@ static size_t block_row(const char *t, size_t len, size_t i, dbuf *v, size_t k, 
     for (;;) { /* "- x" items at col */
         size_t s = skip_line(t, len, i + 1);
         double x;
-        const size_t e = number_at(t, len, s, &x);
+        const size_t e = token_at(t, len, s, &x, v);
         if (!e || !line_rest_empty(t, len, e))
             return 0;
         if (k + (size_t)*n == 0)
@@ -423,6 +432,27 @@ static int indented(const char *t, size_t len, size_t at, size_t end, size_t key
     return 1;
 }
 
+/* the second pass of a matrix counted in vals: its entries converted into an array of their
+   number. 1 done, 0 when a token is no finite number after all (the matrix is left to
+   libfyaml), -1 out of memory (vals.count set to -1) */
+static int filled(const char *t, size_t len, size_t i, long ind, int block, trike_yaml_lift *m, dbuf *vals)
+{
+    const size_t n = vals->n;
+    vals->v = malloc((n ? n : 1) * sizeof *vals->v);
+    if (!vals->v) {
+        vals->count = -1;
+        return -1;
+    }
+    vals->count = 0;
+    vals->cap = n;
+    const size_t end = block ? block_at(t, len, i, ind, m, vals) : matrix_at(t, len, i, m, vals);
+    if (end && vals->n == n)
+        return 1;
+    free(vals->v);
+    *vals = (dbuf){0};
+    return 0;
+}
+
 /* room for one more lift, and the modified copy of the text made at the first (the caller's
    text need not end in a NUL) */
 static int room(const char *t, size_t len, char **mod, trike_yaml_lift **lifts, size_t n, size_t *cap)
@@ -519,9 +549,10 @@ int trike_yaml_lift_scan(const char *t, size_t len, char **mod, trike_yaml_lift 
         /* a block sequence of rows below a matrix's key ("A:" then "- [1, 2]" or "- - 1" lines):
            its first "- " stays, the row after it becomes "" and every other byte of the rows a
            blank, so the node is a one-item sequence whose item the reader recognises */
+        vals.count = 1;
         if (ch == '-' && prev == ':' && k.ok && ((k.top && k.matrix) || (!k.top && top_matrix && k.power)) &&
             key_pos < ls && skip_line(t, len, ls) == i && (end = block_at(t, len, i, k.indent, &m, &vals)) != 0 &&
-            end - i >= TRIKE_YAML_LIFT_MIN) {
+            end - i >= TRIKE_YAML_LIFT_MIN && filled(t, len, i, k.indent, 1, &m, &vals) == 1) {
             if (room(t, len, mod, lifts, *n, &cap) != TRIKE_OK)
                 goto nomem;
             const size_t q = skip_line(t, len, i + 1); /* the first row's start */
@@ -532,11 +563,7 @@ int trike_yaml_lift_scan(const char *t, size_t len, char **mod, trike_yaml_lift 
             m.at = q;
             m.end = whole ? end : q + 2;
             m.block = 1;
-            m.v = vals.v; /* the entries, read once, kept at their size */
-            if (vals.n && vals.n < vals.cap) {
-                double *fit = realloc(vals.v, vals.n * sizeof *fit);
-                m.v = fit ? fit : vals.v;
-            }
+            m.v = vals.v; /* the entries, converted once, exactly their number */
             vals = (dbuf){0};
             (*lifts)[(*n)++] = m;
             for (size_t b = q; b < end; b++)
@@ -552,16 +579,12 @@ int trike_yaml_lift_scan(const char *t, size_t len, char **mod, trike_yaml_lift 
         }
         if (ch == '[' && prev == ':' && start && k.ok && ((k.top && k.matrix) || (!k.top && top_matrix && k.power)) &&
             (end = matrix_at(t, len, i, &m, &vals)) != 0 && end - i >= TRIKE_YAML_LIFT_MIN &&
-            indented(t, len, i, end, key_pos, k.indent)) {
+            indented(t, len, i, end, key_pos, k.indent) && filled(t, len, i, 0, 0, &m, &vals) == 1) {
             if (room(t, len, mod, lifts, *n, &cap) != TRIKE_OK)
                 goto nomem;
             m.at = i;
             m.end = end;
-            m.v = vals.v; /* the entries, read once, kept at their size */
-            if (vals.n && vals.n < vals.cap) {
-                double *fit = realloc(vals.v, vals.n * sizeof *fit);
-                m.v = fit ? fit : vals.v;
-            }
+            m.v = vals.v; /* the entries, converted once, exactly their number */
             vals = (dbuf){0};
             (*lifts)[(*n)++] = m;
             /* the same bytes as a quoted string, line breaks kept, so that lines and columns stay
@@ -576,7 +599,7 @@ int trike_yaml_lift_scan(const char *t, size_t len, char **mod, trike_yaml_lift 
             prev_pos = i;
             continue;
         }
-        if (vals.nomem)
+        if (vals.count < 0)
             goto nomem;
         prev = ch;
         prev_pos = i;
