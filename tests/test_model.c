@@ -283,7 +283,9 @@ static void test_errors(void **state)
         {"format: trike/1\nkind: second_order\nM: [[1, 0], [0, 1]]\ncoordinates: [a]\n", TRIKE_EMODEL, 4, 15, "1 names but the model has 2"},
         {"format: trike/1\nkind: second_order\nM: [[1, 0], [0, 1]]\ncoordinates: [a, a]\n", TRIKE_EMODEL, 4, 18, "used twice"},
         {"format: trike/1\nkind: second_order\nM: {3: [[1]]}\n", TRIKE_EMODEL, 3, 5, "powers of speed"},
-        {"format: trike/1\nkind: second_order\nM: [[1]]\nspeed: -2\n", TRIKE_EMODEL, 4, 8, ">= 0"},
+        {"format: trike/1\nkind: second_order\nM: [[1]]\nspeed: -2\n", TRIKE_EMODEL, 4, 8, "from 0 to 1e6 m/s"},
+        /* a nominal speed a baseline cannot hold (fuzz_model: check --init wrote 8e87 it then refused) */
+        {"format: trike/1\nkind: second_order\nM: [[1]]\nspeed: 8e87\n", TRIKE_EMODEL, 4, 8, "from 0 to 1e6 m/s"},
         {"format: trike/1\nkind: state_space\nA: [[1, 0]]\nB: [[1]]\n", TRIKE_EMODEL, 3, 6, "square"},
         {"format: trike/1\nkind: state_space\nA: [[1]]\nB: [[1], [2]]\n", TRIKE_EMODEL, 4, 6, "1x1"},
         {"format: trike/1\nkind: state_space\nA: [[1]]\n", TRIKE_EMODEL, 1, 1, "missing key 'B'"},

@@ -184,8 +184,8 @@ static int read_common(trike_yaml *y, trike_model *md)
         double u;
         if ((rc = trike_yaml_number(y, sp, "speed", &u)) != TRIKE_OK)
             return rc;
-        if (u < 0.0)
-            return trike_yaml_fail(y, sp, TRIKE_EMODEL, "speed must be >= 0 m/s, got %g", u);
+        if (!(u >= 0.0 && u <= 1e6)) /* as a baseline's and the CLI's speeds: check --init writes it back */
+            return trike_yaml_fail(y, sp, TRIKE_EMODEL, "speed must be from 0 to 1e6 m/s, got %g", u);
         trike_model_set_speed(md, u);
     }
     return TRIKE_OK;

@@ -178,8 +178,8 @@ static int with_generic(const trike_model *model, const char *key, double value,
 {
     int k = 0, p = 0, i = 0, j = 0, rc = TRIKE_OK;
     const int speed = !strcmp(key, "speed");
-    if (speed && value < 0.0)
-        return fail(diag, model, TRIKE_EMODEL, "parameter '%s': speed must be >= 0 m/s", key);
+    if (speed && !(value >= 0.0 && value <= 1e6))
+        return fail(diag, model, TRIKE_EMODEL, "parameter '%s': speed must be from 0 to 1e6 m/s", key);
     if (speed && value == 0.0 && trike_model_needs_speed(model))
         return fail(diag, model, TRIKE_EMODEL, "parameter '%s': speed must be > 0: the model has negative powers "
                     "of speed", key);

@@ -139,8 +139,8 @@ static int with(const trike_model *md, const char *key, double value, trike_mode
        or "the default" (lib/io/vehicle_yaml.c) */
     const char *last = strrchr(key, '.');
     last = last ? last + 1 : key;
-    if (!strcmp(key, "speed") && value < 0.0)
-        return fail(diag, "speed must be >= 0 m/s", key);
+    if (!strcmp(key, "speed") && !(value >= 0.0 && value <= 1e6))
+        return fail(diag, "speed must be from 0 to 1e6 m/s", key);
     if (three && !strcmp(key, "sprung_mass") && !(value > 0.0))
         return fail(diag, "sprung_mass must be in (0, mass]", key);
     if (three && !strncmp(key, "steering.bending.", 17) && (!strcmp(last, "mass") || !strcmp(last, "diametral_inertia")) &&
