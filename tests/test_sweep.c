@@ -924,6 +924,52 @@ static void test_shard_digest(void **state)
     rmdir(dir);
 }
 
+/* A steering damping of 1e20 (issue 29 item 16): the eigenvalues' rounding level is
+ * 64 eps max|lambda| = 1.6e6, far above every eigenvalue but the locked steer's, so no real
+ * part below it is a critical speed (the sweep found thousands: zero eigenvalues flickering at
+ * 1e-12 + 0i, a noise pair of 1e3 splitting and merging); and the labels are carried from the
+ * reference along its parameters (a geometric path, the noise below the level not bisected),
+ * so every one is one of the reference's names (the budget of solves ran out and the shapes
+ * named "roll" and "yaw/sideslip 3", names the reference does not have). */
+static void test_stiff_damping(void **state)
+{
+    (void)state;
+    trike_model *m0, *m;
+    trike_diag d;
+    assert_int_equal(trike_model_read_default(NULL, 0, &m0, &d), TRIKE_OK);
+    assert_int_equal(trike_model_with_param(m0, "steering.damping", 1e20, &m, &d), TRIKE_OK);
+    double us[20];
+    for (int k = 0; k < 20; k++)
+        us[k] = 1.0 + k;
+    trike_sweep_opts so = {1, 10, 1e-12, 0, NULL, NULL};
+    trike_sweep sw;
+    assert_int_equal(trike_sweep_run(m, us, 20, &so, &sw, &d), TRIKE_OK);
+    if (sw.ncrit != 0)
+        fail_msg("%d critical speeds below the rounding level, the first at %.17g m/s", sw.ncrit, sw.crit[0].speed);
+    trike_sweep_free(&sw);
+
+    trike_model_modes *r0, *r;
+    trike_modes_report p0, p;
+    assert_int_equal(trike_model_modes_alloc(m0, &r0), TRIKE_OK);
+    assert_int_equal(trike_model_modes_alloc(m, &r), TRIKE_OK);
+    assert_int_equal(trike_model_modes_at(r0, 8.33, &p0, &d), TRIKE_OK);
+    assert_int_equal(trike_model_modes_at(r, 8.33, &p, &d), TRIKE_OK);
+    for (int k = 0; k < p.modes->count; k++) {
+        int known = 0;
+        for (int q = 0; q < p0.modes->count && !known; q++) {
+            const size_t len = strlen(p0.mode_labels[q]);
+            known = !strncmp(p.mode_labels[k], p0.mode_labels[q], len) &&
+                    (p.mode_labels[k][len] == '\0' || p.mode_labels[k][len] == ' ');
+        }
+        if (!known)
+            fail_msg("mode %d at a damping of 1e20 is \"%s\", no name of the reference's", k + 1, p.mode_labels[k]);
+    }
+    trike_model_modes_free(r);
+    trike_model_modes_free(r0);
+    trike_model_free(m);
+    trike_model_free(m0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -941,6 +987,7 @@ int main(void)
         cmocka_unit_test(test_vary_bicycle_window),
         cmocka_unit_test(test_sample_closed_form),
         cmocka_unit_test(test_shard_digest),
+        cmocka_unit_test(test_stiff_damping),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

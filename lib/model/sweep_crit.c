@@ -1,5 +1,6 @@
 /* The sweep's critical speeds between tracked points, and its branches' labels
  * (model/sweep_impl.h; theory.md 10.2). */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -52,6 +53,14 @@ int trike_sweep_criticals(track *t, double u0, const double complex *e0, double 
     ctx *c = t->c;
     const double rtol = t->rtol;
     double complex *buf = t->buf;
+    /* a real part that changes sign within the rounding level on both sides, or a pair whose
+       imaginary part is within it, is noise: a zero eigenvalue's last bits, or the small
+       eigenvalues of a model with one of 1e20 (a steering damping of 1e20 gave thousands of
+       critical speeds at 1e-12 + 0i and pairs of 1e3 that split and merged at random) */
+    double scale = 0.0;
+    for (int b = 0; b < t->n; b++)
+        scale = fmax(scale, fmax(cabs(e0[b]), cabs(e1[b])));
+    const double noise = TRIKE_SWEEP_NOISE * DBL_EPSILON * scale;
     for (int b = 0; b < t->n; b++) {
         double complex l0 = e0[b], l1 = e1[b];
         int rc = TRIKE_OK;
@@ -62,7 +71,8 @@ int trike_sweep_criticals(track *t, double u0, const double complex *e0, double 
             double complex lp;
             const double up = u1 + 1e-3 * (u1 - u0);
             rc = nearest(c, up, l1, &lp, buf);
-            if (rc == TRIKE_OK && creal(lp) != 0.0 && (creal(lp) > 0.0) != (creal(l0) > 0.0))
+            if (rc == TRIKE_OK && creal(lp) != 0.0 && (creal(lp) > 0.0) != (creal(l0) > 0.0) &&
+                fmax(fabs(creal(l0)), fabs(creal(lp))) > noise)
                 rc = add_crit(t, b, creal(l0) < 0.0 ? TRIKE_CRIT_DESTABILISING : TRIKE_CRIT_STABILISING, u1, l1);
             else if (rc != TRIKE_OK && rc != TRIKE_ENOMEM)
                 rc = TRIKE_OK; /* beyond the model's speeds: nothing to say */
@@ -70,7 +80,8 @@ int trike_sweep_criticals(track *t, double u0, const double complex *e0, double 
                 return rc;
         }
         /* real part through zero (one member of a pair reports) */
-        if (creal(l0) * creal(l1) < 0.0 && !(cimag(l0) < 0.0 && cimag(l1) < 0.0)) {
+        if (creal(l0) * creal(l1) < 0.0 && !(cimag(l0) < 0.0 && cimag(l1) < 0.0) &&
+            fmax(fabs(creal(l0)), fabs(creal(l1))) > noise) {
             double a = u0, fa = creal(l0), bb = u1, fb = creal(l1);
             double complex la = l0, lb = l1, lm = l0;
             int side = 0;
@@ -104,7 +115,7 @@ int trike_sweep_criticals(track *t, double u0, const double complex *e0, double 
             rc = add_crit(t, b, creal(l0) < 0.0 ? TRIKE_CRIT_DESTABILISING : TRIKE_CRIT_STABILISING, um, lm);
         }
         /* real <-> complex: reported by the member with Im > 0 */
-        int r0 = cimag(l0) == 0.0, r1 = cimag(l1) == 0.0;
+        int r0 = fabs(cimag(l0)) <= noise, r1 = fabs(cimag(l1)) <= noise;
         if (rc == TRIKE_OK && r0 != r1 && (r0 ? cimag(l1) > 0.0 : cimag(l0) > 0.0)) {
             double a = u0, bb = u1;
             double complex lr = r0 ? l0 : l1, lc = r0 ? l1 : l0, lm = lc;
@@ -113,7 +124,7 @@ int trike_sweep_criticals(track *t, double u0, const double complex *e0, double 
                 rc = nearest(c, um, 0.5 * (lr + lc), &lm, buf);
                 if (rc != TRIKE_OK)
                     return rc;
-                int real = cimag(lm) == 0.0;
+                int real = fabs(cimag(lm)) <= noise;
                 if (real == r0)
                     a = um;
                 else

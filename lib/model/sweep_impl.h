@@ -11,6 +11,11 @@
 #ifndef TRIKE_MODEL_SWEEP_IMPL_H
 #define TRIKE_MODEL_SWEEP_IMPL_H
 
+/* The eigenvalues' rounding level, in eps max |lambda| over the two points compared: a real
+   part, or an imaginary part, that changes within it is noise, not a critical speed (the
+   studies' rule for unstable, lib/study, is the same 64 eps max |lambda|) */
+#define TRIKE_SWEEP_NOISE 64.0
+
 #include <complex.h>
 #include <stdatomic.h>
 #include <lapacke.h>

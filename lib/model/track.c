@@ -4,6 +4,7 @@
  * eigenvalue having moved less than a third of its distance to any other candidate. Used for
  * the mode labels: along the parameters from a model's reference to its values (a --set, a
  * --vary point) and along the speed from its nominal speed to the one asked for. */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -13,6 +14,7 @@
 #include "trike/status.h"
 
 #define MAX_DEPTH 12  /* bisections of one step */
+#define TRACK_NOISE 64.0 /* the rounding level, in eps max |lambda| */
 
 void trike_track_ws_free(trike_track_ws *ws)
 {
@@ -64,11 +66,20 @@ static int follow(trike_track_fn f, void *ctx, trike_track_ws *ws, double t0, co
         for (int j = 0; j < n; j++)
             ws->cost[(size_t)i * n + j] = cabs(e0[i] - e1[j]);
     trike_assign(ws->cost, n, ws->perm, ws->wd, ws->wi);
+    /* the rounding level of the eigenvalues: moves and separations below it are noise, which
+       no bisection resolves (a damping of 1e20 leaves the small eigenvalues' last digits and
+       a zero pair's split to chance: every step bisected to its depth, issue 29 item 16) */
+    double big = 0.0;
+    for (int i = 0; i < n; i++)
+        big = fmax(big, fmax(cabs(e0[i]), cabs(e1[i])));
+    const double tol = TRACK_NOISE * DBL_EPSILON * big;
     int clear = 1;
     for (int i = 0; i < n && clear; i++) {
         const double d = ws->cost[(size_t)i * n + ws->perm[i]];
+        if (d <= tol)
+            continue;
         for (int j = 0; j < n && clear; j++)
-            if (j != ws->perm[i] && e1[j] != e1[ws->perm[i]] && !(3.0 * d < cabs(e0[i] - e1[j])))
+            if (j != ws->perm[i] && !(cabs(e1[j] - e1[ws->perm[i]]) <= tol) && !(3.0 * d < cabs(e0[i] - e1[j])))
                 clear = 0;
     }
     if (clear || depth >= MAX_DEPTH) {

@@ -244,9 +244,22 @@ static int same_structure(const trike_three_wheeler *a, const trike_three_wheele
     return 1;
 }
 
-static double lerp(double a, double b, double t) { return a + t * (b - a); }
+/* a number's value at t on the path: geometric between two of one sign more than a factor
+   GEOMETRIC apart (a damping of 1e20 against a reference of 0.5 moves the eigenvalues evenly
+   in t, where a straight line would put every change below t = 1e-19 and bisect each step to
+   its depth, for seconds a speed: issue 29 item 16), else linear; exactly a at t = 0, b at 1 */
+#define GEOMETRIC 16.0
+static double lerp(double a, double b, double t)
+{
+    if (t == 0.0 || t == 1.0)
+        return t == 0.0 ? a : b;
+    const double r = b / a;
+    if (a != 0.0 && isfinite(r) && r > 0.0 && (r > GEOMETRIC || r < 1.0 / GEOMETRIC))
+        return a * exp(t * log(r));
+    return a + t * (b - a);
+}
 
-/* p(t) on the line between the reference a and the target b (every number interpolated) */
+/* p(t) on the path between the reference a and the target b (every number interpolated) */
 static void on_line(const trike_three_wheeler *a, const trike_three_wheeler *b, double t, trike_three_wheeler *p)
 {
     *p = *b;
