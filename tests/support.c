@@ -141,6 +141,10 @@ void ts_cli_stdin(const char *path)
     cli_stdin = path;
 }
 
+static long cli_as_limit; /* the child's address space limit, bytes; 0: none */
+
+void ts_cli_limit_as(long bytes) { cli_as_limit = bytes; }
+
 int ts_run_cli_fd(const char *const *args, int fd_out, char *err, size_t errsz, long *maxrss_kb)
 {
     char errpath[] = "/tmp/trike-test-err-XXXXXX";
@@ -151,6 +155,11 @@ int ts_run_cli_fd(const char *const *args, int fd_out, char *err, size_t errsz, 
     if (pid == 0) {
         /* the child's stdin is what the test says, never the runner's (a pipe with data there
          * would make trike note it: cli.c stdin_unread_note) */
+        if (cli_as_limit > 0) {
+            const struct rlimit lim = {(rlim_t)cli_as_limit, (rlim_t)cli_as_limit};
+            if (setrlimit(RLIMIT_AS, &lim) != 0)
+                _exit(126);
+        }
         int fi = open(cli_stdin ? cli_stdin : "/dev/null", O_RDONLY);
         if (fi >= 0)
             dup2(fi, 0);

@@ -47,6 +47,9 @@ const trike_ss *ts_default_at(double u, trike_model **m, trike_eval **ev);
 int ts_run_cli(const char *const *args, char *out, size_t outsz, char *err, size_t errsz);
 /* The file the CLI runs above read as standard input (NULL, the default: /dev/null). */
 void ts_cli_stdin(const char *path);
+/* The address space the CLI runs above may use (RLIMIT_AS, bytes; 0, the default: no limit),
+ * to make it run out of memory. Not under AddressSanitizer, whose shadow memory needs more. */
+void ts_cli_limit_as(long bytes);
 /* The same with the child's stdout on fd_out; its peak resident memory (KiB) in *maxrss_kb
  * when not NULL. Exit status, -1 for a signal, -2 when no temporary file can be made. */
 int ts_run_cli_fd(const char *const *args, int fd_out, char *err, size_t errsz, long *maxrss_kb);

@@ -708,6 +708,122 @@ static void test_tf_matches_response(void **state)
     trike_model_free(m);
 }
 
+/* A long grid a block at a time (trike_bode_compute_range, trike_io_write_bode_source: issue
+ * 29 item 17): the blocks' numbers are the whole grid's bit for bit, phase included (a channel
+ * of the default vehicle with enough roots that the phase is chained within its segments),
+ * and the writers give the same bytes from blocks as from the stored responses in every
+ * format, asking for each block once per pass as documented. */
+typedef struct {
+    const trike_tf *tf;
+    trike_freq_ws *fw;
+    const double *w;
+    int nw, fills;
+} block_src;
+
+static int fill_block(void *ctx, int r, int k0, int k1, trike_bode *blk)
+{
+    (void)r;
+    block_src *b = ctx;
+    b->fills++;
+    return trike_bode_compute_range(b->tf, b->fw, b->w, b->nw, k0, k1, blk);
+}
+
+static void test_bode_blocks(void **state)
+{
+    (void)state;
+    trike_model *m;
+    trike_eval *ev;
+    const trike_ss *sys = ts_default_at(8.33, &m, &ev);
+    const int n = sys->n, nw = 2 * TRIKE_BODE_BLOCK + 1234;
+    trike_tf_ws *tw;
+    trike_tf tf;
+    trike_freq_ws *fw;
+    trike_ss siso;
+    assert_int_equal(trike_tf_ws_alloc(&tw, n, sys->m, sys->p), TRIKE_OK);
+    assert_int_equal(trike_tf_alloc(&tf, n), TRIKE_OK);
+    assert_int_equal(trike_ss_alloc(&siso, n, 1, 1, 0), TRIKE_OK);
+    assert_int_equal(trike_freq_ws_alloc(&fw, n, 1, 1), TRIKE_OK);
+    assert_int_equal(trike_tf_compute(sys, 0, 0, &tf, tw), TRIKE_OK);
+    assert_true(tf.npoles + tf.nzeros >= 8);
+    assert_int_equal(trike_ss_channel(sys, 0, 0, &siso), TRIKE_OK);
+    assert_int_equal(trike_freq_setup(&siso, fw), TRIKE_OK);
+    double *w = malloc(nw * sizeof *w);
+    for (int k = 0; k < nw; k++)
+        w[k] = pow(10.0, -2.0 + 5.0 * k / (nw - 1));
+    trike_bode full[2], blk;
+    for (int r = 0; r < 2; r++) {
+        assert_int_equal(trike_bode_alloc(&full[r], nw, 1, 1), TRIKE_OK);
+        assert_int_equal(trike_bode_compute(&tf, fw, w, nw, &full[r]), TRIKE_OK);
+    }
+    assert_int_equal(trike_bode_alloc(&blk, 2 * TRIKE_BODE_BLOCK + 7, 1, 1), TRIKE_OK);
+    for (int k0 = 0; k0 < nw; k0 += TRIKE_BODE_BLOCK) {
+        const int k1 = nw - k0 < TRIKE_BODE_BLOCK ? nw : k0 + TRIKE_BODE_BLOCK;
+        assert_int_equal(trike_bode_compute_range(&tf, fw, w, nw, k0, k1, &blk), TRIKE_OK);
+        assert_int_equal(blk.nw, k1 - k0);
+        const size_t len = (size_t)(k1 - k0) * sizeof(double);
+        assert_memory_equal(blk.w, full[0].w + k0, len);
+        assert_memory_equal(blk.h, full[0].h + k0, 2 * len);
+        assert_memory_equal(blk.mag_db, full[0].mag_db + k0, len);
+        assert_memory_equal(blk.phase_deg, full[0].phase_deg + k0, len);
+    }
+    assert_int_equal(trike_bode_compute_range(&tf, fw, w, nw, 32, 64, &blk), TRIKE_EDIM);
+    assert_int_equal(trike_bode_compute_range(&tf, fw, w, nw, 0, nw, &blk), TRIKE_EDIM);
+
+    const trike_channel_info ch[2] = {{4.0, "in", "out", "m", "", "", NULL}, {8.0, "in", "out", "m", "", "", NULL}};
+    /* the fills per response: CSV one pass, text and Markdown two, JSON five; 3 blocks a pass */
+    static const int passes[4] = {1, 2, 2, 5};
+    static const trike_format fmts[4] = {TRIKE_FORMAT_CSV, TRIKE_FORMAT_TABLE, TRIKE_FORMAT_MD, TRIKE_FORMAT_JSON};
+    for (int f = 0; f < 4; f++)
+        for (int cap = 0; cap < 2; cap++) {
+            char *a = NULL, *b = NULL;
+            size_t na = 0, nb = 0;
+            FILE *fa = open_memstream(&a, &na), *fb = open_memstream(&b, &nb);
+            assert_int_equal(trike_io_write_bodes(full, ch, 2, fmts[f], fa), TRIKE_OK);
+            block_src bs = {&tf, fw, w, nw, 0};
+            trike_bode small;
+            /* blocks of one TRIKE_BODE_BLOCK, and of a storage of 2 blocks and 7 points
+               (rounded down to 2 blocks) */
+            assert_int_equal(trike_bode_alloc(&small, cap ? 2 * TRIKE_BODE_BLOCK + 7 : TRIKE_BODE_BLOCK, 1, 1), TRIKE_OK);
+            const trike_bode_source src = {2, nw, w, ch, &small, fill_block, &bs};
+            assert_int_equal(trike_io_write_bode_source(&src, fmts[f], fb), TRIKE_OK);
+            fclose(fa);
+            fclose(fb);
+            if (na != nb || memcmp(a, b, na))
+                fail_msg("format %d, storage %d: the blocks' output differs from the stored responses'", f, small.cap);
+            const int per_pass = cap ? 2 : 3;
+            if (bs.fills != 2 * passes[f] * per_pass)
+                fail_msg("format %d, storage %d: %d fills, expected %d", f, small.cap, bs.fills, 2 * passes[f] * per_pass);
+            trike_bode_free(&small);
+            free(a);
+            free(b);
+        }
+    /* a storage holding the grid: one fill per response whatever the format */
+    for (int f = 0; f < 4; f++) {
+        char *a = NULL;
+        size_t na = 0;
+        FILE *fa = open_memstream(&a, &na);
+        block_src bs = {&tf, fw, w, nw, 0};
+        trike_bode big;
+        assert_int_equal(trike_bode_alloc(&big, nw, 1, 1), TRIKE_OK);
+        const trike_bode_source src = {2, nw, w, ch, &big, fill_block, &bs};
+        assert_int_equal(trike_io_write_bode_source(&src, fmts[f], fa), TRIKE_OK);
+        fclose(fa);
+        assert_int_equal(bs.fills, 2);
+        trike_bode_free(&big);
+        free(a);
+    }
+    trike_bode_free(&blk);
+    for (int r = 0; r < 2; r++)
+        trike_bode_free(&full[r]);
+    free(w);
+    trike_freq_ws_free(fw);
+    trike_ss_free(&siso);
+    trike_tf_free(&tf);
+    trike_tf_ws_free(tw);
+    trike_eval_free(ev);
+    trike_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -719,6 +835,7 @@ int main(void)
         cmocka_unit_test(test_modal_path_cases),
         cmocka_unit_test(test_transfer_functions),
         cmocka_unit_test(test_bode_phase),
+        cmocka_unit_test(test_bode_blocks),
         cmocka_unit_test(test_minimal_realization),
         cmocka_unit_test(test_chain_zeros),
     };

@@ -82,6 +82,13 @@ static void test_memory_flat(void **state)
     flat("sweep JSON, 10^4 and 10^5 speeds", w4, w5, 8);
     const char *c5[] = {"sweep", "--speeds", "1:20:100000", "-f", "csv", NULL};
     flat("sweep CSV, 10^4 and 10^5 speeds", w4, c5, 8);
+    /* bode's responses are computed as they are written, a response (or a block) at a time
+       (before: 48 bytes a point held, 77 MB more for 32 speeds than for one here) */
+    const char *b1[] = {"bode", "--speed", "5", "--freq", "0.1:100:50000", "-f", "csv", NULL};
+    const char *b32[] = {"bode", "--speed", "1:20:32", "--freq", "0.1:100:50000", "-f", "csv", NULL};
+    flat("bode CSV, 1 and 32 speeds", b1, b32, 8);
+    const char *j32[] = {"bode", "--speed", "1:20:32", "--freq", "0.1:100:50000", "-f", "json", NULL};
+    flat("bode JSON, 1 and 32 speeds", b1, j32, 8);
     /* and a merge reads its shards through a buffer into the same kind of file */
     char sh[4][48];
     for (int q = 0; q < 4; q++) {
@@ -252,6 +259,32 @@ static void test_model_memory(void **state)
     remove(big);
 }
 
+/* Out of memory is exit 3 with a message, and leaves no file (issue 29 item 17: bode said so
+ * with exit 2): a plot holds its 8 responses whole, 3.8 GB for 10^7 frequencies, under a
+ * limit of 1 GB. Not under AddressSanitizer (its shadow memory alone exceeds the limit). */
+static void test_out_of_memory(void **state)
+{
+    (void)state;
+#if defined(__SANITIZE_ADDRESS__)
+    skip();
+#else
+    char png[] = "/tmp/trike-test-oom-XXXXXX.png", err[512];
+    int fd = mkstemps(png, 4);
+    assert_true(fd >= 0);
+    close(fd);
+    unlink(png);
+    const char *a[] = {"bode", "--speed", "1:20:8", "--freq", "0.1:100:10000000", "--plot", png, NULL};
+    int out = open("/dev/null", O_WRONLY);
+    ts_cli_limit_as(1L << 30);
+    const int rc = ts_run_cli_fd(a, out, err, sizeof err, NULL);
+    ts_cli_limit_as(0);
+    close(out);
+    if (rc != 3 || !strstr(err, "out of memory"))
+        fail_msg("exit %d: %s", rc, err);
+    assert_int_equal(access(png, F_OK), -1);
+#endif
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -259,6 +292,7 @@ int main(void)
         cmocka_unit_test(test_json_passes),
         cmocka_unit_test(test_write_errors),
         cmocka_unit_test(test_model_memory),
+        cmocka_unit_test(test_out_of_memory),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

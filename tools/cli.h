@@ -109,6 +109,28 @@ int cli_stdout_done(void);
  * grid (--freq, or 400 points from a decade below the slowest pole or zero of any speed's
  * channel to a decade above the fastest), into bode[0..nu) (allocated here; free them) and
  * ch. -1, or the exit code after the message. */
+/* The same a block at a time (trike_bode_source): open sets up the grid and the channel
+ * names (-1, or the exit code after the message); fill is the source's fill (each speed's
+ * transfer function set up when it is first asked for); finish takes the writer's status and
+ * gives -1 or the exit code after the message (and the note that the grid hits a pole). */
+typedef struct cli_freqrun {
+    const cli_opts *o;
+    int in, out, nu, nw, at, singular;
+    const double *us;
+    double *w;
+    trike_channel_info *ch;
+    trike_eval *ev;
+    trike_tf_ws *ws;
+    trike_freq_ws *fw;
+    trike_ss siso;
+    trike_tf tf;
+    trike_diag d;
+} cli_freqrun;
+int cli_freqrun_open(cli_freqrun *f, const cli_opts *o, const trike_model *model, int in, int out,
+                     const double *us, int nu);
+int cli_freqrun_fill(void *ctx, int r, int k0, int k1, trike_bode *blk);
+int cli_freqrun_finish(cli_freqrun *f, int rc);
+void cli_freqrun_close(cli_freqrun *f);
 int cli_responses(const cli_opts *o, const trike_model *model, int in, int out, const double *us, int nu,
                   trike_bode *bode, trike_channel_info *ch);
 

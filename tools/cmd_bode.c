@@ -18,6 +18,10 @@ static const char usage[] =
     "The plot marks the gain and phase margins of the response taken as a loop (trike margins).\n";
 
 #define BODE_MAX_SPEEDS 64
+/* a response of up to 128 blocks (524288 frequencies, 25 MB: sim's JSON budget) is computed
+   once and held while it is written; a longer one is computed a block at a time, again for
+   each pass of the writer (text twice, JSON five times) */
+#define BODE_HOLD (128 * TRIKE_BODE_BLOCK)
 
 /* the plot, with each speed's margins of the response taken as a loop marked */
 static int plot(const cli_opts *o, const trike_model *model, int in, int out, const double *us, int nu,
@@ -76,15 +80,37 @@ int cmd_bode(int argc, char **argv)
         code = cli_fail("bode: at most %d speeds (%d with --plot), got %d", BODE_MAX_SPEEDS, 8, nu);
         goto done;
     }
-    if ((code = cli_responses(&o, model, in, out, us, nu, bode, ch)) >= 0)
+    if (o.plot) { /* the plot draws every response whole: at most 8 of them are held */
+        if ((code = cli_responses(&o, model, in, out, us, nu, bode, ch)) >= 0 ||
+            (code = plot(&o, model, in, out, us, nu, bode, ch)) >= 0)
+            goto done;
+        if ((code = cli_open_output(&o)) < 0)
+            code = cli_finish_output(&o, trike_io_write_bodes(bode, ch, nu, o.fmt, o.out), "bode");
         goto done;
-    int rc;
-    if (o.plot && (code = plot(&o, model, in, out, us, nu, bode, ch)) >= 0)
-        goto done;
-    if ((code = cli_open_output(&o)) < 0) {
-        rc = trike_io_write_bodes(bode, ch, nu, o.fmt, o.out);
-        code = cli_finish_output(&o, rc, "bode");
     }
+    /* otherwise computed as it is written, a response or a block at a time: the memory of
+       the grid and at most BODE_HOLD points, whatever the speeds x frequencies (it was 48
+       bytes a point held: 30 GB for 64 speeds x 10^7 frequencies, issue 29 item 17) */
+    cli_freqrun f;
+    trike_bode blk = {0};
+    if ((code = cli_freqrun_open(&f, &o, model, in, out, us, nu)) < 0) {
+        int rc = trike_bode_alloc(&blk, f.nw < BODE_HOLD ? f.nw : BODE_HOLD, 1, 1);
+        if (rc != TRIKE_OK) {
+            code = cli_fail("bode: %s", trike_strerror(rc));
+        } else if ((code = cli_open_output(&o)) < 0) {
+            const trike_bode_source src = {nu, f.nw, f.w, f.ch, &blk, cli_freqrun_fill, &f};
+            rc = trike_io_write_bode_source(&src, o.fmt, o.out);
+            /* a response that failed part-way is the model's or the numerics' failure, said as
+               such (the speeds before it are written; with -o the old FILE is kept); a write
+               error is the output's */
+            if (rc != TRIKE_OK && rc != TRIKE_EIO)
+                code = cli_close_output(&o, cli_freqrun_finish(&f, rc));
+            else if ((code = cli_freqrun_finish(&f, TRIKE_OK)) < 0)
+                code = cli_finish_output(&o, rc, "bode");
+        }
+    }
+    trike_bode_free(&blk);
+    cli_freqrun_close(&f);
 done:
     free(us);
     for (int r = 0; r < BODE_MAX_SPEEDS; r++)

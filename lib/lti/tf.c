@@ -486,6 +486,7 @@ void trike_bode_free(trike_bode *b)
  * computed roots do not match H: a channel of rounding noise, spurious roots) is placed point
  * by point. Channels with fewer than 8 roots are always placed point by point. */
 #define PHASE_SEGMENT 32
+_Static_assert(TRIKE_BODE_BLOCK % PHASE_SEGMENT == 0, "a block holds whole phase segments");
 #define PHASE_MIN_ROOTS 8 /* fewer roots: the factors are cheap at every point */
 
 static double turn_bound(const double complex *r, int n, double wa, double wb, double dw)
@@ -516,19 +517,24 @@ static int follows(const trike_tf *tf, const double *w, int n)
     return b < M_PI / 2.0;
 }
 
-int trike_bode_compute(const trike_tf *tf, trike_freq_ws *fw, const double *w, int nw,
-                       trike_bode *b)
+int trike_bode_compute_range(const trike_tf *tf, trike_freq_ws *fw, const double *w, int nw, int k0, int k1,
+                             trike_bode *b)
 {
-    if (nw > b->cap || nw < 0)
+    if (nw < 0 || k0 < 0 || k1 < k0 || k1 > nw || k1 - k0 > b->cap || k0 % TRIKE_BODE_BLOCK != 0)
         return TRIKE_EDIM;
     int status = TRIKE_OK;
-    b->nw = nw;
+    b->nw = k1 - k0;
     const double offset = branch_offset(tf), deg = 180.0 / M_PI;
+    /* b holds the points k0..k1-1 of the grid at 0..; a phase segment never spans two ranges
+       (TRIKE_BODE_BLOCK is a multiple of PHASE_SEGMENT), so a range's numbers are the whole
+       grid's bit for bit */
+    double *ph = b->phase_deg;
     int chained = 0, seg0 = 0; /* this segment's points follow their predecessors; its first */
-    for (int k = 0; k < nw; k++) {
+    for (int k = k0; k < k1; k++) {
         if (!isfinite(w[k]))
             return TRIKE_EDOMAIN;
-        b->w[k] = w[k];
+        const int i = k - k0;
+        b->w[i] = w[k];
         int rc = trike_freq_eval(fw, I * w[k], b->g);
         if (rc == TRIKE_ESINGULAR) {
             status = rc;
@@ -538,28 +544,36 @@ int trike_bode_compute(const trike_tf *tf, trike_freq_ws *fw, const double *w, i
         const int siso = trike_freq_inputs(fw) == 1 && trike_freq_outputs(fw) == 1;
         double complex h = siso ? b->g[0]
                                 : b->g[tf->output + (size_t)tf->input * (size_t)trike_freq_outputs(fw)];
-        b->h[k] = h;
-        b->mag[k] = cabs(h);
-        b->mag_db[k] = b->mag[k] > 0.0 ? 20.0 * log10(b->mag[k]) : -INFINITY;
+        b->h[i] = h;
+        b->mag[i] = cabs(h);
+        b->mag_db[i] = b->mag[i] > 0.0 ? 20.0 * log10(b->mag[i]) : -INFINITY;
         if (k % PHASE_SEGMENT == 0) { /* the segment from this point to the next segment's first */
             seg0 = k;
             chained = tf->npoles + tf->nzeros >= PHASE_MIN_ROOTS && nw - k > 1 &&
                       follows(tf, w + k, nw - k < PHASE_SEGMENT + 1 ? nw - k : PHASE_SEGMENT + 1);
         }
         const int usable = h != 0.0 && isfinite(creal(h)) && isfinite(cimag(h));
-        if (chained && k % PHASE_SEGMENT != 0 && usable && isfinite(b->phase_deg[k - 1])) {
+        if (chained && k % PHASE_SEGMENT != 0 && usable && isfinite(ph[i - 1])) {
             const double a = carg(h) * deg;
-            b->phase_deg[k] = a + 360.0 * nearbyint((b->phase_deg[k - 1] - a) / 360.0);
+            ph[i] = a + 360.0 * nearbyint((ph[i - 1] - a) / 360.0);
         } else {
-            b->phase_deg[k] = phase_deg(tf, w[k], h, offset);
+            ph[i] = phase_deg(tf, w[k], h, offset);
         }
         /* a chained segment's last point must be where the factors place it; where they do
          * not (a channel whose computed roots do not match H), every point of the segment is
          * placed by the factors, as without chaining */
         if (chained && k > seg0 && (k % PHASE_SEGMENT == PHASE_SEGMENT - 1 || k == nw - 1) &&
-            phase_deg(tf, w[k], h, offset) != b->phase_deg[k])
-            for (int i = seg0 + 1; i <= k; i++)
-                b->phase_deg[i] = phase_deg(tf, w[i], b->h[i], offset);
+            phase_deg(tf, w[k], h, offset) != ph[i])
+            for (int j = seg0 + 1; j <= k; j++)
+                ph[j - k0] = phase_deg(tf, w[j], b->h[j - k0], offset);
     }
     return status;
+}
+
+int trike_bode_compute(const trike_tf *tf, trike_freq_ws *fw, const double *w, int nw,
+                       trike_bode *b)
+{
+    if (nw > b->cap || nw < 0)
+        return TRIKE_EDIM;
+    return trike_bode_compute_range(tf, fw, w, nw, 0, nw, b);
 }

@@ -213,6 +213,24 @@ int trike_io_write_bode(const trike_bode *b, const trike_channel_info *ch, trike
  * per speed. */
 int trike_io_write_bodes(const trike_bode *b, const trike_channel_info *ch, int nb, trike_format fmt,
                          FILE *fp);
+/* The same, with the responses produced a block at a time as they are written, so that the
+ * memory is a block's whatever the speeds x frequencies: fill(ctx, r, k0, k1, blk) puts
+ * response r's points k0..k1-1 of the grid into blk (trike_bode_compute_range). A block is
+ * blk->cap points rounded down to whole TRIKE_BODE_BLOCKs, or the whole grid where blk holds
+ * it. The responses are asked for in order and each response's blocks in order, once per
+ * pass: once for CSV, twice for text and Markdown (the widths first), five times for JSON
+ * (its arrays are columns), once in all when blk holds the grid. A fill that fails stops the
+ * writing with its status (a response's first block is asked for before any of it is
+ * written). */
+typedef struct trike_bode_source {
+    int nb, nw;                     /* responses, and grid points of each */
+    const double *w;                /* the grid, rad/s (nw) */
+    const trike_channel_info *ch;   /* nb */
+    trike_bode *blk;                /* cap >= min(nw, TRIKE_BODE_BLOCK) */
+    int (*fill)(void *ctx, int r, int k0, int k1, trike_bode *blk);
+    void *ctx;
+} trike_bode_source;
+int trike_io_write_bode_source(const trike_bode_source *src, trike_format fmt, FILE *fp);
 
 /* trike margins at one speed (n = 1: summary and every crossing) or a table across speeds
  * (n > 1: one row per speed). JSON: the object of DESIGN.md, or an array of them. */
