@@ -62,6 +62,7 @@ set(TRIKE_SOURCES
   io/sim_write.c
   io/version.c
   io/plot.c
+  io/file.c
   io/plplot_load.c
   io/sweep_json.c
   io/baseline.c

@@ -164,32 +164,39 @@ static void test_signal_removes_temporary(void **state)
     assert_non_null(mkdtemp(dir));
     char target[128];
     snprintf(target, sizeof target, "%s/sim.csv", dir);
+    char plot[128];
+    snprintf(plot, sizeof plot, "%s/sim.png", dir);
     const int sigs[3] = {SIGTERM, SIGINT, SIGHUP};
-    for (int k = 0; k < 3; k++) {
+    /* -o's file, then a plot's (the library's temporary file, told to the CLI by its hook) */
+    for (int k = 0; k < 6; k++) {
         pid_t pid = fork();
         if (pid == 0) {
             int null = open("/dev/null", O_WRONLY);
             dup2(null, 2);
-            execl(TRIKE_CLI_PATH, TRIKE_CLI_PATH, "sim", "--input", "T_steer", "--output", "yaw_rate", "--t",
-                  "0:10000:5000001", "-o", target, (char *)NULL);
+            if (k < 3)
+                execl(TRIKE_CLI_PATH, TRIKE_CLI_PATH, "sim", "--input", "T_steer", "--output", "yaw_rate", "--t",
+                      "0:10000:5000001", "-o", target, (char *)NULL);
+            else
+                execl(TRIKE_CLI_PATH, TRIKE_CLI_PATH, "sim", "--input", "T_steer", "--output", "yaw_rate", "--t",
+                      "0:10000:5000001", "-o", "/dev/null", "--plot", plot, (char *)NULL);
             _exit(127);
         }
         /* until the temporary file is there (a hidden name beside the target) */
         int seen = 0;
-        for (int i = 0; i < 400 && !seen; i++) {
+        for (int i = 0; i < 1000 && !seen; i++) {
             DIR *d = opendir(dir);
             for (struct dirent *e; d && (e = readdir(d));)
-                seen |= !strncmp(e->d_name, ".sim.csv.", 9);
+                seen |= !strncmp(e->d_name, k < 3 ? ".sim.csv." : ".sim.png.", 9);
             if (d)
                 closedir(d);
             if (!seen)
                 usleep(10000);
         }
         assert_true(seen);
-        kill(pid, sigs[k]);
+        kill(pid, sigs[k % 3]);
         int status;
         waitpid(pid, &status, 0);
-        assert_true(WIFSIGNALED(status) && WTERMSIG(status) == sigs[k]);
+        assert_true(WIFSIGNALED(status) && WTERMSIG(status) == sigs[k % 3]);
         DIR *d = opendir(dir);
         for (struct dirent *e; d && (e = readdir(d));)
             if (strcmp(e->d_name, ".") && strcmp(e->d_name, ".."))
@@ -700,6 +707,76 @@ static void test_output_links(void **state)
         assert_true(stat(a, &st) == 0 && st.st_uid == 1234 && st.st_gid == 4321 && st.st_size > 0);
         unlink(a);
     }
+    char cmd[400];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
+/* --plot by -o's rules: through a link, a dangling one creating its target, a loop and a
+ * read-only file refused before the work, a hard link kept, the mode (and, as root, the owner
+ * and group) kept (the plot's rename replaced the link, the file and its attributes) */
+static void test_plot_links(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/trike-plinks-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char a[300], b[300], t[300];
+    struct stat st;
+    snprintf(a, sizeof a, "%s/dangling.svg", dir);
+    snprintf(t, sizeof t, "%s/target.svg", dir);
+    assert_int_equal(symlink("target.svg", a), 0);
+    const char *p1[] = {"modes", "--plot", a, "-o", "/dev/null", NULL};
+    assert_int_equal(run(p1), 0);
+    assert_true(lstat(a, &st) == 0 && S_ISLNK(st.st_mode));
+    assert_true(stat(t, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0);
+    chmod(t, 0640);
+    assert_int_equal(run(p1), 0); /* written through the link again: its mode kept */
+    assert_true(lstat(a, &st) == 0 && S_ISLNK(st.st_mode));
+    assert_true(stat(t, &st) == 0 && (st.st_mode & 0777) == 0640);
+    snprintf(a, sizeof a, "%s/loop1.svg", dir);
+    snprintf(b, sizeof b, "%s/loop2.svg", dir);
+    assert_int_equal(symlink("loop2.svg", a), 0);
+    assert_int_equal(symlink("loop1.svg", b), 0);
+    const char *p2[] = {"modes", "--plot", a, NULL};
+    assert_int_equal(run(p2), 2);
+    assert_non_null(strstr(err, "a loop of symbolic links"));
+    assert_int_equal(strlen(out), 0); /* refused before the work */
+    snprintf(a, sizeof a, "%s/h1.svg", dir);
+    snprintf(b, sizeof b, "%s/h2.svg", dir);
+    FILE *fp = fopen(a, "w");
+    fputs("old\n", fp);
+    fclose(fp);
+    assert_int_equal(link(a, b), 0);
+    struct stat s0, s1, s2;
+    assert_int_equal(stat(a, &s0), 0);
+    const char *p3[] = {"modes", "--plot", a, "-o", "/dev/null", NULL};
+    assert_int_equal(run(p3), 0);
+    assert_true(stat(a, &s1) == 0 && stat(b, &s2) == 0);
+    assert_true(s1.st_ino == s0.st_ino && s2.st_ino == s0.st_ino && s1.st_nlink == 2 && s2.st_size > 4);
+    snprintf(a, sizeof a, "%s/ro.svg", dir);
+    fp = fopen(a, "w");
+    fputs("keep\n", fp);
+    fclose(fp);
+    chmod(a, 0444);
+    const char *p4[] = {"modes", "--plot", a, NULL};
+    assert_int_equal(run(p4), 2);
+    assert_non_null(strstr(err, "read-only (mode 0444)"));
+    assert_true(stat(a, &st) == 0 && st.st_size == 5);
+    if (geteuid() == 0) {
+        snprintf(a, sizeof a, "%s/owned.svg", dir);
+        fp = fopen(a, "w");
+        fclose(fp);
+        assert_int_equal(chown(a, 1234, 4321), 0);
+        const char *p5[] = {"modes", "--plot", a, "-o", "/dev/null", NULL};
+        assert_int_equal(run(p5), 0);
+        assert_true(stat(a, &st) == 0 && st.st_uid == 1234 && st.st_gid == 4321 && st.st_size > 0);
+    }
+    /* no temporary file left beside any of them */
+    DIR *d = opendir(dir);
+    for (struct dirent *e; d && (e = readdir(d));)
+        if (e->d_name[0] == '.' && strcmp(e->d_name, ".") && strcmp(e->d_name, ".."))
+            fail_msg("left behind: %s", e->d_name);
+    closedir(d);
     char cmd[400];
     snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
     assert_int_equal(system(cmd), 0);
@@ -1417,6 +1494,7 @@ int main(void)
         cmocka_unit_test(test_json_escapes),
         cmocka_unit_test(test_suggestions),
         cmocka_unit_test(test_output_links),
+        cmocka_unit_test(test_plot_links),
         cmocka_unit_test(test_face_value),
         cmocka_unit_test(test_design_cli),
         cmocka_unit_test(test_output_extension),

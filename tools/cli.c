@@ -91,6 +91,22 @@ static int plot_path_bad(const char *path)
     }
     if (stat(path, &st) == 0 && !S_ISREG(st.st_mode))
         return 0; /* a device or a pipe: written in place */
+    /* as -o: through links, a loop refused, a read-only file not replaced (the writer says
+       the same after the work: said here before it) */
+    char real[4096];
+    int copy;
+    unsigned mode;
+    if (trike_file_target(path, real, sizeof real) != 0) {
+        cli_fail("%s: cannot write the plot: %s", path, errno == ELOOP ? "a loop of symbolic links" : strerror(errno));
+        return 1;
+    }
+    if (trike_file_replaceable(real, &copy, &mode) != 0) {
+        cli_fail("%s: cannot write the plot: it is read-only (mode %04o)", path, mode);
+        return 1;
+    }
+    const char *given = path;
+    path = real;
+    slash = strrchr(path, '/');
     char dir[4096];
     const int n = slash ? (int)(slash - path) : 0;
     if (!slash)
@@ -100,15 +116,19 @@ static int plot_path_bad(const char *path)
     else
         snprintf(dir, sizeof dir, "%.*s", n, path);
     if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode) || access(dir, W_OK | X_OK) != 0) {
-        cli_fail("%s: cannot create the plot file there (%s)", path,
+        cli_fail("%s: cannot create the plot file there (%s)", given,
                  stat(dir, &st) != 0 ? "no such folder" : !S_ISDIR(st.st_mode) ? "not a folder" : "not writable");
         return 1;
     }
     return 0;
 }
 
+static void pending_add(const char *path);
+static void pending_drop(const char *path);
+
 int cli_parse(int argc, char **argv, cli_opts *o, unsigned accept, const char *usage)
 {
+    trike_file_set_temp_hook(pending_add, pending_drop); /* a plot's temporary file too */
     enum { OPT_SPEED = 256, OPT_SPEEDS, OPT_OUTFILE, OPT_INPUT, OPT_FREQ, OPT_RAD, OPT_PLOT,
            OPT_OUTPUT, OPT_RTOL, OPT_STRICT, OPT_LOOP };
     static const struct option longopts[] = {
@@ -390,15 +410,17 @@ int cli_speeds(const cli_opts *o, const trike_model *model, double **u, int *n)
 #define OUT_BUFFER (1 << 18)
 static char stdout_buffer[OUT_BUFFER];
 
-/* The temporary files being written (at most two: check --update's and -o's), unlinked if a
+/* The temporary files being written (at most three: check --update's, -o's and a plot's, the
+   last told by the library's temp hook), unlinked if a
    signal ends the process (SIGINT, SIGTERM, SIGHUP), which then dies of that signal as it
    would have: a hidden file of hundreds of MB is not left beside the target. */
-static char pending[2][4096];
-static volatile sig_atomic_t npending_set[2];
+#define NPENDING 3
+static char pending[NPENDING][4096];
+static volatile sig_atomic_t npending_set[NPENDING];
 
 static void on_fatal_signal(int sig)
 {
-    for (int i = 0; i < 2; i++)
+    for (int i = 0; i < NPENDING; i++)
         if (npending_set[i])
             unlink(pending[i]); /* async-signal-safe */
     signal(sig, SIG_DFL);
@@ -422,7 +444,7 @@ static void pending_add(const char *path)
         }
         installed = 1;
     }
-    for (int i = 0; i < 2; i++)
+    for (int i = 0; i < NPENDING; i++)
         if (!npending_set[i]) {
             snprintf(pending[i], sizeof pending[i], "%s", path);
             npending_set[i] = 1;
@@ -432,42 +454,9 @@ static void pending_add(const char *path)
 
 static void pending_drop(const char *path)
 {
-    for (int i = 0; i < 2; i++)
+    for (int i = 0; i < NPENDING; i++)
         if (npending_set[i] && !strcmp(pending[i], path))
             npending_set[i] = 0;
-}
-
-/* The file a path names for writing, through symbolic links, dangling ones included (the
- * file they point to is created there; -o replaced the link with a file), into out. 0, or -1
- * with errno: ELOOP for a loop (40 links), ENAMETOOLONG. */
-static int link_target(const char *path, char *out, size_t cap)
-{
-    char cur[4096], buf[4096];
-    if (snprintf(cur, sizeof cur, "%s", path) >= (int)sizeof cur)
-        return errno = ENAMETOOLONG, -1;
-    for (int hops = 0;; hops++) {
-        struct stat st;
-        if (lstat(cur, &st) != 0 || !S_ISLNK(st.st_mode))
-            break; /* a file, a folder's entry not there yet, or something else: the answer */
-        if (hops == 40)
-            return errno = ELOOP, -1;
-        const ssize_t n = readlink(cur, buf, sizeof buf - 1);
-        if (n < 0)
-            return -1;
-        buf[n] = '\0';
-        if (buf[0] == '/') {
-            snprintf(cur, sizeof cur, "%s", buf);
-        } else { /* relative to the link's folder */
-            const char *slash = strrchr(cur, '/');
-            char next[4096];
-            if (snprintf(next, sizeof next, "%.*s%s", slash ? (int)(slash - cur) + 1 : 0, cur, buf) >= (int)sizeof next)
-                return errno = ENAMETOOLONG, -1;
-            snprintf(cur, sizeof cur, "%s", next);
-        }
-    }
-    if (snprintf(out, cap, "%s", cur) >= (int)cap)
-        return errno = ENAMETOOLONG, -1;
-    return 0;
 }
 
 int cli_open_output(cli_opts *o)
@@ -491,18 +480,13 @@ int cli_open_output(cli_opts *o)
         return o->out ? -1 : cli_fail("cannot write '%s': %s", o->out_path, strerror(errno));
     }
     /* through links (issue 29 item 14: a dangling link was replaced by a file, a loop too) */
-    if (link_target(o->out_path, real, sizeof real) != 0)
+    if (trike_file_target(o->out_path, real, sizeof real) != 0)
         return cli_fail("cannot write '%s': %s", o->out_path,
                         errno == ELOOP ? "a loop of symbolic links" : strerror(errno));
     target = real;
-    o->out_copy = 0;
-    if (stat(target, &st) == 0 && S_ISREG(st.st_mode)) {
-        /* a file the user may not write is not replaced behind its mode's back: no write bit
-           at all (root too), or none for this user (another user's 0644 file was replaced) */
-        if (!(st.st_mode & 0222) || faccessat(AT_FDCWD, target, W_OK, AT_EACCESS) != 0)
-            return cli_fail("cannot write '%s': it is read-only (mode %04o)", o->out_path, (unsigned)(st.st_mode & 07777));
-        o->out_copy = st.st_nlink > 1; /* its other names keep seeing the new content */
-    }
+    unsigned mode;
+    if (trike_file_replaceable(target, &o->out_copy, &mode) != 0)
+        return cli_fail("cannot write '%s': it is read-only (mode %04o)", o->out_path, mode);
     const char *slash = strrchr(target, '/');
     int dlen = slash ? (int)(slash - target) + 1 : 0;
     const int len = snprintf(o->out_tmp, sizeof o->out_tmp, "%.*s.%s.XXXXXX", dlen, target, slash ? slash + 1 : target);
@@ -510,35 +494,13 @@ int cli_open_output(cli_opts *o)
         o->out_tmp[0] = '\0';
         return cli_fail("cannot write '%s': the path is too long", o->out_path);
     }
-    /* the file made and its name registered with the fatal signals held back, so that a signal
-       cannot end the process between the two and leave the file (seen under load in CI) */
-    sigset_t hold, prev;
-    sigemptyset(&hold);
-    sigaddset(&hold, SIGINT);
-    sigaddset(&hold, SIGTERM);
-    sigaddset(&hold, SIGHUP);
-    sigprocmask(SIG_BLOCK, &hold, &prev);
-    int fd = mkstemp(o->out_tmp);
-    if (fd >= 0)
-        pending_add(o->out_tmp);
-    const int mk_errno = errno;
-    sigprocmask(SIG_SETMASK, &prev, NULL);
+    int fd = trike_file_make_temp(o->out_tmp, 0); /* told to pending_add, signals held back */
     if (fd < 0) {
+        const int e = errno;
         o->out_tmp[0] = '\0';
-        return cli_fail("cannot write '%s': %s", o->out_path, strerror(mk_errno));
+        return cli_fail("cannot write '%s': %s", o->out_path, strerror(e));
     }
-    /* the new file gets the old one's mode, or the usual 0666 less the umask */
-    mode_t um = umask(0);
-    umask(um);
-    const int had = stat(target, &st) == 0;
-    if (fchmod(fd, had ? st.st_mode & 07777 : 0666 & ~um) != 0) {
-        /* not fatal: the mode stays mkstemp's 0600 */
-    }
-    if (had && (st.st_uid != geteuid() || st.st_gid != getegid()) && fchown(fd, st.st_uid, st.st_gid) != 0 &&
-        fchown(fd, (uid_t)-1, st.st_gid) != 0) {
-        /* the owner and group are kept where this user may set them (root; a group the user
-           is in, when only the group can be kept), else the new file is the user's */
-    }
+    trike_file_take_attrs(fd, target); /* the old file's mode, owner and group */
     o->out = fdopen(fd, "w");
     if (!o->out) {
         close(fd);
@@ -551,37 +513,6 @@ int cli_open_output(cli_opts *o)
     if ((o->out_buffer = malloc(OUT_BUFFER)))
         setvbuf(o->out, o->out_buffer, _IOFBF, OUT_BUFFER);
     return -1;
-}
-
-/* the bytes of file `from` written over file `to` in place (its inode, links, owner kept). 0,
-   or -1 with errno */
-static int copy_into(const char *from, const char *to)
-{
-    FILE *in = fopen(from, "rb"), *out = in ? fopen(to, "r+b") : NULL;
-    int rc = in && out ? 0 : -1, e = errno;
-    struct stat st;
-    /* the room first: a disk that fills half-way would leave the file cut and lose both */
-    if (rc == 0 && (fstat(fileno(in), &st) != 0 || (e = posix_fallocate(fileno(out), 0, st.st_size > 0 ? st.st_size : 1)) != 0)) {
-        rc = -1;
-        e = e ? e : errno;
-        fclose(in);
-        fclose(out);
-        errno = e;
-        return rc;
-    }
-    char buf[65536];
-    size_t n;
-    while (rc == 0 && (n = fread(buf, 1, sizeof buf, in)) > 0)
-        if (fwrite(buf, 1, n, out) != n)
-            rc = -1, e = errno;
-    if (rc == 0 && (ferror(in) || fflush(out) != 0 || ftruncate(fileno(out), ftell(out)) != 0))
-        rc = -1, e = errno;
-    if (in)
-        fclose(in);
-    if (out && fclose(out) != 0 && rc == 0)
-        rc = -1, e = errno;
-    errno = e;
-    return rc;
 }
 
 int cli_close_output(cli_opts *o, int code)
@@ -609,7 +540,7 @@ int cli_close_output(cli_opts *o, int code)
         if (bad || code != EXIT_OK) {
             unlink(o->out_tmp);
         } else if (o->out_copy) { /* hard links: the content copied into the file, its inode kept */
-            if (copy_into(o->out_tmp, o->out_final) != 0) {
+            if (trike_file_copy_into(o->out_tmp, o->out_final) != 0) {
                 err = errno; /* the result stays in the temporary file, which the message names */
                 pending_drop(o->out_tmp);
                 cli_fail("writing '%s' failed: %s; the result is kept in '%s'", o->out_path, strerror(err), o->out_tmp);

@@ -1,4 +1,5 @@
 /* Plots through PLplot (trike/plot.h). */
+#include <errno.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>
@@ -7,6 +8,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include "io/plplot_load.h"
+#include "trike/io.h"
 #include "trike/margin.h"
 #include "trike/plot.h"
 #include "trike/tf.h"
@@ -37,10 +39,14 @@ static int fail(trike_diag *d, const char *path, int status, const char *msg)
 /* The plot is drawn into a temporary file beside the target (in TMPDIR for a device or pipe
  * target), checked to be complete (an SVG ends with </svg>, a PNG with its IEND chunk: PLplot
  * says nothing when the disk is full), and then renamed onto the target (or copied to the
- * device with checked writes), so a failure leaves the old file and is reported. Under
- * plot_lock: one plot at a time. */
+ * device with checked writes), so a failure leaves the old file and is reported. The target
+ * is replaced by -o's rules (trike_file_*): through its links, its mode, owner and group kept,
+ * copied into where it has other hard links, refused when read-only; the temporary file is
+ * told to the temp hook (the CLI removes it if a signal ends the process). Under plot_lock:
+ * one plot at a time. */
 static char tmp_path[4096];
-static int to_device;
+static char final_path[4096]; /* the target through its links */
+static int to_device, copy_into;
 
 static int plot_open(const char *path, trike_diag *d)
 {
@@ -60,17 +66,38 @@ static int plot_open(const char *path, trike_diag *d)
     }
     struct stat st;
     to_device = stat(path, &st) == 0 && !S_ISREG(st.st_mode);
-    const char *slash = strrchr(path, '/'), *tmpdir = getenv("TMPDIR");
-    const int dlen = slash ? (int)(slash - path) + 1 : 0;
-    if (to_device)
+    copy_into = 0;
+    const char *tmpdir = getenv("TMPDIR");
+    if (to_device) {
+        snprintf(final_path, sizeof final_path, "%s", path);
         snprintf(tmp_path, sizeof tmp_path, "%s/trike-plot-XXXXXX%s", tmpdir && tmpdir[0] ? tmpdir : "/tmp", dot);
-    else
-        snprintf(tmp_path, sizeof tmp_path, "%.*s.%s.XXXXXX%s", dlen, path, slash ? slash + 1 : path, dot);
-    int fd = strlen(tmp_path) + 1 < sizeof tmp_path ? mkstemps(tmp_path, (int)strlen(dot)) : -1;
+    } else {
+        unsigned mode;
+        if (trike_file_target(path, final_path, sizeof final_path) != 0) {
+            const int e = errno;
+            pthread_mutex_unlock(&plot_lock);
+            return fail(d, path, TRIKE_EINVAL, e == ELOOP ? "cannot write the plot: a loop of symbolic links" : "cannot write the plot: the path is too long");
+        }
+        if (trike_file_replaceable(final_path, &copy_into, &mode) != 0) {
+            char msg[96];
+            snprintf(msg, sizeof msg, "cannot write the plot: it is read-only (mode %04o)", mode);
+            pthread_mutex_unlock(&plot_lock);
+            return fail(d, path, TRIKE_EINVAL, msg);
+        }
+        const char *slash = strrchr(final_path, '/');
+        const int dlen = slash ? (int)(slash - final_path) + 1 : 0;
+        const int len = snprintf(tmp_path, sizeof tmp_path, "%.*s.%s.XXXXXX%s", dlen, final_path,
+                                 slash ? slash + 1 : final_path, dot);
+        if (len < 0 || (size_t)len + 1 >= sizeof tmp_path) /* never a truncated name */
+            tmp_path[0] = '\0';
+    }
+    int fd = tmp_path[0] && strlen(tmp_path) + 1 < sizeof tmp_path ? trike_file_make_temp(tmp_path, (int)strlen(dot)) : -1;
     if (fd < 0) {
         pthread_mutex_unlock(&plot_lock);
         return fail(d, path, TRIKE_EINVAL, "cannot create the plot file there");
     }
+    if (!to_device)
+        trike_file_take_attrs(fd, final_path); /* PLplot rewrites the file in place: they stay */
     close(fd);
     const char **menu, **names;
     int ndev = 64;
@@ -83,6 +110,7 @@ static int plot_open(const char *path, trike_diag *d)
         have |= !strcmp(names[i], dev);
     if (!have) {
         unlink(tmp_path);
+        trike_file_temp_gone(tmp_path);
         pthread_mutex_unlock(&plot_lock);
         return fail(d, path, TRIKE_ENOTSUP,
                     !strcmp(dev, "pngcairo") ? "PLplot has no PNG device: install the Debian package plplot-driver-cairo"
@@ -128,37 +156,40 @@ static void plot_abandon(void)
 {
     P->plend();
     unlink(tmp_path);
+    trike_file_temp_gone(tmp_path);
     pthread_mutex_unlock(&plot_lock);
+}
+
+/* the drawn file's bytes onto a device, or into a file with other hard links */
+static int copy_out(void)
+{
+    if (!to_device)
+        return trike_file_copy_into(tmp_path, final_path);
+    FILE *in = fopen(tmp_path, "rb"), *out = in ? fopen(final_path, "wb") : NULL;
+    char buf[65536];
+    size_t got;
+    int bad = !in || !out;
+    while (!bad && (got = fread(buf, 1, sizeof buf, in)) > 0)
+        bad = fwrite(buf, 1, got, out) != got;
+    if (out)
+        bad |= fclose(out) != 0;
+    if (in)
+        fclose(in);
+    return bad ? -1 : 0;
 }
 
 static int plot_close(const char *path, trike_diag *d)
 {
     P->plend();
     int rc = TRIKE_OK;
-    if (!complete(tmp_path, path)) {
+    if (!complete(tmp_path, path))
         rc = fail(d, path, TRIKE_EIO, "writing the plot failed (a full disk?): the old file is kept");
-    } else if (to_device) {
-        FILE *in = fopen(tmp_path, "rb"), *out = in ? fopen(path, "wb") : NULL;
-        char buf[65536];
-        size_t got;
-        int bad = !in || !out;
-        while (!bad && (got = fread(buf, 1, sizeof buf, in)) > 0)
-            bad = fwrite(buf, 1, got, out) != got;
-        if (out)
-            bad |= fclose(out) != 0;
-        if (in)
-            fclose(in);
-        if (bad)
-            rc = fail(d, path, TRIKE_EIO, "writing the plot failed");
-    } else {
-        struct stat st;
-        mode_t um = umask(0);
-        umask(um);
-        if (chmod(tmp_path, stat(path, &st) == 0 ? st.st_mode & 07777 : 0666 & ~um) != 0 ||
-            rename(tmp_path, path) != 0)
-            rc = fail(d, path, TRIKE_EIO, "cannot write the plot file");
-    }
+    else if ((to_device || copy_into) && copy_out() != 0)
+        rc = fail(d, path, TRIKE_EIO, "writing the plot failed");
+    else if (!to_device && !copy_into && rename(tmp_path, final_path) != 0)
+        rc = fail(d, path, TRIKE_EIO, "cannot write the plot file");
     unlink(tmp_path); /* gone already after a rename */
+    trike_file_temp_gone(tmp_path);
     pthread_mutex_unlock(&plot_lock);
     return rc;
 }

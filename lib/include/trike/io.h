@@ -237,6 +237,33 @@ int trike_io_write_bode_source(const trike_bode_source *src, trike_format fmt, F
 int trike_io_write_margins(const trike_margins *mg, const trike_channel_info *ch, int n,
                            trike_format fmt, FILE *fp);
 
+/* ---- replacing a file (lib/io/file.c), as `install -C` and `sed -i` users expect -------- */
+
+/* The file path names for writing, through its symbolic links, dangling ones included (the
+ * file they point to is made there), into out. 0, or -1 with errno: ELOOP for a loop of links
+ * (40), ENAMETOOLONG. */
+int trike_file_target(const char *path, char *out, size_t cap);
+/* Whether the regular file target (through its links: trike_file_target) may be replaced: 0,
+ * with *copy set when it has other hard links (then the new content is copied into it, its
+ * inode kept) and *mode its mode; -1 with errno EACCES for a read-only file (no write bit, or
+ * none for this user), which is not replaced behind its mode's back. A target not there: 0. */
+int trike_file_replaceable(const char *target, int *copy, unsigned *mode);
+/* Gives the new file fd the mode of target (or 0666 less the umask when there is none), and
+ * its owner and group where this user may set them (root; a group the user is in). */
+void trike_file_take_attrs(int fd, const char *target);
+/* The bytes of file from written over file to in place (its inode, links, owner kept), the
+ * room reserved first. 0, or -1 with errno. */
+int trike_file_copy_into(const char *from, const char *to);
+/* mkstemps(tmpl, suffix_len), with SIGINT, SIGTERM and SIGHUP held back until the hook's
+ * made(path) has been told of it. The fd, or -1 with errno. */
+int trike_file_make_temp(char *tmpl, int suffix_len);
+/* tells the hook's gone(path) that a temporary file was renamed or removed */
+void trike_file_temp_gone(const char *path);
+/* A program that removes its temporary files when a signal ends it (trike's CLI) is told of
+ * every one the library makes beside a target (the plot writers') and of its end. Set once,
+ * before any file is written; NULL: none. */
+void trike_file_set_temp_hook(void (*made)(const char *path), void (*gone)(const char *path));
+
 TRIKE_API_END
 #ifdef __cplusplus
 }
