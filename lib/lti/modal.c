@@ -180,17 +180,27 @@ static double eig_cond(const double *vl, const double *vr, int n, int j, int pai
    largest size whose m eigenvalues (lambda's conjugate included) lie within
    r_m = 4 (16 eps)^(1/m) ||A|| of lambda; r_m itself is the level. An isolated eigenvalue
    (m = 1) gets no bound from here (INFINITY): its level is the condition number's. */
-static double defective_level(const double *wr, const double *wi, int n, double complex lam, double nrm)
+/* the radii r_2..r_8 for ||A|| = nrm, once a call (their powers at every eigenvalue, with n^2
+   moduli, were a tenth of a --vary map's time) */
+static void level_radii(double nrm, double *r)
 {
-    double level = INFINITY;
-    for (int m = 2; m <= n && m <= 8; m++) {
-        const double r = 4.0 * pow(16.0 * DBL_EPSILON, 1.0 / m) * nrm;
-        int count = 0;
-        for (int j = 0; j < n; j++)
-            count += cabs(wr[j] + I * wi[j] - lam) <= r;
-        if (count >= m)
-            level = r;
+    for (int m = 2; m <= 8; m++)
+        r[m] = 4.0 * pow(16.0 * DBL_EPSILON, 1.0 / m) * nrm;
+}
+
+static double defective_level(const double *wr, const double *wi, int n, double complex lam, const double *r)
+{
+    int count[9] = {0};
+    const int top = n < 8 ? n : 8;
+    for (int j = 0; j < n; j++) {
+        const double d = cabs(wr[j] + I * wi[j] - lam);
+        for (int m = 2; m <= top; m++)
+            count[m] += d <= r[m];
     }
+    double level = INFINITY;
+    for (int m = 2; m <= top; m++)
+        if (count[m] >= m)
+            level = r[m];
     return level;
 }
 
@@ -227,6 +237,8 @@ int trike_modal(const trike_mat *A, int flags, trike_modes *out, trike_modal_ws 
         return TRIKE_ENOCONV;
     ws->have_vectors = left;
 
+    double radii[9];
+    level_radii(abnrm, radii);
     int count = 0;
     for (int j = 0; j < n; j++) {
         int pair = ws->wi[j] != 0.0;
@@ -253,7 +265,7 @@ int trike_modal(const trike_mat *A, int flags, trike_modes *out, trike_modal_ws 
            values spread by (eps)^(1/m) ||A||, to that: defective_level); within it the mode is
            neutral: no sign, no damping, an infinite time constant (theory.md 3.2) */
         m->rounding_level = fmin(16.0 * DBL_EPSILON * fmax(1.0, isfinite(m->cond) ? m->cond : 1.0 / sqrt(DBL_EPSILON)) * abnrm,
-                                 defective_level(ws->wr, ws->wi, n, re + I * im, abnrm));
+                                 defective_level(ws->wr, ws->wi, n, re + I * im, radii));
         m->stability = re < -m->rounding_level ? TRIKE_STABLE : re > m->rounding_level ? TRIKE_UNSTABLE : TRIKE_NEUTRAL;
         if (m->stability == TRIKE_NEUTRAL) {
             m->zeta = 0.0;

@@ -23,6 +23,32 @@ static int nearest(ctx *c, double u, double complex g, double complex *out, doub
     return TRIKE_OK;
 }
 
+/* the discriminant of the pair nearest g at u: Im^2 of a complex eigenvalue, -(gap/2)^2 of a
+   real one and the nearest other real one; *out the eigenvalue nearest g */
+static int discriminant(ctx *c, double u, double complex g, double noise, double complex *out, double *f,
+                        double complex *buf)
+{
+    int rc = trike_sweep_point(c, u, buf, NULL, NULL);
+    if (rc != TRIKE_OK)
+        return rc;
+    int best = 0;
+    for (int i = 1; i < c->n; i++)
+        if (cabs(buf[i] - g) < cabs(buf[best] - g))
+            best = i;
+    *out = buf[best];
+    if (fabs(cimag(buf[best])) > noise) {
+        *f = cimag(buf[best]) * cimag(buf[best]);
+        return TRIKE_OK;
+    }
+    double gap = INFINITY;
+    for (int i = 0; i < c->n; i++)
+        if (i != best && fabs(cimag(buf[i])) <= noise)
+            gap = fmin(gap, fabs(creal(buf[i]) - creal(buf[best])));
+    /* a lone real eigenvalue (its partner not found): the real side all the same */
+    *f = isfinite(gap) ? -fmax(0.25 * gap * gap, DBL_MIN) : -1.0;
+    return TRIKE_OK;
+}
+
 static int add_crit(track *t, int b, trike_critical_kind kind, double u, double complex lam)
 {
     if (t->ncrit == t->critcap) { /* as many as there are: no cap */
@@ -117,18 +143,42 @@ int trike_sweep_criticals(track *t, double u0, const double complex *e0, double 
         /* real <-> complex: reported by the member with Im > 0 */
         int r0 = fabs(cimag(l0)) <= noise, r1 = fabs(cimag(l1)) <= noise;
         if (rc == TRIKE_OK && r0 != r1 && (r0 ? cimag(l1) > 0.0 : cimag(l0) > 0.0)) {
-            double a = u0, bb = u1;
-            double complex lr = r0 ? l0 : l1, lc = r0 ? l1 : l0, lm = lc;
-            while (fabs(bb - a) > rtol * fmax(fabs(a), fabs(bb))) {
-                double um = 0.5 * (a + bb);
-                rc = nearest(c, um, 0.5 * (lr + lc), &lm, buf);
+            /* Illinois on the pair's discriminant, which is linear in u through the double
+               eigenvalue: Im^2 where the pair is complex, -(gap/2)^2 where it is two real ones
+               (a 1e-12 bracket took 40 bisections, each an eigenvalue solve) */
+            double a = u0, bb = u1, fa = r0 ? -1.0 : 1.0, fb = -fa; /* signs until measured */
+            const double complex guess = 0.5 * ((r0 ? l0 : l1) + (r0 ? l1 : l0));
+            double complex lm = r0 ? l1 : l0;
+            int side = 0, meas_a = 0, meas_b = 0;
+            for (int it = 0; it < 200 && fabs(bb - a) > rtol * fmax(fabs(a), fabs(bb)); it++) {
+                /* halving until both ends are measured (the grid's ends give only signs), then
+                   regula falsi with Illinois' halving of the end that stays */
+                double um = meas_a && meas_b ? (a * fb - bb * fa) / (fb - fa) : 0.5 * (a + bb);
+                if (!(um > a && um < bb))
+                    um = 0.5 * (a + bb);
+                double fm;
+                rc = discriminant(c, um, guess, noise, &lm, &fm, buf);
                 if (rc != TRIKE_OK)
                     return rc;
-                int real = fabs(cimag(lm)) <= noise;
-                if (real == r0)
+                if (fm == 0.0) {
+                    a = bb = um;
+                    break;
+                }
+                if ((fm < 0.0) == (fa < 0.0)) {
                     a = um;
-                else
+                    fa = fm;
+                    meas_a = 1;
+                    if (side == -1 && meas_b)
+                        fb *= 0.5;
+                    side = -1;
+                } else {
                     bb = um;
+                    fb = fm;
+                    meas_b = 1;
+                    if (side == 1 && meas_a)
+                        fa *= 0.5;
+                    side = 1;
+                }
             }
             rc = add_crit(t, b, r0 ? TRIKE_CRIT_REAL_TO_COMPLEX : TRIKE_CRIT_COMPLEX_TO_REAL, 0.5 * (a + bb), lm);
         }

@@ -40,6 +40,7 @@ static int steady_state(const trike_model *md, double u, steady *st)
         st->y = calloc((size_t)sys->p * sys->m, sizeof *st->y);
         st->xerr = calloc((size_t)sys->m, sizeof *st->xerr);
         rc = st->y && st->xerr ? trike_lsolve_alloc(&ls, sys->n, sys->m) : TRIKE_ENOMEM;
+        ls.bounds = 1; /* the steady state's error bound: dgesvx's ferr */
     }
     if (rc == TRIKE_OK) {
         const trike_mat *rhs[1] = {&sys->B};
