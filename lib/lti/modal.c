@@ -192,7 +192,15 @@ static double defective_level(const double *wr, const double *wi, int n, double 
 {
     int count[9] = {0};
     const int top = n < 8 ? n : 8;
+    if (top < 2)
+        return INFINITY;
+    const double rmax = r[top]; /* the largest radius (they grow with m) */
     for (int j = 0; j < n; j++) {
+        /* |z| >= max(|Re z|, |Im z|): an eigenvalue that far off counts for no radius, and
+           the modulus is taken only near lambda */
+        const double dx = fabs(wr[j] - creal(lam)), dy = fabs(wi[j] - cimag(lam));
+        if (dx > rmax || dy > rmax)
+            continue;
         const double d = cabs(wr[j] + I * wi[j] - lam);
         for (int m = 2; m <= top; m++)
             count[m] += d <= r[m];

@@ -75,9 +75,7 @@ int trike_sweep_point(ctx *c, double u, double complex *eig, double complex *vec
         for (int member = 0; member < (md->oscillatory ? 2 : 1) && k < n; member++, k++) {
             eig[k] = member ? conj(md->eigenvalue) : md->eigenvalue;
             if (vec) {
-                double nr = 0.0;
-                for (int i = 0; i < n; i++)
-                    nr = hypot(nr, cabs(md->shape[i]));
+                const double nr = trike_sweep_vnorm(md->shape, n);
                 for (int i = 0; i < n; i++) {
                     double complex x = nr > 0 ? md->shape[i] / nr : 0.0;
                     vec[(size_t)k * n + i] = member ? conj(x) : x;

@@ -126,9 +126,7 @@ void trike_sweep_cont_vectors(const cont *c, const double *x, double complex *ve
     to_complex_columns(c, x, vec);
     for (int j = 0; j < n; j++) {
         double complex *v = vec + (size_t)j * n;
-        double nr = 0.0;
-        for (int i = 0; i < n; i++)
-            nr = hypot(nr, cabs(v[i]));
+        const double nr = trike_sweep_vnorm(v, n);
         for (int i = 0; i < n; i++)
             v[i] = nr > 0.0 ? v[i] / nr : 0.0;
     }

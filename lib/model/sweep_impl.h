@@ -17,11 +17,38 @@
 #define TRIKE_SWEEP_NOISE 64.0
 
 #include <complex.h>
+#include <math.h>
 #include <stdatomic.h>
 #include <lapacke.h>
 #include "model/sweep_store.h"
 #include "trike/modal.h"
 #include "trike/sweep.h"
+
+
+/* the 2-norm of a complex vector, scaled by its largest component so that nothing overflows
+   (hypot over every entry was a sixth of a --vary map's time) */
+static inline double trike_sweep_vnorm(const double complex *v, int n)
+{
+    double big = 0.0;
+    for (int i = 0; i < n; i++)
+        big = fmax(big, fmax(fabs(creal(v[i])), fabs(cimag(v[i]))));
+    if (!(big > 0.0) || !isfinite(big))
+        return big;
+    double s = 0.0;
+    for (int i = 0; i < n; i++) {
+        const double a = creal(v[i]) / big, b = cimag(v[i]) / big;
+        s += a * a + b * b;
+    }
+    return big * sqrt(s);
+}
+
+/* |z| by sqrt(x^2 + y^2) where that can neither overflow nor underflow, else hypot (within an
+   ulp of it: for the matching's costs, where glibc's hypot was a tenth of a map's time) */
+static inline double trike_sweep_abs(double complex z)
+{
+    const double x = fabs(creal(z)), y = fabs(cimag(z)), m = fmax(x, y);
+    return m < 1e150 && m > 1e-150 ? sqrt(x * x + y * y) : hypot(x, y);
+}
 
 /* one thread's workspace */
 typedef struct ctx {

@@ -110,7 +110,7 @@ int trike_sweep_match(track *t, double u, const double complex *eig, const doubl
     const double complex *pe = t->last, *pv = t->lastvec;
     double scale = 0.0;
     for (int i = 0; i < n; i++)
-        scale = fmax(scale, fmax(cabs(pe[i]), cabs(eig[i])));
+        scale = fmax(scale, fmax(trike_sweep_abs(pe[i]), trike_sweep_abs(eig[i])));
     scale = fmax(scale, DBL_MIN);
     for (int i = 0; i < n; i++)
         for (int j = 0; j < n; j++) {
@@ -118,7 +118,7 @@ int trike_sweep_match(track *t, double u, const double complex *eig, const doubl
             for (int q = 0; q < n; q++)
                 dot += conj(pv[(size_t)i * n + q]) * vec[(size_t)j * n + q];
             double mac = creal(dot * conj(dot));
-            t->cost[(size_t)i * n + j] = cabs(pe[i] - eig[j]) / scale + 0.05 * (1.0 - mac);
+            t->cost[(size_t)i * n + j] = trike_sweep_abs(pe[i] - eig[j]) / scale + 0.05 * (1.0 - mac);
         }
     trike_assign(t->cost, n, t->perm, t->wd, t->wi);
     /* Two real branches that merge into a conjugate pair (or a pair that splits into two real
@@ -148,8 +148,8 @@ int trike_sweep_match(track *t, double u, const double complex *eig, const doubl
                 c2 = fmin(c2, t->cost[(size_t)i * n + j]);
         for (int j = 0; j < n; j++)
             if (j != i && pe[j] != conj(pe[i]))
-                gap = fmin(gap, cabs(pe[i] - pe[j]));
-        double move = cabs(pe[i] - eig[t->perm[i]]);
+                gap = fmin(gap, trike_sweep_abs(pe[i] - pe[j]));
+        double move = trike_sweep_abs(pe[i] - eig[t->perm[i]]);
         if (c2 - c1 < 0.25 * c1 || move > 0.5 * gap)
             refine = 1;
     }

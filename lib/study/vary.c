@@ -94,6 +94,8 @@ void trike_vary_free(trike_vary *v)
    a review's neutral model came out unstable with P = 1) */
 static int unstable_at(const trike_sweep *sw, int k, int b)
 {
+    if (!(creal(sw->eig[(size_t)k * sw->n + b]) > 0.0))
+        return 0; /* below any level: the moduli are not needed */
     double scale = 0.0;
     for (int q = 0; q < sw->n; q++)
         scale = fmax(scale, cabs(sw->eig[(size_t)k * sw->n + q]));
