@@ -14,6 +14,7 @@ add_custom_command(
 
 set(TRIKE_SOURCES
   linalg/mat.c
+  linalg/bigmem.c
   linalg/status.c
   linalg/solve.c
   linalg/assign.c

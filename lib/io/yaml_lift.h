@@ -4,9 +4,9 @@
  * 1000-state model (10^6 entries, 12 MB of text) took 350 MB. A matrix of numbers at least
  * TRIKE_YAML_LIFT_MIN bytes long is parsed here into doubles (8 bytes a number, each converted
  * once) and its bytes are replaced, in a copy of the text that libfyaml parses instead, by a
- * double-quoted string of the same length and line breaks (a block matrix: "" at its first
- * row, then blank lines), so that every other node keeps its line and column. The reader
- * recognises the string by its position. */
+ * double-quoted string of the same length and line breaks (a block matrix: from its first
+ * row's start, after the first "- "), so that every other node keeps its line and column. The
+ * reader recognises the string by its position. */
 #ifndef TRIKE_IO_YAML_LIFT_H
 #define TRIKE_IO_YAML_LIFT_H
 
@@ -22,8 +22,8 @@
 
 typedef struct trike_yaml_lift {
     size_t at, end; /* the placeholder's bytes [at, end): from the '[' to past the last ']'; a
-                       block matrix's "" at its first row's start (end = at + 2) */
-    int block;      /* a block sequence of rows (the node is a one-item sequence of the "") */
+                       block matrix's from its first row's start to past its last token */
+    int block;      /* a block sequence of rows (the node is a one-item sequence of the string) */
     size_t first;   /* the first number (where a message about the matrix points) */
     int rows, cols;
     double *v; /* rows x cols, row-major */

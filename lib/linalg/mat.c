@@ -3,6 +3,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include "linalg/bigmem.h"
 #include "trike/mat.h"
 #include "trike/status.h"
 
@@ -15,7 +16,7 @@ int trike_mat_alloc(trike_mat *m, int rows, int cols)
         return TRIKE_EINVAL;
     size_t count = (size_t)rows * (size_t)cols;
     if (count > 0) {
-        m->data = calloc(count, sizeof(double));
+        m->data = count <= ((size_t)-1) / sizeof(double) ? trike_big_calloc(count * sizeof(double)) : NULL;
         if (!m->data)
             return TRIKE_ENOMEM;
     }
