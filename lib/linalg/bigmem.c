@@ -5,7 +5,7 @@
 #include <sys/mman.h>
 #include "linalg/bigmem.h"
 
-#define BIG (8u << 20)   /* from here on, huge pages */
+#define BIG (2u << 20)   /* from here on, huge pages */
 #define HUGE (2u << 20)  /* their size on x86-64 */
 
 void *trike_big_alloc(size_t bytes)
