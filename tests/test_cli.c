@@ -178,12 +178,12 @@ static void test_signal_removes_temporary(void **state)
                       "0:10000:5000001", "-o", target, (char *)NULL);
             else
                 execl(TRIKE_CLI_PATH, TRIKE_CLI_PATH, "sim", "--input", "T_steer", "--output", "yaw_rate", "--t",
-                      "0:10000:5000001", "-o", "/dev/null", "--plot", plot, (char *)NULL);
+                      "0:4000:2000001", "-o", "/dev/null", "--plot", plot, (char *)NULL);
             _exit(127);
         }
         /* until the temporary file is there (a hidden name beside the target) */
         int seen = 0;
-        for (int i = 0; i < 1000 && !seen; i++) {
+        for (int i = 0; i < (k < 3 ? 1000 : 12000) && !seen; i++) { /* a plot's after the run: minutes under ASan */
             DIR *d = opendir(dir);
             for (struct dirent *e; d && (e = readdir(d));)
                 seen |= !strncmp(e->d_name, k < 3 ? ".sim.csv." : ".sim.png.", 9);

@@ -767,6 +767,7 @@ static void test_bode_blocks(void **state)
         assert_memory_equal(blk.phase_deg, full[0].phase_deg + k0, len);
     }
     assert_int_equal(trike_bode_compute_range(&tf, fw, w, nw, 32, 64, &blk), TRIKE_EDIM);
+    assert_int_equal(trike_bode_compute_range(&tf, fw, w, nw, 0, 100, &blk), TRIKE_EDIM); /* ends mid-block */
     assert_int_equal(trike_bode_compute_range(&tf, fw, w, nw, 0, nw, &blk), TRIKE_EDIM);
 
     const trike_channel_info ch[2] = {{4.0, "in", "out", "m", "", "", NULL}, {8.0, "in", "out", "m", "", "", NULL}};

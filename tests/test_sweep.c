@@ -948,6 +948,26 @@ static void test_stiff_damping(void **state)
         fail_msg("%d critical speeds below the rounding level, the first at %.17g m/s", sw.ncrit, sw.crit[0].speed);
     trike_sweep_free(&sw);
 
+    /* and a crossing is not hidden by the level: an oscillator's damping -0.005 + 0.001 u
+       beside a mode at -1e10 (level 1.4e-4) crosses at u = 5 whatever the grid (on 100 speeds
+       the points either side, Re = -+5e-5, are both within the level: it was lost) */
+    trike_model *st;
+    assert_int_equal(trike_model_read_file(TRIKE_TEST_DATA "/stiff-oscillator.yaml", NULL, 0, &st, &d), TRIKE_OK);
+    const int grids[3] = {11, 100, 1000};
+    for (int g = 0; g < 3; g++) {
+        const int ng = grids[g];
+        double *ug = malloc((size_t)ng * sizeof *ug);
+        for (int k = 0; k < ng; k++)
+            ug[k] = 10.0 * k / (ng - 1);
+        trike_sweep sg;
+        assert_int_equal(trike_sweep_run(st, ug, ng, &so, &sg, &d), TRIKE_OK);
+        if (sg.ncrit != 1 || sg.crit[0].kind != TRIKE_CRIT_DESTABILISING || !(fabs(sg.crit[0].speed - 5.0) <= 1e-10))
+            fail_msg("%d speeds: %d critical speeds, the first at %.17g", ng, sg.ncrit, sg.ncrit ? sg.crit[0].speed : NAN);
+        trike_sweep_free(&sg);
+        free(ug);
+    }
+    trike_model_free(st);
+
     trike_model_modes *r0, *r;
     trike_modes_report p0, p;
     assert_int_equal(trike_model_modes_alloc(m0, &r0), TRIKE_OK);

@@ -1,5 +1,6 @@
 /* Plots through PLplot (trike/plot.h). */
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>
@@ -76,7 +77,9 @@ static int plot_open(const char *path, trike_diag *d)
         if (trike_file_target(path, final_path, sizeof final_path) != 0) {
             const int e = errno;
             pthread_mutex_unlock(&plot_lock);
-            return fail(d, path, TRIKE_EINVAL, e == ELOOP ? "cannot write the plot: a loop of symbolic links" : "cannot write the plot: the path is too long");
+            char msg[160];
+            snprintf(msg, sizeof msg, "cannot write the plot: %s", e == ELOOP ? "a loop of symbolic links" : strerror(e));
+            return fail(d, path, TRIKE_EINVAL, msg);
         }
         if (trike_file_replaceable(final_path, &copy_into, &mode) != 0) {
             char msg[96];
@@ -96,9 +99,8 @@ static int plot_open(const char *path, trike_diag *d)
         pthread_mutex_unlock(&plot_lock);
         return fail(d, path, TRIKE_EINVAL, "cannot create the plot file there");
     }
-    if (!to_device)
-        trike_file_take_attrs(fd, final_path); /* PLplot rewrites the file in place: they stay */
-    close(fd);
+    close(fd); /* 0600 while PLplot draws into it (the target's mode could deny its owner
+                  reading or writing it: a review's 0200 file), its attributes at the rename */
     const char **menu, **names;
     int ndev = 64;
     const char *menus[64], *devs[64];
@@ -160,6 +162,16 @@ static void plot_abandon(void)
     pthread_mutex_unlock(&plot_lock);
 }
 
+/* the target's mode, owner and group onto the drawn file, before it is renamed there */
+static void take_attrs(void)
+{
+    const int fd = open(tmp_path, O_RDONLY);
+    if (fd >= 0) {
+        trike_file_take_attrs(fd, final_path);
+        close(fd);
+    }
+}
+
 /* the drawn file's bytes onto a device, or into a file with other hard links */
 static int copy_out(void)
 {
@@ -186,7 +198,7 @@ static int plot_close(const char *path, trike_diag *d)
         rc = fail(d, path, TRIKE_EIO, "writing the plot failed (a full disk?): the old file is kept");
     else if ((to_device || copy_into) && copy_out() != 0)
         rc = fail(d, path, TRIKE_EIO, "writing the plot failed");
-    else if (!to_device && !copy_into && rename(tmp_path, final_path) != 0)
+    else if (!to_device && !copy_into && (take_attrs(), rename(tmp_path, final_path) != 0))
         rc = fail(d, path, TRIKE_EIO, "cannot write the plot file");
     unlink(tmp_path); /* gone already after a rename */
     trike_file_temp_gone(tmp_path);

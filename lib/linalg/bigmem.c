@@ -5,7 +5,8 @@
 #include <sys/mman.h>
 #include "linalg/bigmem.h"
 
-#define BIG (2u << 20)   /* from here on, huge pages */
+#define BIG (8u << 20)   /* from here on, huge pages (below, the rounding up to 2 MiB pages costs more
+                            memory than the faults it saves: a 600-state model took 70 B an entry) */
 #define HUGE (2u << 20)  /* their size on x86-64 */
 
 void *trike_big_alloc(size_t bytes)

@@ -6,7 +6,7 @@
 
 #include <stddef.h>
 
-/* bytes of memory to free() (NULL when there is none): from 2 MiB up aligned to 2 MiB and
+/* bytes of memory to free() (NULL when there is none): from 8 MiB up aligned to 2 MiB and
  * advised as huge pages (madvise MADV_HUGEPAGE; a kernel that refuses leaves small ones). */
 void *trike_big_alloc(size_t bytes);
 /* the same, zeroed */

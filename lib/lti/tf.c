@@ -520,7 +520,10 @@ static int follows(const trike_tf *tf, const double *w, int n)
 int trike_bode_compute_range(const trike_tf *tf, trike_freq_ws *fw, const double *w, int nw, int k0, int k1,
                              trike_bode *b)
 {
-    if (nw < 0 || k0 < 0 || k1 < k0 || k1 > nw || k1 - k0 > b->cap || k0 % TRIKE_BODE_BLOCK != 0)
+    /* whole blocks, or the grid's last part: a range ending inside a phase segment would not
+       check that segment's end against the factors, as the whole grid does */
+    if (nw < 0 || k0 < 0 || k1 < k0 || k1 > nw || k1 - k0 > b->cap || k0 % TRIKE_BODE_BLOCK != 0 ||
+        (k1 != nw && k1 % TRIKE_BODE_BLOCK != 0))
         return TRIKE_EDIM;
     int status = TRIKE_OK;
     b->nw = k1 - k0;

@@ -79,10 +79,14 @@ int trike_sweep_criticals(track *t, double u0, const double complex *e0, double 
     ctx *c = t->c;
     const double rtol = t->rtol;
     double complex *buf = t->buf;
-    /* a real part that changes sign within the rounding level on both sides, or a pair whose
-       imaginary part is within it, is noise: a zero eigenvalue's last bits, or the small
-       eigenvalues of a model with one of 1e20 (a steering damping of 1e20 gave thousands of
-       critical speeds at 1e-12 + 0i and pairs of 1e3 that split and merged at random) */
+    /* The rounding level of the eigenvalues, 64 eps max |lambda| over the two points: a real
+       part within it has no sign to speak of (a zero eigenvalue's last bits, the small
+       eigenvalues of a model with one of 1e20: a steering damping of 1e20 gave thousands of
+       critical speeds at 1e-12 + 0i). A crossing is a change between the branch's sign at its
+       last point beyond the level and its sign now, located between those two points: grid
+       points that fall within the level (a stiff mode makes it wide) neither make a crossing
+       nor hide one (a review's oscillator crossing at 5 m/s under a mode of -1e10 was lost
+       on a fine grid when the change was judged an interval at a time). */
     double scale = 0.0;
     for (int b = 0; b < t->n; b++)
         scale = fmax(scale, fmax(cabs(e0[b]), cabs(e1[b])));
@@ -90,26 +94,35 @@ int trike_sweep_criticals(track *t, double u0, const double complex *e0, double 
     for (int b = 0; b < t->n; b++) {
         double complex l0 = e0[b], l1 = e1[b];
         int rc = TRIKE_OK;
+        if (t->hs[b] == 0 && fabs(creal(l0)) > noise) { /* the branch's first sign */
+            t->hs[b] = creal(l0) > 0.0 ? 1 : -1;
+            t->hu[b] = u0;
+            t->hl[b] = l0;
+        }
         /* a real part exactly zero at the interval's end: a crossing there when the branch is
            on the other side just beyond it (a touch is not; an interval that starts at the
            zero never reports, so the point is reported once) */
-        if (creal(l1) == 0.0 && creal(l0) != 0.0 && !(cimag(l0) < 0.0 && cimag(l1) < 0.0)) {
+        if (creal(l1) == 0.0 && creal(l0) != 0.0 && t->hs[b] != 0 && !(cimag(l0) < 0.0 && cimag(l1) < 0.0)) {
             double complex lp;
             const double up = u1 + 1e-3 * (u1 - u0);
             rc = nearest(c, up, l1, &lp, buf);
-            if (rc == TRIKE_OK && creal(lp) != 0.0 && (creal(lp) > 0.0) != (creal(l0) > 0.0) &&
-                fmax(fabs(creal(l0)), fabs(creal(lp))) > noise)
-                rc = add_crit(t, b, creal(l0) < 0.0 ? TRIKE_CRIT_DESTABILISING : TRIKE_CRIT_STABILISING, u1, l1);
-            else if (rc != TRIKE_OK && rc != TRIKE_ENOMEM)
+            if (rc == TRIKE_OK && fabs(creal(lp)) > noise && (creal(lp) > 0.0 ? 1 : -1) != t->hs[b]) {
+                rc = add_crit(t, b, t->hs[b] < 0 ? TRIKE_CRIT_DESTABILISING : TRIKE_CRIT_STABILISING, u1, l1);
+                t->hs[b] = -t->hs[b];
+                t->hu[b] = up;
+                t->hl[b] = lp;
+            } else if (rc != TRIKE_OK && rc != TRIKE_ENOMEM) {
                 rc = TRIKE_OK; /* beyond the model's speeds: nothing to say */
+            }
             if (rc != TRIKE_OK)
                 return rc;
         }
-        /* real part through zero (one member of a pair reports) */
-        if (creal(l0) * creal(l1) < 0.0 && !(cimag(l0) < 0.0 && cimag(l1) < 0.0) &&
-            fmax(fabs(creal(l0)), fabs(creal(l1))) > noise) {
-            double a = u0, fa = creal(l0), bb = u1, fb = creal(l1);
-            double complex la = l0, lb = l1, lm = l0;
+        /* real part through zero since the last sign (one member of a pair reports) */
+        const int s1 = fabs(creal(l1)) > noise ? (creal(l1) > 0.0 ? 1 : -1) : 0;
+        if (s1 != 0 && t->hs[b] != 0 && s1 != t->hs[b] && !(cimag(t->hl[b]) < 0.0 && cimag(l1) < 0.0)) {
+            double a = t->hu[b], fa = creal(t->hl[b]), bb = u1, fb = creal(l1);
+            double complex la = t->hl[b], lb = l1, lm = la;
+            const int destab = fa < 0.0;
             int side = 0;
             double um = a;
             for (int it = 0; it < 200; it++) { /* Illinois (regula falsi, Dowell & Jarratt 1971) */
@@ -138,7 +151,12 @@ int trike_sweep_criticals(track *t, double u0, const double complex *e0, double 
                 if (fabs(bb - a) <= rtol * fabs(um))
                     break;
             }
-            rc = add_crit(t, b, creal(l0) < 0.0 ? TRIKE_CRIT_DESTABILISING : TRIKE_CRIT_STABILISING, um, lm);
+            rc = add_crit(t, b, destab ? TRIKE_CRIT_DESTABILISING : TRIKE_CRIT_STABILISING, um, lm);
+        }
+        if (s1 != 0) {
+            t->hs[b] = s1;
+            t->hu[b] = u1;
+            t->hl[b] = l1;
         }
         /* real <-> complex: reported by the member with Im > 0 */
         int r0 = fabs(cimag(l0)) <= noise, r1 = fabs(cimag(l1)) <= noise;

@@ -127,6 +127,10 @@ typedef struct track {
     int *perm, *wi;
     double complex *tmp_eig, *tmp_vec; /* scratch for midpoints: (max_refine + 1) levels */
     double complex *buf;         /* n: the critical speeds' root finding */
+    int *hs;                     /* n: each branch's sign of Re at its last point beyond the
+                                    rounding level (0: none yet), at speed hu with eigenvalue hl */
+    double *hu;
+    double complex *hl;
     double rtol;
     int ncrit, critcap;
     trike_critical *crit;        /* found as the points are tracked, labelled at the end */

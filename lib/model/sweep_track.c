@@ -38,8 +38,11 @@ int trike_sweep_track_init(track *t, ctx *c, int n, int max_refine, double rtol,
     t->tmp_eig = malloc(((size_t)max_refine + 1) * n * sizeof *t->tmp_eig);
     t->tmp_vec = malloc(((size_t)max_refine + 1) * n * n * sizeof *t->tmp_vec);
     t->buf = malloc((size_t)n * sizeof *t->buf);
+    t->hs = calloc((size_t)n, sizeof *t->hs);
+    t->hu = malloc((size_t)n * sizeof *t->hu);
+    t->hl = malloc((size_t)n * sizeof *t->hl);
     if (rc == TRIKE_OK && (!t->last || !t->next || !t->lastvec || !t->cost || !t->wd || !t->perm || !t->wi ||
-                           !t->tmp_eig || !t->tmp_vec || !t->buf))
+                           !t->tmp_eig || !t->tmp_vec || !t->buf || !t->hs || !t->hu || !t->hl))
         rc = TRIKE_ENOMEM;
     return rc;
 }
@@ -59,6 +62,9 @@ void trike_sweep_track_free(track *t)
     free(t->tmp_eig);
     free(t->tmp_vec);
     free(t->buf);
+    free(t->hs);
+    free(t->hu);
+    free(t->hl);
     free(t->crit);
     memset(t, 0, sizeof *t);
 }

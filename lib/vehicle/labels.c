@@ -244,47 +244,78 @@ static int same_structure(const trike_three_wheeler *a, const trike_three_wheele
     return 1;
 }
 
-/* a number's value at t on the path: geometric between two of one sign more than a factor
-   GEOMETRIC apart (a damping of 1e20 against a reference of 0.5 moves the eigenvalues evenly
-   in t, where a straight line would put every change below t = 1e-19 and bisect each step to
-   its depth, for seconds a speed: issue 29 item 16), else linear; exactly a at t = 0, b at 1 */
+static double lerp(double a, double b, double t) { return a + t * (b - a); }
+
+/* The path's parameter s(t): the straight line p_ref + s (p - p_ref), every number on it (so
+   that the builder's linear constraints hold at every point: mass = sprung mass + the unsprung
+   ones), with s(t) = (r^t - 1) / (r - 1) for r the largest ratio p / p_ref of one number whose
+   ends have one sign and lie more than a factor GEOMETRIC apart: that number moves
+   geometrically, p_ref r^t. A steering damping of 1e20 against 0.5 on the plain line put every
+   change below t = 1e-19 and bisected each step to its depth, for seconds a speed (issue 29
+   item 16); moving that number alone geometrically broke the constraints (a review). L = ln r,
+   0 for the plain line; exactly 0 and 1 at the ends. */
 #define GEOMETRIC 16.0
-static double lerp(double a, double b, double t)
+static double path_s(double t, double L)
 {
-    if (t == 0.0 || t == 1.0)
-        return t == 0.0 ? a : b;
-    const double r = b / a;
-    if (a != 0.0 && isfinite(r) && r > 0.0 && (r > GEOMETRIC || r < 1.0 / GEOMETRIC))
-        return a * exp(t * log(r));
-    return a + t * (b - a);
+    if (t == 0.0 || t == 1.0 || L == 0.0)
+        return t;
+    /* (e^(tL) - 1) / (e^L - 1), written so that neither overflows for a huge |L| */
+    return L > 0.0 ? exp((t - 1.0) * L) * (expm1(-t * L) / expm1(-L)) : expm1(t * L) / expm1(L);
 }
 
-/* p(t) on the path between the reference a and the target b (every number interpolated) */
-static void on_line(const trike_three_wheeler *a, const trike_three_wheeler *b, double t, trike_three_wheeler *p)
+static void widest(double a, double b, double *L)
+{
+    const double r = b / a;
+    if (a != 0.0 && isfinite(r) && r > 0.0 && (r > GEOMETRIC || r < 1.0 / GEOMETRIC)) {
+        const double l = log(fabs(b)) - log(fabs(a));
+        if (fabs(l) > fabs(*L))
+            *L = l;
+    }
+}
+
+/* every number of the parameter sets, f applied to the pair (a's, b's) */
+#define TW_NUMBERS(F)                                                                                   \
+    F(mass); F(sprung_mass); F(yaw_inertia); F(roll_inertia); F(pitch_inertia); F(cg_height); F(roll_arm); \
+    F(roll_stiffness); F(roll_damping);                                                                  \
+    for (int i = 0; i < TRIKE_TW_WHEELS; i++) {                                                         \
+        F(wheel[i].x); F(wheel[i].y); F(wheel[i].cornering_stiffness); F(wheel[i].camber_stiffness);     \
+        F(wheel[i].roll_camber); F(wheel[i].radius); F(wheel[i].suspension.stiffness);                   \
+        F(wheel[i].suspension.damping); F(wheel[i].suspension.unsprung_mass);                            \
+        F(wheel[i].suspension.tyre_stiffness);                                                           \
+    }                                                                                                    \
+    F(steering.inertia); F(steering.damping); F(steering.caster); F(steering.trail);                     \
+    F(steering.pneumatic_trail); F(steering.relaxation_length); F(steering.column_stiffness);            \
+    F(steering.handlebar_inertia); F(steering.rider_stiffness); F(steering.rider_damping);               \
+    F(steering.wheel_spin_inertia); F(steering.wheel_radius); F(steering.bending.stiffness);             \
+    F(steering.bending.damping); F(steering.bending.axis_height); F(steering.bending.mass);              \
+    F(steering.bending.diametral_inertia); F(camber_control.gain_lateral_acc);                          \
+    F(camber_control.gain_roll); F(camber_control.gain_yaw_rate); F(camber_control.time_constant)
+
+/* L of the path from a to b (path_s) */
+static double path_log_ratio(const trike_three_wheeler *a, const trike_three_wheeler *b)
+{
+    double L = 0.0;
+#define W(f) widest(a->f, b->f, &L)
+    TW_NUMBERS(W);
+#undef W
+    return L;
+}
+
+/* p(t) on the path between the reference a and the target b (every number on the line at s(t)) */
+static void on_line(const trike_three_wheeler *a, const trike_three_wheeler *b, double t, double L,
+                    trike_three_wheeler *p)
 {
     *p = *b;
     p->speed = a->speed; /* the labels' reference speed stays the reference's */
-#define L(f) p->f = lerp(a->f, b->f, t)
-    L(mass); L(sprung_mass); L(yaw_inertia); L(roll_inertia); L(pitch_inertia); L(cg_height); L(roll_arm);
-    L(roll_stiffness); L(roll_damping);
-    for (int i = 0; i < TRIKE_TW_WHEELS; i++) {
-        L(wheel[i].x); L(wheel[i].y); L(wheel[i].cornering_stiffness); L(wheel[i].camber_stiffness);
-        L(wheel[i].roll_camber); L(wheel[i].radius); L(wheel[i].suspension.stiffness);
-        L(wheel[i].suspension.damping); L(wheel[i].suspension.unsprung_mass); L(wheel[i].suspension.tyre_stiffness);
-    }
-    L(steering.inertia); L(steering.damping); L(steering.caster); L(steering.trail); L(steering.pneumatic_trail);
-    L(steering.relaxation_length); L(steering.column_stiffness); L(steering.handlebar_inertia);
-    L(steering.rider_stiffness); L(steering.rider_damping); L(steering.wheel_spin_inertia);
-    L(steering.wheel_radius); L(steering.bending.stiffness); L(steering.bending.damping);
-    L(steering.bending.axis_height); L(steering.bending.mass); L(steering.bending.diametral_inertia);
-    L(camber_control.gain_lateral_acc); L(camber_control.gain_roll); L(camber_control.gain_yaw_rate);
-    L(camber_control.time_constant);
-#undef L
+    const double s = path_s(t, L);
+#define P(f) p->f = t == 1.0 ? b->f : lerp(a->f, b->f, s)
+    TW_NUMBERS(P);
+#undef P
 }
 
 typedef struct line {
     const trike_three_wheeler *a, *b;
-    double u;
+    double u, L; /* L: the path's log ratio (path_s) */
     int n;
     trike_modal_ws *ws;
     trike_modes modes;
@@ -296,7 +327,7 @@ static int eigenvalues_at(void *ctx, double t, double complex *eig)
 {
     line *l = ctx;
     trike_three_wheeler p;
-    on_line(l->a, l->b, t, &p);
+    on_line(l->a, l->b, t, l->L, &p);
     trike_model *m;
     trike_eval *ev = NULL;
     const trike_ss *sys;
@@ -344,7 +375,7 @@ static int label_tracked(const trike_model *md, double u, const trike_modes *mod
     trike_three_wheeler a = vd->tw_ref, b = vd->tw;
     const int n = trike_model_nstates(md);
     trike_model *m0 = NULL;
-    line l = {&a, &b, u, n, NULL, {0}, &m0};
+    line l = {&a, &b, u, path_log_ratio(&a, &b), n, NULL, {0}, &m0};
     trike_track_ws tw = {0};
     trike_label *lab_ref = malloc((size_t)n * sizeof *lab_ref);
     double complex *e = malloc((size_t)n * sizeof *e);

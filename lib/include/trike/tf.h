@@ -113,7 +113,7 @@ int trike_bode_compute(const trike_tf *tf, trike_freq_ws *fw, const double *w, i
                        trike_bode *b);
 
 /* The points k0..k1-1 of the same grid w[0..nw) into b (at 0..k1-k0-1; b->nw = k1 - k0), k0 a
- * multiple of TRIKE_BODE_BLOCK and k1 - k0 at most b->cap: exactly trike_bode_compute's
+ * multiple of TRIKE_BODE_BLOCK, k1 one too or nw, and k1 - k0 at most b->cap: exactly trike_bode_compute's
  * numbers for those points, so that a long grid is computed, written and forgotten a block at
  * a time (trike bode: the memory of a block, not of speeds x frequencies). TRIKE_EDIM for a
  * bad range, else as trike_bode_compute. */
