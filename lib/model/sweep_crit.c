@@ -9,8 +9,8 @@
 
 /* ---- critical speeds ----------------------------------------------------------------------- */
 
-/* the eigenvalue at u nearest to the guess g */
-static int nearest(ctx *c, double u, double complex g, double complex *out, double complex *buf)
+/* the eigenvalue at u nearest to the guess g (all of them in buf, its index in *at) */
+static int nearest_at(ctx *c, double u, double complex g, double complex *out, double complex *buf, int *at)
 {
     int rc = trike_sweep_point(c, u, buf, NULL, NULL);
     if (rc != TRIKE_OK)
@@ -20,7 +20,14 @@ static int nearest(ctx *c, double u, double complex g, double complex *out, doub
         if (cabs(buf[i] - g) < cabs(buf[best] - g))
             best = i;
     *out = buf[best];
+    *at = best;
     return TRIKE_OK;
+}
+
+static int nearest(ctx *c, double u, double complex g, double complex *out, double complex *buf)
+{
+    int at;
+    return nearest_at(c, u, g, out, buf, &at);
 }
 
 /* the discriminant of the pair nearest g at u: Im^2 of a complex eigenvalue, -(gap/2)^2 of a
@@ -28,14 +35,10 @@ static int nearest(ctx *c, double u, double complex g, double complex *out, doub
 static int discriminant(ctx *c, double u, double complex g, double noise, double complex *out, double *f,
                         double complex *buf)
 {
-    int rc = trike_sweep_point(c, u, buf, NULL, NULL);
+    int best;
+    int rc = nearest_at(c, u, g, out, buf, &best);
     if (rc != TRIKE_OK)
         return rc;
-    int best = 0;
-    for (int i = 1; i < c->n; i++)
-        if (cabs(buf[i] - g) < cabs(buf[best] - g))
-            best = i;
-    *out = buf[best];
     if (fabs(cimag(buf[best])) > noise) {
         *f = cimag(buf[best]) * cimag(buf[best]);
         return TRIKE_OK;
