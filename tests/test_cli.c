@@ -771,6 +771,41 @@ static void test_plot_links(void **state)
         assert_int_equal(run(p5), 0);
         assert_true(stat(a, &st) == 0 && st.st_uid == 1234 && st.st_gid == 4321 && st.st_size > 0);
     }
+    /* a file whose mode denies its owner reading (0200): drawn at 0600 and given the mode at
+       the rename (PLplot could not open a temporary file that took it first, exited 1 and left
+       it: a review). Root reads anything, so as nobody where the test runs as root. */
+    if (geteuid() == 0) {
+        char nd[] = "/tmp/trike-pnobody-XXXXXX"; /* a folder of its own: dir is 0700 */
+        assert_non_null(mkdtemp(nd));
+        assert_int_equal(chown(nd, 65534, 65534), 0);
+        for (int round = 0; round < 2; round++) {
+            pid_t pid = fork();
+            if (pid == 0) {
+                int null = open("/dev/null", O_WRONLY);
+                dup2(null, 1);
+                dup2(null, 2);
+                if (setgid(65534) != 0 || setuid(65534) != 0 || chdir(nd) != 0)
+                    _exit(126);
+                if (round == 1 && chmod("q.svg", 0200) != 0)
+                    _exit(125);
+                execl(TRIKE_CLI_PATH, TRIKE_CLI_PATH, "modes", "--speed", "3", "--plot", "q.svg", (char *)NULL);
+                _exit(127);
+            }
+            int status;
+            waitpid(pid, &status, 0);
+            if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+                fail_msg("the plot as nobody, round %d: status %d", round, status);
+        }
+        snprintf(a, sizeof a, "%s/q.svg", nd);
+        assert_true(stat(a, &st) == 0 && (st.st_mode & 0777) == 0200 && st.st_size > 1000);
+        DIR *dn = opendir(nd);
+        for (struct dirent *e; dn && (e = readdir(dn));)
+            if (e->d_name[0] == '.' && strcmp(e->d_name, ".") && strcmp(e->d_name, ".."))
+                fail_msg("left behind as nobody: %s", e->d_name);
+        closedir(dn);
+        unlink(a);
+        assert_int_equal(rmdir(nd), 0);
+    }
     /* no temporary file left beside any of them */
     DIR *d = opendir(dir);
     for (struct dirent *e; d && (e = readdir(d));)
